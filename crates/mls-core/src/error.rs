@@ -1,0 +1,164 @@
+//! The crate's typed error.
+//!
+//! Bad input (the caller's fault: a malformed file, a NaN coordinate, an `h` that does not
+//! fit the cloud) is kept apart from [`MlsError::Internal`] (our bug). Every variant's
+//! message names what is wrong and how to fix it, so the CLI can print it as it is.
+
+use std::path::PathBuf;
+
+use crate::math::{Real, Vec3};
+
+/// Where in an input file a problem was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// A 1-based line number of a text file.
+    Line(usize),
+    /// A 0-based byte offset of a binary file.
+    Byte(u64),
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Location::Line(line) => write!(f, "line {line}"),
+            Location::Byte(byte) => write!(f, "byte {byte}"),
+        }
+    }
+}
+
+/// Everything that can go wrong in mls-core.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MlsError {
+    /// The file could not be opened, read or written.
+    ///
+    /// How to fix: check the path and its permissions.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file concerned.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The file's contents do not follow its format.
+    ///
+    /// How to fix: the message names the place and what was expected there; repair or
+    /// re-export the file.
+    #[error("{format} {location}: {message}")]
+    Parse {
+        /// The format being read (`"PLY"`, `"PCD"`, …).
+        format: &'static str,
+        /// Where the problem is.
+        location: Location,
+        /// What was found and what was expected.
+        message: String,
+    },
+
+    /// The file's format is not one we read, or a variant of it we do not support.
+    ///
+    /// How to fix: convert the file to PLY, XYZ, PCD (ascii/binary) or OBJ.
+    #[error("unsupported input: {message}")]
+    Unsupported {
+        /// What is not supported, with a hint.
+        message: String,
+    },
+
+    /// A coordinate or normal is NaN or infinite.
+    ///
+    /// How to fix: remove or repair the point; scanners write NaN for missing returns.
+    #[error("point {index} has a non-finite coordinate ({value}); remove invalid returns from the scan")]
+    NonFiniteCoordinate {
+        /// Index of the point (0-based, in file order).
+        index: usize,
+        /// The offending vector.
+        value: Vec3,
+    },
+
+    /// The cloud has fewer points than the operation needs.
+    ///
+    /// How to fix: give a denser scan; an MLS surface needs a few points per `h`-ball.
+    #[error("the cloud has {found} points but at least {needed} are needed{}", if *found == 0 { " (is the file empty?)" } else { "" })]
+    TooFewPoints {
+        /// Points present.
+        found: usize,
+        /// Points needed.
+        needed: usize,
+    },
+
+    /// The cloud spans no surface: all points coincide, or lie on one line.
+    ///
+    /// How to fix: the input is not a scan of a surface; check the export.
+    #[error("degenerate cloud: {reason}")]
+    DegenerateCloud {
+        /// What the degeneracy is.
+        reason: String,
+    },
+
+    /// An option is out of its valid range.
+    ///
+    /// How to fix: follow the hint in the message.
+    #[error("invalid {name} = {value}: {hint}")]
+    InvalidParameter {
+        /// The option's name, as the CLI spells it.
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// What the valid range is and what to try.
+        hint: String,
+    },
+
+    /// There is no MLS surface near the point: the Gaussian weights of all points within the
+    /// cutoff sum to (almost) nothing.
+    ///
+    /// How to fix: query closer to the data, or use a larger `h`.
+    #[error("no surface near {point}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h")]
+    NoSurfaceNearby {
+        /// The query point.
+        point: Vec3,
+        /// The weight sum found there.
+        weight_sum: Real,
+    },
+
+    /// The Amenta–Kil projection did not settle.
+    ///
+    /// How to fix: the point is far from the surface or between two sheets; try a larger
+    /// `h` or a point closer to the data.
+    #[error("projection from {point} did not converge after {iterations} iterations (last step {residual:.3e})")]
+    ProjectionDidNotConverge {
+        /// The query point.
+        point: Vec3,
+        /// Iterations spent.
+        iterations: usize,
+        /// Length of the last step.
+        residual: Real,
+    },
+
+    /// A bug in this crate. Please report it with the input that caused it.
+    #[error("internal error (a bug in mls-core, please report it): {0}")]
+    Internal(String),
+}
+
+impl MlsError {
+    /// Shorthand for a [`MlsError::Parse`] error.
+    pub fn parse(format: &'static str, location: Location, message: impl Into<String>) -> Self {
+        MlsError::Parse {
+            format,
+            location,
+            message: message.into(),
+        }
+    }
+
+    /// Shorthand for a [`MlsError::InvalidParameter`] error.
+    pub fn invalid(name: &'static str, value: impl ToString, hint: impl Into<String>) -> Self {
+        MlsError::InvalidParameter {
+            name,
+            value: value.to_string(),
+            hint: hint.into(),
+        }
+    }
+}
+
+/// The crate's result type.
+pub type Result<T, E = MlsError> = std::result::Result<T, E>;

@@ -1,0 +1,241 @@
+//! The MLS sums over one neighbourhood: n(x) (eq. 2), g(x) (eq. 9) and their exact
+//! first and second derivatives, in closed form.
+//!
+//! Notation (x the query, qᵢ, vᵢ a point and its normal, α = 1/h²):
+//! rᵢ = x − qᵢ, θᵢ = exp(−α|rᵢ|²), m = Σ θᵢ vᵢ, n = m/|m|, dᵢ = rᵢ·n,
+//! φ(d) = 2d(1 − αd²), g = Σ θᵢ φ(dᵢ).
+//!
+//! Derivatives (indices: a the component, b, c the derivative directions):
+//! - ∇θ = −2αθ r, Hθ = θ(4α² r rᵀ − 2α I)
+//! - ∂m_a/∂x_b = −2α Σθ v_a r_b,  ∂²m_a/∂x_b∂x_c = 4α² Σθ v_a r_b r_c − 2α δ_bc m_a
+//! - with s = |m|, s_b = n·∂_b m: G_ab = ∂_b n_a = (∂_b m_a − n_a s_b)/s, and
+//!   ∂_c G_ab = (∂_bc m_a − G_ac s_b − G_ab s_c − n_a s_bc)/s, s_bc = G_kc ∂_b m_k + n·∂_bc m
+//! - ∇d = n + Gᵀr, H d = G + Gᵀ + Σ_k r_k ∂∂n_k
+//! - ∇g = Σ θ(−2αφ r + φ' ∇d),
+//!   H g = Σ θ[φ(4α² r rᵀ − 2αI) − 2αφ'(r∇dᵀ + ∇d rᵀ) + φ'' ∇d∇dᵀ + φ' H d]
+//!
+//! Each neighbourhood is walked twice: once for m and its derivatives, once for g.
+
+use crate::math::{Mat3, Real, Vec3, outer};
+
+/// One neighbour, as the kernel needs it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Near {
+    /// x − qᵢ.
+    pub r: Vec3,
+    /// θᵢ.
+    pub theta: Real,
+    /// The point's unit normal vᵢ.
+    pub v: Vec3,
+}
+
+/// A symmetric 3×3 matrix stored as its six distinct entries.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sym {
+    xx: Real,
+    xy: Real,
+    xz: Real,
+    yy: Real,
+    yz: Real,
+    zz: Real,
+}
+
+impl Sym {
+    #[inline]
+    fn add_outer_scaled(&mut self, a: Vec3, b: Vec3, s: Real) {
+        // s (a bᵀ + b aᵀ)/2 is not what we want here; this adds s a bᵀ symmetrised only
+        // when a == b. Callers pass a == b.
+        self.xx += s * a.x * b.x;
+        self.xy += s * a.x * b.y;
+        self.xz += s * a.x * b.z;
+        self.yy += s * a.y * b.y;
+        self.yz += s * a.y * b.z;
+        self.zz += s * a.z * b.z;
+    }
+
+    #[inline]
+    fn add_sym_outer(&mut self, a: Vec3, b: Vec3, s: Real) {
+        // s (a bᵀ + b aᵀ)
+        self.xx += s * 2.0 * a.x * b.x;
+        self.xy += s * (a.x * b.y + b.x * a.y);
+        self.xz += s * (a.x * b.z + b.x * a.z);
+        self.yy += s * 2.0 * a.y * b.y;
+        self.yz += s * (a.y * b.z + b.y * a.z);
+        self.zz += s * 2.0 * a.z * b.z;
+    }
+
+    #[inline]
+    fn scale(self, s: Real) -> Sym {
+        Sym {
+            xx: self.xx * s,
+            xy: self.xy * s,
+            xz: self.xz * s,
+            yy: self.yy * s,
+            yz: self.yz * s,
+            zz: self.zz * s,
+        }
+    }
+
+    #[inline]
+    fn to_mat(self) -> Mat3 {
+        Mat3::from_cols(
+            Vec3::new(self.xx, self.xy, self.xz),
+            Vec3::new(self.xy, self.yy, self.yz),
+            Vec3::new(self.xz, self.yz, self.zz),
+        )
+    }
+}
+
+/// n(x) and what the neighbourhood sums to, without derivatives.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NormalSum {
+    /// m = Σ θ v (not normalised).
+    pub m: Vec3,
+    /// Σ θ.
+    pub weight_sum: Real,
+}
+
+/// m = Σ θ v and Σ θ.
+#[inline]
+pub(crate) fn normal_sum(near: &[Near]) -> NormalSum {
+    let mut m = Vec3::ZERO;
+    let mut weight_sum = 0.0;
+    for p in near {
+        m += p.v * p.theta;
+        weight_sum += p.theta;
+    }
+    NormalSum { m, weight_sum }
+}
+
+/// g = Σ θ φ(r·n) for a given unit n.
+#[inline]
+pub(crate) fn implicit_value(near: &[Near], n: Vec3, alpha: Real) -> Real {
+    near.iter()
+        .map(|p| {
+            let d = p.r.dot(n);
+            p.theta * 2.0 * d * (1.0 - alpha * d * d)
+        })
+        .sum()
+}
+
+/// The normal field with its first and second derivatives.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NormalJet {
+    /// n(x), unit.
+    pub n: Vec3,
+    /// G: column b is ∂n/∂x_b.
+    pub jacobian: Mat3,
+    /// ∂²n_k/∂x∂x for k = x, y, z.
+    pub hessians: [Mat3; 3],
+}
+
+/// The full result of one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Jet {
+    pub g: Real,
+    pub gradient: Vec3,
+    pub hessian: Mat3,
+    pub normal: NormalJet,
+    pub weight_sum: Real,
+}
+
+/// n(x) with exact derivatives. `None` where m vanishes (no defined normal).
+pub(crate) fn normal_jet(near: &[Near], alpha: Real) -> Option<(NormalJet, Real)> {
+    let mut m = Vec3::ZERO;
+    let mut weight_sum = 0.0;
+    // S_ab = Σ θ v_a r_b (stored as columns b), T_a = Σ θ v_a r rᵀ.
+    let mut s_cols = [Vec3::ZERO; 3];
+    let mut t = [Sym::default(); 3];
+    for p in near {
+        let tv = p.v * p.theta;
+        m += tv;
+        weight_sum += p.theta;
+        s_cols[0] += tv * p.r.x;
+        s_cols[1] += tv * p.r.y;
+        s_cols[2] += tv * p.r.z;
+        t[0].add_outer_scaled(p.r, p.r, tv.x);
+        t[1].add_outer_scaled(p.r, p.r, tv.y);
+        t[2].add_outer_scaled(p.r, p.r, tv.z);
+    }
+    let s = m.length();
+    if !(s > 0.0) || !s.is_finite() {
+        return None;
+    }
+    let n = m / s;
+    // Jm: column b = ∂m/∂x_b.
+    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * (-2.0 * alpha);
+    // Second derivatives of m_a: 4α² T_a − 2α m_a I.
+    let m_arr = m.to_array();
+    let hm: [Mat3; 3] = std::array::from_fn(|a| {
+        t[a].scale(4.0 * alpha * alpha).to_mat() - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * m_arr[a]))
+    });
+    // s_b = n·∂_b m.
+    let s_grad = jm.transpose() * n;
+    // G = (Jm − n s_gradᵀ)/s.
+    let g_mat = (jm - outer(n, s_grad)) * (1.0 / s);
+    // s_bc = Σ_k G_kc ∂_b m_k + n·∂_bc m = (Jmᵀ G)_bc + Σ_k n_k Hm_k.
+    let s_hess = jm.transpose() * g_mat + hm[0] * n.x + hm[1] * n.y + hm[2] * n.z;
+    // Rows of G: row a is ∇n_a.
+    let g_rows = [g_mat.row(0), g_mat.row(1), g_mat.row(2)];
+    let n_arr = n.to_array();
+    let hessians: [Mat3; 3] = std::array::from_fn(|a| {
+        // ∂_c G_ab = (Hm_a − G_a ⊗ s_grad − s_grad ⊗ G_a ... ) / s, written as matrices in b, c:
+        // (∂_bc m_a − G_ac s_b − G_ab s_c − n_a s_bc)/s
+        let ga = g_rows[a];
+        (hm[a] - outer(s_grad, ga) - outer(ga, s_grad) - s_hess * n_arr[a]) * (1.0 / s)
+    });
+    Some((
+        NormalJet {
+            n,
+            jacobian: g_mat,
+            hessians,
+        },
+        weight_sum,
+    ))
+}
+
+/// g, ∇g and H g, exactly.
+pub(crate) fn jet(near: &[Near], alpha: Real) -> Option<Jet> {
+    let (nj, weight_sum) = normal_jet(near, alpha)?;
+    let n = nj.n;
+    let gt = nj.jacobian.transpose();
+    let mut g = 0.0;
+    let mut grad = Vec3::ZERO;
+    let mut quad = Sym::default();
+    let mut cross = Sym::default();
+    let mut c_iso = 0.0; // Σ θ φ  (for the −2α I term)
+    let mut c_phi1 = 0.0; // Σ θ φ'
+    let mut w_phi1 = Vec3::ZERO; // Σ θ φ' r
+    for p in near {
+        let d = p.r.dot(n);
+        let ad2 = alpha * d * d;
+        let phi = 2.0 * d * (1.0 - ad2);
+        let phi1 = 2.0 - 6.0 * ad2;
+        let phi2 = -12.0 * alpha * d;
+        let grad_d = n + gt * p.r;
+        let th = p.theta;
+        g += th * phi;
+        grad += (p.r * (-2.0 * alpha * phi) + grad_d * phi1) * th;
+        // θ [4α²φ r rᵀ − 2αφ'(r∇dᵀ + ∇d rᵀ) + φ'' ∇d∇dᵀ]
+        quad.add_outer_scaled(p.r, p.r, th * 4.0 * alpha * alpha * phi);
+        cross.add_sym_outer(p.r, grad_d, -2.0 * alpha * phi1 * th);
+        quad.add_outer_scaled(grad_d, grad_d, th * phi2);
+        c_iso += th * phi;
+        c_phi1 += th * phi1;
+        w_phi1 += p.r * (th * phi1);
+    }
+    let gg = nj.jacobian + gt;
+    let hessian = quad.to_mat() + cross.to_mat()
+        - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * c_iso))
+        + gg * c_phi1
+        + nj.hessians[0] * w_phi1.x
+        + nj.hessians[1] * w_phi1.y
+        + nj.hessians[2] * w_phi1.z;
+    Some(Jet {
+        g,
+        gradient: grad,
+        hessian,
+        normal: nj,
+        weight_sum,
+    })
+}

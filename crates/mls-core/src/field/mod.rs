@@ -1,0 +1,406 @@
+//! The MLS surface: [`MlsSurface`] and the quantities it evaluates.
+//!
+//! - [`MlsSurface::normal_field`]: n(x), eq. 2
+//! - [`MlsSurface::energy`]: e(y, a), eq. 4
+//! - [`MlsSurface::implicit`]: g(x), eq. 5/9, value only
+//! - [`MlsSurface::sample`]: g, exact ∇g and Hessian ([`FieldSample`])
+//! - [`MlsSurface::project`]: the Amenta–Kil projection ψ ([`Projection`])
+//! - curvature: [`MlsSurface::section_curvature`], [`MlsSurface::normal_curvature`],
+//!   [`MlsSurface::vertical_curvature`], [`MlsSurface::curvature`] ([`Curvature`])
+
+mod curvature;
+mod kernel;
+mod projection;
+
+pub use curvature::Curvature;
+pub use projection::Projection;
+
+use std::cell::RefCell;
+
+use kernel::Near;
+
+use crate::cloud::{Aabb, PointCloud};
+use crate::error::{MlsError, Result};
+use crate::math::{Mat3, Real, Vec3};
+use crate::normals::compute_normals;
+use crate::options::{Scale, SurfaceOptions};
+use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
+
+/// g and its exact derivatives at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldSample {
+    /// The query point.
+    pub point: Vec3,
+    /// g(x), eq. 9. Zero on the surface, growing outward (with outward normals).
+    pub g: Real,
+    /// ∇g(x), exact.
+    pub gradient: Vec3,
+    /// The Hessian of g at x, exact (symmetric).
+    pub hessian: Mat3,
+    /// The normal field n(x) (eq. 2), unit.
+    pub normal: Vec3,
+    /// Σ θᵢ over the neighbours within the cutoff: how much data supports x.
+    pub weight_sum: Real,
+    /// Number of neighbours within the cutoff.
+    pub neighbors: usize,
+}
+
+/// The moving-least-squares surface of a point cloud.
+///
+/// Built once by [`MlsSurface::new`], which validates the cloud and options, computes
+/// normals if needed and chooses `h`. Every query takes `&self` and may run on many threads.
+#[derive(Debug)]
+pub struct MlsSurface {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    index: SpatialIndex,
+    h: Real,
+    alpha: Real,
+    cutoff_radius: Real,
+    spacing: Real,
+    nn_spacing: Real,
+    typical_weight: Real,
+    min_weight: Real,
+    bbox: Aabb,
+    normals_computed: bool,
+    components: usize,
+    options: SurfaceOptions,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<(Vec<Neighbor>, Vec<Near>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+}
+
+/// How many points of a cloud at least: fewer cannot define a surface patch.
+pub const MIN_POINTS: usize = 4;
+
+impl MlsSurface {
+    /// Builds the surface: validates the cloud, indexes it, picks `h`, computes and orients
+    /// normals when absent (or when asked), and measures the typical weight sum.
+    ///
+    /// # Errors
+    /// Invalid clouds ([`PointCloud::validate`]), invalid options, and an `h` that does not
+    /// fit the cloud: so small that points see no neighbour, or so large that it spans the
+    /// whole model ([`MlsError::InvalidParameter`] with a hint naming the suggested `h`).
+    pub fn new(mut cloud: PointCloud, options: &SurfaceOptions) -> Result<Self> {
+        cloud.validate(MIN_POINTS)?;
+        if !(options.cutoff.is_finite() && options.cutoff >= 1.0 && options.cutoff <= 10.0) {
+            return Err(MlsError::invalid(
+                "cutoff",
+                options.cutoff,
+                "the Gaussian cutoff is in units of h and must be in [1, 10]; 3 is usual",
+            ));
+        }
+        if !(options.min_weight_ratio.is_finite() && (0.0..1.0).contains(&options.min_weight_ratio)) {
+            return Err(MlsError::invalid(
+                "min-weight-ratio",
+                options.min_weight_ratio,
+                "must be in [0, 1)",
+            ));
+        }
+        if !(options.projection_tolerance > 0.0 && options.projection_tolerance < 1e-2) {
+            return Err(MlsError::invalid(
+                "projection-tolerance",
+                options.projection_tolerance,
+                "must be in (0, 0.01) (units of h)",
+            ));
+        }
+        let bbox = cloud.bbox().ok_or(MlsError::TooFewPoints {
+            found: 0,
+            needed: MIN_POINTS,
+        })?;
+        let index = SpatialIndex::new(&cloud.positions)?;
+        let spacing = density_spacing(&index, &cloud.positions, 16, 4096);
+        let nn_spacing = point_spacing(&index, &cloud.positions, 4096);
+        let h = choose_h(options.scale, spacing, &bbox)?;
+        let alpha = 1.0 / (h * h);
+        let cutoff_radius = options.cutoff * h;
+
+        let (normals, normals_computed, components) = match cloud.normals.take() {
+            Some(normals) if !options.recompute_normals => (normals, false, 0),
+            _ => {
+                let estimate = compute_normals(&cloud.positions, &index, h, options.normal_neighbors)?;
+                (estimate.normals, true, estimate.components)
+            }
+        };
+
+        let mut surface = Self {
+            positions: cloud.positions,
+            normals,
+            index,
+            h,
+            alpha,
+            cutoff_radius,
+            spacing,
+            nn_spacing,
+            typical_weight: 0.0,
+            min_weight: 0.0,
+            bbox,
+            normals_computed,
+            components,
+            options: *options,
+        };
+        surface.typical_weight = surface.measure_typical_weight();
+        if !(surface.typical_weight > 1.0 + 1e-9) {
+            return Err(MlsError::invalid(
+                "h",
+                h,
+                format!(
+                    "h is too small for this cloud: a point sees (almost) no neighbour within {} h \
+                     (typical weight sum {:.3}). The point spacing is {spacing:.4e}; try h ≥ {:.4e}",
+                    options.cutoff,
+                    surface.typical_weight,
+                    SurfaceOptions::DEFAULT_AUTO_FACTOR * spacing
+                ),
+            ));
+        }
+        surface.min_weight = options.min_weight_ratio * surface.typical_weight;
+        Ok(surface)
+    }
+
+    fn measure_typical_weight(&self) -> Real {
+        let stride = (self.positions.len() / 2048).max(1);
+        let mut weights: Vec<Real> = self
+            .positions
+            .iter()
+            .step_by(stride)
+            .map(|p| self.with_neighbors(*p, |near| near.iter().map(|n| n.theta).sum::<Real>()))
+            .collect();
+        let mid = weights.len() / 2;
+        if weights.is_empty() {
+            return 0.0;
+        }
+        let (_, median, _) = weights.select_nth_unstable_by(mid, Real::total_cmp);
+        *median
+    }
+
+    /// Runs `f` on the neighbours of `x` within the cutoff, with rᵢ and θᵢ filled in.
+    fn with_neighbors<T>(&self, x: Vec3, f: impl FnOnce(&[Near]) -> T) -> T {
+        self.with_neighbors_radius(x, self.cutoff_radius, f)
+    }
+
+    fn with_neighbors_radius<T>(&self, x: Vec3, radius: Real, f: impl FnOnce(&[Near]) -> T) -> T {
+        SCRATCH.with(|cell| {
+            // A re-entrant call (f querying the surface again) would find the cell
+            // borrowed; fall back to fresh buffers then.
+            let mut fresh = (Vec::new(), Vec::new());
+            let mut guard = cell.try_borrow_mut();
+            let (found, near) = match guard.as_deref_mut() {
+                Ok(bufs) => (&mut bufs.0, &mut bufs.1),
+                Err(_) => (&mut fresh.0, &mut fresh.1),
+            };
+            self.index.within_radius(x, radius, found);
+            near.clear();
+            near.extend(found.iter().map(|nb| Near {
+                r: x - self.positions[nb.index],
+                theta: (-self.alpha * nb.dist2).exp(),
+                v: self.normals[nb.index],
+            }));
+            f(near)
+        })
+    }
+
+    /// The Gaussian scale `h`.
+    #[must_use]
+    pub fn h(&self) -> Real {
+        self.h
+    }
+
+    /// The cutoff radius `c·h`.
+    #[must_use]
+    pub fn cutoff_radius(&self) -> Real {
+        self.cutoff_radius
+    }
+
+    /// The point spacing from local density (see [`crate::density_spacing`]).
+    #[must_use]
+    pub fn spacing(&self) -> Real {
+        self.spacing
+    }
+
+    /// The median nearest-neighbour distance.
+    #[must_use]
+    pub fn nearest_neighbor_spacing(&self) -> Real {
+        self.nn_spacing
+    }
+
+    /// The median weight sum Σθ at the input points.
+    #[must_use]
+    pub fn typical_weight(&self) -> Real {
+        self.typical_weight
+    }
+
+    /// The weight sum below which a root of g is not accepted.
+    #[must_use]
+    pub fn min_weight(&self) -> Real {
+        self.min_weight
+    }
+
+    /// The input's bounding box.
+    #[must_use]
+    pub fn bbox(&self) -> Aabb {
+        self.bbox
+    }
+
+    /// The input positions.
+    #[must_use]
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+
+    /// The per-point normals used (given or computed), unit and outward.
+    #[must_use]
+    pub fn point_normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Whether the normals were computed here (rather than read from the input).
+    #[must_use]
+    pub fn normals_computed(&self) -> bool {
+        self.normals_computed
+    }
+
+    /// Connected components found when orienting computed normals (0 if given).
+    #[must_use]
+    pub fn normal_components(&self) -> usize {
+        self.components
+    }
+
+    /// The k-d tree over the input.
+    #[must_use]
+    pub fn index(&self) -> &SpatialIndex {
+        &self.index
+    }
+
+    /// The options the surface was built with.
+    #[must_use]
+    pub fn options(&self) -> &SurfaceOptions {
+        &self.options
+    }
+
+    /// The normal field n(x) of eq. 2 and the weight sum there.
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where no point is within the cutoff or the weighted
+    /// normals cancel.
+    pub fn normal_field(&self, x: Vec3) -> Result<(Vec3, Real)> {
+        self.with_neighbors(x, |near| {
+            let sum = kernel::normal_sum(near);
+            let len = sum.m.length();
+            if len > 0.0 && sum.weight_sum > 0.0 {
+                Ok((sum.m / len, sum.weight_sum))
+            } else {
+                Err(MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: sum.weight_sum,
+                })
+            }
+        })
+    }
+
+    /// The energy e(y, a) of eq. 4: Σ ((y − qᵢ)·a)² θ(y, qᵢ), for a unit direction `a`.
+    #[must_use]
+    pub fn energy(&self, y: Vec3, a: Vec3) -> Real {
+        self.with_neighbors(y, |near| {
+            near.iter()
+                .map(|p| {
+                    let d = p.r.dot(a);
+                    d * d * p.theta
+                })
+                .sum()
+        })
+    }
+
+    /// g(x) (eq. 9) and the weight sum there, without derivatives.
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn implicit(&self, x: Vec3) -> Result<(Real, Real)> {
+        let alpha = self.alpha;
+        self.with_neighbors(x, |near| {
+            let sum = kernel::normal_sum(near);
+            let len = sum.m.length();
+            if !(len > 0.0) {
+                return Err(MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: sum.weight_sum,
+                });
+            }
+            Ok((kernel::implicit_value(near, sum.m / len, alpha), sum.weight_sum))
+        })
+    }
+
+    /// g with its exact gradient and Hessian at `x`.
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn sample(&self, x: Vec3) -> Result<FieldSample> {
+        let alpha = self.alpha;
+        self.with_neighbors(x, |near| {
+            let count = near.len();
+            kernel::jet(near, alpha)
+                .map(|j| FieldSample {
+                    point: x,
+                    g: j.g,
+                    gradient: j.gradient,
+                    hessian: j.hessian,
+                    normal: j.normal.n,
+                    weight_sum: j.weight_sum,
+                    neighbors: count,
+                })
+                .ok_or(MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: 0.0,
+                })
+        })
+    }
+
+    /// Whether a zero of g at this sample is a true surface point rather than a spurious
+    /// zero (DESIGN.md): enough data nearby, and g increasing along n (an energy minimum,
+    /// not a maximum between two sheets).
+    #[must_use]
+    pub fn is_valid_root(&self, s: &FieldSample) -> bool {
+        s.weight_sum >= self.min_weight && s.gradient.dot(s.normal) > 0.0
+    }
+}
+
+fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
+    let size = bbox.diagonal();
+    let h = match scale {
+        Scale::Auto { factor } => {
+            if !(factor.is_finite() && factor > 0.0) {
+                return Err(MlsError::invalid(
+                    "h-factor",
+                    factor,
+                    "the automatic h is factor × spacing; the factor must be positive (4 is usual)",
+                ));
+            }
+            if !(spacing > 0.0) {
+                return Err(MlsError::DegenerateCloud {
+                    reason: "every point has duplicates at the same place; cannot estimate spacing"
+                        .to_string(),
+                });
+            }
+            factor * spacing
+        }
+        Scale::Fixed(h) => h,
+    };
+    if !(h.is_finite() && h > 0.0) {
+        return Err(MlsError::invalid("h", h, "h must be a positive length in input units"));
+    }
+    if h > 0.5 * size {
+        return Err(MlsError::invalid(
+            "h",
+            h,
+            format!(
+                "h is so large that the surface blurs away: it exceeds half the model size \
+                 ({size:.4e}). The point spacing is {spacing:.4e}; try h ≈ {:.4e} (--h auto)",
+                SurfaceOptions::DEFAULT_AUTO_FACTOR * spacing
+            ),
+        ));
+    }
+    Ok(h)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,69 @@
+//! # mls-core: point set surfaces with exact curvature
+//!
+//! A raw point cloud (a scan: noisy, irregular, with holes) defines a smooth surface
+//! without any mesh: the *moving-least-squares* (MLS) surface of Amenta and Kil. This crate
+//! builds that surface and evaluates it exactly:
+//!
+//! 1. **Points** ([`PointCloud`]) are read from PLY, XYZ/CSV, PCD or OBJ ([`read_cloud`])
+//!    and validated (no NaN, no degenerate cloud).
+//! 2. A **k-d index** ([`SpatialIndex`]) answers radius and k-nearest queries and gives the
+//!    point spacing, from which an automatic Gaussian scale `h` is chosen.
+//! 3. **Normals**, when the scan has none, come from Gaussian-weighted PCA and are oriented
+//!    outward along a minimum spanning tree ([`compute_normals`]).
+//! 4. The **normal field** n(x) (a Gaussian-weighted average of the point normals), the
+//!    **energy** e(y, a), and the **implicit function** g(x) = n(x)ᵀ ∂e/∂y whose zero set is
+//!    the surface, are evaluated by [`MlsSurface`], with g's exact gradient and Hessian
+//!    ([`FieldSample`]).
+//! 5. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
+//! 6. **Curvature**, from the closed formulas on g: of the section by any plane, in any
+//!    tangent direction, and principal ([`Curvature`]). Convex is negative.
+//!
+//! ## Brief overview
+//! - [`MlsSurface`]: the surface; built by [`MlsSurface::new`] from a cloud and
+//!   [`SurfaceOptions`].
+//! - [`FieldSample`]: g, ∇g, H at a point, with the curvature methods.
+//! - [`Projection`]: the result of ψ.
+//! - [`MlsError`]: every failure, typed, with a message that says how to fix it.
+//!
+//! ## Example
+//! ```
+//! use mls_core::{MlsSurface, SurfaceOptions, Vec3, synth};
+//!
+//! // A unit sphere of 5000 evenly spread points, with exact normals.
+//! let cloud = synth::sphere(5000, 1.0, synth::Sampling::QuasiUniform);
+//! let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.15))?;
+//!
+//! let p = surface.project(Vec3::new(0.3, 0.2, 1.1))?;
+//! assert!((p.point.length() - 1.0).abs() < 0.01);
+//!
+//! let s = surface.sample(p.point)?;
+//! let curvature = s.curvature().expect("the gradient does not vanish on the surface");
+//! assert!((curvature.mean + 1.0).abs() < 0.05); // convex: −1/r
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
+
+mod atomic;
+mod cloud;
+mod error;
+mod field;
+mod math;
+mod normals;
+mod options;
+mod spatial;
+pub mod synth;
+
+pub use glam;
+
+pub use crate::atomic::{write_atomically, write_file_atomically};
+pub use crate::cloud::{
+    Aabb, InputFormat, PlyEncoding, PointCloud, read_cloud, read_cloud_from, write_ply,
+    write_ply_file,
+};
+pub use crate::error::{Location, MlsError, Result};
+pub use crate::field::{Curvature, FieldSample, MIN_POINTS, MlsSurface, Projection};
+pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
+pub use crate::normals::{NormalEstimate, compute_normals};
+pub use crate::options::{Scale, SurfaceOptions};
+pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

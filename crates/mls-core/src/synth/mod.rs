@@ -1,0 +1,213 @@
+//! Synthetic test shapes with exact normals and known geometry.
+//!
+//! The oracles of the test suite: a sphere and a torus, sampled quasi-uniformly (low
+//! discrepancy lattices, area-weighted) or i.i.d. at random, with optional Gaussian noise
+//! along the normal. Every generator is deterministic for a given seed.
+
+use rand::{Rng as _, SeedableRng as _};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution as _, Normal};
+
+use crate::cloud::PointCloud;
+use crate::math::{Real, Vec3};
+
+use std::f64::consts::{PI, TAU};
+
+/// How points are spread over a shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampling {
+    /// A low-discrepancy lattice (Fibonacci on the sphere, R2 sequence elsewhere),
+    /// area-weighted: nearly even spacing.
+    QuasiUniform,
+    /// Independent uniform random points (by area), from the given seed.
+    Random(u64),
+}
+
+/// The golden ratio, for Fibonacci lattices.
+const GOLDEN: Real = 1.618_033_988_749_895;
+
+/// The R2 low-discrepancy sequence in the unit square (Roberts 2018).
+fn r2(i: usize) -> (Real, Real) {
+    // Plastic number g: g³ = g + 1.
+    const G: Real = 1.324_717_957_244_746;
+    let i = i as Real;
+    ((0.5 + i / G).fract(), (0.5 + i / (G * G)).fract())
+}
+
+/// `n` points on the sphere of radius `r` centred at the origin, with exact outward normals.
+#[must_use]
+pub fn sphere(n: usize, r: Real, sampling: Sampling) -> PointCloud {
+    let normals: Vec<Vec3> = match sampling {
+        Sampling::QuasiUniform => (0..n)
+            .map(|i| {
+                // Fibonacci lattice: z evenly spaced, longitude by the golden angle.
+                let z = 1.0 - (2.0 * i as Real + 1.0) / n as Real;
+                let rho = (1.0 - z * z).max(0.0).sqrt();
+                let phi = TAU * (i as Real / GOLDEN).fract();
+                Vec3::new(rho * phi.cos(), rho * phi.sin(), z)
+            })
+            .collect(),
+        Sampling::Random(seed) => {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            (0..n)
+                .map(|_| {
+                    let z: Real = rng.random_range(-1.0..1.0);
+                    let phi: Real = rng.random_range(0.0..TAU);
+                    let rho = (1.0 - z * z).max(0.0).sqrt();
+                    Vec3::new(rho * phi.cos(), rho * phi.sin(), z)
+                })
+                .collect()
+        }
+    };
+    let positions = normals.iter().map(|n| *n * r).collect();
+    PointCloud {
+        positions,
+        normals: Some(normals),
+    }
+}
+
+/// A torus around the z axis: major radius `big_r`, tube radius `small_r`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torus {
+    /// Distance from the axis to the tube's centre line.
+    pub big_r: Real,
+    /// Radius of the tube.
+    pub small_r: Real,
+}
+
+impl Torus {
+    /// Point and outward normal at angles `u` (around the axis) and `v` (around the tube).
+    #[must_use]
+    pub fn point_normal(&self, u: Real, v: Real) -> (Vec3, Vec3) {
+        let normal = Vec3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
+        let centre = Vec3::new(self.big_r * u.cos(), self.big_r * u.sin(), 0.0);
+        (centre + self.small_r * normal, normal)
+    }
+
+    /// `n` points with exact outward normals.
+    #[must_use]
+    pub fn sample(&self, n: usize, sampling: Sampling) -> PointCloud {
+        let (big_r, small_r) = (self.big_r, self.small_r);
+        // Area density in v is proportional to R + r cos v.
+        let inverse_cdf = |w: Real| {
+            // Solve (R v + r sin v) / (2πR) = w by Newton from the uniform guess.
+            let target = w * TAU * big_r;
+            let mut v = w * TAU;
+            for _ in 0..50 {
+                let f = big_r * v + small_r * v.sin() - target;
+                let df = big_r + small_r * v.cos();
+                let step = f / df;
+                v -= step;
+                if step.abs() < 1e-15 {
+                    break;
+                }
+            }
+            v
+        };
+        let (positions, normals) = match sampling {
+            Sampling::QuasiUniform => (0..n)
+                .map(|i| {
+                    let (a, b) = r2(i);
+                    self.point_normal(TAU * a, inverse_cdf(b))
+                })
+                .unzip(),
+            Sampling::Random(seed) => {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                (0..n)
+                    .map(|_| {
+                        let u = rng.random_range(0.0..TAU);
+                        let v = loop {
+                            let v: Real = rng.random_range(0.0..TAU);
+                            let accept: Real = rng.random_range(0.0..1.0);
+                            if accept * (big_r + small_r) <= big_r + small_r * v.cos() {
+                                break v;
+                            }
+                        };
+                        self.point_normal(u, v)
+                    })
+                    .unzip()
+            }
+        };
+        PointCloud {
+            positions,
+            normals: Some(normals),
+        }
+    }
+
+    /// Surface area, `4π² R r`.
+    #[must_use]
+    pub fn area(&self) -> Real {
+        4.0 * PI * PI * self.big_r * self.small_r
+    }
+}
+
+/// Moves each point along its normal by Gaussian noise of standard deviation `sigma`.
+/// The normals are kept (they are the nominal surface's). No-op without normals.
+pub fn add_normal_noise(cloud: &mut PointCloud, sigma: Real, seed: u64) {
+    if sigma <= 0.0 {
+        return;
+    }
+    let Some(normals) = &cloud.normals else {
+        return;
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    // sigma > 0 and finite was checked above, so Normal::new cannot fail; fall back to no
+    // noise rather than panic if it ever did.
+    let Ok(dist) = Normal::new(0.0, sigma) else {
+        return;
+    };
+    for (p, n) in cloud.positions.iter_mut().zip(normals) {
+        *p += *n * dist.sample(&mut rng);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_points_lie_on_it() {
+        for sampling in [Sampling::QuasiUniform, Sampling::Random(7)] {
+            let c = sphere(1000, 2.0, sampling);
+            assert_eq!(c.len(), 1000);
+            for (p, n) in c.positions.iter().zip(c.normals.as_ref().unwrap()) {
+                assert!((p.length() - 2.0).abs() < 1e-12);
+                assert!((*p / 2.0 - *n).length() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn torus_sampling_is_area_uniform() {
+        let t = Torus {
+            big_r: 1.0,
+            small_r: 0.35,
+        };
+        for sampling in [Sampling::QuasiUniform, Sampling::Random(3)] {
+            let c = t.sample(20_000, sampling);
+            // Share of points on the outer half (cos v > 0) is (π R + 2 r)/(2π R) by area.
+            let outer = c
+                .normals
+                .as_ref()
+                .unwrap()
+                .iter()
+                .filter(|n| n.x * n.x + n.y * n.y > 0.0 && (n.x * n.x + n.y * n.y).sqrt() > 0.0)
+                .zip(&c.positions)
+                .filter(|(_, p)| (p.x * p.x + p.y * p.y).sqrt() > 1.0)
+                .count() as Real
+                / 20_000.0;
+            let want = (PI + 2.0 * 0.35) / (2.0 * PI);
+            assert!((outer - want).abs() < 0.01, "{outer} vs {want}");
+        }
+    }
+
+    #[test]
+    fn noise_moves_along_normals() {
+        let mut c = sphere(5000, 1.0, Sampling::QuasiUniform);
+        add_normal_noise(&mut c, 0.01, 1);
+        let rms = (c.positions.iter().map(|p| (p.length() - 1.0).powi(2)).sum::<Real>()
+            / 5000.0)
+            .sqrt();
+        assert!((rms - 0.01).abs() < 0.001, "rms {rms}");
+    }
+}

@@ -1,0 +1,8 @@
+//! # slicer-cli: adaptive direct slicing of point clouds
+//!
+//! Placeholder crate root; the slicing pipeline lands with the slicing issue.
+#![deny(missing_docs)]
+
+mod model;
+
+pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};

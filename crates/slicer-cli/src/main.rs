@@ -1,0 +1,2 @@
+//! The `mlsslice` binary.
+fn main() {}

@@ -1,0 +1,139 @@
+//! The slicing result: layers of oriented contours, as every writer and the viewer see it.
+
+use std::collections::BTreeMap;
+
+use mls_core::{Real, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// How the layered part relates to the nominal part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Containment {
+    /// The layered part contains the nominal part (machining stock).
+    Excess,
+    /// The nominal part contains the layered part.
+    Deficient,
+    /// Mid-height slicing, as FDM slicers do: neither.
+    #[default]
+    Mid,
+}
+
+/// An orthonormal frame of the slice planes: `u × v = axis`.
+///
+/// 2D layer coordinates are `(p·u, p·v)`; "counter-clockwise" means counter-clockwise in
+/// that (u, v) plane, i.e. seen from +axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerFrame {
+    /// First in-plane direction.
+    pub u: Vec3,
+    /// Second in-plane direction.
+    pub v: Vec3,
+    /// Build axis (unit).
+    pub axis: Vec3,
+}
+
+impl LayerFrame {
+    /// The frame of a unit build axis. For the coordinate axes the in-plane axes are the
+    /// cyclic successors (x → (y, z), y → (z, x), z → (x, y)), so `--axis z` gives plain
+    /// (x, y) layer coordinates.
+    #[must_use]
+    pub fn from_axis(axis: Vec3) -> Self {
+        let axis = axis.normalize();
+        let (u, v) = if (axis - Vec3::Z).length() < 1e-12 {
+            (Vec3::X, Vec3::Y)
+        } else if (axis - Vec3::Y).length() < 1e-12 {
+            (Vec3::Z, Vec3::X)
+        } else if (axis - Vec3::X).length() < 1e-12 {
+            (Vec3::Y, Vec3::Z)
+        } else {
+            let u = mls_core::any_perpendicular(axis);
+            (u, axis.cross(u))
+        };
+        Self { u, v, axis }
+    }
+
+    /// Height of a point along the axis.
+    #[must_use]
+    pub fn height(&self, p: Vec3) -> Real {
+        p.dot(self.axis)
+    }
+
+    /// In-plane coordinates of a point.
+    #[must_use]
+    pub fn to_layer(&self, p: Vec3) -> [Real; 2] {
+        [p.dot(self.u), p.dot(self.v)]
+    }
+
+    /// The 3D point with in-plane coordinates `uv` at `height`.
+    #[must_use]
+    pub fn to_world(&self, uv: [Real; 2], height: Real) -> Vec3 {
+        self.u * uv[0] + self.v * uv[1] + self.axis * height
+    }
+}
+
+/// One polyline of a slice.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Contour {
+    /// Whether the polyline is a closed loop (the last point connects to the first, which is
+    /// not repeated). Open contours are where the scan has holes.
+    pub closed: bool,
+    /// Whether a closed loop bounds a hole (clockwise seen from +axis; outer loops are
+    /// counter-clockwise).
+    pub hole: bool,
+    /// The points, 3D, in input units, on the slice plane.
+    pub points: Vec<Vec3>,
+}
+
+/// One layer: the slab between `bottom` and `top` along the axis, and its contours cut at
+/// `slice_height`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Layer {
+    /// 0-based, bottom-up.
+    pub index: usize,
+    /// Lower bound of the slab (height along the axis).
+    pub bottom: Real,
+    /// Upper bound of the slab.
+    pub top: Real,
+    /// `top − bottom`.
+    pub thickness: Real,
+    /// Height of the plane the contours were cut at.
+    pub slice_height: Real,
+    /// The contours, outer loops before the holes they contain.
+    pub contours: Vec<Contour>,
+}
+
+/// Summary figures of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SliceStats {
+    /// Points read.
+    pub points_in: usize,
+    /// Layers written.
+    pub layers: usize,
+    /// Contours written.
+    pub contours: usize,
+    /// Contours that are open (scan holes).
+    pub open_contours: usize,
+    /// Contour points written.
+    pub contour_points: usize,
+    /// Largest chord error measured against the MLS surface.
+    pub max_chord_error: Real,
+    /// Largest cusp height measured from the surface samples.
+    pub max_cusp: Real,
+    /// Seconds per stage (`read`, `surface`, `plan`, `contours`, `write`, `total`).
+    pub seconds: BTreeMap<String, Real>,
+}
+
+/// Everything a run produces; the JSON output is this, serialised (format version 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SliceResult {
+    /// Format version, 1.
+    pub version: u32,
+    /// The build axis (unit).
+    pub axis: Vec3,
+    /// The parameters used, by name (`h`, `cusp`, `chord`, `containment`, …).
+    pub params: BTreeMap<String, serde_json::Value>,
+    /// The layers, bottom-up.
+    pub layers: Vec<Layer>,
+    /// Summary figures.
+    pub stats: SliceStats,
+}
