@@ -34,7 +34,8 @@
 //! let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.15))?;
 //!
 //! let p = surface.project(Vec3::new(0.3, 0.2, 1.1))?;
-//! assert!((p.point.length() - 1.0).abs() < 0.01);
+//! // The MLS sphere lies slightly inside the samples (by about h²/2).
+//! assert!((p.point.length() - 1.0).abs() < 0.02);
 //!
 //! let s = surface.sample(p.point)?;
 //! let curvature = s.curvature().expect("the gradient does not vanish on the surface");

@@ -68,7 +68,10 @@ impl PointCloud {
             return Err(MlsError::invalid(
                 "normals",
                 normals.len(),
-                format!("need exactly one normal per point ({} points)", positions.len()),
+                format!(
+                    "need exactly one normal per point ({} points)",
+                    positions.len()
+                ),
             ));
         }
         Ok(Self {
@@ -148,7 +151,7 @@ impl PointCloud {
         }
         // Spread along the second principal axis: zero when all points are on one line.
         let (values, _) = symmetric_eigen(&self.covariance(bbox.center()));
-        if values[1].max(0.0).sqrt() <= 1e-9 * size {
+        if values[1].max(0.0) <= 1e-12 * values[2].max(Real::MIN_POSITIVE) {
             return Err(MlsError::DegenerateCloud {
                 reason: "all points lie on one straight line; a surface needs a 2D spread"
                     .to_string(),
@@ -207,6 +210,12 @@ mod tests {
         let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
         let mut cloud = PointCloud::with_normals(positions, vec![Vec3::Z * 3.0; 3]).unwrap();
         cloud.validate(3).unwrap();
-        assert!(cloud.normals.unwrap().iter().all(|n| (*n - Vec3::Z).length() < 1e-15));
+        assert!(
+            cloud
+                .normals
+                .unwrap()
+                .iter()
+                .all(|n| (*n - Vec3::Z).length() < 1e-15)
+        );
     }
 }

@@ -41,26 +41,27 @@ impl MlsSurface {
         let mut current = x;
         let mut last_step = Real::INFINITY;
         for iteration in 1..=self.options.max_projection_iters {
-            // Gather a little beyond the cutoff, so the line search may move up to h.
-            let step = self.with_neighbors_radius(current, self.cutoff_radius + h, |near| {
-                let mut m = Vec3::ZERO;
-                let mut weight_sum = 0.0;
-                for p in near {
-                    if p.r.length_squared() <= cut2 {
-                        m += p.v * p.theta;
-                        weight_sum += p.theta;
+            // Gather beyond the cutoff, so the line search may move up to 2h.
+            let step =
+                self.with_neighbors_radius(current, self.cutoff_radius + 2.0 * h, |near| {
+                    let mut m = Vec3::ZERO;
+                    let mut weight_sum = 0.0;
+                    for p in near {
+                        if p.r.length_squared() <= cut2 {
+                            m += p.v * p.theta;
+                            weight_sum += p.theta;
+                        }
                     }
-                }
-                let len = m.length();
-                if !(len > 0.0) {
-                    return Err(MlsError::NoSurfaceNearby {
-                        point: current,
-                        weight_sum,
-                    });
-                }
-                let n = m / len;
-                Ok((line_minimum(near, n, alpha, cut2, h, tol), n, weight_sum))
-            })?;
+                    let len = m.length();
+                    if !(len > 0.0) {
+                        return Err(MlsError::NoSurfaceNearby {
+                            point: current,
+                            weight_sum,
+                        });
+                    }
+                    let n = m / len;
+                    Ok((line_minimum(near, n, alpha, cut2, h, tol), n, weight_sum))
+                })?;
             let (t, n, weight_sum) = step;
             current += n * t;
             last_step = t.abs();
@@ -87,11 +88,22 @@ impl MlsSurface {
     }
 }
 
-/// The local minimum of t ↦ e(x + t n, n) nearest 0, within |t| ≤ h, by safeguarded
-/// Newton on e'(t) = Σ 2θ d (1 − αd²) (the directional derivative along fixed n).
-fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, h: Real, tol: Real) -> Real {
-    let mut t: Real = 0.0;
-    for _ in 0..100 {
+/// The local minimum of t ↦ e(x + t n, n) nearest 0, by safeguarded Newton on
+/// e'(t) = Σ 2θ d (1 − αd²) (the directional derivative along fixed n).
+///
+/// Newton from t = 0 within |t| ≤ h handles every start inside the basin of the surface's
+/// energy well (about h from the surface). From farther out the energy falls away from the
+/// data, Newton runs to the trust-region edge, and a bracketing scan of e' over
+/// [−2h, 2h] looks for the nearest true minimum (a − to + sign change) instead.
+fn line_minimum(
+    near: &[kernel::Near],
+    n: Vec3,
+    alpha: Real,
+    cut2: Real,
+    h: Real,
+    tol: Real,
+) -> Real {
+    let derivatives = |t: Real| {
         let (mut f, mut df) = (0.0, 0.0);
         for p in near {
             let r = p.r + n * t;
@@ -105,14 +117,54 @@ fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, h: Real
             f += 2.0 * theta * d * (1.0 - ad2);
             df += 2.0 * theta * (1.0 - 5.0 * ad2 + 2.0 * ad2 * ad2);
         }
-        let mut step = if df > 0.0 { -f / df } else { -f.signum() * 0.25 * h };
-        step = step.clamp(-0.5 * h, 0.5 * h);
-        let next = (t + step).clamp(-h, h);
-        let moved = (next - t).abs();
-        t = next;
-        if moved <= 0.01 * tol {
-            break;
+        (f, df)
+    };
+    let newton = |mut t: Real, lo: Real, hi: Real| {
+        for _ in 0..100 {
+            let (f, df) = derivatives(t);
+            let mut step = if df > 0.0 {
+                -f / df
+            } else {
+                -f.signum() * 0.25 * h
+            };
+            step = step.clamp(-0.5 * h, 0.5 * h);
+            let next = (t + step).clamp(lo, hi);
+            let moved = (next - t).abs();
+            t = next;
+            if moved <= 0.01 * tol {
+                break;
+            }
         }
+        t
+    };
+    let t = newton(0.0, -h, h);
+    if t.abs() < 0.999 * h {
+        return t;
     }
-    t
+    // Scan for the nearest bracketed minimum of e (e' going from − to +).
+    const STEPS: usize = 16;
+    let grid = |i: usize| -2.0 * h + 4.0 * h * i as Real / STEPS as Real;
+    let values: Vec<Real> = (0..=STEPS).map(|i| derivatives(grid(i)).0).collect();
+    let best = (0..STEPS)
+        .filter(|&i| values[i] < 0.0 && values[i + 1] >= 0.0)
+        .min_by(|&i, &j| grid(i).abs().total_cmp(&grid(j).abs()));
+    match best {
+        Some(i) => {
+            // Bisection keeps the bracket; a few Newton steps then polish.
+            let (mut lo, mut hi) = (grid(i), grid(i + 1));
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if derivatives(mid).0 < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo <= 0.01 * tol {
+                    break;
+                }
+            }
+            0.5 * (lo + hi)
+        }
+        None => t,
+    }
 }

@@ -27,6 +27,7 @@ pub enum Sampling {
 const GOLDEN: Real = 1.618_033_988_749_895;
 
 /// The R2 low-discrepancy sequence in the unit square (Roberts 2018).
+#[allow(dead_code)] // kept for area-weighted lattices of other shapes
 fn r2(i: usize) -> (Real, Real) {
     // Plastic number g: g³ = g + 1.
     const G: Real = 1.324_717_957_244_746;
@@ -84,33 +85,31 @@ impl Torus {
         (centre + self.small_r * normal, normal)
     }
 
-    /// `n` points with exact outward normals.
+    /// About `n` points with exact outward normals (exactly `n` for random sampling; the
+    /// quasi-uniform ring lattice rounds to whole rings).
     #[must_use]
     pub fn sample(&self, n: usize, sampling: Sampling) -> PointCloud {
         let (big_r, small_r) = (self.big_r, self.small_r);
-        // Area density in v is proportional to R + r cos v.
-        let inverse_cdf = |w: Real| {
-            // Solve (R v + r sin v) / (2πR) = w by Newton from the uniform guess.
-            let target = w * TAU * big_r;
-            let mut v = w * TAU;
-            for _ in 0..50 {
-                let f = big_r * v + small_r * v.sin() - target;
-                let df = big_r + small_r * v.cos();
-                let step = f / df;
-                v -= step;
-                if step.abs() < 1e-15 {
-                    break;
-                }
-            }
-            v
-        };
         let (positions, normals) = match sampling {
-            Sampling::QuasiUniform => (0..n)
-                .map(|i| {
-                    let (a, b) = r2(i);
-                    self.point_normal(TAU * a, inverse_cdf(b))
-                })
-                .unzip(),
+            Sampling::QuasiUniform => {
+                // Rings around the tube, evenly spaced in v; on each ring points evenly
+                // spaced in u at the same arc length, each ring shifted by the golden
+                // ratio. Nearly hexagonal, so nearly even spacing everywhere.
+                let spacing = (self.area() / n.max(1) as Real).sqrt();
+                let rings = ((TAU * small_r / spacing).round() as usize).max(3);
+                let mut pts: Vec<(Vec3, Vec3)> = Vec::with_capacity(n + rings);
+                for j in 0..rings {
+                    let v = TAU * (j as Real + 0.5) / rings as Real;
+                    let count =
+                        ((TAU * (big_r + small_r * v.cos()) / spacing).round() as usize).max(3);
+                    let shift = (j as Real / GOLDEN).fract();
+                    for k in 0..count {
+                        let u = TAU * (k as Real + shift) / count as Real;
+                        pts.push(self.point_normal(u, v));
+                    }
+                }
+                pts.into_iter().unzip()
+            }
             Sampling::Random(seed) => {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 (0..n)
@@ -205,7 +204,11 @@ mod tests {
     fn noise_moves_along_normals() {
         let mut c = sphere(5000, 1.0, Sampling::QuasiUniform);
         add_normal_noise(&mut c, 0.01, 1);
-        let rms = (c.positions.iter().map(|p| (p.length() - 1.0).powi(2)).sum::<Real>()
+        let rms = (c
+            .positions
+            .iter()
+            .map(|p| (p.length() - 1.0).powi(2))
+            .sum::<Real>()
             / 5000.0)
             .sqrt();
         assert!((rms - 0.01).abs() < 0.001, "rms {rms}");
