@@ -6,3 +6,6 @@
 mod model;
 
 pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};
+mod contour;
+
+pub use contour::{ContourOptions, Seed, SliceContours, seeds_near, trace_slice};

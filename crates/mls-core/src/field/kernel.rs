@@ -240,3 +240,37 @@ pub(crate) fn jet(near: &[Near], alpha: Real) -> Option<Jet> {
         weight_sum,
     })
 }
+
+/// g and ∇g only (first derivatives of n), for distance estimates.
+pub(crate) fn value_gradient(near: &[Near], alpha: Real) -> Option<(Real, Vec3, Vec3, Real)> {
+    let mut m = Vec3::ZERO;
+    let mut weight_sum = 0.0;
+    let mut s_cols = [Vec3::ZERO; 3];
+    for p in near {
+        let tv = p.v * p.theta;
+        m += tv;
+        weight_sum += p.theta;
+        s_cols[0] += tv * p.r.x;
+        s_cols[1] += tv * p.r.y;
+        s_cols[2] += tv * p.r.z;
+    }
+    let s = m.length();
+    if !(s > 0.0) || !s.is_finite() {
+        return None;
+    }
+    let n = m / s;
+    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * (-2.0 * alpha);
+    let s_grad = jm.transpose() * n;
+    let gt = ((jm - outer(n, s_grad)) * (1.0 / s)).transpose();
+    let mut g = 0.0;
+    let mut grad = Vec3::ZERO;
+    for p in near {
+        let d = p.r.dot(n);
+        let ad2 = alpha * d * d;
+        let phi = 2.0 * d * (1.0 - ad2);
+        let phi1 = 2.0 - 6.0 * ad2;
+        g += p.theta * phi;
+        grad += (p.r * (-2.0 * alpha * phi) + (n + gt * p.r) * phi1) * p.theta;
+    }
+    Some((g, grad, n, weight_sum))
+}

@@ -335,6 +335,21 @@ impl MlsSurface {
         })
     }
 
+    /// g, its exact gradient, the normal field n(x) and the weight sum, without the
+    /// Hessian (about half the cost of [`MlsSurface::sample`]).
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn gradient(&self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
+        let alpha = self.alpha;
+        self.with_neighbors(x, |near| {
+            kernel::value_gradient(near, alpha).ok_or(MlsError::NoSurfaceNearby {
+                point: x,
+                weight_sum: 0.0,
+            })
+        })
+    }
+
     /// g with its exact gradient and Hessian at `x`.
     ///
     /// # Errors

@@ -65,6 +65,10 @@ fn gradient_and_hessian_match_finite_differences() {
             .map(|v| v * v)
             .sum::<Real>()
             .sqrt();
+        let (g1, grad1, n1, w1) = s.gradient(x).unwrap();
+        assert!((g1 - exact.g).abs() <= 1e-12 * exact.g.abs().max(1.0));
+        assert!((grad1 - exact.gradient).length() <= 1e-12 * exact.gradient.length());
+        assert!((n1 - exact.normal).length() < 1e-14 && (w1 - exact.weight_sum).abs() < 1e-9);
         worst_grad = worst_grad.max(g_err);
         worst_hess = worst_hess.max(h_diff / h_scale);
         // The Hessian is symmetric.

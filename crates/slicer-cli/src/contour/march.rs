@@ -1,0 +1,437 @@
+//! The march along one section curve, and the tracing of all curves of a slice.
+
+use std::collections::HashMap;
+
+use mls_core::{MlsSurface, Real, Vec3};
+
+use super::assemble::{Piece, assemble};
+use super::seed::Seed;
+use crate::model::{Contour, LayerFrame};
+
+/// Options of contour tracing. Lengths are in input units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct ContourOptions {
+    /// The chord error bound δs: no segment deviates from the MLS section by more.
+    /// Default: none (the caller must set it; see [`ContourOptions::new`]).
+    pub chord: Real,
+    /// Largest osculating radius used in eq. 10 (limits steps on flat parts).
+    /// Default: the model's bounding-box diagonal.
+    pub r_max: Real,
+    /// Largest step, whatever the curvature. Default: `2 h`.
+    pub max_step: Real,
+    /// Seeds are the surface samples within this distance of the plane. Default: `2 ×
+    /// spacing`.
+    pub seed_band: Real,
+    /// A march stops where the weight sum falls below this fraction of the typical weight
+    /// sum: the data ends there (a hole in the scan). Default:
+    /// [`ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO`].
+    pub hole_weight_ratio: Real,
+    /// Bridge gaps between ends of open contours up to this length (0: never).
+    /// Default: 0.
+    pub close_gaps: Real,
+    /// Roots on a line are found to this tolerance, in units of h.
+    /// Default: [`ContourOptions::DEFAULT_ROOT_TOLERANCE`].
+    pub root_tolerance: Real,
+}
+
+impl ContourOptions {
+    /// Default hole threshold.
+    pub const DEFAULT_HOLE_WEIGHT_RATIO: Real = 0.2;
+    /// Default root tolerance (units of h).
+    pub const DEFAULT_ROOT_TOLERANCE: Real = 1e-9;
+
+    /// The defaults for a chord bound and a surface.
+    #[must_use]
+    pub fn new(chord: Real, surface: &MlsSurface) -> Self {
+        Self {
+            chord,
+            r_max: surface.bbox().diagonal(),
+            max_step: 2.0 * surface.h(),
+            seed_band: 2.0 * surface.spacing(),
+            hole_weight_ratio: Self::DEFAULT_HOLE_WEIGHT_RATIO,
+            close_gaps: 0.0,
+            root_tolerance: Self::DEFAULT_ROOT_TOLERANCE,
+        }
+    }
+
+    /// Sets the gap-bridging length.
+    #[must_use]
+    pub const fn with_close_gaps(mut self, gap: Real) -> Self {
+        self.close_gaps = gap;
+        self
+    }
+
+    /// Sets the largest osculating radius.
+    #[must_use]
+    pub const fn with_r_max(mut self, r_max: Real) -> Self {
+        self.r_max = r_max;
+        self
+    }
+}
+
+/// The contours of one slice with what was measured while tracing them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SliceContours {
+    /// Oriented contours: outer loops counter-clockwise, holes clockwise (seen from +axis),
+    /// then open contours.
+    pub contours: Vec<Contour>,
+    /// The largest chord error of an accepted segment, measured against the MLS section.
+    pub max_chord_error: Real,
+    /// Steps that were rejected and shortened because their chord error exceeded δs.
+    pub refined_steps: usize,
+}
+
+/// A point of the march with its local geometry.
+#[derive(Debug, Clone, Copy)]
+struct Station {
+    point: Vec3,
+    /// Unit in-plane normal (∇g projected into the plane).
+    normal: Vec3,
+    /// Unit tangent a × ∇g (counter-clockwise around outward normals, seen from +a).
+    tangent: Vec3,
+    /// Section curvature (eq. 8), negative where convex.
+    curvature: Real,
+}
+
+struct Tracer<'a> {
+    surface: &'a MlsSurface,
+    frame: LayerFrame,
+    height: Real,
+    opts: &'a ContourOptions,
+    stop_weight: Real,
+    tol: Real,
+    max_chord_error: Real,
+    refined_steps: usize,
+}
+
+/// Why a march ended.
+enum End {
+    /// Back at the start.
+    Closed,
+    /// The surface could not be followed further (data ends, or no valid root).
+    Lost,
+}
+
+impl Tracer<'_> {
+    fn on_plane(&self, p: Vec3) -> Vec3 {
+        p - self.frame.axis * (self.frame.height(p) - self.height)
+    }
+
+    /// The geometry at a root, or `None` if it is not a valid surface point or lies where
+    /// the data is too thin.
+    fn station(&self, p: Vec3) -> Option<Station> {
+        let s = self.surface.sample(p).ok()?;
+        if !self.surface.is_valid_root(&s) || s.weight_sum < self.stop_weight {
+            return None;
+        }
+        let axis = self.frame.axis;
+        let tangent = s.section_tangent(axis)?;
+        let normal = tangent.cross(axis);
+        let curvature = s.section_curvature(axis)?;
+        curvature.is_finite().then_some(Station {
+            point: p,
+            normal,
+            tangent,
+            curvature,
+        })
+    }
+
+    fn g(&self, p: Vec3) -> Option<Real> {
+        let (g, w) = self.surface.implicit(p).ok()?;
+        (w >= self.stop_weight && g.is_finite()).then_some(g)
+    }
+
+    /// The root of g on the line `c + t dir` nearest `c` within |t| ≤ `width`.
+    fn root_on_line(&self, c: Vec3, dir: Vec3, width: Real) -> Option<Vec3> {
+        let g0 = self.g(c)?;
+        if g0 == 0.0 {
+            return Some(c);
+        }
+        // Widen the search in both directions until g changes sign; keep the bracket whose
+        // interpolated root is nearest c (never a farther sheet when a nearer one exists).
+        let mut prev = [(0.0, g0), (0.0, g0)];
+        for level in (0..5).rev() {
+            let s = width / Real::from(1u32 << level);
+            let mut found: Option<Bracket> = None;
+            for (side, sign) in [(0usize, 1.0), (1, -1.0)] {
+                let t = sign * s;
+                let Some(gt) = self.g(c + dir * t) else {
+                    continue;
+                };
+                let (t0, g_prev) = prev[side];
+                if g_prev.signum() != gt.signum() {
+                    let guess = t0 - g_prev * (t - t0) / (gt - g_prev);
+                    if found.is_none_or(|f| guess.abs() < f.guess.abs()) {
+                        found = Some(Bracket { guess, a: t0, ga: g_prev, b: t, gb: gt });
+                    }
+                }
+                prev[side] = (t, gt);
+            }
+            if let Some(f) = found {
+                return self.illinois(c, dir, f.a, f.ga, f.b, f.gb);
+            }
+        }
+        None
+    }
+
+    /// Regula falsi with the Illinois modification on a bracket [a, b] of the line.
+    fn illinois(&self, c: Vec3, dir: Vec3, mut a: Real, mut ga: Real, mut b: Real, mut gb: Real) -> Option<Vec3> {
+        let mut side = 0i32;
+        for _ in 0..100 {
+            let t = (a * gb - b * ga) / (gb - ga);
+            let t = if t.is_finite() && t > a.min(b) && t < a.max(b) { t } else { 0.5 * (a + b) };
+            let gt = self.g(c + dir * t)?;
+            if (b - a).abs() <= self.tol || gt == 0.0 {
+                return Some(self.on_plane(c + dir * t));
+            }
+            if gt.signum() == gb.signum() {
+                b = t;
+                gb = gt;
+                if side == -1 {
+                    ga *= 0.5;
+                }
+                side = -1;
+            } else {
+                a = t;
+                ga = gt;
+                if side == 1 {
+                    gb *= 0.5;
+                }
+                side = 1;
+            }
+            if (b - a).abs() <= self.tol {
+                return Some(self.on_plane(c + dir * (0.5 * (a + b))));
+            }
+        }
+        Some(self.on_plane(c + dir * (0.5 * (a + b))))
+    }
+
+    /// The largest in-plane distance from the chord `a`–`b` to the section curve, sampled at
+    /// a quarter, half and three quarters (first-order distance |g| / |∇g in the plane|).
+    fn chord_error(&self, a: Vec3, b: Vec3) -> Option<Real> {
+        let axis = self.frame.axis;
+        let mut worst: Real = 0.0;
+        for f in [0.25, 0.5, 0.75] {
+            let p = a.lerp(b, f);
+            let (g, grad, _, _) = self.surface.gradient(p).ok()?;
+            let in_plane = (grad - axis * grad.dot(axis)).length();
+            if !(in_plane > 0.0) {
+                return None;
+            }
+            worst = worst.max(g.abs() / in_plane);
+        }
+        Some(worst)
+    }
+
+    /// Eq. 10: Δp = 2√(2rδs − δs²), r = clamp(1/|k|, δs, r_max), capped at `max_step`.
+    fn step_length(&self, curvature: Real) -> Real {
+        let ds = self.opts.chord;
+        let r = (1.0 / curvature.abs()).clamp(ds, self.opts.r_max.max(ds));
+        (2.0 * (2.0 * r * ds - ds * ds).max(0.0).sqrt()).min(self.opts.max_step)
+    }
+
+    /// One verified step from `from` along `sign × tangent`, of at most `length`.
+    fn step(&mut self, from: &Station, sign: Real, mut length: Real) -> Option<Station> {
+        let min_step = 1e-3 * self.opts.chord.min(self.surface.spacing());
+        while length >= min_step {
+            let t = from.tangent * sign;
+            // Predictor on the osculating circle: p + Δ t + ½ k Δ² n.
+            let guess = from.point + t * length + from.normal * (0.5 * from.curvature * length * length);
+            let width = 0.5 * length.min(self.surface.h());
+            let next = self
+                .root_on_line(self.on_plane(guess), from.normal, width)
+                .and_then(|p| self.station(p));
+            if let Some(next) = next {
+                // Same sheet: the normal turned by less than 60°, and we moved forward.
+                let forward = (next.point - from.point).dot(t) > 0.0;
+                if next.normal.dot(from.normal) > 0.5 && forward {
+                    match self.chord_error(from.point, next.point) {
+                        Some(err) if err <= self.opts.chord => {
+                            self.max_chord_error = self.max_chord_error.max(err);
+                            return Some(next);
+                        }
+                        Some(err) => {
+                            // The sag grows with the square of the chord: shrink to just
+                            // under the bound rather than halving blindly.
+                            self.refined_steps += 1;
+                            length *= (0.95 * (self.opts.chord / err).sqrt()).clamp(0.25, 0.9);
+                            continue;
+                        }
+                        None => {}
+                    }
+                }
+            }
+            length *= 0.5;
+        }
+        None
+    }
+
+    /// Follows the curve from `start` in direction `sign` until back at the start or lost.
+    fn march(&mut self, start: &Station, sign: Real, max_points: usize) -> (Vec<Vec3>, End) {
+        let mut points = vec![start.point];
+        let mut current = *start;
+        let mut travelled = 0.0;
+        while points.len() < max_points {
+            let length = self.step_length(current.curvature);
+            let to_start = start.point - current.point;
+            let dist = to_start.length();
+            if travelled > 2.0 * length && dist < 1.5 * length && to_start.dot(current.tangent * sign) > 0.0 {
+                // Close if the last chord to the start is within the bound; else approach.
+                if let Some(err) = self.chord_error(current.point, start.point)
+                    && err <= self.opts.chord
+                {
+                    self.max_chord_error = self.max_chord_error.max(err);
+                    return (points, End::Closed);
+                }
+                let Some(next) = self.step(&current, sign, 0.5 * dist) else {
+                    return (points, End::Lost);
+                };
+                travelled += (next.point - current.point).length();
+                points.push(next.point);
+                current = next;
+                continue;
+            }
+            let Some(next) = self.step(&current, sign, length) else {
+                return (points, End::Lost);
+            };
+            travelled += (next.point - current.point).length();
+            points.push(next.point);
+            current = next;
+        }
+        (points, End::Lost)
+    }
+}
+
+/// A sign change of g on a line: the interval [a, b] and the interpolated root.
+#[derive(Debug, Clone, Copy)]
+struct Bracket {
+    guess: Real,
+    a: Real,
+    ga: Real,
+    b: Real,
+    gb: Real,
+}
+
+/// A uniform grid over the plane of traced points, for "is this seed already covered?".
+struct Coverage {
+    cell: Real,
+    frame: LayerFrame,
+    cells: HashMap<(i64, i64), Vec<(Vec3, Vec3)>>,
+}
+
+impl Coverage {
+    fn key(&self, p: Vec3) -> (i64, i64) {
+        let [u, v] = self.frame.to_layer(p);
+        ((u / self.cell).floor() as i64, (v / self.cell).floor() as i64)
+    }
+
+    fn insert(&mut self, p: Vec3, normal: Vec3) {
+        let key = self.key(p);
+        self.cells.entry(key).or_default().push((p, normal));
+    }
+
+    /// Whether a traced point with a compatible normal lies within `radius` (≤ cell) of p.
+    fn covers(&self, p: Vec3, normal: Vec3, radius: Real) -> bool {
+        let (i, j) = self.key(p);
+        (-1..=1).any(|di| {
+            (-1..=1).any(|dj| {
+                self.cells.get(&(i + di, j + dj)).is_some_and(|pts| {
+                    pts.iter()
+                        .any(|(q, n)| q.distance_squared(p) <= radius * radius && n.dot(normal) > 0.0)
+                })
+            })
+        })
+    }
+}
+
+/// Traces every contour of the plane `frame.height(x) = height`.
+///
+/// `seeds` are the surface samples near the plane (see [`super::seed::seeds_near`]).
+/// Contour points lie on the plane and on the MLS surface (roots of g to
+/// `root_tolerance × h`); every segment's chord error is at most `opts.chord`.
+#[must_use]
+pub fn trace_slice(surface: &MlsSurface, frame: LayerFrame, height: Real, seeds: &[Seed], opts: &ContourOptions) -> SliceContours {
+    let stop_weight = surface.min_weight().max(opts.hole_weight_ratio * surface.typical_weight());
+    let mut tracer = Tracer {
+        surface,
+        frame,
+        height,
+        opts,
+        stop_weight,
+        tol: opts.root_tolerance * surface.h(),
+        max_chord_error: 0.0,
+        refined_steps: 0,
+    };
+    let radius = surface.h().max(2.0 * opts.seed_band);
+    let mut coverage = Coverage {
+        cell: radius,
+        frame,
+        cells: HashMap::new(),
+    };
+    // The longest contour one slice can need: the bounding box's perimeter, walked at the
+    // smallest step, with room to spare.
+    let size = surface.bbox().size();
+    let min_step = 2.0 * opts.chord;
+    let max_points = ((4.0 * (size.x + size.y + size.z) / min_step) as usize).clamp(1000, 5_000_000);
+    let axis = frame.axis;
+    let mut pieces: Vec<Piece> = Vec::new();
+    for seed in seeds {
+        let seed_normal = seed.normal - axis * seed.normal.dot(axis);
+        if seed_normal.length() < 1e-6 {
+            continue; // horizontal surface: the plane grazes it, no section line here
+        }
+        let seed_normal = seed_normal.normalize();
+        let seed_on_plane = tracer.on_plane(seed.point);
+        if coverage.covers(seed_on_plane, seed_normal, radius) {
+            continue;
+        }
+        let width = surface.h().max(opts.seed_band);
+        let Some(start) = tracer
+            .root_on_line(seed_on_plane, seed_normal, width)
+            .and_then(|p| tracer.station(p))
+        else {
+            continue;
+        };
+        if coverage.covers(start.point, start.normal, 0.25 * radius) {
+            continue;
+        }
+        let (forward, end) = tracer.march(&start, 1.0, max_points);
+        let piece = match end {
+            End::Closed => Piece {
+                points: forward,
+                closed: true,
+            },
+            End::Lost => {
+                let (mut backward, _) = tracer.march(&start, -1.0, max_points);
+                backward.reverse();
+                backward.pop(); // the start, which `forward` holds
+                backward.extend(forward);
+                Piece {
+                    points: backward,
+                    closed: false,
+                }
+            }
+        };
+        for w in piece.points.windows(2) {
+            // Mark along the segments, not only at the points, so long steps cover too.
+            let (a, b) = (w[0], w[1]);
+            let n = (b - a).cross(axis).normalize_or_zero();
+            let parts = ((a.distance(b) / (0.5 * radius)).ceil() as usize).max(1);
+            for k in 0..parts {
+                coverage.insert(a.lerp(b, k as Real / parts as Real), n);
+            }
+        }
+        if let (Some(&last), 1) = (piece.points.last(), piece.points.len()) {
+            coverage.insert(last, start.normal);
+        }
+        if piece.points.len() >= 2 {
+            pieces.push(piece);
+        }
+    }
+    SliceContours {
+        contours: assemble(pieces, frame, opts.close_gaps),
+        max_chord_error: tracer.max_chord_error,
+        refined_steps: tracer.refined_steps,
+    }
+}
