@@ -1,1 +1,63 @@
-fn main() {}
+//! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature.
+//!
+//! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
+//! per evaluation is printed once per cloud (it sets the cost).
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use mlsslice::core::synth::{self, Sampling};
+use mlsslice::core::{MlsSurface, SpatialIndex, SurfaceOptions, Vec3};
+use std::hint::black_box;
+
+fn queries(surface: &MlsSurface, count: usize) -> Vec<Vec3> {
+    surface
+        .positions()
+        .iter()
+        .step_by((surface.positions().len() / count).max(1))
+        .take(count)
+        .map(|p| *p * 1.01)
+        .collect()
+}
+
+fn tree_build(c: &mut Criterion) {
+    let mut group = c.benchmark_group("tree_build");
+    group.sample_size(10);
+    for n in [100_000usize, 1_000_000] {
+        let cloud = synth::sphere(n, 1.0, Sampling::Random(1));
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &cloud.positions, |b, pts| {
+            b.iter(|| SpatialIndex::new(black_box(pts)).map(|i| i.len()));
+        });
+    }
+    group.finish();
+}
+
+fn field(c: &mut Criterion) {
+    // h = 0.1 on the unit sphere at 20k points sees ~290 neighbours within 3h; the
+    // denser clouds see proportionally more.
+    for (n, h) in [(20_000usize, 0.1), (20_000, 0.06)] {
+        let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
+        let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h)).expect("valid sphere");
+        let qs = queries(&surface, 256);
+        let neighbors = surface.sample(qs[0]).map(|s| s.neighbors).unwrap_or(0);
+        println!("field bench: {n} points, h = {h}: {neighbors} neighbours per evaluation");
+        let label = format!("{neighbors}nb");
+        let mut group = c.benchmark_group("field");
+        group.throughput(Throughput::Elements(qs.len() as u64));
+        group.bench_function(BenchmarkId::new("g", &label), |b| {
+            b.iter(|| qs.iter().map(|q| surface.implicit(*q).map_or(0.0, |v| v.0)).sum::<f64>());
+        });
+        group.bench_function(BenchmarkId::new("g_gradient", &label), |b| {
+            b.iter(|| qs.iter().map(|q| surface.gradient(*q).map_or(0.0, |v| v.0)).sum::<f64>());
+        });
+        group.bench_function(BenchmarkId::new("g_gradient_hessian", &label), |b| {
+            b.iter(|| qs.iter().map(|q| surface.sample(*q).map_or(0.0, |s| s.hessian.x_axis.x)).sum::<f64>());
+        });
+        group.bench_function(BenchmarkId::new("projection", &label), |b| {
+            b.iter(|| qs.iter().map(|q| surface.project(*q).map_or(0.0, |p| p.point.x)).sum::<f64>());
+        });
+        group.finish();
+    }
+}
+
+criterion_group!(benches, tree_build, field);
+criterion_main!(benches);

@@ -9,3 +9,10 @@ pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats
 mod contour;
 
 pub use contour::{ContourOptions, Seed, SliceContours, seeds_near, trace_slice};
+mod args;
+mod job;
+mod run;
+
+pub use args::Cli;
+pub use job::{load_input, parse_axis, parse_vec3, surface_options};
+pub use run::{build_surface, probe_one, run};
