@@ -6,3 +6,9 @@
 mod model;
 
 pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};
+mod output;
+
+pub use output::{
+    CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
+    write_cli_ascii, write_cli_binary, write_gcode, write_json, write_output, write_svg, write_to,
+};
