@@ -176,7 +176,13 @@ fn write_header<W: Write>(
     let d = o.decimals;
     writeln!(w, "$$HEADERSTART")?;
     writeln!(w, "{}", if binary { "$$BINARY" } else { "$$ASCII" })?;
-    writeln!(w, "$$UNITS/{}", o.units_mm)?;
+    // Eight decimals, as the spec's examples, unless the unit needs more.
+    let units = Fixed(o.units_mm, 8).to_string();
+    if units.parse::<Real>().ok() == Some(o.units_mm) {
+        writeln!(w, "$$UNITS/{units}")?;
+    } else {
+        writeln!(w, "$$UNITS/{}", o.units_mm)?;
+    }
     writeln!(w, "$$VERSION/200")?;
     writeln!(w, "$$LABEL/{},{}", o.label_id, o.label_name)?;
     if let Some((day, month, year)) = o.date {

@@ -1,0 +1,431 @@
+//! A strict reader of CLI v2.0 files, written from the specification, and the tests that
+//! use it on the writers' output.
+
+use mls_core::Vec3;
+use slicer_cli::{CliOptions, LayerFrame, SliceResult, write_cli_ascii, write_cli_binary};
+
+use crate::fixture::{golden, sample, sample_on, sample_with_nan};
+
+#[derive(Debug, Default)]
+struct Header {
+    binary: bool,
+    units: f64,
+    version: u32,
+    label: (i64, String),
+    date: Option<String>,
+    dimension: [f64; 6],
+    layers: usize,
+}
+
+#[derive(Debug, PartialEq)]
+struct Polyline {
+    id: i64,
+    dir: i64,
+    pts: Vec<[f64; 2]>,
+}
+
+#[derive(Debug)]
+struct CliLayer {
+    z: f64,
+    polylines: Vec<Polyline>,
+}
+
+#[derive(Debug)]
+struct CliFile {
+    header: Header,
+    layers: Vec<CliLayer>,
+}
+
+fn reals(args: &str) -> Result<Vec<f64>, String> {
+    args.split(',')
+        .map(|s| s.trim().parse::<f64>().map_err(|e| format!("{s:?}: {e}")))
+        .collect()
+}
+
+/// Parses the header lines between `$$HEADERSTART` and `$$HEADEREND` (exclusive).
+fn parse_header(lines: &[&str]) -> Result<Header, String> {
+    let mut h = Header::default();
+    let (mut seen_mode, mut seen_units, mut seen_version, mut seen_layers) =
+        (false, false, false, false);
+    for line in lines {
+        let line = line.trim_end_matches('\r');
+        let rest = line
+            .strip_prefix("$$")
+            .ok_or_else(|| format!("header line without $$: {line:?}"))?;
+        let (cmd, args) = rest.split_once('/').unwrap_or((rest, ""));
+        match cmd {
+            "ASCII" | "BINARY" if args.is_empty() && !seen_mode => {
+                h.binary = cmd == "BINARY";
+                seen_mode = true;
+            }
+            "UNITS" => {
+                h.units = args.parse().map_err(|e| format!("UNITS {args:?}: {e}"))?;
+                if h.units.is_nan() || h.units <= 0.0 {
+                    return Err("UNITS must be positive".into());
+                }
+                seen_units = true;
+            }
+            "VERSION" => {
+                h.version = args.parse().map_err(|e| format!("VERSION: {e}"))?;
+                seen_version = true;
+            }
+            "LABEL" => {
+                let (id, name) = args.split_once(',').ok_or("LABEL/id,text")?;
+                h.label = (
+                    id.parse().map_err(|e| format!("LABEL id: {e}"))?,
+                    name.into(),
+                );
+            }
+            "DATE" => {
+                if args.len() != 6 || !args.bytes().all(|b| b.is_ascii_digit()) {
+                    return Err(format!("DATE must be ddmmyy: {args:?}"));
+                }
+                h.date = Some(args.into());
+            }
+            "DIMENSION" => {
+                let v = reals(args)?;
+                h.dimension = v.try_into().map_err(|_| "DIMENSION needs 6 reals")?;
+            }
+            "LAYERS" => {
+                h.layers = args.parse().map_err(|e| format!("LAYERS: {e}"))?;
+                seen_layers = true;
+            }
+            _ => return Err(format!("unknown or repeated header command {line:?}")),
+        }
+    }
+    if !(seen_mode && seen_units && seen_version && seen_layers) {
+        return Err("header lacks ASCII/BINARY, UNITS, VERSION or LAYERS".into());
+    }
+    Ok(h)
+}
+
+/// Splits off the header: returns its lines and the bytes after `$$HEADEREND`.
+fn split_header(bytes: &[u8]) -> Result<(Vec<String>, &[u8]), String> {
+    const START: &[u8] = b"$$HEADERSTART";
+    const END: &[u8] = b"$$HEADEREND";
+    if !bytes.starts_with(START) {
+        return Err("file must start with $$HEADERSTART".into());
+    }
+    let end = bytes
+        .windows(END.len())
+        .position(|w| w == END)
+        .ok_or("no $$HEADEREND")?;
+    let text = std::str::from_utf8(&bytes[START.len()..end]).map_err(|e| e.to_string())?;
+    if !text.is_ascii() {
+        return Err("header is not ASCII".into());
+    }
+    let lines = text
+        .split('\n')
+        .map(|l| l.trim_end_matches('\r'))
+        .filter(|l| !l.is_empty())
+        .map(str::to_owned)
+        .collect();
+    Ok((lines, &bytes[end + END.len()..]))
+}
+
+fn parse_ascii(text: &str) -> Result<CliFile, String> {
+    let (header_lines, rest) = split_header(text.as_bytes())?;
+    let refs: Vec<&str> = header_lines.iter().map(String::as_str).collect();
+    let header = parse_header(&refs)?;
+    if header.binary {
+        return Err("expected $$ASCII".into());
+    }
+    let rest = std::str::from_utf8(rest).map_err(|e| e.to_string())?;
+    let mut lines = rest.split('\n').map(|l| l.trim_end_matches('\r'));
+    if lines.next() != Some("") {
+        return Err("$$HEADEREND must end its line".into());
+    }
+    let mut lines = lines.skip_while(|l| l.is_empty());
+    if lines.next() != Some("$$GEOMETRYSTART") {
+        return Err("geometry must start with $$GEOMETRYSTART".into());
+    }
+    let mut layers: Vec<CliLayer> = Vec::new();
+    let mut ended = false;
+    for line in lines {
+        if ended {
+            if line.is_empty() {
+                continue;
+            }
+            return Err(format!("text after $$GEOMETRYEND: {line:?}"));
+        }
+        if line == "$$GEOMETRYEND" {
+            ended = true;
+        } else if let Some(z) = line.strip_prefix("$$LAYER/") {
+            let z = z.parse().map_err(|e| format!("LAYER {z:?}: {e}"))?;
+            layers.push(CliLayer {
+                z,
+                polylines: Vec::new(),
+            });
+        } else if let Some(args) = line.strip_prefix("$$POLYLINE/") {
+            let v = reals(args)?;
+            let [id, dir, n] = [v.first(), v.get(1), v.get(2)].map(Option::<&f64>::copied);
+            let (Some(id), Some(dir), Some(n)) = (id, dir, n) else {
+                return Err(format!("POLYLINE needs id,dir,n: {line:?}"));
+            };
+            for x in [id, dir, n] {
+                if x.fract() != 0.0 || x < 0.0 {
+                    return Err(format!("POLYLINE id/dir/n must be integers: {line:?}"));
+                }
+            }
+            let n = n as usize;
+            if v.len() != 3 + 2 * n {
+                return Err(format!(
+                    "POLYLINE says {n} points, has {} numbers",
+                    v.len() - 3
+                ));
+            }
+            let pts = v[3..].chunks(2).map(|c| [c[0], c[1]]).collect();
+            layers
+                .last_mut()
+                .ok_or("POLYLINE before any LAYER")?
+                .polylines
+                .push(Polyline {
+                    id: id as i64,
+                    dir: dir as i64,
+                    pts,
+                });
+        } else {
+            return Err(format!("unknown geometry line {line:?}"));
+        }
+    }
+    if !ended {
+        return Err("no $$GEOMETRYEND".into());
+    }
+    Ok(CliFile { header, layers })
+}
+
+/// A cursor over little-endian binary data.
+struct Le<'a>(&'a [u8]);
+
+impl Le<'_> {
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        if self.0.len() < N {
+            return Err(format!(
+                "truncated: needed {N} bytes, {} left",
+                self.0.len()
+            ));
+        }
+        let (head, tail) = self.0.split_at(N);
+        self.0 = tail;
+        Ok(head.try_into().unwrap())
+    }
+    fn u16(&mut self) -> Result<u16, String> {
+        self.take().map(u16::from_le_bytes)
+    }
+    fn i32(&mut self) -> Result<i32, String> {
+        self.take().map(i32::from_le_bytes)
+    }
+    fn f32(&mut self) -> Result<f32, String> {
+        self.take().map(f32::from_le_bytes)
+    }
+}
+
+fn parse_binary(bytes: &[u8]) -> Result<CliFile, String> {
+    let (header_lines, rest) = split_header(bytes)?;
+    let refs: Vec<&str> = header_lines.iter().map(String::as_str).collect();
+    let header = parse_header(&refs)?;
+    if !header.binary {
+        return Err("expected $$BINARY".into());
+    }
+    let mut r = Le(rest);
+    let mut layers: Vec<CliLayer> = Vec::new();
+    while !r.0.is_empty() {
+        match r.u16()? {
+            127 => layers.push(CliLayer {
+                z: f64::from(r.f32()?),
+                polylines: Vec::new(),
+            }),
+            130 => {
+                let (id, dir, n) = (r.i32()?, r.i32()?, r.i32()?);
+                let n = usize::try_from(n).map_err(|_| "negative point count")?;
+                let mut pts = Vec::with_capacity(n);
+                for _ in 0..n {
+                    pts.push([f64::from(r.f32()?), f64::from(r.f32()?)]);
+                }
+                layers
+                    .last_mut()
+                    .ok_or("polyline before any layer")?
+                    .polylines
+                    .push(Polyline {
+                        id: id.into(),
+                        dir: dir.into(),
+                        pts,
+                    });
+            }
+            other => return Err(format!("unknown binary command {other}")),
+        }
+    }
+    Ok(CliFile { header, layers })
+}
+
+/// Checks a parsed file against the result it was written from.
+fn check_against(f: &CliFile, r: &SliceResult, units: f64, tol: f64) {
+    let frame = LayerFrame::from_axis(r.axis);
+    let h = &f.header;
+    assert_eq!(h.version, 200);
+    assert_eq!(h.units, units);
+    assert_eq!(h.label, (1, "part1".to_owned()));
+    assert_eq!(h.layers, r.layers.len());
+    assert_eq!(f.layers.len(), r.layers.len());
+
+    // $$DIMENSION: the box in mm.
+    let uv: Vec<[f64; 2]> = r
+        .layers
+        .iter()
+        .flat_map(|l| &l.contours)
+        .flat_map(|c| &c.points)
+        .map(|&p| frame.to_layer(p))
+        .collect();
+    let min = |k: usize| uv.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+    let max = |k: usize| uv.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
+    let want = [
+        min(0),
+        min(1),
+        r.layers[0].bottom,
+        max(0),
+        max(1),
+        r.layers.last().unwrap().top,
+    ];
+    for (got, want) in h.dimension.iter().zip(want) {
+        assert!(
+            (got - want * units).abs() < 1e-6,
+            "dimension {got} vs {want}×{units}"
+        );
+    }
+
+    for (fl, l) in f.layers.iter().zip(&r.layers) {
+        assert!(
+            (fl.z - l.top).abs() <= tol * l.top.abs().max(1.0),
+            "layer z"
+        );
+        assert_eq!(fl.polylines.len(), l.contours.len());
+        for (pl, c) in fl.polylines.iter().zip(&l.contours) {
+            assert_eq!(pl.id, 1);
+            let expected_dir = match (c.closed, c.hole) {
+                (false, _) => 2,
+                (true, false) => 1, // counter-clockwise
+                (true, true) => 0,  // clockwise
+            };
+            assert_eq!(pl.dir, expected_dir, "direction of {c:?}");
+            let mut want: Vec<[f64; 2]> = c.points.iter().map(|&p| frame.to_layer(p)).collect();
+            if c.closed {
+                assert_eq!(
+                    pl.pts.first(),
+                    pl.pts.last(),
+                    "closed polylines repeat the start"
+                );
+                want.push(want[0]);
+            }
+            assert_eq!(pl.pts.len(), want.len());
+            for (a, b) in pl.pts.iter().zip(&want) {
+                for k in 0..2 {
+                    assert!(
+                        (a[k] - b[k]).abs() <= tol * b[k].abs().max(1.0),
+                        "{a:?} vs {b:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn hex_dump(bytes: &[u8]) -> String {
+    let mut s = String::new();
+    for chunk in bytes.chunks(16) {
+        let hex: Vec<String> = chunk.iter().map(|b| format!("{b:02x}")).collect();
+        s.push_str(&hex.join(" "));
+        s.push('\n');
+    }
+    s
+}
+
+#[test]
+fn ascii_cli_reads_back_strictly() {
+    let r = sample();
+    let mut buf = Vec::new();
+    write_cli_ascii(&mut buf, &r, &CliOptions::DEFAULT).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let f = parse_ascii(&text).unwrap();
+    check_against(&f, &r, 1.0, 5e-7);
+    assert_eq!(f.header.date, None);
+    golden("sample.cli", &text);
+}
+
+#[test]
+fn binary_cli_reads_back_strictly() {
+    let r = sample();
+    let mut buf = Vec::new();
+    write_cli_binary(&mut buf, &r, &CliOptions::DEFAULT).unwrap();
+    let f = parse_binary(&buf).unwrap();
+    check_against(&f, &r, 1.0, 1e-7);
+    // The header is the ASCII one but for the mode line.
+    let mut ascii = Vec::new();
+    write_cli_ascii(&mut ascii, &r, &CliOptions::DEFAULT).unwrap();
+    let ascii = String::from_utf8(ascii).unwrap();
+    let header_len = buf.windows(11).position(|w| w == b"$$HEADEREND").unwrap() + 11;
+    let bin_header = std::str::from_utf8(&buf[..header_len]).unwrap();
+    let ascii_header = &ascii[..ascii.find("$$HEADEREND\n").unwrap() + 12];
+    assert_eq!(
+        format!("{}\n", bin_header.replace("$$BINARY", "$$ASCII")),
+        ascii_header
+    );
+    golden("sample.clib.hex", &hex_dump(&buf));
+}
+
+#[test]
+fn cli_uses_layer_frame_coordinates_units_and_date() {
+    // Axis x: layer coordinates are (y, z), heights are x; input in 0.01 mm units.
+    let r = sample_on(Vec3::X, 2.0);
+    let o = CliOptions::DEFAULT
+        .with_units_mm(0.01)
+        .with_date(Some((4, 5, 2013)));
+    let mut buf = Vec::new();
+    write_cli_ascii(&mut buf, &r, &o).unwrap();
+    let f = parse_ascii(std::str::from_utf8(&buf).unwrap()).unwrap();
+    check_against(&f, &r, 0.01, 5e-7);
+    assert_eq!(f.header.date.as_deref(), Some("040513"));
+    assert_eq!(f.layers[0].z, 2.25);
+    assert_eq!(f.layers[0].polylines[0].pts[1], [10.0, 0.0]);
+    let mut bin = Vec::new();
+    write_cli_binary(&mut bin, &r, &o).unwrap();
+    check_against(&parse_binary(&bin).unwrap(), &r, 0.01, 1e-7);
+}
+
+#[test]
+fn cli_direction_follows_the_geometry() {
+    // A "hole" drawn counter-clockwise is written as counter-clockwise.
+    let mut r = sample();
+    r.layers[0].contours[1].points.reverse();
+    let mut buf = Vec::new();
+    write_cli_ascii(&mut buf, &r, &CliOptions::DEFAULT).unwrap();
+    let f = parse_ascii(std::str::from_utf8(&buf).unwrap()).unwrap();
+    assert_eq!(f.layers[0].polylines[1].dir, 1);
+}
+
+#[test]
+fn cli_rejects_bad_data_and_options() {
+    let mut buf = Vec::new();
+    assert!(write_cli_ascii(&mut buf, &sample_with_nan(), &CliOptions::DEFAULT).is_err());
+    assert!(write_cli_binary(&mut buf, &sample_with_nan(), &CliOptions::DEFAULT).is_err());
+    assert!(buf.is_empty());
+    let bad_units = CliOptions::DEFAULT.with_units_mm(0.0);
+    assert!(write_cli_ascii(&mut buf, &sample(), &bad_units).is_err());
+    let bad_label = CliOptions::DEFAULT.with_label_name("a,b");
+    assert!(write_cli_ascii(&mut buf, &sample(), &bad_label).is_err());
+    let mut huge = sample();
+    huge.layers[0].contours[0].points[0].x = 1e300;
+    assert!(write_cli_binary(&mut Vec::new(), &huge, &CliOptions::DEFAULT).is_err());
+}
+
+#[test]
+fn the_strict_reader_rejects_broken_files() {
+    let mut buf = Vec::new();
+    write_cli_ascii(&mut buf, &sample(), &CliOptions::DEFAULT).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    assert!(parse_ascii(&text.replace("$$POLYLINE/1,1,5,", "$$POLYLINE/1,1,6,")).is_err());
+    assert!(parse_ascii(&text.replace("$$GEOMETRYEND\n", "")).is_err());
+    assert!(parse_ascii(&text.replace("$$VERSION/200\n", "")).is_err());
+    let mut bin = Vec::new();
+    write_cli_binary(&mut bin, &sample(), &CliOptions::DEFAULT).unwrap();
+    assert!(parse_binary(&bin[..bin.len() - 2]).is_err());
+}

@@ -1,0 +1,153 @@
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use mls_core::Vec3;
+use slicer_cli::{Contour, Layer, LayerFrame, SliceResult, SliceStats};
+
+/// Thickness of every sample layer (exact in binary).
+pub const THICKNESS: f64 = 0.25;
+
+/// One contour in 2D: (closed, hole, points in (u, v)).
+pub type Contour2 = (bool, bool, Vec<[f64; 2]>);
+
+/// The 2D contours of the sample, per layer.
+pub fn sample_contours() -> Vec<Vec<Contour2>> {
+    let square = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
+    let hole = vec![[3.0, 3.0], [3.0, 7.0], [7.0, 7.0], [7.0, 3.0]];
+    let open = vec![[12.0, 0.0], [12.0, 5.0], [14.5, 6.25]];
+    let triangle = vec![[1.0, 1.0], [9.0, 1.0], [5.0, 8.5]];
+    vec![
+        vec![(true, false, square.clone()), (true, true, hole.clone())],
+        vec![
+            (true, false, square),
+            (true, true, hole),
+            (false, false, open),
+        ],
+        vec![(true, false, triangle)],
+    ]
+}
+
+/// A small deterministic result: three layers of thickness 0.25 from height `z0` along
+/// `axis`, an outer square (CCW), a hole (CW), an open polyline and a triangle.
+pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
+    let frame = LayerFrame::from_axis(axis);
+    let layers: Vec<Layer> = sample_contours()
+        .into_iter()
+        .enumerate()
+        .map(|(index, contours)| {
+            #[expect(clippy::cast_precision_loss)]
+            let bottom = z0 + index as f64 * THICKNESS;
+            let slice_height = bottom + 0.5 * THICKNESS;
+            Layer {
+                index,
+                bottom,
+                top: bottom + THICKNESS,
+                thickness: THICKNESS,
+                slice_height,
+                contours: contours
+                    .into_iter()
+                    .map(|(closed, hole, pts)| Contour {
+                        closed,
+                        hole,
+                        points: pts
+                            .into_iter()
+                            .map(|uv| frame.to_world(uv, slice_height))
+                            .collect(),
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let contours = layers.iter().map(|l| l.contours.len()).sum();
+    let contour_points = layers
+        .iter()
+        .flat_map(|l| &l.contours)
+        .map(|c| c.points.len())
+        .sum();
+    let params: BTreeMap<String, serde_json::Value> = [
+        ("h", serde_json::json!(0.5)),
+        ("cusp", serde_json::json!(0.05)),
+        ("chord", serde_json::json!(0.01)),
+        ("containment", serde_json::json!("mid")),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_owned(), v))
+    .collect();
+    let seconds = [("read", 0.125), ("contours", 0.5), ("total", 1.0)]
+        .into_iter()
+        .map(|(k, v)| (k.to_owned(), v))
+        .collect();
+    SliceResult {
+        version: 1,
+        axis,
+        params,
+        stats: SliceStats {
+            points_in: 1234,
+            layers: layers.len(),
+            contours,
+            open_contours: 1,
+            contour_points,
+            max_chord_error: 0.004,
+            max_cusp: 0.03,
+            seconds,
+        },
+        layers,
+    }
+}
+
+/// The sample on the z axis, starting at height 0.
+pub fn sample() -> SliceResult {
+    sample_on(Vec3::Z, 0.0)
+}
+
+/// The sample with one NaN coordinate.
+pub fn sample_with_nan() -> SliceResult {
+    let mut r = sample();
+    r.layers[1].contours[2].points[1].x = f64::NAN;
+    r
+}
+
+/// Compares `actual` with `tests/golden/<name>`, or rewrites it when `UPDATE_GOLDEN=1`.
+pub fn golden(name: &str, actual: &str) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name);
+    if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v == "1") {
+        std::fs::write(&path, actual).unwrap();
+        return;
+    }
+    let expected = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; run with UPDATE_GOLDEN=1 to create it",
+            path.display()
+        )
+    });
+    if expected != actual {
+        let (mut line, mut shown) = (0, 0);
+        for (a, b) in expected.lines().zip(actual.lines()) {
+            line += 1;
+            if a != b && shown < 5 {
+                eprintln!("line {line}:\n  golden: {a}\n  actual: {b}");
+                shown += 1;
+            }
+        }
+        panic!(
+            "{name} differs from its golden file ({} vs {} lines); UPDATE_GOLDEN=1 rewrites it",
+            expected.lines().count(),
+            actual.lines().count()
+        );
+    }
+}
+
+/// Length of a contour in (u, v), including the closing segment of a closed one.
+pub fn contour_length(closed: bool, pts: &[[f64; 2]]) -> f64 {
+    let mut len: f64 = pts
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
+    if closed && pts.len() > 1 {
+        let (a, b) = (pts[pts.len() - 1], pts[0]);
+        len += (b[0] - a[0]).hypot(b[1] - a[1]);
+    }
+    len
+}
