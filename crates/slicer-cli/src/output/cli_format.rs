@@ -1,29 +1,4 @@
 //! CLI, the Common Layer Interface v2.0, in its ASCII and binary forms.
-//!
-//! What is written:
-//! - A header, in ASCII in both forms:
-//!   `$$HEADERSTART`, `$$ASCII` or `$$BINARY`, `$$UNITS/u` (the size of one coordinate
-//!   unit in mm, [`CliOptions::units_mm`]), `$$VERSION/200`, `$$LABEL/id,name`, `$$DATE/ddmmyy`
-//!   (only with [`CliOptions::date`]), `$$DIMENSION/x1,y1,z1,x2,y2,z2` (the bounding box
-//!   **in mm**, as the spec asks: (u, v) of all contour points and z from the lowest layer
-//!   bottom to the highest layer top), `$$LAYERS/n`, `$$HEADEREND`. Lines end with `\n`.
-//! - The geometry, per layer bottom-up: a layer start with z = the layer's **top** height
-//!   (CLI layers are given by their upper surface), in units, then one polyline per contour.
-//! - Coordinates are the layer frame's (u, v) = `LayerFrame::from_axis(r.axis).to_layer(p)`,
-//!   in input units; heights are along the axis, unshifted.
-//! - Direction `dir` of a polyline: 2 for an open contour; for a closed one 1
-//!   (counter-clockwise seen from +axis, i.e. looking down the −z direction, as the spec
-//!   puts it) or 0 (clockwise), taken from the sign of the (u, v) polygon's area, and from
-//!   [`Contour::hole`](crate::Contour) when the area is zero. Closed polylines repeat their
-//!   first point at the end, as the spec requires, so `n` is the point count + 1.
-//!
-//! ASCII geometry: `$$GEOMETRYSTART`, `$$LAYER/z`, `$$POLYLINE/id,dir,n,p1x,p1y,…`,
-//! `$$GEOMETRYEND`, numbers with [`CliOptions::decimals`] fixed decimals.
-//!
-//! Binary geometry follows `$$HEADEREND` directly (no line break, no `$$ALIGN`): the long
-//! command forms, every value little-endian: command id as `uint16`; Start Layer Long
-//! (127) with `real32` z; Start PolyLine Long (130) with `int32` id, dir, n and then n
-//! pairs of `real32` x, y. There is no end marker; the file ends after the last polyline.
 
 use std::borrow::Cow;
 use std::io::{self, Write};
@@ -220,7 +195,32 @@ fn write_header<W: Write>(
     }
 }
 
-/// Writes `r` as an ASCII CLI file (see the [module docs](self)).
+/// Writes `r` as an ASCII CLI file.
+///
+/// What is written:
+/// - A header, in ASCII in both forms:
+///   `$$HEADERSTART`, `$$ASCII` or `$$BINARY`, `$$UNITS/u` (the size of one coordinate
+///   unit in mm, [`CliOptions::units_mm`]), `$$VERSION/200`, `$$LABEL/id,name`, `$$DATE/ddmmyy`
+///   (only with [`CliOptions::date`]), `$$DIMENSION/x1,y1,z1,x2,y2,z2` (the bounding box
+///   **in mm**, as the spec asks: (u, v) of all contour points and z from the lowest layer
+///   bottom to the highest layer top), `$$LAYERS/n`, `$$HEADEREND`. Lines end with `\n`.
+/// - The geometry, per layer bottom-up: a layer start with z = the layer's **top** height
+///   (CLI layers are given by their upper surface), in units, then one polyline per contour.
+/// - Coordinates are the layer frame's (u, v) = `LayerFrame::from_axis(r.axis).to_layer(p)`,
+///   in input units; heights are along the axis, unshifted.
+/// - Direction `dir` of a polyline: 2 for an open contour; for a closed one 1
+///   (counter-clockwise seen from +axis, i.e. looking down the −z direction, as the spec
+///   puts it) or 0 (clockwise), taken from the sign of the (u, v) polygon's area, and from
+///   [`Contour::hole`](crate::Contour) when the area is zero. Closed polylines repeat their
+///   first point at the end, as the spec requires, so `n` is the point count + 1.
+///
+/// ASCII geometry: `$$GEOMETRYSTART`, `$$LAYER/z`, `$$POLYLINE/id,dir,n,p1x,p1y,…`,
+/// `$$GEOMETRYEND`, numbers with [`CliOptions::decimals`] fixed decimals.
+///
+/// Binary geometry follows `$$HEADEREND` directly (no line break, no `$$ALIGN`): the long
+/// command forms, every value little-endian: command id as `uint16`; Start Layer Long
+/// (127) with `real32` z; Start PolyLine Long (130) with `int32` id, dir, n and then n
+/// pairs of `real32` x, y. There is no end marker; the file ends after the last polyline.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidData`] for a non-finite number or zero axis in `r`,
@@ -262,8 +262,8 @@ fn real32(x: Real, what: &str) -> io::Result<[u8; 4]> {
     }
 }
 
-/// Writes `r` as a binary CLI file: ASCII header, then long-format little-endian commands
-/// (see the [module docs](self)).
+/// Writes `r` as a binary CLI file: the ASCII header, then long-format little-endian
+/// commands, as described at [`write_cli_ascii`].
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidData`] for a non-finite number or zero axis in `r`, a

@@ -1,25 +1,4 @@
 //! G-code of the layer perimeters, Marlin/RepRap flavour.
-//!
-//! Every contour becomes one extruded perimeter line of [`GcodeOptions::nozzle_diameter_mm`]
-//! width; there is no infill, no heating and no homing (put those in your printer's start
-//! script). Conventions:
-//! - Units mm (`G21`), absolute positions (`G90`), absolute extrusion (`M82`), `G92 E0`
-//!   once at the start. Feed rates `F` are in mm/min.
-//! - X, Y are the layer frame's (u, v) coordinates ([`crate::LayerFrame::to_layer`]) times
-//!   [`GcodeOptions::units_mm`], then moved by [`GcodeOptions::centre_at_mm`] (if set) and
-//!   [`GcodeOptions::xy_offset_mm`].
-//! - Z of layer n is (top_n − lowest bottom) × `units_mm`: the part starts on the bed and
-//!   the first layer prints at Z = its thickness. Z must grow strictly from layer to layer.
-//! - Per layer: `;LAYER:n`, `;Z:`/`;HEIGHT:` comments, `G1 Z… F…`. Per contour: an optional
-//!   z-hop, a travel `G0 X Y` to its first point, an unretract (except before the very
-//!   first contour, which starts unretracted), `G1 X Y E` moves along it (a closed contour
-//!   returns to its first point), and a retract.
-//! - E accumulates the filament length: for each segment, its length × nozzle width ×
-//!   layer thickness / (π (filament_d / 2)²) × [`GcodeOptions::extrusion_multiplier`]. The
-//!   length is the one between the coordinates as printed (3 decimals), so the file is
-//!   consistent in itself.
-//! - Numbers have fixed decimals: X, Y, Z 3; E [`GcodeOptions::e_decimals`]; F 0.
-//! - Contours with fewer than two points are skipped.
 
 use std::f64::consts::PI;
 use std::io::{self, Write};
@@ -223,7 +202,28 @@ fn printed(x: Real) -> (Real, String) {
     (s.parse().unwrap_or(x), s)
 }
 
-/// Writes G-code of the perimeters of `r` (see the [module docs](self)).
+/// Writes G-code of the perimeters of `r`.
+///
+/// Every contour becomes one extruded perimeter line of [`GcodeOptions::nozzle_diameter_mm`]
+/// width; there is no infill, no heating and no homing (put those in your printer's start
+/// script). Conventions:
+/// - Units mm (`G21`), absolute positions (`G90`), absolute extrusion (`M82`), `G92 E0`
+///   once at the start. Feed rates `F` are in mm/min.
+/// - X, Y are the layer frame's (u, v) coordinates ([`crate::LayerFrame::to_layer`]) times
+///   [`GcodeOptions::units_mm`], then moved by [`GcodeOptions::centre_at_mm`] (if set) and
+///   [`GcodeOptions::xy_offset_mm`].
+/// - Z of layer n is (top_n − lowest bottom) × `units_mm`: the part starts on the bed and
+///   the first layer prints at Z = its thickness. Z must grow strictly from layer to layer.
+/// - Per layer: `;LAYER:n`, `;Z:`/`;HEIGHT:` comments, `G1 Z… F…`. Per contour: an optional
+///   z-hop, a travel `G0 X Y` to its first point, an unretract (except before the very
+///   first contour, which starts unretracted), `G1 X Y E` moves along it (a closed contour
+///   returns to its first point), and a retract.
+/// - E accumulates the filament length: for each segment, its length × nozzle width ×
+///   layer thickness / (π (filament_d / 2)²) × [`GcodeOptions::extrusion_multiplier`]. The
+///   length is the one between the coordinates as printed (3 decimals), so the file is
+///   consistent in itself.
+/// - Numbers have fixed decimals: X, Y, Z 3; E [`GcodeOptions::e_decimals`]; F 0.
+/// - Contours with fewer than two points are skipped.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidData`] for a non-finite number or zero axis in `r`, or layers

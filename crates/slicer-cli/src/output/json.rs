@@ -15,7 +15,9 @@ use serde_json::ser::Formatter;
 
 use crate::model::SliceResult;
 
-/// Writes `r` as the JSON layers document.
+/// Writes `r` as the JSON layers document (format version 1): `r` serialised as it is,
+/// vectors as `[x, y, z]` arrays, compact but with a line break before each top-level
+/// member, each layer and each contour; a newline at the end.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidData`] when `r` holds a NaN or an infinity (JSON has no such

@@ -1,18 +1,4 @@
 //! SVG 1.1 pictures of the layers.
-//!
-//! One file shows either every layer as a grid of small multiples (row by row, layer 0 at
-//! the top left, all at the same scale) or a single layer. Each layer is a
-//! `<g id="layer-N" class="layer">` holding a frame `<rect>`, a `<text>` label with the
-//! layer index and heights, and one geometry `<g transform="matrix(s 0 0 -s e f)">` whose
-//! children carry the contours in **data coordinates**: the layer frame's (u, v) in input
-//! units, with the matrix mapping them to pixels (the `-s` flips v so +v is up):
-//! - outer loops: `<polygon class="outer">`, solid blue;
-//! - holes: `<polygon class="hole">`, solid red;
-//! - open contours: `<polyline class="open">`, dashed orange.
-//!
-//! Strokes are `fill="none"` with widths given in data units so that they draw
-//! [`SvgOptions::stroke_px`] pixels wide. The root's `viewBox` is `0 0 width height` in
-//! pixels and fits every cell.
 
 use std::io::{self, Write};
 
@@ -128,7 +114,21 @@ const OPEN_COLOUR: &str = "#ff7f0e";
 /// Pixel decimals of the layout (positions, sizes, the matrix).
 const PX: usize = 3;
 
-/// Writes an SVG picture of `r` (see the [module docs](self)).
+/// Writes an SVG picture of `r`.
+///
+/// One file shows either every layer as a grid of small multiples (row by row, layer 0 at
+/// the top left, all at the same scale) or a single layer. Each layer is a
+/// `<g id="layer-N" class="layer">` holding a frame `<rect>`, a `<text>` label with the
+/// layer index and heights, and one geometry `<g transform="matrix(s 0 0 -s e f)">` whose
+/// children carry the contours in **data coordinates**: the layer frame's (u, v) in input
+/// units, with the matrix mapping them to pixels (the `-s` flips v so +v is up):
+/// - outer loops: `<polygon class="outer">`, solid blue;
+/// - holes: `<polygon class="hole">`, solid red;
+/// - open contours: `<polyline class="open">`, dashed orange.
+///
+/// Strokes are `fill="none"` with widths given in data units so that they draw
+/// [`SvgOptions::stroke_px`] pixels wide. The root's `viewBox` is `0 0 width height` in
+/// pixels and fits every cell.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidData`] for a non-finite number or zero axis in `r`;
