@@ -24,9 +24,13 @@ fn tree_build(c: &mut Criterion) {
     for n in [100_000usize, 1_000_000] {
         let cloud = synth::sphere(n, 1.0, Sampling::Random(1));
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(n), &cloud.positions, |b, pts| {
-            b.iter(|| SpatialIndex::new(black_box(pts)).map(|i| i.len()));
-        });
+        group.bench_with_input(
+            BenchmarkId::from_parameter(n),
+            &cloud.positions,
+            |b, pts| {
+                b.iter(|| SpatialIndex::new(black_box(pts)).map(|i| i.len()));
+            },
+        );
     }
     group.finish();
 }
@@ -36,7 +40,8 @@ fn field(c: &mut Criterion) {
     // denser clouds see proportionally more.
     for (n, h) in [(20_000usize, 0.1), (20_000, 0.06)] {
         let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
-        let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h)).expect("valid sphere");
+        let surface =
+            MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h)).expect("valid sphere");
         let qs = queries(&surface, 256);
         let neighbors = surface.sample(qs[0]).map(|s| s.neighbors).unwrap_or(0);
         println!("field bench: {n} points, h = {h}: {neighbors} neighbours per evaluation");
@@ -44,16 +49,32 @@ fn field(c: &mut Criterion) {
         let mut group = c.benchmark_group("field");
         group.throughput(Throughput::Elements(qs.len() as u64));
         group.bench_function(BenchmarkId::new("g", &label), |b| {
-            b.iter(|| qs.iter().map(|q| surface.implicit(*q).map_or(0.0, |v| v.0)).sum::<f64>());
+            b.iter(|| {
+                qs.iter()
+                    .map(|q| surface.implicit(*q).map_or(0.0, |v| v.0))
+                    .sum::<f64>()
+            });
         });
         group.bench_function(BenchmarkId::new("g_gradient", &label), |b| {
-            b.iter(|| qs.iter().map(|q| surface.gradient(*q).map_or(0.0, |v| v.0)).sum::<f64>());
+            b.iter(|| {
+                qs.iter()
+                    .map(|q| surface.gradient(*q).map_or(0.0, |v| v.0))
+                    .sum::<f64>()
+            });
         });
         group.bench_function(BenchmarkId::new("g_gradient_hessian", &label), |b| {
-            b.iter(|| qs.iter().map(|q| surface.sample(*q).map_or(0.0, |s| s.hessian.x_axis.x)).sum::<f64>());
+            b.iter(|| {
+                qs.iter()
+                    .map(|q| surface.sample(*q).map_or(0.0, |s| s.hessian.x_axis.x))
+                    .sum::<f64>()
+            });
         });
         group.bench_function(BenchmarkId::new("projection", &label), |b| {
-            b.iter(|| qs.iter().map(|q| surface.project(*q).map_or(0.0, |p| p.point.x)).sum::<f64>());
+            b.iter(|| {
+                qs.iter()
+                    .map(|q| surface.project(*q).map_or(0.0, |p| p.point.x))
+                    .sum::<f64>()
+            });
         });
         group.finish();
     }

@@ -16,7 +16,10 @@ pub fn parse_vec3(flag: &str, text: &str) -> Result<Vec3> {
         .filter(|s| !s.is_empty())
         .collect();
     let [x, y, z] = parts.as_slice() else {
-        bail!("--{flag} {text:?}: expected three numbers x,y,z, found {}", parts.len());
+        bail!(
+            "--{flag} {text:?}: expected three numbers x,y,z, found {}",
+            parts.len()
+        );
     };
     let num = |s: &str| -> Result<Real> {
         let v: Real = s
@@ -79,7 +82,9 @@ pub fn load_input(args: &InputArgs) -> Result<PointCloud> {
         return synth_cloud(spec);
     }
     let path = std::path::Path::new(&args.input);
-    mls_core::read_cloud(path).map_err(|e| anyhow::anyhow!(e)).with_context(|| format!("cannot read {}", path.display()))
+    mls_core::read_cloud(path)
+        .map_err(|e| anyhow::anyhow!(e))
+        .with_context(|| format!("cannot read {}", path.display()))
 }
 
 /// The generated clouds behind `synth:SHAPE[:N]`.
@@ -90,7 +95,12 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
             n.parse::<usize>()
                 .ok()
                 .filter(|&n| n >= mls_core::MIN_POINTS)
-                .with_context(|| format!("synth:{spec}: the point count {n:?} must be a whole number ≥ {}", mls_core::MIN_POINTS))?,
+                .with_context(|| {
+                    format!(
+                        "synth:{spec}: the point count {n:?} must be a whole number ≥ {}",
+                        mls_core::MIN_POINTS
+                    )
+                })?,
         ),
         None => (spec, 20_000),
     };

@@ -16,3 +16,9 @@ mod run;
 pub use args::Cli;
 pub use job::{load_input, parse_axis, parse_vec3, surface_options};
 pub use run::{build_surface, probe_one, run};
+mod output;
+
+pub use output::{
+    CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
+    write_cli_ascii, write_cli_binary, write_gcode, write_json, write_output, write_svg, write_to,
+};

@@ -4,7 +4,9 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::{Context as _, Result};
-use mls_core::{MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing};
+use mls_core::{
+    MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
+};
 use serde_json::json;
 
 use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs};
@@ -31,7 +33,9 @@ fn surface_error(e: mls_core::MlsError) -> anyhow::Error {
 /// # Errors
 /// Invalid clouds or options, with the library's explanation.
 pub fn build_surface(cloud: PointCloud, opts: &mls_core::SurfaceOptions) -> Result<MlsSurface> {
-    MlsSurface::new(cloud, opts).map_err(surface_error).context("cannot build the MLS surface")
+    MlsSurface::new(cloud, opts)
+        .map_err(surface_error)
+        .context("cannot build the MLS surface")
 }
 
 fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
@@ -59,19 +63,50 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
     } else {
         let s = bbox.size();
         writeln!(out, "points            {}", cloud.len())?;
-        writeln!(out, "bbox min          {:.6} {:.6} {:.6}", bbox.min.x, bbox.min.y, bbox.min.z)?;
-        writeln!(out, "bbox max          {:.6} {:.6} {:.6}", bbox.max.x, bbox.max.y, bbox.max.z)?;
-        writeln!(out, "size              {:.6} × {:.6} × {:.6}", s.x, s.y, s.z)?;
-        writeln!(out, "spacing           {spacing:.6e}  (from local density; nearest neighbour {nn:.6e})")?;
-        writeln!(out, "suggested h       {suggested_h:.6e}  ({} × spacing)", args.h_factor)?;
-        writeln!(out, "normals           {}", if cloud.normals.is_some() { "yes" } else { "no (computed when needed)" })?;
+        writeln!(
+            out,
+            "bbox min          {:.6} {:.6} {:.6}",
+            bbox.min.x, bbox.min.y, bbox.min.z
+        )?;
+        writeln!(
+            out,
+            "bbox max          {:.6} {:.6} {:.6}",
+            bbox.max.x, bbox.max.y, bbox.max.z
+        )?;
+        writeln!(
+            out,
+            "size              {:.6} × {:.6} × {:.6}",
+            s.x, s.y, s.z
+        )?;
+        writeln!(
+            out,
+            "spacing           {spacing:.6e}  (from local density; nearest neighbour {nn:.6e})"
+        )?;
+        writeln!(
+            out,
+            "suggested h       {suggested_h:.6e}  ({} × spacing)",
+            args.h_factor
+        )?;
+        writeln!(
+            out,
+            "normals           {}",
+            if cloud.normals.is_some() {
+                "yes"
+            } else {
+                "no (computed when needed)"
+            }
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }
 
 fn probe(args: &ProbeArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let axis = parse_axis(&args.axis)?;
-    let queries: Vec<Vec3> = args.at.iter().map(|s| parse_vec3("at", s)).collect::<Result<_>>()?;
+    let queries: Vec<Vec3> = args
+        .at
+        .iter()
+        .map(|s| parse_vec3("at", s))
+        .collect::<Result<_>>()?;
     let cloud = load_input(&args.input)?;
     let surface = build_surface(cloud, &surface_options(&args.surface)?)?;
     let mut failed = 0usize;
@@ -86,7 +121,11 @@ fn probe(args: &ProbeArgs, out: &mut dyn Write) -> Result<ExitCode> {
             writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
         }
     }
-    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 /// The probe report of one query point (DESIGN.md contract).
@@ -131,8 +170,16 @@ pub fn probe_one(surface: &MlsSurface, q: Vec3, axis: Vec3) -> serde_json::Value
 fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let cloud = load_input(&args.input)?;
     let surface = build_surface(cloud, &surface_options(&args.surface)?)?;
-    let with_normals = PointCloud::with_normals(surface.positions().to_vec(), surface.point_normals().to_vec()).map_err(surface_error)?;
-    let encoding = if args.ascii { PlyEncoding::Ascii } else { PlyEncoding::BinaryLittleEndian };
+    let with_normals = PointCloud::with_normals(
+        surface.positions().to_vec(),
+        surface.point_normals().to_vec(),
+    )
+    .map_err(surface_error)?;
+    let encoding = if args.ascii {
+        PlyEncoding::Ascii
+    } else {
+        PlyEncoding::BinaryLittleEndian
+    };
     mls_core::write_ply_file(&args.output, &with_normals, encoding)
         .map_err(surface_error)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
@@ -140,9 +187,17 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
         out,
         "wrote {} points with {} normals to {}{}",
         with_normals.len(),
-        if surface.normals_computed() { "computed" } else { "given" },
+        if surface.normals_computed() {
+            "computed"
+        } else {
+            "given"
+        },
         args.output.display(),
-        if surface.normals_computed() { format!(" ({} connected component(s))", surface.normal_components()) } else { String::new() }
+        if surface.normals_computed() {
+            format!(" ({} connected component(s))", surface.normal_components())
+        } else {
+            String::new()
+        }
     )?;
     Ok(ExitCode::SUCCESS)
 }

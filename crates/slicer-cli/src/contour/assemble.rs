@@ -53,7 +53,9 @@ fn bridge_gaps(mut pieces: Vec<Piece>, gap: Real) -> Vec<Piece> {
         for (i, a) in pieces.iter().enumerate().filter(|(_, p)| !p.closed) {
             let Some(end) = a.points.last() else { continue };
             for (j, b) in pieces.iter().enumerate().filter(|(_, p)| !p.closed) {
-                let Some(start) = b.points.first() else { continue };
+                let Some(start) = b.points.first() else {
+                    continue;
+                };
                 let d = end.distance(*start);
                 if d <= gap && best.is_none_or(|(bd, _, _)| d < bd) {
                     best = Some((d, i, j));
@@ -158,9 +160,18 @@ mod tests {
     fn holes_follow_their_outer_loop() {
         let frame = LayerFrame::from_axis(Vec3::Z);
         let pieces = vec![
-            Piece { points: square(0.0, 0.5, false), closed: true },
-            Piece { points: square(0.0, 2.0, true), closed: true },
-            Piece { points: vec![Vec3::new(5.0, 0.0, 0.0), Vec3::new(6.0, 0.0, 0.0)], closed: false },
+            Piece {
+                points: square(0.0, 0.5, false),
+                closed: true,
+            },
+            Piece {
+                points: square(0.0, 2.0, true),
+                closed: true,
+            },
+            Piece {
+                points: vec![Vec3::new(5.0, 0.0, 0.0), Vec3::new(6.0, 0.0, 0.0)],
+                closed: false,
+            },
         ];
         let c = assemble(pieces, frame, 0.0);
         assert_eq!(c.len(), 3);
@@ -179,10 +190,19 @@ mod tests {
             })
             .collect();
         // Two halves with gaps of one chord (0.157) between them.
-        let a = Piece { points: circle[..20].to_vec(), closed: false };
-        let b = Piece { points: circle[20..].to_vec(), closed: false };
+        let a = Piece {
+            points: circle[..20].to_vec(),
+            closed: false,
+        };
+        let b = Piece {
+            points: circle[20..].to_vec(),
+            closed: false,
+        };
         let kept = assemble(vec![a.clone(), b.clone()], frame, 0.1);
-        assert!(kept.len() == 2 && kept.iter().all(|c| !c.closed), "gaps of 0.157 stay open at 0.1");
+        assert!(
+            kept.len() == 2 && kept.iter().all(|c| !c.closed),
+            "gaps of 0.157 stay open at 0.1"
+        );
         let joined = assemble(vec![a, b], frame, 0.2);
         assert_eq!(joined.len(), 1);
         assert!(joined[0].closed && !joined[0].hole && joined[0].points.len() == 40);

@@ -163,7 +163,13 @@ impl Tracer<'_> {
                 if g_prev.signum() != gt.signum() {
                     let guess = t0 - g_prev * (t - t0) / (gt - g_prev);
                     if found.is_none_or(|f| guess.abs() < f.guess.abs()) {
-                        found = Some(Bracket { guess, a: t0, ga: g_prev, b: t, gb: gt });
+                        found = Some(Bracket {
+                            guess,
+                            a: t0,
+                            ga: g_prev,
+                            b: t,
+                            gb: gt,
+                        });
                     }
                 }
                 prev[side] = (t, gt);
@@ -176,11 +182,23 @@ impl Tracer<'_> {
     }
 
     /// Regula falsi with the Illinois modification on a bracket [a, b] of the line.
-    fn illinois(&self, c: Vec3, dir: Vec3, mut a: Real, mut ga: Real, mut b: Real, mut gb: Real) -> Option<Vec3> {
+    fn illinois(
+        &self,
+        c: Vec3,
+        dir: Vec3,
+        mut a: Real,
+        mut ga: Real,
+        mut b: Real,
+        mut gb: Real,
+    ) -> Option<Vec3> {
         let mut side = 0i32;
         for _ in 0..100 {
             let t = (a * gb - b * ga) / (gb - ga);
-            let t = if t.is_finite() && t > a.min(b) && t < a.max(b) { t } else { 0.5 * (a + b) };
+            let t = if t.is_finite() && t > a.min(b) && t < a.max(b) {
+                t
+            } else {
+                0.5 * (a + b)
+            };
             let gt = self.g(c + dir * t)?;
             if (b - a).abs() <= self.tol || gt == 0.0 {
                 return Some(self.on_plane(c + dir * t));
@@ -237,7 +255,8 @@ impl Tracer<'_> {
         while length >= min_step {
             let t = from.tangent * sign;
             // Predictor on the osculating circle: p + Δ t + ½ k Δ² n.
-            let guess = from.point + t * length + from.normal * (0.5 * from.curvature * length * length);
+            let guess =
+                from.point + t * length + from.normal * (0.5 * from.curvature * length * length);
             let width = 0.5 * length.min(self.surface.h());
             let next = self
                 .root_on_line(self.on_plane(guess), from.normal, width)
@@ -276,7 +295,10 @@ impl Tracer<'_> {
             let length = self.step_length(current.curvature);
             let to_start = start.point - current.point;
             let dist = to_start.length();
-            if travelled > 2.0 * length && dist < 1.5 * length && to_start.dot(current.tangent * sign) > 0.0 {
+            if travelled > 2.0 * length
+                && dist < 1.5 * length
+                && to_start.dot(current.tangent * sign) > 0.0
+            {
                 // Close if the last chord to the start is within the bound; else approach.
                 if let Some(err) = self.chord_error(current.point, start.point)
                     && err <= self.opts.chord
@@ -323,7 +345,10 @@ struct Coverage {
 impl Coverage {
     fn key(&self, p: Vec3) -> (i64, i64) {
         let [u, v] = self.frame.to_layer(p);
-        ((u / self.cell).floor() as i64, (v / self.cell).floor() as i64)
+        (
+            (u / self.cell).floor() as i64,
+            (v / self.cell).floor() as i64,
+        )
     }
 
     fn insert(&mut self, p: Vec3, normal: Vec3) {
@@ -337,8 +362,9 @@ impl Coverage {
         (-1..=1).any(|di| {
             (-1..=1).any(|dj| {
                 self.cells.get(&(i + di, j + dj)).is_some_and(|pts| {
-                    pts.iter()
-                        .any(|(q, n)| q.distance_squared(p) <= radius * radius && n.dot(normal) > 0.0)
+                    pts.iter().any(|(q, n)| {
+                        q.distance_squared(p) <= radius * radius && n.dot(normal) > 0.0
+                    })
                 })
             })
         })
@@ -351,8 +377,16 @@ impl Coverage {
 /// Contour points lie on the plane and on the MLS surface (roots of g to
 /// `root_tolerance × h`); every segment's chord error is at most `opts.chord`.
 #[must_use]
-pub fn trace_slice(surface: &MlsSurface, frame: LayerFrame, height: Real, seeds: &[Seed], opts: &ContourOptions) -> SliceContours {
-    let stop_weight = surface.min_weight().max(opts.hole_weight_ratio * surface.typical_weight());
+pub fn trace_slice(
+    surface: &MlsSurface,
+    frame: LayerFrame,
+    height: Real,
+    seeds: &[Seed],
+    opts: &ContourOptions,
+) -> SliceContours {
+    let stop_weight = surface
+        .min_weight()
+        .max(opts.hole_weight_ratio * surface.typical_weight());
     let mut tracer = Tracer {
         surface,
         frame,
@@ -373,7 +407,8 @@ pub fn trace_slice(surface: &MlsSurface, frame: LayerFrame, height: Real, seeds:
     // smallest step, with room to spare.
     let size = surface.bbox().size();
     let min_step = 2.0 * opts.chord;
-    let max_points = ((4.0 * (size.x + size.y + size.z) / min_step) as usize).clamp(1000, 5_000_000);
+    let max_points =
+        ((4.0 * (size.x + size.y + size.z) / min_step) as usize).clamp(1000, 5_000_000);
     let axis = frame.axis;
     let mut pieces: Vec<Piece> = Vec::new();
     for seed in seeds {

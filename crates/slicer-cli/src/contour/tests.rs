@@ -12,7 +12,11 @@ fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
         .positions
         .iter()
         .zip(normals)
-        .map(|(p, n)| Seed { point: *p, normal: *n, height: frame.height(*p) })
+        .map(|(p, n)| Seed {
+            point: *p,
+            normal: *n,
+            height: frame.height(*p),
+        })
         .collect();
     seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
     seeds
@@ -20,9 +24,16 @@ fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
 
 fn check_on_surface_and_plane(surface: &MlsSurface, c: &Contour, frame: &LayerFrame, height: Real) {
     for p in &c.points {
-        assert!((frame.height(*p) - height).abs() <= 1e-9 * surface.bbox().diagonal(), "off plane");
+        assert!(
+            (frame.height(*p) - height).abs() <= 1e-9 * surface.bbox().diagonal(),
+            "off plane"
+        );
         let proj = surface.project(*p).unwrap();
-        assert!((proj.point - *p).length() <= 1e-7 * surface.h(), "off surface by {}", (proj.point - *p).length());
+        assert!(
+            (proj.point - *p).length() <= 1e-7 * surface.h(),
+            "off surface by {}",
+            (proj.point - *p).length()
+        );
     }
 }
 
@@ -37,7 +48,15 @@ fn sphere_slice_is_one_ccw_circle_within_the_chord_bound() {
     for height in [-0.8, -0.3, 0.0, 0.45, 0.9] {
         let near = seeds_near(&seeds, height, opts.seed_band);
         let out = trace_slice(&surface, frame, height, &near, &opts);
-        assert_eq!(out.contours.len(), 1, "height {height}: {:?}", out.contours.iter().map(|c| (c.closed, c.points.len())).collect::<Vec<_>>());
+        assert_eq!(
+            out.contours.len(),
+            1,
+            "height {height}: {:?}",
+            out.contours
+                .iter()
+                .map(|c| (c.closed, c.points.len()))
+                .collect::<Vec<_>>()
+        );
         let c = &out.contours[0];
         assert!(c.closed && !c.hole);
         assert!(super::assemble::signed_area(&c.points, &frame) > 0.0);
@@ -48,20 +67,29 @@ fn sphere_slice_is_one_ccw_circle_within_the_chord_bound() {
         let dp = 2.0 * (2.0 * rho * chord - chord * chord).sqrt();
         let expected = std::f64::consts::TAU * rho / dp;
         let n = c.points.len() as Real;
-        assert!(n >= 0.9 * expected && n <= 1.6 * expected, "height {height}: {n} points, eq. 10 says {expected:.0}");
+        assert!(
+            n >= 0.9 * expected && n <= 1.6 * expected,
+            "height {height}: {n} points, eq. 10 says {expected:.0}"
+        );
         // Every chord midpoint is within δs of the true section circle (plus MLS bias).
         for (i, a) in c.points.iter().enumerate() {
             let b = c.points[(i + 1) % c.points.len()];
             let mid = a.lerp(b, 0.5);
             let r_here = a.truncate().length();
-            assert!((r_here - mid.truncate().length()) <= chord * 1.01, "chord sag too large");
+            assert!(
+                (r_here - mid.truncate().length()) <= chord * 1.01,
+                "chord sag too large"
+            );
         }
     }
 }
 
 #[test]
 fn torus_equator_gives_an_outer_loop_and_a_hole() {
-    let t = Torus { big_r: 1.0, small_r: 0.35 };
+    let t = Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    };
     let cloud = t.sample(40_000, Sampling::QuasiUniform);
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = seeds_of(&cloud, &frame);
@@ -78,7 +106,11 @@ fn torus_equator_gives_an_outer_loop_and_a_hole() {
     }
     // Above the tube: no contour at all.
     let near = seeds_near(&seeds, 0.5, opts.seed_band);
-    assert!(trace_slice(&surface, frame, 0.5, &near, &opts).contours.is_empty());
+    assert!(
+        trace_slice(&surface, frame, 0.5, &near, &opts)
+            .contours
+            .is_empty()
+    );
 }
 
 #[test]
@@ -108,6 +140,12 @@ fn a_hole_in_the_scan_gives_an_open_contour() {
     }
     // Bridging the gap closes it.
     let gap = c.points[0].distance(*c.points.last().unwrap());
-    let out = trace_slice(&surface, frame, 0.0, &near, &opts.with_close_gaps(gap * 1.01));
+    let out = trace_slice(
+        &surface,
+        frame,
+        0.0,
+        &near,
+        &opts.with_close_gaps(gap * 1.01),
+    );
     assert!(out.contours[0].closed);
 }
