@@ -41,9 +41,12 @@ impl MlsSurface {
         let mut current = x;
         let mut last_step = Real::INFINITY;
         for iteration in 1..=self.options.max_projection_iters {
-            // Gather beyond the cutoff, so the line search may move up to 2h.
-            let step =
-                self.with_neighbors_radius(current, self.cutoff_radius + 2.0 * h, |near| {
+            // Gather beyond the cutoff by as far as the line search may move: h on the first
+            // iteration (Newton's trust region), a few times the last step after that, 2h
+            // when Newton leaves the basin and the bracketing scan runs.
+            let mut reach = if iteration == 1 { h } else { (4.0 * last_step).clamp(1e-3 * h, h) };
+            let step = loop {
+                let found = self.with_neighbors_radius(current, self.cutoff_radius + reach, |near| {
                     let mut m = Vec3::ZERO;
                     let mut weight_sum = 0.0;
                     for p in near {
@@ -60,8 +63,13 @@ impl MlsSurface {
                         });
                     }
                     let n = m / len;
-                    Ok((line_minimum(near, n, alpha, cut2, h, tol), n, weight_sum))
+                    Ok((line_minimum(near, n, alpha, cut2, reach, 2.0 * h, tol), n, weight_sum))
                 })?;
+                match found.0 {
+                    LineStep::Done(t) => break (t, found.1, found.2),
+                    LineStep::NeedsReach(r) => reach = r,
+                }
+            };
             let (t, n, weight_sum) = step;
             current += n * t;
             last_step = t.abs();
@@ -88,21 +96,23 @@ impl MlsSurface {
     }
 }
 
+/// What the line search needs next.
+enum LineStep {
+    /// The step t along n.
+    Done(Real),
+    /// The neighbours must be gathered this far beyond the cutoff first.
+    NeedsReach(Real),
+}
+
 /// The local minimum of t ↦ e(x + t n, n) nearest 0, by safeguarded Newton on
 /// e'(t) = Σ 2θ d (1 − αd²) (the directional derivative along fixed n).
 ///
-/// Newton from t = 0 within |t| ≤ h handles every start inside the basin of the surface's
-/// energy well (about h from the surface). From farther out the energy falls away from the
-/// data, Newton runs to the trust-region edge, and a bracketing scan of e' over
-/// [−2h, 2h] looks for the nearest true minimum (a − to + sign change) instead.
-fn line_minimum(
-    near: &[kernel::Near],
-    n: Vec3,
-    alpha: Real,
-    cut2: Real,
-    h: Real,
-    tol: Real,
-) -> Real {
+/// `near` holds the points within the cutoff plus `reach`, so |t| ≤ `reach` is searched
+/// exactly. Newton from t = 0 handles every start inside the basin of the surface's energy
+/// well (about h from the surface). If it runs to the edge of the reach, the caller is
+/// asked for a wider neighbourhood, up to `scan` (2h), where a bracketing scan of e' looks
+/// for the nearest true minimum (a − to + sign change).
+fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, reach: Real, scan: Real, tol: Real) -> LineStep {
     let derivatives = |t: Real| {
         let (mut f, mut df) = (0.0, 0.0);
         for p in near {
@@ -119,52 +129,51 @@ fn line_minimum(
         }
         (f, df)
     };
-    let newton = |mut t: Real, lo: Real, hi: Real| {
-        for _ in 0..100 {
-            let (f, df) = derivatives(t);
-            let mut step = if df > 0.0 {
-                -f / df
-            } else {
-                -f.signum() * 0.25 * h
-            };
-            step = step.clamp(-0.5 * h, 0.5 * h);
-            let next = (t + step).clamp(lo, hi);
-            let moved = (next - t).abs();
-            t = next;
-            if moved <= 0.01 * tol {
-                break;
-            }
+    let h_step = 0.5 * scan;
+    let trust = reach.min(h_step);
+    let mut t: Real = 0.0;
+    for _ in 0..100 {
+        let (f, df) = derivatives(t);
+        let mut step = if df > 0.0 { -f / df } else { -f.signum() * 0.25 * h_step };
+        step = step.clamp(-0.5 * h_step, 0.5 * h_step);
+        let next = (t + step).clamp(-trust, trust);
+        let moved = (next - t).abs();
+        t = next;
+        if moved <= 0.01 * tol {
+            break;
         }
-        t
-    };
-    let t = newton(0.0, -h, h);
-    if t.abs() < 0.999 * h {
-        return t;
+    }
+    if t.abs() < 0.999 * trust {
+        return LineStep::Done(t);
+    }
+    if reach < h_step {
+        return LineStep::NeedsReach(h_step);
+    }
+    if reach < scan {
+        return LineStep::NeedsReach(scan);
     }
     // Scan for the nearest bracketed minimum of e (e' going from − to +).
     const STEPS: usize = 16;
-    let grid = |i: usize| -2.0 * h + 4.0 * h * i as Real / STEPS as Real;
+    let grid = |i: usize| -scan + 2.0 * scan * i as Real / STEPS as Real;
     let values: Vec<Real> = (0..=STEPS).map(|i| derivatives(grid(i)).0).collect();
     let best = (0..STEPS)
         .filter(|&i| values[i] < 0.0 && values[i + 1] >= 0.0)
         .min_by(|&i, &j| grid(i).abs().total_cmp(&grid(j).abs()));
-    match best {
-        Some(i) => {
-            // Bisection keeps the bracket; a few Newton steps then polish.
-            let (mut lo, mut hi) = (grid(i), grid(i + 1));
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if derivatives(mid).0 < 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-                if hi - lo <= 0.01 * tol {
-                    break;
-                }
-            }
-            0.5 * (lo + hi)
+    let Some(i) = best else {
+        return LineStep::Done(t);
+    };
+    // Bisection keeps the bracket.
+    let (mut lo, mut hi) = (grid(i), grid(i + 1));
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if derivatives(mid).0 < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
         }
-        None => t,
+        if hi - lo <= 0.01 * tol {
+            break;
+        }
     }
+    LineStep::Done(0.5 * (lo + hi))
 }
