@@ -8,7 +8,9 @@ mod model;
 pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};
 mod contour;
 
-pub use contour::{ContourOptions, Seed, SliceContours, seeds_near, trace_slice};
+pub use contour::{
+    ContourOptions, Seed, SliceContours, projection_contours, seeds_near, trace_slice,
+};
 mod args;
 mod job;
 mod run;

@@ -14,9 +14,11 @@
 
 mod assemble;
 mod march;
+mod projection;
 mod seed;
 
 pub use march::{ContourOptions, SliceContours, trace_slice};
+pub use projection::projection_contours;
 pub use seed::{Seed, seeds_near};
 
 #[cfg(test)]
