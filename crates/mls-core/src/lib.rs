@@ -58,8 +58,8 @@ pub use glam;
 
 pub use crate::atomic::{write_atomically, write_file_atomically};
 pub use crate::cloud::{
-    Aabb, InputFormat, PlyEncoding, PointCloud, read_cloud, read_cloud_from, write_ply,
-    write_ply_file,
+    Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
+    write_ply, write_ply_file,
 };
 pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{Curvature, FieldSample, MIN_POINTS, MlsSurface, Projection};
