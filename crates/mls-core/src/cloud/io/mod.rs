@@ -87,13 +87,16 @@ impl InputFormat {
 
     /// Guesses the format from the first bytes of a file: `ply` on the first line → PLY; a
     /// `# .PCD` comment or a `VERSION` line before any data → PCD; a `v ` line before any
-    /// data → OBJ; numbers (or a header row followed by numbers) → XYZ. `None` when the
-    /// bytes are empty or only whitespace and comments.
+    /// data → OBJ; a line of numbers (after at most one header row) → XYZ. `None` when
+    /// nothing matches (no data line, NUL bytes, several lines of words).
     #[must_use]
     pub fn sniff(head: &[u8]) -> Option<Self> {
         let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
         if head.starts_with(b"ply\n") || head.starts_with(b"ply\r") || head == b"ply" {
             return Some(Self::Ply);
+        }
+        if head.contains(&0) {
+            return None;
         }
         let mut saw_text = false;
         for line in head.split(|&b| b == b'\n').take(256) {
@@ -137,7 +140,7 @@ impl InputFormat {
             }
             saw_text = true;
         }
-        saw_text.then_some(Self::Xyz)
+        None
     }
 
     /// The format's name as used in error messages (`"PLY"`, `"XYZ"`, `"PCD"`, `"OBJ"`).
@@ -369,7 +372,7 @@ mod tests {
         let cloud = read_cloud(&path).unwrap();
         assert_eq!(cloud.len(), 1);
 
-        let (_dir, path) = temp_file("bad.ply", b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5\n");
+        let (_dir, path) = temp_file("bad.ply", b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5      \n");
         let err = read_cloud(&path).unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("bad.ply"), "{msg}");
