@@ -133,8 +133,12 @@ pub(super) fn read<R: BufRead>(reader: R) -> Result<PointCloud> {
             continue;
         }
         if bytes.starts_with(b"#") || bytes.starts_with(b"//") {
+            let body = bytes
+                .strip_prefix(b"//")
+                .or_else(|| bytes.strip_prefix(b"#"))
+                .unwrap_or(bytes);
             if layout.is_none()
-                && let Ok(text) = std::str::from_utf8(bytes)
+                && let Ok(text) = std::str::from_utf8(body)
             {
                 let mut parts = Vec::new();
                 split_line(line, text, &mut parts).ok();
