@@ -52,7 +52,7 @@ const STREAM_PATH: &str = "<input>";
 
 /// Most points preallocated when the input's length is unknown (the vector still grows as
 /// points arrive).
-const MAX_PREALLOCATED_POINTS: u64 = 1 << 20;
+const MAX_PREALLOCATED_POINTS: u64 = 1 << 16;
 
 /// A point cloud file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -355,7 +355,7 @@ mod tests {
     #[test]
     fn capacity_is_capped_without_a_length() {
         assert_eq!(initial_capacity(10, false), 10);
-        assert_eq!(initial_capacity(u64::MAX, false), 1 << 20);
+        assert_eq!(initial_capacity(u64::MAX, false), 1 << 16);
         assert_eq!(initial_capacity(3 << 20, true), 3 << 20);
     }
 

@@ -5,6 +5,10 @@ use std::path::PathBuf;
 
 use super::read_cloud;
 
+#[allow(
+    clippy::print_stdout,
+    reason = "tells the test runner why a test is skipped"
+)]
 fn data_dir() -> Option<PathBuf> {
     let dir = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -142,4 +146,25 @@ fn bun0_normals_are_unit_and_match_bunny_positions() {
     for n in with.normals.as_ref().unwrap() {
         assert!((n.length() - 1.0).abs() < 1e-5, "{n}");
     }
+}
+
+/// Parse speed of the largest file (3 MB ascii PLY); run with `--nocapture` to see it.
+/// The bound is loose so that unoptimised builds pass; optimised builds take ~10–20 ms.
+#[test]
+#[allow(clippy::print_stdout, reason = "reports the measured time")]
+fn bun_zipper_parses_fast() {
+    let Some(dir) = data_dir() else { return };
+    let path = dir.join("stanford_bunny/reconstruction/bun_zipper.ply");
+    let mut best = std::time::Duration::MAX;
+    for _ in 0..5 {
+        let start = std::time::Instant::now();
+        let cloud = read_cloud(&path).unwrap();
+        best = best.min(start.elapsed());
+        assert_eq!(cloud.len(), 35_947);
+    }
+    println!(
+        "bun_zipper.ply: best of 5 reads {:.2} ms",
+        best.as_secs_f64() * 1e3
+    );
+    assert!(best.as_secs_f64() < 1.0, "{best:?}");
 }
