@@ -56,6 +56,19 @@ pub enum MlsError {
         message: String,
     },
 
+    /// An error while reading a named file: wraps the reader's error so the message names
+    /// the file as well as the place inside it.
+    ///
+    /// How to fix: see the wrapped error; it names the line or byte and what was expected.
+    #[error("{path}: {source}")]
+    InFile {
+        /// The file being read.
+        path: PathBuf,
+        /// What went wrong inside it.
+        #[source]
+        source: Box<MlsError>,
+    },
+
     /// The file's format is not one we read, or a variant of it we do not support.
     ///
     /// How to fix: convert the file to PLY, XYZ, PCD (ascii/binary) or OBJ.

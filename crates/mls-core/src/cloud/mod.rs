@@ -6,7 +6,10 @@
 
 mod io;
 
-pub use io::{InputFormat, PlyEncoding, read_cloud, read_cloud_from, write_ply, write_ply_file};
+pub use io::{
+    InputFormat, MAX_LINE_BYTES, PlyEncoding, read_cloud, read_cloud_from, write_ply,
+    write_ply_file,
+};
 
 use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3, outer, symmetric_eigen};

@@ -44,27 +44,36 @@ impl MlsSurface {
             // Gather beyond the cutoff by as far as the line search may move: h on the first
             // iteration (Newton's trust region), a few times the last step after that, 2h
             // when Newton leaves the basin and the bracketing scan runs.
-            let mut reach = if iteration == 1 { h } else { (4.0 * last_step).clamp(1e-3 * h, h) };
+            let mut reach = if iteration == 1 {
+                h
+            } else {
+                (4.0 * last_step).clamp(1e-3 * h, h)
+            };
             let step = loop {
-                let found = self.with_neighbors_radius(current, self.cutoff_radius + reach, |near| {
-                    let mut m = Vec3::ZERO;
-                    let mut weight_sum = 0.0;
-                    for p in near {
-                        if p.r.length_squared() <= cut2 {
-                            m += p.v * p.theta;
-                            weight_sum += p.theta;
+                let found =
+                    self.with_neighbors_radius(current, self.cutoff_radius + reach, |near| {
+                        let mut m = Vec3::ZERO;
+                        let mut weight_sum = 0.0;
+                        for p in near {
+                            if p.r.length_squared() <= cut2 {
+                                m += p.v * p.theta;
+                                weight_sum += p.theta;
+                            }
                         }
-                    }
-                    let len = m.length();
-                    if !(len > 0.0) {
-                        return Err(MlsError::NoSurfaceNearby {
-                            point: current,
+                        let len = m.length();
+                        if !(len > 0.0) {
+                            return Err(MlsError::NoSurfaceNearby {
+                                point: current,
+                                weight_sum,
+                            });
+                        }
+                        let n = m / len;
+                        Ok((
+                            line_minimum(near, n, alpha, cut2, reach, 2.0 * h, tol),
+                            n,
                             weight_sum,
-                        });
-                    }
-                    let n = m / len;
-                    Ok((line_minimum(near, n, alpha, cut2, reach, 2.0 * h, tol), n, weight_sum))
-                })?;
+                        ))
+                    })?;
                 match found.0 {
                     LineStep::Done(t) => break (t, found.1, found.2),
                     LineStep::NeedsReach(r) => reach = r,
@@ -112,7 +121,15 @@ enum LineStep {
 /// well (about h from the surface). If it runs to the edge of the reach, the caller is
 /// asked for a wider neighbourhood, up to `scan` (2h), where a bracketing scan of e' looks
 /// for the nearest true minimum (a − to + sign change).
-fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, reach: Real, scan: Real, tol: Real) -> LineStep {
+fn line_minimum(
+    near: &[kernel::Near],
+    n: Vec3,
+    alpha: Real,
+    cut2: Real,
+    reach: Real,
+    scan: Real,
+    tol: Real,
+) -> LineStep {
     let derivatives = |t: Real| {
         let (mut f, mut df) = (0.0, 0.0);
         for p in near {
@@ -134,7 +151,11 @@ fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, reach: 
     let mut t: Real = 0.0;
     for _ in 0..100 {
         let (f, df) = derivatives(t);
-        let mut step = if df > 0.0 { -f / df } else { -f.signum() * 0.25 * h_step };
+        let mut step = if df > 0.0 {
+            -f / df
+        } else {
+            -f.signum() * 0.25 * h_step
+        };
         step = step.clamp(-0.5 * h_step, 0.5 * h_step);
         let next = (t + step).clamp(-trust, trust);
         let moved = (next - t).abs();

@@ -13,7 +13,13 @@ use crate::model::{Contour, LayerFrame};
 /// nearest neighbour with links no longer than `link` (a chain whose ends are within
 /// `link` is closed). `points` must be sorted by height along `frame.axis`.
 #[must_use]
-pub fn projection_contours(points: &[Vec3], frame: LayerFrame, height: Real, band: Real, link: Real) -> Vec<Contour> {
+pub fn projection_contours(
+    points: &[Vec3],
+    frame: LayerFrame,
+    height: Real,
+    band: Real,
+    link: Real,
+) -> Vec<Contour> {
     let lo = points.partition_point(|p| frame.height(*p) < height - band);
     let hi = points.partition_point(|p| frame.height(*p) <= height + band);
     let projected: Vec<Vec3> = points
@@ -37,7 +43,10 @@ pub fn projection_contours(points: &[Vec3], frame: LayerFrame, height: Real, ban
                 .iter()
                 .enumerate()
                 .filter(|(i, q)| !used[*i] && q.distance_squared(current) <= link2)
-                .min_by(|a, b| a.1.distance_squared(current).total_cmp(&b.1.distance_squared(current)))
+                .min_by(|a, b| {
+                    a.1.distance_squared(current)
+                        .total_cmp(&b.1.distance_squared(current))
+                })
                 .map(|(i, _)| i);
             let Some(i) = next else { break };
             used[i] = true;
@@ -48,7 +57,10 @@ pub fn projection_contours(points: &[Vec3], frame: LayerFrame, height: Real, ban
             continue;
         }
         let closed = chain.len() >= 3 && chain[0].distance_squared(current) <= link2;
-        pieces.push(Piece { points: chain, closed });
+        pieces.push(Piece {
+            points: chain,
+            closed,
+        });
     }
     assemble(pieces, frame, 0.0)
 }
