@@ -27,13 +27,17 @@ impl std::fmt::Display for Location {
 }
 
 /// Everything that can go wrong in mls-core.
+///
+/// Wrapping variants ([`MlsError::Io`], [`MlsError::InFile`]) display only their own
+/// part (the path) and expose the cause as [`std::error::Error::source`]; print the whole
+/// chain (e.g. anyhow's `{:#}`) to see both.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MlsError {
     /// The file could not be opened, read or written.
     ///
     /// How to fix: check the path and its permissions.
-    #[error("{path}: {source}")]
+    #[error("{}", path.display())]
     Io {
         /// The file concerned.
         path: PathBuf,
@@ -60,7 +64,7 @@ pub enum MlsError {
     /// the file as well as the place inside it.
     ///
     /// How to fix: see the wrapped error; it names the line or byte and what was expected.
-    #[error("{path}: {source}")]
+    #[error("{}", path.display())]
     InFile {
         /// The file being read.
         path: PathBuf,

@@ -82,9 +82,7 @@ pub fn load_input(args: &InputArgs) -> Result<PointCloud> {
         return synth_cloud(spec);
     }
     let path = std::path::Path::new(&args.input);
-    mls_core::read_cloud(path)
-        .map_err(|e| anyhow::anyhow!(e))
-        .with_context(|| format!("cannot read {}", path.display()))
+    mls_core::read_cloud(path).map_err(anyhow::Error::from)
 }
 
 /// The generated clouds behind `synth:SHAPE[:N]`.
