@@ -23,6 +23,10 @@ pub enum Command {
     Probe(ProbeArgs),
     /// Compute (or normalise) oriented normals and write a PLY file with them.
     Normals(NormalsArgs),
+    /// Slice a point cloud into layers and write them (JSON, CLI, SVG, G-code).
+    Slice(Box<SliceArgs>),
+    /// Write a synthetic test shape as a point cloud with exact normals.
+    Synth(SynthArgs),
 }
 
 /// Where the points come from.
@@ -103,4 +107,119 @@ pub struct NormalsArgs {
     #[command(flatten)]
     /// Surface options.
     pub surface: SurfaceArgs,
+}
+
+/// Layer containment, as the CLI spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ContainmentArg {
+    /// The layered part contains the nominal part (machining stock).
+    Excess,
+    /// The nominal part contains the layered part.
+    Deficient,
+    /// Mid-height slicing (what FDM slicers do).
+    Mid,
+}
+
+/// Contour method, as the CLI spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Intersect each plane with the MLS surface.
+    Mls,
+    /// The projection baseline: points within --band of the plane, chained.
+    Projection,
+}
+
+/// `mlsslice slice`.
+#[derive(Debug, Args)]
+pub struct SliceArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    /// Output file; the format comes from --format or the extension (.json, .cli, .clib,
+    /// .svg, .gcode). Written atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Output format (overrides the extension).
+    #[arg(long, value_enum)]
+    pub format: Option<crate::output::OutputFormat>,
+    /// Cusp height bound δ in input units. Default: 0.5% of the model's height along the axis.
+    #[arg(long)]
+    pub cusp: Option<f64>,
+    /// Chord error bound δs in input units. Default: half the cusp.
+    #[arg(long)]
+    pub chord: Option<f64>,
+    /// Thinnest layer. Default: a quarter of the cusp.
+    #[arg(long)]
+    pub layer_min: Option<f64>,
+    /// Thickest layer. Default: 25 × cusp, at most an eighth of the height.
+    #[arg(long)]
+    pub layer_max: Option<f64>,
+    /// Uniform layers of this thickness instead of adaptive ones.
+    #[arg(long)]
+    pub uniform: Option<f64>,
+    /// Containment of the layered part.
+    #[arg(long, value_enum, default_value = "mid")]
+    pub containment: ContainmentArg,
+    /// Build axis x,y,z (the layers are stacked along it).
+    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z")]
+    pub axis: String,
+    /// Worker threads for contour tracing (default: all cores). The output does not depend
+    /// on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Bridge gaps between open contour ends up to this length (input units).
+    #[arg(long, default_value_t = 0.0)]
+    pub close_gaps: f64,
+    /// Largest osculating radius used for the step length (input units).
+    #[arg(long)]
+    pub r_max: Option<f64>,
+    /// Contour method.
+    #[arg(long, value_enum, default_value = "mls")]
+    pub method: MethodArg,
+    /// Band half-width Δd for --method projection. Default: 2 × point spacing.
+    #[arg(long)]
+    pub band: Option<f64>,
+    /// Size of one input unit in mm (CLI $$UNITS, G-code coordinates).
+    #[arg(long, default_value_t = 1.0)]
+    pub units: f64,
+    /// G-code: nozzle diameter in mm.
+    #[arg(long, default_value_t = 0.4)]
+    pub nozzle: f64,
+    /// G-code: filament diameter in mm.
+    #[arg(long, default_value_t = 1.75)]
+    pub filament: f64,
+    /// G-code: printing speed in mm/s.
+    #[arg(long, default_value_t = 40.0)]
+    pub print_speed: f64,
+    /// G-code: travel speed in mm/s.
+    #[arg(long, default_value_t = 150.0)]
+    pub travel_speed: f64,
+    /// G-code: retraction length in mm.
+    #[arg(long, default_value_t = 0.8)]
+    pub retract: f64,
+    /// No progress bar and no summary on stderr.
+    #[arg(short, long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    /// Surface options.
+    pub surface: SurfaceArgs,
+}
+
+/// `mlsslice synth`.
+#[derive(Debug, Args)]
+pub struct SynthArgs {
+    /// The shape: sphere, torus, can, wine-glass, reducer.
+    pub shape: String,
+    /// Output point cloud (.ply, .xyz), with exact normals.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Number of points.
+    #[arg(short, long, default_value_t = 20_000)]
+    pub n: usize,
+    /// Gaussian noise along the normal, standard deviation in input units.
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
+    /// Sample i.i.d. at random with this seed instead of quasi-uniformly.
+    #[arg(long)]
+    pub random: Option<u64>,
 }

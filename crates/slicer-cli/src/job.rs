@@ -85,6 +85,28 @@ pub fn load_input(args: &InputArgs) -> Result<PointCloud> {
     mls_core::read_cloud(path).map_err(anyhow::Error::from)
 }
 
+/// The names of the synthetic shapes.
+pub const SHAPES: [&str; 5] = ["sphere", "torus", "can", "wine-glass", "reducer"];
+
+/// A synthetic shape by name: `count` points with exact normals.
+///
+/// # Errors
+/// An unknown name (the message lists the known ones).
+pub fn synth_shape(name: &str, count: usize, sampling: synth::Sampling) -> Result<PointCloud> {
+    Ok(match name {
+        "sphere" => synth::sphere(count, 1.0, sampling),
+        "torus" => synth::Torus {
+            big_r: 1.0,
+            small_r: 0.35,
+        }
+        .sample(count, sampling),
+        "can" => synth::RevolvedShape::can().sample(count, sampling),
+        "wine-glass" | "wineglass" | "glass" => synth::RevolvedShape::wine_glass().sample(count, sampling),
+        "reducer" => synth::RevolvedShape::reducer().sample(count, sampling),
+        other => bail!("unknown shape {other:?}; choose one of {}", SHAPES.join(", ")),
+    })
+}
+
 /// The generated clouds behind `synth:SHAPE[:N]`.
 fn synth_cloud(spec: &str) -> Result<PointCloud> {
     let (name, count) = match spec.split_once(':') {
@@ -93,23 +115,42 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
             n.parse::<usize>()
                 .ok()
                 .filter(|&n| n >= mls_core::MIN_POINTS)
-                .with_context(|| {
-                    format!(
-                        "synth:{spec}: the point count {n:?} must be a whole number ≥ {}",
-                        mls_core::MIN_POINTS
-                    )
-                })?,
+                .with_context(|| format!("synth:{spec}: the point count {n:?} must be a whole number ≥ {}", mls_core::MIN_POINTS))?,
         ),
         None => (spec, 20_000),
     };
-    let cloud = match name {
-        "sphere" => synth::sphere(count, 1.0, synth::Sampling::QuasiUniform),
-        "torus" => synth::Torus {
-            big_r: 1.0,
-            small_r: 0.35,
-        }
-        .sample(count, synth::Sampling::QuasiUniform),
-        other => bail!("synth:{other}: unknown shape; choose sphere or torus"),
-    };
-    Ok(cloud)
+    synth_shape(name, count, synth::Sampling::QuasiUniform).with_context(|| format!("synth:{spec}"))
+}
+
+/// `mlsslice synth`: writes a synthetic shape.
+///
+/// # Errors
+/// Unknown shapes, bad counts or noise, unwritable outputs.
+pub fn synth_cmd(args: &crate::args::SynthArgs, out: &mut dyn std::io::Write) -> Result<std::process::ExitCode> {
+    if args.n < mls_core::MIN_POINTS || args.n > 100_000_000 {
+        bail!("-n {}: the point count must be between {} and 100 000 000", args.n, mls_core::MIN_POINTS);
+    }
+    if !(args.noise.is_finite() && args.noise >= 0.0) {
+        bail!("--noise {}: the noise must be a standard deviation ≥ 0 in input units", args.noise);
+    }
+    let sampling = args.random.map_or(synth::Sampling::QuasiUniform, synth::Sampling::Random);
+    let mut cloud = synth_shape(&args.shape, args.n, sampling)?;
+    synth::add_normal_noise(&mut cloud, args.noise, args.random.unwrap_or(0) ^ 0x5eed);
+    let ext = args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("xyz" | "txt") => mls_core::write_file_atomically(&args.output, |w| {
+            let normals = cloud.normals.as_deref().unwrap_or_default();
+            for (i, p) in cloud.positions.iter().enumerate() {
+                match normals.get(i) {
+                    Some(n) => writeln!(w, "{} {} {} {} {} {}", p.x, p.y, p.z, n.x, n.y, n.z)?,
+                    None => writeln!(w, "{} {} {}", p.x, p.y, p.z)?,
+                }
+            }
+            Ok(())
+        })?,
+        Some("ply") => mls_core::write_ply_file(&args.output, &cloud, mls_core::PlyEncoding::BinaryLittleEndian)?,
+        _ => bail!("{}: write a .ply or .xyz file", args.output.display()),
+    }
+    writeln!(out, "wrote {} points of {} to {}", cloud.len(), args.shape, args.output.display())?;
+    Ok(std::process::ExitCode::SUCCESS)
 }

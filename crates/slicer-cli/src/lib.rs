@@ -24,3 +24,8 @@ pub use output::{
     CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
     write_cli_ascii, write_cli_binary, write_gcode, write_json, write_output, write_svg, write_to,
 };
+mod pipeline;
+
+pub use job::{SHAPES, synth_shape};
+pub use pipeline::{Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples};
+pub use run::summary;

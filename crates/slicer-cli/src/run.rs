@@ -1,7 +1,8 @@
 //! The subcommands, each `fn(args, out) -> Result<ExitCode>`, writing reports to `out`.
 
-use std::io::Write;
+use std::io::{IsTerminal as _, Write};
 use std::process::ExitCode;
+use std::time::Instant;
 
 use anyhow::{Context as _, Result};
 use mls_core::{
@@ -9,7 +10,13 @@ use mls_core::{
 };
 use serde_json::json;
 
-use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs};
+use crate::args::{
+    Cli, Command, ContainmentArg, InfoArgs, MethodArg, NormalsArgs, ProbeArgs, SliceArgs,
+};
+use crate::model::{Containment, SliceResult};
+use crate::output::{CliOptions, GcodeOptions, OutputFormat, OutputOptions, write_output};
+use crate::pipeline::{Method, Progress, SliceOptions, Stage, slice};
+use crate::plan::{LayerPlan, PlanOptions};
 use crate::job::{load_input, parse_axis, parse_vec3, surface_options};
 
 /// Runs a parsed command line, writing its report to `out`.
@@ -21,6 +28,8 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<ExitCode> {
         Command::Info(args) => info(&args, out),
         Command::Probe(args) => probe(&args, out),
         Command::Normals(args) => normals(&args, out),
+        Command::Slice(args) => slice_cmd(&args, out),
+        Command::Synth(args) => crate::job::synth_cmd(&args, out),
     }
 }
 
@@ -200,4 +209,202 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
         }
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+fn containment(arg: ContainmentArg) -> Containment {
+    match arg {
+        ContainmentArg::Excess => Containment::Excess,
+        ContainmentArg::Deficient => Containment::Deficient,
+        ContainmentArg::Mid => Containment::Mid,
+    }
+}
+
+/// A progress bar on stderr (only when it is a terminal).
+struct Bar {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress for Bar {
+    fn stage(&self, stage: Stage) {
+        let Some(bar) = &self.bar else { return };
+        match stage {
+            Stage::Samples => bar.set_message("sampling the surface"),
+            Stage::Plan => bar.set_message("planning layers"),
+            Stage::Contours { total } => {
+                bar.set_length(total as u64);
+                bar.set_position(0);
+                bar.set_message("tracing contours");
+            }
+        }
+    }
+
+    fn layer_done(&self) {
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+        }
+    }
+}
+
+fn positive(flag: &str, value: Option<f64>) -> Result<Option<f64>> {
+    match value {
+        Some(v) if !(v.is_finite() && v > 0.0) => {
+            anyhow::bail!("--{flag} {v}: must be a positive length in input units")
+        }
+        other => Ok(other),
+    }
+}
+
+fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
+    let started = Instant::now();
+    let axis = parse_axis(&args.axis)?;
+    let format = match args.format {
+        Some(f) => f,
+        None => OutputFormat::from_extension(&args.output).with_context(|| {
+            format!(
+                "cannot tell the output format from {:?}; use --format json|cli|cli-binary|svg|gcode or an extension .json .cli .clib .svg .gcode",
+                args.output
+            )
+        })?,
+    };
+    let cusp = positive("cusp", args.cusp)?;
+    let chord = positive("chord", args.chord)?;
+    let layer_min = positive("layer-min", args.layer_min)?;
+    let layer_max = positive("layer-max", args.layer_max)?;
+    let uniform = positive("uniform", args.uniform)?;
+    let band = positive("band", args.band)?;
+    let close_gaps = if args.close_gaps.is_finite() && args.close_gaps >= 0.0 {
+        args.close_gaps
+    } else {
+        anyhow::bail!("--close-gaps {}: must be a length ≥ 0", args.close_gaps);
+    };
+    if let Some(0) = args.threads {
+        anyhow::bail!("--threads 0: give at least one thread (or leave it out for all cores)");
+    }
+    if !(args.units.is_finite() && args.units > 0.0) {
+        anyhow::bail!("--units {}: the size of one input unit in mm must be positive", args.units);
+    }
+    let surface_opts = surface_options(&args.surface)?;
+
+    let t = Instant::now();
+    let cloud = load_input(&args.input)?;
+    let read_seconds = t.elapsed().as_secs_f64();
+    let points_in = cloud.len();
+    let t = Instant::now();
+    let surface = build_surface(cloud, &surface_opts)?;
+    let surface_seconds = t.elapsed().as_secs_f64();
+
+    let (lo, hi) = surface
+        .positions()
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.dot(axis)), hi.max(p.dot(axis))));
+    let height = hi - lo;
+    let cusp = cusp.unwrap_or(0.005 * height);
+    let chord = chord.unwrap_or(0.5 * cusp);
+    let layer_min = layer_min.unwrap_or(0.25 * cusp);
+    let layer_max = layer_max.unwrap_or((25.0 * cusp).min(height / 8.0).max(layer_min));
+    if layer_min > layer_max {
+        anyhow::bail!(
+            "--layer-min {layer_min} is larger than --layer-max {layer_max}: the thinnest layer cannot be thicker than the thickest"
+        );
+    }
+    let plan = PlanOptions::default()
+        .with_cusp(cusp)
+        .with_containment(containment(args.containment))
+        .with_layer_limits(layer_min, layer_max)
+        .with_uniform(uniform);
+    let mut opts = SliceOptions::new(axis, plan, chord);
+    opts.close_gaps = close_gaps;
+    opts.r_max = positive("r-max", args.r_max)?;
+    opts.method = match args.method {
+        MethodArg::Mls => Method::Mls,
+        MethodArg::Projection => Method::Projection {
+            band: band.unwrap_or(2.0 * surface.spacing()),
+        },
+    };
+
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let bar = Bar {
+        bar: show.then(|| {
+            let bar = indicatif::ProgressBar::new(0);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{msg:20} [{bar:40}] {pos}/{len} layers {elapsed}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                    .progress_chars("=> "),
+            );
+            bar
+        }),
+    };
+    let mut pool = rayon::ThreadPoolBuilder::new().thread_name(|i| format!("mlsslice-{i}"));
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    let (mut result, plan) = pool.install(|| slice(&surface, &opts, &bar))?;
+    if let Some(bar) = &bar.bar {
+        bar.finish_and_clear();
+    }
+    result.stats.points_in = points_in;
+    result.stats.seconds.insert("read".to_string(), read_seconds);
+    result.stats.seconds.insert("surface".to_string(), surface_seconds);
+
+    let output_opts = OutputOptions::default()
+        .with_cli(CliOptions::default().with_units_mm(args.units))
+        .with_gcode(
+            GcodeOptions::default()
+                .with_units_mm(args.units)
+                .with_nozzle_diameter_mm(args.nozzle)
+                .with_filament_diameter_mm(args.filament)
+                .with_print_speed_mm_s(args.print_speed)
+                .with_travel_speed_mm_s(args.travel_speed)
+                .with_retract_mm(args.retract),
+        );
+    let t = Instant::now();
+    // Write once to learn the write time, with total filled as the time up to here.
+    result.stats.seconds.insert("total".to_string(), started.elapsed().as_secs_f64());
+    write_output(&args.output, format, &result, &output_opts)?;
+    result.stats.seconds.insert("write".to_string(), t.elapsed().as_secs_f64());
+    result.stats.seconds.insert("total".to_string(), started.elapsed().as_secs_f64());
+
+    if !args.quiet {
+        let summary = summary(&result, &plan, &surface, format, &args.output);
+        #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
+        {
+            eprint!("{summary}");
+        }
+    }
+    let _ = out;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The one-screen summary printed after a slice.
+#[must_use]
+pub fn summary(r: &SliceResult, plan: &LayerPlan, surface: &MlsSurface, format: OutputFormat, path: &std::path::Path) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let thick = r.layers.iter().map(|l| l.thickness);
+    let (tmin, tmax) = thick.fold((f64::INFINITY, 0.0_f64), |(a, b), t| (a.min(t), b.max(t)));
+    let closed = r.stats.contours - r.stats.open_contours;
+    let _ = writeln!(s, "mlsslice: {} points → {} layers, written as {format} to {}", r.stats.points_in, r.stats.layers, path.display());
+    let _ = writeln!(s, "  h                 {:.4e} (spacing {:.4e})", surface.h(), surface.spacing());
+    let _ = writeln!(s, "  contours          {} ({closed} closed, {} open)", r.stats.contours, r.stats.open_contours);
+    let _ = writeln!(s, "  contour points    {}", r.stats.contour_points);
+    let _ = writeln!(s, "  layer thickness   {tmin:.4e} … {tmax:.4e}");
+    let _ = writeln!(
+        s,
+        "  chord error       {:.4e} max (bound {:.4e})",
+        r.stats.max_chord_error,
+        r.params.get("chord").and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN)
+    );
+    let _ = writeln!(
+        s,
+        "  cusp              {:.4e} max over the surface samples (bound {:.4e}; {} layer(s) over it at the minimum thickness)",
+        r.stats.max_cusp, plan.cusp, plan.cusp_violations
+    );
+    let stages = ["read", "surface", "samples", "plan", "contours", "write", "total"];
+    let times: Vec<String> = stages
+        .iter()
+        .filter_map(|k| r.stats.seconds.get(*k).map(|v| format!("{k} {v:.3}")))
+        .collect();
+    let _ = writeln!(s, "  seconds           {}", times.join(", "));
+    s
 }

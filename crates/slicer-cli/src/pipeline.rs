@@ -1,0 +1,267 @@
+//! The slicing pipeline: surface samples → layer plan → contours (in parallel) → result.
+//!
+//! This is the one place rayon runs. Each layer's contours are computed by a pure,
+//! sequential function of the surface and the plane, so the result is the same for any
+//! number of threads, byte for byte.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use mls_core::{MlsSurface, Real, Vec3};
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::contour::{ContourOptions, Seed, projection_contours, seeds_near, trace_slice};
+use crate::model::{Layer, LayerFrame, SliceResult, SliceStats};
+use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers};
+
+/// How contours are made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Intersect the plane with the MLS surface (the seed's method).
+    Mls,
+    /// The projection baseline: points within `band` of the plane, projected and chained.
+    Projection {
+        /// Half-width Δd of the band.
+        band: Real,
+    },
+}
+
+/// Everything the pipeline needs besides the surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct SliceOptions {
+    /// Unit build axis.
+    pub axis: Vec3,
+    /// Layer planning (cusp, containment, limits, uniform).
+    pub plan: PlanOptions,
+    /// Chord error bound δs.
+    pub chord: Real,
+    /// Largest osculating radius for eq. 10 (`None`: the model's diagonal).
+    pub r_max: Option<Real>,
+    /// Bridge gaps in open contours up to this length (0: never).
+    pub close_gaps: Real,
+    /// Contour method.
+    pub method: Method,
+    /// Planning samples are the input points thinned to one per cube of this edge (in units
+    /// of h). Default: 0.5.
+    pub sample_cell: Real,
+}
+
+impl SliceOptions {
+    /// Options with the given axis, plan and chord; no gap bridging, MLS method.
+    #[must_use]
+    pub fn new(axis: Vec3, plan: PlanOptions, chord: Real) -> Self {
+        Self {
+            axis,
+            plan,
+            chord,
+            r_max: None,
+            close_gaps: 0.0,
+            method: Method::Mls,
+            sample_cell: 0.5,
+        }
+    }
+}
+
+/// A pipeline stage, for progress reporting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Evaluating the surface at the planning samples.
+    Samples,
+    /// Planning layers.
+    Plan,
+    /// Tracing contours; `total` layers.
+    Contours {
+        /// Number of layers.
+        total: usize,
+    },
+}
+
+/// Receives progress: a stage starting, and layers finished during [`Stage::Contours`].
+pub trait Progress: Sync {
+    /// A stage begins.
+    fn stage(&self, _stage: Stage) {}
+    /// One more layer's contours are done.
+    fn layer_done(&self) {}
+}
+
+/// No progress reporting.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Progress for Silent {}
+
+/// The planning samples: input points thinned on a grid of `cell`, moved onto the surface
+/// by two Newton steps along ∇g, with the exact normal and vertical curvature there.
+///
+/// The extreme points along the axis are always kept, so the plan covers the whole part.
+#[must_use]
+pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec3, SurfaceSample)> {
+    let positions = surface.positions();
+    let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
+    for (i, p) in positions.iter().enumerate() {
+        let key = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64);
+        chosen.entry(key).or_insert(i);
+    }
+    let mut indices: Vec<usize> = chosen.into_values().collect();
+    let by_height = |a: &usize, b: &usize| positions[*a].dot(axis).total_cmp(&positions[*b].dot(axis));
+    if let (Some(lo), Some(hi)) = (
+        (0..positions.len()).min_by(by_height),
+        (0..positions.len()).max_by(by_height),
+    ) {
+        indices.push(lo);
+        indices.push(hi);
+    }
+    indices.sort_unstable();
+    indices.dedup();
+    indices
+        .par_iter()
+        .filter_map(|&i| {
+            let mut x = positions[i];
+            for _ in 0..2 {
+                let (g, grad, _, _) = surface.gradient(x).ok()?;
+                let len2 = grad.length_squared();
+                if !(len2 > 0.0) {
+                    return None;
+                }
+                x -= grad * (g / len2);
+            }
+            let s = surface.sample(x).ok()?;
+            if !surface.is_valid_root(&s) {
+                return None;
+            }
+            let normal = s.surface_normal()?;
+            let kappa = s.vertical_curvature(axis)?;
+            kappa.is_finite().then_some((
+                x,
+                SurfaceSample {
+                    height: x.dot(axis),
+                    normal,
+                    vertical_curvature: kappa,
+                },
+            ))
+        })
+        .collect()
+}
+
+/// Slices the surface. `points_in` is reported in the stats.
+///
+/// # Errors
+/// Planning errors (invalid cusp or limits, too many layers), with their explanation.
+pub fn slice(surface: &MlsSurface, opts: &SliceOptions, progress: &dyn Progress) -> Result<(SliceResult, LayerPlan)> {
+    let mut seconds = BTreeMap::new();
+    let frame = LayerFrame::from_axis(opts.axis);
+    let axis = frame.axis;
+
+    progress.stage(Stage::Samples);
+    let t = Instant::now();
+    let samples = surface_samples(surface, axis, opts.sample_cell * surface.h());
+    if samples.is_empty() {
+        anyhow::bail!("no input point could be moved onto the MLS surface; check h (--h) and the normals");
+    }
+    seconds.insert("samples".to_string(), t.elapsed().as_secs_f64());
+
+    progress.stage(Stage::Plan);
+    let t = Instant::now();
+    let heights = samples.iter().map(|(_, s)| s.height);
+    let range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| (lo.min(h), hi.max(h)));
+    let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
+    let plan = plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
+    seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
+
+    progress.stage(Stage::Contours { total: plan.layers.len() });
+    let t = Instant::now();
+    let mut copts = ContourOptions::new(opts.chord, surface).with_close_gaps(opts.close_gaps);
+    if let Some(r_max) = opts.r_max {
+        copts = copts.with_r_max(r_max);
+    }
+    let mut seeds: Vec<Seed> = surface
+        .positions()
+        .iter()
+        .zip(surface.point_normals())
+        .map(|(p, n)| Seed {
+            point: *p,
+            normal: *n,
+            height: p.dot(axis),
+        })
+        .collect();
+    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
+    let sorted_points: Vec<Vec3> = seeds.iter().map(|s| s.point).collect();
+    let done = AtomicUsize::new(0);
+    let traced: Vec<(Layer, Real)> = plan
+        .layers
+        .par_iter()
+        .enumerate()
+        .map(|(index, planned)| {
+            let height = planned.slice_height;
+            let (contours, chord_error) = match opts.method {
+                Method::Mls => {
+                    let near = seeds_near(&seeds, height, copts.seed_band);
+                    let out = trace_slice(surface, frame, height, &near, &copts);
+                    (out.contours, out.max_chord_error)
+                }
+                Method::Projection { band } => {
+                    let link = 3.0 * surface.spacing().max(band);
+                    (projection_contours(&sorted_points, frame, height, band, link), 0.0)
+                }
+            };
+            done.fetch_add(1, Ordering::Relaxed);
+            progress.layer_done();
+            (
+                Layer {
+                    index,
+                    bottom: planned.bottom,
+                    top: planned.top,
+                    thickness: planned.top - planned.bottom,
+                    slice_height: height,
+                    contours,
+                },
+                chord_error,
+            )
+        })
+        .collect();
+    seconds.insert("contours".to_string(), t.elapsed().as_secs_f64());
+
+    let max_chord_error = traced.iter().map(|(_, e)| *e).fold(0.0, Real::max);
+    let layers: Vec<Layer> = traced.into_iter().map(|(l, _)| l).collect();
+    let contours = layers.iter().map(|l| l.contours.len()).sum();
+    let open_contours = layers.iter().flat_map(|l| &l.contours).filter(|c| !c.closed).count();
+    let contour_points = layers.iter().flat_map(|l| &l.contours).map(|c| c.points.len()).sum();
+    let mut params = BTreeMap::new();
+    params.insert("h".to_string(), json!(surface.h()));
+    params.insert("cusp".to_string(), json!(opts.plan.cusp));
+    params.insert("chord".to_string(), json!(opts.chord));
+    params.insert("containment".to_string(), json!(opts.plan.containment));
+    params.insert("layer_min".to_string(), json!(opts.plan.layer_min));
+    params.insert("layer_max".to_string(), json!(opts.plan.layer_max));
+    params.insert("uniform".to_string(), json!(opts.plan.uniform));
+    params.insert("close_gaps".to_string(), json!(opts.close_gaps));
+    params.insert("cutoff".to_string(), json!(surface.options().cutoff));
+    params.insert(
+        "method".to_string(),
+        match opts.method {
+            Method::Mls => json!("mls"),
+            Method::Projection { band } => json!({"projection": {"band": band}}),
+        },
+    );
+    let result = SliceResult {
+        version: 1,
+        axis,
+        params,
+        stats: SliceStats {
+            points_in: surface.positions().len(),
+            layers: layers.len(),
+            contours,
+            open_contours,
+            contour_points,
+            max_chord_error,
+            max_cusp: plan.max_cusp,
+            seconds,
+        },
+        layers,
+    };
+    Ok((result, plan))
+}
