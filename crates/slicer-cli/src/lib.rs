@@ -6,3 +6,11 @@
 mod model;
 
 pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};
+
+mod plan;
+
+pub use plan::{
+    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
+    WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
+    wall_deviation,
+};

@@ -1,0 +1,226 @@
+//! Adaptive layers: a greedy bottom-up stack, then an exact check that splits violators.
+//!
+//! # The greedy stack, and why it is optimal
+//!
+//! A layer `[b, t)` is *admissible* when `t − b ≤ d_s` for every sample `s` with height in
+//! `[b, t)` (and `t − b ≤ layer_max`). Admissibility is monotone: every sub-interval of an
+//! admissible interval is admissible (fewer samples, thinner). The greedy stack takes, from
+//! each bottom `b`, the largest admissible `t`. By induction its k-th boundary is at least
+//! the k-th boundary of any admissible stack (if the other stack's k-th layer is
+//! `[b', t']` with `b' ≤ b`, then `[b, t']` is a sub-interval, so admissible, so greedy's
+//! `t ≥ t'`), hence it reaches the top with the fewest layers. The sweep is one pass over
+//! the samples sorted by height, with a running minimum of `d_s`: O(n log n) for the sort,
+//! O(n + layers) for the stack.
+//!
+//! The top layer ends exactly at the range's top. A remainder thinner than `layer_min`
+//! is avoided: the last two layers become `[·, top − layer_min]` and
+//! `[top − layer_min, top]` (both still admissible), or merge into one when that is
+//! admissible.
+//!
+//! # The exact check
+//!
+//! The per-sample `d_s` assumes the sample sits at the cut. Each layer is then measured with
+//! [`super::layer_deviation`] of every sample inside it at its true position relative to the
+//! layer's slice height, and split in halves while the cusp exceeds the bound and the halves
+//! are at least `layer_min` thick. Splits add layers beyond the greedy optimum; the plan
+//! reports how many.
+
+use mls_core::Real;
+
+use super::{LayerDiagnostics, LayerPlan, PlanError, PlannedLayer, Problem};
+
+/// Stack layers bottom-up over `range` from samples sorted by `heights` with admissible
+/// thicknesses `limits` (already clamped to `[layer_min, layer_max]`).
+fn greedy_stack(
+    heights: &[Real],
+    limits: &[Real],
+    range: (Real, Real),
+    layer_min: Real,
+    layer_max: Real,
+    max_layers: usize,
+) -> Result<Vec<(Real, Real)>, PlanError> {
+    let (lo, hi) = range;
+    let n = heights.len().min(limits.len());
+    let height_at = |i: usize| heights.get(i).copied().unwrap_or(Real::INFINITY);
+    let limit_at = |i: usize| limits.get(i).copied().unwrap_or(layer_max);
+    let mut out = Vec::new();
+    let mut bottom = lo;
+    let mut first = 0; // first sample with height ≥ bottom
+    while bottom < hi {
+        while first < n && height_at(first) < bottom {
+            first += 1;
+        }
+        let mut limit = layer_max;
+        let mut j = first;
+        let mut top = loop {
+            if j >= n || height_at(j) >= bottom + limit {
+                break bottom + limit;
+            }
+            limit = limit.min(limit_at(j));
+            if height_at(j) >= bottom + limit {
+                // Sample j no longer fits: the layer ends just below it (half-open layers).
+                break height_at(j);
+            }
+            j += 1;
+        };
+        if top >= hi {
+            top = hi;
+        } else if hi - top < layer_min {
+            // Avoid a sliver: see the module docs.
+            let mut whole = limit;
+            let mut k = j;
+            while k < n && height_at(k) <= hi {
+                whole = whole.min(limit_at(k));
+                k += 1;
+            }
+            top = if hi - bottom <= whole || hi - bottom < 2.0 * layer_min {
+                hi
+            } else {
+                hi - layer_min
+            };
+        }
+        if !(top > bottom) {
+            return Err(PlanError::Precision {
+                height: bottom,
+                thickness: limit,
+            });
+        }
+        out.push((bottom, top));
+        if out.len() > max_layers {
+            return Err(PlanError::TooManyLayers {
+                limit: max_layers,
+                height: hi - lo,
+                reason: "cusp too small for this model height",
+            });
+        }
+        bottom = top;
+    }
+    Ok(out)
+}
+
+/// The fewest layers any stack over `range` can have when no layer may be thicker than
+/// `thickness(z)` at any height `z` inside it (`thickness` already clamped to the machine's
+/// limits, all values > 0), evaluated on `resolution + 1` evenly spaced heights.
+///
+/// This is the greedy stack of the module docs, which is optimal for such a bound; tests
+/// compare it with a dynamic programme. Use it to judge a plan's layer count.
+///
+/// # Errors
+/// [`PlanError::InvalidRange`] for a bad range, [`PlanError::InvalidLayerLimit`] when
+/// `thickness` is not positive and finite somewhere, [`PlanError::TooManyLayers`] beyond
+/// 10⁷ layers.
+pub fn fewest_layers(
+    thickness: impl Fn(Real) -> Real,
+    range: (Real, Real),
+    resolution: usize,
+) -> Result<usize, PlanError> {
+    let (lo, hi) = range;
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(PlanError::InvalidRange { min: lo, max: hi });
+    }
+    let steps = resolution.max(1);
+    #[allow(clippy::cast_precision_loss)] // grid indices are far below 2^52
+    let heights: Vec<Real> = (0..=steps)
+        .map(|i| lo + (hi - lo) * (i as Real) / (steps as Real))
+        .collect();
+    let mut limits = Vec::with_capacity(heights.len());
+    let mut largest: Real = 0.0;
+    for &z in &heights {
+        let d = thickness(z);
+        if !(d.is_finite() && d > 0.0) {
+            return Err(PlanError::InvalidLayerLimit {
+                name: "thickness(z)",
+                value: d,
+            });
+        }
+        largest = largest.max(d);
+        limits.push(d);
+    }
+    // No layer_min here: the bound alone (a tiny positive floor only for the sliver rule).
+    let stack = greedy_stack(&heights, &limits, range, Real::MIN_POSITIVE, largest, 10_000_000)?;
+    Ok(stack.len())
+}
+
+/// Plan adaptive layers for a validated problem.
+pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
+    let opts = &problem.opts;
+    let heights: Vec<Real> = problem.samples.iter().map(|s| s.height).collect();
+    let limits: Vec<Real> = problem.samples.iter().map(|s| s.admissible).collect();
+    let stack = greedy_stack(
+        &heights,
+        &limits,
+        problem.range,
+        opts.layer_min,
+        opts.layer_max,
+        opts.max_layers,
+    )?;
+    let greedy_layers = stack.len();
+
+    // Exact check, splitting in halves; a stack (top of the Vec = lowest pending layer)
+    // keeps the output bottom-up.
+    let mut pending: Vec<(Real, Real)> = stack.into_iter().rev().collect();
+    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(pending.len());
+    let mut splits = 0;
+    while let Some((bottom, top)) = pending.pop() {
+        let diag = problem.measure_best(bottom, top);
+        let thickness = top - bottom;
+        if !problem.within_cusp(diag.cusp()) && thickness >= 2.0 * opts.layer_min {
+            let middle = 0.5 * (bottom + top);
+            pending.push((middle, top));
+            pending.push((bottom, middle));
+            splits += 1;
+            if measured.len() + pending.len() > opts.max_layers {
+                return Err(PlanError::TooManyLayers {
+                    limit: opts.max_layers,
+                    height: problem.range.1 - problem.range.0,
+                    reason: "cusp too small for this model height",
+                });
+            }
+            continue;
+        }
+        let layer = PlannedLayer {
+            bottom,
+            top,
+            slice_height: diag.cut.height(bottom, top),
+        };
+        measured.push((layer, diag));
+    }
+    Ok(problem.finish(measured, greedy_layers, splits))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn greedy_respects_limits_and_ends_at_top() {
+        let heights = [0.1, 0.5, 0.55, 0.9];
+        let limits = [1.0, 1.0, 0.05, 1.0];
+        let stack = greedy_stack(&heights, &limits, (0.0, 1.0), 0.01, 0.3, 100).unwrap();
+        assert_eq!(stack.first().unwrap().0, 0.0);
+        assert_eq!(stack.last().unwrap().1, 1.0);
+        for w in stack.windows(2) {
+            assert_eq!(w[0].1, w[1].0);
+        }
+        for &(b, t) in &stack {
+            assert!(t - b <= 0.3 + 1e-12);
+            if (b..t).contains(&0.55) {
+                assert!(t - b <= 0.05 + 1e-12, "{b}..{t}");
+            }
+        }
+    }
+
+    #[test]
+    fn no_sliver_at_the_top() {
+        let stack = greedy_stack(&[], &[], (0.0, 1.01), 0.05, 0.25, 100).unwrap();
+        let last = stack.last().unwrap();
+        assert!(last.1 - last.0 >= 0.05 - 1e-12, "{stack:?}");
+        assert_eq!(stack.len(), 5);
+    }
+
+    #[test]
+    fn fewest_layers_of_constant_thickness() {
+        assert_eq!(fewest_layers(|_| 0.1, (0.0, 1.0), 1000).unwrap(), 10);
+        assert_eq!(fewest_layers(|_| 0.3, (0.0, 1.0), 1000).unwrap(), 4);
+    }
+}

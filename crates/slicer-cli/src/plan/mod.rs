@@ -1,0 +1,621 @@
+//! Layer planning: where to put the slices, from surface samples and a cusp bound.
+//!
+//! Entry point: [`plan_layers`] (samples, build axis, height range, [`PlanOptions`]) →
+//! [`LayerPlan`]. The pieces:
+//! - [`cusp`]: the exact cusp of one layer wall against the osculating circle
+//!   ([`cusp_height`], [`wall_deviation`], [`layer_deviation`]) and its inverse
+//!   ([`max_thickness`]); every case is derived in the module docs and `docs/cusp.md`.
+//! - `adaptive`: the greedy bottom-up stack and the exact post-check that splits a violating
+//!   layer; [`fewest_layers`] for the optimum of a thickness function.
+//! - `uniform`: a fixed thickness.
+//!
+//! # What the planner guarantees, and what it cannot
+//!
+//! *Cusp.* Every sample is first given an admissible thickness `d_s`: the exact bound of
+//! [`max_thickness`] as if the contour were cut at the sample (the worst case for a sample at
+//! the cut, which is where the real contour points are), clamped to
+//! `[layer_min, layer_max]`. Layers are stacked greedily so that no layer is thicker than any
+//! sample inside it allows: a bump between two slices still limits its layer. Then every
+//! layer is checked with the position-aware [`layer_deviation`] of every sample inside it
+//! (the sample's circle, cut at the layer's real slice height) and split while it exceeds the
+//! cusp. Only `layer_min` can stop a split; such layers are counted in
+//! [`LayerPlan::cusp_violations`].
+//!
+//! *Containment.* One slice per layer extruded over the layer gives excess on up-facing and
+//! deficit on down-facing surfaces when cut at the bottom, and the reverse when cut at the
+//! top. Where a layer holds both (a sphere's equator, two bodies, an overhang beside a
+//! dome) no single cut contains the nominal part: true containment needs the union
+//! (excess) or intersection (deficient) of the top and bottom sections, which this planner
+//! does not build. For [`Containment::Excess`] / [`Containment::Deficient`] it picks, per
+//! layer, the end (bottom or top) whose wall deviates least on the forbidden side, and
+//! reports that deviation ([`LayerDiagnostics::wrong_side`], never above the cusp) and
+//! [`LayerPlan::containment_violations`]. [`Containment::Mid`] cuts at mid-height.
+
+pub mod cusp;
+
+mod adaptive;
+mod uniform;
+
+use mls_core::{Real, Vec3};
+
+use crate::model::Containment;
+
+pub use adaptive::fewest_layers;
+pub use cusp::{CutAt, WallDeviation, cusp_height, layer_deviation, max_thickness, wall_deviation};
+
+/// A point on the surface with what the planner needs; the pipeline makes these by
+/// projecting input points onto the MLS surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceSample {
+    /// Height along the build axis.
+    pub height: Real,
+    /// Unit outward surface normal.
+    pub normal: Vec3,
+    /// Normal curvature of the vertical section (the normal section through the normal and
+    /// the axis), negative where convex. Its inverse magnitude is the osculating radius ρ.
+    pub vertical_curvature: Real,
+}
+
+/// How to plan the layers. Plain data; [`plan_layers`] validates it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct PlanOptions {
+    /// Largest allowed cusp height δ, in model units. Default: [`PlanOptions::DEFAULT_CUSP`].
+    pub cusp: Real,
+    /// Which side of the nominal surface the layered part may lie on.
+    /// Default: [`Containment::Mid`].
+    pub containment: Containment,
+    /// Thinnest layer the machine can build. Wins over the cusp bound: a layer that would
+    /// need to be thinner is built at `layer_min` and reported. Default:
+    /// [`PlanOptions::DEFAULT_LAYER_MIN`].
+    pub layer_min: Real,
+    /// Thickest layer the machine can build. Default: [`PlanOptions::DEFAULT_LAYER_MAX`].
+    pub layer_max: Real,
+    /// A fixed layer thickness instead of adaptive layers. Default: `None`.
+    pub uniform: Option<Real>,
+    /// Smallest osculating radius believed; smaller radii (noise, sharp creases) are raised
+    /// to it. Default: 0 (no limit).
+    pub rho_min: Real,
+    /// Largest osculating radius believed for a curved sample; larger ones are lowered to it
+    /// (a sample with curvature exactly 0 stays flat). Default: ∞ (no limit).
+    pub rho_max: Real,
+    /// Most layers a plan may have before it is refused as a mistake.
+    /// Default: [`PlanOptions::DEFAULT_MAX_LAYERS`].
+    pub max_layers: usize,
+}
+
+impl PlanOptions {
+    /// Default cusp height.
+    pub const DEFAULT_CUSP: Real = 0.05;
+    /// Default thinnest layer.
+    pub const DEFAULT_LAYER_MIN: Real = 0.05;
+    /// Default thickest layer.
+    pub const DEFAULT_LAYER_MAX: Real = 0.3;
+    /// Default layer-count limit.
+    pub const DEFAULT_MAX_LAYERS: usize = 1_000_000;
+
+    /// Set the cusp height.
+    #[must_use]
+    pub const fn with_cusp(mut self, cusp: Real) -> Self {
+        self.cusp = cusp;
+        self
+    }
+
+    /// Set the containment.
+    #[must_use]
+    pub const fn with_containment(mut self, containment: Containment) -> Self {
+        self.containment = containment;
+        self
+    }
+
+    /// Set the layer limits.
+    #[must_use]
+    pub const fn with_layer_limits(mut self, layer_min: Real, layer_max: Real) -> Self {
+        self.layer_min = layer_min;
+        self.layer_max = layer_max;
+        self
+    }
+
+    /// Use a uniform thickness (or adaptive layers with `None`).
+    #[must_use]
+    pub const fn with_uniform(mut self, uniform: Option<Real>) -> Self {
+        self.uniform = uniform;
+        self
+    }
+
+    /// Set the limits of the osculating radius.
+    #[must_use]
+    pub const fn with_rho_limits(mut self, rho_min: Real, rho_max: Real) -> Self {
+        self.rho_min = rho_min;
+        self.rho_max = rho_max;
+        self
+    }
+
+    /// Set the layer-count limit.
+    #[must_use]
+    pub const fn with_max_layers(mut self, max_layers: usize) -> Self {
+        self.max_layers = max_layers;
+        self
+    }
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            cusp: Self::DEFAULT_CUSP,
+            containment: Containment::Mid,
+            layer_min: Self::DEFAULT_LAYER_MIN,
+            layer_max: Self::DEFAULT_LAYER_MAX,
+            uniform: None,
+            rho_min: 0.0,
+            rho_max: Real::INFINITY,
+            max_layers: Self::DEFAULT_MAX_LAYERS,
+        }
+    }
+}
+
+/// One planned layer: the slab `[bottom, top]` and the height to cut its contour at.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlannedLayer {
+    /// Lower bound of the slab along the axis.
+    pub bottom: Real,
+    /// Upper bound of the slab.
+    pub top: Real,
+    /// Where the contour should be cut (bottom, top or middle; see [`LayerDiagnostics::cut`]).
+    pub slice_height: Real,
+}
+
+impl PlannedLayer {
+    /// `top − bottom`.
+    #[must_use]
+    pub fn thickness(&self) -> Real {
+        self.top - self.bottom
+    }
+}
+
+/// What the planner measured for one layer, against the samples inside it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LayerDiagnostics {
+    /// Where the contour is cut.
+    pub cut: CutAt,
+    /// Input index of the sample with the smallest admissible thickness in the layer.
+    pub limiting_sample: Option<usize>,
+    /// That sample's admissible thickness (clamped to the layer limits); `layer_max` when
+    /// the layer holds no sample.
+    pub admissible_thickness: Real,
+    /// Measured wall deviation (largest over the samples, position-aware).
+    pub deviation: WallDeviation,
+    /// Input index of the sample with the largest measured cusp.
+    pub worst_sample: Option<usize>,
+    /// Deviation on the side the containment forbids (0 for mid, or when contained).
+    pub wrong_side: Real,
+    /// Whether the layer holds both up- and down-facing samples (a single cut cannot give
+    /// true containment for both).
+    pub mixed_facing: bool,
+}
+
+impl LayerDiagnostics {
+    /// The measured cusp height of the layer.
+    #[must_use]
+    pub fn cusp(&self) -> Real {
+        self.deviation.cusp()
+    }
+}
+
+/// The plan: layers bottom-up, covering the height range exactly, and what was measured.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LayerPlan {
+    /// The layers, bottom-up; the first starts at the range's minimum, the last ends at
+    /// its maximum, each starts where the previous ends.
+    pub layers: Vec<PlannedLayer>,
+    /// Per layer, what was measured.
+    pub diagnostics: Vec<LayerDiagnostics>,
+    /// The cusp bound planned for.
+    pub cusp: Real,
+    /// The containment asked for.
+    pub containment: Containment,
+    /// Largest measured cusp over all layers (the achieved cusp).
+    pub max_cusp: Real,
+    /// Largest deviation on the forbidden side over all layers.
+    pub max_wrong_side: Real,
+    /// Layers whose measured cusp exceeds the bound (only where `layer_min`, or a uniform
+    /// thickness, forces it).
+    pub cusp_violations: usize,
+    /// Layers on which the single slice cannot give the asked containment.
+    pub containment_violations: usize,
+    /// Layers of the greedy stack before the exact post-check.
+    pub greedy_layers: usize,
+    /// Layers split by the post-check.
+    pub splits: usize,
+    /// Samples used (inside the height range).
+    pub samples_used: usize,
+    /// Samples outside the height range, ignored.
+    pub samples_outside_range: usize,
+}
+
+/// Why a plan could not be made. Every variant is the caller's input, named, with a fix.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// The cusp height is not a positive finite number.
+    ///
+    /// How to fix: pass a positive cusp in model units (e.g. `--cusp 0.05`).
+    #[error("cusp height must be a positive finite number, got {value}; pass e.g. --cusp 0.05")]
+    InvalidCusp {
+        /// The value given.
+        value: Real,
+    },
+    /// A layer limit is not a positive finite number.
+    #[error("{name} must be a positive finite number, got {value}")]
+    InvalidLayerLimit {
+        /// `layer_min` or `layer_max`.
+        name: &'static str,
+        /// The value given.
+        value: Real,
+    },
+    /// `layer_min > layer_max`.
+    ///
+    /// How to fix: swap them, or lower `--layer-min` / raise `--layer-max`.
+    #[error(
+        "layer_min {layer_min} is greater than layer_max {layer_max}; lower --layer-min or raise --layer-max"
+    )]
+    ContradictoryLayerLimits {
+        /// The thinnest layer asked for.
+        layer_min: Real,
+        /// The thickest layer asked for.
+        layer_max: Real,
+    },
+    /// The uniform thickness is not a positive finite number.
+    #[error("uniform layer thickness must be a positive finite number, got {value}")]
+    InvalidUniform {
+        /// The value given.
+        value: Real,
+    },
+    /// The osculating-radius limits are negative, NaN, or `rho_min > rho_max`.
+    #[error(
+        "osculating radius limits must satisfy 0 <= rho_min <= rho_max, got rho_min {rho_min}, rho_max {rho_max}"
+    )]
+    InvalidRadiusLimits {
+        /// The smallest radius given.
+        rho_min: Real,
+        /// The largest radius given.
+        rho_max: Real,
+    },
+    /// The build axis is zero or not finite.
+    #[error("build axis must be a finite non-zero vector, got {axis}")]
+    InvalidAxis {
+        /// The axis given.
+        axis: Vec3,
+    },
+    /// The height range is not finite or empty.
+    ///
+    /// How to fix: the range is the model's (min, max) height along the axis; a flat model
+    /// has nothing to layer.
+    #[error("height range must be finite with min < max, got ({min}, {max})")]
+    InvalidRange {
+        /// Lower end given.
+        min: Real,
+        /// Upper end given.
+        max: Real,
+    },
+    /// No surface samples: adaptive planning needs them (and measuring any plan does).
+    #[error("no surface samples to plan layers from; is the point cloud empty?")]
+    NoSamples,
+    /// A sample has a NaN or infinite field, or a zero normal.
+    #[error("surface sample {index} has a non-finite or zero {field}")]
+    InvalidSample {
+        /// Index of the sample in the input.
+        index: usize,
+        /// `height`, `normal` or `vertical_curvature`.
+        field: &'static str,
+    },
+    /// The plan would have more layers than allowed.
+    ///
+    /// How to fix: raise the cusp height, `layer_min` or the uniform thickness; check the
+    /// model's units.
+    #[error(
+        "plan needs more than {limit} layers over a height of {height} ({reason}); \
+         raise the cusp height or the layer thickness, or check the model's units"
+    )]
+    TooManyLayers {
+        /// The limit.
+        limit: usize,
+        /// The model's height.
+        height: Real,
+        /// What makes the layers thin.
+        reason: &'static str,
+    },
+    /// Heights are so large relative to the layer thickness that layers cannot advance in
+    /// floating point.
+    #[error("layer at height {height} cannot advance by {thickness} in floating point")]
+    Precision {
+        /// Where it happened.
+        height: Real,
+        /// The thickness that did not advance.
+        thickness: Real,
+    },
+}
+
+/// A sample ready for planning: sorted by height, normal projected on the axis, curvature
+/// clamped, admissible thickness computed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Prepared {
+    pub height: Real,
+    pub normal_z: Real,
+    pub kappa: Real,
+    /// Admissible thickness (clamped to the layer limits).
+    pub admissible: Real,
+    /// Index in the caller's slice.
+    pub index: usize,
+}
+
+/// The validated inputs shared by the planners.
+#[derive(Debug)]
+pub(crate) struct Problem {
+    pub samples: Vec<Prepared>,
+    pub range: (Real, Real),
+    pub opts: PlanOptions,
+    pub outside: usize,
+}
+
+/// Plan layers over `range` (the model's min and max height along `axis`) so that the cusp
+/// measured against `samples` is at most `opts.cusp`.
+///
+/// Adaptive by default, uniform with `opts.uniform`. See the module docs for what is
+/// guaranteed.
+///
+/// # Errors
+/// [`PlanError`] for invalid options, samples, axis or range, or a plan with more than
+/// `opts.max_layers` layers.
+pub fn plan_layers(
+    samples: &[SurfaceSample],
+    axis: Vec3,
+    range: (Real, Real),
+    opts: &PlanOptions,
+) -> Result<LayerPlan, PlanError> {
+    let problem = Problem::new(samples, axis, range, opts)?;
+    match opts.uniform {
+        Some(thickness) => uniform::plan(&problem, thickness),
+        None => adaptive::plan(&problem),
+    }
+}
+
+fn validate(axis: Vec3, range: (Real, Real), opts: &PlanOptions) -> Result<(), PlanError> {
+    if !(opts.cusp.is_finite() && opts.cusp > 0.0) {
+        return Err(PlanError::InvalidCusp { value: opts.cusp });
+    }
+    for (name, value) in [("layer_min", opts.layer_min), ("layer_max", opts.layer_max)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(PlanError::InvalidLayerLimit { name, value });
+        }
+    }
+    if opts.layer_min > opts.layer_max {
+        return Err(PlanError::ContradictoryLayerLimits {
+            layer_min: opts.layer_min,
+            layer_max: opts.layer_max,
+        });
+    }
+    if let Some(value) = opts.uniform
+        && !(value.is_finite() && value > 0.0)
+    {
+        return Err(PlanError::InvalidUniform { value });
+    }
+    if !(opts.rho_min >= 0.0 && opts.rho_max > 0.0 && opts.rho_min <= opts.rho_max) {
+        return Err(PlanError::InvalidRadiusLimits {
+            rho_min: opts.rho_min,
+            rho_max: opts.rho_max,
+        });
+    }
+    if !(axis.is_finite() && axis.length() > 0.0) {
+        return Err(PlanError::InvalidAxis { axis });
+    }
+    let (min, max) = range;
+    if !(min.is_finite() && max.is_finite() && min < max) {
+        return Err(PlanError::InvalidRange { min, max });
+    }
+    let height = max - min;
+    let thickest = opts.uniform.unwrap_or(opts.layer_max);
+    #[allow(clippy::cast_precision_loss)] // a layer count; exact far beyond the limit
+    if height / thickest > opts.max_layers as Real {
+        return Err(PlanError::TooManyLayers {
+            limit: opts.max_layers,
+            height,
+            reason: if opts.uniform.is_some() {
+                "uniform thickness too small for this model height"
+            } else {
+                "layer_max too small for this model height"
+            },
+        });
+    }
+    Ok(())
+}
+
+/// `kappa` with its radius clamped to `[rho_min, rho_max]`; 0 stays 0.
+fn clamp_curvature(kappa: Real, rho_min: Real, rho_max: Real) -> Real {
+    if kappa == 0.0 {
+        return 0.0;
+    }
+    let k_max = if rho_min > 0.0 { 1.0 / rho_min } else { Real::INFINITY };
+    let k_min = 1.0 / rho_max; // 0 for an infinite rho_max
+    kappa.signum() * kappa.abs().clamp(k_min, k_max)
+}
+
+impl Problem {
+    fn new(
+        samples: &[SurfaceSample],
+        axis: Vec3,
+        range: (Real, Real),
+        opts: &PlanOptions,
+    ) -> Result<Self, PlanError> {
+        validate(axis, range, opts)?;
+        if samples.is_empty() {
+            return Err(PlanError::NoSamples);
+        }
+        let axis = axis.normalize();
+        let mut prepared = Vec::with_capacity(samples.len());
+        let mut outside = 0;
+        for (index, s) in samples.iter().enumerate() {
+            if !s.height.is_finite() {
+                return Err(PlanError::InvalidSample { index, field: "height" });
+            }
+            let len = s.normal.length();
+            if !(len.is_finite() && len > 0.0) {
+                return Err(PlanError::InvalidSample { index, field: "normal" });
+            }
+            if !s.vertical_curvature.is_finite() {
+                return Err(PlanError::InvalidSample {
+                    index,
+                    field: "vertical_curvature",
+                });
+            }
+            if s.height < range.0 || s.height > range.1 {
+                outside += 1;
+                continue;
+            }
+            let normal_z = (s.normal.dot(axis) / len).clamp(-1.0, 1.0);
+            let kappa = clamp_curvature(s.vertical_curvature, opts.rho_min, opts.rho_max);
+            let cut = CutAt::for_containment(opts.containment, normal_z);
+            // Either side within the cusp: one cut per layer cannot promise containment for
+            // every sample (module docs), so the plan bounds the cusp and measures the side.
+            let d = max_thickness(normal_z, kappa, opts.cusp, Containment::Mid, cut);
+            prepared.push(Prepared {
+                height: s.height,
+                normal_z,
+                kappa,
+                admissible: d.clamp(opts.layer_min, opts.layer_max),
+                index,
+            });
+        }
+        prepared.sort_by(|a, b| a.height.total_cmp(&b.height));
+        Ok(Self {
+            samples: prepared,
+            range,
+            opts: *opts,
+            outside,
+        })
+    }
+
+    /// The samples with height in `[bottom, top]`.
+    fn samples_in(&self, bottom: Real, top: Real) -> &[Prepared] {
+        let lo = self.samples.partition_point(|s| s.height < bottom);
+        let hi = self.samples.partition_point(|s| s.height <= top);
+        self.samples.get(lo..hi.max(lo)).unwrap_or(&[])
+    }
+
+    /// Measure the layer `[bottom, top]` cut `cut` against its samples.
+    fn measure(&self, bottom: Real, top: Real, cut: CutAt) -> LayerDiagnostics {
+        let h = cut.height(bottom, top);
+        let mut diag = LayerDiagnostics {
+            cut,
+            limiting_sample: None,
+            admissible_thickness: self.opts.layer_max,
+            deviation: WallDeviation::default(),
+            worst_sample: None,
+            wrong_side: 0.0,
+            mixed_facing: false,
+        };
+        let (mut up, mut down) = (false, false);
+        let mut worst = -1.0;
+        for s in self.samples_in(bottom, top) {
+            if diag.limiting_sample.is_none() || s.admissible < diag.admissible_thickness {
+                diag.admissible_thickness = s.admissible;
+                diag.limiting_sample = Some(s.index);
+            }
+            up |= s.normal_z > 0.0;
+            down |= s.normal_z < 0.0;
+            let dev = layer_deviation(
+                s.normal_z,
+                s.kappa,
+                bottom - s.height,
+                top - s.height,
+                h - s.height,
+            );
+            if dev.cusp() > worst {
+                worst = dev.cusp();
+                diag.worst_sample = Some(s.index);
+            }
+            diag.deviation = diag.deviation.max(dev);
+        }
+        diag.mixed_facing = up && down;
+        diag.wrong_side = diag.deviation.wrong_side(self.opts.containment);
+        diag
+    }
+
+    /// Choose the cut of the layer `[bottom, top]` for the asked containment and measure it.
+    ///
+    /// Mid: the middle. Excess / deficient: the bottom or the top, whichever keeps the cusp
+    /// within the bound (if either does) and then deviates least on the forbidden side.
+    fn measure_best(&self, bottom: Real, top: Real) -> LayerDiagnostics {
+        match self.opts.containment {
+            Containment::Mid => self.measure(bottom, top, CutAt::Middle),
+            Containment::Excess | Containment::Deficient => {
+                let a = self.measure(bottom, top, CutAt::Bottom);
+                let b = self.measure(bottom, top, CutAt::Top);
+                let key = |d: &LayerDiagnostics| {
+                    (!self.within_cusp(d.cusp()), d.wrong_side, d.cusp())
+                };
+                let (ka, kb) = (key(&a), key(&b));
+                let a_better = match ka.0.cmp(&kb.0) {
+                    std::cmp::Ordering::Less => true,
+                    std::cmp::Ordering::Greater => false,
+                    std::cmp::Ordering::Equal => {
+                        (ka.1, ka.2)
+                            .partial_cmp(&(kb.1, kb.2))
+                            .is_none_or(|o| o != std::cmp::Ordering::Greater)
+                    }
+                };
+                if a_better { a } else { b }
+            }
+        }
+    }
+
+    /// Whether a measured cusp meets the bound (with a relative rounding allowance).
+    fn within_cusp(&self, cusp: Real) -> bool {
+        cusp <= self.opts.cusp * (1.0 + 1e-9)
+    }
+
+    /// Whether a wrong-side deviation counts as a containment violation.
+    fn violates_containment(&self, wrong_side: Real) -> bool {
+        wrong_side > self.opts.cusp * 1e-9
+    }
+
+    /// Assemble the plan from measured layers.
+    fn finish(
+        &self,
+        measured: Vec<(PlannedLayer, LayerDiagnostics)>,
+        greedy_layers: usize,
+        splits: usize,
+    ) -> LayerPlan {
+        let mut plan = LayerPlan {
+            layers: Vec::with_capacity(measured.len()),
+            diagnostics: Vec::with_capacity(measured.len()),
+            cusp: self.opts.cusp,
+            containment: self.opts.containment,
+            max_cusp: 0.0,
+            max_wrong_side: 0.0,
+            cusp_violations: 0,
+            containment_violations: 0,
+            greedy_layers,
+            splits,
+            samples_used: self.samples.len(),
+            samples_outside_range: self.outside,
+        };
+        for (layer, diag) in measured {
+            plan.max_cusp = plan.max_cusp.max(diag.cusp());
+            plan.max_wrong_side = plan.max_wrong_side.max(diag.wrong_side);
+            if !self.within_cusp(diag.cusp()) {
+                plan.cusp_violations += 1;
+            }
+            if self.violates_containment(diag.wrong_side) {
+                plan.containment_violations += 1;
+            }
+            plan.layers.push(layer);
+            plan.diagnostics.push(diag);
+        }
+        plan
+    }
+}
+
+#[cfg(test)]
+#[path = "plan_tests.rs"]
+mod plan_tests;
