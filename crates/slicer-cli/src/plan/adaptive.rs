@@ -63,8 +63,8 @@ fn greedy_stack(
             }
             j += 1;
         };
-        if top >= hi {
-            top = hi;
+        if top >= hi - 1e-12 * (hi - lo) {
+            top = hi; // (a rounding allowance keeps float dust from making a sliver)
         } else if hi - top < layer_min {
             // Avoid a sliver: see the module docs.
             let mut whole = limit;
@@ -79,7 +79,7 @@ fn greedy_stack(
                 hi - layer_min
             };
         }
-        if !(top > bottom) {
+        if top.is_nan() || top <= bottom {
             return Err(PlanError::Precision {
                 height: bottom,
                 thickness: limit,
@@ -137,7 +137,14 @@ pub fn fewest_layers(
         limits.push(d);
     }
     // No layer_min here: the bound alone (a tiny positive floor only for the sliver rule).
-    let stack = greedy_stack(&heights, &limits, range, Real::MIN_POSITIVE, largest, 10_000_000)?;
+    let stack = greedy_stack(
+        &heights,
+        &limits,
+        range,
+        Real::MIN_POSITIVE,
+        largest,
+        10_000_000,
+    )?;
     Ok(stack.len())
 }
 

@@ -157,7 +157,7 @@ fn signed_offset(t: Real, s: Real, kappa: Real) -> Real {
 /// Deviation of a wall of length `len` running from `p` in a direction `e` with `n·e = s`.
 fn one_sided_deviation(len: Real, s: Real, kappa: Real) -> WallDeviation {
     let mut dev = WallDeviation::default();
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return dev;
     }
     let mut add = |f: Real| {
@@ -242,7 +242,8 @@ fn one_sided_bound(s: Real, kappa: Real, delta: Real, rule: SideRule) -> Real {
         if !rule.allows(excess_side) {
             return 0.0;
         }
-        (2.0 * delta + delta * delta * k) / (a + (a * a + 2.0 * delta * k + delta * delta * k * k).sqrt())
+        (2.0 * delta + delta * delta * k)
+            / (a + (a * a + 2.0 * delta * k + delta * delta * k * k).sqrt())
     }
 }
 
@@ -267,8 +268,11 @@ pub fn wall_deviation(thickness: Real, normal_z: Real, kappa: Real, cut: CutAt) 
     match cut {
         CutAt::Bottom => one_sided_deviation(thickness, nz, kappa),
         CutAt::Top => one_sided_deviation(thickness, -nz, kappa),
-        CutAt::Middle => one_sided_deviation(0.5 * thickness, nz, kappa)
-            .max(one_sided_deviation(0.5 * thickness, -nz, kappa)),
+        CutAt::Middle => one_sided_deviation(0.5 * thickness, nz, kappa).max(one_sided_deviation(
+            0.5 * thickness,
+            -nz,
+            kappa,
+        )),
     }
 }
 
@@ -315,7 +319,8 @@ pub fn max_thickness(
         CutAt::Bottom => one_sided_bound(nz, kappa, cusp, rule),
         CutAt::Top => one_sided_bound(-nz, kappa, cusp, rule),
         CutAt::Middle => {
-            2.0 * one_sided_bound(nz, kappa, cusp, rule).min(one_sided_bound(-nz, kappa, cusp, rule))
+            2.0 * one_sided_bound(nz, kappa, cusp, rule)
+                .min(one_sided_bound(-nz, kappa, cusp, rule))
         }
     }
 }
@@ -354,8 +359,11 @@ pub fn layer_deviation(
     let nz_cut = nz - kappa * cut_height;
     let flat_face = kappa == 0.0 && nz.abs() >= 1.0 && cut_height != 0.0;
     if nz_cut.abs() <= 1.0 && !flat_face {
-        return one_sided_deviation(top - cut_height, nz_cut, kappa)
-            .max(one_sided_deviation(cut_height - bottom, -nz_cut, kappa));
+        return one_sided_deviation(top - cut_height, nz_cut, kappa).max(one_sided_deviation(
+            cut_height - bottom,
+            -nz_cut,
+            kappa,
+        ));
     }
     // The cut plane misses the local surface.
     let (centre, radius) = if kappa == 0.0 {

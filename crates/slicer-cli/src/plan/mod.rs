@@ -435,7 +435,11 @@ fn clamp_curvature(kappa: Real, rho_min: Real, rho_max: Real) -> Real {
     if kappa == 0.0 {
         return 0.0;
     }
-    let k_max = if rho_min > 0.0 { 1.0 / rho_min } else { Real::INFINITY };
+    let k_max = if rho_min > 0.0 {
+        1.0 / rho_min
+    } else {
+        Real::INFINITY
+    };
     let k_min = 1.0 / rho_max; // 0 for an infinite rho_max
     kappa.signum() * kappa.abs().clamp(k_min, k_max)
 }
@@ -456,11 +460,17 @@ impl Problem {
         let mut outside = 0;
         for (index, s) in samples.iter().enumerate() {
             if !s.height.is_finite() {
-                return Err(PlanError::InvalidSample { index, field: "height" });
+                return Err(PlanError::InvalidSample {
+                    index,
+                    field: "height",
+                });
             }
             let len = s.normal.length();
             if !(len.is_finite() && len > 0.0) {
-                return Err(PlanError::InvalidSample { index, field: "normal" });
+                return Err(PlanError::InvalidSample {
+                    index,
+                    field: "normal",
+                });
             }
             if !s.vertical_curvature.is_finite() {
                 return Err(PlanError::InvalidSample {
@@ -551,18 +561,15 @@ impl Problem {
             Containment::Excess | Containment::Deficient => {
                 let a = self.measure(bottom, top, CutAt::Bottom);
                 let b = self.measure(bottom, top, CutAt::Top);
-                let key = |d: &LayerDiagnostics| {
-                    (!self.within_cusp(d.cusp()), d.wrong_side, d.cusp())
-                };
+                let key =
+                    |d: &LayerDiagnostics| (!self.within_cusp(d.cusp()), d.wrong_side, d.cusp());
                 let (ka, kb) = (key(&a), key(&b));
                 let a_better = match ka.0.cmp(&kb.0) {
                     std::cmp::Ordering::Less => true,
                     std::cmp::Ordering::Greater => false,
-                    std::cmp::Ordering::Equal => {
-                        (ka.1, ka.2)
-                            .partial_cmp(&(kb.1, kb.2))
-                            .is_none_or(|o| o != std::cmp::Ordering::Greater)
-                    }
+                    std::cmp::Ordering::Equal => (ka.1, ka.2)
+                        .partial_cmp(&(kb.1, kb.2))
+                        .is_none_or(|o| o != std::cmp::Ordering::Greater),
                 };
                 if a_better { a } else { b }
             }

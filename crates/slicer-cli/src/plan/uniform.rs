@@ -16,7 +16,11 @@ pub(super) fn plan(problem: &Problem, thickness: Real) -> Result<LayerPlan, Plan
     let (lo, hi) = problem.range;
     let height = hi - lo;
     let count = (height / thickness - 1e-9).ceil().max(1.0);
-    #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    #[allow(
+        clippy::cast_precision_loss,
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss
+    )]
     let count = {
         // validate() bounded height / thickness by max_layers, so this fits.
         if count > problem.opts.max_layers as Real {
