@@ -205,11 +205,7 @@ mod tests {
     fn noise_moves_along_normals() {
         let mut c = sphere(5000, 1.0, Sampling::QuasiUniform);
         add_normal_noise(&mut c, 0.01, 1);
-        let rms = (c
-            .positions
-            .iter()
-            .map(|p| (p.length() - 1.0).powi(2))
-            .sum::<Real>()
+        let rms = (c.positions.iter().map(|p| (p.length() - 1.0).powi(2)).sum::<Real>()
             / 5000.0)
             .sqrt();
         assert!((rms - 0.01).abs() < 0.001, "rms {rms}");
