@@ -58,7 +58,7 @@ impl Section {
     fn wall(&self, r0: f64, z0: f64, z1: f64, steps: usize) -> WallDeviation {
         let mut dev = WallDeviation::default();
         let (mut arg_excess, mut arg_deficit) = (z0, z0);
-        let mut scan =
+        let scan =
             |za: f64, zb: f64, n: usize, dev: &mut WallDeviation, ae: &mut f64, ad: &mut f64| {
                 for i in 0..=n {
                     let z = za + (zb - za) * i as f64 / n as f64;

@@ -336,6 +336,10 @@ pub enum PlanError {
     },
 }
 
+/// Relative allowance on the cusp bound for rounding: a layer whose measured cusp is within
+/// `δ (1 + CUSP_TOLERANCE)` meets the bound.
+pub const CUSP_TOLERANCE: Real = 1e-6;
+
 /// A sample ready for planning: sorted by height, normal projected on the axis, curvature
 /// clamped, admissible thickness computed.
 #[derive(Debug, Clone, Copy)]
@@ -444,6 +448,49 @@ fn clamp_curvature(kappa: Real, rho_min: Real, rho_max: Real) -> Real {
     kappa.signum() * kappa.abs().clamp(k_min, k_max)
 }
 
+/// A sample's admissible thickness, clamped to the layer limits: the largest thickness whose
+/// cusp, against the sample's osculating circle, is within the bound wherever the sample sits
+/// in the layer (at the bottom, the middle or the top; the cut is the one its facing asks
+/// for).
+///
+/// The sample at the cut is [`max_thickness`] in closed form, the exact bound there and the
+/// worst position on convex surfaces. On concave surfaces the contour point below (or above)
+/// the sample is flatter and the cusp there is larger, so the other positions are checked
+/// with [`layer_deviation`] and the thickness is bisected down when needed. Either side
+/// counts, each within the cusp: one cut per layer cannot promise containment for every
+/// sample (module docs); the layer's cut is chosen, and its side measured, afterwards.
+fn admissible_thickness(normal_z: Real, kappa: Real, opts: &PlanOptions) -> Real {
+    let cut = CutAt::for_containment(opts.containment, normal_z);
+    let at_cut = max_thickness(normal_z, kappa, opts.cusp, Containment::Mid, cut);
+    let worst = |d: Real| {
+        [0.0, 0.5 * d, d]
+            .into_iter()
+            .map(|above_bottom| {
+                let (bottom, top) = (-above_bottom, d - above_bottom);
+                layer_deviation(normal_z, kappa, bottom, top, cut.height(bottom, top)).cusp()
+            })
+            .fold(0.0, Real::max)
+    };
+    let limit = opts.cusp * (1.0 + 1e-9);
+    let hi = at_cut.clamp(opts.layer_min, opts.layer_max);
+    if hi <= opts.layer_min || worst(hi) <= limit {
+        return hi;
+    }
+    if worst(opts.layer_min) > limit {
+        return opts.layer_min;
+    }
+    let (mut lo, mut hi) = (opts.layer_min, hi);
+    for _ in 0..32 {
+        let mid = 0.5 * (lo + hi);
+        if worst(mid) <= limit {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
 impl Problem {
     fn new(
         samples: &[SurfaceSample],
@@ -484,15 +531,11 @@ impl Problem {
             }
             let normal_z = (s.normal.dot(axis) / len).clamp(-1.0, 1.0);
             let kappa = clamp_curvature(s.vertical_curvature, opts.rho_min, opts.rho_max);
-            let cut = CutAt::for_containment(opts.containment, normal_z);
-            // Either side within the cusp: one cut per layer cannot promise containment for
-            // every sample (module docs), so the plan bounds the cusp and measures the side.
-            let d = max_thickness(normal_z, kappa, opts.cusp, Containment::Mid, cut);
             prepared.push(Prepared {
                 height: s.height,
                 normal_z,
                 kappa,
-                admissible: d.clamp(opts.layer_min, opts.layer_max),
+                admissible: admissible_thickness(normal_z, kappa, opts),
                 index,
             });
         }
@@ -561,15 +604,23 @@ impl Problem {
             Containment::Excess | Containment::Deficient => {
                 let a = self.measure(bottom, top, CutAt::Bottom);
                 let b = self.measure(bottom, top, CutAt::Top);
-                let key =
-                    |d: &LayerDiagnostics| (!self.within_cusp(d.cusp()), d.wrong_side, d.cusp());
+                // Containment first: a cut that keeps it but exceeds the cusp is split by
+                // the caller rather than traded for the other cut.
+                let key = |d: &LayerDiagnostics| {
+                    (
+                        self.violates_containment(d.wrong_side),
+                        !self.within_cusp(d.cusp()),
+                        (d.wrong_side, d.cusp()),
+                    )
+                };
                 let (ka, kb) = (key(&a), key(&b));
-                let a_better = match ka.0.cmp(&kb.0) {
+                let a_better = match (ka.0, ka.1).cmp(&(kb.0, kb.1)) {
                     std::cmp::Ordering::Less => true,
                     std::cmp::Ordering::Greater => false,
-                    std::cmp::Ordering::Equal => (ka.1, ka.2)
-                        .partial_cmp(&(kb.1, kb.2))
-                        .is_none_or(|o| o != std::cmp::Ordering::Greater),
+                    std::cmp::Ordering::Equal => {
+                        ka.2.partial_cmp(&kb.2)
+                            .is_none_or(|o| o != std::cmp::Ordering::Greater)
+                    }
                 };
                 if a_better { a } else { b }
             }
@@ -578,7 +629,7 @@ impl Problem {
 
     /// Whether a measured cusp meets the bound (with a relative rounding allowance).
     fn within_cusp(&self, cusp: Real) -> bool {
-        cusp <= self.opts.cusp * (1.0 + 1e-9)
+        cusp <= self.opts.cusp * (1.0 + CUSP_TOLERANCE)
     }
 
     /// Whether a wrong-side deviation counts as a containment violation.
