@@ -19,7 +19,8 @@
 //!
 //! # The exact check
 //!
-//! The per-sample `d_s` assumes the sample sits at the cut. Each layer is then measured with
+//! The per-sample `d_s` covers the sample at the bottom, middle and top of a layer of that
+//! thickness, but against its own circle only. Each layer is then measured with
 //! [`super::layer_deviation`] of every sample inside it at its true position relative to the
 //! layer's slice height, and split in halves while the cusp exceeds the bound and the halves
 //! are at least `layer_min` thick. Splits add layers beyond the greedy optimum; the plan

@@ -11,15 +11,17 @@
 //!
 //! # What the planner guarantees, and what it cannot
 //!
-//! *Cusp.* Every sample is first given an admissible thickness `d_s`: the exact bound of
-//! [`max_thickness`] as if the contour were cut at the sample (the worst case for a sample at
-//! the cut, which is where the real contour points are), clamped to
-//! `[layer_min, layer_max]`. Layers are stacked greedily so that no layer is thicker than any
-//! sample inside it allows: a bump between two slices still limits its layer. Then every
-//! layer is checked with the position-aware [`layer_deviation`] of every sample inside it
-//! (the sample's circle, cut at the layer's real slice height) and split while it exceeds the
-//! cusp. Only `layer_min` can stop a split; such layers are counted in
-//! [`LayerPlan::cusp_violations`].
+//! *Cusp.* Every sample is first given an admissible thickness `d_s`: the largest thickness
+//! whose cusp against the sample's osculating circle is within the bound wherever the sample
+//! sits in the layer (bottom, middle or top, relative to the cut its facing asks for; the
+//! closed form [`max_thickness`] at the cut, bisected down where another position is worse),
+//! clamped to `[layer_min, layer_max]`. Layers are stacked greedily so that no layer is
+//! thicker than any sample inside it allows: a bump between two slices still limits its
+//! layer. Then every layer is checked with the position-aware [`layer_deviation`] of every
+//! sample inside it (the sample's circle, cut at the layer's real slice height) and split
+//! while it exceeds the cusp. Only `layer_min` can stop a split; such layers are counted in
+//! [`LayerPlan::cusp_violations`]. Layers are half-open `[bottom, top)` for the stack (a
+//! sample exactly on a boundary limits the layer above), closed for the check.
 //!
 //! *Containment.* One slice per layer extruded over the layer gives excess on up-facing and
 //! deficit on down-facing surfaces when cut at the bottom, and the reverse when cut at the
