@@ -136,6 +136,7 @@ pub fn synth_cmd(args: &crate::args::SynthArgs, out: &mut dyn std::io::Write) ->
     let sampling = args.random.map_or(synth::Sampling::QuasiUniform, synth::Sampling::Random);
     let mut cloud = synth_shape(&args.shape, args.n, sampling)?;
     synth::add_normal_noise(&mut cloud, args.noise, args.random.unwrap_or(0) ^ 0x5eed);
+    use std::io::Write as _;
     let ext = args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("xyz" | "txt") => mls_core::write_file_atomically(&args.output, |w| {

@@ -29,3 +29,11 @@ mod pipeline;
 pub use job::{SHAPES, synth_shape};
 pub use pipeline::{Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples};
 pub use run::summary;
+
+mod plan;
+
+pub use plan::{
+    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
+    WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
+    wall_deviation,
+};
