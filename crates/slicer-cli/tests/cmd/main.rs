@@ -1,0 +1,6 @@
+//! End-to-end tests of the `mlsslice` binary: real processes, real files.
+
+mod errors;
+mod inspect;
+mod slicing;
+mod util;
