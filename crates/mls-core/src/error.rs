@@ -68,7 +68,9 @@ pub enum MlsError {
     /// A coordinate or normal is NaN or infinite.
     ///
     /// How to fix: remove or repair the point; scanners write NaN for missing returns.
-    #[error("point {index} has a non-finite coordinate ({value}); remove invalid returns from the scan")]
+    #[error(
+        "point {index} has a non-finite coordinate ({value}); remove invalid returns from the scan"
+    )]
     NonFiniteCoordinate {
         /// Index of the point (0-based, in file order).
         index: usize,
@@ -113,7 +115,9 @@ pub enum MlsError {
     /// cutoff sum to (almost) nothing.
     ///
     /// How to fix: query closer to the data, or use a larger `h`.
-    #[error("no surface near {point}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h")]
+    #[error(
+        "no surface near {point}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h"
+    )]
     NoSurfaceNearby {
         /// The query point.
         point: Vec3,
@@ -125,7 +129,9 @@ pub enum MlsError {
     ///
     /// How to fix: the point is far from the surface or between two sheets; try a larger
     /// `h` or a point closer to the data.
-    #[error("projection from {point} did not converge after {iterations} iterations (last step {residual:.3e})")]
+    #[error(
+        "projection from {point} did not converge after {iterations} iterations (last step {residual:.3e})"
+    )]
     ProjectionDidNotConverge {
         /// The query point.
         point: Vec3,

@@ -107,7 +107,12 @@ mod tests {
 
     #[test]
     fn perpendicular_is_unit_and_orthogonal() {
-        for n in [Vec3::X, Vec3::Y, Vec3::Z, Vec3::new(1.0, 2.0, -3.0).normalize()] {
+        for n in [
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            Vec3::new(1.0, 2.0, -3.0).normalize(),
+        ] {
             let p = any_perpendicular(n);
             assert!(p.dot(n).abs() < 1e-14 && (p.length() - 1.0).abs() < 1e-14);
         }

@@ -137,7 +137,6 @@ pub fn point_spacing(index: &SpatialIndex, positions: &[Vec3], max_samples: usiz
     *median
 }
 
-
 /// Spacing from local density: `sqrt(π r_k² / k)` with `r_k` the distance to the `k`-th
 /// nearest neighbour, i.e. the side of the square of surface each point owns; the median
 /// over an evenly spread subset of at most `max_samples` points.
@@ -145,7 +144,12 @@ pub fn point_spacing(index: &SpatialIndex, positions: &[Vec3], max_samples: usiz
 /// Unlike the nearest-neighbour distance ([`point_spacing`]) this does not shrink on
 /// random (clumpy) sampling: on a plane of density ρ it is `1/√ρ` whatever the pattern.
 #[must_use]
-pub fn density_spacing(index: &SpatialIndex, positions: &[Vec3], k: usize, max_samples: usize) -> Real {
+pub fn density_spacing(
+    index: &SpatialIndex,
+    positions: &[Vec3],
+    k: usize,
+    max_samples: usize,
+) -> Real {
     let k = k.clamp(2, index.len().max(2));
     let stride = (positions.len() / max_samples.max(1)).max(1);
     let mut buf = Vec::with_capacity(k + 1);
@@ -218,10 +222,14 @@ mod tests {
         // Random points of the same density: nearest-neighbour spacing halves, this not.
         let mut state = 12345u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as Real / (1u64 << 53) as Real
         };
-        let pts: Vec<Vec3> = (0..10_000).map(|_| Vec3::new(next(), next(), 0.0)).collect();
+        let pts: Vec<Vec3> = (0..10_000)
+            .map(|_| Vec3::new(next(), next(), 0.0))
+            .collect();
         let index = SpatialIndex::new(&pts).unwrap();
         let s = density_spacing(&index, &pts, 16, 2000);
         assert!((s - 0.01).abs() < 0.0015, "{s}");

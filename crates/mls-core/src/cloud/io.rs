@@ -42,7 +42,11 @@ pub fn read_cloud(path: &Path) -> Result<PointCloud> {
 ///
 /// # Errors
 /// Always, for now.
-pub fn read_cloud_from<R: Read>(_reader: R, _format: InputFormat, _len: Option<u64>) -> Result<PointCloud> {
+pub fn read_cloud_from<R: Read>(
+    _reader: R,
+    _format: InputFormat,
+    _len: Option<u64>,
+) -> Result<PointCloud> {
     Err(MlsError::Unsupported {
         message: "readers not implemented yet".into(),
     })
@@ -52,7 +56,11 @@ pub fn read_cloud_from<R: Read>(_reader: R, _format: InputFormat, _len: Option<u
 ///
 /// # Errors
 /// I/O errors.
-pub fn write_ply<W: Write>(_w: W, _cloud: &PointCloud, _encoding: PlyEncoding) -> std::io::Result<()> {
+pub fn write_ply<W: Write>(
+    _w: W,
+    _cloud: &PointCloud,
+    _encoding: PlyEncoding,
+) -> std::io::Result<()> {
     Ok(())
 }
 

@@ -68,7 +68,10 @@ impl PointCloud {
             return Err(MlsError::invalid(
                 "normals",
                 normals.len(),
-                format!("need exactly one normal per point ({} points)", positions.len()),
+                format!(
+                    "need exactly one normal per point ({} points)",
+                    positions.len()
+                ),
             ));
         }
         Ok(Self {
@@ -207,6 +210,12 @@ mod tests {
         let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
         let mut cloud = PointCloud::with_normals(positions, vec![Vec3::Z * 3.0; 3]).unwrap();
         cloud.validate(3).unwrap();
-        assert!(cloud.normals.unwrap().iter().all(|n| (*n - Vec3::Z).length() < 1e-15));
+        assert!(
+            cloud
+                .normals
+                .unwrap()
+                .iter()
+                .all(|n| (*n - Vec3::Z).length() < 1e-15)
+        );
     }
 }

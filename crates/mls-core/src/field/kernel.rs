@@ -167,7 +167,8 @@ pub(crate) fn normal_jet(near: &[Near], alpha: Real) -> Option<(NormalJet, Real)
     // Second derivatives of m_a: 4α² T_a − 2α m_a I.
     let m_arr = m.to_array();
     let hm: [Mat3; 3] = std::array::from_fn(|a| {
-        t[a].scale(4.0 * alpha * alpha).to_mat() - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * m_arr[a]))
+        t[a].scale(4.0 * alpha * alpha).to_mat()
+            - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * m_arr[a]))
     });
     // s_b = n·∂_b m.
     let s_grad = jm.transpose() * n;

@@ -91,7 +91,8 @@ impl MlsSurface {
                 "the Gaussian cutoff is in units of h and must be in [1, 10]; 3 is usual",
             ));
         }
-        if !(options.min_weight_ratio.is_finite() && (0.0..1.0).contains(&options.min_weight_ratio)) {
+        if !(options.min_weight_ratio.is_finite() && (0.0..1.0).contains(&options.min_weight_ratio))
+        {
             return Err(MlsError::invalid(
                 "min-weight-ratio",
                 options.min_weight_ratio,
@@ -119,7 +120,8 @@ impl MlsSurface {
         let (normals, normals_computed, components) = match cloud.normals.take() {
             Some(normals) if !options.recompute_normals => (normals, false, 0),
             _ => {
-                let estimate = compute_normals(&cloud.positions, &index, h, options.normal_neighbors)?;
+                let estimate =
+                    compute_normals(&cloud.positions, &index, h, options.normal_neighbors)?;
                 (estimate.normals, true, estimate.components)
             }
         };
@@ -326,7 +328,10 @@ impl MlsSurface {
                     weight_sum: sum.weight_sum,
                 });
             }
-            Ok((kernel::implicit_value(near, sum.m / len, alpha), sum.weight_sum))
+            Ok((
+                kernel::implicit_value(near, sum.m / len, alpha),
+                sum.weight_sum,
+            ))
         })
     }
 
@@ -386,7 +391,11 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         Scale::Fixed(h) => h,
     };
     if !(h.is_finite() && h > 0.0) {
-        return Err(MlsError::invalid("h", h, "h must be a positive length in input units"));
+        return Err(MlsError::invalid(
+            "h",
+            h,
+            "h must be a positive length in input units",
+        ));
     }
     if h > 0.5 * size {
         return Err(MlsError::invalid(

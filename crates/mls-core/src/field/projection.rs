@@ -89,7 +89,14 @@ impl MlsSurface {
 
 /// The local minimum of t ↦ e(x + t n, n) nearest 0, within |t| ≤ h, by safeguarded
 /// Newton on e'(t) = Σ 2θ d (1 − αd²) (the directional derivative along fixed n).
-fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, h: Real, tol: Real) -> Real {
+fn line_minimum(
+    near: &[kernel::Near],
+    n: Vec3,
+    alpha: Real,
+    cut2: Real,
+    h: Real,
+    tol: Real,
+) -> Real {
     let mut t: Real = 0.0;
     for _ in 0..100 {
         let (mut f, mut df) = (0.0, 0.0);
@@ -105,7 +112,11 @@ fn line_minimum(near: &[kernel::Near], n: Vec3, alpha: Real, cut2: Real, h: Real
             f += 2.0 * theta * d * (1.0 - ad2);
             df += 2.0 * theta * (1.0 - 5.0 * ad2 + 2.0 * ad2 * ad2);
         }
-        let mut step = if df > 0.0 { -f / df } else { -f.signum() * 0.25 * h };
+        let mut step = if df > 0.0 {
+            -f / df
+        } else {
+            -f.signum() * 0.25 * h
+        };
         step = step.clamp(-0.5 * h, 0.5 * h);
         let next = (t + step).clamp(-h, h);
         let moved = (next - t).abs();

@@ -8,7 +8,11 @@ use rand_chacha::ChaCha8Rng;
 
 fn sphere_surface(n: usize, h: Real, cutoff: Real) -> MlsSurface {
     let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
-    MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h).with_cutoff(cutoff)).unwrap()
+    MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default().with_h(h).with_cutoff(cutoff),
+    )
+    .unwrap()
 }
 
 fn random_points_near_unit_sphere(count: usize, band: Real, seed: u64) -> Vec<Vec3> {
@@ -48,12 +52,27 @@ fn gradient_and_hessian_match_finite_differences() {
         let exact = s.sample(x).unwrap();
         let (fd_grad, fd_hess) = finite_differences(&s, x, 1e-5);
         let g_err = (exact.gradient - fd_grad).length() / exact.gradient.length();
-        let h_scale = exact.hessian.to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt();
-        let h_diff = (exact.hessian - fd_hess).to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt();
+        let h_scale = exact
+            .hessian
+            .to_cols_array()
+            .iter()
+            .map(|v| v * v)
+            .sum::<Real>()
+            .sqrt();
+        let h_diff = (exact.hessian - fd_hess)
+            .to_cols_array()
+            .iter()
+            .map(|v| v * v)
+            .sum::<Real>()
+            .sqrt();
         worst_grad = worst_grad.max(g_err);
         worst_hess = worst_hess.max(h_diff / h_scale);
         // The Hessian is symmetric.
-        let asym = (exact.hessian - exact.hessian.transpose()).to_cols_array().iter().map(|v| v.abs()).fold(0.0, Real::max);
+        let asym = (exact.hessian - exact.hessian.transpose())
+            .to_cols_array()
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, Real::max);
         assert!(asym <= 1e-9 * h_scale, "asymmetric Hessian {asym}");
     }
     assert!(worst_grad <= 1e-6, "gradient relative error {worst_grad:e}");
@@ -62,10 +81,17 @@ fn gradient_and_hessian_match_finite_differences() {
 
 #[test]
 fn gradient_matches_finite_differences_on_a_noisy_random_torus() {
-    let t = Torus { big_r: 1.0, small_r: 0.35 };
+    let t = Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    };
     let mut cloud = t.sample(8000, Sampling::Random(5));
     synth::add_normal_noise(&mut cloud, 0.01, 9);
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.08).with_cutoff(6.0)).unwrap();
+    let s = MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default().with_h(0.08).with_cutoff(6.0),
+    )
+    .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for _ in 0..30 {
         let (p, n) = t.point_normal(rng.random_range(0.0..6.28), rng.random_range(0.0..6.28));
@@ -73,8 +99,20 @@ fn gradient_matches_finite_differences_on_a_noisy_random_torus() {
         let exact = s.sample(x).unwrap();
         let (fd_grad, fd_hess) = finite_differences(&s, x, 1e-5);
         let g_err = (exact.gradient - fd_grad).length() / exact.gradient.length();
-        let h_scale = exact.hessian.to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt();
-        let h_err = (exact.hessian - fd_hess).to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt() / h_scale;
+        let h_scale = exact
+            .hessian
+            .to_cols_array()
+            .iter()
+            .map(|v| v * v)
+            .sum::<Real>()
+            .sqrt();
+        let h_err = (exact.hessian - fd_hess)
+            .to_cols_array()
+            .iter()
+            .map(|v| v * v)
+            .sum::<Real>()
+            .sqrt()
+            / h_scale;
         assert!(g_err <= 1e-6, "gradient {g_err:e} at {x}");
         assert!(h_err <= 1e-6, "Hessian {h_err:e} at {x}");
     }
@@ -87,13 +125,25 @@ fn projection_is_idempotent_and_lands_on_a_root() {
     for x in random_points_near_unit_sphere(200, 0.1, 2) {
         let p = s.project(x).unwrap();
         let again = s.project(p.point).unwrap();
-        assert!((again.point - p.point).length() <= 1e-9 * size, "ψ(ψ(x)) moved {:e}", (again.point - p.point).length());
+        assert!(
+            (again.point - p.point).length() <= 1e-9 * size,
+            "ψ(ψ(x)) moved {:e}",
+            (again.point - p.point).length()
+        );
         let sample = s.sample(p.point).unwrap();
         // g ≈ 0 relative to its slope: the distance to the zero set is g/|∇g|.
-        assert!(sample.g.abs() / sample.gradient.length() <= 1e-9 * size, "g/|∇g| = {:e}", sample.g / sample.gradient.length());
+        assert!(
+            sample.g.abs() / sample.gradient.length() <= 1e-9 * size,
+            "g/|∇g| = {:e}",
+            sample.g / sample.gradient.length()
+        );
         assert!(s.is_valid_root(&sample));
         // The MLS sphere sits close to the true one.
-        assert!((p.point.length() - 1.0).abs() < 2e-3, "radius {}", p.point.length());
+        assert!(
+            (p.point.length() - 1.0).abs() < 2e-3,
+            "radius {}",
+            p.point.length()
+        );
     }
 }
 
@@ -106,7 +156,9 @@ fn sphere_curvature_matches_analytic_values() {
         let z: Real = rng.random_range(-0.6..0.6);
         let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
         let rho = (1.0 - z * z).sqrt();
-        let p = s.project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z)).unwrap();
+        let p = s
+            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
+            .unwrap();
         let sample = s.sample(p.point).unwrap();
         let z = p.point.z;
         let want_section = -1.0 / (1.0 - z * z).sqrt();
@@ -116,20 +168,32 @@ fn sphere_curvature_matches_analytic_values() {
         worst_vertical = worst_vertical.max((kv + 1.0).abs());
         assert!(k < 0.0 && kv < 0.0, "convex must be negative: {k} {kv}");
     }
-    assert!(worst_section <= 0.015, "section curvature error {worst_section}");
-    assert!(worst_vertical <= 0.015, "vertical curvature error {worst_vertical}");
+    assert!(
+        worst_section <= 0.015,
+        "section curvature error {worst_section}"
+    );
+    assert!(
+        worst_vertical <= 0.015,
+        "vertical curvature error {worst_vertical}"
+    );
 }
 
 #[test]
 fn torus_curvature_matches_analytic_values() {
-    let t = Torus { big_r: 1.0, small_r: 0.35 };
+    let t = Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    };
     let cloud = t.sample(40_000, Sampling::QuasiUniform);
     let spacing = (t.area() / 40_000.0).sqrt();
     let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(4.0 * spacing)).unwrap();
     let mut worst: Real = 0.0;
     for i in 0..60 {
         let u = i as Real * 0.1047;
-        for (v, want_section, label) in [(0.0, -1.0 / 1.35, "outer"), (std::f64::consts::PI, 1.0 / 0.65, "inner")] {
+        for (v, want_section, label) in [
+            (0.0, -1.0 / 1.35, "outer"),
+            (std::f64::consts::PI, 1.0 / 0.65, "inner"),
+        ] {
             let (p0, _) = t.point_normal(u, v);
             let p = s.project(p0).unwrap();
             let sample = s.sample(p.point).unwrap();
@@ -150,7 +214,10 @@ fn principal_curvatures_of_a_sphere() {
     let s = sphere_surface(20_000, 0.1, 3.0);
     let p = s.project(Vec3::new(0.4, -0.5, 0.6)).unwrap();
     let c = s.sample(p.point).unwrap().curvature().unwrap();
-    assert!((c.k1 + 1.0).abs() < 0.015 && (c.k2 + 1.0).abs() < 0.015, "{c:?}");
+    assert!(
+        (c.k1 + 1.0).abs() < 0.015 && (c.k2 + 1.0).abs() < 0.015,
+        "{c:?}"
+    );
     assert!((c.gaussian - 1.0).abs() < 0.03);
     assert!(c.dir1.dot(c.normal).abs() < 1e-9 && c.dir2.dot(c.normal).abs() < 1e-9);
 }
@@ -183,18 +250,34 @@ fn spurious_zero_between_sheets_is_rejected() {
 #[test]
 fn far_field_is_no_surface() {
     let s = sphere_surface(2000, 0.15, 3.0);
-    assert!(matches!(s.project(Vec3::new(5.0, 0.0, 0.0)), Err(MlsError::NoSurfaceNearby { .. })));
-    assert!(matches!(s.sample(Vec3::splat(10.0)), Err(MlsError::NoSurfaceNearby { .. })));
+    assert!(matches!(
+        s.project(Vec3::new(5.0, 0.0, 0.0)),
+        Err(MlsError::NoSurfaceNearby { .. })
+    ));
+    assert!(matches!(
+        s.sample(Vec3::splat(10.0)),
+        Err(MlsError::NoSurfaceNearby { .. })
+    ));
 }
 
 #[test]
 fn h_too_small_or_too_large_is_explained() {
     let cloud = synth::sphere(2000, 1.0, Sampling::QuasiUniform);
     let small = MlsSurface::new(cloud.clone(), &SurfaceOptions::default().with_h(1e-4));
-    let Err(MlsError::InvalidParameter { name: "h", hint, .. }) = small else { panic!("{small:?}") };
+    let Err(MlsError::InvalidParameter {
+        name: "h", hint, ..
+    }) = small
+    else {
+        panic!("{small:?}")
+    };
     assert!(hint.contains("too small"), "{hint}");
     let large = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(10.0));
-    let Err(MlsError::InvalidParameter { name: "h", hint, .. }) = large else { panic!("{large:?}") };
+    let Err(MlsError::InvalidParameter {
+        name: "h", hint, ..
+    }) = large
+    else {
+        panic!("{large:?}")
+    };
     assert!(hint.contains("blurs"), "{hint}");
 }
 
@@ -213,7 +296,13 @@ fn results_do_not_depend_on_point_order_or_rigid_motion() {
     let shift = Vec3::new(10.0, -3.0, 2.5);
     let moved = PointCloud::with_normals(
         cloud.positions.iter().map(|p| rot * *p + shift).collect(),
-        cloud.normals.as_ref().unwrap().iter().map(|n| rot * *n).collect(),
+        cloud
+            .normals
+            .as_ref()
+            .unwrap()
+            .iter()
+            .map(|n| rot * *n)
+            .collect(),
     )
     .unwrap();
     let opts = SurfaceOptions::default().with_h(0.15);
@@ -221,7 +310,11 @@ fn results_do_not_depend_on_point_order_or_rigid_motion() {
     let b = MlsSurface::new(shuffled, &opts).unwrap();
     let c = MlsSurface::new(moved, &opts).unwrap();
     let x = Vec3::new(0.2, 0.5, 0.9);
-    let (pa, pb, pc) = (a.project(x).unwrap(), b.project(x).unwrap(), c.project(rot * x + shift).unwrap());
+    let (pa, pb, pc) = (
+        a.project(x).unwrap(),
+        b.project(x).unwrap(),
+        c.project(rot * x + shift).unwrap(),
+    );
     assert!((pa.point - pb.point).length() < 1e-12);
     assert!((rot * pa.point + shift - pc.point).length() < 1e-9);
     let (ka, kc) = (

@@ -1,6 +1,7 @@
 //! Synthetic test shapes with exact normals and known geometry.
 //!
-//! The oracles of the test suite: a sphere and a torus, sampled quasi-uniformly (low
+//! The oracles of the test suite: a sphere, a torus and surfaces of revolution
+//! ([`RevolvedShape`]: the seed's can, a thin-walled wine glass, a pipe reducer), sampled quasi-uniformly (low
 //! discrepancy lattices, area-weighted) or i.i.d. at random, with optional Gaussian noise
 //! along the normal. Every generator is deterministic for a given seed.
 
@@ -12,6 +13,10 @@ use crate::cloud::PointCloud;
 use crate::math::{Real, Vec3};
 
 use std::f64::consts::{PI, TAU};
+
+mod revolved;
+
+pub use revolved::{ProfileFrame, ProfilePoint, ProfileSegment, RevolvedShape};
 
 /// How points are spread over a shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -205,7 +210,11 @@ mod tests {
     fn noise_moves_along_normals() {
         let mut c = sphere(5000, 1.0, Sampling::QuasiUniform);
         add_normal_noise(&mut c, 0.01, 1);
-        let rms = (c.positions.iter().map(|p| (p.length() - 1.0).powi(2)).sum::<Real>()
+        let rms = (c
+            .positions
+            .iter()
+            .map(|p| (p.length() - 1.0).powi(2))
+            .sum::<Real>()
             / 5000.0)
             .sqrt();
         assert!((rms - 0.01).abs() < 0.001, "rms {rms}");
