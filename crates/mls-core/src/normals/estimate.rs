@@ -1,0 +1,171 @@
+//! Unoriented normals by Gaussian-weighted PCA (paper §4.1).
+//!
+//! For each point q: its k nearest neighbours qᵢ, weights θᵢ = exp(−|q−qᵢ|²/h²), the
+//! weighted centroid c = Σθᵢqᵢ / Σθᵢ (the paper's formula omits the division by Σθᵢ, which
+//! shifts the centroid towards q whenever Σθᵢ ≠ 1), the weighted covariance
+//! C = Σθᵢ(qᵢ−c)(qᵢ−c)ᵀ / Σθᵢ, and the eigenvector of C's smallest eigenvalue.
+
+use rayon::prelude::*;
+
+use crate::error::{MlsError, Result};
+use crate::math::{Mat3, Real, Vec3, outer, symmetric_eigen};
+use crate::spatial::{Neighbor, SpatialIndex};
+
+/// Marks an unused slot of a neighbour list (clouds with fewer than k + 1 points).
+pub(super) const NO_NEIGHBOR: u32 = u32::MAX;
+
+/// The k-NN graph of a cloud: `k` neighbour indices per point, the point itself excluded,
+/// nearest first, padded with [`NO_NEIGHBOR`].
+#[derive(Debug, Clone)]
+pub(super) struct KnnGraph {
+    pub k: usize,
+    pub neighbors: Vec<u32>,
+}
+
+impl KnnGraph {
+    /// The neighbours of point `i`.
+    pub fn of(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        self.neighbors
+            .get(i * self.k..(i + 1) * self.k)
+            .unwrap_or(&[])
+            .iter()
+            .take_while(|&&j| j != NO_NEIGHBOR)
+            .map(|&j| j as usize)
+    }
+}
+
+/// Checks the common arguments of the normal functions.
+pub(super) fn check_arguments(
+    positions: &[Vec3],
+    index: &SpatialIndex,
+    h: Real,
+    k: usize,
+) -> Result<()> {
+    if positions.len() < 3 {
+        return Err(MlsError::TooFewPoints {
+            found: positions.len(),
+            needed: 3,
+        });
+    }
+    if index.len() != positions.len() {
+        return Err(MlsError::invalid(
+            "index",
+            index.len(),
+            format!(
+                "the index must be built from the same {} positions",
+                positions.len()
+            ),
+        ));
+    }
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(MlsError::invalid("h", h, "must be positive and finite"));
+    }
+    if k < 3 {
+        return Err(MlsError::invalid(
+            "normal-neighbors",
+            k,
+            "a tangent plane needs at least 3 neighbours; 16 is a good default",
+        ));
+    }
+    Ok(())
+}
+
+/// The PCA normal of one neighbourhood, or `None` if the neighbours span no plane (all
+/// coincide, or lie on a line).
+fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real) -> Option<Vec3> {
+    // Work relative to p: the covariance of far-from-origin clouds keeps its precision.
+    let mut weight_sum = 0.0;
+    let mut first = Vec3::ZERO;
+    for nb in neighbors {
+        let w = (-nb.dist2 * inv_h2).exp();
+        weight_sum += w;
+        first += (*positions.get(nb.index)? - p) * w;
+    }
+    if !(weight_sum > 0.0) {
+        return None;
+    }
+    let centroid = first / weight_sum;
+    let mut cov = Mat3::ZERO;
+    for nb in neighbors {
+        let w = (-nb.dist2 * inv_h2).exp();
+        let d = *positions.get(nb.index)? - p - centroid;
+        cov += outer(d, d) * w;
+    }
+    let cov = cov * (1.0 / weight_sum);
+    let (values, vectors) = symmetric_eigen(&cov);
+    // Degenerate: no second direction of spread (collinear or coincident neighbours).
+    if !(values[2] > 0.0) || values[1] <= 1e-12 * values[2] {
+        return None;
+    }
+    let n = vectors[0];
+    (n.length_squared() > 0.5).then_some(n)
+}
+
+/// PCA normals (unit, sign arbitrary; `Vec3::ZERO` where a neighbourhood is degenerate)
+/// and the k-NN graph they were computed on.
+pub(super) fn estimate_with_graph(
+    positions: &[Vec3],
+    index: &SpatialIndex,
+    h: Real,
+    k: usize,
+) -> Result<(Vec<Vec3>, KnnGraph)> {
+    check_arguments(positions, index, h, k)?;
+    let inv_h2 = 1.0 / (h * h);
+    let mut neighbors = vec![NO_NEIGHBOR; positions.len() * k];
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    normals
+        .par_iter_mut()
+        .zip(neighbors.par_chunks_mut(k))
+        .enumerate()
+        .for_each_init(
+            || Vec::with_capacity(k + 1),
+            |buf, (i, (normal, list))| {
+                let p = positions[i];
+                // k + 1: the point is its own nearest neighbour.
+                index.k_nearest(p, k + 1, buf);
+                if let Some(n) = pca_normal(p, buf, positions, inv_h2) {
+                    *normal = n;
+                }
+                let others = buf.iter().filter(|nb| nb.index != i).take(k);
+                for (slot, nb) in list.iter_mut().zip(others) {
+                    // Indices fit u32: SpatialIndex refuses larger clouds.
+                    *slot = u32::try_from(nb.index).unwrap_or(NO_NEIGHBOR);
+                }
+            },
+        );
+    Ok((normals, KnnGraph { k, neighbors }))
+}
+
+/// The k-NN graph alone (for orienting normals that came from elsewhere).
+pub(super) fn knn_graph(positions: &[Vec3], index: &SpatialIndex, k: usize) -> KnnGraph {
+    let mut neighbors = vec![NO_NEIGHBOR; positions.len() * k];
+    neighbors.par_chunks_mut(k).enumerate().for_each_init(
+        || Vec::with_capacity(k + 1),
+        |buf, (i, list)| {
+            index.k_nearest(positions[i], k + 1, buf);
+            let others = buf.iter().filter(|nb| nb.index != i).take(k);
+            for (slot, nb) in list.iter_mut().zip(others) {
+                *slot = u32::try_from(nb.index).unwrap_or(NO_NEIGHBOR);
+            }
+        },
+    );
+    KnnGraph { k, neighbors }
+}
+
+/// Unoriented normals by Gaussian-weighted PCA over each point's `k` nearest neighbours
+/// (paper §4.1, with the centroid normalised by Σθ).
+///
+/// The sign of each normal is arbitrary; see [`crate::orient_normals`]. Where the
+/// neighbours span no plane (all coincide or are collinear) the normal is `Vec3::ZERO`.
+///
+/// # Errors
+/// [`MlsError::TooFewPoints`] below 3 points; [`MlsError::InvalidParameter`] if `h` is not
+/// positive and finite, `k < 3`, or `index` was built from other positions.
+pub fn estimate_unoriented(
+    positions: &[Vec3],
+    index: &SpatialIndex,
+    h: Real,
+    k: usize,
+) -> Result<Vec<Vec3>> {
+    estimate_with_graph(positions, index, h, k).map(|(normals, _)| normals)
+}
