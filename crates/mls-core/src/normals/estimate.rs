@@ -133,7 +133,41 @@ pub(super) fn estimate_with_graph(
                 }
             },
         );
-    Ok((normals, KnnGraph { k, neighbors }))
+    let graph = KnnGraph { k, neighbors };
+    for _ in 0..SMOOTHING_PASSES {
+        normals = smooth_axes(positions, &normals, &graph, inv_h2);
+    }
+    Ok((normals, graph))
+}
+
+/// Passes of sign-invariant normal smoothing after the PCA (see [`smooth_axes`]).
+pub(super) const SMOOTHING_PASSES: usize = 2;
+
+/// One pass of sign-invariant smoothing of unoriented normals over the k-NN graph:
+/// nᵢ ← normalize(Σⱼ θᵢⱼ sign(nᵢ·nⱼ) nⱼ) over i and its neighbours.
+///
+/// With k = 16 the PCA sees a disc of about 2.3 point spacings, too small to average
+/// out noise of the order of the spacing (on random sampling a few per cent of those
+/// normals are off by more than 60°). Each pass widens the support by one ring of the
+/// graph, without mixing the two sheets of a thin wall: their normals share one axis.
+/// Degenerate (zero) normals stay zero and do not contribute.
+fn smooth_axes(positions: &[Vec3], normals: &[Vec3], graph: &KnnGraph, inv_h2: Real) -> Vec<Vec3> {
+    (0..normals.len())
+        .into_par_iter()
+        .map(|i| {
+            let own = normals[i];
+            if own == Vec3::ZERO {
+                return own;
+            }
+            let mut sum = own;
+            for j in graph.of(i) {
+                let nj = normals[j];
+                let w = (-(positions[j] - positions[i]).length_squared() * inv_h2).exp();
+                sum += if nj.dot(own) >= 0.0 { nj * w } else { -nj * w };
+            }
+            sum.try_normalize().unwrap_or(own)
+        })
+        .collect()
 }
 
 /// The k-NN graph alone (for orienting normals that came from elsewhere).

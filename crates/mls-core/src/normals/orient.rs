@@ -232,6 +232,30 @@ pub(super) fn orient_with_graph(
             }
         }
     }
+    // The final sign of each component: by the divergence theorem Σ nᵢ·(pᵢ − c) over an
+    // even sampling of a closed outward-oriented surface is 3V/A·n > 0. This sum over the
+    // whole component outvotes a seed whose own normal is noisy (a wrong seed flips every
+    // normal of its component).
+    let mut volume = vec![0.0; components.len()];
+    let mut comp_of = vec![0u32; n];
+    for i in 0..n {
+        let c = component_of_root[sets.find(i)];
+        comp_of[i] = c;
+        let comp = &components[c as usize];
+        volume[c as usize] += normals[i].dot(positions[i] - comp.sum / comp.count as Real);
+    }
+    for i in 0..n {
+        if volume[comp_of[i] as usize] < 0.0 {
+            normals[i] = -normals[i];
+        }
+    }
+    for (c, v) in volume.iter().enumerate() {
+        if *v < 0.0 {
+            // Those flips undo earlier ones and add the rest.
+            let count = components[c].count;
+            flipped = flipped.max(count) - flipped.min(count);
+        }
+    }
     if visited.iter().any(|v| !v) {
         return Err(MlsError::Internal(
             "a point was not reached by the spanning-forest walk".into(),
