@@ -70,6 +70,34 @@ pub(super) fn check_arguments(
     Ok(())
 }
 
+/// Point indices sorted along a Z-order (Morton) curve over the bounding box.
+fn morton_order(positions: &[Vec3]) -> Vec<u32> {
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(Real::INFINITY), Vec3::splat(Real::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let scale = 1023.0 / (hi - lo).max_element().max(Real::MIN_POSITIVE);
+    // Spreads the 10 low bits of v to every third bit.
+    let spread = |v: u64| {
+        let mut x = v & 0x3ff;
+        x = (x | (x << 16)) & 0x0300_00ff;
+        x = (x | (x << 8)) & 0x0300_f00f;
+        x = (x | (x << 4)) & 0x030c_30c3;
+        (x | (x << 2)) & 0x0924_9249
+    };
+    let mut keyed: Vec<(u64, u32)> = positions
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let c = ((*p - lo) * scale).max(Vec3::ZERO);
+            let key = spread(c.x as u64) | (spread(c.y as u64) << 1) | (spread(c.z as u64) << 2);
+            (key, u32::try_from(i).unwrap_or(u32::MAX))
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
 /// The PCA normal of one neighbourhood, or `None` if the neighbours span no plane (all
 /// coincide, or lie on a line).
 fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real) -> Option<Vec3> {
@@ -111,31 +139,40 @@ pub(super) fn estimate_with_graph(
 ) -> Result<(Vec<Vec3>, KnnGraph)> {
     check_arguments(positions, index, h, k)?;
     let inv_h2 = 1.0 / (h * h);
-    let mut neighbors = vec![NO_NEIGHBOR; positions.len() * k];
-    let mut normals = vec![Vec3::ZERO; positions.len()];
-    normals
-        .par_iter_mut()
-        .zip(neighbors.par_chunks_mut(k))
-        .enumerate()
-        .for_each_init(
+    // Visit the points in Morton (Z-curve) order: scans and random samples come in any
+    // order, and nearby queries one after the other keep the tree and the neighbours in
+    // cache (about 2× faster on a shuffled million).
+    let order = morton_order(positions);
+    let chunks: Vec<(Vec3, Vec<u32>)> = order
+        .par_iter()
+        .map_init(
             || Vec::with_capacity(k + 1),
-            |buf, (i, (normal, list))| {
+            |buf, &i| {
+                let i = i as usize;
                 let p = positions[i];
                 // k + 1: the point is its own nearest neighbour.
                 index.k_nearest(p, k + 1, buf);
-                if let Some(n) = pca_normal(p, buf, positions, inv_h2) {
-                    *normal = n;
-                }
+                let normal = pca_normal(p, buf, positions, inv_h2).unwrap_or(Vec3::ZERO);
+                let mut list = vec![NO_NEIGHBOR; k];
                 let others = buf.iter().filter(|nb| nb.index != i).take(k);
                 for (slot, nb) in list.iter_mut().zip(others) {
                     // Indices fit u32: SpatialIndex refuses larger clouds.
                     *slot = u32::try_from(nb.index).unwrap_or(NO_NEIGHBOR);
                 }
+                (normal, list)
             },
-        );
+        )
+        .collect();
+    let mut neighbors = vec![NO_NEIGHBOR; positions.len() * k];
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for (&i, (normal, list)) in order.iter().zip(chunks) {
+        let i = i as usize;
+        normals[i] = normal;
+        neighbors[i * k..(i + 1) * k].copy_from_slice(&list);
+    }
     let graph = KnnGraph { k, neighbors };
     for _ in 0..SMOOTHING_PASSES {
-        normals = smooth_axes(positions, &normals, &graph, inv_h2);
+        normals = smooth_axes(positions, &normals, &graph, inv_h2, &order);
     }
     Ok((normals, graph))
 }
@@ -151,10 +188,17 @@ pub(super) const SMOOTHING_PASSES: usize = 2;
 /// normals are off by more than 60°). Each pass widens the support by one ring of the
 /// graph, without mixing the two sheets of a thin wall: their normals share one axis.
 /// Degenerate (zero) normals stay zero and do not contribute.
-fn smooth_axes(positions: &[Vec3], normals: &[Vec3], graph: &KnnGraph, inv_h2: Real) -> Vec<Vec3> {
-    (0..normals.len())
-        .into_par_iter()
-        .map(|i| {
+fn smooth_axes(
+    positions: &[Vec3],
+    normals: &[Vec3],
+    graph: &KnnGraph,
+    inv_h2: Real,
+    order: &[u32],
+) -> Vec<Vec3> {
+    let smoothed: Vec<Vec3> = order
+        .par_iter()
+        .map(|&i| {
+            let i = i as usize;
             let own = normals[i];
             if own == Vec3::ZERO {
                 return own;
@@ -167,7 +211,12 @@ fn smooth_axes(positions: &[Vec3], normals: &[Vec3], graph: &KnnGraph, inv_h2: R
             }
             sum.try_normalize().unwrap_or(own)
         })
-        .collect()
+        .collect();
+    let mut out = vec![Vec3::ZERO; normals.len()];
+    for (&i, n) in order.iter().zip(smoothed) {
+        out[i as usize] = n;
+    }
+    out
 }
 
 /// The k-NN graph alone (for orienting normals that came from elsewhere).

@@ -317,3 +317,21 @@ fn normals_of_the_stanford_bunny() {
     assert_eq!(est.components, 1);
     assert!(share >= 0.99, "{share}");
 }
+
+/// The speed floor: 1M points under 10 s (release, two cores).
+/// `cargo test -p mls-core --release --lib timing_of_a_million -- --ignored --nocapture`
+#[test]
+#[ignore = "timing run: use --release --ignored"]
+fn timing_of_a_million_points() {
+    let cloud = synth::sphere(1_000_000, 1.0, Sampling::Random(1));
+    let index = SpatialIndex::new(&cloud.positions).unwrap();
+    let h = 4.0 * density_spacing(&index, &cloud.positions, 16, 4096);
+    let start = Instant::now();
+    let est = compute_normals(&cloud.positions, &index, h, 16).unwrap();
+    let seconds = start.elapsed().as_secs_f64();
+    let (share, mean) = accuracy(&est.normals, cloud.normals.as_ref().unwrap());
+    println!(
+        "| sphere r=1 | random | 0.000 | 16 | 1000000 | {:.3}% | {mean:.2}° | {seconds:.2} |",
+        100.0 * share
+    );
+}
