@@ -2,6 +2,8 @@
 //!
 //! `cargo bench --bench normals` (about two minutes on two cores).
 
+#![allow(missing_docs, reason = "criterion_group! generates an undocumented fn")]
+
 use std::hint::black_box;
 use std::time::Duration;
 

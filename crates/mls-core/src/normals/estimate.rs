@@ -109,7 +109,7 @@ fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real)
         weight_sum += w;
         first += (*positions.get(nb.index)? - p) * w;
     }
-    if !(weight_sum > 0.0) {
+    if weight_sum.is_nan() || weight_sum <= 0.0 {
         return None;
     }
     let centroid = first / weight_sum;
@@ -122,7 +122,7 @@ fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real)
     let cov = cov * (1.0 / weight_sum);
     let (values, vectors) = symmetric_eigen(&cov);
     // Degenerate: no second direction of spread (collinear or coincident neighbours).
-    if !(values[2] > 0.0) || values[1] <= 1e-12 * values[2] {
+    if values[2].is_nan() || values[2] <= 0.0 || values[1] <= 1e-12 * values[2] {
         return None;
     }
     let n = vectors[0];

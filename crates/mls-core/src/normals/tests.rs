@@ -2,6 +2,10 @@
 //!
 //! `cargo test -p mls-core --release normals -- --nocapture --test-threads 1` prints the
 //! rows of the table in `docs/normals.md`.
+#![allow(
+    clippy::print_stdout,
+    reason = "the tests print the rows of docs/normals.md"
+)]
 
 use std::time::Instant;
 

@@ -266,7 +266,7 @@ impl RevolvedShape {
                     start_angle,
                     sweep,
                 } => {
-                    if !(radius > 0.0) || sweep.abs() > TAU + 1e-12 {
+                    if radius.is_nan() || radius <= 0.0 || sweep.abs() > TAU + 1e-12 {
                         return Err(MlsError::invalid(
                             "profile",
                             format!("segment {i}: radius {radius}, sweep {sweep}"),
@@ -317,7 +317,7 @@ impl RevolvedShape {
         }
         cumulative_length.push(length);
         cumulative_rho.push(rho);
-        if !(rho > 0.0) {
+        if rho.is_nan() || rho <= 0.0 {
             return Err(MlsError::invalid(
                 "profile",
                 "zero area",
@@ -360,10 +360,9 @@ impl RevolvedShape {
         // outgoing edge); at sharp corners and open ends both points are the vertex.
         let mut corners: Vec<(ProfilePoint, Option<ProfileSegment>, ProfilePoint)> =
             Vec::with_capacity(n);
-        for i in 0..n {
+        for (i, &r) in radii.iter().enumerate() {
             let v = at(i);
             let is_end = !closed && (i == 0 || i == n - 1);
-            let r = radii[i];
             if is_end || r <= 0.0 {
                 corners.push((v, None, v));
                 continue;
