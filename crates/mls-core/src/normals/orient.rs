@@ -189,12 +189,14 @@ pub(super) fn orient_with_graph(
     }
 
     // Walk each tree from its seed.
-    let mut flipped = 0;
+    // Flips per component (a component flipped as a whole turns f flips into count − f).
+    let mut flips = vec![0usize; components.len()];
     let mut filled = 0;
     let mut visited = vec![false; n];
     let mut stack: Vec<u32> = Vec::new();
     let mut seeds = Vec::with_capacity(components.len());
-    for comp in &components {
+    for (c, comp) in components.iter().enumerate() {
+        let mut flipped = 0;
         let seed = comp.seed;
         seeds.push(seed);
         let centroid = comp.sum / comp.count as Real;
@@ -231,6 +233,7 @@ pub(super) fn orient_with_graph(
                 stack.push(child as u32);
             }
         }
+        flips[c] = flipped;
     }
     // The final sign of each component: by the divergence theorem Σ nᵢ·(pᵢ − c) over an
     // even sampling of a closed outward-oriented surface is 3V/A·n > 0. This sum over the
@@ -249,13 +252,18 @@ pub(super) fn orient_with_graph(
             normals[i] = -normals[i];
         }
     }
-    for (c, v) in volume.iter().enumerate() {
-        if *v < 0.0 {
-            // Those flips undo earlier ones and add the rest.
-            let count = components[c].count;
-            flipped = flipped.max(count) - flipped.min(count);
-        }
-    }
+    let flipped = flips
+        .iter()
+        .zip(&volume)
+        .zip(&components)
+        .map(|((&f, &v), comp)| {
+            if v < 0.0 {
+                comp.count.saturating_sub(f)
+            } else {
+                f
+            }
+        })
+        .sum();
     if visited.iter().any(|v| !v) {
         return Err(MlsError::Internal(
             "a point was not reached by the spanning-forest walk".into(),
