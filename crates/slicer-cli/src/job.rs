@@ -101,9 +101,14 @@ pub fn synth_shape(name: &str, count: usize, sampling: synth::Sampling) -> Resul
         }
         .sample(count, sampling),
         "can" => synth::RevolvedShape::can().sample(count, sampling),
-        "wine-glass" | "wineglass" | "glass" => synth::RevolvedShape::wine_glass().sample(count, sampling),
+        "wine-glass" | "wineglass" | "glass" => {
+            synth::RevolvedShape::wine_glass().sample(count, sampling)
+        }
         "reducer" => synth::RevolvedShape::reducer().sample(count, sampling),
-        other => bail!("unknown shape {other:?}; choose one of {}", SHAPES.join(", ")),
+        other => bail!(
+            "unknown shape {other:?}; choose one of {}",
+            SHAPES.join(", ")
+        ),
     })
 }
 
@@ -115,7 +120,12 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
             n.parse::<usize>()
                 .ok()
                 .filter(|&n| n >= mls_core::MIN_POINTS)
-                .with_context(|| format!("synth:{spec}: the point count {n:?} must be a whole number ≥ {}", mls_core::MIN_POINTS))?,
+                .with_context(|| {
+                    format!(
+                        "synth:{spec}: the point count {n:?} must be a whole number ≥ {}",
+                        mls_core::MIN_POINTS
+                    )
+                })?,
         ),
         None => (spec, 20_000),
     };
@@ -126,18 +136,34 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
 ///
 /// # Errors
 /// Unknown shapes, bad counts or noise, unwritable outputs.
-pub fn synth_cmd(args: &crate::args::SynthArgs, out: &mut dyn std::io::Write) -> Result<std::process::ExitCode> {
+pub fn synth_cmd(
+    args: &crate::args::SynthArgs,
+    out: &mut dyn std::io::Write,
+) -> Result<std::process::ExitCode> {
     if args.n < mls_core::MIN_POINTS || args.n > 100_000_000 {
-        bail!("-n {}: the point count must be between {} and 100 000 000", args.n, mls_core::MIN_POINTS);
+        bail!(
+            "-n {}: the point count must be between {} and 100 000 000",
+            args.n,
+            mls_core::MIN_POINTS
+        );
     }
     if !(args.noise.is_finite() && args.noise >= 0.0) {
-        bail!("--noise {}: the noise must be a standard deviation ≥ 0 in input units", args.noise);
+        bail!(
+            "--noise {}: the noise must be a standard deviation ≥ 0 in input units",
+            args.noise
+        );
     }
-    let sampling = args.random.map_or(synth::Sampling::QuasiUniform, synth::Sampling::Random);
+    let sampling = args
+        .random
+        .map_or(synth::Sampling::QuasiUniform, synth::Sampling::Random);
     let mut cloud = synth_shape(&args.shape, args.n, sampling)?;
     synth::add_normal_noise(&mut cloud, args.noise, args.random.unwrap_or(0) ^ 0x5eed);
     use std::io::Write as _;
-    let ext = args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("xyz" | "txt") => mls_core::write_file_atomically(&args.output, |w| {
             let normals = cloud.normals.as_deref().unwrap_or_default();
@@ -149,9 +175,19 @@ pub fn synth_cmd(args: &crate::args::SynthArgs, out: &mut dyn std::io::Write) ->
             }
             Ok(())
         })?,
-        Some("ply") => mls_core::write_ply_file(&args.output, &cloud, mls_core::PlyEncoding::BinaryLittleEndian)?,
+        Some("ply") => mls_core::write_ply_file(
+            &args.output,
+            &cloud,
+            mls_core::PlyEncoding::BinaryLittleEndian,
+        )?,
         _ => bail!("{}: write a .ply or .xyz file", args.output.display()),
     }
-    writeln!(out, "wrote {} points of {} to {}", cloud.len(), args.shape, args.output.display())?;
+    writeln!(
+        out,
+        "wrote {} points of {} to {}",
+        cloud.len(),
+        args.shape,
+        args.output.display()
+    )?;
     Ok(std::process::ExitCode::SUCCESS)
 }

@@ -103,11 +103,16 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
     let positions = surface.positions();
     let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
     for (i, p) in positions.iter().enumerate() {
-        let key = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64);
+        let key = (
+            (p.x / cell).floor() as i64,
+            (p.y / cell).floor() as i64,
+            (p.z / cell).floor() as i64,
+        );
         chosen.entry(key).or_insert(i);
     }
     let mut indices: Vec<usize> = chosen.into_values().collect();
-    let by_height = |a: &usize, b: &usize| positions[*a].dot(axis).total_cmp(&positions[*b].dot(axis));
+    let by_height =
+        |a: &usize, b: &usize| positions[*a].dot(axis).total_cmp(&positions[*b].dot(axis));
     if let (Some(lo), Some(hi)) = (
         (0..positions.len()).min_by(by_height),
         (0..positions.len()).max_by(by_height),
@@ -151,7 +156,11 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
 ///
 /// # Errors
 /// Planning errors (invalid cusp or limits, too many layers), with their explanation.
-pub fn slice(surface: &MlsSurface, opts: &SliceOptions, progress: &dyn Progress) -> Result<(SliceResult, LayerPlan)> {
+pub fn slice(
+    surface: &MlsSurface,
+    opts: &SliceOptions,
+    progress: &dyn Progress,
+) -> Result<(SliceResult, LayerPlan)> {
     let mut seconds = BTreeMap::new();
     let frame = LayerFrame::from_axis(opts.axis);
     let axis = frame.axis;
@@ -160,19 +169,26 @@ pub fn slice(surface: &MlsSurface, opts: &SliceOptions, progress: &dyn Progress)
     let t = Instant::now();
     let samples = surface_samples(surface, axis, opts.sample_cell * surface.h());
     if samples.is_empty() {
-        anyhow::bail!("no input point could be moved onto the MLS surface; check h (--h) and the normals");
+        anyhow::bail!(
+            "no input point could be moved onto the MLS surface; check h (--h) and the normals"
+        );
     }
     seconds.insert("samples".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage(Stage::Plan);
     let t = Instant::now();
     let heights = samples.iter().map(|(_, s)| s.height);
-    let range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| (lo.min(h), hi.max(h)));
+    let range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| {
+        (lo.min(h), hi.max(h))
+    });
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
-    let plan = plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
+    let plan =
+        plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
     seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
 
-    progress.stage(Stage::Contours { total: plan.layers.len() });
+    progress.stage(Stage::Contours {
+        total: plan.layers.len(),
+    });
     let t = Instant::now();
     let mut copts = ContourOptions::new(opts.chord, surface).with_close_gaps(opts.close_gaps);
     if let Some(r_max) = opts.r_max {
@@ -205,7 +221,10 @@ pub fn slice(surface: &MlsSurface, opts: &SliceOptions, progress: &dyn Progress)
                 }
                 Method::Projection { band } => {
                     let link = 3.0 * surface.spacing().max(band);
-                    (projection_contours(&sorted_points, frame, height, band, link), 0.0)
+                    (
+                        projection_contours(&sorted_points, frame, height, band, link),
+                        0.0,
+                    )
                 }
             };
             done.fetch_add(1, Ordering::Relaxed);
@@ -228,8 +247,16 @@ pub fn slice(surface: &MlsSurface, opts: &SliceOptions, progress: &dyn Progress)
     let max_chord_error = traced.iter().map(|(_, e)| *e).fold(0.0, Real::max);
     let layers: Vec<Layer> = traced.into_iter().map(|(l, _)| l).collect();
     let contours = layers.iter().map(|l| l.contours.len()).sum();
-    let open_contours = layers.iter().flat_map(|l| &l.contours).filter(|c| !c.closed).count();
-    let contour_points = layers.iter().flat_map(|l| &l.contours).map(|c| c.points.len()).sum();
+    let open_contours = layers
+        .iter()
+        .flat_map(|l| &l.contours)
+        .filter(|c| !c.closed)
+        .count();
+    let contour_points = layers
+        .iter()
+        .flat_map(|l| &l.contours)
+        .map(|c| c.points.len())
+        .sum();
     let mut params = BTreeMap::new();
     params.insert("h".to_string(), json!(surface.h()));
     params.insert("cusp".to_string(), json!(opts.plan.cusp));

@@ -13,11 +13,11 @@ use serde_json::json;
 use crate::args::{
     Cli, Command, ContainmentArg, InfoArgs, MethodArg, NormalsArgs, ProbeArgs, SliceArgs,
 };
+use crate::job::{load_input, parse_axis, parse_vec3, surface_options};
 use crate::model::{Containment, SliceResult};
 use crate::output::{CliOptions, GcodeOptions, OutputFormat, OutputOptions, write_output};
 use crate::pipeline::{Method, Progress, SliceOptions, Stage, slice};
 use crate::plan::{LayerPlan, PlanOptions};
-use crate::job::{load_input, parse_axis, parse_vec3, surface_options};
 
 /// Runs a parsed command line, writing its report to `out`.
 ///
@@ -281,7 +281,10 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         anyhow::bail!("--threads 0: give at least one thread (or leave it out for all cores)");
     }
     if !(args.units.is_finite() && args.units > 0.0) {
-        anyhow::bail!("--units {}: the size of one input unit in mm must be positive", args.units);
+        anyhow::bail!(
+            "--units {}: the size of one input unit in mm must be positive",
+            args.units
+        );
     }
     let surface_opts = surface_options(&args.surface)?;
 
@@ -296,7 +299,9 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let (lo, hi) = surface
         .positions()
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.dot(axis)), hi.max(p.dot(axis))));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
+        });
     let height = hi - lo;
     let cusp = cusp.unwrap_or(0.005 * height);
     let chord = chord.unwrap_or(0.5 * cusp);
@@ -327,9 +332,11 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         bar: show.then(|| {
             let bar = indicatif::ProgressBar::new(0);
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{msg:20} [{bar:40}] {pos}/{len} layers {elapsed}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-                    .progress_chars("=> "),
+                indicatif::ProgressStyle::with_template(
+                    "{msg:20} [{bar:40}] {pos}/{len} layers {elapsed}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("=> "),
             );
             bar
         }),
@@ -344,8 +351,14 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         bar.finish_and_clear();
     }
     result.stats.points_in = points_in;
-    result.stats.seconds.insert("read".to_string(), read_seconds);
-    result.stats.seconds.insert("surface".to_string(), surface_seconds);
+    result
+        .stats
+        .seconds
+        .insert("read".to_string(), read_seconds);
+    result
+        .stats
+        .seconds
+        .insert("surface".to_string(), surface_seconds);
 
     let output_opts = OutputOptions::default()
         .with_cli(CliOptions::default().with_units_mm(args.units))
@@ -360,10 +373,19 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         );
     let t = Instant::now();
     // Write once to learn the write time, with total filled as the time up to here.
-    result.stats.seconds.insert("total".to_string(), started.elapsed().as_secs_f64());
+    result
+        .stats
+        .seconds
+        .insert("total".to_string(), started.elapsed().as_secs_f64());
     write_output(&args.output, format, &result, &output_opts)?;
-    result.stats.seconds.insert("write".to_string(), t.elapsed().as_secs_f64());
-    result.stats.seconds.insert("total".to_string(), started.elapsed().as_secs_f64());
+    result
+        .stats
+        .seconds
+        .insert("write".to_string(), t.elapsed().as_secs_f64());
+    result
+        .stats
+        .seconds
+        .insert("total".to_string(), started.elapsed().as_secs_f64());
 
     if !args.quiet {
         let summary = summary(&result, &plan, &surface, format, &args.output);
@@ -378,29 +400,55 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
 
 /// The one-screen summary printed after a slice.
 #[must_use]
-pub fn summary(r: &SliceResult, plan: &LayerPlan, surface: &MlsSurface, format: OutputFormat, path: &std::path::Path) -> String {
+pub fn summary(
+    r: &SliceResult,
+    plan: &LayerPlan,
+    surface: &MlsSurface,
+    format: OutputFormat,
+    path: &std::path::Path,
+) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let thick = r.layers.iter().map(|l| l.thickness);
     let (tmin, tmax) = thick.fold((f64::INFINITY, 0.0_f64), |(a, b), t| (a.min(t), b.max(t)));
     let closed = r.stats.contours - r.stats.open_contours;
-    let _ = writeln!(s, "mlsslice: {} points → {} layers, written as {format} to {}", r.stats.points_in, r.stats.layers, path.display());
-    let _ = writeln!(s, "  h                 {:.4e} (spacing {:.4e})", surface.h(), surface.spacing());
-    let _ = writeln!(s, "  contours          {} ({closed} closed, {} open)", r.stats.contours, r.stats.open_contours);
+    let _ = writeln!(
+        s,
+        "mlsslice: {} points → {} layers, written as {format} to {}",
+        r.stats.points_in,
+        r.stats.layers,
+        path.display()
+    );
+    let _ = writeln!(
+        s,
+        "  h                 {:.4e} (spacing {:.4e})",
+        surface.h(),
+        surface.spacing()
+    );
+    let _ = writeln!(
+        s,
+        "  contours          {} ({closed} closed, {} open)",
+        r.stats.contours, r.stats.open_contours
+    );
     let _ = writeln!(s, "  contour points    {}", r.stats.contour_points);
     let _ = writeln!(s, "  layer thickness   {tmin:.4e} … {tmax:.4e}");
     let _ = writeln!(
         s,
         "  chord error       {:.4e} max (bound {:.4e})",
         r.stats.max_chord_error,
-        r.params.get("chord").and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN)
+        r.params
+            .get("chord")
+            .and_then(serde_json::Value::as_f64)
+            .unwrap_or(f64::NAN)
     );
     let _ = writeln!(
         s,
         "  cusp              {:.4e} max over the surface samples (bound {:.4e}; {} layer(s) over it at the minimum thickness)",
         r.stats.max_cusp, plan.cusp, plan.cusp_violations
     );
-    let stages = ["read", "surface", "samples", "plan", "contours", "write", "total"];
+    let stages = [
+        "read", "surface", "samples", "plan", "contours", "write", "total",
+    ];
     let times: Vec<String> = stages
         .iter()
         .filter_map(|k| r.stats.seconds.get(*k).map(|v| format!("{k} {v:.3}")))

@@ -19,12 +19,37 @@ fn missing_and_malformed_files_are_named() {
 #[test]
 fn degenerate_clouds_and_bad_h_are_explained() {
     let (dir, run) = setup();
-    fs::write(dir.path().join("line.xyz"), (0..50).map(|i| format!("{i} {i} {i}\n")).collect::<String>()).unwrap();
+    fs::write(
+        dir.path().join("line.xyz"),
+        (0..50)
+            .map(|i| format!("{i} {i} {i}\n"))
+            .collect::<String>(),
+    )
+    .unwrap();
     assert_fails_with(&run(&["info", "line.xyz"]), &["line"]);
-    assert_fails_with(&run(&["probe", "synth:sphere:2000", "--at", "1,0,0", "--h", "1e-5"]), &["too small"]);
-    assert_fails_with(&run(&["probe", "synth:sphere:2000", "--at", "1,0,0", "--h", "50"]), &["blurs"]);
-    assert_fails_with(&run(&["probe", "synth:sphere:2000", "--at", "1,0"]), &["three numbers"]);
-    assert_fails_with(&run(&["probe", "synth:sphere:2000", "--at", "1,0,0", "--axis", "0,0,0"]), &["zero length"]);
+    assert_fails_with(
+        &run(&["probe", "synth:sphere:2000", "--at", "1,0,0", "--h", "1e-5"]),
+        &["too small"],
+    );
+    assert_fails_with(
+        &run(&["probe", "synth:sphere:2000", "--at", "1,0,0", "--h", "50"]),
+        &["blurs"],
+    );
+    assert_fails_with(
+        &run(&["probe", "synth:sphere:2000", "--at", "1,0"]),
+        &["three numbers"],
+    );
+    assert_fails_with(
+        &run(&[
+            "probe",
+            "synth:sphere:2000",
+            "--at",
+            "1,0,0",
+            "--axis",
+            "0,0,0",
+        ]),
+        &["zero length"],
+    );
 }
 
 #[test]
@@ -44,9 +69,16 @@ fn bad_slice_parameters_are_refused_and_nothing_is_written() {
         let o = run(&all);
         assert!(!o.status.success(), "{args:?} accepted");
         assert!(!stderr(&o).contains("panicked"));
-        assert_eq!(fs::read_to_string(&out).unwrap(), "precious", "{args:?} clobbered the output");
+        assert_eq!(
+            fs::read_to_string(&out).unwrap(),
+            "precious",
+            "{args:?} clobbered the output"
+        );
     }
     let files: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(files.len(), 1, "temporary files left behind");
-    assert_fails_with(&run(&["slice", "synth:sphere:3000", "-o", "out.unknown"]), &["format"]);
+    assert_fails_with(
+        &run(&["slice", "synth:sphere:3000", "-o", "out.unknown"]),
+        &["format"],
+    );
 }

@@ -12,7 +12,10 @@ fn info_json_on_a_synthetic_sphere() {
     assert_eq!(v["has_normals"], true);
     let spacing = v["spacing"].as_f64().unwrap();
     // 5000 points on 4π: one point per 2.5e-3, spacing ≈ 0.05.
-    assert!((spacing - (4.0 * std::f64::consts::PI / 5000.0).sqrt()).abs() < 0.01, "{spacing}");
+    assert!(
+        (spacing - (4.0 * std::f64::consts::PI / 5000.0).sqrt()).abs() < 0.01,
+        "{spacing}"
+    );
     assert!((v["suggested_h"].as_f64().unwrap() - 4.0 * spacing).abs() < 1e-12);
     for (k, want) in [("min", -1.0), ("max", 1.0)] {
         for c in v["bbox"][k].as_array().unwrap() {
@@ -37,15 +40,42 @@ fn info_on_the_real_bunny() {
 #[test]
 fn probe_reports_the_contract_fields() {
     let (_dir, run) = setup();
-    let o = run(&["probe", "synth:sphere:20000", "--h", "0.1", "--at", "0,0.3,1.02", "--at", "0.9,0,0", "--json"]);
+    let o = run(&[
+        "probe",
+        "synth:sphere:20000",
+        "--h",
+        "0.1",
+        "--at",
+        "0,0.3,1.02",
+        "--at",
+        "0.9,0,0",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let lines: Vec<serde_json::Value> = stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 2);
     for v in &lines {
-        for key in ["query", "projected", "normal", "g", "gradient", "section_curvature", "vertical_curvature", "iterations"] {
+        for key in [
+            "query",
+            "projected",
+            "normal",
+            "g",
+            "gradient",
+            "section_curvature",
+            "vertical_curvature",
+            "iterations",
+        ] {
             assert!(!v[key].is_null(), "missing {key} in {v}");
         }
-        let p: Vec<f64> = v["projected"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let p: Vec<f64> = v["projected"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
         let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
         assert!((r - 1.0).abs() < 0.01, "projected radius {r}");
         assert!((v["vertical_curvature"].as_f64().unwrap() + 1.0).abs() < 0.02);
@@ -69,7 +99,13 @@ fn synth_then_normals_round_trip() {
     let (dir, run) = setup();
     let o = run(&["synth", "torus", "-o", "torus.ply", "-n", "8000"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = run(&["normals", "torus.ply", "-o", "torus_n.ply", "--recompute-normals"]);
+    let o = run(&[
+        "normals",
+        "torus.ply",
+        "-o",
+        "torus_n.ply",
+        "--recompute-normals",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("computed"));
     let given = mls_core::read_cloud(&dir.path().join("torus.ply")).unwrap();
@@ -77,10 +113,15 @@ fn synth_then_normals_round_trip() {
     assert_eq!(given.len(), computed.len());
     let agree = given
         .normals
+        .as_ref()
         .unwrap()
         .iter()
         .zip(computed.normals.unwrap())
         .filter(|(a, b)| a.dot(*b) > 0.9)
         .count();
-    assert!(agree as f64 >= 0.999 * given.len() as f64, "{agree} of {}", given.len());
+    assert!(
+        agree as f64 >= 0.999 * given.len() as f64,
+        "{agree} of {}",
+        given.len()
+    );
 }
