@@ -25,7 +25,7 @@ where
     let io_err = |source: std::io::Error| {
         E::from(MlsError::Io {
             path: path.to_path_buf(),
-            source,
+            error: source,
         })
     };
     let dir = match path.parent() {
@@ -62,7 +62,7 @@ pub fn write_file_atomically(
     write_atomically::<MlsError>(path, |w| {
         write(w).map_err(|source| MlsError::Io {
             path: path.to_path_buf(),
-            source,
+            error: source,
         })
     })
 }

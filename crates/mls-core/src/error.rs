@@ -26,24 +26,21 @@ impl std::fmt::Display for Location {
     }
 }
 
-/// Everything that can go wrong in mls-core.
-///
-/// Wrapping variants ([`MlsError::Io`], [`MlsError::InFile`]) display only their own
-/// part (the path) and expose the cause as [`std::error::Error::source`]; print the whole
-/// chain (e.g. anyhow's `{:#}`) to see both.
+/// Everything that can go wrong in mls-core. Each message is complete on its own: the
+/// wrapping variants ([`MlsError::Io`], [`MlsError::InFile`]) include their cause.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MlsError {
     /// The file could not be opened, read or written.
     ///
     /// How to fix: check the path and its permissions.
-    #[error("{}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file concerned.
         path: PathBuf,
-        /// The operating system's error.
-        #[source]
-        source: std::io::Error,
+        /// The operating system's error (part of the message, not a separate `source`, so
+        /// that a printed error chain names it once).
+        error: std::io::Error,
     },
 
     /// The file's contents do not follow its format.
@@ -64,13 +61,12 @@ pub enum MlsError {
     /// the file as well as the place inside it.
     ///
     /// How to fix: see the wrapped error; it names the line or byte and what was expected.
-    #[error("{}", path.display())]
+    #[error("{}: {error}", path.display())]
     InFile {
         /// The file being read.
         path: PathBuf,
-        /// What went wrong inside it.
-        #[source]
-        source: Box<MlsError>,
+        /// What went wrong inside it (part of the message).
+        error: Box<MlsError>,
     },
 
     /// The file's format is not one we read, or a variant of it we do not support.

@@ -8,7 +8,7 @@ use super::util::*;
 fn missing_and_malformed_files_are_named() {
     let (dir, run) = setup();
     assert_fails_with(&run(&["info", "nope.ply"]), &["nope.ply", "No such file"]);
-    fs::write(dir.path().join("bad.ply"), "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5\n").unwrap();
+    fs::write(dir.path().join("bad.ply"), "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n4 5          \n").unwrap();
     assert_fails_with(&run(&["info", "bad.ply"]), &["bad.ply", "line 9"]);
     fs::write(dir.path().join("empty.xyz"), "").unwrap();
     assert_fails_with(&run(&["info", "empty.xyz"]), &["empty.xyz"]);

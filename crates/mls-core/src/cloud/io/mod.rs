@@ -183,7 +183,7 @@ pub enum PlyEncoding {
 pub fn read_cloud(path: &Path) -> Result<PointCloud> {
     let io_err = |source| MlsError::Io {
         path: path.to_path_buf(),
-        source,
+        error: source,
     };
     let file = File::open(path).map_err(io_err)?;
     let len = file.metadata().map_err(io_err)?.len();
@@ -195,7 +195,7 @@ pub fn read_cloud(path: &Path) -> Result<PointCloud> {
             if head.is_empty() {
                 return Err(MlsError::InFile {
                     path: path.to_path_buf(),
-                    source: Box::new(MlsError::Unsupported {
+                    error: Box::new(MlsError::Unsupported {
                         message: "empty file: expected a point cloud (PLY, XYZ, PCD or OBJ)"
                             .to_string(),
                     }),
@@ -216,13 +216,13 @@ pub fn read_cloud(path: &Path) -> Result<PointCloud> {
 /// Puts the path into an error from a reader.
 fn name_file(err: MlsError, path: &Path) -> MlsError {
     match err {
-        MlsError::Io { source, .. } => MlsError::Io {
+        MlsError::Io { error, .. } => MlsError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         },
         other => MlsError::InFile {
             path: path.to_path_buf(),
-            source: Box::new(other),
+            error: Box::new(other),
         },
     }
 }
@@ -295,7 +295,7 @@ pub fn write_ply_file(path: &Path, cloud: &PointCloud, encoding: PlyEncoding) ->
 fn stream_error(source: std::io::Error) -> MlsError {
     MlsError::Io {
         path: PathBuf::from(STREAM_PATH),
-        source,
+        error: source,
     }
 }
 
