@@ -3,6 +3,8 @@
 //! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
 //! per evaluation is printed once per cloud (it sets the cost).
 
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, SpatialIndex, SurfaceOptions, Vec3};

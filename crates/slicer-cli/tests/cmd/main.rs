@@ -1,4 +1,5 @@
 //! End-to-end tests of the `mlsslice` binary: real processes, real files.
+#![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod errors;
 mod inspect;
