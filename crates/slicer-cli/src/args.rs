@@ -79,10 +79,10 @@ pub struct ProbeArgs {
     /// Input.
     pub input: InputArgs,
     /// A query point `x,y,z` (repeatable).
-    #[arg(long = "at", value_name = "X,Y,Z", required = true)]
+    #[arg(long = "at", value_name = "X,Y,Z", required = true, allow_hyphen_values = true)]
     pub at: Vec<String>,
     /// Build axis `x,y,z` (normal of the section planes).
-    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z")]
+    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub axis: String,
     /// Print one JSON object per query (one per line).
     #[arg(long)]
@@ -161,7 +161,7 @@ pub struct SliceArgs {
     #[arg(long, value_enum, default_value = "mid")]
     pub containment: ContainmentArg,
     /// Build axis x,y,z (the layers are stacked along it).
-    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z")]
+    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub axis: String,
     /// Worker threads for contour tracing (default: all cores). The output does not depend
     /// on it.
@@ -173,6 +173,11 @@ pub struct SliceArgs {
     /// Largest osculating radius used for the step length (input units).
     #[arg(long)]
     pub r_max: Option<f64>,
+    /// A march stops (the contour is open there) where the weight sum drops below this
+    /// fraction of the typical weight: the data ends. Lower values follow sparse edges
+    /// further.
+    #[arg(long, default_value_t = crate::contour::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
+    pub hole_weight: f64,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,

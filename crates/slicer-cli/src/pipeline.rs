@@ -43,6 +43,8 @@ pub struct SliceOptions {
     pub r_max: Option<Real>,
     /// Bridge gaps in open contours up to this length (0: never).
     pub close_gaps: Real,
+    /// Hole threshold: see [`ContourOptions::hole_weight_ratio`].
+    pub hole_weight_ratio: Real,
     /// Contour method.
     pub method: Method,
     /// Planning samples are the input points thinned to one per cube of this edge (in units
@@ -60,6 +62,7 @@ impl SliceOptions {
             chord,
             r_max: None,
             close_gaps: 0.0,
+            hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
             method: Method::Mls,
             sample_cell: 0.5,
         }
@@ -191,6 +194,7 @@ pub fn slice(
     });
     let t = Instant::now();
     let mut copts = ContourOptions::new(opts.chord, surface).with_close_gaps(opts.close_gaps);
+    copts.hole_weight_ratio = opts.hole_weight_ratio;
     if let Some(r_max) = opts.r_max {
         copts = copts.with_r_max(r_max);
     }

@@ -173,6 +173,7 @@ pub fn probe_one(surface: &MlsSurface, q: Vec3, axis: Vec3) -> serde_json::Value
         "principal_curvatures": curvature.map(|c| [c.k1, c.k2]),
         "iterations": p.iterations,
         "h": surface.h(),
+        "typical_weight": surface.typical_weight(),
     })
 }
 
@@ -319,6 +320,10 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         .with_uniform(uniform);
     let mut opts = SliceOptions::new(axis, plan, chord);
     opts.close_gaps = close_gaps;
+    if !(args.hole_weight.is_finite() && (0.0..1.0).contains(&args.hole_weight)) {
+        anyhow::bail!("--hole-weight {}: must be a fraction in [0, 1)", args.hole_weight);
+    }
+    opts.hole_weight_ratio = args.hole_weight;
     opts.r_max = positive("r-max", args.r_max)?;
     opts.method = match args.method {
         MethodArg::Mls => Method::Mls,
