@@ -99,6 +99,8 @@ impl Progress for Silent {}
 
 /// The planning samples: input points thinned on a grid of `cell`, moved onto the surface
 /// by two Newton steps along ∇g, with the exact normal and vertical curvature there.
+/// Samples that moved more than h/2, or are not within 10⁻³ h of the surface after the
+/// steps, are dropped.
 ///
 /// The extreme points along the axis are always kept, so the plan covers the whole part.
 #[must_use]
@@ -137,8 +139,13 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
                 }
                 x -= grad * (g / len2);
             }
+            // A sample that ran far from its point (near a scan's edge the field's slope
+            // fades) is not a surface sample of this point.
+            if x.distance(positions[i]) > 0.5 * surface.h() {
+                return None;
+            }
             let s = surface.sample(x).ok()?;
-            if !surface.is_valid_root(&s) {
+            if !surface.is_valid_root(&s) || s.g.abs() > 1e-3 * surface.h() * s.gradient.length() {
                 return None;
             }
             let normal = s.surface_normal()?;
@@ -221,6 +228,12 @@ pub fn slice(
                 Method::Mls => {
                     let near = seeds_near(&seeds, height, copts.seed_band);
                     let out = trace_slice(surface, frame, height, &near, &copts);
+                    if std::env::var_os("MLSSLICE_TRACE").is_some() {
+                        #[allow(clippy::print_stderr)] // opt-in diagnostics
+                        {
+                            eprintln!("layer {index}: {} seeds, {} tried, {} failed, {} refined", near.len(), out.seeds_tried, out.seeds_failed, out.refined_steps);
+                        }
+                    }
                     (out.contours, out.max_chord_error)
                 }
                 Method::Projection { band } => {

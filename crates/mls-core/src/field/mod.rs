@@ -5,14 +5,18 @@
 //! - [`MlsSurface::implicit`]: g(x), eq. 5/9, value only
 //! - [`MlsSurface::sample`]: g, exact ∇g and Hessian ([`FieldSample`])
 //! - [`MlsSurface::project`]: the Amenta–Kil projection ψ ([`Projection`])
-//! - curvature: [`MlsSurface::section_curvature`], [`MlsSurface::normal_curvature`],
-//!   [`MlsSurface::vertical_curvature`], [`MlsSurface::curvature`] ([`Curvature`])
+//! - curvature: [`FieldSample::section_curvature`], [`FieldSample::normal_curvature`],
+//!   [`FieldSample::vertical_curvature`], [`FieldSample::curvature`] ([`Curvature`])
+//! - [`MlsSurface::patch`]: many evaluations near one place with one neighbour query
+//!   ([`Patch`])
 
 mod curvature;
 mod kernel;
+mod patch;
 mod projection;
 
 pub use curvature::Curvature;
+pub use patch::Patch;
 pub use projection::Projection;
 
 use std::cell::RefCell;

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use mls_core::{MlsSurface, Real, Vec3};
+use mls_core::{MlsSurface, Patch, Real, Vec3};
 
 use super::assemble::{Piece, assemble};
 use super::seed::Seed;
@@ -80,6 +80,10 @@ pub struct SliceContours {
     pub max_chord_error: Real,
     /// Steps that were rejected and shortened because their chord error exceeded δs.
     pub refined_steps: usize,
+    /// Seeds from which a root was searched (not already covered by a contour).
+    pub seeds_tried: usize,
+    /// Of those, seeds where no valid surface point was found on the plane.
+    pub seeds_failed: usize,
 }
 
 /// A point of the march with its local geometry.
@@ -96,6 +100,8 @@ struct Station {
 
 struct Tracer<'a> {
     surface: &'a MlsSurface,
+    /// Evaluations near the current march position share one neighbour query.
+    patch: Patch<'a>,
     frame: LayerFrame,
     height: Real,
     opts: &'a ContourOptions,
@@ -113,15 +119,15 @@ enum End {
     Lost,
 }
 
-impl Tracer<'_> {
+impl<'a> Tracer<'a> {
     fn on_plane(&self, p: Vec3) -> Vec3 {
         p - self.frame.axis * (self.frame.height(p) - self.height)
     }
 
     /// The geometry at a root, or `None` if it is not a valid surface point or lies where
     /// the data is too thin.
-    fn station(&self, p: Vec3) -> Option<Station> {
-        let s = self.surface.sample(p).ok()?;
+    fn station(&mut self, p: Vec3) -> Option<Station> {
+        let s = self.patch.sample(p).ok()?;
         if !self.surface.is_valid_root(&s) || s.weight_sum < self.stop_weight {
             return None;
         }
@@ -137,13 +143,13 @@ impl Tracer<'_> {
         })
     }
 
-    fn g(&self, p: Vec3) -> Option<Real> {
-        let (g, w) = self.surface.implicit(p).ok()?;
+    fn g(&mut self, p: Vec3) -> Option<Real> {
+        let (g, w) = self.patch.implicit(p).ok()?;
         (w >= self.stop_weight && g.is_finite()).then_some(g)
     }
 
     /// The root of g on the line `c + t dir` nearest `c` within |t| ≤ `width`.
-    fn root_on_line(&self, c: Vec3, dir: Vec3, width: Real) -> Option<Vec3> {
+    fn root_on_line(&mut self, c: Vec3, dir: Vec3, width: Real) -> Option<Vec3> {
         let g0 = self.g(c)?;
         if g0 == 0.0 {
             return Some(c);
@@ -183,7 +189,7 @@ impl Tracer<'_> {
 
     /// Regula falsi with the Illinois modification on a bracket [a, b] of the line.
     fn illinois(
-        &self,
+        &mut self,
         c: Vec3,
         dir: Vec3,
         mut a: Real,
@@ -225,14 +231,39 @@ impl Tracer<'_> {
         Some(self.on_plane(c + dir * (0.5 * (a + b))))
     }
 
+    /// The section curve point nearest a seed projected onto the plane: one Newton step
+    /// along the in-plane gradient predicts it, a bracketed root confirms it. `None` where
+    /// the plane is nearly tangent to the surface (the in-plane gradient is under a tenth of
+    /// the gradient), no surface supports the seed, or the root is farther than `width`.
+    fn seed_root(&mut self, c: Vec3, width: Real) -> Option<Station> {
+        let (g, grad, _, w) = self.patch.gradient(c).ok()?;
+        if w < self.stop_weight {
+            return None;
+        }
+        let axis = self.frame.axis;
+        let in_plane = grad - axis * grad.dot(axis);
+        let slope = in_plane.length();
+        if !(slope > 0.1 * grad.length()) {
+            return None;
+        }
+        let dir = in_plane / slope;
+        let t0 = -g / slope;
+        if !(t0.abs() <= width) {
+            return None;
+        }
+        let search = (2.0 * t0.abs()).max(self.surface.spacing()).min(width);
+        let root = self.root_on_line(self.on_plane(c + dir * t0), dir, search)?;
+        self.station(root)
+    }
+
     /// The largest in-plane distance from the chord `a`–`b` to the section curve, sampled at
     /// a quarter, half and three quarters (first-order distance |g| / |∇g in the plane|).
-    fn chord_error(&self, a: Vec3, b: Vec3) -> Option<Real> {
+    fn chord_error(&mut self, a: Vec3, b: Vec3) -> Option<Real> {
         let axis = self.frame.axis;
         let mut worst: Real = 0.0;
         for f in [0.25, 0.5, 0.75] {
             let p = a.lerp(b, f);
-            let (g, grad, _, _) = self.surface.gradient(p).ok()?;
+            let (g, grad, _, _) = self.patch.gradient(p).ok()?;
             let in_plane = (grad - axis * grad.dot(axis)).length();
             if !(in_plane > 0.0) {
                 return None;
@@ -389,6 +420,7 @@ pub fn trace_slice(
         .max(opts.hole_weight_ratio * surface.typical_weight());
     let mut tracer = Tracer {
         surface,
+        patch: surface.patch(frame.axis * height, 0.5 * surface.h()),
         frame,
         height,
         opts,
@@ -411,6 +443,13 @@ pub fn trace_slice(
         ((4.0 * (size.x + size.y + size.z) / min_step) as usize).clamp(1000, 5_000_000);
     let axis = frame.axis;
     let mut pieces: Vec<Piece> = Vec::new();
+    let (mut seeds_tried, mut seeds_failed) = (0, 0);
+    let fail_radius = 2.0 * surface.spacing();
+    let mut failed = Coverage {
+        cell: fail_radius,
+        frame,
+        cells: HashMap::new(),
+    };
     for seed in seeds {
         let seed_normal = seed.normal - axis * seed.normal.dot(axis);
         if seed_normal.length() < 1e-6 {
@@ -421,11 +460,15 @@ pub fn trace_slice(
         if coverage.covers(seed_on_plane, seed_normal, radius) {
             continue;
         }
-        let width = surface.h().max(opts.seed_band);
-        let Some(start) = tracer
-            .root_on_line(seed_on_plane, seed_normal, width)
-            .and_then(|p| tracer.station(p))
-        else {
+        // Seeds next to one that found no section point (the plane grazes the surface
+        // there) would fail the same way: skip them.
+        if failed.covers(seed_on_plane, seed_normal, fail_radius) {
+            continue;
+        }
+        seeds_tried += 1;
+        let Some(start) = tracer.seed_root(seed_on_plane, surface.h().max(opts.seed_band)) else {
+            seeds_failed += 1;
+            failed.insert(seed_on_plane, seed_normal);
             continue;
         };
         if coverage.covers(start.point, start.normal, 0.25 * radius) {
@@ -468,5 +511,7 @@ pub fn trace_slice(
         contours: assemble(pieces, frame, opts.close_gaps),
         max_chord_error: tracer.max_chord_error,
         refined_steps: tracer.refined_steps,
+        seeds_tried,
+        seeds_failed,
     }
 }

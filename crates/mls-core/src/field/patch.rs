@@ -1,0 +1,168 @@
+//! [`Patch`]: the field near one place, with the neighbour query done once.
+//!
+//! Contour marching and root finding evaluate g many times within a small region. A patch
+//! gathers the points within `cutoff + reach` of its centre once; any evaluation within
+//! `reach` of the centre then filters that list by the exact cutoff, so it sees exactly the
+//! neighbour set a fresh query would, and the results are identical to
+//! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
+
+use super::kernel::{self, Near};
+use super::{FieldSample, MlsSurface};
+use crate::error::{MlsError, Result};
+use crate::math::{Real, Vec3};
+use crate::spatial::Neighbor;
+
+/// The field near a centre point; see the module docs.
+#[derive(Debug)]
+pub struct Patch<'a> {
+    surface: &'a MlsSurface,
+    center: Vec3,
+    reach: Real,
+    candidates: Vec<(Vec3, Vec3)>,
+    near: Vec<Near>,
+    found: Vec<Neighbor>,
+}
+
+impl MlsSurface {
+    /// A patch for evaluations within `reach` of `center`.
+    #[must_use]
+    pub fn patch(&self, center: Vec3, reach: Real) -> Patch<'_> {
+        let mut patch = Patch {
+            surface: self,
+            center,
+            reach: reach.max(0.0),
+            candidates: Vec::new(),
+            near: Vec::new(),
+            found: Vec::new(),
+        };
+        patch.recenter(center);
+        patch
+    }
+}
+
+impl Patch<'_> {
+    /// Moves the patch to a new centre (one neighbour query).
+    pub fn recenter(&mut self, center: Vec3) {
+        let s = self.surface;
+        self.center = center;
+        s.index.within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
+        // Sorted by index: the sums then run in the same order wherever the patch was
+        // centred, so results do not depend on the history of recentring. (They agree with
+        // a fresh query, whose order is the tree's, to rounding.)
+        self.found.sort_unstable_by_key(|n| n.index);
+        self.candidates.clear();
+        self.candidates
+            .extend(self.found.iter().map(|n| (s.positions[n.index], s.normals[n.index])));
+    }
+
+    /// Whether `x` is within reach of the centre (evaluations there are exact).
+    #[must_use]
+    pub fn covers(&self, x: Vec3) -> bool {
+        x.distance_squared(self.center) <= self.reach * self.reach
+    }
+
+    /// Recentres on `x` if it is out of reach.
+    pub fn ensure(&mut self, x: Vec3) {
+        if !self.covers(x) {
+            self.recenter(x);
+        }
+    }
+
+    fn gather(&mut self, x: Vec3) {
+        self.ensure(x);
+        let s = self.surface;
+        let cut2 = s.cutoff_radius * s.cutoff_radius;
+        self.near.clear();
+        for (q, v) in &self.candidates {
+            let r = x - *q;
+            let r2 = r.length_squared();
+            if r2 <= cut2 {
+                self.near.push(Near {
+                    r,
+                    theta: (-s.alpha * r2).exp(),
+                    v: *v,
+                });
+            }
+        }
+    }
+
+    /// g(x) and the weight sum, as [`MlsSurface::implicit`].
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn implicit(&mut self, x: Vec3) -> Result<(Real, Real)> {
+        self.gather(x);
+        let sum = kernel::normal_sum(&self.near);
+        let len = sum.m.length();
+        if !(len > 0.0) {
+            return Err(MlsError::NoSurfaceNearby {
+                point: x,
+                weight_sum: sum.weight_sum,
+            });
+        }
+        Ok((
+            kernel::implicit_value(&self.near, sum.m / len, self.surface.alpha),
+            sum.weight_sum,
+        ))
+    }
+
+    /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn gradient(&mut self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
+        self.gather(x);
+        kernel::value_gradient(&self.near, self.surface.alpha).ok_or(MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: 0.0,
+        })
+    }
+
+    /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
+        self.gather(x);
+        let count = self.near.len();
+        kernel::jet(&self.near, self.surface.alpha)
+            .map(|j| FieldSample {
+                point: x,
+                g: j.g,
+                gradient: j.gradient,
+                hessian: j.hessian,
+                normal: j.normal.n,
+                weight_sum: j.weight_sum,
+                neighbors: count,
+            })
+            .ok_or(MlsError::NoSurfaceNearby {
+                point: x,
+                weight_sum: 0.0,
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::synth::{self, Sampling};
+    use crate::{MlsSurface, SurfaceOptions, Vec3};
+
+    #[test]
+    fn patch_agrees_with_fresh_queries() {
+        let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
+        let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.12)).unwrap();
+        let mut patch = s.patch(Vec3::new(0.0, 0.6, 0.8), 0.06);
+        for k in 0..50 {
+            let t = f64::from(k) * 0.01;
+            let x = Vec3::new(0.3 * t, 0.6 - 0.2 * t, 0.8 + 0.05 * t);
+            let (g1, w1) = s.implicit(x).unwrap();
+            let (g2, w2) = patch.implicit(x).unwrap();
+            assert!((g1 - g2).abs() <= 1e-12 * w1 && (w1 - w2).abs() <= 1e-12 * w1);
+            let a = s.sample(x).unwrap();
+            let b = patch.sample(x).unwrap();
+            assert_eq!(a.neighbors, b.neighbors);
+            assert!((a.gradient - b.gradient).length() <= 1e-10 * a.gradient.length());
+            assert!((a.hessian - b.hessian).abs().to_cols_array().iter().all(|d| *d <= 1e-8 * w1));
+        }
+    }
+}
