@@ -64,7 +64,7 @@ impl SliceOptions {
             close_gaps: 0.0,
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
             method: Method::Mls,
-            sample_cell: 0.5,
+            sample_cell: 0.75,
         }
     }
 }
@@ -131,8 +131,10 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
         .par_iter()
         .filter_map(|&i| {
             let mut x = positions[i];
+            // One neighbour query for the three evaluations.
+            let mut patch = surface.patch(x, 0.5 * surface.h());
             for _ in 0..2 {
-                let (g, grad, _, _) = surface.gradient(x).ok()?;
+                let (g, grad, _, _) = patch.gradient(x).ok()?;
                 let len2 = grad.length_squared();
                 if !(len2 > 0.0) {
                     return None;
@@ -144,7 +146,7 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
             if x.distance(positions[i]) > 0.5 * surface.h() {
                 return None;
             }
-            let s = surface.sample(x).ok()?;
+            let s = patch.sample(x).ok()?;
             if !surface.is_valid_root(&s) || s.g.abs() > 1e-3 * surface.h() * s.gradient.length() {
                 return None;
             }

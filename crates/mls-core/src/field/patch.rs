@@ -46,10 +46,8 @@ impl Patch<'_> {
         let s = self.surface;
         self.center = center;
         s.index.within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
-        // Sorted by index: the sums then run in the same order wherever the patch was
-        // centred, so results do not depend on the history of recentring. (They agree with
-        // a fresh query, whose order is the tree's, to rounding.)
-        self.found.sort_unstable_by_key(|n| n.index);
+        // The sums run in the tree's order from this centre, so a result may differ in the
+        // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
         self.candidates.clear();
         self.candidates
             .extend(self.found.iter().map(|n| (s.positions[n.index], s.normals[n.index])));
