@@ -79,10 +79,20 @@ pub struct ProbeArgs {
     /// Input.
     pub input: InputArgs,
     /// A query point `x,y,z` (repeatable).
-    #[arg(long = "at", value_name = "X,Y,Z", required = true, allow_hyphen_values = true)]
+    #[arg(
+        long = "at",
+        value_name = "X,Y,Z",
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub at: Vec<String>,
     /// Build axis `x,y,z` (normal of the section planes).
-    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "0,0,1",
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true
+    )]
     pub axis: String,
     /// Print one JSON object per query (one per line).
     #[arg(long)]
@@ -161,7 +171,12 @@ pub struct SliceArgs {
     #[arg(long, value_enum, default_value = "mid")]
     pub containment: ContainmentArg,
     /// Build axis x,y,z (the layers are stacked along it).
-    #[arg(long, default_value = "0,0,1", value_name = "X,Y,Z", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "0,0,1",
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true
+    )]
     pub axis: String,
     /// Worker threads for contour tracing (default: all cores). The output does not depend
     /// on it.

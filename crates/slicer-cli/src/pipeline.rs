@@ -233,7 +233,13 @@ pub fn slice(
                     if std::env::var_os("MLSSLICE_TRACE").is_some() {
                         #[allow(clippy::print_stderr)] // opt-in diagnostics
                         {
-                            eprintln!("layer {index}: {} seeds, {} tried, {} failed, {} refined", near.len(), out.seeds_tried, out.seeds_failed, out.refined_steps);
+                            eprintln!(
+                                "layer {index}: {} seeds, {} tried, {} failed, {} refined",
+                                near.len(),
+                                out.seeds_tried,
+                                out.seeds_failed,
+                                out.refined_steps
+                            );
                         }
                     }
                     (out.contours, out.max_chord_error)

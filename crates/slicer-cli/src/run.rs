@@ -321,7 +321,10 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let mut opts = SliceOptions::new(axis, plan, chord);
     opts.close_gaps = close_gaps;
     if !(args.hole_weight.is_finite() && (0.0..1.0).contains(&args.hole_weight)) {
-        anyhow::bail!("--hole-weight {}: must be a fraction in [0, 1)", args.hole_weight);
+        anyhow::bail!(
+            "--hole-weight {}: must be a fraction in [0, 1)",
+            args.hole_weight
+        );
     }
     opts.hole_weight_ratio = args.hole_weight;
     opts.r_max = positive("r-max", args.r_max)?;

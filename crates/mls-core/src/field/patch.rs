@@ -45,12 +45,16 @@ impl Patch<'_> {
     pub fn recenter(&mut self, center: Vec3) {
         let s = self.surface;
         self.center = center;
-        s.index.within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
+        s.index
+            .within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
         // The sums run in the tree's order from this centre, so a result may differ in the
         // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
         self.candidates.clear();
-        self.candidates
-            .extend(self.found.iter().map(|n| (s.positions[n.index], s.normals[n.index])));
+        self.candidates.extend(
+            self.found
+                .iter()
+                .map(|n| (s.positions[n.index], s.normals[n.index])),
+        );
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -160,7 +164,13 @@ mod tests {
             let b = patch.sample(x).unwrap();
             assert_eq!(a.neighbors, b.neighbors);
             assert!((a.gradient - b.gradient).length() <= 1e-10 * a.gradient.length());
-            assert!((a.hessian - b.hessian).abs().to_cols_array().iter().all(|d| *d <= 1e-8 * w1));
+            assert!(
+                (a.hessian - b.hessian)
+                    .abs()
+                    .to_cols_array()
+                    .iter()
+                    .all(|d| *d <= 1e-8 * w1)
+            );
         }
     }
 }

@@ -491,9 +491,20 @@ pub fn trace_slice(
                 }
             }
         };
-        for w in piece.points.windows(2) {
-            // Mark along the segments, not only at the points, so long steps cover too.
-            let (a, b) = (w[0], w[1]);
+        // Mark along the segments, not only at the points, so long steps cover too; a
+        // closed loop's closing segment included.
+        let closing = piece
+            .closed
+            .then(|| {
+                piece
+                    .points
+                    .last()
+                    .copied()
+                    .zip(piece.points.first().copied())
+            })
+            .flatten();
+        let segments = piece.points.windows(2).map(|w| (w[0], w[1])).chain(closing);
+        for (a, b) in segments {
             let n = (b - a).cross(axis).normalize_or_zero();
             let parts = ((a.distance(b) / (0.5 * radius)).ceil() as usize).max(1);
             for k in 0..parts {

@@ -149,3 +149,24 @@ fn a_hole_in_the_scan_gives_an_open_contour() {
     );
     assert!(out.contours[0].closed);
 }
+
+#[test]
+fn a_grazing_plane_near_a_flat_cap_gives_each_loop_once() {
+    // Regression: a closed loop's closing segment was not marked as covered, so a seed
+    // beside it traced the same loop again (duplicates on the can's top layers).
+    let cloud = synth::RevolvedShape::can().sample(20_000, Sampling::QuasiUniform);
+    let frame = LayerFrame::from_axis(Vec3::Z);
+    let seeds = seeds_of(&cloud, &frame);
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+    let opts = ContourOptions::new(0.005, &surface);
+    for height in [1.9476795536130416, 1.988241063475063, 1.99875] {
+        let near = seeds_near(&seeds, height, opts.seed_band);
+        let out = trace_slice(&surface, frame, height, &near, &opts);
+        assert_eq!(
+            out.contours.len(),
+            1,
+            "height {height}: {} contours",
+            out.contours.len()
+        );
+    }
+}
