@@ -11,6 +11,9 @@ use mls_core::{Mat3, MlsSurface, PointCloud, Real, SurfaceOptions, Vec3, read_cl
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
+/// A cloud with the distance to its nominal surface.
+type Case = (&'static str, PointCloud, Box<dyn Fn(Vec3) -> Real>);
+
 fn frob(m: &Mat3) -> Real {
     m.to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt()
 }
@@ -207,7 +210,7 @@ fn main() {
         "| cloud | points | spacing s | auto h | deviation max | deviation rms | section k rms error |"
     );
     println!("|---|---:|---:|---:|---:|---:|---:|");
-    let cases: Vec<(&str, PointCloud, Box<dyn Fn(Vec3) -> Real>)> = vec![
+    let cases: Vec<Case> = vec![
         (
             "sphere, Fibonacci",
             synth::sphere(20_000, 1.0, Sampling::QuasiUniform),
