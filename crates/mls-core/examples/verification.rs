@@ -169,9 +169,9 @@ fn main() {
             let f = s.sample(p.point).unwrap();
             let e = (f.section_curvature(Vec3::Z).unwrap() - want).abs() / want.abs();
             if v == 0.0 {
-                eo = eo.max(e)
+                eo = eo.max(e);
             } else {
-                ei = ei.max(e)
+                ei = ei.max(e);
             }
             evt = evt.max((f.vertical_curvature(Vec3::Z).unwrap() + 1.0 / 0.35).abs() * 0.35);
         }
