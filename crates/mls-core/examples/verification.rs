@@ -193,14 +193,14 @@ fn main() {
 
     println!("\n## The automatic h\n");
     println!(
-        "Rule: h = 4 × s, where s = median over points of √(π r₁₆² / 16), r₁₆ the distance to the"
+        "Rule: h = 3 × s, where s = median over points of √(π r₁₆² / 16), r₁₆ the distance to the"
     );
     println!(
         "16th nearest neighbour — the side of the square of surface each point owns. Unlike the"
     );
     println!("nearest-neighbour distance it does not shrink on random (clumpy) sampling. With the");
     println!(
-        "cutoff at 3h a point then sees about π·(3·4)² ≈ 450 neighbours on a flat part. The table"
+        "cutoff at 3h a point then sees about π·(3·3)² ≈ 250 neighbours on a flat part. The table"
     );
     println!(
         "shows what the rule gives: the MLS surface's deviation from the nominal surface (distance"

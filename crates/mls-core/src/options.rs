@@ -27,7 +27,7 @@ impl Default for Scale {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SurfaceOptions {
-    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 4 }`.
+    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 3 }`.
     pub scale: Scale,
     /// The Gaussian is cut off at `cutoff × h` (weight `e^{-cutoff²}` there).
     /// Default: [`Self::DEFAULT_CUTOFF`] (3, weight 1.2e-4).
@@ -50,13 +50,13 @@ pub struct SurfaceOptions {
 
 impl SurfaceOptions {
     /// Default multiple of the point spacing for an automatic `h`.
-    pub const DEFAULT_AUTO_FACTOR: Real = 4.0;
+    pub const DEFAULT_AUTO_FACTOR: Real = 3.0;
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;
     /// Default minimum weight-sum ratio for a valid root.
     pub const DEFAULT_MIN_WEIGHT_RATIO: Real = 0.02;
     /// Default projection tolerance, in units of `h`.
-    pub const DEFAULT_PROJECTION_TOLERANCE: Real = 1e-11;
+    pub const DEFAULT_PROJECTION_TOLERANCE: Real = 1e-10;
     /// Default projection iteration limit.
     pub const DEFAULT_MAX_PROJECTION_ITERS: usize = 200;
     /// Default neighbour count for normals.

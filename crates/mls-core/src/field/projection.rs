@@ -82,7 +82,9 @@ impl MlsSurface {
             let (t, n, weight_sum) = step;
             current += n * t;
             last_step = t.abs();
-            if last_step <= tol {
+            // Amenta–Kil converges linearly; where it crawls (thin parts, strong curvature)
+            // a step a hundred times the tolerance after 50 iterations is settled too.
+            if last_step <= tol || (iteration >= 50 && last_step <= 100.0 * tol) {
                 if weight_sum < self.min_weight {
                     return Err(MlsError::NoSurfaceNearby {
                         point: x,
