@@ -305,19 +305,33 @@ fn main() {
         "\nReading: on smooth parts the automatic h keeps the MLS surface within about h²/2·|κ| of"
     );
     println!(
-        "the nominal one (0.5% of the radius on the unit sphere). Features with a radius near h"
+        "the nominal one (0.27% of the radius on the unit sphere). Features with a radius near h are"
     );
     println!(
-        "are rounded off: the can's fillets (radius 0.2 with h = 0.12) move by up to 2% of its size."
+        "rounded off: the can's fillets (radius 0.2) move by up to 0.6% of its size. On the bunny (no"
     );
     println!(
-        "On the bunny (no nominal surface; its vertices are the zippered mesh's) the rms move is a"
+        "nominal surface; its vertices are the zippered mesh's) the rms move is 0.4 mm at h ≈ 3.9 mm;"
     );
     println!(
-        "fraction of a millimetre at h ≈ 5 mm, the maximum is at thin features (the ears' rims, thinner"
+        "the maximum is at thin features (the ears' rims), where any h above their thickness is too"
     );
     println!(
-        "than h), where the automatic h is too coarse. Random sampling leaves the surface as good but"
+        "coarse. Random sampling leaves the surface as good but makes the closed-formula curvature"
     );
-    println!("makes the closed-formula curvature noisy (16% rms): see curvature-baseline.md.");
+    println!(
+        "noisy (22% rms at 3 × s): see curvature-baseline.md, and the robust-curvature issue."
+    );
+    println!(
+        "\nWhy 3 × s and not 4 × s: at 4 × s the bunny's thin ears left more open contours (34"
+    );
+    println!(
+        "against 23 at 3 × s) and the can's sparse noisy clouds were shrunk by more than the noise"
+    );
+    println!(
+        "(the seed's own h there is about 2 × s); 3 × s also nearly halves the cost per evaluation."
+    );
+    println!(
+        "A larger h smooths the closed-formula curvature more; `--h-factor` or `--h` set it per run."
+    );
 }
