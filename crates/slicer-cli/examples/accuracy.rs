@@ -108,7 +108,9 @@ fn can_table() {
                             .iter()
                             .map(|p| (p.z - HEIGHT).abs())
                             .fold(0.0, Real::max);
-                        let resid = measure::mls_residual(&surface, &pts) / surface.h();
+                        let (resid, failed) = measure::mls_residual(&surface, &pts);
+                        assert_eq!(failed, 0, "a contour point of the can does not project");
+                        let resid = resid / surface.h();
                         let closed = out.contours.iter().filter(|c| c.closed).count();
                         let ok = !pts.is_empty() && max < sigma;
                         rows += 1;
@@ -203,9 +205,9 @@ fn stack_table() {
             .join("; ")
     );
     println!(
-        "| shape | containment | h | layers | optimum | ratio | open contours | planner cusp (samples) | cusp vs nominal at contour pts | excess / deficit | MLS deviation (max dist of contour pts) | cusp vs nominal, nominal sections | uniform layers for same cusp | max chord err / δs |"
+        "| shape | containment | h | layers | optimum | ratio | open contours | planner cusp (samples) | cusp vs nominal at contour pts | excess / deficit | MLS deviation (max dist of contour pts) | cusp vs nominal, nominal sections | uniform layers for same cusp | max chord err / δs | optimum for the MLS samples |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut ratios = Vec::new();
     for case in &cases {
         let opts = SurfaceOptions::default().with_scale(case.scale);
@@ -266,8 +268,9 @@ fn stack_table() {
                 }
             }
             let open = result.stats.open_contours;
+            let mls_optimum = measure::optimum_for_samples(&plan_samples, range, &plan, 40_000);
             println!(
-                "| {} | {:?} | {:.3} | {} | {optimum} | {ratio:.3} | {open} of {} | {} | {} | {} / {} | {} | {} | {hi} ({:.1}×) | {:.3} |",
+                "| {} | {:?} | {:.3} | {} | {optimum} | {ratio:.3} | {open} of {} | {} | {} | {} / {} | {} | {} | {hi} ({:.1}×) | {:.3} | {mls_optimum} |",
                 case.name,
                 containment,
                 surface.h(),
@@ -379,6 +382,7 @@ fn bunny_table() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut open_rows = Vec::new();
+    let mut worst_y = None;
     for method in [
         Method::Mls,
         Method::Projection {
@@ -396,7 +400,8 @@ fn bunny_table() {
             .iter()
             .flat_map(|l| l.contours.iter().flat_map(|c| c.points.iter().copied()))
             .collect();
-        let mut d: Vec<Real> = pts.iter().map(|p| mesh.distance(*p)).collect();
+        let raw: Vec<Real> = pts.iter().map(|p| mesh.distance(*p)).collect();
+        let mut d = raw.clone();
         d.sort_by(Real::total_cmp);
         let (mut in_band, mut near_band, mut elsewhere) = (0, 0, 0);
         let h = surface.h();
@@ -431,7 +436,14 @@ fn bunny_table() {
             Method::Projection { band } => format!("projection, band {}", fmt(band)),
         };
         let resid = if method == Method::Mls {
-            fmt(measure::mls_residual(&surface, &pts) / h)
+            let (r, failed) = measure::mls_residual(&surface, &pts);
+            let worst = pts
+                .iter()
+                .zip(&raw)
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map_or(Real::NAN, |(p, _)| p.y);
+            worst_y = Some(worst);
+            format!("{} ({failed} of {} do not project)", fmt(r / h), pts.len())
         } else {
             "–".to_string()
         };
@@ -448,8 +460,10 @@ fn bunny_table() {
         );
     }
     println!(
-        "\nOpen MLS contours by layer height y (count, where): {}.\n",
-        open_rows.join("; ")
+        "\nOpen MLS contours by layer height y (count, where): {}. The MLS contour point \
+         farthest from the mesh is at y = {:.4}.\n",
+        open_rows.join("; "),
+        worst_y.unwrap_or(Real::NAN)
     );
     println!(
         "**How measured / what is weak.** The reference is the reconstruction mesh of the same \

@@ -247,16 +247,46 @@ pub fn slice_z(surface: &MlsSurface, height: Real, chord: Real) -> SliceContours
     trace_slice(surface, frame, height, &near, &copts)
 }
 
-/// Largest ‖ψ(p) − p‖ over the points (∞ if a projection fails).
-pub fn mls_residual(surface: &MlsSurface, points: &[Vec3]) -> Real {
-    points
-        .iter()
-        .map(|p| {
-            surface
-                .project(*p)
-                .map_or(Real::INFINITY, |q| q.point.distance(*p))
-        })
-        .fold(0.0, Real::max)
+/// Largest ‖ψ(p) − p‖ over the points whose projection succeeds, and the number of
+/// points whose projection fails (no valid surface point: too little data near p).
+pub fn mls_residual(surface: &MlsSurface, points: &[Vec3]) -> (Real, usize) {
+    let mut worst: Real = 0.0;
+    let mut failed = 0;
+    for p in points {
+        match surface.project(*p) {
+            Ok(q) => worst = worst.max(q.point.distance(*p)),
+            Err(_) => failed += 1,
+        }
+    }
+    (worst, failed)
+}
+
+/// The fewest layers for the planner's own surface samples: each sample's admissible
+/// thickness as in [`optimum_layers`] (from its MLS normal and vertical curvature), binned
+/// on `resolution` steps of `range`, stacked by [`fewest_layers`].
+pub fn optimum_for_samples(
+    samples: &[slicer_cli::SurfaceSample],
+    range: (Real, Real),
+    opts: &PlanOptions,
+    resolution: usize,
+) -> usize {
+    let (lo, hi) = range;
+    let dz = (hi - lo) / resolution as Real;
+    let mut bins = vec![opts.layer_max; resolution + 1];
+    for s in samples {
+        let nz = s.normal.normalize().z;
+        let cut = CutAt::for_containment(opts.containment, nz);
+        let d = max_thickness(nz, s.vertical_curvature, opts.cusp, Containment::Mid, cut)
+            .clamp(opts.layer_min, opts.layer_max);
+        let i = (((s.height - lo) / dz).round().max(0.0) as usize).min(resolution);
+        bins[i] = bins[i].min(d);
+    }
+    fewest_layers(
+        |z| bins[(((z - lo) / dz).round().max(0.0) as usize).min(resolution)],
+        range,
+        resolution,
+    )
+    .unwrap()
 }
 
 /// The chord error of a contour in the plane `axis · x = height`, measured independently:

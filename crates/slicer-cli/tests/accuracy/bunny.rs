@@ -1,0 +1,85 @@
+//! The real Stanford bunny: closed contours away from the scan's holes, distance to the
+//! reconstruction mesh. Skipped (with a message) when the data is absent.
+
+use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
+use slicer_cli::{PlanOptions, Silent, SliceOptions, SliceResult, slice};
+
+use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile};
+
+/// Slices the bunny as `mlsslice slice bun_zipper.ply --axis 0,1,0` does by default.
+fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
+    let cloud = mls_core::read_cloud(path).unwrap();
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+    let (lo, hi) = surface
+        .positions()
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    let cusp = 0.005 * (hi - lo);
+    let (layer_min, layer_max) = cli_layer_limits(cusp, hi - lo);
+    let plan = PlanOptions::default()
+        .with_cusp(cusp)
+        .with_layer_limits(layer_min, layer_max);
+    let (result, _) = slice(
+        &surface,
+        &SliceOptions::new(Vec3::Y, plan, 0.5 * cusp),
+        &Silent,
+    )
+    .unwrap();
+    (result, surface)
+}
+
+#[test]
+#[ignore = "known failure: 22 open contours outside the scan-hole bands (20 on the ears, y 0.164–0.186; 2 just above the base holes, y 0.040 and 0.042) (issue #3)"]
+fn bunny_contours_away_from_the_holes_are_closed() {
+    let Some(path) = bunny_path() else {
+        eprintln!("skipped: the bunny data is absent");
+        return;
+    };
+    let (result, _) = slice_bunny(&path);
+    let open: Vec<Real> = result
+        .layers
+        .iter()
+        .flat_map(|l| {
+            l.contours
+                .iter()
+                .filter(|c| !c.closed)
+                .map(move |_| l.slice_height)
+        })
+        .filter(|y| !BUNNY_HOLE_BANDS.iter().any(|&(a, b)| *y >= a && *y <= b))
+        .collect();
+    assert!(
+        open.is_empty(),
+        "{} open contours outside the hole bands, at y = {open:?}",
+        open.len()
+    );
+}
+
+#[test]
+fn bunny_contours_lie_near_the_mesh() {
+    let Some(path) = bunny_path() else {
+        eprintln!("skipped: the bunny data is absent");
+        return;
+    };
+    let (result, surface) = slice_bunny(&path);
+    let mesh = Mesh::read_ascii_ply(&path);
+    let mut d: Vec<Real> = result
+        .layers
+        .iter()
+        .flat_map(|l| l.contours.iter().flat_map(|c| c.points.iter()))
+        .map(|p| mesh.distance(*p))
+        .collect();
+    d.sort_by(Real::total_cmp);
+    let (max, median, p95) = (d[d.len() - 1], quantile(&d, 0.5), quantile(&d, 0.95));
+    println!(
+        "{} points, h {:.4e}: max {max:.4e}, median {median:.4e}, 95th {p95:.4e}",
+        d.len(),
+        surface.h()
+    );
+    // Measured (docs/accuracy.md): max 4.63e-3 (≈ 0.9 h, at the base's holes), median
+    // 4.3e-4, 95th percentile 2.45e-3.
+    assert!(max < 5e-3, "max distance to the mesh {max}");
+    assert!(median < 6e-4, "median distance to the mesh {median}");
+    assert!(p95 < 3e-3, "95th percentile distance to the mesh {p95}");
+}

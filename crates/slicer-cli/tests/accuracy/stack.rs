@@ -1,0 +1,52 @@
+//! The sphere's adaptive stack against the exact optimum and the nominal sphere.
+
+use mls_core::synth::{Sampling, sphere};
+use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
+use slicer_cli::{Containment, PlanOptions, Silent, SliceOptions, slice};
+
+use crate::measure::{Nominal, cli_layer_limits, optimum_layers, sphere_shape};
+
+#[test]
+fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
+    let nominal = Nominal::new(sphere_shape(1.0));
+    let surface = MlsSurface::new(
+        sphere(20_000, 1.0, Sampling::QuasiUniform),
+        &SurfaceOptions::default(),
+    )
+    .unwrap();
+    let cusp = 0.02; // 1% of the height
+    let (lo, hi) = cli_layer_limits(cusp, 2.0);
+    let plan = PlanOptions::default()
+        .with_cusp(cusp)
+        .with_containment(Containment::Mid)
+        .with_layer_limits(lo, hi);
+    let (result, _) = slice(
+        &surface,
+        &SliceOptions::new(Vec3::Z, plan, 0.5 * cusp),
+        &Silent,
+    )
+    .unwrap();
+    let optimum = optimum_layers(&nominal, &plan, 40_000);
+    let ratio = result.layers.len() as Real / optimum as Real;
+    println!(
+        "layers {} optimum {optimum} ratio {ratio:.3}",
+        result.layers.len()
+    );
+    assert!(
+        (ratio - 1.0).abs() <= 0.10,
+        "{} layers vs optimum {optimum}",
+        result.layers.len()
+    );
+    assert_eq!(result.stats.open_contours, 0);
+    let (dev, own) = nominal.stack_at_contours(&result);
+    println!(
+        "cusp vs nominal {:.4e}, MLS deviation {own:.4e}",
+        dev.cusp()
+    );
+    assert!(
+        dev.cusp() <= cusp + own + 1e-9,
+        "cusp {} > δ {cusp} + MLS deviation {own}",
+        dev.cusp()
+    );
+    assert!(result.stats.max_chord_error <= 0.5 * cusp * (1.0 + 1e-6));
+}
