@@ -205,7 +205,7 @@ fn stack_table() {
             .join("; ")
     );
     println!(
-        "| shape | containment | h | layers | optimum | ratio | open contours | planner cusp (samples) | cusp vs nominal at contour pts | excess / deficit | MLS deviation (max dist of contour pts) | cusp vs nominal, nominal sections | uniform layers for same cusp | max chord err / δs | optimum for the MLS samples |"
+        "| shape | containment | h | layers | optimum | ratio | open contours | planner cusp (samples) | cusp vs nominal at contour pts | excess / deficit | MLS deviation (max dist of contour pts, at z) | cusp vs nominal, nominal sections | uniform layers for same cusp | max chord err / δs | optimum for the MLS samples |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut ratios = Vec::new();
@@ -238,7 +238,7 @@ fn stack_table() {
             let optimum = optimum_layers(&case.nominal, &plan, 40_000);
             let ratio = result.layers.len() as Real / optimum as Real;
             ratios.push((case.name, containment, ratio));
-            let (dev, own) = case.nominal.stack_at_contours(&result);
+            let (dev, own, own_z) = case.nominal.stack_at_contours(&result);
             let nominal_dev = case.nominal.stack_nominal(&lp.layers);
             // Uniform stacks, cut as the planner cuts them, measured the same way.
             let target = nominal_dev.cusp();
@@ -270,7 +270,7 @@ fn stack_table() {
             let open = result.stats.open_contours;
             let mls_optimum = measure::optimum_for_samples(&plan_samples, range, &plan, 40_000);
             println!(
-                "| {} | {:?} | {:.3} | {} | {optimum} | {ratio:.3} | {open} of {} | {} | {} | {} / {} | {} | {} | {hi} ({:.1}×) | {:.3} | {mls_optimum} |",
+                "| {} | {:?} | {:.3} | {} | {optimum} | {ratio:.3} | {open} of {} | {} | {} | {} / {} | {} (z {:.3}) | {} | {hi} ({:.1}×) | {:.3} | {mls_optimum} |",
                 case.name,
                 containment,
                 surface.h(),
@@ -281,6 +281,7 @@ fn stack_table() {
                 fmt(dev.excess),
                 fmt(dev.deficit),
                 fmt(own),
+                own_z,
                 fmt(nominal_dev.cusp()),
                 hi as Real / result.layers.len() as Real,
                 result.stats.max_chord_error / chord,
@@ -310,9 +311,13 @@ fn stack_table() {
          binned on 40 000 steps (minimum per bin) and `fewest_layers` stacks greedily, which \
          is optimal for a bound of the form \"no layer thicker than any point inside it \
          allows\". That is the planner's model of the cusp, so the ratio measures the \
-         planner's overhead (MLS curvature noise, the post-check's splits, the extra \
-         positions it checks on concave parts), not how far the model is from the true \
-         minimum of the real cusp. *Cusp vs nominal:* for each layer and each contour \
+         planner's overhead, not how far the model is from the true minimum of the real \
+         cusp. The last column applies the same optimum to the planner's own samples (MLS \
+         normals and vertical curvatures): where it lies between the nominal optimum and \
+         the planner's count, the gap to the nominal optimum is the MLS surface's geometry \
+         (h smooths the fillets over a wider band of heights and its curvature there is \
+         not the nominal one), and the rest the planner's (its post-check splits and the \
+         extra positions it checks on concave parts). *Cusp vs nominal:* for each layer and each contour \
          point, the vertical wall at the point's radius from the layer bottom to top, \
          against the exact profile in the (ρ, z) half-plane (signed distance at 129 wall \
          points + golden-section refinement); excess = wall outside the nominal part. It \
@@ -326,7 +331,13 @@ fn stack_table() {
          layer's top face vs the cap) is not in these figures. *Chord:* the marcher's own \
          estimate (`stats.max_chord_error`, 3 first-order samples per segment); an \
          independent 10-point check is in the tests. Walls of open contours are measured \
-         like the others.\n"
+         like the others. *Wine glass:* 30k points are too few for its 0.05 walls and its \
+         0.06 stem (open contours at every h tried: auto ≈ 0.087, 0.02, 0.03, 0.04); its \
+         worst point, z ≈ 0.77, is where the bowl's inner bottom (z = 0.77) lies 0.05 above \
+         the outer bottom (z = 0.72), and a deviation of 0.025 = half the wall is consistent \
+         with the MLS not separating the two sheets there (not examined further). *Uniform:* \
+         the count is set by the flat tops (poles, caps), where a uniform layer's cusp is \
+         about its thickness (excess/deficient) or half of it (mid).\n"
     );
 }
 
@@ -476,6 +487,14 @@ fn bunny_table() {
          fading weight beside a hole, which the march treats as the hole's edge. The \
          projection baseline's points are input points projected on the plane, so their \
          distance to the mesh is the projection error (large band) and they leave gaps where \
-         no point is within the band (small band: open contours), seed Fig. 2.\n"
+         no point is within the band (small band: open contours), seed Fig. 2. The projection residual column \
+         is a finding: of the MLS contour points, some do not project (`project` reports no \
+         convergence after 200 iterations with a last step ~1e-13, above its 1e-11 h \
+         tolerance, i.e. the point is on the surface but the tolerance is too tight for \
+         this scale; or, on the ears, the projection runs off to where the weight is 0), \
+         and on the ears some g = 0 roots are moved by ψ by up to ~1.6 h: where both sides \
+         of an ear fall within the kernel the root of g that the march follows and the \
+         fixed points of ψ are not the same surface. The largest distance to the mesh is \
+         at the base's holes (the MLS extrapolates past the hole's rim).\n"
     );
 }

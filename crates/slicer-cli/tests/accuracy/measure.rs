@@ -156,20 +156,26 @@ impl Nominal {
 
     /// The worst wall deviation of a stack whose contour points are the given result's:
     /// for each layer and each contour point, the wall at the point's radius over the
-    /// layer. Also the largest distance of a contour point to the nominal surface.
-    pub fn stack_at_contours(&self, result: &SliceResult) -> (Deviation, Real) {
+    /// layer. Also the largest distance of a contour point to the nominal surface, and the
+    /// height of that point.
+    pub fn stack_at_contours(&self, result: &SliceResult) -> (Deviation, Real, Real) {
         let mut dev = Deviation::default();
         let mut own: Real = 0.0;
+        let mut own_z = Real::NAN;
         for layer in &result.layers {
             for c in &layer.contours {
                 for p in &c.points {
                     let rho = p.x.hypot(p.y);
                     dev = dev.max(self.wall(rho, layer.bottom, layer.top));
-                    own = own.max(self.distance(*p));
+                    let d = self.distance(*p);
+                    if d > own {
+                        own = d;
+                        own_z = p.z;
+                    }
                 }
             }
         }
-        (dev, own)
+        (dev, own, own_z)
     }
 
     /// The worst wall deviation of a stack cut through the *nominal* surface: each layer's

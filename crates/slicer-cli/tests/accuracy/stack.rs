@@ -38,7 +38,7 @@ fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
         result.layers.len()
     );
     assert_eq!(result.stats.open_contours, 0);
-    let (dev, own) = nominal.stack_at_contours(&result);
+    let (dev, own, _) = nominal.stack_at_contours(&result);
     println!(
         "cusp vs nominal {:.4e}, MLS deviation {own:.4e}",
         dev.cusp()
