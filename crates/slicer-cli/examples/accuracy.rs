@@ -488,13 +488,13 @@ fn bunny_table() {
          projection baseline's points are input points projected on the plane, so their \
          distance to the mesh is the projection error (large band) and they leave gaps where \
          no point is within the band (small band: open contours), seed Fig. 2. The projection residual column \
-         is a finding: of the MLS contour points, some do not project (`project` reports no \
-         convergence after 200 iterations with a last step ~1e-13, above its 1e-11 h \
-         tolerance, i.e. the point is on the surface but the tolerance is too tight for \
-         this scale; or, on the ears, the projection runs off to where the weight is 0), \
-         and on the ears some g = 0 roots are moved by ψ by up to ~1.6 h: where both sides \
-         of an ear fall within the kernel the root of g that the march follows and the \
-         fixed points of ψ are not the same surface. The largest distance to the mesh is \
+         is a finding: of the MLS contour points, some do not project (on the ears, where \
+         both sides of an ear fall within the kernel, the projection runs off to where the \
+         weight is 0 or does not settle), and there some g = 0 roots are moved by ψ by more \
+         than h: the root of g that the march follows and the fixed points of ψ are not the \
+         same surface. (An earlier run also showed projections that crawled to a last step \
+         of ~1e-13 above a 1e-11 h tolerance; the tolerance is now 1e-10 h and a crawl \
+         below 100× it after 50 iterations counts as settled.) The largest distance to the mesh is \
          at the base's holes (the MLS extrapolates past the hole's rim).\n"
     );
 }
