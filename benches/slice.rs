@@ -1,0 +1,249 @@
+//! Slicing benchmarks: the whole pipeline on the Stanford bunny, its stages one by one,
+//! and one layer's contour tracing on a sphere and a torus.
+//!
+//! Run: `cargo bench --bench slice` (about two to three minutes on two cores). The bunny
+//! is read from `MLSSLICE_BUNNY` or
+//! `/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply`; when the file
+//! is absent the bunny groups run on a synthetic can instead (a message says so).
+//!
+//! Parameters follow `mlsslice slice` defaults: axis +y for the bunny (+z for the can),
+//! cusp 0.5 % of the height, chord half the cusp, layer limits as the CLI sets them.
+
+#![allow(
+    missing_docs,
+    clippy::unwrap_used,
+    clippy::print_stdout,
+    reason = "a benchmark: criterion_group! generates undocumented items, setup failures \
+              may panic, and the setup prints what it measured"
+)]
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use criterion::{
+    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
+};
+use mlsslice::core::synth::{self, Sampling};
+use mlsslice::core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3, read_cloud};
+use mlsslice::slicer::{
+    ContourOptions, LayerFrame, OutputFormat, OutputOptions, PlanOptions, Seed, Silent,
+    SliceOptions, seeds_near, slice, surface_samples, trace_slice, write_to,
+};
+
+const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
+
+/// Where the input cloud comes from.
+enum Input {
+    /// A file, read on every iteration of the whole-pipeline benchmark.
+    File(PathBuf),
+    /// The fallback: a synthetic can (cloned on every iteration instead of read).
+    Synthetic(PointCloud),
+}
+
+impl Input {
+    fn find() -> (Self, Vec3) {
+        let path =
+            std::env::var_os("MLSSLICE_BUNNY").map_or_else(|| PathBuf::from(BUNNY), PathBuf::from);
+        if path.is_file() {
+            (Self::File(path), Vec3::Y)
+        } else {
+            println!(
+                "slice bench: {} is absent; the bunny groups run on a synthetic can (36k points) instead",
+                path.display()
+            );
+            let can = synth::RevolvedShape::can().sample(36_000, Sampling::QuasiUniform);
+            (Self::Synthetic(can), Vec3::Z)
+        }
+    }
+
+    fn load(&self) -> PointCloud {
+        match self {
+            Self::File(path) => read_cloud(Path::new(path)).unwrap(),
+            Self::Synthetic(cloud) => cloud.clone(),
+        }
+    }
+}
+
+/// The CLI's default slicing options for a surface: cusp `cusp_fraction` of the height
+/// along `axis`, chord half the cusp, layer limits `[cusp/4, min(25 cusp, height/8)]`.
+fn cli_options(surface: &MlsSurface, axis: Vec3, cusp_fraction: Real) -> SliceOptions {
+    let (lo, hi) = surface
+        .positions()
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
+        });
+    let height = hi - lo;
+    let cusp = cusp_fraction * height;
+    let layer_min = 0.25 * cusp;
+    let layer_max = (25.0 * cusp).min(height / 8.0).max(layer_min);
+    let plan = PlanOptions::default()
+        .with_cusp(cusp)
+        .with_layer_limits(layer_min, layer_max);
+    SliceOptions::new(axis, plan, 0.5 * cusp)
+}
+
+/// read → surface → slice → JSON in memory; returns the JSON's length.
+fn pipeline(input: &Input, axis: Vec3) -> usize {
+    let cloud = input.load();
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+    let opts = cli_options(&surface, axis, 0.005);
+    let (result, _plan) = slice(&surface, &opts, &Silent).unwrap();
+    let mut json = Vec::new();
+    write_to(
+        &mut json,
+        OutputFormat::Json,
+        &result,
+        &OutputOptions::default(),
+    )
+    .unwrap();
+    json.len()
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+fn whole_pipeline(c: &mut Criterion) {
+    let (input, axis) = Input::find();
+    {
+        let surface = MlsSurface::new(input.load(), &SurfaceOptions::default()).unwrap();
+        let opts = cli_options(&surface, axis, 0.005);
+        let (result, _) = slice(&surface, &opts, &Silent).unwrap();
+        println!(
+            "slice bench: {} points, h = {:.4e}, {} layers, {} contours, {} contour points",
+            surface.positions().len(),
+            surface.h(),
+            result.stats.layers,
+            result.stats.contours,
+            result.stats.contour_points
+        );
+    }
+    let mut group = c.benchmark_group("pipeline_bunny");
+    group.sampling_mode(SamplingMode::Flat);
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(10));
+    for threads in [1usize, 2] {
+        let pool = pool(threads);
+        group.bench_function(BenchmarkId::new("threads", threads), |b| {
+            b.iter(|| pool.install(|| pipeline(black_box(&input), axis)));
+        });
+    }
+    group.finish();
+}
+
+fn stages(c: &mut Criterion) {
+    let (input, axis) = Input::find();
+    let cloud = input.load();
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    let opts = cli_options(&surface, axis, 0.005);
+    let cell = opts.sample_cell * surface.h();
+    let mut group = c.benchmark_group("stages_bunny");
+    group.sampling_mode(SamplingMode::Flat);
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(5));
+    for threads in [1usize, 2] {
+        let pool = pool(threads);
+        group.bench_function(BenchmarkId::new("surface_new", threads), |b| {
+            b.iter_batched(
+                || cloud.clone(),
+                |cloud| {
+                    pool.install(|| MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap())
+                },
+                criterion::BatchSize::LargeInput,
+            );
+        });
+        group.bench_function(BenchmarkId::new("surface_samples", threads), |b| {
+            b.iter(|| pool.install(|| surface_samples(&surface, axis, cell).len()));
+        });
+        group.bench_function(BenchmarkId::new("slice", threads), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    slice(black_box(&surface), &opts, &Silent)
+                        .unwrap()
+                        .0
+                        .stats
+                        .contour_points
+                })
+            });
+        });
+    }
+    group.finish();
+}
+
+/// The seeds of a surface (its points with their normals), sorted by height.
+fn sorted_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
+    let mut seeds: Vec<Seed> = surface
+        .positions()
+        .iter()
+        .zip(surface.point_normals())
+        .map(|(p, n)| Seed {
+            point: *p,
+            normal: *n,
+            height: p.dot(axis),
+        })
+        .collect();
+    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
+    seeds
+}
+
+fn one_layer(c: &mut Criterion) {
+    let torus = synth::Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    };
+    // (name, cloud, plane height along z, model height along z)
+    let shapes = [
+        (
+            "sphere",
+            synth::sphere(20_000, 1.0, Sampling::QuasiUniform),
+            0.3,
+            2.0,
+        ),
+        (
+            "torus",
+            torus.sample(20_000, Sampling::QuasiUniform),
+            0.1,
+            0.7,
+        ),
+    ];
+    let mut group = c.benchmark_group("trace_slice");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(3));
+    for (name, cloud, height, model_height) in shapes {
+        let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+        let frame = LayerFrame::from_axis(Vec3::Z);
+        let chord = 0.5 * 0.005 * model_height;
+        let copts = ContourOptions::new(chord, &surface);
+        let seeds = sorted_seeds(&surface, frame.axis);
+        let near = seeds_near(&seeds, height, copts.seed_band);
+        let out = trace_slice(&surface, frame, height, &near, &copts);
+        let points: usize = out.contours.iter().map(|c| c.points.len()).sum();
+        println!(
+            "trace_slice bench: {name}, 20k points, plane z = {height}, chord {chord:.2e}: \
+             {} contours, {points} points, {} seeds, {} tried",
+            out.contours.len(),
+            near.len(),
+            out.seeds_tried
+        );
+        group.throughput(Throughput::Elements(points as u64));
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                trace_slice(black_box(&surface), frame, height, &near, &copts)
+                    .contours
+                    .len()
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, whole_pipeline, stages, one_layer);
+criterion_main!(benches);
