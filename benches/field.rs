@@ -38,9 +38,9 @@ fn tree_build(c: &mut Criterion) {
 }
 
 fn field(c: &mut Criterion) {
-    // h = 0.1 on the unit sphere at 20k points sees ~290 neighbours within 3h; the
-    // denser clouds see proportionally more.
-    for (n, h) in [(20_000usize, 0.1), (20_000, 0.06)] {
+    // Neighbours within 3h on the unit sphere at 20k points grow as h²: h = 0.1 sees
+    // ~440, h = 0.082 ~300 (the reference count), h = 0.06 ~160.
+    for (n, h) in [(20_000usize, 0.1), (20_000, 0.082), (20_000, 0.06)] {
         let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
         let surface =
             MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h)).expect("valid sphere");

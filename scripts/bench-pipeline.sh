@@ -6,7 +6,7 @@
 #   SCALE_THREADS=1  --threads for the point-count and 1/δ scaling cases
 #   SKIP_SCALING=1   only the thread comparison
 #
-# Prints Markdown tables: the median of every stage's `stats.seconds` and of the wall
+# Prints Markdown tables: the median of every stage time the binary reports and of the wall
 # time (date +%s.%N around the process) for --threads 1 and 2 with the speed-up; then how
 # the time grows with the number of points (the bunny subsampled to every 2nd / 4th point,
 # and MLS-upsampled with the `upsample` example, k = 1 and 3 projected jittered copies per
@@ -38,9 +38,11 @@ trap 'rm -rf "$TMP"' EXIT
 RECORDS="$TMP/records.tsv"
 : >"$RECORDS"
 
-# run_case GROUP LABEL INPUT THREADS CUSP_FRACTION [extra slice flags...]
-# CUSP_FRACTION is of the model height; "" means the CLI default (0.5 %).
-run_case() {
+# run_once GROUP LABEL INPUT THREADS CUSP_FRACTION [extra slice flags...]: one run, one
+# record. CUSP_FRACTION is of the model height; "" means the CLI default (0.5 %). The
+# stage times come from the summary line on stderr (the JSON's own `stats.seconds` is
+# written before the write stage ends, so it lacks `write`).
+run_once() {
     local group=$1 label=$2 input=$3 threads=$4 frac=$5
     shift 5
     local flags=()
@@ -50,25 +52,31 @@ run_case() {
         chord=$(python3 -c "print(0.5 * $frac * $HEIGHT)")
         flags+=(--cusp "$cusp" --chord "$chord")
     fi
-    echo "  $group / $label: $N runs (threads $threads)" >&2
-    for ((i = 1; i <= N; i++)); do
-        local t0 t1
-        t0=$(date +%s.%N)
-        "$BIN" slice "$input" -o "$TMP/out.json" --axis "$AXIS" --threads "$threads" \
-            --quiet "${flags[@]}" "$@"
-        t1=$(date +%s.%N)
-        python3 - "$TMP/out.json" "$group" "$label" "$threads" "${frac:-0.005}" "$t0" "$t1" \
-            >>"$RECORDS" <<'PY'
-import json, sys
-path, group, label, threads, frac, t0, t1 = sys.argv[1:]
-r = json.load(open(path))
-s, sec = r["stats"], r["stats"]["seconds"]
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$BIN" slice "$input" -o "$TMP/out.json" --axis "$AXIS" --threads "$threads" \
+        "${flags[@]}" "$@" 2>"$TMP/summary.txt"
+    t1=$(date +%s.%N)
+    python3 - "$TMP/out.json" "$TMP/summary.txt" "$group" "$label" "$threads" \
+        "${frac:-0.005}" "$t0" "$t1" >>"$RECORDS" <<'PY'
+import json, re, sys
+path, summary, group, label, threads, frac, t0, t1 = sys.argv[1:]
+s = json.load(open(path))["stats"]
+line = next(l for l in open(summary) if l.strip().startswith("seconds"))
+sec = {k: float(v) for k, v in re.findall(r"(\w+) ([0-9.]+)", line.split("seconds", 1)[1])}
 stages = ["read", "surface", "samples", "plan", "contours", "write", "total"]
 row = [group, label, threads, frac, str(s["points_in"]), str(s["layers"]),
        str(s["contour_points"]), f"{float(t1) - float(t0):.6f}"]
 row += [f"{sec.get(k, 0.0):.6f}" for k in stages]
 print("\t".join(row))
 PY
+}
+
+# run_case: N runs of one case.
+run_case() {
+    echo "  $1 / $2: $N runs (threads $4)" >&2
+    for ((i = 1; i <= N; i++)); do
+        run_once "$@"
     done
 }
 
@@ -77,9 +85,12 @@ PY
 HEIGHT=$(python3 -c "import json; print(json.load(open('$TMP/out.json'))['params']['cusp'] / 0.005)")
 echo "model height along $AXIS: $HEIGHT" >&2
 
-echo "threads:" >&2
-run_case threads "--threads 1" "$INPUT" 1 ""
-run_case threads "--threads 2" "$INPUT" 2 ""
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+echo "threads: $N runs each, 1 and 2 threads interleaved" >&2
+for ((i = 1; i <= N; i++)); do
+    run_once threads "--threads 1" "$INPUT" 1 ""
+    run_once threads "--threads 2" "$INPUT" 2 ""
+done
 
 if [[ -z "${SKIP_SCALING:-}" ]]; then
     echo "preparing subsampled and upsampled clouds..." >&2
@@ -149,9 +160,10 @@ PY
     done
 fi
 
-python3 - "$RECORDS" "$N" <<'PY'
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+python3 - "$RECORDS" "$N" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import math, statistics, sys
-path, n = sys.argv[1], sys.argv[2]
+path, n, load = sys.argv[1], sys.argv[2], sys.argv[3]
 stages = ["read", "surface", "samples", "plan", "contours", "write", "total"]
 cases = {}
 for line in open(path):
@@ -185,7 +197,9 @@ def fit(xs, ys):
     sxx = sum((a - mx) ** 2 for a in lx)
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sxx
 
-print(f"Medians over {n} runs, seconds (stats.seconds of the JSON; wall = the process).\n")
+print(f"Medians over {n} runs, seconds (the stage times `mlsslice slice` reports; wall = the "
+      f"whole process, date +%s.%N). Load average at the end: {load} (the machine is "
+      f"shared; read ratios, not single figures).\n")
 print("### Threads\n")
 rows = table("threads", "case")
 if len(rows) == 2:
