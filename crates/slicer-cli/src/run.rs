@@ -289,12 +289,20 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     }
     let surface_opts = surface_options(&args.surface)?;
 
+    // Every parallel stage (normals, samples, contours) runs in this pool, so --threads
+    // bounds the whole run.
+    let mut pool = rayon::ThreadPoolBuilder::new().thread_name(|i| format!("mlsslice-{i}"));
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+
     let t = Instant::now();
     let cloud = load_input(&args.input)?;
     let read_seconds = t.elapsed().as_secs_f64();
     let points_in = cloud.len();
     let t = Instant::now();
-    let surface = build_surface(cloud, &surface_opts)?;
+    let surface = pool.install(|| build_surface(cloud, &surface_opts))?;
     let surface_seconds = t.elapsed().as_secs_f64();
 
     let (lo, hi) = surface
@@ -349,11 +357,6 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
             bar
         }),
     };
-    let mut pool = rayon::ThreadPoolBuilder::new().thread_name(|i| format!("mlsslice-{i}"));
-    if let Some(n) = args.threads {
-        pool = pool.num_threads(n);
-    }
-    let pool = pool.build().context("cannot start the worker threads")?;
     let (mut result, plan) = pool.install(|| slice(&surface, &opts, &bar))?;
     if let Some(bar) = &bar.bar {
         bar.finish_and_clear();
