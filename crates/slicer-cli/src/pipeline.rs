@@ -230,18 +230,6 @@ pub fn slice(
                 Method::Mls => {
                     let near = seeds_near(&seeds, height, copts.seed_band);
                     let out = trace_slice(surface, frame, height, &near, &copts);
-                    if std::env::var_os("MLSSLICE_TRACE").is_some() {
-                        #[allow(clippy::print_stderr)] // opt-in diagnostics
-                        {
-                            eprintln!(
-                                "layer {index}: {} seeds, {} tried, {} failed, {} refined",
-                                near.len(),
-                                out.seeds_tried,
-                                out.seeds_failed,
-                                out.refined_steps
-                            );
-                        }
-                    }
                     (out.contours, out.max_chord_error)
                 }
                 Method::Projection { band } => {
