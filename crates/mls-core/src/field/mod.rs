@@ -360,23 +360,7 @@ impl MlsSurface {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&self, x: Vec3) -> Result<FieldSample> {
         let alpha = self.alpha;
-        self.with_neighbors(x, |near| {
-            let count = near.len();
-            kernel::jet(near, alpha)
-                .map(|j| FieldSample {
-                    point: x,
-                    g: j.g,
-                    gradient: j.gradient,
-                    hessian: j.hessian,
-                    normal: j.normal.n,
-                    weight_sum: j.weight_sum,
-                    neighbors: count,
-                })
-                .ok_or(MlsError::NoSurfaceNearby {
-                    point: x,
-                    weight_sum: 0.0,
-                })
-        })
+        self.with_neighbors(x, |near| field_sample(near, x, alpha))
     }
 
     /// Whether a zero of g at this sample is a true surface point rather than a spurious
@@ -386,6 +370,24 @@ impl MlsSurface {
     pub fn is_valid_root(&self, s: &FieldSample) -> bool {
         s.weight_sum >= self.min_weight && s.gradient.dot(s.normal) > 0.0
     }
+}
+
+/// The full [`FieldSample`] of one neighbourhood (shared by the surface and [`Patch`]).
+fn field_sample(near: &[Near], x: Vec3, alpha: Real) -> Result<FieldSample> {
+    kernel::jet(near, alpha)
+        .map(|j| FieldSample {
+            point: x,
+            g: j.g,
+            gradient: j.gradient,
+            hessian: j.hessian,
+            normal: j.normal.n,
+            weight_sum: j.weight_sum,
+            neighbors: near.len(),
+        })
+        .ok_or(MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: 0.0,
+        })
 }
 
 fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {

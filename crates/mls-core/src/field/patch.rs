@@ -126,21 +126,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
-        let count = self.near.len();
-        kernel::jet(&self.near, self.surface.alpha)
-            .map(|j| FieldSample {
-                point: x,
-                g: j.g,
-                gradient: j.gradient,
-                hessian: j.hessian,
-                normal: j.normal.n,
-                weight_sum: j.weight_sum,
-                neighbors: count,
-            })
-            .ok_or(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: 0.0,
-            })
+        super::field_sample(&self.near, x, self.surface.alpha)
     }
 }
 
