@@ -150,10 +150,21 @@ pub fn fewest_layers(
 }
 
 /// Plan adaptive layers for a validated problem.
+///
+/// Bottom-up, one layer at a time: the greedy step from the per-sample admissible
+/// thicknesses gives a first top `t₀`; the layer is then measured exactly (every sample in
+/// it, at its true position relative to the cut, [`Problem::measure_best`]) and its top is
+/// moved to the highest height the exact measure still admits: stretched above `t₀` when the
+/// per-sample bound was pessimistic (it assumes each sample at its worst position), shrunk
+/// below it when the layer violates the cusp. The search is a bisection, which assumes that
+/// a thinner layer from the same bottom deviates less — true for the osculating-circle
+/// model on each side of the cut. This is the greedy stack of the module docs with the exact
+/// admissibility test instead of the per-sample one.
 pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
     let opts = &problem.opts;
     let heights: Vec<Real> = problem.samples.iter().map(|s| s.height).collect();
     let limits: Vec<Real> = problem.samples.iter().map(|s| s.admissible).collect();
+    // The per-sample stack: its count is reported, and its tops seed the exact search.
     let stack = greedy_stack(
         &heights,
         &limits,
@@ -163,37 +174,123 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
         opts.max_layers,
     )?;
     let greedy_layers = stack.len();
-
-    // Exact check, splitting in halves; a stack (top of the Vec = lowest pending layer)
-    // keeps the output bottom-up.
-    let mut pending: Vec<(Real, Real)> = stack.into_iter().rev().collect();
-    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(pending.len());
-    let mut splits = 0;
-    while let Some((bottom, top)) = pending.pop() {
-        let diag = problem.measure_best(bottom, top);
-        let thickness = top - bottom;
-        if !problem.within_cusp(diag.cusp()) && thickness >= 2.0 * opts.layer_min {
-            let middle = 0.5 * (bottom + top);
-            pending.push((middle, top));
-            pending.push((bottom, middle));
-            splits += 1;
-            if measured.len() + pending.len() > opts.max_layers {
-                return Err(PlanError::TooManyLayers {
-                    limit: opts.max_layers,
-                    height: problem.range.1 - problem.range.0,
-                    reason: "cusp too small for this model height",
-                });
-            }
-            continue;
+    let (lo, hi) = problem.range;
+    // A layer is admitted when no sample inside it forbids its thickness even at the cut
+    // (features between slices are never skipped), and the exact measure of every sample at
+    // its true position is within the bound.
+    let admits = |bottom: Real, top: Real| {
+        let thinnest = problem
+            .samples_in(bottom, top)
+            .iter()
+            .map(|s| s.at_cut)
+            .fold(Real::INFINITY, Real::min);
+        if top - bottom > thinnest * (1.0 + 1e-12) {
+            return false;
         }
-        let layer = PlannedLayer {
-            bottom,
-            top,
-            slice_height: diag.cut.height(bottom, top),
+        // The search may go right up to the bound: no rounding allowance here. Containment
+        // is not a criterion: one cut per layer cannot always keep it (module docs of
+        // `plan`), so thinning a layer would not help; its violations are reported.
+        problem.measure_best(bottom, top).cusp() <= opts.cusp
+    };
+    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(stack.len());
+    let mut shrunk = 0;
+    let mut bottom = lo;
+    while bottom < hi - 1e-12 * (hi - lo) {
+        let first_guess = greedy_top(&heights, &limits, bottom, opts.layer_max).min(hi);
+        let ceiling = (bottom + opts.layer_max).min(hi);
+        let floor = (bottom + opts.layer_min).min(hi);
+        // A searched top is moved down to the nearest sample height above the floor: layer
+        // boundaries then sit on the surface samples (as the per-sample greedy's do), not at
+        // heights between samples where the plan knows nothing.
+        let on_sample = |t: Real| {
+            let k = heights.partition_point(|h| *h <= t);
+            match k.checked_sub(1).and_then(|i| heights.get(i)) {
+                Some(&h) if h >= floor && h > bottom => h,
+                _ => t,
+            }
         };
-        measured.push((layer, diag));
+        let mut top = if admits(bottom, first_guess) {
+            if admits(bottom, ceiling) {
+                ceiling
+            } else {
+                on_sample(bisect_top(first_guess, ceiling, |t| admits(bottom, t))).max(first_guess)
+            }
+        } else {
+            shrunk += 1;
+            if admits(bottom, floor) {
+                on_sample(bisect_top(floor, first_guess, |t| admits(bottom, t)))
+            } else {
+                floor // only layer_min stops it; counted as a violation by `finish`
+            }
+        };
+        // No sliver thinner than layer_min at the top.
+        if hi - top < opts.layer_min && top < hi {
+            top = if admits(bottom, hi) || hi - bottom < 2.0 * opts.layer_min {
+                hi
+            } else {
+                (hi - opts.layer_min).max(floor)
+            };
+        }
+        if !(top > bottom) {
+            return Err(PlanError::Precision {
+                height: bottom,
+                thickness: top - bottom,
+            });
+        }
+        let diag = problem.measure_best(bottom, top);
+        measured.push((
+            PlannedLayer {
+                bottom,
+                top,
+                slice_height: diag.cut.height(bottom, top),
+            },
+            diag,
+        ));
+        if measured.len() > opts.max_layers {
+            return Err(PlanError::TooManyLayers {
+                limit: opts.max_layers,
+                height: hi - lo,
+                reason: "cusp too small for this model height",
+            });
+        }
+        bottom = top;
     }
-    Ok(problem.finish(measured, greedy_layers, splits))
+    Ok(problem.finish(measured, greedy_layers, shrunk))
+}
+
+/// One step of the per-sample greedy stack: the top of the thickest layer from `bottom`
+/// that no sample inside it forbids (samples sorted by height).
+fn greedy_top(heights: &[Real], limits: &[Real], bottom: Real, layer_max: Real) -> Real {
+    let first = heights.partition_point(|h| *h < bottom);
+    let mut limit = layer_max;
+    for (h, d) in heights.iter().zip(limits).skip(first) {
+        if *h >= bottom + limit {
+            break;
+        }
+        limit = limit.min(*d);
+        if *h >= bottom + limit {
+            return *h;
+        }
+    }
+    bottom + limit
+}
+
+/// The largest `t` in `[ok, bad]` with `admits(t)`, given `admits(ok)` and not
+/// `admits(bad)`, to a relative 1e-9 of the interval (at most 60 halvings).
+fn bisect_top(mut ok: Real, mut bad: Real, admits: impl Fn(Real) -> bool) -> Real {
+    let tol = 1e-9 * (bad - ok).abs().max(Real::MIN_POSITIVE);
+    for _ in 0..60 {
+        if bad - ok <= tol {
+            break;
+        }
+        let mid = 0.5 * (ok + bad);
+        if admits(mid) {
+            ok = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    ok
 }
 
 #[cfg(test)]

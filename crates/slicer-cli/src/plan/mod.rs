@@ -349,8 +349,13 @@ pub(crate) struct Prepared {
     pub height: Real,
     pub normal_z: Real,
     pub kappa: Real,
-    /// Admissible thickness (clamped to the layer limits).
+    /// Admissible thickness wherever the sample sits in its layer (clamped to the layer
+    /// limits): the per-sample greedy's bound.
     pub admissible: Real,
+    /// Admissible thickness with the sample at the cut ([`max_thickness`], clamped): no
+    /// layer holding the sample may be thicker, whatever the exact measure says, so a bump
+    /// between two slices always limits its layer.
+    pub at_cut: Real,
     /// Index in the caller's slice.
     pub index: usize,
 }
@@ -450,6 +455,13 @@ fn clamp_curvature(kappa: Real, rho_min: Real, rho_max: Real) -> Real {
     kappa.signum() * kappa.abs().clamp(k_min, k_max)
 }
 
+/// A sample's admissible thickness with the sample at the cut, clamped to the layer limits.
+fn thickness_at_cut(normal_z: Real, kappa: Real, opts: &PlanOptions) -> Real {
+    let cut = CutAt::for_containment(opts.containment, normal_z);
+    max_thickness(normal_z, kappa, opts.cusp, Containment::Mid, cut)
+        .clamp(opts.layer_min, opts.layer_max)
+}
+
 /// A sample's admissible thickness, clamped to the layer limits: the largest thickness whose
 /// cusp, against the sample's osculating circle, is within the bound wherever the sample sits
 /// in the layer (at the bottom, the middle or the top; the cut is the one its facing asks
@@ -462,8 +474,8 @@ fn clamp_curvature(kappa: Real, rho_min: Real, rho_max: Real) -> Real {
 /// counts, each within the cusp: one cut per layer cannot promise containment for every
 /// sample (module docs); the layer's cut is chosen, and its side measured, afterwards.
 fn admissible_thickness(normal_z: Real, kappa: Real, opts: &PlanOptions) -> Real {
+    let at_cut = thickness_at_cut(normal_z, kappa, opts);
     let cut = CutAt::for_containment(opts.containment, normal_z);
-    let at_cut = max_thickness(normal_z, kappa, opts.cusp, Containment::Mid, cut);
     let worst = |d: Real| {
         [0.0, 0.5 * d, d]
             .into_iter()
@@ -474,7 +486,7 @@ fn admissible_thickness(normal_z: Real, kappa: Real, opts: &PlanOptions) -> Real
             .fold(0.0, Real::max)
     };
     let limit = opts.cusp * (1.0 + 1e-9);
-    let hi = at_cut.clamp(opts.layer_min, opts.layer_max);
+    let hi = at_cut;
     if hi <= opts.layer_min || worst(hi) <= limit {
         return hi;
     }
@@ -538,6 +550,7 @@ impl Problem {
                 normal_z,
                 kappa,
                 admissible: admissible_thickness(normal_z, kappa, opts),
+                at_cut: thickness_at_cut(normal_z, kappa, opts),
                 index,
             });
         }

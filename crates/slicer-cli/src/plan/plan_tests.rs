@@ -206,7 +206,7 @@ fn sphere_containment_cuts_and_reports() {
                 }
                 None => {
                     mixed += 1;
-                    assert!(diag.mixed_facing);
+                    assert!(diag.mixed_facing, "{containment:?} {l:?} {diag:?}");
                 }
             }
         }
@@ -260,7 +260,11 @@ fn vase_meets_the_cusp_in_every_mode() {
         .unwrap();
         assert_covers(&plan, range);
         assert_eq!(plan.cusp_violations, 0, "{containment:?}");
-        assert!(plan.max_cusp <= delta * (1.0 + 1e-9));
+        assert!(
+            plan.max_cusp <= delta * (1.0 + 1e-9),
+            "{containment:?}: {} > {delta}",
+            plan.max_cusp
+        );
         assert!(plan.max_wrong_side <= delta * (1.0 + 1e-9));
         // Against the true profile (not its osculating circles): distance from the wall to
         // the profile curve, sampled finely.
