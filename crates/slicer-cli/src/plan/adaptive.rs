@@ -1,4 +1,4 @@
-//! Adaptive layers: a greedy bottom-up stack, then an exact check that splits violators.
+//! Adaptive layers: a greedy bottom-up stack under the exact cusp test.
 //!
 //! # The greedy stack, and why it is optimal
 //!
@@ -17,14 +17,19 @@
 //! `[top − layer_min, top]` (both still admissible), or merge into one when that is
 //! admissible.
 //!
-//! # The exact check
+//! # The exact search
 //!
 //! The per-sample `d_s` covers the sample at the bottom, middle and top of a layer of that
-//! thickness, but against its own circle only. Each layer is then measured with
-//! [`super::layer_deviation`] of every sample inside it at its true position relative to the
-//! layer's slice height, and split in halves while the cusp exceeds the bound and the halves
-//! are at least `layer_min` thick. Splits add layers beyond the greedy optimum; the plan
-//! reports how many.
+//! thickness, against its own circle: safe but pessimistic. [`plan`] therefore builds the
+//! stack one layer at a time with the exact test instead: a layer `[b, t]` is admitted when
+//! no sample inside it forbids `t − b` even at the cut (each sample's closed-form bound,
+//! so a bump between slices still limits its layer) and [`super::layer_deviation`] of every
+//! sample inside it, at its true position relative to the layer's slice height, is within
+//! the cusp. From each bottom the top is searched by bisection from the per-sample greedy's
+//! top — stretched when that was pessimistic, shrunk when it violates — and moved down to
+//! the nearest sample height. The greedy argument above holds for this admissibility too
+//! (it is monotone under shrinking a layer, as the bisection assumes). Only `layer_min` can
+//! stop a shrink; such layers are reported as violations.
 
 use mls_core::Real;
 
