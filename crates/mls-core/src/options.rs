@@ -46,6 +46,10 @@ pub struct SurfaceOptions {
     /// Neighbours per point for normal estimation and orientation.
     /// Default: [`Self::DEFAULT_NORMAL_NEIGHBORS`].
     pub normal_neighbors: usize,
+    /// Passes of sign-invariant smoothing of computed normals (see
+    /// [`crate::compute_normals_with`]): 2 suits noisy scans, 0 clean scans with sheets
+    /// thinner than h. Default: [`crate::DEFAULT_SMOOTHING_PASSES`] (2).
+    pub normal_smoothing: usize,
 }
 
 impl SurfaceOptions {
@@ -73,6 +77,7 @@ impl SurfaceOptions {
         max_projection_iters: Self::DEFAULT_MAX_PROJECTION_ITERS,
         recompute_normals: false,
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
+        normal_smoothing: crate::normals::DEFAULT_SMOOTHING_PASSES,
     };
 
     /// Sets a fixed `h`.

@@ -70,6 +70,13 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
         .with_cutoff(args.cutoff)
         .with_recompute_normals(args.recompute_normals);
     opts.normal_neighbors = args.normal_neighbors;
+    if args.normal_smoothing > 16 {
+        bail!(
+            "--normal-smoothing {}: at most 16 passes (2 is usual)",
+            args.normal_smoothing
+        );
+    }
+    opts.normal_smoothing = args.normal_smoothing;
     Ok(opts)
 }
 

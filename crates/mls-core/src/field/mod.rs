@@ -26,7 +26,7 @@ use kernel::Near;
 use crate::cloud::{Aabb, PointCloud};
 use crate::error::{MlsError, Result};
 use crate::math::{Mat3, Real, Vec3};
-use crate::normals::compute_normals;
+use crate::normals::compute_normals_with;
 use crate::options::{Scale, SurfaceOptions};
 use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
 
@@ -124,8 +124,13 @@ impl MlsSurface {
         let (normals, normals_computed, components) = match cloud.normals.take() {
             Some(normals) if !options.recompute_normals => (normals, false, 0),
             _ => {
-                let estimate =
-                    compute_normals(&cloud.positions, &index, h, options.normal_neighbors)?;
+                let estimate = compute_normals_with(
+                    &cloud.positions,
+                    &index,
+                    h,
+                    options.normal_neighbors,
+                    options.normal_smoothing,
+                )?;
                 (estimate.normals, true, estimate.components)
             }
         };

@@ -136,6 +136,7 @@ pub(super) fn estimate_with_graph(
     index: &SpatialIndex,
     h: Real,
     k: usize,
+    smoothing: usize,
 ) -> Result<(Vec<Vec3>, KnnGraph)> {
     check_arguments(positions, index, h, k)?;
     let inv_h2 = 1.0 / (h * h);
@@ -171,14 +172,14 @@ pub(super) fn estimate_with_graph(
         neighbors[i * k..(i + 1) * k].copy_from_slice(&list);
     }
     let graph = KnnGraph { k, neighbors };
-    for _ in 0..SMOOTHING_PASSES {
+    for _ in 0..smoothing {
         normals = smooth_axes(positions, &normals, &graph, inv_h2, &order);
     }
     Ok((normals, graph))
 }
 
-/// Passes of sign-invariant normal smoothing after the PCA (see [`smooth_axes`]).
-pub(super) const SMOOTHING_PASSES: usize = 2;
+/// Default passes of sign-invariant normal smoothing after the PCA (see [`smooth_axes`]).
+pub const DEFAULT_SMOOTHING_PASSES: usize = 2;
 
 /// One pass of sign-invariant smoothing of unoriented normals over the k-NN graph:
 /// nᵢ ← normalize(Σⱼ θᵢⱼ sign(nᵢ·nⱼ) nⱼ) over i and its neighbours.
@@ -250,5 +251,6 @@ pub fn estimate_unoriented(
     h: Real,
     k: usize,
 ) -> Result<Vec<Vec3>> {
-    estimate_with_graph(positions, index, h, k).map(|(normals, _)| normals)
+    estimate_with_graph(positions, index, h, k, DEFAULT_SMOOTHING_PASSES)
+        .map(|(normals, _)| normals)
 }

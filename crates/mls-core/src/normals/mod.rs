@@ -54,7 +54,25 @@ pub fn compute_normals(
     h: Real,
     k: usize,
 ) -> Result<NormalEstimate> {
-    let (mut normals, graph) = estimate::estimate_with_graph(positions, index, h, k)?;
+    compute_normals_with(positions, index, h, k, DEFAULT_SMOOTHING_PASSES)
+}
+
+/// [`compute_normals`] with `smoothing` passes of sign-invariant smoothing of the PCA axes
+/// over the k-NN graph before orientation (default [`DEFAULT_SMOOTHING_PASSES`] = 2).
+/// Smoothing halves the angular error under noise of the order of the spacing; on clean
+/// scans with sheets thinner than the neighbourhood (the bunny's ears) it tilts the rim
+/// normals, and 0 passes keeps the MLS surface closed there.
+///
+/// # Errors
+/// As [`compute_normals`].
+pub fn compute_normals_with(
+    positions: &[Vec3],
+    index: &SpatialIndex,
+    h: Real,
+    k: usize,
+    smoothing: usize,
+) -> Result<NormalEstimate> {
+    let (mut normals, graph) = estimate::estimate_with_graph(positions, index, h, k, smoothing)?;
     let orientation = orient::orient_with_graph(positions, &mut normals, &graph)?;
     Ok(NormalEstimate {
         normals,
@@ -81,6 +99,8 @@ pub fn orient_normals(
     let graph = estimate::knn_graph(positions, index, k);
     orient::orient_with_graph(positions, normals, &graph)
 }
+
+pub use estimate::DEFAULT_SMOOTHING_PASSES;
 
 #[cfg(test)]
 mod tests;

@@ -31,7 +31,7 @@ fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
 }
 
 #[test]
-#[ignore = "known failure: 9 open contours outside the scan-hole bands at the automatic h = 3 × spacing (8 on the left ear, y 0.166–0.177; 1 at y 0.040 just above the base holes) (issue #3)"]
+#[ignore = "known failure (issue #3): open contours outside the scan-hole bands on the left ear, where the rim is thinner than h; 9 at the defaults (+1 just above a base hole), 2 (+1) with --normal-smoothing 0"]
 fn bunny_contours_away_from_the_holes_are_closed() {
     let Some(path) = bunny_path() else {
         eprintln!("skipped: the bunny data is absent");
