@@ -66,8 +66,8 @@ pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{Curvature, FieldSample, MIN_POINTS, MlsSurface, Patch, Projection};
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{
-    DEFAULT_SMOOTHING_PASSES, NormalEstimate, Orientation, compute_normals, compute_normals_with,
-    estimate_unoriented, orient_normals,
+    DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION, NormalEstimate, Orientation, compute_normals,
+    compute_normals_with, estimate_unoriented, orient_normals,
 };
 pub use crate::options::{Scale, SurfaceOptions};
 pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

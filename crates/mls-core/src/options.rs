@@ -48,8 +48,8 @@ pub struct SurfaceOptions {
     pub normal_neighbors: usize,
     /// Passes of sign-invariant smoothing of computed normals (see
     /// [`crate::compute_normals_with`]): 2 suits noisy scans, 0 clean scans with sheets
-    /// thinner than h. Default: [`crate::DEFAULT_SMOOTHING_PASSES`] (2).
-    pub normal_smoothing: usize,
+    /// thinner than h; `None` chooses from the data's measured noise. Default: `None`.
+    pub normal_smoothing: Option<usize>,
 }
 
 impl SurfaceOptions {
@@ -77,7 +77,7 @@ impl SurfaceOptions {
         max_projection_iters: Self::DEFAULT_MAX_PROJECTION_ITERS,
         recompute_normals: false,
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
-        normal_smoothing: crate::normals::DEFAULT_SMOOTHING_PASSES,
+        normal_smoothing: None,
     };
 
     /// Sets a fixed `h`.

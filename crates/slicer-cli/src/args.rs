@@ -56,10 +56,10 @@ pub struct SurfaceArgs {
     /// Neighbours per point for normal estimation and orientation.
     #[arg(long, default_value_t = mls_core::SurfaceOptions::DEFAULT_NORMAL_NEIGHBORS)]
     pub normal_neighbors: usize,
-    /// Smoothing passes over computed normals: 2 for noisy scans, 0 for clean scans with
-    /// sheets thinner than h (ears, fins).
-    #[arg(long, default_value_t = mls_core::DEFAULT_SMOOTHING_PASSES)]
-    pub normal_smoothing: usize,
+    /// Smoothing passes over computed normals: `auto` (2 when the scan looks noisy, else 0),
+    /// or a number (2 for noisy scans, 0 for clean scans with sheets thinner than h).
+    #[arg(long, default_value = "auto", value_name = "N|auto")]
+    pub normal_smoothing: String,
 }
 
 /// `mlsslice info`.

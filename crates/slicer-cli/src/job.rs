@@ -70,13 +70,17 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
         .with_cutoff(args.cutoff)
         .with_recompute_normals(args.recompute_normals);
     opts.normal_neighbors = args.normal_neighbors;
-    if args.normal_smoothing > 16 {
-        bail!(
-            "--normal-smoothing {}: at most 16 passes (2 is usual)",
-            args.normal_smoothing
-        );
-    }
-    opts.normal_smoothing = args.normal_smoothing;
+    opts.normal_smoothing = if args.normal_smoothing.eq_ignore_ascii_case("auto") {
+        None
+    } else {
+        match args.normal_smoothing.parse::<usize>() {
+            Ok(n) if n <= 16 => Some(n),
+            _ => bail!(
+                "--normal-smoothing {:?}: expected `auto` or a number of passes from 0 to 16 (2 is usual)",
+                args.normal_smoothing
+            ),
+        }
+    };
     Ok(opts)
 }
 

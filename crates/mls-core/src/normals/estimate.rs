@@ -98,9 +98,15 @@ fn morton_order(positions: &[Vec3]) -> Vec<u32> {
     keyed.into_iter().map(|(_, i)| i).collect()
 }
 
-/// The PCA normal of one neighbourhood, or `None` if the neighbours span no plane (all
+/// The PCA normal of one neighbourhood and its surface variation λ₀/(λ₀+λ₁+λ₂) (0 on a
+/// plane, 1/3 for isotropic scatter), or `None` if the neighbours span no plane (all
 /// coincide, or lie on a line).
-fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real) -> Option<Vec3> {
+fn pca_normal(
+    p: Vec3,
+    neighbors: &[Neighbor],
+    positions: &[Vec3],
+    inv_h2: Real,
+) -> Option<(Vec3, Real)> {
     // Work relative to p: the covariance of far-from-origin clouds keeps its precision.
     let mut weight_sum = 0.0;
     let mut first = Vec3::ZERO;
@@ -126,7 +132,8 @@ fn pca_normal(p: Vec3, neighbors: &[Neighbor], positions: &[Vec3], inv_h2: Real)
         return None;
     }
     let n = vectors[0];
-    (n.length_squared() > 0.5).then_some(n)
+    let variation = values[0].max(0.0) / (values[0].max(0.0) + values[1] + values[2]);
+    (n.length_squared() > 0.5).then_some((n, variation))
 }
 
 /// PCA normals (unit, sign arbitrary; `Vec3::ZERO` where a neighbourhood is degenerate)
@@ -136,7 +143,7 @@ pub(super) fn estimate_with_graph(
     index: &SpatialIndex,
     h: Real,
     k: usize,
-    smoothing: usize,
+    smoothing: Option<usize>,
 ) -> Result<(Vec<Vec3>, KnnGraph)> {
     check_arguments(positions, index, h, k)?;
     let inv_h2 = 1.0 / (h * h);
@@ -144,7 +151,7 @@ pub(super) fn estimate_with_graph(
     // order, and nearby queries one after the other keep the tree and the neighbours in
     // cache (about 2× faster on a shuffled million).
     let order = morton_order(positions);
-    let chunks: Vec<(Vec3, Vec<u32>)> = order
+    let chunks: Vec<(Vec3, Real, Vec<u32>)> = order
         .par_iter()
         .map_init(
             || Vec::with_capacity(k + 1),
@@ -153,25 +160,31 @@ pub(super) fn estimate_with_graph(
                 let p = positions[i];
                 // k + 1: the point is its own nearest neighbour.
                 index.k_nearest(p, k + 1, buf);
-                let normal = pca_normal(p, buf, positions, inv_h2).unwrap_or(Vec3::ZERO);
+                let (normal, variation) =
+                    pca_normal(p, buf, positions, inv_h2).unwrap_or((Vec3::ZERO, Real::NAN));
                 let mut list = vec![NO_NEIGHBOR; k];
                 let others = buf.iter().filter(|nb| nb.index != i).take(k);
                 for (slot, nb) in list.iter_mut().zip(others) {
                     // Indices fit u32: SpatialIndex refuses larger clouds.
                     *slot = u32::try_from(nb.index).unwrap_or(NO_NEIGHBOR);
                 }
-                (normal, list)
+                (normal, variation, list)
             },
         )
         .collect();
     let mut neighbors = vec![NO_NEIGHBOR; positions.len() * k];
     let mut normals = vec![Vec3::ZERO; positions.len()];
-    for (&i, (normal, list)) in order.iter().zip(chunks) {
+    let mut variations: Vec<Real> = Vec::with_capacity(positions.len());
+    for (&i, (normal, variation, list)) in order.iter().zip(chunks) {
         let i = i as usize;
         normals[i] = normal;
+        if variation.is_finite() {
+            variations.push(variation);
+        }
         neighbors[i * k..(i + 1) * k].copy_from_slice(&list);
     }
     let graph = KnnGraph { k, neighbors };
+    let smoothing = smoothing.unwrap_or_else(|| auto_smoothing(&mut variations));
     for _ in 0..smoothing {
         normals = smooth_axes(positions, &normals, &graph, inv_h2, &order);
     }
@@ -180,6 +193,28 @@ pub(super) fn estimate_with_graph(
 
 /// Default passes of sign-invariant normal smoothing after the PCA (see [`smooth_axes`]).
 pub const DEFAULT_SMOOTHING_PASSES: usize = 2;
+
+/// Median surface variation above which the automatic choice smooths (see
+/// [`auto_smoothing`]). Measured medians: the Stanford bunny's zippered mesh 0.0025 and
+/// its raw range scans 0.0023–0.0027; the can at 2500 points with normal noise σ = 0.005,
+/// 0.01, 0.02: 0.0028, 0.0076, 0.025; a 20k-point unit sphere with σ = 0.005: 0.015.
+pub const NOISY_VARIATION: Real = 0.005;
+
+/// The automatic number of smoothing passes: [`DEFAULT_SMOOTHING_PASSES`] when the median
+/// PCA surface variation λ₀/Σλ shows noise (above [`NOISY_VARIATION`]), else 0, which keeps
+/// the rims of sheets thinner than the neighbourhood (the bunny's ears) sharp.
+fn auto_smoothing(variations: &mut [Real]) -> usize {
+    if variations.is_empty() {
+        return DEFAULT_SMOOTHING_PASSES;
+    }
+    let mid = variations.len() / 2;
+    let (_, median, _) = variations.select_nth_unstable_by(mid, Real::total_cmp);
+    if *median > NOISY_VARIATION {
+        DEFAULT_SMOOTHING_PASSES
+    } else {
+        0
+    }
+}
 
 /// One pass of sign-invariant smoothing of unoriented normals over the k-NN graph:
 /// nᵢ ← normalize(Σⱼ θᵢⱼ sign(nᵢ·nⱼ) nⱼ) over i and its neighbours.
@@ -251,6 +286,6 @@ pub fn estimate_unoriented(
     h: Real,
     k: usize,
 ) -> Result<Vec<Vec3>> {
-    estimate_with_graph(positions, index, h, k, DEFAULT_SMOOTHING_PASSES)
+    estimate_with_graph(positions, index, h, k, Some(DEFAULT_SMOOTHING_PASSES))
         .map(|(normals, _)| normals)
 }

@@ -54,14 +54,16 @@ pub fn compute_normals(
     h: Real,
     k: usize,
 ) -> Result<NormalEstimate> {
-    compute_normals_with(positions, index, h, k, DEFAULT_SMOOTHING_PASSES)
+    compute_normals_with(positions, index, h, k, Some(DEFAULT_SMOOTHING_PASSES))
 }
 
 /// [`compute_normals`] with `smoothing` passes of sign-invariant smoothing of the PCA axes
-/// over the k-NN graph before orientation (default [`DEFAULT_SMOOTHING_PASSES`] = 2).
-/// Smoothing halves the angular error under noise of the order of the spacing; on clean
-/// scans with sheets thinner than the neighbourhood (the bunny's ears) it tilts the rim
-/// normals, and 0 passes keeps the MLS surface closed there.
+/// over the k-NN graph before orientation ([`compute_normals`] uses
+/// [`DEFAULT_SMOOTHING_PASSES`] = 2). Smoothing halves the angular error under noise of the
+/// order of the spacing; on clean scans with sheets thinner than the neighbourhood (the
+/// bunny's ears) it tilts the rim normals, and 0 passes keeps the MLS surface closed there.
+/// `None` chooses from the data: 2 passes when the median PCA surface variation exceeds
+/// [`NOISY_VARIATION`], else 0.
 ///
 /// # Errors
 /// As [`compute_normals`].
@@ -70,7 +72,7 @@ pub fn compute_normals_with(
     index: &SpatialIndex,
     h: Real,
     k: usize,
-    smoothing: usize,
+    smoothing: Option<usize>,
 ) -> Result<NormalEstimate> {
     let (mut normals, graph) = estimate::estimate_with_graph(positions, index, h, k, smoothing)?;
     let orientation = orient::orient_with_graph(positions, &mut normals, &graph)?;
@@ -100,7 +102,7 @@ pub fn orient_normals(
     orient::orient_with_graph(positions, normals, &graph)
 }
 
-pub use estimate::DEFAULT_SMOOTHING_PASSES;
+pub use estimate::{DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION};
 
 #[cfg(test)]
 mod tests;

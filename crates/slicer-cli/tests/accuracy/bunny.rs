@@ -31,7 +31,7 @@ fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
 }
 
 #[test]
-#[ignore = "known failure (issue #3): open contours outside the scan-hole bands on the left ear, where the rim is thinner than h; 9 at the defaults (+1 just above a base hole), 2 (+1) with --normal-smoothing 0"]
+#[ignore = "known failure (issue #3): 3 open contours outside the scan-hole bands at the defaults: 2 on the left ear rim (y 0.173, 0.175), thinner than h, and 1 at y 0.040, within h of the base holes"]
 fn bunny_contours_away_from_the_holes_are_closed() {
     let Some(path) = bunny_path() else {
         eprintln!("skipped: the bunny data is absent");
