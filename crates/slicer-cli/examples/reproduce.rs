@@ -690,15 +690,18 @@ fn fig2(page: &mut Page) {
     );
     page.p(
         "**Reading it.** With the large band every input point within ±Δd is flattened onto \
-         the plane: the cloud of points is a band as wide as the surface's slope allows \
-         (the seed's Fig. 2(b), projection error), and its largest distance to the mesh is \
-         about Δd on steep parts. With the small band few points are left and the slice \
-         falls apart into fragments (Fig. 2(c), truncation error: open contours, gaps). The \
-         MLS intersection (Fig. 2(d)) gives ordered points on the plane with spacing set by \
-         the chord bound, not by the data, and its distance to the mesh is the MLS's own \
-         smoothing of the scan. Against the seed: the seed shows the three point sets only; \
-         the distances are ours. The reference mesh is the reconstruction of the same scan, \
-         not the physical bunny, so distances of ~0.1 mm are at the mesh's own resolution.",
+         the plane: the slice is a band of points as wide as the surface's slope allows (the \
+         seed's Fig. 2(b), projection error); its largest distance to the mesh is about Δd, \
+         where the surface is steep against the plane. With the small band the few points \
+         left are the most accurate (they are scan points within Δd of the plane), but they \
+         leave gaps and the chained contours are open (Fig. 2(c), truncation error). The \
+         MLS intersection (Fig. 2(d)) gives one closed, ordered contour with points on the \
+         plane, spaced by the chord bound rather than by the data; its distance to the mesh \
+         is the MLS's smoothing of the scan over h ≈ 3 × spacing, largest at the sharp \
+         bends (the zoom: the MLS rounds the bend by a few tenths of a mm). The seed shows \
+         the three point sets only; the distances are ours. The reference mesh is the \
+         reconstruction of the same scan, not the physical bunny, so distances of ~0.1 mm \
+         are at the mesh's own resolution.",
     );
 }
 
@@ -735,6 +738,7 @@ fn fig8(page: &mut Page) {
         "|---|---|---|---|---|---|---|---|---|---|---|".to_string(),
     ];
     let mut curves = Vec::new();
+    let mut z1 = (Real::NAN, Real::NAN);
     for &z in &zs {
         let (frame, contours) = section(&surface, Vec3::Z, z, CHORD);
         let sc = section_curvature(&surface, frame, &contours, CHORD);
@@ -756,6 +760,9 @@ fn fig8(page: &mut Page) {
             fmt(c5max),
             fmt(c5rms)
         ));
+        if z == 1.0 {
+            z1 = (mean_r - 1.0, mean);
+        }
         curves.push((z, nominal, sc));
     }
     page.p(rows.join("\n"));
@@ -1032,7 +1039,7 @@ fn fig8(page: &mut Page) {
             PURPLE
         };
         series.push((format!("closed formula, {sname}"), color, false, f_pts));
-        series.push((format!("circle fit, {sname}"), color2, true, c_pts));
+        series.push((format!("circle fit (3 pts), {sname}"), color2, true, c_pts));
     }
     page.p(format!(
         "**Against sampling density** (half of the z = 1 section, angles 0…180°, as the \
@@ -1130,8 +1137,9 @@ fn fig8(page: &mut Page) {
         "**Against the seed.** The seed's can is a B-spline surface; ours is the revolved can \
          of lines and arcs, whose sections at z = 0.5, 1, 1.5 are all the unit circle \
          (k = −1), so the three panels of (a) differ only by the ripple the discrete \
-         sampling leaves on the MLS surface (its mean is within 0.2% of −1; the contour's \
-         mean radius is within about 1e-4 of 1: no measurable shrinkage at this h). The map \
+         sampling leaves on the MLS surface. At z = 1 the contour's mean radius is 1 {:+.2e} \
+         (the MLS surface of a convex shape lies inside its samples), which alone would \
+         give k = {:.4}; the formula's mean there is {:.4}, the ripple's mean. The map \
          (b) adds sections through the fillets, where the deviation is largest, as the seed \
          observes. With h fixed, the deviation falls with density (c): on quasi-uniform \
          samples from {} (2 500 points) to {} (20 000), as h grows against the spacing and \
@@ -1145,6 +1153,9 @@ fn fig8(page: &mut Page) {
          circle is nearly the formula's osculating circle at this spacing (Δp ≈ {:.3}); the \
          seed's fit was through points of its own contour, whose accuracy we do not know. \
          We do not reproduce the seed's finding that the fit is worse.",
+        z1.0,
+        -1.0 / (1.0 + z1.0),
+        z1.1,
         fmt(row(2500, true).2),
         fmt(row(20_000, true).2),
         fmt(row(2500, false).2),
@@ -2010,6 +2021,16 @@ fn fig12_table3(page: &mut Page) {
                 r.result.layers.len().to_string()
             })
     };
+    let open_of = |name: &str| {
+        runs.iter()
+            .find(|(i, _)| cases[*i].name == name)
+            .map_or("–".to_string(), |(_, r)| {
+                format!(
+                    "{} of {}",
+                    r.result.stats.open_contours, r.result.stats.contours
+                )
+            })
+    };
     let h_of = |name: &str| {
         runs.iter()
             .find(|(i, _)| cases[*i].name == name)
@@ -2033,7 +2054,9 @@ fn fig12_table3(page: &mut Page) {
          (automatic h {}). Reducer: the seed's h = 0.035 is below the spacing of 45 326 points \
          on our two-sheet (0.1 thick) reducer, and the MLS breaks up (most contours open, \
          measured in a trial run); it needs about 200 000 points, so the table has h = 0.06 at the \
-         seed's count and h = 0.035 at 200 000. Bunny: with the seed's h scaled to the \
+         seed's count and h = 0.035 at 200 000; at the seed's count even h = 0.06 (1.4 × \
+         spacing) leaves {} contours open (gaps of the random sampling), and its rougher \
+         surface costs layers ({} against {}). Bunny: with the seed's h scaled to the \
          bunny's height (2.6 × spacing) the ears, thinner than the kernel, leave open \
          contours. The uniform column is the seed's claim that adaptive slicing needs fewer \
          layers for the same surface quality: uniform stacks need more, most where flat faces \
@@ -2047,6 +2070,9 @@ fn fig12_table3(page: &mut Page) {
         layers_of("reducer, seed's h"),
         layers_of("bunny (m)"),
         h_of("wine glass"),
+        open_of("reducer"),
+        layers_of("reducer"),
+        layers_of("reducer, seed's h"),
     ));
 }
 
