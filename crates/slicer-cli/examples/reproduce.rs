@@ -728,7 +728,8 @@ fn fig8(page: &mut Page) {
          §6 item 2 alternative, implemented here: a least-squares circle (Kåsa's algebraic \
          fit) through the contour points within the step length Δp = 2√(2ρδs − δs²) of the \
          point (at least one neighbour on each side; in practice the point and its two \
-         neighbours), signed like the formula. Nominal: the section of the exact can is a \
+         neighbours: \"3 pts\"; with twice that reach, the point and two neighbours on each side: \
+         \"5 pts\"), signed like the formula. Nominal: the section of the exact can is a \
          circle of radius ρ(z), curvature −1/ρ(z); ρ = 1 at z = 0.5, 1, 1.5.",
         (TAU / (2.0 * (2.0 * CHORD).sqrt())).round()
     ));
