@@ -154,6 +154,19 @@ pub enum MlsError {
         residual: Real,
     },
 
+    /// A curvature estimate is not defined at the point: too few points for the fit, the
+    /// fit is degenerate, or the surface gradient vanishes.
+    ///
+    /// How to fix: evaluate on the surface, within the data; use a larger `h` or a wider
+    /// fit ([`crate::CurvatureEstimator`]).
+    #[error("curvature undefined at {point}: {reason}")]
+    CurvatureUndefined {
+        /// The query point.
+        point: Vec3,
+        /// Why.
+        reason: String,
+    },
+
     /// A bug in this crate. Please report it with the input that caused it.
     #[error("internal error (a bug in mls-core, please report it): {0}")]
     Internal(String),

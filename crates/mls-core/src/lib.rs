@@ -63,10 +63,12 @@ pub use crate::cloud::{
     write_ply, write_ply_file,
 };
 pub use crate::error::{Location, MlsError, Result};
-pub use crate::field::{Curvature, FieldSample, MIN_POINTS, MlsSurface, Patch, Projection};
+pub use crate::field::{
+    Curvature, FieldSample, LocalCurvature, MIN_POINTS, MlsSurface, Patch, Projection,
+};
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{
     NormalEstimate, Orientation, compute_normals, estimate_unoriented, orient_normals,
 };
-pub use crate::options::{Scale, SurfaceOptions};
+pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
 pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

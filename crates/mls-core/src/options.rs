@@ -13,6 +13,17 @@ pub enum Scale {
     },
     /// A fixed `h`, in input units.
     Fixed(Real),
+    /// A per-point scale: point i weighs `θᵢ(x) = exp(−|x − qᵢ|²/hᵢ²)` with
+    /// `hᵢ = factor × sᵢ`, where `sᵢ` is the local density spacing at qᵢ
+    /// (`sqrt(π r₁₆² / 16)`, averaged over the point's 16 nearest neighbours) clamped to
+    /// [½, 2] × its median. Since hᵢ belongs to the point, not to the query x, g stays a
+    /// smooth function of x and its gradient and Hessian stay exact (the kernel carries one
+    /// αᵢ = 1/hᵢ² per neighbour); each point's Gaussian is cut off at `cutoff × hᵢ`.
+    /// [`crate::MlsSurface::h`] reports the median hᵢ.
+    Adaptive {
+        /// The multiple of the local spacing (as for [`Scale::Auto`]).
+        factor: Real,
+    },
 }
 
 impl Default for Scale {
@@ -20,6 +31,77 @@ impl Default for Scale {
         Scale::Auto {
             factor: SurfaceOptions::DEFAULT_AUTO_FACTOR,
         }
+    }
+}
+
+/// How curvature is estimated by [`crate::MlsSurface::curvature_at`] (see
+/// `docs/curvature.md` for the measured comparison).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CurvatureEstimator {
+    /// The closed formula on the exact Hessian of g at the point (the seed's eq. 8): exact
+    /// for the MLS surface, but the MLS surface itself ripples at the scale of h on
+    /// irregular samples, so its curvature is noisy there.
+    ClosedForm,
+    /// The closed-form shape operator averaged over a Gaussian disc of the surface: the
+    /// point and `6·k` stencil points on each ring k = 1..=`rings` of radius
+    /// `k/rings × radius × h` in the tangent plane, each moved onto the surface by one
+    /// Newton step, weighted by `exp(−ρ²/(radius·h)²)`.
+    Smoothed {
+        /// Radius of the outer ring, in units of h.
+        radius: Real,
+        /// Number of rings (1 to 4).
+        rings: usize,
+    },
+    /// A quadric height field `w = a u² + b uv + c v² + d u + e v + f` fitted in the tangent
+    /// frame of the MLS surface to the input points and their normals (as APSS fits
+    /// spheres to both; Guennebaud & Gross 2007), Gaussian-weighted with width
+    /// `scale × h` over the points within `3 × scale × h`. The second fundamental form of
+    /// the fitted quadric gives the normal curvature in every direction and, by Meusnier,
+    /// the section curvature of every plane.
+    Quadric {
+        /// Width of the fit's Gaussian weight, in units of h.
+        scale: Real,
+        /// Weight of each normal's two slope equations against its position equation
+        /// (both made dimensionless with the fit width); 0 fits positions only.
+        normal_weight: Real,
+    },
+}
+
+impl CurvatureEstimator {
+    /// The default estimator: [`CurvatureEstimator::Quadric`] with
+    /// [`Self::DEFAULT_QUADRIC_SCALE`] and [`Self::DEFAULT_NORMAL_WEIGHT`] (the winner of
+    /// `docs/curvature.md`).
+    pub const DEFAULT: Self = Self::Quadric {
+        scale: Self::DEFAULT_QUADRIC_SCALE,
+        normal_weight: Self::DEFAULT_NORMAL_WEIGHT,
+    };
+    /// Default width of the quadric fit, in units of h.
+    pub const DEFAULT_QUADRIC_SCALE: Real = 1.0;
+    /// Default weight of the normal equations of the quadric fit.
+    pub const DEFAULT_NORMAL_WEIGHT: Real = 1.0;
+    /// The default smoothed estimator: one ring at radius h.
+    pub const DEFAULT_SMOOTHED: Self = Self::Smoothed {
+        radius: 1.0,
+        rings: 1,
+    };
+
+    /// A short name for tables and logs.
+    #[must_use]
+    pub fn name(&self) -> String {
+        match self {
+            Self::ClosedForm => "closed form".to_string(),
+            Self::Smoothed { radius, rings } => format!("smoothed r={radius}h×{rings}"),
+            Self::Quadric {
+                scale,
+                normal_weight,
+            } => format!("quadric {scale}h nw={normal_weight}"),
+        }
+    }
+}
+
+impl Default for CurvatureEstimator {
+    fn default() -> Self {
+        Self::DEFAULT
     }
 }
 
@@ -46,6 +128,9 @@ pub struct SurfaceOptions {
     /// Neighbours per point for normal estimation and orientation.
     /// Default: [`Self::DEFAULT_NORMAL_NEIGHBORS`].
     pub normal_neighbors: usize,
+    /// The curvature estimator of [`crate::MlsSurface::curvature`].
+    /// Default: [`CurvatureEstimator::DEFAULT`].
+    pub curvature: CurvatureEstimator,
 }
 
 impl SurfaceOptions {
@@ -73,6 +158,7 @@ impl SurfaceOptions {
         max_projection_iters: Self::DEFAULT_MAX_PROJECTION_ITERS,
         recompute_normals: false,
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
+        curvature: CurvatureEstimator::DEFAULT,
     };
 
     /// Sets a fixed `h`.
@@ -93,6 +179,13 @@ impl SurfaceOptions {
     #[must_use]
     pub const fn with_cutoff(mut self, cutoff: Real) -> Self {
         self.cutoff = cutoff;
+        self
+    }
+
+    /// Sets the curvature estimator.
+    #[must_use]
+    pub const fn with_curvature(mut self, curvature: CurvatureEstimator) -> Self {
+        self.curvature = curvature;
         self
     }
 

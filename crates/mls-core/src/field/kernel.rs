@@ -1,13 +1,17 @@
 //! The MLS sums over one neighbourhood: n(x) (eq. 2), g(x) (eq. 9) and their exact
 //! first and second derivatives, in closed form.
 //!
-//! Notation (x the query, qᵢ, vᵢ a point and its normal, α = 1/h²):
-//! rᵢ = x − qᵢ, θᵢ = exp(−α|rᵢ|²), m = Σ θᵢ vᵢ, n = m/|m|, dᵢ = rᵢ·n,
-//! φ(d) = 2d(1 − αd²), g = Σ θᵢ φ(dᵢ).
+//! Notation (x the query, qᵢ, vᵢ a point and its normal, αᵢ = 1/hᵢ² its scale):
+//! rᵢ = x − qᵢ, θᵢ = exp(−αᵢ|rᵢ|²), m = Σ θᵢ vᵢ, n = m/|m|, dᵢ = rᵢ·n,
+//! φᵢ(d) = 2d(1 − αᵢd²), g = Σ θᵢ φᵢ(dᵢ).
+//!
+//! αᵢ belongs to the point, not to x (a constant h is the case αᵢ = α for all i), so it is
+//! a constant of each term and the derivatives below are exact for a per-point scale too
+//! ([`crate::Scale::Adaptive`]); the index i is dropped from α in the formulas.
 //!
 //! Derivatives (indices: a the component, b, c the derivative directions):
 //! - ∇θ = −2αθ r, Hθ = θ(4α² r rᵀ − 2α I)
-//! - ∂m_a/∂x_b = −2α Σθ v_a r_b,  ∂²m_a/∂x_b∂x_c = 4α² Σθ v_a r_b r_c − 2α δ_bc m_a
+//! - ∂m_a/∂x_b = −2 Σαθ v_a r_b,  ∂²m_a/∂x_b∂x_c = 4 Σα²θ v_a r_b r_c − 2 δ_bc Σαθ v_a
 //! - with s = |m|, s_b = n·∂_b m: G_ab = ∂_b n_a = (∂_b m_a − n_a s_b)/s, and
 //!   ∂_c G_ab = (∂_bc m_a − G_ac s_b − G_ab s_c − n_a s_bc)/s, s_bc = G_kc ∂_b m_k + n·∂_bc m
 //! - ∇d = n + Gᵀr, H d = G + Gᵀ + Σ_k r_k ∂∂n_k
@@ -27,6 +31,8 @@ pub(crate) struct Near {
     pub theta: Real,
     /// The point's unit normal vᵢ.
     pub v: Vec3,
+    /// αᵢ = 1/hᵢ², the point's Gaussian scale.
+    pub alpha: Real,
 }
 
 /// A symmetric 3×3 matrix stored as its six distinct entries.
@@ -109,11 +115,11 @@ pub(crate) fn normal_sum(near: &[Near]) -> NormalSum {
 
 /// g = Σ θ φ(r·n) for a given unit n.
 #[inline]
-pub(crate) fn implicit_value(near: &[Near], n: Vec3, alpha: Real) -> Real {
+pub(crate) fn implicit_value(near: &[Near], n: Vec3) -> Real {
     near.iter()
         .map(|p| {
             let d = p.r.dot(n);
-            p.theta * 2.0 * d * (1.0 - alpha * d * d)
+            p.theta * 2.0 * d * (1.0 - p.alpha * d * d)
         })
         .sum()
 }
@@ -140,22 +146,26 @@ pub(crate) struct Jet {
 }
 
 /// n(x) with exact derivatives. `None` where m vanishes (no defined normal).
-pub(crate) fn normal_jet(near: &[Near], alpha: Real) -> Option<(NormalJet, Real)> {
+pub(crate) fn normal_jet(near: &[Near]) -> Option<(NormalJet, Real)> {
     let mut m = Vec3::ZERO;
+    let mut m_alpha = Vec3::ZERO;
     let mut weight_sum = 0.0;
-    // S_ab = Σ θ v_a r_b (stored as columns b), T_a = Σ θ v_a r rᵀ.
+    // S_ab = Σ αθ v_a r_b (stored as columns b), T_a = Σ α²θ v_a r rᵀ.
     let mut s_cols = [Vec3::ZERO; 3];
     let mut t = [Sym::default(); 3];
     for p in near {
         let tv = p.v * p.theta;
         m += tv;
         weight_sum += p.theta;
-        s_cols[0] += tv * p.r.x;
-        s_cols[1] += tv * p.r.y;
-        s_cols[2] += tv * p.r.z;
-        t[0].add_outer_scaled(p.r, p.r, tv.x);
-        t[1].add_outer_scaled(p.r, p.r, tv.y);
-        t[2].add_outer_scaled(p.r, p.r, tv.z);
+        let atv = tv * p.alpha;
+        m_alpha += atv;
+        s_cols[0] += atv * p.r.x;
+        s_cols[1] += atv * p.r.y;
+        s_cols[2] += atv * p.r.z;
+        let aatv = atv * p.alpha;
+        t[0].add_outer_scaled(p.r, p.r, aatv.x);
+        t[1].add_outer_scaled(p.r, p.r, aatv.y);
+        t[2].add_outer_scaled(p.r, p.r, aatv.z);
     }
     let s = m.length();
     if !(s > 0.0) || !s.is_finite() {
@@ -163,12 +173,11 @@ pub(crate) fn normal_jet(near: &[Near], alpha: Real) -> Option<(NormalJet, Real)
     }
     let n = m / s;
     // Jm: column b = ∂m/∂x_b.
-    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * (-2.0 * alpha);
-    // Second derivatives of m_a: 4α² T_a − 2α m_a I.
-    let m_arr = m.to_array();
+    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * -2.0;
+    // Second derivatives of m_a: 4 T_a − 2 (Σαθ v_a) I.
+    let m_arr = m_alpha.to_array();
     let hm: [Mat3; 3] = std::array::from_fn(|a| {
-        t[a].scale(4.0 * alpha * alpha).to_mat()
-            - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * m_arr[a]))
+        t[a].scale(4.0).to_mat() - Mat3::from_diagonal(Vec3::splat(2.0 * m_arr[a]))
     });
     // s_b = n·∂_b m.
     let s_grad = jm.transpose() * n;
@@ -196,18 +205,19 @@ pub(crate) fn normal_jet(near: &[Near], alpha: Real) -> Option<(NormalJet, Real)
 }
 
 /// g, ∇g and H g, exactly.
-pub(crate) fn jet(near: &[Near], alpha: Real) -> Option<Jet> {
-    let (nj, weight_sum) = normal_jet(near, alpha)?;
+pub(crate) fn jet(near: &[Near]) -> Option<Jet> {
+    let (nj, weight_sum) = normal_jet(near)?;
     let n = nj.n;
     let gt = nj.jacobian.transpose();
     let mut g = 0.0;
     let mut grad = Vec3::ZERO;
     let mut quad = Sym::default();
     let mut cross = Sym::default();
-    let mut c_iso = 0.0; // Σ θ φ  (for the −2α I term)
+    let mut c_iso = 0.0; // Σ αθ φ  (for the −2α I term)
     let mut c_phi1 = 0.0; // Σ θ φ'
     let mut w_phi1 = Vec3::ZERO; // Σ θ φ' r
     for p in near {
+        let alpha = p.alpha;
         let d = p.r.dot(n);
         let ad2 = alpha * d * d;
         let phi = 2.0 * d * (1.0 - ad2);
@@ -221,13 +231,12 @@ pub(crate) fn jet(near: &[Near], alpha: Real) -> Option<Jet> {
         quad.add_outer_scaled(p.r, p.r, th * 4.0 * alpha * alpha * phi);
         cross.add_sym_outer(p.r, grad_d, -2.0 * alpha * phi1 * th);
         quad.add_outer_scaled(grad_d, grad_d, th * phi2);
-        c_iso += th * phi;
+        c_iso += alpha * th * phi;
         c_phi1 += th * phi1;
         w_phi1 += p.r * (th * phi1);
     }
     let gg = nj.jacobian + gt;
-    let hessian = quad.to_mat() + cross.to_mat()
-        - Mat3::from_diagonal(Vec3::splat(2.0 * alpha * c_iso))
+    let hessian = quad.to_mat() + cross.to_mat() - Mat3::from_diagonal(Vec3::splat(2.0 * c_iso))
         + gg * c_phi1
         + nj.hessians[0] * w_phi1.x
         + nj.hessians[1] * w_phi1.y
@@ -242,7 +251,7 @@ pub(crate) fn jet(near: &[Near], alpha: Real) -> Option<Jet> {
 }
 
 /// g and ∇g only (first derivatives of n), for distance estimates.
-pub(crate) fn value_gradient(near: &[Near], alpha: Real) -> Option<(Real, Vec3, Vec3, Real)> {
+pub(crate) fn value_gradient(near: &[Near]) -> Option<(Real, Vec3, Vec3, Real)> {
     let mut m = Vec3::ZERO;
     let mut weight_sum = 0.0;
     let mut s_cols = [Vec3::ZERO; 3];
@@ -250,27 +259,28 @@ pub(crate) fn value_gradient(near: &[Near], alpha: Real) -> Option<(Real, Vec3, 
         let tv = p.v * p.theta;
         m += tv;
         weight_sum += p.theta;
-        s_cols[0] += tv * p.r.x;
-        s_cols[1] += tv * p.r.y;
-        s_cols[2] += tv * p.r.z;
+        let atv = tv * p.alpha;
+        s_cols[0] += atv * p.r.x;
+        s_cols[1] += atv * p.r.y;
+        s_cols[2] += atv * p.r.z;
     }
     let s = m.length();
     if !(s > 0.0) || !s.is_finite() {
         return None;
     }
     let n = m / s;
-    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * (-2.0 * alpha);
+    let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * -2.0;
     let s_grad = jm.transpose() * n;
     let gt = ((jm - outer(n, s_grad)) * (1.0 / s)).transpose();
     let mut g = 0.0;
     let mut grad = Vec3::ZERO;
     for p in near {
         let d = p.r.dot(n);
-        let ad2 = alpha * d * d;
+        let ad2 = p.alpha * d * d;
         let phi = 2.0 * d * (1.0 - ad2);
         let phi1 = 2.0 - 6.0 * ad2;
         g += p.theta * phi;
-        grad += (p.r * (-2.0 * alpha * phi) + (n + gt * p.r) * phi1) * p.theta;
+        grad += (p.r * (-2.0 * p.alpha * phi) + (n + gt * p.r) * phi1) * p.theta;
     }
     Some((g, grad, n, weight_sum))
 }

@@ -9,15 +9,19 @@
 //!   [`FieldSample::vertical_curvature`], [`FieldSample::curvature`] ([`Curvature`])
 //! - [`MlsSurface::patch`]: many evaluations near one place with one neighbour query
 //!   ([`Patch`])
+//! - robust curvature: [`MlsSurface::curvature_at`] with a [`crate::CurvatureEstimator`]
+//!   ([`LocalCurvature`])
 
 mod curvature;
 mod kernel;
 mod patch;
 mod projection;
+mod robust;
 
 pub use curvature::Curvature;
 pub use patch::Patch;
 pub use projection::Projection;
+pub use robust::LocalCurvature;
 
 use std::cell::RefCell;
 
@@ -59,7 +63,10 @@ pub struct MlsSurface {
     normals: Vec<Vec3>,
     index: SpatialIndex,
     h: Real,
-    alpha: Real,
+    /// αᵢ = 1/hᵢ² per point (all equal unless the scale is adaptive).
+    alphas: Vec<Real>,
+    /// Whether the αᵢ differ (then each neighbour is cut off at its own `cutoff × hᵢ`).
+    adaptive: bool,
     cutoff_radius: Real,
     spacing: Real,
     nn_spacing: Real,
@@ -118,8 +125,33 @@ impl MlsSurface {
         let spacing = density_spacing(&index, &cloud.positions, 16, 4096);
         let nn_spacing = point_spacing(&index, &cloud.positions, 4096);
         let h = choose_h(options.scale, spacing, &bbox)?;
-        let alpha = 1.0 / (h * h);
-        let cutoff_radius = options.cutoff * h;
+        let (alphas, adaptive, h, h_max) = match options.scale {
+            Scale::Adaptive { factor } => {
+                let hs: Vec<Real> = local_spacings(&index, &cloud.positions)
+                    .into_iter()
+                    .map(|s| factor * s)
+                    .collect();
+                let mut sorted = hs.clone();
+                let mid = sorted.len() / 2;
+                let (_, median, _) = sorted.select_nth_unstable_by(mid, Real::total_cmp);
+                let median = *median;
+                if !(median > 0.0 && median.is_finite()) {
+                    return Err(MlsError::DegenerateCloud {
+                        reason: "cannot estimate the local spacing for an adaptive h".to_string(),
+                    });
+                }
+                let hs: Vec<Real> = hs
+                    .into_iter()
+                    .map(|hi| hi.clamp(0.5 * median, 2.0 * median))
+                    .collect();
+                let h_max = hs.iter().copied().fold(0.0, Real::max);
+                let alphas = hs.iter().map(|hi| 1.0 / (hi * hi)).collect();
+                choose_h(Scale::Fixed(median), spacing, &bbox)?;
+                (alphas, true, median, h_max)
+            }
+            _ => (vec![1.0 / (h * h); cloud.positions.len()], false, h, h),
+        };
+        let cutoff_radius = options.cutoff * h_max;
 
         let (normals, normals_computed, components) = match cloud.normals.take() {
             Some(normals) if !options.recompute_normals => (normals, false, 0),
@@ -135,7 +167,8 @@ impl MlsSurface {
             normals,
             index,
             h,
-            alpha,
+            alphas,
+            adaptive,
             cutoff_radius,
             spacing,
             nn_spacing,
@@ -182,10 +215,18 @@ impl MlsSurface {
 
     /// Runs `f` on the neighbours of `x` within the cutoff, with rᵢ and θᵢ filled in.
     fn with_neighbors<T>(&self, x: Vec3, f: impl FnOnce(&[Near]) -> T) -> T {
-        self.with_neighbors_radius(x, self.cutoff_radius, f)
+        self.with_neighbors_radius(x, self.cutoff_radius, true, f)
     }
 
-    fn with_neighbors_radius<T>(&self, x: Vec3, radius: Real, f: impl FnOnce(&[Near]) -> T) -> T {
+    /// Runs `f` on the points within `radius` of `x`; with `cutoff`, only on those within
+    /// their own cutoff (`cutoff × hᵢ`, which matters for an adaptive scale).
+    fn with_neighbors_radius<T>(
+        &self,
+        x: Vec3,
+        radius: Real,
+        cutoff: bool,
+        f: impl FnOnce(&[Near]) -> T,
+    ) -> T {
         SCRATCH.with(|cell| {
             // A re-entrant call (f querying the surface again) would find the cell
             // borrowed; fall back to fresh buffers then.
@@ -197,22 +238,41 @@ impl MlsSurface {
             };
             self.index.within_radius(x, radius, found);
             near.clear();
-            near.extend(found.iter().map(|nb| Near {
-                r: x - self.positions[nb.index],
-                theta: (-self.alpha * nb.dist2).exp(),
-                v: self.normals[nb.index],
+            let c2 = self.options.cutoff * self.options.cutoff;
+            let filter = cutoff && self.adaptive;
+            near.extend(found.iter().filter_map(|nb| {
+                let alpha = self.alphas[nb.index];
+                (!filter || alpha * nb.dist2 <= c2).then(|| Near {
+                    r: x - self.positions[nb.index],
+                    theta: (-alpha * nb.dist2).exp(),
+                    v: self.normals[nb.index],
+                    alpha,
+                })
             }));
             f(near)
         })
     }
 
-    /// The Gaussian scale `h`.
+    /// The Gaussian scale `h` (the median hᵢ for an adaptive scale).
     #[must_use]
     pub fn h(&self) -> Real {
         self.h
     }
 
-    /// The cutoff radius `c·h`.
+    /// The Gaussian scale hᵢ of input point `i` (`h` unless the scale is adaptive).
+    /// `None` past the end.
+    #[must_use]
+    pub fn point_h(&self, i: usize) -> Option<Real> {
+        self.alphas.get(i).map(|a| 1.0 / a.sqrt())
+    }
+
+    /// Whether the scale is per point ([`Scale::Adaptive`]).
+    #[must_use]
+    pub fn is_adaptive(&self) -> bool {
+        self.adaptive
+    }
+
+    /// The neighbour query radius: `c·h` (`c·max hᵢ` for an adaptive scale).
     #[must_use]
     pub fn cutoff_radius(&self) -> Real {
         self.cutoff_radius
@@ -322,7 +382,6 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&self, x: Vec3) -> Result<(Real, Real)> {
-        let alpha = self.alpha;
         self.with_neighbors(x, |near| {
             let sum = kernel::normal_sum(near);
             let len = sum.m.length();
@@ -332,10 +391,7 @@ impl MlsSurface {
                     weight_sum: sum.weight_sum,
                 });
             }
-            Ok((
-                kernel::implicit_value(near, sum.m / len, alpha),
-                sum.weight_sum,
-            ))
+            Ok((kernel::implicit_value(near, sum.m / len), sum.weight_sum))
         })
     }
 
@@ -345,9 +401,8 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
-        let alpha = self.alpha;
         self.with_neighbors(x, |near| {
-            kernel::value_gradient(near, alpha).ok_or(MlsError::NoSurfaceNearby {
+            kernel::value_gradient(near).ok_or(MlsError::NoSurfaceNearby {
                 point: x,
                 weight_sum: 0.0,
             })
@@ -359,8 +414,7 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&self, x: Vec3) -> Result<FieldSample> {
-        let alpha = self.alpha;
-        self.with_neighbors(x, |near| field_sample(near, x, alpha))
+        self.with_neighbors(x, |near| field_sample(near, x))
     }
 
     /// Whether a zero of g at this sample is a true surface point rather than a spurious
@@ -373,8 +427,8 @@ impl MlsSurface {
 }
 
 /// The full [`FieldSample`] of one neighbourhood (shared by the surface and [`Patch`]).
-fn field_sample(near: &[Near], x: Vec3, alpha: Real) -> Result<FieldSample> {
-    kernel::jet(near, alpha)
+fn field_sample(near: &[Near], x: Vec3) -> Result<FieldSample> {
+    kernel::jet(near)
         .map(|j| FieldSample {
             point: x,
             g: j.g,
@@ -393,7 +447,7 @@ fn field_sample(near: &[Near], x: Vec3, alpha: Real) -> Result<FieldSample> {
 fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
     let size = bbox.diagonal();
     let h = match scale {
-        Scale::Auto { factor } => {
+        Scale::Auto { factor } | Scale::Adaptive { factor } => {
             if !(factor.is_finite() && factor > 0.0) {
                 return Err(MlsError::invalid(
                     "h-factor",
@@ -430,6 +484,33 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         ));
     }
     Ok(h)
+}
+
+/// The local density spacing `sqrt(π r_k² / k)` (k = 16) at every point, averaged over the
+/// point's k nearest neighbours to steady it (see [`Scale::Adaptive`]).
+fn local_spacings(index: &SpatialIndex, positions: &[Vec3]) -> Vec<Real> {
+    use rayon::prelude::*;
+    const K: usize = 16;
+    let k = K.min(positions.len().saturating_sub(1)).max(1);
+    let raw_and_near: Vec<(Real, Vec<usize>)> = positions
+        .par_iter()
+        .map_init(Vec::new, |buf, p| {
+            index.k_nearest(*p, k + 1, buf);
+            let found = buf.len().saturating_sub(1).max(1);
+            let r2 = buf.last().map_or(0.0, |n| n.dist2);
+            (
+                (std::f64::consts::PI * r2 / found as Real).sqrt(),
+                buf.iter().map(|n| n.index).collect(),
+            )
+        })
+        .collect();
+    raw_and_near
+        .par_iter()
+        .map(|(_, near)| {
+            let sum: Real = near.iter().map(|&j| raw_and_near[j].0).sum();
+            sum / near.len().max(1) as Real
+        })
+        .collect()
 }
 
 #[cfg(test)]

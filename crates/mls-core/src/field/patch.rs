@@ -18,7 +18,7 @@ pub struct Patch<'a> {
     surface: &'a MlsSurface,
     center: Vec3,
     reach: Real,
-    candidates: Vec<(Vec3, Vec3)>,
+    candidates: Vec<(Vec3, Vec3, Real)>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
 }
@@ -53,7 +53,7 @@ impl Patch<'_> {
         self.candidates.extend(
             self.found
                 .iter()
-                .map(|n| (s.positions[n.index], s.normals[n.index])),
+                .map(|n| (s.positions[n.index], s.normals[n.index], s.alphas[n.index])),
         );
     }
 
@@ -74,15 +74,17 @@ impl Patch<'_> {
         self.ensure(x);
         let s = self.surface;
         let cut2 = s.cutoff_radius * s.cutoff_radius;
+        let c2 = s.options.cutoff * s.options.cutoff;
         self.near.clear();
-        for (q, v) in &self.candidates {
-            let r = x - *q;
+        for &(q, v, alpha) in &self.candidates {
+            let r = x - q;
             let r2 = r.length_squared();
-            if r2 <= cut2 {
+            if r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2) {
                 self.near.push(Near {
                     r,
-                    theta: (-s.alpha * r2).exp(),
-                    v: *v,
+                    theta: (-alpha * r2).exp(),
+                    v,
+                    alpha,
                 });
             }
         }
@@ -103,7 +105,7 @@ impl Patch<'_> {
             });
         }
         Ok((
-            kernel::implicit_value(&self.near, sum.m / len, self.surface.alpha),
+            kernel::implicit_value(&self.near, sum.m / len),
             sum.weight_sum,
         ))
     }
@@ -114,7 +116,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
         self.gather(x);
-        kernel::value_gradient(&self.near, self.surface.alpha).ok_or(MlsError::NoSurfaceNearby {
+        kernel::value_gradient(&self.near).ok_or(MlsError::NoSurfaceNearby {
             point: x,
             weight_sum: 0.0,
         })
@@ -126,7 +128,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
-        super::field_sample(&self.near, x, self.surface.alpha)
+        super::field_sample(&self.near, x)
     }
 }
 

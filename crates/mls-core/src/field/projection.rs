@@ -37,7 +37,8 @@ impl MlsSurface {
         let h = self.h;
         let tol = self.options.projection_tolerance * h;
         let cut2 = self.cutoff_radius * self.cutoff_radius;
-        let alpha = self.alpha;
+        let c2 = self.options.cutoff * self.options.cutoff;
+        let adaptive = self.adaptive;
         let mut current = x;
         let mut last_step = Real::INFINITY;
         for iteration in 1..=self.options.max_projection_iters {
@@ -50,12 +51,16 @@ impl MlsSurface {
                 (4.0 * last_step).clamp(1e-3 * h, h)
             };
             let step = loop {
-                let found =
-                    self.with_neighbors_radius(current, self.cutoff_radius + reach, |near| {
+                let found = self.with_neighbors_radius(
+                    current,
+                    self.cutoff_radius + reach,
+                    false,
+                    |near| {
                         let mut m = Vec3::ZERO;
                         let mut weight_sum = 0.0;
                         for p in near {
-                            if p.r.length_squared() <= cut2 {
+                            let r2 = p.r.length_squared();
+                            if r2 <= cut2 && (!adaptive || p.alpha * r2 <= c2) {
                                 m += p.v * p.theta;
                                 weight_sum += p.theta;
                             }
@@ -69,11 +74,12 @@ impl MlsSurface {
                         }
                         let n = m / len;
                         Ok((
-                            line_minimum(near, n, alpha, cut2, reach, 2.0 * h, tol),
+                            line_minimum(near, n, Cut { cut2, c2, adaptive }, reach, 2.0 * h, tol),
                             n,
                             weight_sum,
                         ))
-                    })?;
+                    },
+                )?;
                 match found.0 {
                     LineStep::Done(t) => break (t, found.1, found.2),
                     LineStep::NeedsReach(r) => reach = r,
@@ -107,6 +113,15 @@ impl MlsSurface {
     }
 }
 
+/// Which neighbours count: within the cutoff radius and, for an adaptive scale, within
+/// their own `cutoff × hᵢ` (αᵢ r² ≤ c²).
+#[derive(Clone, Copy)]
+struct Cut {
+    cut2: Real,
+    c2: Real,
+    adaptive: bool,
+}
+
 /// What the line search needs next.
 enum LineStep {
     /// The step t along n.
@@ -126,8 +141,7 @@ enum LineStep {
 fn line_minimum(
     near: &[kernel::Near],
     n: Vec3,
-    alpha: Real,
-    cut2: Real,
+    cut: Cut,
     reach: Real,
     scan: Real,
     tol: Real,
@@ -137,7 +151,8 @@ fn line_minimum(
         for p in near {
             let r = p.r + n * t;
             let r2 = r.length_squared();
-            if r2 > cut2 {
+            let alpha = p.alpha;
+            if r2 > cut.cut2 || (cut.adaptive && alpha * r2 > cut.c2) {
                 continue;
             }
             let theta = (-alpha * r2).exp();

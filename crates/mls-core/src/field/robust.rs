@@ -1,0 +1,392 @@
+//! Curvature estimates that are robust to irregular sampling: [`LocalCurvature`] and
+//! [`MlsSurface::curvature_at`].
+//!
+//! Every estimator returns the same thing: a unit normal N and a symmetric *shape tensor*
+//! S on the tangent plane (S N = 0) such that the normal curvature in a unit tangent
+//! direction u is κₙ(u) = uᵀ S u. Convex is negative, as everywhere in this crate (a sphere
+//! of radius r has S = −(I − N Nᵀ)/r). From S follow:
+//!
+//! - the normal curvature of any direction (projected onto the tangent plane);
+//! - the section curvature of a plane with unit normal a, by Meusnier's theorem: the
+//!   section's tangent is t = a × N normalised, and k = κₙ(t) / |N − (N·a) a| (the
+//!   sine of the angle between a and N) — the same value as the closed formula
+//!   k = −tᵀHt / |∇g − (∇g·a)a| when S comes from the Hessian H of g;
+//! - the vertical curvature for a build axis (the normal curvature across the contour);
+//! - principal curvatures and directions ([`Curvature`]).
+//!
+//! The estimators ([`CurvatureEstimator`]):
+//!
+//! - `ClosedForm`: S = −P H P / |∇g| from the exact Hessian ([`FieldSample`]).
+//! - `Smoothed`: the closed-form S averaged over a Gaussian disc of the surface, each
+//!   stencil point's tensor rotated into the centre's tangent plane by the minimal rotation
+//!   taking its normal to the centre's.
+//! - `Quadric`: a height field fitted to the input points and normals in the tangent frame
+//!   of the MLS surface; S is its second fundamental form at the foot of the query.
+
+use std::f64::consts::TAU;
+
+use super::{FieldSample, MlsSurface};
+use crate::error::{MlsError, Result};
+use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer};
+use crate::options::CurvatureEstimator;
+
+use super::curvature::Curvature;
+
+/// The curvature of the surface at one point, as estimated by a [`CurvatureEstimator`]; see
+/// the module docs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalCurvature {
+    /// The point the estimate is for.
+    pub point: Vec3,
+    /// The unit outward surface normal N.
+    pub normal: Vec3,
+    /// The shape tensor S: symmetric, S N = 0, and κₙ(u) = uᵀ S u for unit tangent u.
+    pub shape: Mat3,
+}
+
+impl LocalCurvature {
+    /// The closed-form estimate from an exact sample: S = −P H P / |∇g|.
+    /// `None` where the gradient vanishes.
+    #[must_use]
+    pub fn from_sample(s: &FieldSample) -> Option<Self> {
+        let len = s.gradient.length();
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        let normal = s.gradient / len;
+        let p = Mat3::IDENTITY - outer(normal, normal);
+        Some(Self {
+            point: s.point,
+            normal,
+            shape: (p * s.hessian * p) * (-1.0 / len),
+        })
+    }
+
+    /// Unit tangent of the section by the plane with unit normal `plane_normal`
+    /// (t = a × N normalised, as [`FieldSample::section_tangent`]). `None` where the plane
+    /// is tangent to the surface.
+    #[must_use]
+    pub fn section_tangent(&self, plane_normal: Vec3) -> Option<Vec3> {
+        let t = plane_normal.cross(self.normal);
+        let len = t.length();
+        (len > 1e-12).then(|| t / len)
+    }
+
+    /// Curvature of the section by the plane through the point with unit normal
+    /// `plane_normal`, signed against the in-plane surface normal (convex negative):
+    /// κₙ(t) / |N − (N·a)a|. `None` where the plane is tangent.
+    #[must_use]
+    pub fn section_curvature(&self, plane_normal: Vec3) -> Option<Real> {
+        let t = self.section_tangent(plane_normal)?;
+        let in_plane = self.normal - plane_normal * self.normal.dot(plane_normal);
+        Some(bilinear(t, &self.shape, t) / in_plane.length())
+    }
+
+    /// Normal curvature in the tangent direction nearest to `direction` (projected onto the
+    /// tangent plane). `None` if `direction` is normal to the surface.
+    #[must_use]
+    pub fn normal_curvature(&self, direction: Vec3) -> Option<Real> {
+        let u = direction - self.normal * direction.dot(self.normal);
+        let len = u.length();
+        if !(len > 1e-12 * direction.length()) {
+            return None;
+        }
+        let u = u / len;
+        Some(bilinear(u, &self.shape, u))
+    }
+
+    /// Normal curvature across the slice contour for the build axis `axis` (unit), in the
+    /// direction N × t of steepest ascent; where the surface is horizontal, the principal
+    /// curvature of larger magnitude (as [`FieldSample::vertical_curvature`]).
+    #[must_use]
+    pub fn vertical_curvature(&self, axis: Vec3) -> Option<Real> {
+        match self.section_tangent(axis) {
+            Some(t) => self.normal_curvature(self.normal.cross(t)),
+            None => {
+                let c = self.principal();
+                Some(if c.k1.abs() >= c.k2.abs() { c.k1 } else { c.k2 })
+            }
+        }
+    }
+
+    /// Principal curvatures and directions (eigen-decomposition of S on the tangent plane).
+    #[must_use]
+    pub fn principal(&self) -> Curvature {
+        let normal = self.normal;
+        let e1 = any_perpendicular(normal);
+        let e2 = normal.cross(e1);
+        let a = bilinear(e1, &self.shape, e1);
+        let b = bilinear(e1, &self.shape, e2);
+        let c = bilinear(e2, &self.shape, e2);
+        let mean = 0.5 * (a + c);
+        let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+        let (k1, k2) = (mean + disc, mean - disc);
+        let angle = 0.5 * (2.0 * b).atan2(a - c);
+        let dir1 = e1 * angle.cos() + e2 * angle.sin();
+        let dir2 = normal.cross(dir1);
+        Curvature {
+            mean,
+            gaussian: k1 * k2,
+            k1,
+            k2,
+            dir1,
+            dir2,
+            normal,
+        }
+    }
+}
+
+impl MlsSurface {
+    /// The curvature at `x` (a point on or very near the surface) by the estimator chosen in
+    /// the surface's options ([`crate::SurfaceOptions::curvature`]).
+    ///
+    /// # Errors
+    /// As [`MlsSurface::curvature_at`].
+    pub fn curvature(&self, x: Vec3) -> Result<LocalCurvature> {
+        self.curvature_at(x, self.options.curvature)
+    }
+
+    /// The curvature at `x` (a point on or very near the surface) by `estimator`.
+    ///
+    /// # Errors
+    /// [`MlsError::NoSurfaceNearby`] where the field is undefined at `x`;
+    /// [`MlsError::CurvatureUndefined`] where the gradient vanishes or a fit is degenerate
+    /// (too few points); [`MlsError::InvalidParameter`] for estimator parameters out of
+    /// range.
+    pub fn curvature_at(&self, x: Vec3, estimator: CurvatureEstimator) -> Result<LocalCurvature> {
+        let s = self.sample(x)?;
+        self.curvature_from_sample(&s, estimator)
+    }
+
+    /// As [`MlsSurface::curvature_at`], reusing a sample already taken at the point (the
+    /// closed form then costs nothing more).
+    ///
+    /// # Errors
+    /// As [`MlsSurface::curvature_at`].
+    pub fn curvature_from_sample(
+        &self,
+        s: &FieldSample,
+        estimator: CurvatureEstimator,
+    ) -> Result<LocalCurvature> {
+        let undefined = |reason: &str| MlsError::CurvatureUndefined {
+            point: s.point,
+            reason: reason.to_string(),
+        };
+        let base = LocalCurvature::from_sample(s).ok_or_else(|| undefined("∇g vanishes"))?;
+        match estimator {
+            CurvatureEstimator::ClosedForm => Ok(base),
+            CurvatureEstimator::Smoothed { radius, rings } => {
+                if !(radius.is_finite() && radius > 0.0 && radius <= 5.0) {
+                    return Err(MlsError::invalid(
+                        "smoothing-radius",
+                        radius,
+                        "in units of h, in (0, 5]; 1 is usual",
+                    ));
+                }
+                if !(1..=4).contains(&rings) {
+                    return Err(MlsError::invalid("smoothing-rings", rings, "1 to 4 rings"));
+                }
+                Ok(self.smoothed(&base, radius * self.h, rings))
+            }
+            CurvatureEstimator::Quadric {
+                scale,
+                normal_weight,
+            } => {
+                if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
+                    return Err(MlsError::invalid(
+                        "quadric-scale",
+                        scale,
+                        "in units of h, in (0, 5]; 1 is usual",
+                    ));
+                }
+                if !(normal_weight.is_finite() && normal_weight >= 0.0) {
+                    return Err(MlsError::invalid(
+                        "quadric-normal-weight",
+                        normal_weight,
+                        "must be ≥ 0; 1 is usual",
+                    ));
+                }
+                self.quadric(&base, scale * self.h, normal_weight)
+                    .ok_or_else(|| undefined("the quadric fit is degenerate (too few points)"))
+            }
+        }
+    }
+
+    /// The closed-form tensor averaged over a disc of radius `radius` (see the module docs).
+    fn smoothed(&self, base: &LocalCurvature, radius: Real, rings: usize) -> LocalCurvature {
+        let n = base.normal;
+        let e1 = any_perpendicular(n);
+        let e2 = n.cross(e1);
+        let mut patch = self.patch(base.point, radius + 0.5 * self.h);
+        let mut sum = base.shape;
+        let mut weights = 1.0;
+        for k in 1..=rings {
+            let rho = radius * k as Real / rings as Real;
+            let w = (-(rho / radius).powi(2)).exp();
+            let count = 6 * k;
+            for j in 0..count {
+                // Alternate rings are turned by half a step, for a hexagonal stencil.
+                let angle = TAU * (j as Real + 0.5 * (k % 2) as Real) / count as Real;
+                let mut y = base.point + (e1 * angle.cos() + e2 * angle.sin()) * rho;
+                let Ok((g, grad, _, _)) = patch.gradient(y) else {
+                    continue;
+                };
+                let len2 = grad.length_squared();
+                if !(len2 > 0.0) {
+                    continue;
+                }
+                y -= grad * (g / len2);
+                let Some(local) = patch
+                    .sample(y)
+                    .ok()
+                    .filter(|s| self.is_valid_root(s))
+                    .and_then(|s| LocalCurvature::from_sample(&s))
+                else {
+                    continue;
+                };
+                // Minimal rotation taking the stencil normal to the centre's.
+                let r = Mat3::from_quat(glam::DQuat::from_rotation_arc(local.normal, n));
+                let moved = r * local.shape * r.transpose();
+                let p = Mat3::IDENTITY - outer(n, n);
+                sum += (p * moved * p) * w;
+                weights += w;
+            }
+        }
+        let shape = sum * (1.0 / weights);
+        LocalCurvature {
+            point: base.point,
+            normal: n,
+            shape: (shape + shape.transpose()) * 0.5,
+        }
+    }
+
+    /// The quadric height-field fit of width `width` (see the module docs). `None` where the
+    /// normal equations are singular.
+    fn quadric(
+        &self,
+        base: &LocalCurvature,
+        width: Real,
+        normal_weight: Real,
+    ) -> Option<LocalCurvature> {
+        let n = base.normal;
+        let e1 = any_perpendicular(n);
+        let e2 = n.cross(e1);
+        let inv_w = 1.0 / width;
+        let mut ata = [[0.0; 6]; 6];
+        let mut atb = [0.0; 6];
+        let mut add = |row: [Real; 6], rhs: Real, weight: Real| {
+            for i in 0..6 {
+                let wi = weight * row[i];
+                atb[i] += wi * rhs;
+                for j in i..6 {
+                    ata[i][j] += wi * row[j];
+                }
+            }
+        };
+        let mut count = 0usize;
+        self.with_neighbors_radius(base.point, 3.0 * width, false, |near| {
+            for p in near {
+                // Scaled local coordinates of the point qᵢ = x − rᵢ.
+                let d = -p.r;
+                let (u, v, w) = (d.dot(e1) * inv_w, d.dot(e2) * inv_w, d.dot(n) * inv_w);
+                let theta = (-(u * u + v * v + w * w)).exp();
+                if !(theta > 1e-12) {
+                    continue;
+                }
+                count += 1;
+                add([u * u, u * v, v * v, u, v, 1.0], w, theta);
+                let vn = p.v.dot(n);
+                if normal_weight > 0.0 && vn > 0.2 {
+                    // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
+                    let su = -p.v.dot(e1) / vn;
+                    let sv = -p.v.dot(e2) / vn;
+                    let wn = theta * normal_weight;
+                    add([2.0 * u, v, 0.0, 1.0, 0.0, 0.0], su, wn);
+                    add([0.0, u, 2.0 * v, 0.0, 1.0, 0.0], sv, wn);
+                }
+            }
+        });
+        if count < 6 {
+            return None;
+        }
+        for i in 0..6 {
+            for j in 0..i {
+                ata[i][j] = ata[j][i];
+            }
+        }
+        let c = solve_spd6(ata, atb)?;
+        // Back to unscaled units: w_uu = 2a/width etc., slopes unchanged.
+        let (huu, huv, hvv) = (2.0 * c[0] * inv_w, c[1] * inv_w, 2.0 * c[2] * inv_w);
+        let (du, dv) = (c[3], c[4]);
+        // The graph at (0, 0): tangents Tu = e1 + du N, Tv = e2 + dv N, unit normal
+        // (N − du e1 − dv e2)/√(1 + du² + dv²), second fundamental form
+        // II = [[huu, huv], [huv, hvv]] / √(1 + du² + dv²).
+        let root = (1.0 + du * du + dv * dv).sqrt();
+        let normal = (n - e1 * du - e2 * dv) / root;
+        let tu = e1 + n * du;
+        let tv = e2 + n * dv;
+        // Dual basis D = (JᵀJ)⁻¹ Jᵀ maps a tangent vector to its (α, β) in (Tu, Tv).
+        let (g11, g12, g22) = (tu.dot(tu), tu.dot(tv), tv.dot(tv));
+        let det = g11 * g22 - g12 * g12;
+        if !(det > 0.0) {
+            return None;
+        }
+        let du_row = (tu * g22 - tv * g12) / det;
+        let dv_row = (tv * g11 - tu * g12) / det;
+        let (l, m, nn) = (huu / root, huv / root, hvv / root);
+        let shape = outer(du_row, du_row) * l
+            + (outer(du_row, dv_row) + outer(dv_row, du_row)) * m
+            + outer(dv_row, dv_row) * nn;
+        shape.is_finite().then_some(LocalCurvature {
+            point: base.point,
+            normal,
+            shape,
+        })
+    }
+}
+
+/// Solves the symmetric positive definite 6×6 system `a x = b` by Cholesky, with a ridge of
+/// 1e-12 × the trace against rounding. `None` if it is not positive definite.
+fn solve_spd6(mut a: [[Real; 6]; 6], mut b: [Real; 6]) -> Option<[Real; 6]> {
+    let trace: Real = (0..6).map(|i| a[i][i]).sum();
+    if !(trace > 0.0 && trace.is_finite()) {
+        return None;
+    }
+    for (i, row) in a.iter_mut().enumerate() {
+        row[i] += 1e-12 * trace;
+    }
+    // In place: the lower triangle becomes L.
+    for j in 0..6 {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > 1e-14 * trace) {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        for i in j + 1..6 {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..6 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    for i in (0..6).rev() {
+        let mut s = b[i];
+        for k in i + 1..6 {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    Some(b)
+}
