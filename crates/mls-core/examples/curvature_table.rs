@@ -1,189 +1,406 @@
-//! Curvature error of the closed formula on the plain MLS surface: the baseline table.
+//! Curvature error of every estimator against exact curvatures: the table of
+//! `docs/curvature.md`.
 //!
-//! Sphere (r = 1, 20 000 points, h = 0.1) and torus (R = 1, r = 0.35, 40 000 points,
-//! h = 4 × spacing), quasi-uniform and i.i.d. random sampling, Gaussian noise along the
-//! normal of 0, 0.5% and 1% of the model size. For each: section curvature of horizontal
-//! planes and vertical normal curvature, max and rms relative error over 1000 surface
-//! points (sphere: |z| ≤ 0.6; torus: |sin v| ≤ 0.8), each projected onto the MLS surface.
+//! Shapes: unit sphere, torus (R = 1, r = 0.35), the can of the seed (radius 1, height 2,
+//! rim fillets 0.2). Quasi-uniform and i.i.d. random sampling, 5 000 / 20 000 / 100 000
+//! points, Gaussian noise along the normal of 0, 0.5% and 1% of the model size. h = 4 ×
+//! sqrt(area / n) (h = 0.1 on the 20 000-point sphere), or adaptive. At each evaluation
+//! point (a nominal surface point, projected onto the MLS surface): the section curvature
+//! of the horizontal plane and the vertical normal curvature, as relative errors
+//! |k − k₀| / max(|k₀|, 1/L) with L = 1 (the sphere's and can's radius; the torus's
+//! curvatures are all ≥ 1/2.35 in magnitude... and L only matters where k₀ = 0).
 //!
-//! Run: `cargo run --release -p mls-core --example curvature_table > docs/curvature-baseline.md`
+//! Run: `cargo run --release -p mls-core --example curvature_table > docs/curvature-tables.md`
+//! (or `scripts/curvature-doc.sh`, which also appends the slicer comparison).
+//! `-- target` prints only the random 20 000-point sphere rows; `-- sweep` a parameter sweep
+//! of the estimators there.
 #![allow(clippy::print_stdout, clippy::unwrap_used)] // a report generator
 
 use std::f64::consts::TAU;
 use std::time::Instant;
 
-use mls_core::synth::{self, Sampling, Torus};
-use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
+use mls_core::synth::{self, ProfileSegment, RevolvedShape, Sampling, Torus};
+use mls_core::{CurvatureEstimator, MlsSurface, PointCloud, Real, Scale, SurfaceOptions, Vec3};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
-/// A nominal surface point with its exact curvatures.
+/// A nominal surface point with its exact curvatures (`section` is `None` where the
+/// horizontal plane is tangent).
+#[derive(Clone, Copy)]
 struct Truth {
     point: Vec3,
-    section: Real,
+    section: Option<Real>,
     vertical: Real,
 }
 
-struct Row {
-    shape: &'static str,
-    sampling: &'static str,
-    noise: Real,
-    points: usize,
-    h: Real,
+#[derive(Clone, Copy, PartialEq)]
+enum Shape {
+    Sphere,
+    Torus,
+    Can,
+}
+
+impl Shape {
+    fn name(self) -> &'static str {
+        match self {
+            Shape::Sphere => "sphere",
+            Shape::Torus => "torus",
+            Shape::Can => "can",
+        }
+    }
+    fn size(self) -> Real {
+        match self {
+            Shape::Sphere | Shape::Can => 2.0,
+            Shape::Torus => 2.7,
+        }
+    }
+    fn area(self) -> Real {
+        match self {
+            Shape::Sphere => 4.0 * std::f64::consts::PI,
+            Shape::Torus => torus().area(),
+            Shape::Can => RevolvedShape::can().area(),
+        }
+    }
+    fn cloud(self, n: usize, sampling: Sampling) -> PointCloud {
+        match self {
+            Shape::Sphere => synth::sphere(n, 1.0, sampling),
+            Shape::Torus => torus().sample(n, sampling),
+            Shape::Can => RevolvedShape::can().sample(n, sampling),
+        }
+    }
+    /// `count` evaluation points; for the can, only points at least `margin` (profile arc
+    /// length) from a junction of profile segments, where the curvature jumps.
+    fn truths(self, count: usize, margin: Real) -> Vec<Truth> {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut out = Vec::with_capacity(count);
+        match self {
+            Shape::Sphere => {
+                while out.len() < count {
+                    let z: Real = rng.random_range(-0.6..0.6);
+                    let phi: Real = rng.random_range(0.0..TAU);
+                    let rho = (1.0 - z * z).sqrt();
+                    out.push(Truth {
+                        point: Vec3::new(rho * phi.cos(), rho * phi.sin(), z),
+                        section: Some(-1.0 / rho),
+                        vertical: -1.0,
+                    });
+                }
+            }
+            Shape::Torus => {
+                let t = torus();
+                while out.len() < count {
+                    let u: Real = rng.random_range(0.0..TAU);
+                    let v: Real = rng.random_range(0.0..TAU);
+                    if v.sin().abs() > 0.8 {
+                        continue;
+                    }
+                    let (point, _) = t.point_normal(u, v);
+                    let rho = t.big_r + t.small_r * v.cos();
+                    out.push(Truth {
+                        point,
+                        section: Some(-v.cos().signum() / rho),
+                        vertical: -1.0 / t.small_r,
+                    });
+                }
+            }
+            Shape::Can => {
+                let can = RevolvedShape::can();
+                let mut junctions = vec![0.0];
+                for seg in can.segments() {
+                    let last = *junctions.last().unwrap();
+                    junctions.push(last + seg.length());
+                }
+                let total = can.profile_length();
+                let mut tries = 0;
+                while out.len() < count && tries < 100 * count {
+                    tries += 1;
+                    // Uniform by area.
+                    let s = can.arc_length_at_area_fraction(rng.random_range(0.0..1.0));
+                    let phi: Real = rng.random_range(0.0..TAU);
+                    let near_joint = junctions
+                        .iter()
+                        .any(|&j| (s - j).abs() < margin && j > 0.0 && j < total);
+                    let f = can.frame(s);
+                    // Near the axis the caps' section is undefined; skip the centre of the
+                    // caps (ρ < margin) too.
+                    if near_joint || f.point.x < margin {
+                        continue;
+                    }
+                    let (point, _) = can.point_normal(s, phi);
+                    out.push(Truth {
+                        point,
+                        section: f.section_curvature,
+                        vertical: f.meridian_curvature,
+                    });
+                }
+                let _ = ProfileSegment::length;
+            }
+        }
+        out
+    }
+}
+
+fn torus() -> Torus {
+    Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct Stats {
     section: (Real, Real),
     vertical: (Real, Real),
     failed: usize,
     micros: Real,
 }
 
-fn errors(surface: &MlsSurface, truths: &[Truth]) -> ((Real, Real), (Real, Real), usize, Real) {
-    use rayon::prelude::*;
-    let start = Instant::now();
-    let results: Vec<Option<(Real, Real)>> = truths
+/// Projects the truths onto the surface (in parallel); `None` where that fails.
+fn project(surface: &MlsSurface, truths: &[Truth]) -> Vec<Option<(Vec3, Truth)>> {
+    truths
         .par_iter()
-        .map(|t| {
-            let p = surface.project(t.point).ok()?;
-            let s = surface.sample(p.point).ok()?;
-            let k = s.section_curvature(Vec3::Z)?;
-            let kv = s.vertical_curvature(Vec3::Z)?;
-            Some((
-                (k - t.section).abs() / t.section.abs(),
-                (kv - t.vertical).abs() / t.vertical.abs(),
-            ))
-        })
-        .collect();
-    let micros = start.elapsed().as_secs_f64() * 1e6 / truths.len() as Real
-        * rayon::current_num_threads() as Real;
-    let ok: Vec<(Real, Real)> = results.iter().flatten().copied().collect();
-    let failed = results.len() - ok.len();
-    let stat = |f: &dyn Fn(&(Real, Real)) -> Real| {
-        let max = ok.iter().map(f).fold(0.0, Real::max);
-        let rms = (ok.iter().map(|e| f(e).powi(2)).sum::<Real>() / ok.len().max(1) as Real).sqrt();
-        (max, rms)
-    };
-    (stat(&|e| e.0), stat(&|e| e.1), failed, micros)
-}
-
-fn sphere_truths(count: usize) -> Vec<Truth> {
-    let mut rng = ChaCha8Rng::seed_from_u64(17);
-    (0..count)
-        .map(|_| {
-            let z: Real = rng.random_range(-0.6..0.6);
-            let phi: Real = rng.random_range(0.0..TAU);
-            let rho = (1.0 - z * z).sqrt();
-            Truth {
-                point: Vec3::new(rho * phi.cos(), rho * phi.sin(), z),
-                section: -1.0 / rho,
-                vertical: -1.0,
-            }
-        })
+        .map(|t| surface.project(t.point).ok().map(|p| (p.point, *t)))
         .collect()
 }
 
-fn torus_truths(t: &Torus, count: usize) -> Vec<Truth> {
-    let mut rng = ChaCha8Rng::seed_from_u64(19);
-    let mut out = Vec::with_capacity(count);
-    while out.len() < count {
-        let u: Real = rng.random_range(0.0..TAU);
-        let v: Real = rng.random_range(0.0..TAU);
-        if v.sin().abs() > 0.8 {
-            continue;
-        }
-        let (point, _) = t.point_normal(u, v);
-        let rho = t.big_r + t.small_r * v.cos();
-        out.push(Truth {
-            point,
-            section: -v.cos().signum() / rho,
-            vertical: -1.0 / t.small_r,
-        });
+fn rel(k: Real, k0: Real) -> Real {
+    (k - k0).abs() / k0.abs().max(1.0)
+}
+
+fn evaluate(
+    surface: &MlsSurface,
+    points: &[Option<(Vec3, Truth)>],
+    estimator: CurvatureEstimator,
+) -> Stats {
+    let start = Instant::now();
+    let results: Vec<Option<(Option<Real>, Real)>> = points
+        .par_iter()
+        .map(|pt| {
+            let (p, t) = (*pt)?;
+            let c = surface.curvature_at(p, estimator).ok()?;
+            let kv = c.vertical_curvature(Vec3::Z)?;
+            let ks = match t.section {
+                Some(k0) => Some(rel(c.section_curvature(Vec3::Z)?, k0)),
+                None => None,
+            };
+            Some((ks, rel(kv, t.vertical)))
+        })
+        .collect();
+    let micros = start.elapsed().as_secs_f64() * 1e6 / points.len().max(1) as Real
+        * rayon::current_num_threads() as Real;
+    let ok: Vec<(Option<Real>, Real)> = results.iter().flatten().copied().collect();
+    let failed = results.len() - ok.len();
+    let stat = |v: Vec<Real>| {
+        let max = v.iter().copied().fold(0.0, Real::max);
+        let rms = (v.iter().map(|e| e * e).sum::<Real>() / v.len().max(1) as Real).sqrt();
+        (max, rms)
+    };
+    Stats {
+        section: stat(ok.iter().filter_map(|e| e.0).collect()),
+        vertical: stat(ok.iter().map(|e| e.1).collect()),
+        failed,
+        micros,
     }
-    out
+}
+
+fn pct(v: (Real, Real)) -> String {
+    format!("{:.2}% | {:.2}%", v.0 * 100.0, v.1 * 100.0)
+}
+
+struct Case {
+    shape: Shape,
+    sampling: Sampling,
+    noise: Real,
+    points: usize,
+    scale: Option<Real>, // adaptive factor, or None for h = 4 × sqrt(area/n)
+    recompute: bool,
+}
+
+fn surface_for(case: &Case) -> MlsSurface {
+    let mut cloud = case.shape.cloud(case.points, case.sampling);
+    synth::add_normal_noise(&mut cloud, case.noise * case.shape.size(), 7);
+    let h = 4.0 * (case.shape.area() / case.points as Real).sqrt();
+    let scale = match case.scale {
+        Some(factor) => Scale::Adaptive { factor },
+        None => Scale::Fixed(h),
+    };
+    let opts = SurfaceOptions::default()
+        .with_scale(scale)
+        .with_recompute_normals(case.recompute);
+    MlsSurface::new(cloud, &opts).unwrap()
+}
+
+fn sampling_name(s: Sampling) -> &'static str {
+    match s {
+        Sampling::QuasiUniform => "quasi-uniform",
+        Sampling::Random(_) => "random",
+    }
+}
+
+fn estimators() -> Vec<CurvatureEstimator> {
+    vec![
+        CurvatureEstimator::ClosedForm,
+        CurvatureEstimator::DEFAULT_SMOOTHED,
+        CurvatureEstimator::Quadric {
+            scale: 1.5,
+            normal_weight: 1.0,
+        },
+        CurvatureEstimator::Quadric {
+            scale: 2.0,
+            normal_weight: 0.3,
+        },
+    ]
+}
+
+fn header() {
+    println!(
+        "| shape | sampling | noise σ | points | h | estimator | section max | section rms | vertical max | vertical rms | failed | µs/eval |"
+    );
+    println!("|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+}
+
+fn rows(case: &Case, estimators: &[CurvatureEstimator], evals: usize) {
+    let surface = surface_for(case);
+    let truths = case.shape.truths(evals, 2.0 * surface.h());
+    let points = project(&surface, &truths);
+    let failed_projection = points.iter().filter(|p| p.is_none()).count();
+    let h_label = if surface.is_adaptive() {
+        format!("adaptive {:.4}", surface.h())
+    } else {
+        format!("{:.4}", surface.h())
+    };
+    for est in estimators {
+        let s = evaluate(&surface, &points, *est);
+        println!(
+            "| {} | {}{} | {:.1}% | {} | {} | {} | {} | {} | {} | {:.0} |",
+            case.shape.name(),
+            sampling_name(case.sampling),
+            if case.recompute {
+                ", normals recomputed"
+            } else {
+                ""
+            },
+            case.noise * 100.0,
+            case.points,
+            h_label,
+            est.name(),
+            pct(s.section),
+            pct(s.vertical),
+            s.failed,
+            s.micros
+        );
+    }
+    let _ = failed_projection;
 }
 
 fn main() {
-    let mut rows = Vec::new();
-    let torus = Torus {
-        big_r: 1.0,
-        small_r: 0.35,
+    let mode = std::env::args().nth(1).unwrap_or_default();
+    let target = Case {
+        shape: Shape::Sphere,
+        sampling: Sampling::Random(42),
+        noise: 0.0,
+        points: 20_000,
+        scale: None,
+        recompute: false,
     };
-    let sphere_t = sphere_truths(1000);
-    let torus_t = torus_truths(&torus, 1000);
-    for (sampling, label) in [
-        (Sampling::QuasiUniform, "quasi-uniform"),
-        (Sampling::Random(42), "random"),
-    ] {
-        for noise in [0.0, 0.005, 0.01] {
-            // Sphere: size 2.
-            let mut cloud: PointCloud = synth::sphere(20_000, 1.0, sampling);
-            synth::add_normal_noise(&mut cloud, noise * 2.0, 7);
-            let n = cloud.len();
-            let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
-            let (section, vertical, failed, micros) = errors(&s, &sphere_t);
-            rows.push(Row {
-                shape: "sphere r=1",
-                sampling: label,
-                noise,
-                points: n,
-                h: s.h(),
-                section,
-                vertical,
-                failed,
-                micros,
-            });
-            // Torus: size 2(R + r) = 2.7.
-            let mut cloud = torus.sample(40_000, sampling);
-            synth::add_normal_noise(&mut cloud, noise * 2.7, 7);
-            let n = cloud.len();
-            let h = 4.0 * (torus.area() / n as Real).sqrt();
-            let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(h)).unwrap();
-            let (section, vertical, failed, micros) = errors(&s, &torus_t);
-            rows.push(Row {
-                shape: "torus 1/0.35",
-                sampling: label,
-                noise,
-                points: n,
-                h,
-                section,
-                vertical,
-                failed,
-                micros,
-            });
+    if mode == "sweep" {
+        header();
+        let mut ests = vec![CurvatureEstimator::ClosedForm];
+        for radius in [1.5] {
+            for rings in [2] {
+                ests.push(CurvatureEstimator::Smoothed { radius, rings });
+            }
+        }
+        for scale in [1.0, 1.5, 2.0] {
+            for normal_weight in [0.0, 0.3, 1.0] {
+                ests.push(CurvatureEstimator::Quadric {
+                    scale,
+                    normal_weight,
+                });
+            }
+        }
+        rows(&target, &ests, 500);
+        let torus_case = Case {
+            shape: Shape::Torus,
+            ..target
+        };
+        rows(&torus_case, &ests, 300);
+        for noise in [0.005, 0.01] {
+            for recompute in [false, true] {
+                let case = Case {
+                    noise,
+                    recompute,
+                    ..target
+                };
+                rows(&case, &ests[2..], 300);
+            }
+        }
+        return;
+    }
+    if mode == "target" {
+        header();
+        rows(&target, &estimators(), 1000);
+        return;
+    }
+    println!("<!-- generated by `cargo run --release -p mls-core --example curvature_table` -->\n");
+    println!("### The target case: unit sphere, 20 000 i.i.d. random points, h = 0.1, |z| ≤ 0.6\n");
+    header();
+    rows(&target, &estimators(), 1000);
+    println!("\n### All shapes, samplings, sizes and noise levels (exact input normals)\n");
+    header();
+    for shape in [Shape::Sphere, Shape::Torus, Shape::Can] {
+        for sampling in [Sampling::QuasiUniform, Sampling::Random(42)] {
+            for points in [5_000, 20_000, 100_000] {
+                for noise in [0.0, 0.005, 0.01] {
+                    let evals = if points >= 100_000 { 150 } else { 300 };
+                    let case = Case {
+                        shape,
+                        sampling,
+                        noise,
+                        points,
+                        scale: None,
+                        recompute: false,
+                    };
+                    rows(&case, &estimators(), evals);
+                }
+            }
         }
     }
-    println!("# Curvature of the plain MLS surface (closed formula): baseline\n");
     println!(
-        "Generated by `cargo run --release -p mls-core --example curvature_table > docs/curvature-baseline.md`."
+        "\n### Normals recomputed from the points (as on a scan without normals), 20 000 random points\n"
     );
+    header();
+    for shape in [Shape::Sphere, Shape::Torus, Shape::Can] {
+        for noise in [0.0, 0.005, 0.01] {
+            let case = Case {
+                shape,
+                sampling: Sampling::Random(42),
+                noise,
+                points: 20_000,
+                scale: None,
+                recompute: true,
+            };
+            rows(&case, &estimators(), 300);
+        }
+    }
     println!(
-        "Relative error against the exact curvature at 1000 surface points (projected onto the MLS"
+        "\n### Adaptive scale (hᵢ = 4 × local spacing) against the constant h, 20 000 random points\n"
     );
-    println!(
-        "surface first): section curvature of the horizontal plane, and vertical normal curvature."
-    );
-    println!(
-        "Sphere points at |z| ≤ 0.6; torus points at |sin v| ≤ 0.8. Noise is Gaussian along the normal,"
-    );
-    println!(
-        "σ as a share of the model size (sphere 2, torus 2.7). µs/eval is projection + exact g, ∇g, H on one core.\n"
-    );
-    println!(
-        "| shape | sampling | noise σ | points | h | section max | section rms | vertical max | vertical rms | failed | µs/eval |"
-    );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
-    for r in rows {
-        println!(
-            "| {} | {} | {:.1}% | {} | {:.4} | {:.2}% | {:.2}% | {:.2}% | {:.2}% | {} | {:.0} |",
-            r.shape,
-            r.sampling,
-            r.noise * 100.0,
-            r.points,
-            r.h,
-            r.section.0 * 100.0,
-            r.section.1 * 100.0,
-            r.vertical.0 * 100.0,
-            r.vertical.1 * 100.0,
-            r.failed,
-            r.micros
-        );
+    header();
+    for shape in [Shape::Sphere, Shape::Torus, Shape::Can] {
+        for noise in [0.0, 0.01] {
+            for scale in [None, Some(4.0)] {
+                let case = Case {
+                    shape,
+                    sampling: Sampling::Random(42),
+                    noise,
+                    points: 20_000,
+                    scale,
+                    recompute: false,
+                };
+                rows(&case, &estimators(), 300);
+            }
+        }
     }
 }

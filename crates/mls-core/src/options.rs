@@ -55,7 +55,7 @@ pub enum CurvatureEstimator {
     /// A quadric height field `w = a u² + b uv + c v² + d u + e v + f` fitted in the tangent
     /// frame of the MLS surface to the input points and their normals (as APSS fits
     /// spheres to both; Guennebaud & Gross 2007), Gaussian-weighted with width
-    /// `scale × h` over the points within `3 × scale × h`. The second fundamental form of
+    /// `scale × h` over the points within `2.5 × scale × h`. The second fundamental form of
     /// the fitted quadric gives the normal curvature in every direction and, by Meusnier,
     /// the section curvature of every plane.
     Quadric {
@@ -76,13 +76,13 @@ impl CurvatureEstimator {
         normal_weight: Self::DEFAULT_NORMAL_WEIGHT,
     };
     /// Default width of the quadric fit, in units of h.
-    pub const DEFAULT_QUADRIC_SCALE: Real = 1.0;
+    pub const DEFAULT_QUADRIC_SCALE: Real = 1.5;
     /// Default weight of the normal equations of the quadric fit.
     pub const DEFAULT_NORMAL_WEIGHT: Real = 1.0;
-    /// The default smoothed estimator: one ring at radius h.
+    /// The default smoothed estimator: two rings (18 stencil points) out to 1.5 h.
     pub const DEFAULT_SMOOTHED: Self = Self::Smoothed {
-        radius: 1.0,
-        rings: 1,
+        radius: 1.5,
+        rings: 2,
     };
 
     /// A short name for tables and logs.

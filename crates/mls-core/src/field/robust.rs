@@ -206,8 +206,19 @@ impl MlsSurface {
                         "must be ≥ 0; 1 is usual",
                     ));
                 }
-                self.quadric(&base, scale * self.h, normal_weight)
-                    .ok_or_else(|| undefined("the quadric fit is degenerate (too few points)"))
+                let degenerate = || undefined("the quadric fit is degenerate (too few points)");
+                let width = scale * self.h;
+                let first = self
+                    .quadric(&base, width, normal_weight)
+                    .ok_or_else(degenerate)?;
+                let c = first.principal();
+                let kappa = c.k1.abs().max(c.k2.abs());
+                if kappa * width <= FEATURE_FRACTION {
+                    return Ok(first);
+                }
+                let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
+                self.quadric(&base, narrow, normal_weight)
+                    .ok_or_else(degenerate)
             }
         }
     }
@@ -239,8 +250,11 @@ impl MlsSurface {
                 let Some(local) = patch
                     .sample(y)
                     .ok()
-                    .filter(|s| self.is_valid_root(s))
+                    .filter(|s| {
+                        self.is_valid_root(s) && s.g.abs() <= 0.05 * self.h * s.gradient.length()
+                    })
                     .and_then(|s| LocalCurvature::from_sample(&s))
+                    .filter(|l| l.normal.dot(n) > 0.5)
                 else {
                     continue;
                 };
@@ -272,19 +286,19 @@ impl MlsSurface {
         let e1 = any_perpendicular(n);
         let e2 = n.cross(e1);
         let inv_w = 1.0 / width;
-        let mut ata = [[0.0; 6]; 6];
-        let mut atb = [0.0; 6];
-        let mut add = |row: [Real; 6], rhs: Real, weight: Real| {
-            for i in 0..6 {
+        let mut ata = [[0.0; TERMS]; TERMS];
+        let mut atb = [0.0; TERMS];
+        let mut add = |row: [Real; TERMS], rhs: Real, weight: Real| {
+            for i in 0..TERMS {
                 let wi = weight * row[i];
                 atb[i] += wi * rhs;
-                for j in i..6 {
+                for j in i..TERMS {
                     ata[i][j] += wi * row[j];
                 }
             }
         };
         let mut count = 0usize;
-        self.with_neighbors_radius(base.point, 3.0 * width, false, |near| {
+        self.with_neighbors_radius(base.point, 2.5 * width, false, |near| {
             for p in near {
                 // Scaled local coordinates of the point qᵢ = x − rᵢ.
                 let d = -p.r;
@@ -294,27 +308,28 @@ impl MlsSurface {
                     continue;
                 }
                 count += 1;
-                add([u * u, u * v, v * v, u, v, 1.0], w, theta);
+                let (value, d_u, d_v) = terms(u, v);
+                add(value, w, theta);
                 let vn = p.v.dot(n);
                 if normal_weight > 0.0 && vn > 0.2 {
                     // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
                     let su = -p.v.dot(e1) / vn;
                     let sv = -p.v.dot(e2) / vn;
                     let wn = theta * normal_weight;
-                    add([2.0 * u, v, 0.0, 1.0, 0.0, 0.0], su, wn);
-                    add([0.0, u, 2.0 * v, 0.0, 1.0, 0.0], sv, wn);
+                    add(d_u, su, wn);
+                    add(d_v, sv, wn);
                 }
             }
         });
-        if count < 6 {
+        if count < TERMS {
             return None;
         }
-        for i in 0..6 {
+        for i in 0..TERMS {
             for j in 0..i {
                 ata[i][j] = ata[j][i];
             }
         }
-        let c = solve_spd6(ata, atb)?;
+        let c = solve_spd(ata, atb)?;
         // Back to unscaled units: w_uu = 2a/width etc., slopes unchanged.
         let (huu, huv, hvv) = (2.0 * c[0] * inv_w, c[1] * inv_w, 2.0 * c[2] * inv_w);
         let (du, dv) = (c[3], c[4]);
@@ -345,10 +360,79 @@ impl MlsSurface {
     }
 }
 
-/// Solves the symmetric positive definite 6×6 system `a x = b` by Cholesky, with a ridge of
+/// Terms of the fitted height field: u², uv, v², u, v, 1, then the cubic and quartic
+/// monomials, which absorb the deviation of a curved surface from its osculating paraboloid
+/// (−ρ⁴/8r³ on a sphere; a curvature varying across the fit) so that it does not bias the
+/// quadratic terms.
+const TERMS: usize = 15;
+
+/// The terms at (u, v) and their derivatives in u and in v.
+#[allow(clippy::similar_names)]
+fn terms(u: Real, v: Real) -> ([Real; TERMS], [Real; TERMS], [Real; TERMS]) {
+    let (uu, uv, vv) = (u * u, u * v, v * v);
+    (
+        [
+            uu,
+            uv,
+            vv,
+            u,
+            v,
+            1.0,
+            uu * u,
+            uu * v,
+            u * vv,
+            vv * v,
+            uu * uu,
+            uu * uv,
+            uu * vv,
+            uv * vv,
+            vv * vv,
+        ],
+        [
+            2.0 * u,
+            v,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            3.0 * uu,
+            2.0 * uv,
+            vv,
+            0.0,
+            4.0 * uu * u,
+            3.0 * uu * v,
+            2.0 * u * vv,
+            vv * v,
+            0.0,
+        ],
+        [
+            0.0,
+            u,
+            2.0 * v,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            uu,
+            2.0 * uv,
+            3.0 * vv,
+            0.0,
+            uu * u,
+            2.0 * uu * v,
+            3.0 * u * vv,
+            4.0 * vv * v,
+        ],
+    )
+}
+
+/// The quadric fit keeps its width below this fraction of the radius of curvature it
+/// finds (a first fit at the full width measures it), but not below half of h.
+pub(crate) const FEATURE_FRACTION: Real = 0.25;
+
+/// Solves the symmetric positive definite system `a x = b` by Cholesky, with a ridge of
 /// 1e-12 × the trace against rounding. `None` if it is not positive definite.
-fn solve_spd6(mut a: [[Real; 6]; 6], mut b: [Real; 6]) -> Option<[Real; 6]> {
-    let trace: Real = (0..6).map(|i| a[i][i]).sum();
+fn solve_spd<const N: usize>(mut a: [[Real; N]; N], mut b: [Real; N]) -> Option<[Real; N]> {
+    let trace: Real = (0..N).map(|i| a[i][i]).sum();
     if !(trace > 0.0 && trace.is_finite()) {
         return None;
     }
@@ -356,7 +440,7 @@ fn solve_spd6(mut a: [[Real; 6]; 6], mut b: [Real; 6]) -> Option<[Real; 6]> {
         row[i] += 1e-12 * trace;
     }
     // In place: the lower triangle becomes L.
-    for j in 0..6 {
+    for j in 0..N {
         let mut d = a[j][j];
         for k in 0..j {
             d -= a[j][k] * a[j][k];
@@ -366,7 +450,7 @@ fn solve_spd6(mut a: [[Real; 6]; 6], mut b: [Real; 6]) -> Option<[Real; 6]> {
         }
         let d = d.sqrt();
         a[j][j] = d;
-        for i in j + 1..6 {
+        for i in j + 1..N {
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * a[j][k];
@@ -374,16 +458,16 @@ fn solve_spd6(mut a: [[Real; 6]; 6], mut b: [Real; 6]) -> Option<[Real; 6]> {
             a[i][j] = s / d;
         }
     }
-    for i in 0..6 {
+    for i in 0..N {
         let mut s = b[i];
         for k in 0..i {
             s -= a[i][k] * b[k];
         }
         b[i] = s / a[i][i];
     }
-    for i in (0..6).rev() {
+    for i in (0..N).rev() {
         let mut s = b[i];
-        for k in i + 1..6 {
+        for k in i + 1..N {
             s -= a[k][i] * b[k];
         }
         b[i] = s / a[i][i];

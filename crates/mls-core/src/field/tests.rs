@@ -1,6 +1,7 @@
 //! Checks of the field against finite differences and analytic shapes.
 
 use super::*;
+use crate::options::CurvatureEstimator;
 use crate::synth::{self, Sampling, Torus};
 
 use rand::{Rng as _, SeedableRng as _};
@@ -332,4 +333,222 @@ fn results_do_not_depend_on_point_order_or_rigid_motion() {
         c.sample(pc.point).unwrap().curvature().unwrap().mean,
     );
     assert!((ka - kc).abs() < 1e-6 * ka.abs());
+}
+
+#[test]
+fn adaptive_scale_derivatives_match_finite_differences() {
+    // Per-point hᵢ (here varying by a factor of about two over the sphere, from a density
+    // that varies with z) must keep ∇g and H exact: αᵢ is a constant of each term.
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut positions = Vec::new();
+    while positions.len() < 6000 {
+        let z: Real = rng.random_range(-1.0..1.0);
+        // Three times denser at the top than at the bottom.
+        if rng.random_range(0.0..1.0) > (2.0 + z) / 3.0 {
+            continue;
+        }
+        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let rho = (1.0 - z * z).sqrt();
+        positions.push(Vec3::new(rho * phi.cos(), rho * phi.sin(), z));
+    }
+    let normals = positions.clone();
+    let cloud = PointCloud::with_normals(positions, normals).unwrap();
+    let s = MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default()
+            .with_scale(Scale::Adaptive { factor: 4.0 })
+            .with_cutoff(6.0),
+    )
+    .unwrap();
+    assert!(s.is_adaptive());
+    let hs: Vec<Real> = (0..s.positions().len())
+        .filter_map(|i| s.point_h(i))
+        .collect();
+    let (lo, hi) = hs
+        .iter()
+        .fold((Real::INFINITY, 0.0), |(a, b): (Real, Real), h| {
+            (a.min(*h), b.max(*h))
+        });
+    assert!(hi / lo > 1.3, "h should vary: {lo} .. {hi}");
+    let mut worst_grad: Real = 0.0;
+    let mut worst_hess: Real = 0.0;
+    for x in random_points_near_unit_sphere(40, 0.05, 4) {
+        let exact = s.sample(x).unwrap();
+        let (fd_grad, fd_hess) = finite_differences(&s, x, 1e-5);
+        let norm = |m: Mat3| m.to_cols_array().iter().map(|v| v * v).sum::<Real>().sqrt();
+        worst_grad = worst_grad.max((exact.gradient - fd_grad).length() / exact.gradient.length());
+        worst_hess = worst_hess.max(norm(exact.hessian - fd_hess) / norm(exact.hessian));
+        // The patch sees the same per-point scales.
+        let mut patch = s.patch(x, 0.05);
+        let b = patch.sample(x).unwrap();
+        assert!((b.gradient - exact.gradient).length() <= 1e-10 * exact.gradient.length());
+        assert_eq!(b.neighbors, exact.neighbors);
+    }
+    assert!(worst_grad <= 1e-6, "gradient relative error {worst_grad:e}");
+    assert!(worst_hess <= 1e-6, "Hessian relative error {worst_hess:e}");
+    // And the projection lands on a root of the adaptive g.
+    let p = s.project(Vec3::new(0.3, 0.4, 0.9)).unwrap();
+    let at = s.sample(p.point).unwrap();
+    assert!(at.g.abs() / at.gradient.length() < 1e-9);
+    assert!((p.point.length() - 1.0).abs() < 1e-2);
+}
+
+/// Section and vertical curvature errors of `estimator` on the random 20 000-point unit
+/// sphere at h = 0.1, over 300 points at |z| ≤ 0.6: (section max, section rms, vertical max).
+fn random_sphere_errors(estimator: CurvatureEstimator) -> (Real, Real, Real) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
+    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut max, mut sum2, mut vmax): (Real, Real, Real) = (0.0, 0.0, 0.0);
+    let count = 300;
+    for _ in 0..count {
+        let z: Real = rng.random_range(-0.6..0.6);
+        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let rho = (1.0 - z * z).sqrt();
+        let p = s
+            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
+            .unwrap();
+        let c = s.curvature_at(p.point, estimator).unwrap();
+        let want = -1.0 / (1.0 - p.point.z * p.point.z).sqrt();
+        let k = c.section_curvature(Vec3::Z).unwrap();
+        let kv = c.vertical_curvature(Vec3::Z).unwrap();
+        assert!(k < 0.0 && kv < 0.0, "convex must be negative: {k} {kv}");
+        let e = (k - want).abs() / want.abs();
+        max = max.max(e);
+        sum2 += e * e;
+        vmax = vmax.max((kv + 1.0).abs());
+    }
+    (max, (sum2 / Real::from(count)).sqrt(), vmax)
+}
+
+#[test]
+fn default_estimator_meets_the_random_sphere_target() {
+    // The target: 5% max, 2% rms section-curvature error on the random 20 000-point
+    // sphere at h = 0.1, |z| ≤ 0.6. Measured: about 0.2% max, 0.1% rms.
+    let (max, rms, vmax) = random_sphere_errors(CurvatureEstimator::DEFAULT);
+    assert!(max <= 0.05 && rms <= 0.02, "section max {max}, rms {rms}");
+    assert!(vmax <= 0.05, "vertical max {vmax}");
+    // The smoothed closed form: measured 4.1% max, 1.4% rms.
+    let (max, rms, _) = random_sphere_errors(CurvatureEstimator::DEFAULT_SMOOTHED);
+    assert!(
+        max <= 0.06 && rms <= 0.02,
+        "smoothed: section max {max}, rms {rms}"
+    );
+    // The closed formula is far off there (about 55% max, 16% rms): this is why it is not
+    // the default. If this ever passes, the baseline moved and docs/curvature.md is stale.
+    let (max, rms, _) = random_sphere_errors(CurvatureEstimator::ClosedForm);
+    assert!(max > 0.2 && rms > 0.05, "closed form: {max} {rms}");
+}
+
+#[test]
+fn closed_form_local_curvature_matches_the_field_sample() {
+    let s = sphere_surface(5000, 0.15, 3.0);
+    let p = s.project(Vec3::new(0.3, -0.2, 0.9)).unwrap();
+    let sample = s.sample(p.point).unwrap();
+    let c = s
+        .curvature_at(p.point, CurvatureEstimator::ClosedForm)
+        .unwrap();
+    for a in [Vec3::Z, Vec3::X, Vec3::new(0.3, 0.4, 0.5).normalize()] {
+        let k1 = c.section_curvature(a).unwrap();
+        let k2 = sample.section_curvature(a).unwrap();
+        assert!((k1 - k2).abs() <= 1e-9 * k2.abs(), "{k1} {k2}");
+        let v1 = c.vertical_curvature(a).unwrap();
+        let v2 = sample.vertical_curvature(a).unwrap();
+        assert!((v1 - v2).abs() <= 1e-9 * v2.abs(), "{v1} {v2}");
+        let n1 = c.normal_curvature(a).unwrap();
+        let n2 = sample.normal_curvature(a).unwrap();
+        assert!((n1 - n2).abs() <= 1e-9 * n2.abs(), "{n1} {n2}");
+    }
+    let (a, b) = (c.principal(), sample.curvature().unwrap());
+    assert!((a.k1 - b.k1).abs() < 1e-9 && (a.k2 - b.k2).abs() < 1e-9);
+}
+
+#[test]
+fn every_estimator_keeps_the_sign_conventions_on_a_torus() {
+    // Outer equator: everything convex (negative). Inner equator: the horizontal section
+    // is a circle seen from inside (concave, +1/(R − r)), the vertical section (the tube)
+    // convex, −1/r; the principal curvatures are +1/(R − r) and −1/r.
+    let t = Torus {
+        big_r: 1.0,
+        small_r: 0.35,
+    };
+    let cloud = t.sample(40_000, Sampling::Random(9));
+    let spacing = (t.area() / 40_000.0).sqrt();
+    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(4.0 * spacing)).unwrap();
+    for estimator in [
+        CurvatureEstimator::ClosedForm,
+        CurvatureEstimator::DEFAULT_SMOOTHED,
+        CurvatureEstimator::DEFAULT,
+    ] {
+        let tol = if estimator == CurvatureEstimator::ClosedForm {
+            0.6 // the closed formula is noisy on random samples; only the sign is checked
+        } else {
+            0.06
+        };
+        for i in 0..20 {
+            let u = Real::from(i) * 0.314;
+            for (v, section, label) in [
+                (0.0, -1.0 / 1.35, "outer"),
+                (std::f64::consts::PI, 1.0 / 0.65, "inner"),
+            ] {
+                let (p0, _) = t.point_normal(u, v);
+                let p = s.project(p0).unwrap();
+                let c = s.curvature_at(p.point, estimator).unwrap();
+                let k = c.section_curvature(Vec3::Z).unwrap();
+                let kv = c.vertical_curvature(Vec3::Z).unwrap();
+                let name = estimator.name();
+                assert!(
+                    k.signum() == section.signum() && kv < 0.0,
+                    "{name} {label}: section {k}, vertical {kv}"
+                );
+                assert!(
+                    (k - section).abs() <= tol * section.abs(),
+                    "{name} {label} section {k} vs {section}"
+                );
+                assert!(
+                    (kv + 1.0 / 0.35).abs() <= tol / 0.35,
+                    "{name} {label} vertical {kv}"
+                );
+                if label == "inner" {
+                    let pc = c.principal();
+                    assert!(pc.k1 > 0.0 && pc.k2 < 0.0, "{name}: {pc:?}");
+                    assert!(pc.dir1.dot(c.normal).abs() < 1e-9);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn estimator_parameters_are_validated() {
+    let s = sphere_surface(2000, 0.2, 3.0);
+    let p = s.project(Vec3::new(0.0, 0.0, 1.1)).unwrap().point;
+    for bad in [
+        CurvatureEstimator::Smoothed {
+            radius: -1.0,
+            rings: 1,
+        },
+        CurvatureEstimator::Smoothed {
+            radius: 1.0,
+            rings: 0,
+        },
+        CurvatureEstimator::Quadric {
+            scale: Real::NAN,
+            normal_weight: 1.0,
+        },
+        CurvatureEstimator::Quadric {
+            scale: 1.0,
+            normal_weight: -1.0,
+        },
+    ] {
+        assert!(matches!(
+            s.curvature_at(p, bad),
+            Err(MlsError::InvalidParameter { .. })
+        ));
+    }
+    // The surface's own choice is the default estimator.
+    assert_eq!(s.options().curvature, CurvatureEstimator::DEFAULT);
+    let a = s.curvature(p).unwrap();
+    let b = s.curvature_at(p, CurvatureEstimator::DEFAULT).unwrap();
+    assert_eq!(a, b);
 }
