@@ -98,7 +98,8 @@ pub struct Silent;
 impl Progress for Silent {}
 
 /// The planning samples: input points thinned on a grid of `cell`, moved onto the surface
-/// by two Newton steps along ∇g, with the exact normal and vertical curvature there.
+/// by two Newton steps along ∇g, with the exact normal there and the vertical curvature by
+/// the surface's estimator ([`mls_core::SurfaceOptions::curvature`]).
 /// Samples that moved more than h/2, or are not within 10⁻³ h of the surface after the
 /// steps, are dropped.
 ///
@@ -151,7 +152,9 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
                 return None;
             }
             let normal = s.surface_normal()?;
-            let kappa = s.vertical_curvature(axis)?;
+            let kappa = (surface.curvature_from_sample(&s, surface.options().curvature))
+                .ok()?
+                .vertical_curvature(axis)?;
             kappa.is_finite().then_some((
                 x,
                 SurfaceSample {

@@ -390,7 +390,12 @@ fn adaptive_scale_derivatives_match_finite_differences() {
     let p = s.project(Vec3::new(0.3, 0.4, 0.9)).unwrap();
     let at = s.sample(p.point).unwrap();
     assert!(at.g.abs() / at.gradient.length() < 1e-9);
-    assert!((p.point.length() - 1.0).abs() < 1e-2);
+    // The inward bias is about h²/2 and hᵢ reaches 0.2 on the sparse side.
+    assert!(
+        (p.point.length() - 1.0).abs() < 2e-2,
+        "{}",
+        p.point.length()
+    );
 }
 
 /// Section and vertical curvature errors of `estimator` on the random 20 000-point unit
@@ -480,15 +485,17 @@ fn every_estimator_keeps_the_sign_conventions_on_a_torus() {
         CurvatureEstimator::DEFAULT_SMOOTHED,
         CurvatureEstimator::DEFAULT,
     ] {
-        let tol = if estimator == CurvatureEstimator::ClosedForm {
-            0.6 // the closed formula is noisy on random samples; only the sign is checked
-        } else {
-            0.06
+        let tol = match estimator {
+            // The closed formula is noisy on random samples; mostly the sign is checked.
+            CurvatureEstimator::ClosedForm => 0.6,
+            // Smoothing over 1.5 h biases the tube's curvature (measured 4% rms, 9% max).
+            CurvatureEstimator::Smoothed { .. } => 0.15,
+            CurvatureEstimator::Quadric { .. } => 0.03,
         };
         for i in 0..20 {
             let u = Real::from(i) * 0.314;
             for (v, section, label) in [
-                (0.0, -1.0 / 1.35, "outer"),
+                (0.0, -1.0 / 1.35_f64, "outer"),
                 (std::f64::consts::PI, 1.0 / 0.65, "inner"),
             ] {
                 let (p0, _) = t.point_normal(u, v);

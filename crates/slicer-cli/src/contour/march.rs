@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use mls_core::{MlsSurface, Patch, Real, Vec3};
+use mls_core::{CurvatureEstimator, MlsSurface, Patch, Real, Vec3};
 
 use super::assemble::{Piece, assemble};
 use super::seed::Seed;
@@ -33,6 +33,9 @@ pub struct ContourOptions {
     /// Roots on a line are found to this tolerance, in units of h.
     /// Default: [`ContourOptions::DEFAULT_ROOT_TOLERANCE`].
     pub root_tolerance: Real,
+    /// How the section curvature of eq. 10 is estimated. Default: the surface's
+    /// ([`mls_core::SurfaceOptions::curvature`]).
+    pub curvature: CurvatureEstimator,
 }
 
 impl ContourOptions {
@@ -52,6 +55,7 @@ impl ContourOptions {
             hole_weight_ratio: Self::DEFAULT_HOLE_WEIGHT_RATIO,
             close_gaps: 0.0,
             root_tolerance: Self::DEFAULT_ROOT_TOLERANCE,
+            curvature: surface.options().curvature,
         }
     }
 
@@ -134,7 +138,10 @@ impl<'a> Tracer<'a> {
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
-        let curvature = s.section_curvature(axis)?;
+        let curvature = (self.surface)
+            .curvature_from_sample(&s, self.opts.curvature)
+            .ok()?
+            .section_curvature(axis)?;
         curvature.is_finite().then_some(Station {
             point: p,
             normal,
