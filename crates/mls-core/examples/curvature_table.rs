@@ -8,10 +8,12 @@
 //! point (a nominal surface point, projected onto the MLS surface): the section curvature
 //! of the horizontal plane and the vertical normal curvature, as relative errors
 //! |k − k₀| / max(|k₀|, 1/L) with L = 1 (the sphere's and can's radius; the torus's
-//! curvatures are all ≥ 1/2.35 in magnitude... and L only matters where k₀ = 0).
+//! curvatures are all larger than 1/L in magnitude; L only matters where k₀ = 0, on the
+//! can's wall and caps).
 //!
-//! Run: `cargo run --release -p mls-core --example curvature_table > docs/curvature-tables.md`
-//! (or `scripts/curvature-doc.sh`, which also appends the slicer comparison).
+//! Run: `scripts/curvature-doc.sh` (writes `docs/curvature.md` from this table, the slicer
+//! comparison of `crates/slicer-cli/examples/curvature_effect.rs` and the text in
+//! `docs/curvature.head.md`), or this example alone for the tables.
 //! `-- target` prints only the random 20 000-point sphere rows; `-- sweep` a parameter sweep
 //! of the estimators there.
 #![allow(clippy::print_stdout, clippy::unwrap_used)] // a report generator
@@ -19,7 +21,7 @@
 use std::f64::consts::TAU;
 use std::time::Instant;
 
-use mls_core::synth::{self, ProfileSegment, RevolvedShape, Sampling, Torus};
+use mls_core::synth::{self, RevolvedShape, Sampling, Torus};
 use mls_core::{CurvatureEstimator, MlsSurface, PointCloud, Real, Scale, SurfaceOptions, Vec3};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
@@ -134,7 +136,6 @@ impl Shape {
                         vertical: f.meridian_curvature,
                     });
                 }
-                let _ = ProfileSegment::length;
             }
         }
         out
@@ -242,13 +243,11 @@ fn estimators() -> Vec<CurvatureEstimator> {
     vec![
         CurvatureEstimator::ClosedForm,
         CurvatureEstimator::DEFAULT_SMOOTHED,
-        CurvatureEstimator::Quadric {
-            scale: 1.5,
-            normal_weight: 1.0,
-        },
+        CurvatureEstimator::DEFAULT,
+        // Positions only, wider: the most robust to bad (recomputed, noisy) normals.
         CurvatureEstimator::Quadric {
             scale: 2.0,
-            normal_weight: 0.3,
+            normal_weight: 0.0,
         },
     ]
 }
@@ -291,7 +290,11 @@ fn rows(case: &Case, estimators: &[CurvatureEstimator], evals: usize) {
             s.micros
         );
     }
-    let _ = failed_projection;
+    if failed_projection > 0 {
+        println!(
+            "| | | | | | ({failed_projection} evaluation points did not project) | | | | | | |"
+        );
+    }
 }
 
 fn main() {
@@ -307,10 +310,8 @@ fn main() {
     if mode == "sweep" {
         header();
         let mut ests = vec![CurvatureEstimator::ClosedForm];
-        for radius in [1.5] {
-            for rings in [2] {
-                ests.push(CurvatureEstimator::Smoothed { radius, rings });
-            }
+        for (radius, rings) in [(1.0, 1), (1.5, 2)] {
+            ests.push(CurvatureEstimator::Smoothed { radius, rings });
         }
         for scale in [1.0, 1.5, 2.0] {
             for normal_weight in [0.0, 0.3, 1.0] {
@@ -333,7 +334,7 @@ fn main() {
                     recompute,
                     ..target
                 };
-                rows(&case, &ests[2..], 300);
+                rows(&case, &ests[3..], 300);
             }
         }
         return;

@@ -16,7 +16,10 @@
 //!    ([`FieldSample`]).
 //! 5. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
 //! 6. **Curvature**, from the closed formulas on g: of the section by any plane, in any
-//!    tangent direction, and principal ([`Curvature`]). Convex is negative.
+//!    tangent direction, and principal ([`Curvature`]). Convex is negative. On irregular
+//!    samples the closed formula is noisy; [`MlsSurface::curvature_at`] offers robust
+//!    estimators ([`CurvatureEstimator`]: a smoothed closed form, and the default, a fitted
+//!    height field) returning a [`LocalCurvature`] (see `docs/curvature.md`).
 //!
 //! ## Brief overview
 //! - [`MlsSurface`]: the surface; built by [`MlsSurface::new`] from a cloud and

@@ -276,6 +276,7 @@ impl MlsSurface {
 
     /// The quadric height-field fit of width `width` (see the module docs). `None` where the
     /// normal equations are singular.
+    #[allow(clippy::needless_range_loop)] // dense normal equations read best with indices
     fn quadric(
         &self,
         base: &LocalCurvature,
@@ -431,6 +432,7 @@ pub(crate) const FEATURE_FRACTION: Real = 0.25;
 
 /// Solves the symmetric positive definite system `a x = b` by Cholesky, with a ridge of
 /// 1e-12 × the trace against rounding. `None` if it is not positive definite.
+#[allow(clippy::needless_range_loop)] // Cholesky reads best with indices
 fn solve_spd<const N: usize>(mut a: [[Real; N]; N], mut b: [Real; N]) -> Option<[Real; N]> {
     let trace: Real = (0..N).map(|i| a[i][i]).sum();
     if !(trace > 0.0 && trace.is_finite()) {
