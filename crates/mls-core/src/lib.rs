@@ -16,7 +16,10 @@
 //!    ([`FieldSample`]).
 //! 5. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
 //! 6. **Curvature**, from the closed formulas on g: of the section by any plane, in any
-//!    tangent direction, and principal ([`Curvature`]). Convex is negative.
+//!    tangent direction, and principal ([`Curvature`]). Convex is negative. On irregular
+//!    samples the closed formula is noisy; [`MlsSurface::curvature_at`] offers robust
+//!    estimators ([`CurvatureEstimator`]: a smoothed closed form, and the default, a fitted
+//!    height field) returning a [`LocalCurvature`] (see `docs/curvature.md`).
 //!
 //! ## Brief overview
 //! - [`MlsSurface`]: the surface; built by [`MlsSurface::new`] from a cloud and
@@ -63,11 +66,13 @@ pub use crate::cloud::{
     write_ply, write_ply_file,
 };
 pub use crate::error::{Location, MlsError, Result};
-pub use crate::field::{Curvature, FieldSample, MIN_POINTS, MlsSurface, Patch, Projection};
+pub use crate::field::{
+    Curvature, FieldSample, LocalCurvature, MIN_POINTS, MlsSurface, Patch, Projection,
+};
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{
     DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION, NormalEstimate, Orientation, compute_normals,
     compute_normals_with, estimate_unoriented, orient_normals,
 };
-pub use crate::options::{Scale, SurfaceOptions};
+pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
 pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

@@ -60,6 +60,23 @@ pub struct SurfaceArgs {
     /// or a number (2 for noisy scans, 0 for clean scans with sheets thinner than h).
     #[arg(long, default_value = "auto", value_name = "N|auto")]
     pub normal_smoothing: String,
+    /// Curvature estimator for layer thickness and contour steps: `closed` (the seed's
+    /// closed formula; fast, noisy on irregular samples), `quadric` (a fitted height field;
+    /// accurate, about 4× the slicing time), `smoothed`. The bounds are verified against the
+    /// surface either way.
+    #[arg(long, value_enum, default_value = "closed")]
+    pub curvature: CurvatureArg,
+}
+
+/// Curvature estimators, as the CLI spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CurvatureArg {
+    /// The closed formula on the exact Hessian.
+    Closed,
+    /// A quadric height field fitted to the points and normals.
+    Quadric,
+    /// The closed formula averaged over a disc of the surface.
+    Smoothed,
 }
 
 /// `mlsslice info`.

@@ -70,6 +70,11 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
         .with_cutoff(args.cutoff)
         .with_recompute_normals(args.recompute_normals);
     opts.normal_neighbors = args.normal_neighbors;
+    opts = opts.with_curvature(match args.curvature {
+        crate::args::CurvatureArg::Closed => mls_core::CurvatureEstimator::ClosedForm,
+        crate::args::CurvatureArg::Quadric => mls_core::CurvatureEstimator::DEFAULT,
+        crate::args::CurvatureArg::Smoothed => mls_core::CurvatureEstimator::DEFAULT_SMOOTHED,
+    });
     opts.normal_smoothing = if args.normal_smoothing.eq_ignore_ascii_case("auto") {
         None
     } else {
