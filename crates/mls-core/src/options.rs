@@ -68,7 +68,7 @@ pub enum CurvatureEstimator {
 }
 
 impl CurvatureEstimator {
-    /// The default estimator: [`CurvatureEstimator::Quadric`] with
+    /// The most accurate estimator: [`CurvatureEstimator::Quadric`] with
     /// [`Self::DEFAULT_QUADRIC_SCALE`] and [`Self::DEFAULT_NORMAL_WEIGHT`] (the winner of
     /// `docs/curvature.md`).
     pub const DEFAULT: Self = Self::Quadric {
@@ -132,8 +132,12 @@ pub struct SurfaceOptions {
     /// [`crate::compute_normals_with`]): 2 suits noisy scans, 0 clean scans with sheets
     /// thinner than h; `None` chooses from the data's measured noise. Default: `None`.
     pub normal_smoothing: Option<usize>,
-    /// The curvature estimator of [`crate::MlsSurface::curvature`].
-    /// Default: [`CurvatureEstimator::DEFAULT`].
+    /// The curvature estimator of [`crate::MlsSurface::curvature`] and of the slicer's
+    /// layer thickness and contour steps. Default: [`CurvatureEstimator::ClosedForm`]: the
+    /// slicer verifies its chord and cusp bounds against the surface whatever the estimate,
+    /// and on the bunny the accurate [`CurvatureEstimator::DEFAULT`] (the quadric fit, the
+    /// winner of `docs/curvature.md`) gave the same layer count at four times the slicing
+    /// time. Choose it where curvature itself is the result.
     pub curvature: CurvatureEstimator,
 }
 
@@ -163,7 +167,7 @@ impl SurfaceOptions {
         recompute_normals: false,
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
         normal_smoothing: None,
-        curvature: CurvatureEstimator::DEFAULT,
+        curvature: CurvatureEstimator::ClosedForm,
     };
 
     /// Sets a fixed `h`.

@@ -553,9 +553,9 @@ fn estimator_parameters_are_validated() {
             Err(MlsError::InvalidParameter { .. })
         ));
     }
-    // The surface's own choice is the default estimator.
-    assert_eq!(s.options().curvature, CurvatureEstimator::DEFAULT);
+    // The surface's own choice (the closed form by default) is what `curvature` uses.
+    assert_eq!(s.options().curvature, CurvatureEstimator::ClosedForm);
     let a = s.curvature(p).unwrap();
-    let b = s.curvature_at(p, CurvatureEstimator::DEFAULT).unwrap();
+    let b = s.curvature_at(p, CurvatureEstimator::ClosedForm).unwrap();
     assert_eq!(a, b);
 }

@@ -191,11 +191,12 @@ pub(super) fn estimate_with_graph(
     Ok((normals, graph))
 }
 
-/// Default passes of sign-invariant normal smoothing after the PCA (see [`smooth_axes`]).
+/// Default passes of sign-invariant normal smoothing after the PCA (see
+/// [`crate::compute_normals_with`]).
 pub const DEFAULT_SMOOTHING_PASSES: usize = 2;
 
 /// Median surface variation above which the automatic choice smooths (see
-/// [`auto_smoothing`]). Measured medians: the Stanford bunny's zippered mesh 0.0025 and
+/// [`crate::compute_normals_with`] with `None`). Measured medians: the Stanford bunny's zippered mesh 0.0025 and
 /// its raw range scans 0.0023–0.0027; the can at 2500 points with normal noise σ = 0.005,
 /// 0.01, 0.02: 0.0028, 0.0076, 0.025; a 20k-point unit sphere with σ = 0.005: 0.015.
 pub const NOISY_VARIATION: Real = 0.005;
