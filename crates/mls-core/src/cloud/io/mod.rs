@@ -33,6 +33,8 @@ mod pcd_tests;
 #[cfg(test)]
 mod ply_tests;
 #[cfg(test)]
+mod prop_tests;
+#[cfg(test)]
 mod real_data_tests;
 #[cfg(test)]
 mod text_tests;

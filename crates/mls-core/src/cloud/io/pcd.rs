@@ -343,19 +343,25 @@ fn layout(header: &Header) -> Result<Layout> {
 
 /// Refuses a POINTS count the input's length cannot hold.
 fn check_length(header: &Header, layout: &Layout, available: u64) -> Result<()> {
-    let per_point = match header.data {
+    let (per_point, capacity, compressed) = match header.data {
         // At least one character and a separator per value.
-        Data::Ascii => 2 * layout.values_per_point as u64,
-        Data::Binary => layout.stride as u64,
-        Data::Compressed => return Ok(()),
+        Data::Ascii => (2 * layout.values_per_point as u64, available, ""),
+        Data::Binary => (layout.stride as u64, available, ""),
+        // LZF expands at most MAX_RATIO times (the 8 size bytes hold no points). Without
+        // this bound the count would also size the initial allocation unchecked.
+        Data::Compressed => (
+            layout.stride as u64,
+            available.saturating_sub(8).saturating_mul(lzf::MAX_RATIO),
+            " uncompressed",
+        ),
     };
     match header.points.checked_mul(per_point) {
-        Some(needed) if needed <= available => Ok(()),
+        Some(needed) if needed <= capacity => Ok(()),
         needed => Err(err(
             header.data_line,
             format!(
-                "header declares {} points, which need {}, but the file has only {available} \
-                 bytes after the header",
+                "header declares {} points, which need {}{compressed}, but the file has only \
+                 {available} bytes after the header (is it truncated, or is POINTS wrong?)",
                 header.points,
                 needed.map_or_else(
                     || "more bytes than any file can hold".to_string(),

@@ -108,6 +108,7 @@ fn binary_compressed_is_field_major_lzf() {
     let mut lie = header.clone();
     lie.extend(10u32.to_le_bytes());
     lie.extend(u32::try_from(raw.len() + 1).unwrap().to_le_bytes());
+    lie.extend([0u8; 10]);
     assert_contains(
         &error(&lie),
         &["does not match POINTS × point size = 3 × 35"],
@@ -115,12 +116,23 @@ fn binary_compressed_is_field_major_lzf() {
     let mut lie = header.clone();
     lie.extend(1_000_000u32.to_le_bytes());
     lie.extend(u32::try_from(raw.len()).unwrap().to_le_bytes());
+    lie.extend([0u8; 2]);
     assert_contains(&error(&lie), &["compressed size 1000000 is more than"]);
     let mut lie = header.clone();
     lie.extend(1u32.to_le_bytes());
     lie.extend(u32::try_from(raw.len()).unwrap().to_le_bytes());
-    lie.push(0);
+    lie.extend([0u8; 2]);
     assert_contains(&error(&lie), &["impossible for 1 bytes of LZF data"]);
+    // A POINTS count that even maximal LZF expansion of the file cannot give is refused
+    // in the header, before anything is allocated.
+    let mut short = header.clone();
+    short.extend(1u32.to_le_bytes());
+    short.extend(u32::try_from(raw.len()).unwrap().to_le_bytes());
+    short.push(0);
+    assert_contains(
+        &error(&short),
+        &["PCD line", "header declares 3 points", "only 9 bytes"],
+    );
     let mut corrupt = header;
     corrupt.extend(u32::try_from(packed.len()).unwrap().to_le_bytes());
     corrupt.extend(u32::try_from(raw.len()).unwrap().to_le_bytes());
@@ -302,4 +314,22 @@ fn garbage_never_panics() {
             let _ = read_unknown_len(&bytes);
         }
     }
+}
+
+/// Found by the property tests (`prop_tests::pcd_headers_and_counts`): a compressed file
+/// declaring 10^15 points skipped the length check, and the count, trusted because the
+/// length was known, sized the first allocation (an abort: "memory allocation of … bytes
+/// failed"). Now refused in the header.
+#[test]
+fn regression_compressed_points_allocation_bomb() {
+    let bytes = b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000000000\nHEIGHT 1\nDATA binary_compressed\n\x01\0\0\0\x0c\0\0\0\0";
+    assert_contains(
+        &error(bytes),
+        &["PCD line 7", "1000000000000000 points", "only 9 bytes"],
+    );
+    // Without a length the count is not trusted: the sizes are refused instead.
+    let err = read_cloud_from(&bytes[..], InputFormat::Pcd, None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("PCD byte"), "{err}");
 }

@@ -370,7 +370,8 @@ fn check_length(header: &Header, vertex_index: usize, header_bytes: u64, len: u6
             vertex.line,
             format!(
                 "header declares {} vertices{before}, which need {needed}, but the file has \
-                 only {available} bytes after the header",
+                 only {available} bytes after the header (is it truncated, or is the count \
+                 wrong?)",
                 vertex.count
             ),
         ));
