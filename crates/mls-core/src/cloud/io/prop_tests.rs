@@ -42,8 +42,8 @@ fn count_text() -> impl Strategy<Value = String> {
 }
 
 const PLY_TYPES: [&str; 18] = [
-    "char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8",
-    "int16", "uint16", "int32", "uint32", "float32", "float64", "float128", "bool",
+    "char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8", "int16",
+    "uint16", "int32", "uint32", "float32", "float64", "float128", "bool",
 ];
 
 fn ply_size(name: &str) -> Option<usize> {
@@ -96,9 +96,7 @@ fn ply_props() -> impl Strategy<Value = Vec<PlyProp>> {
 /// Whether the reader must accept this vertex element (see `vertex_slots`).
 fn ply_header_valid(props: &[PlyProp]) -> bool {
     let types_ok = props.iter().all(|p| {
-        ply_size(p.scalar).is_some()
-            && p.list
-                .is_none_or(|l| ply_size(l).is_some() && !is_float(l))
+        ply_size(p.scalar).is_some() && p.list.is_none_or(|l| ply_size(l).is_some() && !is_float(l))
     });
     let slot_count = |n: &str| props.iter().filter(|p| p.name == n).count();
     let slots_scalar = props
@@ -292,10 +290,7 @@ proptest! {
 fn absurd_counts_fail_fast_in_small_inputs() {
     let ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0\0\0\0\0\0\0\0\0";
     let pcd = b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000000000\nDATA binary\n\0\0\0\0\0\0\0\0\0\0\0\0";
-    for (bytes, format) in [
-        (&ply[..], InputFormat::Ply),
-        (&pcd[..], InputFormat::Pcd),
-    ] {
+    for (bytes, format) in [(&ply[..], InputFormat::Ply), (&pcd[..], InputFormat::Pcd)] {
         let started = std::time::Instant::now();
         for len in [Some(bytes.len() as u64), None] {
             let err = read_cloud_from(bytes, format, len).unwrap_err().to_string();
