@@ -94,7 +94,11 @@ pub enum MlsError {
     /// The cloud has fewer points than the operation needs.
     ///
     /// How to fix: give a denser scan; an MLS surface needs a few points per `h`-ball.
-    #[error("the cloud has {found} points but at least {needed} are needed{}", if *found == 0 { " (is the file empty?)" } else { "" })]
+    #[error(
+        "the cloud has {found} point{} but at least {needed} are needed{}",
+        if *found == 1 { "" } else { "s" },
+        if *found == 0 { " (is the file empty?)" } else { ": a surface needs a scan with points spread over an area" }
+    )]
     TooFewPoints {
         /// Points present.
         found: usize,

@@ -312,6 +312,19 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
             (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
         });
     let height = hi - lo;
+    // A flat cloud is a valid surface, but one lying across the build axis has no height to
+    // stack layers on (a flat part along the axis slices into open line contours).
+    let first = surface.positions().first().copied().unwrap_or(Vec3::ZERO);
+    let extent = surface
+        .positions()
+        .iter()
+        .fold(0.0_f64, |m, p| m.max((*p - first).length()));
+    if !(height > 1e-9 * extent) {
+        anyhow::bail!(
+            "the cloud is flat across the build axis (height {height:e} along {axis}): there are \
+             no layers to slice; choose an --axis along which the part has some height"
+        );
+    }
     let cusp = cusp.unwrap_or(0.005 * height);
     let chord = chord.unwrap_or(0.5 * cusp);
     let layer_min = layer_min.unwrap_or(0.25 * cusp);

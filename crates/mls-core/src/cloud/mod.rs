@@ -152,9 +152,21 @@ impl PointCloud {
                 ),
             });
         }
-        // Spread along the second principal axis: zero when all points are on one line.
-        let (values, _) = symmetric_eigen(&self.covariance(bbox.center()));
-        if values[1].max(0.0) <= 1e-12 * values[2].max(Real::MIN_POSITIVE) {
+        // Distance from the principal axis: zero when all points are on one line. Measured
+        // on the points, not as an eigenvalue ratio: two small clusters far apart have a
+        // second eigenvalue below any fixed fraction of the first, yet are not a line.
+        let center = bbox.center();
+        let (_, vectors) = symmetric_eigen(&self.covariance(center));
+        let axis = vectors[2];
+        let off_axis = self
+            .positions
+            .iter()
+            .map(|p| {
+                let d = *p - center;
+                (d - axis * d.dot(axis)).length()
+            })
+            .fold(0.0, Real::max);
+        if !(off_axis > 1e-9 * size) {
             return Err(MlsError::DegenerateCloud {
                 reason: "all points lie on one straight line; a surface needs a 2D spread"
                     .to_string(),
@@ -206,6 +218,22 @@ mod tests {
                 .collect(),
         );
         assert!(plane.validate(1).is_ok());
+        // Two small clusters far apart: a second eigenvalue of 1e-13 times the first, but
+        // a real 3D spread (a regression: this was refused as a line).
+        let mut far: Vec<Vec3> = Vec::new();
+        for offset in [Vec3::ZERO, Vec3::splat(1e6)] {
+            far.extend([Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z].map(|p| p + offset));
+        }
+        assert!(PointCloud::new(far).validate(1).is_ok());
+        let mut far_line = PointCloud::new(
+            (0..20)
+                .map(|i| Vec3::new(1.0, 2.0, 3.0) * (f64::from(i % 2) * 1e6 + f64::from(i)))
+                .collect(),
+        );
+        assert!(matches!(
+            far_line.validate(1),
+            Err(MlsError::DegenerateCloud { .. })
+        ));
     }
 
     #[test]

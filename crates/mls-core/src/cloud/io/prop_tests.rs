@@ -163,6 +163,9 @@ fn ply_file(encoding: u8, count: &str, props: &[PlyProp], rows: usize) -> Vec<u8
     bytes
 }
 
+/// A PCD field: name, (TYPE, SIZE), COUNT.
+type PcdField = (&'static str, (&'static str, i32), String);
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 512,
@@ -228,7 +231,7 @@ proptest! {
                 fields.insert(0, (name, ("F", 4), "1".to_string()));
             }
         }
-        let column = |f: fn(&(&str, (&str, i32), String)) -> String| {
+        let column = |f: fn(&PcdField) -> String| {
             fields.iter().map(f).collect::<Vec<_>>().join(" ")
         };
         let mut text = format!(
