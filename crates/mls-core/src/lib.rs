@@ -46,6 +46,8 @@
 #![warn(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
 
 mod atomic;
+#[cfg(test)]
+mod bad_input_tests;
 mod cloud;
 mod error;
 mod field;

@@ -42,19 +42,24 @@ pub struct InputArgs {
 #[derive(Debug, Args, Clone)]
 pub struct SurfaceArgs {
     /// The Gaussian scale h in input units, or `auto` (h-factor × point spacing).
-    #[arg(long, default_value = "auto", value_name = "H|auto")]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value = "auto",
+        value_name = "H|auto"
+    )]
     pub h: String,
     /// Multiple of the point spacing for `--h auto`.
-    #[arg(long, default_value_t = mls_core::SurfaceOptions::DEFAULT_AUTO_FACTOR)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_AUTO_FACTOR)]
     pub h_factor: f64,
     /// Gaussian cutoff radius in units of h (the weight there is e^-c²).
-    #[arg(long, default_value_t = mls_core::SurfaceOptions::DEFAULT_CUTOFF)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_CUTOFF)]
     pub cutoff: f64,
     /// Recompute normals even when the input has them.
     #[arg(long)]
     pub recompute_normals: bool,
     /// Neighbours per point for normal estimation and orientation.
-    #[arg(long, default_value_t = mls_core::SurfaceOptions::DEFAULT_NORMAL_NEIGHBORS)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_NORMAL_NEIGHBORS)]
     pub normal_neighbors: usize,
 }
 
@@ -68,7 +73,7 @@ pub struct InfoArgs {
     #[arg(long)]
     pub json: bool,
     /// Multiple of the point spacing for the suggested h.
-    #[arg(long, default_value_t = mls_core::SurfaceOptions::DEFAULT_AUTO_FACTOR)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_AUTO_FACTOR)]
     pub h_factor: f64,
 }
 
@@ -153,19 +158,19 @@ pub struct SliceArgs {
     #[arg(long, value_enum)]
     pub format: Option<crate::output::OutputFormat>,
     /// Cusp height bound δ in input units. Default: 0.5% of the model's height along the axis.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cusp: Option<f64>,
     /// Chord error bound δs in input units. Default: half the cusp.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub chord: Option<f64>,
     /// Thinnest layer. Default: a quarter of the cusp.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub layer_min: Option<f64>,
     /// Thickest layer. Default: 25 × cusp, at most an eighth of the height.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub layer_max: Option<f64>,
     /// Uniform layers of this thickness instead of adaptive ones.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub uniform: Option<f64>,
     /// Containment of the layered part.
     #[arg(long, value_enum, default_value = "mid")]
@@ -180,42 +185,42 @@ pub struct SliceArgs {
     pub axis: String,
     /// Worker threads for contour tracing (default: all cores). The output does not depend
     /// on it.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
     /// Bridge gaps between open contour ends up to this length (input units).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub close_gaps: f64,
     /// Largest osculating radius used for the step length (input units).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub r_max: Option<f64>,
     /// A march stops (the contour is open there) where the weight sum drops below this
     /// fraction of the typical weight: the data ends. Lower values follow sparse edges
     /// further.
-    #[arg(long, default_value_t = crate::contour::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = crate::contour::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
     pub hole_weight: f64,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,
     /// Band half-width Δd for --method projection. Default: 2 × point spacing.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub band: Option<f64>,
     /// Size of one input unit in mm (CLI $$UNITS, G-code coordinates).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
     pub units: f64,
     /// G-code: nozzle diameter in mm.
-    #[arg(long, default_value_t = 0.4)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.4)]
     pub nozzle: f64,
     /// G-code: filament diameter in mm.
-    #[arg(long, default_value_t = 1.75)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.75)]
     pub filament: f64,
     /// G-code: printing speed in mm/s.
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 40.0)]
     pub print_speed: f64,
     /// G-code: travel speed in mm/s.
-    #[arg(long, default_value_t = 150.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 150.0)]
     pub travel_speed: f64,
     /// G-code: retraction length in mm.
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.8)]
     pub retract: f64,
     /// No progress bar and no summary on stderr.
     #[arg(short, long)]
@@ -234,10 +239,10 @@ pub struct SynthArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Number of points.
-    #[arg(short, long, default_value_t = 20_000)]
+    #[arg(short, long, allow_negative_numbers = true, default_value_t = 20_000)]
     pub n: usize,
     /// Gaussian noise along the normal, standard deviation in input units.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub noise: f64,
     /// Sample i.i.d. at random with this seed instead of quasi-uniformly.
     #[arg(long)]

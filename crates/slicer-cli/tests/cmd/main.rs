@@ -1,6 +1,7 @@
 //! End-to-end tests of the `mlsslice` binary: real processes, real files.
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
+mod bad_inputs;
 mod errors;
 mod inspect;
 mod slicing;
