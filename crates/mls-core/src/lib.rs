@@ -59,7 +59,7 @@ pub mod synth;
 
 pub use glam;
 
-pub use crate::atomic::{write_atomically, write_file_atomically};
+pub use crate::atomic::{remove_partial_files, write_atomically, write_file_atomically};
 pub use crate::cloud::{
     Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
     write_ply, write_ply_file,

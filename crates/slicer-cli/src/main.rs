@@ -5,8 +5,37 @@ use std::process::ExitCode;
 
 use clap::Parser as _;
 
+/// Exit code after Ctrl-C (128 + SIGINT, what shells use).
+const INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
     let cli = slicer_cli::Cli::parse();
+    // Ctrl-C: outputs are written to a temporary file and renamed, so the target is never
+    // partial; remove the temporary files in progress and stop. (Without the handler the
+    // default SIGINT would leave them as `.NAME.*.partial` beside the target.)
+    let handler = ctrlc::set_handler(|| {
+        let removed = mls_core::remove_partial_files();
+        #[allow(clippy::print_stderr)] // the binary's one place to report an interruption
+        {
+            eprintln!(
+                "error: interrupted (Ctrl-C): stopped with no partial output left{}",
+                if removed.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({} unfinished temporary file(s) removed)", removed.len())
+                }
+            );
+        }
+        std::process::exit(INTERRUPTED);
+    });
+    if let Err(err) = handler {
+        #[allow(clippy::print_stderr)]
+        {
+            eprintln!(
+                "warning: cannot install the Ctrl-C handler ({err}); Ctrl-C may leave a .partial temporary file"
+            );
+        }
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = slicer_cli::run(cli, &mut out).and_then(|code| {

@@ -4,5 +4,6 @@
 mod bad_inputs;
 mod errors;
 mod inspect;
+mod interrupted;
 mod slicing;
 mod util;
