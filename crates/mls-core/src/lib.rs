@@ -54,6 +54,7 @@ mod field;
 mod math;
 mod normals;
 mod options;
+mod outliers;
 mod spatial;
 pub mod synth;
 
@@ -71,4 +72,5 @@ pub use crate::normals::{
     NormalEstimate, Orientation, compute_normals, estimate_unoriented, orient_normals,
 };
 pub use crate::options::{Scale, SurfaceOptions};
+pub use crate::outliers::{OutlierFilter, OutlierReport, remove_outliers};
 pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

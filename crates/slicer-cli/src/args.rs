@@ -36,6 +36,20 @@ pub struct InputArgs {
     /// generated shape (sphere, torus, can, wine-glass, reducer), optionally
     /// `synth:SHAPE:N` for N points.
     pub input: String,
+    /// Drop statistical outliers first: points whose mean distance to their
+    /// --outlier-neighbors nearest neighbours is more than N_SIGMA standard deviations above
+    /// the cloud's mean (`--outliers` alone: 3). Put it after INPUT.
+    #[arg(
+        long,
+        value_name = "N_SIGMA",
+        num_args = 0..=1,
+        default_missing_value = "3",
+        allow_negative_numbers = true
+    )]
+    pub outliers: Option<f64>,
+    /// Neighbours per point for --outliers.
+    #[arg(long, default_value_t = mls_core::OutlierFilter::DEFAULT_NEIGHBORS)]
+    pub outlier_neighbors: usize,
 }
 
 /// Options of the MLS surface.

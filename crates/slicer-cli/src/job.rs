@@ -2,7 +2,9 @@
 //! clouds. Every failure is a message naming the flag or file and what was expected.
 
 use anyhow::{Context as _, Result, bail};
-use mls_core::{PointCloud, Real, Scale, SurfaceOptions, Vec3, synth};
+use mls_core::{
+    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceOptions, Vec3, synth,
+};
 
 use crate::args::{InputArgs, SurfaceArgs};
 
@@ -78,11 +80,32 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
 /// # Errors
 /// Unreadable or malformed files (the message names the file and place), unknown shapes.
 pub fn load_input(args: &InputArgs) -> Result<PointCloud> {
-    if let Some(spec) = args.input.strip_prefix("synth:") {
-        return synth_cloud(spec);
-    }
-    let path = std::path::Path::new(&args.input);
-    mls_core::read_cloud(path).map_err(anyhow::Error::from)
+    load_input_report(args).map(|(cloud, _)| cloud)
+}
+
+/// [`load_input`], with what `--outliers` removed (`None` without the flag).
+///
+/// # Errors
+/// As [`load_input`], and invalid `--outliers` parameters.
+pub fn load_input_report(args: &InputArgs) -> Result<(PointCloud, Option<OutlierReport>)> {
+    let cloud = if let Some(spec) = args.input.strip_prefix("synth:") {
+        synth_cloud(spec)?
+    } else {
+        let path = std::path::Path::new(&args.input);
+        mls_core::read_cloud(path).map_err(anyhow::Error::from)?
+    };
+    let Some(std_ratio) = args.outliers else {
+        return Ok((cloud, None));
+    };
+    let filter = OutlierFilter {
+        neighbors: args.outlier_neighbors,
+        std_ratio,
+        ..OutlierFilter::default()
+    };
+    let (kept, report) = mls_core::remove_outliers(&cloud, &filter)
+        .map_err(anyhow::Error::from)
+        .with_context(|| format!("--outliers on {}", args.input))?;
+    Ok((kept, Some(report)))
 }
 
 /// The names of the synthetic shapes.

@@ -16,7 +16,7 @@ mod job;
 mod run;
 
 pub use args::Cli;
-pub use job::{load_input, parse_axis, parse_vec3, surface_options};
+pub use job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
 pub use run::{build_surface, probe_one, run};
 mod output;
 

@@ -13,7 +13,7 @@ use serde_json::json;
 use crate::args::{
     Cli, Command, ContainmentArg, InfoArgs, MethodArg, NormalsArgs, ProbeArgs, SliceArgs,
 };
-use crate::job::{load_input, parse_axis, parse_vec3, surface_options};
+use crate::job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
 use crate::model::{Containment, SliceResult};
 use crate::output::{CliOptions, GcodeOptions, OutputFormat, OutputOptions, write_output};
 use crate::pipeline::{Method, Progress, SliceOptions, Stage, slice};
@@ -48,7 +48,7 @@ pub fn build_surface(cloud: PointCloud, opts: &mls_core::SurfaceOptions) -> Resu
 }
 
 fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
-    let mut cloud = load_input(&args.input)?;
+    let (mut cloud, outliers) = load_input_report(&args.input)?;
     cloud
         .validate(mls_core::MIN_POINTS)
         .map_err(surface_error)
@@ -67,11 +67,19 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
             "nearest_neighbor_spacing": nn,
             "suggested_h": suggested_h,
             "has_normals": cloud.normals.is_some(),
+            "outliers_removed": outliers.map(|r| r.removed),
         });
         writeln!(out, "{report}")?;
     } else {
         let s = bbox.size();
         writeln!(out, "points            {}", cloud.len())?;
+        if let Some(r) = outliers {
+            writeln!(
+                out,
+                "outliers removed  {} (mean neighbour distance > {:.6e})",
+                r.removed, r.threshold
+            )?;
+        }
         writeln!(
             out,
             "bbox min          {:.6} {:.6} {:.6}",
@@ -298,7 +306,7 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let pool = pool.build().context("cannot start the worker threads")?;
 
     let t = Instant::now();
-    let cloud = load_input(&args.input)?;
+    let (cloud, outliers) = load_input_report(&args.input)?;
     let read_seconds = t.elapsed().as_secs_f64();
     let points_in = cloud.len();
     let t = Instant::now();
@@ -412,7 +420,17 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         .insert("total".to_string(), started.elapsed().as_secs_f64());
 
     if !args.quiet {
-        let summary = summary(&result, &plan, &surface, format, &args.output);
+        let mut summary = summary(&result, &plan, &surface, format, &args.output);
+        if let Some(r) = outliers {
+            use std::fmt::Write as _;
+            let _ = writeln!(
+                summary,
+                "  outliers          {} of {} points removed (mean neighbour distance > {:.4e})",
+                r.removed,
+                r.kept + r.removed,
+                r.threshold
+            );
+        }
         #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
         {
             eprint!("{summary}");

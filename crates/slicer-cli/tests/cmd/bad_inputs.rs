@@ -218,6 +218,14 @@ fn contradictory_flags_are_refused() {
         (&["--chord", "inf"], &["--chord inf", "positive length"]),
         (&["--close-gaps", "-1"], &["--close-gaps -1", "≥ 0"]),
         (&["--cusp", "1e-9"], &["layers", "raise the cusp"]),
+        (
+            &["--outliers", "-1"],
+            &["outliers = -1", "standard deviations"],
+        ),
+        (
+            &["--outliers", "--outlier-neighbors", "0"],
+            &["outlier-neighbors = 0", "at least 1"],
+        ),
     ];
     for (args, needles) in cases {
         refused(sphere, args, needles);
@@ -369,19 +377,60 @@ fn ten_percent_far_outliers_still_slice_the_sphere() {
         text.push_str(&format!("{} {} {}\n", next(), next(), next()));
     }
     fs::write(dir.path().join("o.xyz"), text).unwrap();
-    let json = slice_ok(dir.path(), "o.xyz", &["--cusp", "0.01"]);
-    // Contour points near the unit sphere: most of them (outliers make small spurious
-    // loops of their own, which the optional --outliers filter removes).
-    let points = contour_points(&json);
-    let near = points
-        .iter()
-        .filter(|p| ((p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() - 1.0).abs() < 0.02)
-        .count();
-    assert!(
-        near * 10 >= points.len() * 7,
-        "{near} of {} contour points on the sphere",
-        points.len()
-    );
+    fs::write(
+        dir.path().join("clean.xyz"),
+        sphere_text(3000, 1.0, [0.0; 3]),
+    )
+    .unwrap();
+    let on_sphere = |p: &[f64; 3]| ((p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() - 1.0).abs();
+    let clean = slice_ok(dir.path(), "clean.xyz", &["--cusp", "0.01"]);
+    let clean_layers = clean["layers"].as_array().unwrap().len();
+    for args in [
+        &["--cusp", "0.01"][..],
+        &["--outliers", "--cusp", "0.01"][..],
+    ] {
+        let json = slice_ok(dir.path(), "o.xyz", args);
+        // Outliers make no contours of their own (their weight sums are too low to be a
+        // surface): every contour point is on the sphere, one loop per layer through it.
+        let points = contour_points(&json);
+        assert!(points.len() > 1000, "{args:?}");
+        let worst = points.iter().map(on_sphere).fold(0.0, f64::max);
+        assert!(
+            worst < 0.03,
+            "{args:?}: a contour point {worst} off the sphere"
+        );
+        let layers = json["layers"].as_array().unwrap();
+        for layer in layers {
+            let z = layer["slice_height"].as_f64().unwrap();
+            let loops = layer["contours"].as_array().unwrap().len();
+            if z.abs() < 0.98 {
+                assert_eq!(loops, 1, "{args:?}: {loops} loops at z = {z}");
+            } else if z.abs() > 1.02 {
+                assert_eq!(loops, 0, "{args:?}: loops at z = {z}, off the sphere");
+            }
+        }
+        // Without the filter the outliers stretch the plan over their height (empty layers
+        // there: 242 against 55 for the clean sphere); with it (69) the few outliers left
+        // near the sphere stretch it a little.
+        if args.contains(&"--outliers") {
+            assert!(
+                layers.len() < 2 * clean_layers,
+                "{} layers, clean sphere {clean_layers}",
+                layers.len()
+            );
+        } else {
+            assert!(layers.len() > 2 * clean_layers, "{}", layers.len());
+        }
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_mlsslice"))
+        .args(["info", "o.xyz", "--outliers", "--json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let info: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let removed = info["outliers_removed"].as_u64().unwrap();
+    assert!((240..=300).contains(&removed), "{removed} of 300 removed");
+    assert!(info["points"].as_u64().unwrap() >= 3000);
 }
 
 /// The same contradictions at the library level: [`slicer_cli::plan_layers`] returns a
