@@ -173,9 +173,14 @@ fn absurd_counts_fail_fast_without_allocating() {
             let dir = tempfile::tempdir().unwrap();
             fs::copy(file(name), dir.path().join(name)).unwrap();
             let started = Instant::now();
-            // 1 GiB of address space (threads and allocator arenas included) is far below
-            // what any of these headers declares.
-            let o = run_limited(dir.path(), 1 << 20, &["slice", name, "-o", "out.json"]);
+            // 1 GiB of address space (threads and allocator arenas included: one worker
+            // thread, so that a many-core machine stays within it) is far below what any
+            // of these headers declares.
+            let o = run_limited(
+                dir.path(),
+                1 << 20,
+                &["slice", name, "-o", "out.json", "--threads", "1"],
+            );
             assert_fails_with(&o, needles);
             assert_eq!(o.status.code(), Some(1), "{name}: {}", stderr(&o));
             assert!(started.elapsed() < Duration::from_secs(5), "{name}: slow");
