@@ -49,18 +49,21 @@
 #![warn(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
 
 mod atomic;
+#[cfg(test)]
+mod bad_input_tests;
 mod cloud;
 mod error;
 mod field;
 mod math;
 mod normals;
 mod options;
+mod outliers;
 mod spatial;
 pub mod synth;
 
 pub use glam;
 
-pub use crate::atomic::{write_atomically, write_file_atomically};
+pub use crate::atomic::{remove_partial_files, write_atomically, write_file_atomically};
 pub use crate::cloud::{
     Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
     write_ply, write_ply_file,
@@ -75,4 +78,5 @@ pub use crate::normals::{
     compute_normals_with, estimate_unoriented, orient_normals,
 };
 pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
+pub use crate::outliers::{OutlierFilter, OutlierReport, remove_outliers};
 pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};

@@ -13,7 +13,7 @@ use serde_json::json;
 use crate::args::{
     Cli, Command, ContainmentArg, InfoArgs, MethodArg, NormalsArgs, ProbeArgs, SliceArgs,
 };
-use crate::job::{load_input, parse_axis, parse_vec3, surface_options};
+use crate::job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
 use crate::model::{Containment, SliceResult};
 use crate::output::{CliOptions, GcodeOptions, OutputFormat, OutputOptions, write_output};
 use crate::pipeline::{Method, Progress, SliceOptions, Stage, slice};
@@ -48,7 +48,7 @@ pub fn build_surface(cloud: PointCloud, opts: &mls_core::SurfaceOptions) -> Resu
 }
 
 fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
-    let mut cloud = load_input(&args.input)?;
+    let (mut cloud, outliers) = load_input_report(&args.input)?;
     cloud
         .validate(mls_core::MIN_POINTS)
         .map_err(surface_error)
@@ -67,11 +67,19 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
             "nearest_neighbor_spacing": nn,
             "suggested_h": suggested_h,
             "has_normals": cloud.normals.is_some(),
+            "outliers_removed": outliers.map(|r| r.removed),
         });
         writeln!(out, "{report}")?;
     } else {
         let s = bbox.size();
         writeln!(out, "points            {}", cloud.len())?;
+        if let Some(r) = outliers {
+            writeln!(
+                out,
+                "outliers removed  {} (mean neighbour distance > {:.6e})",
+                r.removed, r.threshold
+            )?;
+        }
         writeln!(
             out,
             "bbox min          {:.6} {:.6} {:.6}",
@@ -298,7 +306,7 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let pool = pool.build().context("cannot start the worker threads")?;
 
     let t = Instant::now();
-    let cloud = load_input(&args.input)?;
+    let (cloud, outliers) = load_input_report(&args.input)?;
     let read_seconds = t.elapsed().as_secs_f64();
     let points_in = cloud.len();
     let t = Instant::now();
@@ -312,6 +320,19 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
             (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
         });
     let height = hi - lo;
+    // A flat cloud is a valid surface, but one lying across the build axis has no height to
+    // stack layers on (a flat part along the axis slices into open line contours).
+    let first = surface.positions().first().copied().unwrap_or(Vec3::ZERO);
+    let extent = surface
+        .positions()
+        .iter()
+        .fold(0.0_f64, |m, p| m.max((*p - first).length()));
+    if !(height > 1e-9 * extent) {
+        anyhow::bail!(
+            "the cloud is flat across the build axis (height {height:e} along {axis}): there are \
+             no layers to slice; choose an --axis along which the part has some height"
+        );
+    }
     let cusp = cusp.unwrap_or(0.005 * height);
     let chord = chord.unwrap_or(0.5 * cusp);
     let layer_min = layer_min.unwrap_or(0.25 * cusp);
@@ -399,7 +420,17 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         .insert("total".to_string(), started.elapsed().as_secs_f64());
 
     if !args.quiet {
-        let summary = summary(&result, &plan, &surface, format, &args.output);
+        let mut summary = summary(&result, &plan, &surface, format, &args.output);
+        if let Some(r) = outliers {
+            use std::fmt::Write as _;
+            let _ = writeln!(
+                summary,
+                "  outliers          {} of {} points removed (mean neighbour distance > {:.4e})",
+                r.removed,
+                r.kept + r.removed,
+                r.threshold
+            );
+        }
         #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
         {
             eprint!("{summary}");
