@@ -193,14 +193,14 @@ fn main() {
 
     println!("\n## The automatic h\n");
     println!(
-        "Rule: h = 3 × s, where s = median over points of √(π r₁₆² / 16), r₁₆ the distance to the"
+        "Rule: h = 2.5 × s, where s = median over points of √(π r₁₆² / 16), r₁₆ the distance to the"
     );
     println!(
         "16th nearest neighbour — the side of the square of surface each point owns. Unlike the"
     );
     println!("nearest-neighbour distance it does not shrink on random (clumpy) sampling. With the");
     println!(
-        "cutoff at 3h a point then sees about π·(3·3)² ≈ 250 neighbours on a flat part. The table"
+        "cutoff at 3h a point then sees about π·(3·2.5)² ≈ 175 neighbours on a flat part. The table"
     );
     println!(
         "shows what the rule gives: the MLS surface's deviation from the nominal surface (distance"
@@ -305,13 +305,13 @@ fn main() {
         "\nReading: on smooth parts the automatic h keeps the MLS surface within about h²/2·|κ| of"
     );
     println!(
-        "the nominal one (0.27% of the radius on the unit sphere). Features with a radius near h are"
+        "the nominal one (0.19% of the radius on the unit sphere). Features with a radius near h are"
     );
     println!(
-        "rounded off: the can's fillets (radius 0.2) move by up to 0.6% of its size. On the bunny (no"
+        "rounded off: the can's fillets (radius 0.2) move by up to 0.4% of its size. On the bunny (no"
     );
     println!(
-        "nominal surface; its vertices are the zippered mesh's) the rms move is 0.4 mm at h ≈ 3.9 mm;"
+        "nominal surface; its vertices are the zippered mesh's) the rms move is 0.3 mm at h ≈ 3.2 mm;"
     );
     println!(
         "the maximum is at thin features (the ears' rims), where any h above their thickness is too"
@@ -320,16 +320,16 @@ fn main() {
         "coarse. Random sampling leaves the surface as good but makes the closed-formula curvature"
     );
     println!(
-        "noisy (22% rms at 3 × s): see curvature-baseline.md, and the robust-curvature issue."
+        "noisy (tens of per cent rms): see curvature-baseline.md and curvature.md (robust estimators)."
     );
     println!(
-        "\nWhy 3 × s and not 4 × s: at 4 × s the bunny's thin ears left more open contours (34"
+        "\nWhy 2.5 × s: the bunny's thin ears left open contours at larger h (34 at 4 × s, 9 at 3 × s with"
     );
     println!(
-        "against 23 at 3 × s) and the can's sparse noisy clouds were shrunk by more than the noise"
+        "fixed normal smoothing, none at 2.5 × s), and the can's sparse noisy clouds shrank by more than the noise"
     );
     println!(
-        "(the seed's own h there is about 2 × s); 3 × s also nearly halves the cost per evaluation."
+        "(the seed's own h there is about 2 × s); a smaller h also costs less per evaluation."
     );
     println!(
         "A larger h smooths the closed-formula curvature more; `--h-factor` or `--h` set it per run."

@@ -109,7 +109,7 @@ impl Default for CurvatureEstimator {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SurfaceOptions {
-    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 3 }`.
+    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 2.5 }`.
     pub scale: Scale,
     /// The Gaussian is cut off at `cutoff × h` (weight `e^{-cutoff²}` there).
     /// Default: [`Self::DEFAULT_CUTOFF`] (3, weight 1.2e-4).
@@ -143,7 +143,7 @@ pub struct SurfaceOptions {
 
 impl SurfaceOptions {
     /// Default multiple of the point spacing for an automatic `h`.
-    pub const DEFAULT_AUTO_FACTOR: Real = 3.0;
+    pub const DEFAULT_AUTO_FACTOR: Real = 2.5;
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;
     /// Default minimum weight-sum ratio for a valid root.

@@ -16,7 +16,7 @@ fn info_json_on_a_synthetic_sphere() {
         (spacing - (4.0 * std::f64::consts::PI / 5000.0).sqrt()).abs() < 0.01,
         "{spacing}"
     );
-    assert!((v["suggested_h"].as_f64().unwrap() - 3.0 * spacing).abs() < 1e-12);
+    assert!((v["suggested_h"].as_f64().unwrap() - 2.5 * spacing).abs() < 1e-12);
     for (k, want) in [("min", -1.0), ("max", 1.0)] {
         for c in v["bbox"][k].as_array().unwrap() {
             assert!((c.as_f64().unwrap() - want).abs() < 0.01);
