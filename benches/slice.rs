@@ -27,8 +27,8 @@ use criterion::{
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3, read_cloud};
 use mlsslice::slicer::{
-    ContourOptions, LayerFrame, OutputFormat, OutputOptions, PlanOptions, Seed, Silent,
-    SliceOptions, seeds_near, slice, surface_samples, trace_slice, write_to,
+    ContourOptions, LayerFrame, OutputFormat, OutputOptions, PlanOptions, Silent, SliceOptions,
+    seeds_near, slice, surface_samples, trace_slice, write_to,
 };
 
 const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
@@ -177,22 +177,6 @@ fn stages(c: &mut Criterion) {
     group.finish();
 }
 
-/// The seeds of a surface (its points with their normals), sorted by height.
-fn sorted_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
-    let mut seeds: Vec<Seed> = surface
-        .positions()
-        .iter()
-        .zip(surface.point_normals())
-        .map(|(p, n)| Seed {
-            point: *p,
-            normal: *n,
-            height: p.dot(axis),
-        })
-        .collect();
-    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
-    seeds
-}
-
 fn one_layer(c: &mut Criterion) {
     let torus = synth::Torus {
         big_r: 1.0,
@@ -222,7 +206,7 @@ fn one_layer(c: &mut Criterion) {
         let frame = LayerFrame::from_axis(Vec3::Z);
         let chord = 0.5 * 0.005 * model_height;
         let copts = ContourOptions::new(chord, &surface);
-        let seeds = sorted_seeds(&surface, frame.axis);
+        let seeds = mlsslice::slicer::surface_seeds(&surface, frame.axis);
         let near = seeds_near(&seeds, height, copts.seed_band);
         let out = trace_slice(&surface, frame, height, &near, &copts);
         let points: usize = out.contours.iter().map(|c| c.points.len()).sum();

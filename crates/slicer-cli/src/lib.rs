@@ -9,7 +9,8 @@ pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats
 mod contour;
 
 pub use contour::{
-    ContourOptions, Seed, SliceContours, projection_contours, seeds_near, trace_slice,
+    ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
+    trace_slice,
 };
 mod args;
 mod job;

@@ -5,7 +5,6 @@
 //! number of threads, byte for byte.
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
@@ -13,7 +12,7 @@ use mls_core::{MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::contour::{ContourOptions, Seed, projection_contours, seeds_near, trace_slice};
+use crate::contour::{ContourOptions, projection_contours, seeds_near, surface_seeds, trace_slice};
 use crate::model::{Layer, LayerFrame, SliceResult, SliceStats};
 use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers};
 
@@ -210,19 +209,8 @@ pub fn slice(
     if let Some(r_max) = opts.r_max {
         copts = copts.with_r_max(r_max);
     }
-    let mut seeds: Vec<Seed> = surface
-        .positions()
-        .iter()
-        .zip(surface.point_normals())
-        .map(|(p, n)| Seed {
-            point: *p,
-            normal: *n,
-            height: p.dot(axis),
-        })
-        .collect();
-    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
+    let seeds = surface_seeds(surface, axis);
     let sorted_points: Vec<Vec3> = seeds.iter().map(|s| s.point).collect();
-    let done = AtomicUsize::new(0);
     let traced: Vec<(Layer, Real)> = plan
         .layers
         .par_iter()
@@ -243,7 +231,6 @@ pub fn slice(
                     )
                 }
             };
-            done.fetch_add(1, Ordering::Relaxed);
             progress.layer_done();
             (
                 Layer {

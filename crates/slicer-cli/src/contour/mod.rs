@@ -19,7 +19,7 @@ mod seed;
 
 pub use march::{ContourOptions, SliceContours, trace_slice};
 pub use projection::projection_contours;
-pub use seed::{Seed, seeds_near};
+pub use seed::{Seed, seeds_near, surface_seeds};
 
 #[cfg(test)]
 mod tests;

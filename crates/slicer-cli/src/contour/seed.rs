@@ -1,6 +1,6 @@
 //! Seeds: surface samples near a slice plane.
 
-use mls_core::{Real, Vec3};
+use mls_core::{MlsSurface, Real, Vec3};
 
 /// A point on (or near) the surface with its outward normal, used to start a march.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,6 +11,24 @@ pub struct Seed {
     pub normal: Vec3,
     /// Its height along the build axis.
     pub height: Real,
+}
+
+/// The seeds of a surface: its input points with their normals, sorted by height along the
+/// unit `axis` (the order [`seeds_near`] needs).
+#[must_use]
+pub fn surface_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
+    let mut seeds: Vec<Seed> = surface
+        .positions()
+        .iter()
+        .zip(surface.point_normals())
+        .map(|(p, n)| Seed {
+            point: *p,
+            normal: *n,
+            height: p.dot(axis),
+        })
+        .collect();
+    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
+    seeds
 }
 
 /// The seeds within `band` of `height`, nearest the plane first. `sorted` must be sorted

@@ -230,18 +230,7 @@ pub fn optimum_layers(nominal: &Nominal, opts: &PlanOptions, resolution: usize) 
 /// Seeds from a surface's input points, sorted by height along `axis` (as the pipeline
 /// makes them).
 pub fn cloud_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
-    let mut seeds: Vec<Seed> = surface
-        .positions()
-        .iter()
-        .zip(surface.point_normals())
-        .map(|(p, n)| Seed {
-            point: *p,
-            normal: *n,
-            height: p.dot(axis),
-        })
-        .collect();
-    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
-    seeds
+    slicer_cli::surface_seeds(surface, axis)
 }
 
 /// All contours of the horizontal plane `z = height`, traced with chord bound `chord`.
