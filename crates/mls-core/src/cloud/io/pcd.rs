@@ -355,7 +355,13 @@ fn check_length(header: &Header, layout: &Layout, available: u64) -> Result<()> 
             " uncompressed",
         ),
     };
-    match header.points.checked_mul(per_point) {
+    // In ASCII the last value needs no separator (the file may end without a newline).
+    let slack = u64::from(matches!(header.data, Data::Ascii));
+    match header
+        .points
+        .checked_mul(per_point)
+        .map(|n| n.saturating_sub(slack))
+    {
         Some(needed) if needed <= capacity => Ok(()),
         needed => Err(err(
             header.data_line,

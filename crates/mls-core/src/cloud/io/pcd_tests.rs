@@ -333,3 +333,15 @@ fn regression_compressed_points_allocation_bomb() {
         .to_string();
     assert!(err.contains("PCD byte"), "{err}");
 }
+
+/// Same bound as the PLY fuzzer finding: the last ASCII value needs no separator after it.
+#[test]
+fn shortest_ascii_body_without_final_newline_reads_with_its_length() {
+    let bytes = b"VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n\
+HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3";
+    let with_len = read(bytes).expect("readable with its length");
+    let without = read_unknown_len(bytes).expect("readable without a length");
+    assert_eq!(with_len.len(), 1);
+    assert_eq!(without.len(), 1);
+    assert_eq!(with_len.positions[0], Vec3::new(1.0, 2.0, 3.0));
+}

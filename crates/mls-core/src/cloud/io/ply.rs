@@ -352,6 +352,11 @@ fn check_length(header: &Header, vertex_index: usize, header_bytes: u64, len: u6
             None => overflow = true,
         }
     }
+    // In ASCII the very last value of the body needs no separator after it (a file may end
+    // without a final newline), so the bound is one byte less.
+    if !binary {
+        needed = needed.saturating_sub(1);
+    }
     let Some(vertex) = header.elements.get(vertex_index) else {
         return Ok(());
     };

@@ -522,3 +522,20 @@ fn garbage_never_panics() {
         }
     }
 }
+
+/// Fuzzer finding (ply_ascii, CI): the tightest ASCII body, single-character values and no
+/// final newline, is readable, so the length check must not refuse it.
+#[test]
+fn shortest_ascii_body_without_final_newline_reads_with_its_length() {
+    let bytes = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n\
+property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_header\n\
+1 2 3 0 0 1";
+    let with_len = read(bytes).expect("readable with its length");
+    let without = read_unknown_len(bytes).expect("readable without a length");
+    assert_eq!(with_len.len(), 1);
+    assert_eq!(without.len(), 1);
+    assert_eq!(with_len.positions[0], Vec3::new(1.0, 2.0, 3.0));
+    // One byte fewer cannot hold the six values and is still refused by the length check.
+    let short = &bytes[..bytes.len() - 2];
+    assert_contains(&error(short), &["line 3", "at least 11 bytes", "only 9 bytes"]);
+}
