@@ -307,6 +307,30 @@ fn main() {
         scale: None,
         recompute: false,
     };
+    if mode == "recomputed" {
+        // The positions-only fit's width on clouds whose normals are estimated.
+        header();
+        let mut ests = vec![CurvatureEstimator::ClosedForm];
+        for scale in [1.25, 1.5, 2.0] {
+            ests.push(CurvatureEstimator::Quadric {
+                scale,
+                normal_weight: 0.0,
+            });
+        }
+        ests.push(CurvatureEstimator::DEFAULT);
+        for shape in [Shape::Sphere, Shape::Torus, Shape::Can] {
+            for noise in [0.0, 0.005] {
+                let case = Case {
+                    shape,
+                    noise,
+                    recompute: true,
+                    ..target
+                };
+                rows(&case, &ests, 300);
+            }
+        }
+        return;
+    }
     if mode == "sweep" {
         header();
         let mut ests = vec![CurvatureEstimator::ClosedForm];

@@ -70,7 +70,8 @@ pub use crate::cloud::{
 };
 pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{
-    Curvature, FieldSample, LocalCurvature, MIN_POINTS, MlsSurface, Patch, Projection,
+    Curvature, CurvatureField, FieldSample, LocalCurvature, MIN_POINTS, MlsSurface, Patch,
+    Projection,
 };
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{

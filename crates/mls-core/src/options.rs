@@ -36,7 +36,7 @@ impl Default for Scale {
 
 /// How curvature is estimated by [`crate::MlsSurface::curvature_at`] (see
 /// `docs/curvature.md` for the measured comparison).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum CurvatureEstimator {
     /// The closed formula on the exact Hessian of g at the point (the seed's eq. 8): exact
     /// for the MLS surface, but the MLS surface itself ripples at the scale of h on
@@ -65,6 +65,14 @@ pub enum CurvatureEstimator {
         /// (both made dimensionless with the fit width); 0 fits positions only.
         normal_weight: Real,
     },
+    /// The default: the quadric fit, using the normals where they came with the input
+    /// ([`CurvatureEstimator::DEFAULT`]) and the positions only where the surface estimated
+    /// them itself ([`CurvatureEstimator::DEFAULT_POSITIONS_ONLY`]). Normals estimated by
+    /// PCA are a smoothed function of the same positions: they add no information to the
+    /// fit, only their own bias and noise (on the random sphere they take the fit from 0.3%
+    /// to 6% error; `docs/curvature.md`). See [`CurvatureEstimator::resolve`].
+    #[default]
+    Auto,
 }
 
 impl CurvatureEstimator {
@@ -79,6 +87,13 @@ impl CurvatureEstimator {
     pub const DEFAULT_QUADRIC_SCALE: Real = 1.5;
     /// Default weight of the normal equations of the quadric fit.
     pub const DEFAULT_NORMAL_WEIGHT: Real = 1.0;
+    /// The quadric fit to the positions alone, for clouds whose normals were estimated from
+    /// the positions: width 2 h (a little wider than with normals, which constrain the fit
+    /// twice more per point).
+    pub const DEFAULT_POSITIONS_ONLY: Self = Self::Quadric {
+        scale: 2.0,
+        normal_weight: 0.0,
+    };
     /// The default smoothed estimator: two rings (18 stencil points) out to 1.5 h.
     pub const DEFAULT_SMOOTHED: Self = Self::Smoothed {
         radius: 1.5,
@@ -95,13 +110,20 @@ impl CurvatureEstimator {
                 scale,
                 normal_weight,
             } => format!("quadric {scale}h nw={normal_weight}"),
+            Self::Auto => "auto".to_string(),
         }
     }
-}
 
-impl Default for CurvatureEstimator {
-    fn default() -> Self {
-        Self::DEFAULT
+    /// The concrete estimator [`CurvatureEstimator::Auto`] stands for on a surface whose
+    /// normals were (`true`) or were not (`false`) estimated from the points; every other
+    /// estimator is itself.
+    #[must_use]
+    pub const fn resolve(self, normals_computed: bool) -> Self {
+        match self {
+            Self::Auto if normals_computed => Self::DEFAULT_POSITIONS_ONLY,
+            Self::Auto => Self::DEFAULT,
+            other => other,
+        }
     }
 }
 
@@ -133,11 +155,9 @@ pub struct SurfaceOptions {
     /// thinner than h; `None` chooses from the data's measured noise. Default: `None`.
     pub normal_smoothing: Option<usize>,
     /// The curvature estimator of [`crate::MlsSurface::curvature`] and of the slicer's
-    /// layer thickness and contour steps. Default: [`CurvatureEstimator::ClosedForm`]: the
-    /// slicer verifies its chord and cusp bounds against the surface whatever the estimate,
-    /// and on the bunny the accurate [`CurvatureEstimator::DEFAULT`] (the quadric fit, the
-    /// winner of `docs/curvature.md`) gave the same layer count at four times the slicing
-    /// time. Choose it where curvature itself is the result.
+    /// layer thickness and contour steps. Default: [`CurvatureEstimator::Auto`], the quadric
+    /// fit (the winner of `docs/curvature.md`), with or without the normals depending on
+    /// where they came from. [`CurvatureEstimator::ClosedForm`] is the seed's formula.
     pub curvature: CurvatureEstimator,
 }
 
@@ -167,7 +187,7 @@ impl SurfaceOptions {
         recompute_normals: false,
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
         normal_smoothing: None,
-        curvature: CurvatureEstimator::ClosedForm,
+        curvature: CurvatureEstimator::Auto,
     };
 
     /// Sets a fixed `h`.

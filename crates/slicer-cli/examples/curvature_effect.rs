@@ -1,5 +1,6 @@
 //! The effect of the curvature estimator on slicing: layers and contour points for the same
-//! bounds, closed formula against the default (quadric) estimator, with the achieved chord
+//! bounds, closed formula against the default estimator (`Auto`: the quadric fit, with the
+//! input's normals or, where they are computed, positions only), with the achieved chord
 //! error and cusp. The section of `docs/curvature.md` on the slicer.
 //!
 //! Run: `cargo run --release -p slicer-cli --example curvature_effect`
@@ -41,16 +42,20 @@ fn run(
         .with_cusp(cusp)
         .with_layer_limits(layer_min, layer_max);
     let best = optimum.map(|n| optimum_layers(n, &plan, 40_000));
-    for estimator in [CurvatureEstimator::ClosedForm, CurvatureEstimator::DEFAULT] {
+    for estimator in [CurvatureEstimator::ClosedForm, CurvatureEstimator::Auto] {
         let opts = base.with_curvature(estimator);
         let surface = MlsSurface::new(cloud.clone(), &opts).unwrap();
+        let name = if estimator == CurvatureEstimator::Auto {
+            format!("default ({})", surface.curvature_estimator().name())
+        } else {
+            estimator.name()
+        };
         let t = Instant::now();
         let (result, _) = slice(&surface, &SliceOptions::new(axis, plan, chord), &Silent).unwrap();
         let seconds = t.elapsed().as_secs_f64();
         let st = &result.stats;
         println!(
-            "| {label} | {} | {} | {} | {} | {:.3e} ({:.2} δs) | {:.3e} ({:.2} δ) | {:.1} |",
-            estimator.name(),
+            "| {label} | {name} | {} | {} | {} | {:.3e} ({:.2} δs) | {:.3e} ({:.2} δ) | {:.1} |",
             st.layers,
             best.map_or("–".to_string(), |b| b.to_string()),
             st.contour_points,
@@ -90,6 +95,13 @@ fn main() {
         &cloud,
         Vec3::Z,
         SurfaceOptions::default(),
+        Some(&nominal),
+    );
+    run(
+        "can, 20 000 random points, normals computed",
+        &cloud,
+        Vec3::Z,
+        SurfaceOptions::default().with_recompute_normals(true),
         Some(&nominal),
     );
     let mut noisy = can.sample(20_000, Sampling::Random(4));

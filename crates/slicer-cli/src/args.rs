@@ -79,17 +79,20 @@ pub struct SurfaceArgs {
     /// or a number (2 for noisy scans, 0 for clean scans with sheets thinner than h).
     #[arg(long, default_value = "auto", value_name = "N|auto")]
     pub normal_smoothing: String,
-    /// Curvature estimator for layer thickness and contour steps: `closed` (the seed's
-    /// closed formula; fast, noisy on irregular samples), `quadric` (a fitted height field;
-    /// accurate, about 4× the slicing time), `smoothed`. The bounds are verified against the
+    /// Curvature estimator for layer thickness and contour steps: `auto` (a quadric height
+    /// field fitted to the points, and to their normals when the input has them; the most
+    /// accurate), `closed` (the seed's closed formula; fastest, noisy on irregular samples),
+    /// `quadric` (always with the normals), `smoothed`. The bounds are verified against the
     /// surface either way.
-    #[arg(long, value_enum, default_value = "closed")]
+    #[arg(long, value_enum, default_value = "auto")]
     pub curvature: CurvatureArg,
 }
 
 /// Curvature estimators, as the CLI spells them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum CurvatureArg {
+    /// The quadric fit, with the input's normals or, when they were computed, positions only.
+    Auto,
     /// The closed formula on the exact Hessian.
     Closed,
     /// A quadric height field fitted to the points and normals.

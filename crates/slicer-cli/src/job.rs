@@ -73,6 +73,7 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
         .with_recompute_normals(args.recompute_normals);
     opts.normal_neighbors = args.normal_neighbors;
     opts = opts.with_curvature(match args.curvature {
+        crate::args::CurvatureArg::Auto => mls_core::CurvatureEstimator::Auto,
         crate::args::CurvatureArg::Closed => mls_core::CurvatureEstimator::ClosedForm,
         crate::args::CurvatureArg::Quadric => mls_core::CurvatureEstimator::DEFAULT,
         crate::args::CurvatureArg::Smoothed => mls_core::CurvatureEstimator::DEFAULT_SMOOTHED,

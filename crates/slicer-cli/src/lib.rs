@@ -10,7 +10,7 @@ mod contour;
 
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
-    trace_slice,
+    trace_slice, trace_slice_with,
 };
 mod args;
 mod job;
@@ -28,7 +28,10 @@ pub use output::{
 mod pipeline;
 
 pub use job::{SHAPES, synth_shape};
-pub use pipeline::{Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples};
+pub use pipeline::{
+    Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
+    surface_samples_and_field,
+};
 pub use run::summary;
 
 mod plan;

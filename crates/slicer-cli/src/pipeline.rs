@@ -8,11 +8,13 @@ use std::collections::{BTreeMap, HashMap};
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use mls_core::{MlsSurface, Real, Vec3};
+use mls_core::{CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::contour::{ContourOptions, projection_contours, seeds_near, surface_seeds, trace_slice};
+use crate::contour::{
+    ContourOptions, projection_contours, seeds_near, surface_seeds, trace_slice_with,
+};
 use crate::model::{Layer, LayerFrame, SliceResult, SliceStats};
 use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers};
 
@@ -98,13 +100,24 @@ impl Progress for Silent {}
 
 /// The planning samples: input points thinned on a grid of `cell`, moved onto the surface
 /// by two Newton steps along ∇g, with the exact normal there and the vertical curvature by
-/// the surface's estimator ([`mls_core::SurfaceOptions::curvature`]).
+/// the surface's estimator ([`MlsSurface::curvature_estimator`]).
 /// Samples that moved more than h/2, or are not within 10⁻³ h of the surface after the
 /// steps, are dropped.
 ///
 /// The extreme points along the axis are always kept, so the plan covers the whole part.
 #[must_use]
 pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec3, SurfaceSample)> {
+    surface_samples_and_field(surface, axis, cell).0
+}
+
+/// [`surface_samples`], and the [`CurvatureField`] their curvature came from (`None` for
+/// the closed form, evaluated at each sample), for the march to reuse.
+#[must_use]
+pub fn surface_samples_and_field(
+    surface: &MlsSurface,
+    axis: Vec3,
+    cell: Real,
+) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>) {
     let positions = surface.positions();
     let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
     for (i, p) in positions.iter().enumerate() {
@@ -127,7 +140,8 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
     }
     indices.sort_unstable();
     indices.dedup();
-    indices
+    // First the points on the surface, with the closed-form curvature.
+    let mut samples: Vec<(Vec3, SurfaceSample)> = indices
         .par_iter()
         .filter_map(|&i| {
             let mut x = positions[i];
@@ -151,9 +165,7 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
                 return None;
             }
             let normal = s.surface_normal()?;
-            let kappa = (surface.curvature_from_sample(&s, surface.options().curvature))
-                .ok()?
-                .vertical_curvature(axis)?;
+            let kappa = s.vertical_curvature(axis)?;
             kappa.is_finite().then_some((
                 x,
                 SurfaceSample {
@@ -163,7 +175,28 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
                 },
             ))
         })
-        .collect()
+        .collect();
+    // Then, for a robust estimator, its curvature: sampled once on a coarser grid and
+    // transported to each sample (evaluated at the sample itself where the field cannot
+    // answer; the closed form where the fit is degenerate).
+    let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
+    let field = CurvatureField::for_surface(surface, &points);
+    if let Some(field) = &field {
+        samples.par_iter_mut().for_each(|(x, sample)| {
+            let kappa = match field.at(*x, sample.normal) {
+                Some(c) => c.vertical_curvature(axis),
+                None => surface
+                    .sample(*x)
+                    .ok()
+                    .and_then(|s| field.curvature(surface, &s))
+                    .and_then(|c| c.vertical_curvature(axis)),
+            };
+            if let Some(kappa) = kappa.filter(|k| k.is_finite()) {
+                sample.vertical_curvature = kappa;
+            }
+        });
+    }
+    (samples, field)
 }
 
 /// Slices the surface. `points_in` is reported in the stats.
@@ -181,7 +214,7 @@ pub fn slice(
 
     progress.stage(Stage::Samples);
     let t = Instant::now();
-    let samples = surface_samples(surface, axis, opts.sample_cell * surface.h());
+    let (samples, field) = surface_samples_and_field(surface, axis, opts.sample_cell * surface.h());
     if samples.is_empty() {
         anyhow::bail!(
             "no input point could be moved onto the MLS surface; check h (--h) and the normals"
@@ -220,7 +253,8 @@ pub fn slice(
             let (contours, chord_error) = match opts.method {
                 Method::Mls => {
                     let near = seeds_near(&seeds, height, copts.seed_band);
-                    let out = trace_slice(surface, frame, height, &near, &copts);
+                    let out =
+                        trace_slice_with(surface, frame, height, &near, &copts, field.as_ref());
                     (out.contours, out.max_chord_error)
                 }
                 Method::Projection { band } => {

@@ -12,12 +12,14 @@
 //! - robust curvature: [`MlsSurface::curvature_at`] with a [`crate::CurvatureEstimator`]
 //!   ([`LocalCurvature`])
 
+mod cached;
 mod curvature;
 mod kernel;
 mod patch;
 mod projection;
 mod robust;
 
+pub use cached::CurvatureField;
 pub use curvature::Curvature;
 pub use patch::Patch;
 pub use projection::Projection;

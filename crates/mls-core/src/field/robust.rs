@@ -25,7 +25,7 @@
 
 use std::f64::consts::TAU;
 
-use super::{FieldSample, MlsSurface};
+use super::{FieldSample, MlsSurface, Near};
 use crate::error::{MlsError, Result};
 use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer};
 use crate::options::CurvatureEstimator;
@@ -146,6 +146,13 @@ impl MlsSurface {
         self.curvature_at(x, self.options.curvature)
     }
 
+    /// The concrete estimator this surface uses for [`MlsSurface::curvature`]: the options'
+    /// choice, with [`CurvatureEstimator::Auto`] resolved by where the normals came from.
+    #[must_use]
+    pub fn curvature_estimator(&self) -> CurvatureEstimator {
+        self.options.curvature.resolve(self.normals_computed())
+    }
+
     /// The curvature at `x` (a point on or very near the surface) by `estimator`.
     ///
     /// # Errors
@@ -173,8 +180,11 @@ impl MlsSurface {
             reason: reason.to_string(),
         };
         let base = LocalCurvature::from_sample(s).ok_or_else(|| undefined("∇g vanishes"))?;
-        match estimator {
+        match estimator.resolve(self.normals_computed()) {
             CurvatureEstimator::ClosedForm => Ok(base),
+            CurvatureEstimator::Auto => Err(MlsError::Internal(
+                "CurvatureEstimator::resolve left Auto unresolved".into(),
+            )),
             CurvatureEstimator::Smoothed { radius, rings } => {
                 if !(radius.is_finite() && radius > 0.0 && radius <= 5.0) {
                     return Err(MlsError::invalid(
@@ -208,17 +218,18 @@ impl MlsSurface {
                 }
                 let degenerate = || undefined("the quadric fit is degenerate (too few points)");
                 let width = scale * self.h;
-                let first = self
-                    .quadric(&base, width, normal_weight)
-                    .ok_or_else(degenerate)?;
-                let c = first.principal();
-                let kappa = c.k1.abs().max(c.k2.abs());
-                if kappa * width <= FEATURE_FRACTION {
-                    return Ok(first);
-                }
-                let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
-                self.quadric(&base, narrow, normal_weight)
-                    .ok_or_else(degenerate)
+                // One neighbour query for both fits: the narrower one uses a subset.
+                self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
+                    let first = quadric_fit(near, &base, width, normal_weight)?;
+                    let c = first.principal();
+                    let kappa = c.k1.abs().max(c.k2.abs());
+                    if kappa * width <= FEATURE_FRACTION {
+                        return Some(first);
+                    }
+                    let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
+                    quadric_fit(near, &base, narrow, normal_weight)
+                })
+                .ok_or_else(degenerate)
             }
         }
     }
@@ -273,157 +284,165 @@ impl MlsSurface {
             shape: (shape + shape.transpose()) * 0.5,
         }
     }
+}
 
-    /// The quadric height-field fit of width `width` (see the module docs). `None` where the
-    /// normal equations are singular.
-    #[allow(clippy::needless_range_loop)] // dense normal equations read best with indices
-    fn quadric(
-        &self,
-        base: &LocalCurvature,
-        width: Real,
-        normal_weight: Real,
-    ) -> Option<LocalCurvature> {
-        let n = base.normal;
-        let e1 = any_perpendicular(n);
-        let e2 = n.cross(e1);
-        let inv_w = 1.0 / width;
-        let mut ata = [[0.0; TERMS]; TERMS];
-        let mut atb = [0.0; TERMS];
-        let mut add = |row: [Real; TERMS], rhs: Real, weight: Real| {
-            for i in 0..TERMS {
-                let wi = weight * row[i];
-                atb[i] += wi * rhs;
-                for j in i..TERMS {
-                    ata[i][j] += wi * row[j];
-                }
-            }
-        };
-        let mut count = 0usize;
-        self.with_neighbors_radius(base.point, 2.5 * width, false, |near| {
-            for p in near {
-                // Scaled local coordinates of the point qᵢ = x − rᵢ.
-                let d = -p.r;
-                let (u, v, w) = (d.dot(e1) * inv_w, d.dot(e2) * inv_w, d.dot(n) * inv_w);
-                let theta = (-(u * u + v * v + w * w)).exp();
-                if !(theta > 1e-12) {
-                    continue;
-                }
-                count += 1;
-                let (value, d_u, d_v) = terms(u, v);
-                add(value, w, theta);
-                let vn = p.v.dot(n);
-                if normal_weight > 0.0 && vn > 0.2 {
-                    // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
-                    let su = -p.v.dot(e1) / vn;
-                    let sv = -p.v.dot(e2) / vn;
-                    let wn = theta * normal_weight;
-                    add(d_u, su, wn);
-                    add(d_v, sv, wn);
-                }
-            }
-        });
-        if count < TERMS {
-            return None;
+/// Terms of the fitted height field, as exponents (a, b) of uᵃvᵇ: u², uv, v², u, v, 1,
+/// then the cubic and quartic monomials, which absorb the deviation of a curved surface from
+/// its osculating paraboloid (−ρ⁴/8r³ on a sphere; a curvature varying across the fit) so
+/// that it does not bias the quadratic terms.
+const EXPONENTS: [(usize, usize); TERMS] = [
+    (2, 0),
+    (1, 1),
+    (0, 2),
+    (1, 0),
+    (0, 1),
+    (0, 0),
+    (3, 0),
+    (2, 1),
+    (1, 2),
+    (0, 3),
+    (4, 0),
+    (3, 1),
+    (2, 2),
+    (1, 3),
+    (0, 4),
+];
+
+/// Number of terms of the fitted height field.
+const TERMS: usize = 15;
+
+/// Highest degree of the terms.
+const DEGREE: usize = 4;
+
+/// Points within this many fit widths enter the fit (Gaussian weight e^{−6.25} ≈ 0.002
+/// there).
+const FIT_RADIUS: Real = 2.5;
+
+/// Weighted moments Σ w uᵃ vᵇ (a + b ≤ 2·[`DEGREE`]), indexed `[a][b]`.
+type Moments = [[Real; 2 * DEGREE + 1]; 2 * DEGREE + 1];
+
+/// Adds `weight × uᵃ vᵇ` to `m[a][b]` for a + b ≤ `D`, given the powers of u and v. `D` is
+/// a constant (at most 2·[`DEGREE`]), so the loops unroll without bounds checks.
+#[inline]
+fn add_moments<const D: usize>(m: &mut Moments, weight: Real, up: &Powers, vp: &Powers) {
+    for a in 0..D + 1 {
+        let t = weight * up[a];
+        for b in 0..D + 1 - a {
+            m[a][b] += t * vp[b];
         }
-        for i in 0..TERMS {
-            for j in 0..i {
-                ata[i][j] = ata[j][i];
-            }
-        }
-        let c = solve_spd(ata, atb)?;
-        // Back to unscaled units: w_uu = 2a/width etc., slopes unchanged.
-        let (huu, huv, hvv) = (2.0 * c[0] * inv_w, c[1] * inv_w, 2.0 * c[2] * inv_w);
-        let (du, dv) = (c[3], c[4]);
-        // The graph at (0, 0): tangents Tu = e1 + du N, Tv = e2 + dv N, unit normal
-        // (N − du e1 − dv e2)/√(1 + du² + dv²), second fundamental form
-        // II = [[huu, huv], [huv, hvv]] / √(1 + du² + dv²).
-        let root = (1.0 + du * du + dv * dv).sqrt();
-        let normal = (n - e1 * du - e2 * dv) / root;
-        let tu = e1 + n * du;
-        let tv = e2 + n * dv;
-        // Dual basis D = (JᵀJ)⁻¹ Jᵀ maps a tangent vector to its (α, β) in (Tu, Tv).
-        let (g11, g12, g22) = (tu.dot(tu), tu.dot(tv), tv.dot(tv));
-        let det = g11 * g22 - g12 * g12;
-        if !(det > 0.0) {
-            return None;
-        }
-        let du_row = (tu * g22 - tv * g12) / det;
-        let dv_row = (tv * g11 - tu * g12) / det;
-        let (l, m, nn) = (huu / root, huv / root, hvv / root);
-        let shape = outer(du_row, du_row) * l
-            + (outer(du_row, dv_row) + outer(dv_row, du_row)) * m
-            + outer(dv_row, dv_row) * nn;
-        shape.is_finite().then_some(LocalCurvature {
-            point: base.point,
-            normal,
-            shape,
-        })
     }
 }
 
-/// Terms of the fitted height field: u², uv, v², u, v, 1, then the cubic and quartic
-/// monomials, which absorb the deviation of a curved surface from its osculating paraboloid
-/// (−ρ⁴/8r³ on a sphere; a curvature varying across the fit) so that it does not bias the
-/// quadratic terms.
-const TERMS: usize = 15;
+/// Powers 0 to 2·[`DEGREE`] of one coordinate.
+type Powers = [Real; 2 * DEGREE + 1];
 
-/// The terms at (u, v) and their derivatives in u and in v.
-#[allow(clippy::similar_names)]
-fn terms(u: Real, v: Real) -> ([Real; TERMS], [Real; TERMS], [Real; TERMS]) {
-    let (uu, uv, vv) = (u * u, u * v, v * v);
-    (
-        [
-            uu,
-            uv,
-            vv,
-            u,
-            v,
-            1.0,
-            uu * u,
-            uu * v,
-            u * vv,
-            vv * v,
-            uu * uu,
-            uu * uv,
-            uu * vv,
-            uv * vv,
-            vv * vv,
-        ],
-        [
-            2.0 * u,
-            v,
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            3.0 * uu,
-            2.0 * uv,
-            vv,
-            0.0,
-            4.0 * uu * u,
-            3.0 * uu * v,
-            2.0 * u * vv,
-            vv * v,
-            0.0,
-        ],
-        [
-            0.0,
-            u,
-            2.0 * v,
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            uu,
-            2.0 * uv,
-            3.0 * vv,
-            0.0,
-            uu * u,
-            2.0 * uu * v,
-            3.0 * u * vv,
-            4.0 * vv * v,
-        ],
-    )
+/// The quadric height-field fit of width `width` to the points `near` (see the module
+/// docs). `None` where the normal equations are singular.
+///
+/// Every entry of the least-squares normal equations is a weighted moment of the scaled
+/// tangent coordinates (u, v): the position equations give Σθ uᵃvᵇ (degree ≤ 8) and
+/// Σθ w uᵃvᵇ, the slope equations Σθₙ uᵃvᵇ (degree ≤ 6) and Σθₙ s uᵃvᵇ. Accumulating the
+/// 45 + 15 (+ 28 + 20) moments per point instead of the 15 × 15 outer products of its rows
+/// does the same sums in a third of the work.
+fn quadric_fit(
+    near: &[Near],
+    base: &LocalCurvature,
+    width: Real,
+    normal_weight: Real,
+) -> Option<LocalCurvature> {
+    const M: usize = 2 * DEGREE + 1;
+    let n = base.normal;
+    let e1 = any_perpendicular(n);
+    let e2 = n.cross(e1);
+    let inv_w = 1.0 / width;
+    let mut pos = [[0.0; M]; M]; // Σ θ uᵃvᵇ
+    let mut pos_w = [[0.0; M]; M]; // Σ θ w uᵃvᵇ
+    let mut slope = [[0.0; M]; M]; // Σ θₙ uᵃvᵇ
+    let mut slope_u = [[0.0; M]; M]; // Σ θₙ s_u uᵃvᵇ
+    let mut slope_v = [[0.0; M]; M]; // Σ θₙ s_v uᵃvᵇ
+    let mut up: Powers = [1.0; M];
+    let mut vp: Powers = [1.0; M];
+    let mut count = 0usize;
+    let reach2 = FIT_RADIUS * FIT_RADIUS;
+    for p in near {
+        // Scaled local coordinates of the point qᵢ = x − rᵢ.
+        let d = -p.r;
+        let (u, v, w) = (d.dot(e1) * inv_w, d.dot(e2) * inv_w, d.dot(n) * inv_w);
+        let r2 = u * u + v * v + w * w;
+        if !(r2 <= reach2) {
+            continue;
+        }
+        let theta = (-r2).exp();
+        count += 1;
+        for k in 1..M {
+            up[k] = up[k - 1] * u;
+            vp[k] = vp[k - 1] * v;
+        }
+        add_moments::<{ 2 * DEGREE }>(&mut pos, theta, &up, &vp);
+        add_moments::<DEGREE>(&mut pos_w, theta * w, &up, &vp);
+        let vn = p.v.dot(n);
+        if normal_weight > 0.0 && vn > 0.2 {
+            // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
+            let su = -p.v.dot(e1) / vn;
+            let sv = -p.v.dot(e2) / vn;
+            let wn = theta * normal_weight;
+            add_moments::<{ 2 * DEGREE - 2 }>(&mut slope, wn, &up, &vp);
+            add_moments::<{ DEGREE - 1 }>(&mut slope_u, wn * su, &up, &vp);
+            add_moments::<{ DEGREE - 1 }>(&mut slope_v, wn * sv, &up, &vp);
+        }
+    }
+    if count < TERMS {
+        return None;
+    }
+    let mut ata = [[0.0; TERMS]; TERMS];
+    let mut atb = [0.0; TERMS];
+    for (i, &(ai, bi)) in EXPONENTS.iter().enumerate() {
+        atb[i] = pos_w[ai][bi];
+        if ai > 0 {
+            atb[i] += ai as Real * slope_u[ai - 1][bi];
+        }
+        if bi > 0 {
+            atb[i] += bi as Real * slope_v[ai][bi - 1];
+        }
+        for (j, &(aj, bj)) in EXPONENTS.iter().enumerate() {
+            let mut sum = pos[ai + aj][bi + bj];
+            if ai > 0 && aj > 0 {
+                sum += (ai * aj) as Real * slope[ai + aj - 2][bi + bj];
+            }
+            if bi > 0 && bj > 0 {
+                sum += (bi * bj) as Real * slope[ai + aj][bi + bj - 2];
+            }
+            ata[i][j] = sum;
+        }
+    }
+    let c = solve_spd(ata, atb)?;
+    // Back to unscaled units: w_uu = 2a/width etc., slopes unchanged.
+    let (huu, huv, hvv) = (2.0 * c[0] * inv_w, c[1] * inv_w, 2.0 * c[2] * inv_w);
+    let (du, dv) = (c[3], c[4]);
+    // The graph at (0, 0): tangents Tu = e1 + du N, Tv = e2 + dv N, unit normal
+    // (N − du e1 − dv e2)/√(1 + du² + dv²), second fundamental form
+    // II = [[huu, huv], [huv, hvv]] / √(1 + du² + dv²).
+    let root = (1.0 + du * du + dv * dv).sqrt();
+    let normal = (n - e1 * du - e2 * dv) / root;
+    let tu = e1 + n * du;
+    let tv = e2 + n * dv;
+    // Dual basis D = (JᵀJ)⁻¹ Jᵀ maps a tangent vector to its (α, β) in (Tu, Tv).
+    let (g11, g12, g22) = (tu.dot(tu), tu.dot(tv), tv.dot(tv));
+    let det = g11 * g22 - g12 * g12;
+    if !(det > 0.0) {
+        return None;
+    }
+    let du_row = (tu * g22 - tv * g12) / det;
+    let dv_row = (tv * g11 - tu * g12) / det;
+    let (l, m, nn) = (huu / root, huv / root, hvv / root);
+    let shape = outer(du_row, du_row) * l
+        + (outer(du_row, dv_row) + outer(dv_row, du_row)) * m
+        + outer(dv_row, dv_row) * nn;
+    shape.is_finite().then_some(LocalCurvature {
+        point: base.point,
+        normal,
+        shape,
+    })
 }
 
 /// The quadric fit keeps its width below this fraction of the radius of curvature it

@@ -401,8 +401,16 @@ fn adaptive_scale_derivatives_match_finite_differences() {
 /// Section and vertical curvature errors of `estimator` on the random 20 000-point unit
 /// sphere at h = 0.1, over 300 points at |z| ≤ 0.6: (section max, section rms, vertical max).
 fn random_sphere_errors(estimator: CurvatureEstimator) -> (Real, Real, Real) {
+    random_sphere_errors_with(estimator, false)
+}
+
+/// [`random_sphere_errors`], with the normals recomputed from the points if `recompute`.
+fn random_sphere_errors_with(estimator: CurvatureEstimator, recompute: bool) -> (Real, Real, Real) {
     let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
+    let opts = SurfaceOptions::default()
+        .with_h(0.1)
+        .with_recompute_normals(recompute);
+    let s = MlsSurface::new(cloud, &opts).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut max, mut sum2, mut vmax): (Real, Real, Real) = (0.0, 0.0, 0.0);
     let count = 300;
@@ -446,6 +454,20 @@ fn default_estimator_meets_the_random_sphere_target() {
 }
 
 #[test]
+fn auto_estimator_meets_the_target_with_recomputed_normals() {
+    // As a scan without normals: PCA normals, then `Auto` fits the positions only.
+    // Measured: 0.27% max, 0.24% rms; the fit with those normals, 2.7% / 0.6%.
+    let (max, rms, vmax) = random_sphere_errors_with(CurvatureEstimator::Auto, true);
+    assert!(max <= 0.05 && rms <= 0.02, "section max {max}, rms {rms}");
+    assert!(vmax <= 0.05, "vertical max {vmax}");
+    let (with_normals, _, _) = random_sphere_errors_with(CurvatureEstimator::DEFAULT, true);
+    assert!(
+        max < with_normals,
+        "positions only {max} should beat the fit to PCA normals {with_normals}"
+    );
+}
+
+#[test]
 fn closed_form_local_curvature_matches_the_field_sample() {
     let s = sphere_surface(5000, 0.15, 3.0);
     let p = s.project(Vec3::new(0.3, -0.2, 0.9)).unwrap();
@@ -484,13 +506,14 @@ fn every_estimator_keeps_the_sign_conventions_on_a_torus() {
         CurvatureEstimator::ClosedForm,
         CurvatureEstimator::DEFAULT_SMOOTHED,
         CurvatureEstimator::DEFAULT,
+        CurvatureEstimator::DEFAULT_POSITIONS_ONLY,
     ] {
         let tol = match estimator {
             // The closed formula is noisy on random samples; mostly the sign is checked.
             CurvatureEstimator::ClosedForm => 0.6,
             // Smoothing over 1.5 h biases the tube's curvature (measured 4% rms, 9% max).
             CurvatureEstimator::Smoothed { .. } => 0.15,
-            CurvatureEstimator::Quadric { .. } => 0.03,
+            CurvatureEstimator::Quadric { .. } | CurvatureEstimator::Auto => 0.03,
         };
         for i in 0..20 {
             let u = Real::from(i) * 0.314;
@@ -553,9 +576,111 @@ fn estimator_parameters_are_validated() {
             Err(MlsError::InvalidParameter { .. })
         ));
     }
-    // The surface's own choice (the closed form by default) is what `curvature` uses.
-    assert_eq!(s.options().curvature, CurvatureEstimator::ClosedForm);
+    // The surface's own choice (`Auto` by default, here with the cloud's exact normals: the
+    // quadric fit with normals) is what `curvature` uses.
+    assert_eq!(s.options().curvature, CurvatureEstimator::Auto);
+    assert_eq!(s.curvature_estimator(), CurvatureEstimator::DEFAULT);
     let a = s.curvature(p).unwrap();
-    let b = s.curvature_at(p, CurvatureEstimator::ClosedForm).unwrap();
+    let b = s.curvature_at(p, CurvatureEstimator::DEFAULT).unwrap();
     assert_eq!(a, b);
+    assert_ne!(
+        a,
+        s.curvature_at(p, CurvatureEstimator::ClosedForm).unwrap()
+    );
+}
+
+#[test]
+fn auto_estimator_fits_positions_only_when_the_normals_were_computed() {
+    let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
+    let given = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    assert!(!given.normals_computed());
+    assert_eq!(given.curvature_estimator(), CurvatureEstimator::DEFAULT);
+    let computed = MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default().with_recompute_normals(true),
+    )
+    .unwrap();
+    assert!(computed.normals_computed());
+    assert_eq!(
+        computed.curvature_estimator(),
+        CurvatureEstimator::DEFAULT_POSITIONS_ONLY
+    );
+    let p = computed.project(Vec3::new(0.3, 0.2, 0.9)).unwrap().point;
+    assert_eq!(
+        computed.curvature(p).unwrap(),
+        computed
+            .curvature_at(p, CurvatureEstimator::DEFAULT_POSITIONS_ONLY)
+            .unwrap()
+    );
+    // Concrete estimators resolve to themselves.
+    for e in [
+        CurvatureEstimator::ClosedForm,
+        CurvatureEstimator::DEFAULT,
+        CurvatureEstimator::DEFAULT_SMOOTHED,
+    ] {
+        assert_eq!(e.resolve(true), e);
+        assert_eq!(e.resolve(false), e);
+    }
+}
+
+#[test]
+fn curvature_field_transports_the_estimate_to_nearby_points() {
+    // Random sphere, normals recomputed: `Auto` is the positions-only fit, sampled on a
+    // grid and answered for other points from the nearest sample.
+    let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
+    let opts = SurfaceOptions::default()
+        .with_h(0.1)
+        .with_recompute_normals(true);
+    let s = MlsSurface::new(cloud, &opts).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut on_surface = Vec::new();
+    for _ in 0..3000 {
+        let z: Real = rng.random_range(-0.9..0.9);
+        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let rho = (1.0 - z * z).sqrt();
+        let q = Vec3::new(rho * phi.cos(), rho * phi.sin(), z);
+        on_surface.push(s.project(q).unwrap().point);
+    }
+    let field = crate::CurvatureField::for_surface(&s, &on_surface).unwrap();
+    assert_eq!(
+        field.estimator(),
+        CurvatureEstimator::DEFAULT_POSITIONS_ONLY
+    );
+    // Thinned on a grid of 0.75 × 2h = 0.15: far fewer samples than points.
+    assert!(field.len() > 200 && field.len() < 2000, "{}", field.len());
+    let mut worst: Real = 0.0;
+    let mut answered = 0;
+    for _ in 0..300 {
+        let z: Real = rng.random_range(-0.6..0.6);
+        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let rho = (1.0 - z * z).sqrt();
+        let p = s
+            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
+            .unwrap();
+        let sample = s.sample(p.point).unwrap();
+        let normal = sample.surface_normal().unwrap();
+        if let Some(c) = field.at(p.point, normal) {
+            answered += 1;
+            assert_eq!(c.point, p.point);
+            assert!((c.normal - normal).length() < 1e-12);
+            // The transported tensor is tangent to the query's plane.
+            assert!((c.shape * normal).length() < 1e-9);
+            let want = -1.0 / (1.0 - p.point.z * p.point.z).sqrt();
+            let k = c.section_curvature(Vec3::Z).unwrap();
+            worst = worst.max((k - want).abs() / want.abs());
+        }
+        // `curvature` always answers on the surface.
+        assert!(field.curvature(&s, &sample).is_some());
+    }
+    // On a unit sphere every sample is within half a radius: the field answers everywhere,
+    // as accurately as the fit itself (measured 0.3%).
+    assert_eq!(answered, 300);
+    assert!(worst < 0.02, "worst section-curvature error {worst}");
+    // The closed form needs no field.
+    let closed = MlsSurface::new(
+        synth::sphere(2000, 1.0, Sampling::QuasiUniform),
+        &SurfaceOptions::default().with_curvature(CurvatureEstimator::ClosedForm),
+    )
+    .unwrap();
+    assert!(crate::CurvatureField::for_surface(&closed, &on_surface).is_none());
 }

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use mls_core::{CurvatureEstimator, MlsSurface, Patch, Real, Vec3};
+use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Patch, Real, Vec3};
 
 use super::assemble::{Piece, assemble};
 use super::seed::Seed;
@@ -109,6 +109,7 @@ struct Tracer<'a> {
     frame: LayerFrame,
     height: Real,
     opts: &'a ContourOptions,
+    field: Option<&'a CurvatureField>,
     stop_weight: Real,
     tol: Real,
     max_chord_error: Real,
@@ -138,10 +139,17 @@ impl<'a> Tracer<'a> {
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
-        let curvature = (self.surface)
-            .curvature_from_sample(&s, self.opts.curvature)
-            .ok()?
-            .section_curvature(axis)?;
+        // A fit can be degenerate where the data thins out (a scan's edge): the closed form
+        // then still sizes the step, which the chord check verifies anyway.
+        let estimate = match self.field {
+            Some(field) => field.curvature(self.surface, &s),
+            None => (self.surface)
+                .curvature_from_sample(&s, self.opts.curvature)
+                .ok(),
+        };
+        let curvature = estimate
+            .and_then(|c| c.section_curvature(axis))
+            .or_else(|| s.section_curvature(axis))?;
         curvature.is_finite().then_some(Station {
             point: p,
             normal,
@@ -422,6 +430,21 @@ pub fn trace_slice(
     seeds: &[Seed],
     opts: &ContourOptions,
 ) -> SliceContours {
+    trace_slice_with(surface, frame, height, seeds, opts, None)
+}
+
+/// [`trace_slice`], taking the section curvature of eq. 10 from `field` where it can answer
+/// (a robust estimate sampled once over the surface, [`CurvatureField`]) instead of
+/// evaluating `opts.curvature` at every station. The chord check is the same either way.
+#[must_use]
+pub fn trace_slice_with(
+    surface: &MlsSurface,
+    frame: LayerFrame,
+    height: Real,
+    seeds: &[Seed],
+    opts: &ContourOptions,
+    field: Option<&CurvatureField>,
+) -> SliceContours {
     let stop_weight = surface
         .min_weight()
         .max(opts.hole_weight_ratio * surface.typical_weight());
@@ -431,6 +454,7 @@ pub fn trace_slice(
         frame,
         height,
         opts,
+        field,
         stop_weight,
         tol: opts.root_tolerance * surface.h(),
         max_chord_error: 0.0,

@@ -17,7 +17,7 @@ mod march;
 mod projection;
 mod seed;
 
-pub use march::{ContourOptions, SliceContours, trace_slice};
+pub use march::{ContourOptions, SliceContours, trace_slice, trace_slice_with};
 pub use projection::projection_contours;
 pub use seed::{Seed, seeds_near, surface_seeds};
 

@@ -1,0 +1,159 @@
+//! [`CurvatureField`]: a robust curvature estimate sampled once over the surface and
+//! transported to nearby points.
+//!
+//! The robust estimators (a quadric fit over a few h) cost 3–5 closed-form evaluations
+//! each, and their result varies on the scale of the fit's width, not of the point
+//! spacing. A slicer asks for curvature at every planning sample and at every march
+//! station, points much closer together than that width; evaluating the fit at each of them
+//! spends most of its time recomputing nearly the same tensor. The field evaluates the
+//! estimator at surface points thinned on a grid of a fraction of the fit's width, and
+//! answers a query with the tensor of the nearest of them, turned into the query's tangent
+//! plane by the minimal rotation taking its normal to the query's (as the smoothed estimator
+//! does with its stencil).
+
+use glam::DQuat;
+use rayon::prelude::*;
+
+use super::robust::LocalCurvature;
+use super::{FieldSample, MlsSurface};
+use crate::math::{Mat3, Real, Vec3, outer};
+use crate::options::CurvatureEstimator;
+use crate::spatial::SpatialIndex;
+
+/// A sampled tensor answers for points up to this fraction of its radius of curvature away.
+pub const TRANSPORT_FRACTION: Real = 0.5;
+
+/// A curvature estimate sampled on a grid of surface points; see the module docs.
+#[derive(Debug)]
+pub struct CurvatureField {
+    index: Option<SpatialIndex>,
+    tensors: Vec<LocalCurvature>,
+    cell: Real,
+    estimator: CurvatureEstimator,
+}
+
+impl CurvatureField {
+    /// Grid cell of [`CurvatureField::for_surface`], as a fraction of the fit width
+    /// (`scale × h` for the quadric, `radius × h` for the smoothed form).
+    pub const CELL_OF_WIDTH: Real = 0.75;
+
+    /// Samples the surface's estimator ([`MlsSurface::curvature_estimator`]) at the points
+    /// of `surface_points` (points on the surface, e.g. planning samples) thinned on a grid
+    /// of [`Self::CELL_OF_WIDTH`] × the estimator's width. `None` for the closed form,
+    /// which is exact and cheap at every point (evaluate it there instead).
+    #[must_use]
+    pub fn for_surface(surface: &MlsSurface, surface_points: &[Vec3]) -> Option<Self> {
+        let estimator = surface.curvature_estimator();
+        let width = match estimator {
+            CurvatureEstimator::Quadric { scale, .. } => scale,
+            CurvatureEstimator::Smoothed { radius, .. } => radius,
+            CurvatureEstimator::ClosedForm | CurvatureEstimator::Auto => return None,
+        } * surface.h();
+        Some(Self::new(
+            surface,
+            surface_points,
+            Self::CELL_OF_WIDTH * width,
+            estimator,
+        ))
+    }
+
+    /// Samples `estimator` at `surface_points` thinned on a grid of `cell` (the first point
+    /// of each occupied cell, in the given order, so the result does not depend on threads).
+    /// Points where the estimate fails (a degenerate fit at a scan's edge) are left out.
+    #[must_use]
+    pub fn new(
+        surface: &MlsSurface,
+        surface_points: &[Vec3],
+        cell: Real,
+        estimator: CurvatureEstimator,
+    ) -> Self {
+        let mut seen = std::collections::HashSet::new();
+        let chosen: Vec<Vec3> = surface_points
+            .iter()
+            .filter(|p| {
+                seen.insert((
+                    (p.x / cell).floor() as i64,
+                    (p.y / cell).floor() as i64,
+                    (p.z / cell).floor() as i64,
+                ))
+            })
+            .copied()
+            .collect();
+        let tensors: Vec<LocalCurvature> = chosen
+            .par_iter()
+            .filter_map(|p| surface.curvature_at(*p, estimator).ok())
+            .filter(|c| c.shape.is_finite() && c.normal.is_finite())
+            .collect();
+        let points: Vec<Vec3> = tensors.iter().map(|c| c.point).collect();
+        // An empty field (no estimate succeeded) answers nothing; callers fall back.
+        let index = SpatialIndex::new(&points).ok();
+        Self {
+            index,
+            tensors,
+            cell,
+            estimator,
+        }
+    }
+
+    /// The estimator sampled.
+    #[must_use]
+    pub const fn estimator(&self) -> CurvatureEstimator {
+        self.estimator
+    }
+
+    /// Number of sampled tensors.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.tensors.len()
+    }
+
+    /// Whether no tensor was sampled.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.tensors.is_empty()
+    }
+
+    /// The curvature at `point`, a surface point with unit normal `normal`: the nearest
+    /// sampled tensor, rotated into the tangent plane of `normal`. `None` where the field
+    /// cannot answer: the nearest sample is more than two cells away (no estimate there),
+    /// faces away from `normal` (another sheet), or is farther than [`TRANSPORT_FRACTION`]
+    /// of its own radius of curvature (where curvature may vary faster than the grid
+    /// resolves; the caller should evaluate the estimator at the point, as
+    /// [`CurvatureField::curvature`] does).
+    #[must_use]
+    pub fn at(&self, point: Vec3, normal: Vec3) -> Option<LocalCurvature> {
+        let index = self.index.as_ref()?;
+        let nearest = index.nearest(point);
+        if !(nearest.dist2 <= 4.0 * self.cell * self.cell) {
+            return None;
+        }
+        let sample = self.tensors.get(nearest.index)?;
+        if !(sample.normal.dot(normal) > 0.5) {
+            return None;
+        }
+        let c = sample.principal();
+        let kappa = c.k1.abs().max(c.k2.abs());
+        if !(nearest.dist2 * kappa * kappa <= TRANSPORT_FRACTION * TRANSPORT_FRACTION) {
+            return None;
+        }
+        let r = Mat3::from_quat(DQuat::from_rotation_arc(sample.normal, normal));
+        let p = Mat3::IDENTITY - outer(normal, normal);
+        let moved = p * (r * sample.shape * r.transpose()) * p;
+        Some(LocalCurvature {
+            point,
+            normal,
+            shape: (moved + moved.transpose()) * 0.5,
+        })
+    }
+
+    /// The curvature at the surface sample `s`: from the field where it can answer
+    /// ([`CurvatureField::at`]), else the estimator evaluated at the point, else (a
+    /// degenerate fit) the closed form. `None` only where the gradient vanishes.
+    #[must_use]
+    pub fn curvature(&self, surface: &MlsSurface, s: &FieldSample) -> Option<LocalCurvature> {
+        let base = LocalCurvature::from_sample(s)?;
+        self.at(s.point, base.normal)
+            .or_else(|| surface.curvature_from_sample(s, self.estimator).ok())
+            .or(Some(base))
+    }
+}
