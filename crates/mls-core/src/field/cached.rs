@@ -20,9 +20,6 @@ use crate::math::{Mat3, Real, Vec3, outer};
 use crate::options::CurvatureEstimator;
 use crate::spatial::SpatialIndex;
 
-/// A sampled tensor answers for points up to this fraction of its radius of curvature away.
-pub const TRANSPORT_FRACTION: Real = 0.5;
-
 /// A curvature estimate sampled on a grid of surface points; see the module docs.
 #[derive(Debug)]
 pub struct CurvatureField {
@@ -36,6 +33,9 @@ impl CurvatureField {
     /// Grid cell of [`CurvatureField::for_surface`], as a fraction of the fit width
     /// (`scale × h` for the quadric, `radius × h` for the smoothed form).
     pub const CELL_OF_WIDTH: Real = 0.75;
+    /// A sampled tensor answers for points up to this fraction of its radius of curvature
+    /// away.
+    pub const TRANSPORT_FRACTION: Real = 0.5;
 
     /// Samples the surface's estimator ([`MlsSurface::curvature_estimator`]) at the points
     /// of `surface_points` (points on the surface, e.g. planning samples) thinned on a grid
@@ -116,7 +116,7 @@ impl CurvatureField {
     /// The curvature at `point`, a surface point with unit normal `normal`: the nearest
     /// sampled tensor, rotated into the tangent plane of `normal`. `None` where the field
     /// cannot answer: the nearest sample is more than two cells away (no estimate there),
-    /// faces away from `normal` (another sheet), or is farther than [`TRANSPORT_FRACTION`]
+    /// faces away from `normal` (another sheet), or is farther than [`Self::TRANSPORT_FRACTION`]
     /// of its own radius of curvature (where curvature may vary faster than the grid
     /// resolves; the caller should evaluate the estimator at the point, as
     /// [`CurvatureField::curvature`] does).
@@ -133,7 +133,7 @@ impl CurvatureField {
         }
         let c = sample.principal();
         let kappa = c.k1.abs().max(c.k2.abs());
-        if !(nearest.dist2 * kappa * kappa <= TRANSPORT_FRACTION * TRANSPORT_FRACTION) {
+        if !(nearest.dist2 * kappa * kappa <= Self::TRANSPORT_FRACTION * Self::TRANSPORT_FRACTION) {
             return None;
         }
         let r = Mat3::from_quat(DQuat::from_rotation_arc(sample.normal, normal));
