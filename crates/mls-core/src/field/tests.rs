@@ -20,11 +20,9 @@ fn random_points_near_unit_sphere(count: usize, band: Real, seed: u64) -> Vec<Ve
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..count)
         .map(|_| {
-            let z: Real = rng.random_range(-1.0..1.0);
-            let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
-            let rho = (1.0 - z * z).sqrt();
+            let on_sphere = unit_sphere_point(&mut rng, 1.0);
             let radius = 1.0 + rng.random_range(-band..band);
-            Vec3::new(rho * phi.cos(), rho * phi.sin(), z) * radius
+            on_sphere * radius
         })
         .collect()
 }
@@ -162,12 +160,8 @@ fn sphere_curvature_matches_analytic_values() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut worst_section, mut worst_vertical): (Real, Real) = (0.0, 0.0);
     for _ in 0..300 {
-        let z: Real = rng.random_range(-0.6..0.6);
-        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
-        let rho = (1.0 - z * z).sqrt();
-        let p = s
-            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
-            .unwrap();
+        let on_sphere = unit_sphere_point(&mut rng, 0.6);
+        let p = s.project(on_sphere).unwrap();
         let sample = s.sample(p.point).unwrap();
         let z = p.point.z;
         let want_section = -1.0 / (1.0 - z * z).sqrt();
@@ -415,12 +409,8 @@ fn random_sphere_errors_with(estimator: CurvatureEstimator, recompute: bool) -> 
     let (mut max, mut sum2, mut vmax): (Real, Real, Real) = (0.0, 0.0, 0.0);
     let count = 300;
     for _ in 0..count {
-        let z: Real = rng.random_range(-0.6..0.6);
-        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
-        let rho = (1.0 - z * z).sqrt();
-        let p = s
-            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
-            .unwrap();
+        let on_sphere = unit_sphere_point(&mut rng, 0.6);
+        let p = s.project(on_sphere).unwrap();
         let c = s.curvature_at(p.point, estimator).unwrap();
         let want = -1.0 / (1.0 - p.point.z * p.point.z).sqrt();
         let k = c.section_curvature(Vec3::Z).unwrap();
@@ -635,10 +625,8 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut on_surface = Vec::new();
     for _ in 0..3000 {
-        let z: Real = rng.random_range(-0.9..0.9);
-        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
-        let rho = (1.0 - z * z).sqrt();
-        let q = Vec3::new(rho * phi.cos(), rho * phi.sin(), z);
+        let on_sphere = unit_sphere_point(&mut rng, 0.9);
+        let q = on_sphere;
         on_surface.push(s.project(q).unwrap().point);
     }
     let field = crate::CurvatureField::for_surface(&s, &on_surface).unwrap();
@@ -651,12 +639,8 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     let mut worst: Real = 0.0;
     let mut answered = 0;
     for _ in 0..300 {
-        let z: Real = rng.random_range(-0.6..0.6);
-        let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
-        let rho = (1.0 - z * z).sqrt();
-        let p = s
-            .project(Vec3::new(rho * phi.cos(), rho * phi.sin(), z))
-            .unwrap();
+        let on_sphere = unit_sphere_point(&mut rng, 0.6);
+        let p = s.project(on_sphere).unwrap();
         let sample = s.sample(p.point).unwrap();
         let normal = sample.surface_normal().unwrap();
         if let Some(c) = field.at(p.point, normal) {
@@ -683,4 +667,12 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     )
     .unwrap();
     assert!(crate::CurvatureField::for_surface(&closed, &on_surface).is_none());
+}
+
+/// A uniformly random point of the unit sphere with |z| ≤ `zmax`.
+fn unit_sphere_point(rng: &mut ChaCha8Rng, zmax: Real) -> Vec3 {
+    let z: Real = rng.random_range(-zmax..zmax);
+    let phi: Real = rng.random_range(0.0..std::f64::consts::TAU);
+    let rho = (1.0 - z * z).sqrt();
+    Vec3::new(rho * phi.cos(), rho * phi.sin(), z)
 }
