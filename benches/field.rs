@@ -7,7 +7,9 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mlsslice::core::synth::{self, Sampling};
-use mlsslice::core::{MlsSurface, SpatialIndex, SurfaceOptions, Vec3};
+use mlsslice::core::{
+    CurvatureEstimator, CurvatureField, MlsSurface, SpatialIndex, SurfaceOptions, Vec3,
+};
 use std::hint::black_box;
 
 fn queries(surface: &MlsSurface, count: usize) -> Vec<Vec3> {
@@ -82,5 +84,53 @@ fn field(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, tree_build, field);
+/// Cost per evaluation of each curvature estimator on the random 20 000-point sphere at
+/// h = 0.1 (the target case of docs/curvature.md), and of a `CurvatureField` lookup.
+fn curvature(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).expect("valid sphere");
+    let points: Vec<Vec3> = queries(&surface, 256)
+        .iter()
+        .filter_map(|q| surface.project(*q).ok().map(|p| p.point))
+        .collect();
+    let samples: Vec<_> = points
+        .iter()
+        .filter_map(|p| surface.sample(*p).ok())
+        .collect();
+    let mut group = c.benchmark_group("curvature");
+    group.throughput(Throughput::Elements(samples.len() as u64));
+    for estimator in [
+        CurvatureEstimator::ClosedForm,
+        CurvatureEstimator::DEFAULT,
+        CurvatureEstimator::DEFAULT_POSITIONS_ONLY,
+        CurvatureEstimator::DEFAULT_SMOOTHED,
+    ] {
+        group.bench_function(BenchmarkId::new("estimator", estimator.name()), |b| {
+            b.iter(|| {
+                samples
+                    .iter()
+                    .map(|s| {
+                        surface
+                            .curvature_from_sample(s, estimator)
+                            .map_or(0.0, |c| c.shape.x_axis.x)
+                    })
+                    .sum::<f64>()
+            });
+        });
+    }
+    let on_surface: Vec<Vec3> = surface.positions().to_vec();
+    let field = CurvatureField::for_surface(&surface, &on_surface).expect("a robust default");
+    group.bench_function("field_lookup", |b| {
+        b.iter(|| {
+            samples
+                .iter()
+                .map(|s| field.curvature(&surface, s).map_or(0.0, |c| c.shape.x_axis.x))
+                .sum::<f64>()
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, tree_build, field, curvature);
 criterion_main!(benches);
