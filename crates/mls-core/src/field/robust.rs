@@ -372,6 +372,12 @@ fn quadric_fit(
         if !(r2 <= reach2) {
             continue;
         }
+        // A point whose normal faces away belongs to another sheet (the other side of a
+        // thin wall): it must not pull the fit, whatever its distance.
+        let vn = p.v.dot(n);
+        if !(vn > 0.0) {
+            continue;
+        }
         let theta = (-r2).exp();
         count += 1;
         for k in 1..M {
@@ -380,7 +386,6 @@ fn quadric_fit(
         }
         add_moments::<{ 2 * DEGREE }>(&mut pos, theta, &up, &vp);
         add_moments::<DEGREE>(&mut pos_w, theta * w, &up, &vp);
-        let vn = p.v.dot(n);
         if normal_weight > 0.0 && vn > 0.2 {
             // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
             let su = -p.v.dot(e1) / vn;
