@@ -27,6 +27,17 @@ pub enum Command {
     Slice(Box<SliceArgs>),
     /// Write a synthetic test shape as a point cloud with exact normals.
     Synth(SynthArgs),
+    /// Open the desktop viewer, `mlsslice-view` (installed separately:
+    /// `cargo install --path crates/viewer`), passing it the arguments.
+    View(ViewArgs),
+}
+
+/// `mlsslice view`: everything after it goes to `mlsslice-view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// The viewer's arguments (see `mlsslice-view --help`).
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    pub args: Vec<std::ffi::OsString>,
 }
 
 /// Where the points come from.

@@ -18,7 +18,7 @@ mod run;
 
 pub use args::Cli;
 pub use job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
-pub use run::{build_surface, probe_one, run};
+pub use run::{VIEWER, build_surface, find_viewer, probe_one, run};
 mod output;
 
 pub use output::{
@@ -28,7 +28,9 @@ pub use output::{
 mod pipeline;
 
 pub use job::{SHAPES, synth_shape};
-pub use pipeline::{Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples};
+pub use pipeline::{
+    Cancelled, Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
+};
 pub use run::summary;
 
 mod plan;

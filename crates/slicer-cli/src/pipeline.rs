@@ -88,7 +88,19 @@ pub trait Progress: Sync {
     fn stage(&self, _stage: Stage) {}
     /// One more layer's contours are done.
     fn layer_done(&self) {}
+    /// Whether the caller wants the run stopped. [`slice`] asks between stages and before
+    /// each layer; once it answers `true`, the remaining layers are skipped and [`slice`]
+    /// returns [`Cancelled`]. Default: never.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
+
+/// The error [`slice`] returns when [`Progress::cancelled`] asked it to stop (find it with
+/// `err.downcast_ref::<Cancelled>()`). Nothing was computed that the caller could use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("slicing was cancelled")]
+pub struct Cancelled;
 
 /// No progress reporting.
 #[derive(Debug, Clone, Copy, Default)]
@@ -169,7 +181,8 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
 /// Slices the surface. `points_in` is reported in the stats.
 ///
 /// # Errors
-/// Planning errors (invalid cusp or limits, too many layers), with their explanation.
+/// Planning errors (invalid cusp or limits, too many layers), with their explanation;
+/// [`Cancelled`] when `progress` asked to stop.
 pub fn slice(
     surface: &MlsSurface,
     opts: &SliceOptions,
@@ -188,6 +201,9 @@ pub fn slice(
         );
     }
     seconds.insert("samples".to_string(), t.elapsed().as_secs_f64());
+    if progress.cancelled() {
+        return Err(Cancelled.into());
+    }
 
     progress.stage(Stage::Plan);
     let t = Instant::now();
@@ -199,6 +215,9 @@ pub fn slice(
     let plan =
         plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
     seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
+    if progress.cancelled() {
+        return Err(Cancelled.into());
+    }
 
     progress.stage(Stage::Contours {
         total: plan.layers.len(),
@@ -218,6 +237,8 @@ pub fn slice(
         .map(|(index, planned)| {
             let height = planned.slice_height;
             let (contours, chord_error) = match opts.method {
+                // Cancelled: skip the work; the result is dropped below.
+                _ if progress.cancelled() => (Vec::new(), 0.0),
                 Method::Mls => {
                     let near = seeds_near(&seeds, height, copts.seed_band);
                     let out = trace_slice(surface, frame, height, &near, &copts);
@@ -246,6 +267,9 @@ pub fn slice(
         })
         .collect();
     seconds.insert("contours".to_string(), t.elapsed().as_secs_f64());
+    if progress.cancelled() {
+        return Err(Cancelled.into());
+    }
 
     let max_chord_error = traced.iter().map(|(_, e)| *e).fold(0.0, Real::max);
     let layers: Vec<Layer> = traced.into_iter().map(|(l, _)| l).collect();
@@ -294,4 +318,64 @@ pub fn slice(
         layers,
     };
     Ok((result, plan))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use mls_core::{SurfaceOptions, synth};
+
+    use super::*;
+
+    /// Cancels once `after` layers are done; counts the layers traced.
+    struct CancelAfter {
+        after: usize,
+        done: AtomicUsize,
+    }
+
+    impl Progress for CancelAfter {
+        fn layer_done(&self) {
+            self.done.fetch_add(1, Ordering::SeqCst);
+        }
+        fn cancelled(&self) -> bool {
+            self.done.load(Ordering::SeqCst) >= self.after
+        }
+    }
+
+    fn sphere() -> (MlsSurface, SliceOptions) {
+        let cloud = synth::sphere(3000, 1.0, synth::Sampling::QuasiUniform);
+        let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.15)).unwrap();
+        let plan = PlanOptions::default()
+            .with_cusp(0.01)
+            .with_layer_limits(0.02, 0.2);
+        (surface, SliceOptions::new(Vec3::Z, plan, 0.005))
+    }
+
+    #[test]
+    fn cancelled_before_the_contours_returns_cancelled() {
+        let (surface, opts) = sphere();
+        let progress = CancelAfter {
+            after: 0,
+            done: AtomicUsize::new(0),
+        };
+        let err = slice(&surface, &opts, &progress).unwrap_err();
+        assert!(err.downcast_ref::<Cancelled>().is_some(), "{err:#}");
+        assert_eq!(progress.done.load(Ordering::SeqCst), 0);
+    }
+
+    #[test]
+    fn cancelled_during_the_contours_skips_the_rest() {
+        let (surface, opts) = sphere();
+        let (full, _) = slice(&surface, &opts, &Silent).unwrap();
+        assert!(full.layers.len() > 10, "{} layers", full.layers.len());
+        let progress = CancelAfter {
+            after: 3,
+            done: AtomicUsize::new(0),
+        };
+        let err = slice(&surface, &opts, &progress).unwrap_err();
+        assert!(err.downcast_ref::<Cancelled>().is_some(), "{err:#}");
+        // Every layer still reports done (skipped ones quickly), but the run stopped.
+        assert_eq!(progress.done.load(Ordering::SeqCst), full.layers.len());
+    }
 }

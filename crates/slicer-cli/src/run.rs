@@ -30,7 +30,51 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<ExitCode> {
         Command::Normals(args) => normals(&args, out),
         Command::Slice(args) => slice_cmd(&args, out),
         Command::Synth(args) => crate::job::synth_cmd(&args, out),
+        Command::View(args) => view(&args.args),
     }
+}
+
+/// The viewer's executable name.
+pub const VIEWER: &str = "mlsslice-view";
+
+/// Where `mlsslice view` finds the viewer: beside `exe_dir` (the running `mlsslice`), else
+/// in the directories of `path` (a `PATH` value). `None` when it is in neither.
+#[must_use]
+pub fn find_viewer(
+    exe_dir: Option<&std::path::Path>,
+    path: Option<&std::ffi::OsStr>,
+) -> Option<std::path::PathBuf> {
+    let name = format!("{VIEWER}{}", std::env::consts::EXE_SUFFIX);
+    exe_dir
+        .map(std::path::Path::to_path_buf)
+        .into_iter()
+        .chain(path.into_iter().flat_map(std::env::split_paths))
+        .map(|dir| dir.join(&name))
+        .find(|candidate| candidate.is_file())
+}
+
+/// `mlsslice view ARGS`: runs `mlsslice-view ARGS` and exits with its code.
+fn view(args: &[std::ffi::OsString]) -> Result<ExitCode> {
+    let exe_dir = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(std::path::Path::to_path_buf));
+    let path = std::env::var_os("PATH");
+    let Some(viewer) = find_viewer(exe_dir.as_deref(), path.as_deref()) else {
+        anyhow::bail!(
+            "the viewer is not installed: no {VIEWER} beside this mlsslice or on PATH; install \
+             it with `cargo install --path crates/viewer` (it is a separate binary so that \
+             mlsslice stays free of GUI dependencies)"
+        );
+    };
+    let status = std::process::Command::new(&viewer)
+        .args(args)
+        .status()
+        .with_context(|| format!("cannot run {}", viewer.display()))?;
+    Ok(match status.code().and_then(|c| u8::try_from(c).ok()) {
+        Some(0) => ExitCode::SUCCESS,
+        Some(c) => ExitCode::from(c),
+        None => ExitCode::FAILURE,
+    })
 }
 
 fn surface_error(e: mls_core::MlsError) -> anyhow::Error {
@@ -497,4 +541,29 @@ pub fn summary(
         .collect();
     let _ = writeln!(s, "  seconds           {}", times.join(", "));
     s
+}
+
+#[cfg(test)]
+mod view_tests {
+    use super::*;
+
+    #[test]
+    fn the_viewer_is_found_beside_the_exe_first_then_on_path() {
+        let beside = tempfile::tempdir().unwrap();
+        let on_path = tempfile::tempdir().unwrap();
+        let name = format!("{VIEWER}{}", std::env::consts::EXE_SUFFIX);
+        let path = std::env::join_paths([on_path.path()]).unwrap();
+        assert_eq!(find_viewer(Some(beside.path()), Some(&path)), None);
+        std::fs::write(on_path.path().join(&name), b"").unwrap();
+        assert_eq!(
+            find_viewer(Some(beside.path()), Some(&path)),
+            Some(on_path.path().join(&name))
+        );
+        std::fs::write(beside.path().join(&name), b"").unwrap();
+        assert_eq!(
+            find_viewer(Some(beside.path()), Some(&path)),
+            Some(beside.path().join(&name))
+        );
+        assert_eq!(find_viewer(None, None), None);
+    }
 }

@@ -1,0 +1,206 @@
+//! The app model without any window: open, slice, select, export, read back.
+
+use std::path::Path;
+
+use slicer_cli::OutputFormat;
+use viewer::panels::params::extension;
+use viewer::{ColorMode, Command, Geometry, LayerMode, Model, Source, ViewerState};
+
+fn sliced_sphere() -> Model {
+    let mut model = Model::new(ViewerState {
+        auto_slice: true,
+        ..ViewerState::default()
+    });
+    model.apply(Command::Open(Source::parse("synth:sphere:3000")));
+    model.wait_idle();
+    assert!(!model.status.error, "{:?}", model.status);
+    model
+}
+
+#[test]
+fn opening_a_shape_slices_it_and_analyses_the_layers() {
+    let model = sliced_sphere();
+    let result = model.doc.result.as_ref().unwrap();
+    assert_eq!(model.doc.positions().len(), 3000);
+    assert!(result.layers.len() > 10);
+    assert_eq!(result.stats.open_contours, 0);
+    let analysis = model.doc.analysis.as_ref().unwrap();
+    assert_eq!(analysis.rows.len(), result.layers.len());
+    // A sphere needs more uniform layers than adaptive ones for the same cusp.
+    let uniform = analysis.uniform_layers.unwrap();
+    assert!(
+        uniform > result.layers.len(),
+        "{uniform} uniform vs {}",
+        result.layers.len()
+    );
+    // θ is steep at the poles and near 0 at the equator.
+    let (lo, hi) = analysis
+        .rows
+        .iter()
+        .filter(|r| r.theta.is_finite())
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+            (lo.min(r.theta.abs()), hi.max(r.theta.abs()))
+        });
+    assert!(lo < 20.0 && hi > 60.0, "|θ| from {lo} to {hi}");
+}
+
+#[test]
+fn layer_selection_is_clamped() {
+    let mut model = sliced_sphere();
+    let n = model.doc.result.as_ref().unwrap().layers.len();
+    model.apply(Command::SelectLayer(10_000));
+    assert_eq!(model.state.layer, n - 1);
+    model.apply(Command::StepLayer(5));
+    assert_eq!(model.state.layer, n - 1);
+    model.apply(Command::StepLayer(-3));
+    assert_eq!(model.state.layer, n - 4);
+    model.apply(Command::StepLayer(-1_000_000));
+    assert_eq!(model.state.layer, 0);
+    assert_eq!(model.layer().unwrap().index, 0);
+}
+
+#[test]
+fn every_format_is_exported_and_json_reads_back() {
+    let mut model = sliced_sphere();
+    let dir = tempfile::tempdir().unwrap();
+    for format in OutputFormat::ALL {
+        let path = dir.path().join(format!("out.{}", extension(format)));
+        model.apply(Command::Export {
+            path: path.clone(),
+            format,
+        });
+        assert!(!model.status.error, "{format}: {:?}", model.status);
+        assert!(std::fs::metadata(&path).unwrap().len() > 100, "{format}");
+        // Atomic: no temporary file is left beside it.
+        let leftovers = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .ends_with(".partial")
+            })
+            .count();
+        assert_eq!(leftovers, 0);
+    }
+    // The JSON is the CLI's own writer's output, byte for byte.
+    let original = model.doc.result.clone().unwrap();
+    let mut expected = Vec::new();
+    slicer_cli::write_json(&mut expected, &original).unwrap();
+    let json = dir.path().join("out.json");
+    assert_eq!(std::fs::read(&json).unwrap(), expected);
+
+    // Opening it gives the same result, without a cloud.
+    let mut reopened = Model::new(ViewerState::default());
+    reopened.apply(Command::Open(Source::parse(json.to_str().unwrap())));
+    reopened.wait_idle();
+    assert!(!reopened.status.error, "{:?}", reopened.status);
+    assert_eq!(reopened.doc.result.as_ref(), Some(&original));
+    assert!(reopened.doc.cloud.is_none());
+    // A loaded result cannot be re-sliced, and says so.
+    reopened.apply(Command::Slice);
+    assert!(reopened.status.error);
+    assert!(reopened.status.text.contains("open a point cloud"));
+    // Its contours are still drawn.
+    let g = Geometry::build(&reopened.doc, &reopened.state.view, reopened.axis());
+    assert!(g.points.is_empty());
+    assert!(!g.lines.is_empty());
+}
+
+#[test]
+fn bad_inputs_give_a_status_error() {
+    let mut model = Model::new(ViewerState::default());
+    model.apply(Command::Open(Source::parse("/nonexistent/cloud.ply")));
+    model.wait_idle();
+    assert!(model.status.error);
+    assert!(
+        model.status.text.contains("cloud.ply"),
+        "{}",
+        model.status.text
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, "{\"version\": 1}").unwrap();
+    model.apply(Command::Open(Source::Result(bad)));
+    model.wait_idle();
+    assert!(model.status.error);
+    assert!(
+        model.status.text.contains("not a JSON slice result"),
+        "{}",
+        model.status.text
+    );
+
+    model.apply(Command::Export {
+        path: dir.path().join("x.cli"),
+        format: OutputFormat::Cli,
+    });
+    assert!(model.status.error);
+    assert!(!Path::new(&dir.path().join("x.cli")).exists());
+}
+
+#[test]
+fn uniform_mode_and_reuse_of_the_surface() {
+    let mut model = sliced_sphere();
+    let surface = model
+        .doc
+        .surface
+        .as_ref()
+        .map(|(s, _)| std::sync::Arc::clone(s))
+        .unwrap();
+    model.state.params.mode = LayerMode::Uniform;
+    model.state.params.uniform = Some(0.25);
+    model.apply(Command::Slice);
+    model.wait_idle();
+    let result = model.doc.result.as_ref().unwrap();
+    // About 1.97 high (the MLS sphere lies a little inside the samples): 8 layers, the
+    // last one thinner.
+    assert_eq!(result.layers.len(), 8);
+    let t: Vec<f64> = result.layers.iter().map(|l| l.thickness).collect();
+    let (last, rest) = t.split_last().unwrap();
+    assert!(rest.iter().all(|d| (d - 0.25).abs() < 1e-9), "{t:?}");
+    assert!(*last <= 0.25 + 1e-9, "{t:?}");
+    assert!(
+        model
+            .doc
+            .analysis
+            .as_ref()
+            .unwrap()
+            .uniform_layers
+            .is_none()
+    );
+    // Same h: the surface was reused, not rebuilt.
+    let again = model.doc.surface.as_ref().map(|(s, _)| s).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&surface, again));
+}
+
+#[test]
+fn geometry_follows_the_display_options() {
+    let mut model = sliced_sphere();
+    let (g, rev) = model.geometry();
+    assert_eq!(g.points.len(), 3000);
+    let contour_lines = g.lines.len();
+    assert!(contour_lines > 0);
+    // Same options: the same geometry, not rebuilt.
+    let (g2, rev2) = model.geometry();
+    assert_eq!(rev, rev2);
+    assert!(std::sync::Arc::ptr_eq(&g, &g2));
+
+    model.state.view.normals = true;
+    model.state.view.planes = true;
+    let (g3, rev3) = model.geometry();
+    assert_ne!(rev, rev3);
+    let layers = model.doc.result.as_ref().unwrap().layers.len();
+    assert_eq!(g3.lines.len(), contour_lines + 2 * 3000 + 8 * layers);
+
+    model.state.view.color = ColorMode::Curvature;
+    let (g4, _) = model.geometry();
+    assert_ne!(g4.points[0][3..], g.points[0][3..]);
+    // A sphere's vertical curvature is about −1 everywhere: every point got a sample's
+    // value (none left grey) and they are all on the convex (red) side.
+    assert!(
+        g4.points.iter().all(|v| v[3] > v[5]),
+        "convex points are red"
+    );
+}
