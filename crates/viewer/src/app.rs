@@ -39,6 +39,7 @@ pub struct ViewerApp {
     open_text: String,
     dialog: Option<Receiver<Option<PathBuf>>>,
     gl_error: Option<String>,
+    finished: bool,
 }
 
 impl std::fmt::Debug for ViewerApp {
@@ -84,6 +85,7 @@ impl ViewerApp {
             open_text,
             dialog: None,
             gl_error,
+            finished: false,
         }
     }
 
@@ -93,7 +95,8 @@ impl ViewerApp {
         self.renderer.is_some()
     }
 
-    fn finish(&self, ctx: &egui::Context, outcome: Result<String, String>) {
+    fn finish(&mut self, ctx: &egui::Context, outcome: Result<String, String>) {
+        self.finished = true;
         if let Ok(mut o) = self.outcome.lock() {
             *o = Some(outcome);
         }
@@ -102,7 +105,7 @@ impl ViewerApp {
 
     /// Screenshot and benchmark: wait until loaded and sliced, then act.
     fn drive_mode(&mut self, ctx: &egui::Context) {
-        if self.mode == RunMode::Interactive {
+        if self.mode == RunMode::Interactive || self.finished {
             return;
         }
         if let Some(e) = &self.gl_error {

@@ -18,6 +18,7 @@ pub struct PointRenderer {
     program: glow::Program,
     u_mvp: Option<glow::UniformLocation>,
     u_point_size: Option<glow::UniformLocation>,
+    u_depth_bias: Option<glow::UniformLocation>,
     points: Buffer,
     lines: Buffer,
     /// The [`crate::Document::generation`] whose geometry is uploaded.
@@ -54,11 +55,15 @@ const VERTEX: &str = r"
 #endif
 uniform mat4 u_mvp;
 uniform float u_point_size;
+uniform float u_depth_bias;
 IN vec3 a_pos;
 IN vec3 a_color;
 OUT vec3 v_color;
 void main() {
     gl_Position = u_mvp * vec4(a_pos, 1.0);
+    // Lines (contours, normals) are pulled towards the eye a little, so the points they
+    // lie on do not hide them.
+    gl_Position.z -= u_depth_bias * gl_Position.w;
     gl_PointSize = u_point_size;
     v_color = a_color;
 }
@@ -128,12 +133,14 @@ impl PointRenderer {
             }
             let u_mvp = gl.get_uniform_location(program, "u_mvp");
             let u_point_size = gl.get_uniform_location(program, "u_point_size");
+            let u_depth_bias = gl.get_uniform_location(program, "u_depth_bias");
             let points = Buffer::new(gl)?;
             let lines = Buffer::new(gl)?;
             Ok(Self {
                 program,
                 u_mvp,
                 u_point_size,
+                u_depth_bias,
                 points,
                 lines,
                 uploaded: None,
@@ -176,7 +183,9 @@ impl PointRenderer {
             gl.use_program(Some(self.program));
             gl.uniform_matrix_4_f32_slice(self.u_mvp.as_ref(), false, &frame.mvp);
             gl.uniform_1_f32(self.u_point_size.as_ref(), frame.point_size);
+            gl.uniform_1_f32(self.u_depth_bias.as_ref(), 0.0);
             self.points.draw(gl, glow::POINTS);
+            gl.uniform_1_f32(self.u_depth_bias.as_ref(), 0.002);
             self.lines.draw(gl, glow::LINES);
             gl.bind_vertex_array(None);
             gl.use_program(None);

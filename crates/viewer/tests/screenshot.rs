@@ -116,6 +116,11 @@ fn screenshot_of_a_sliced_shape_under_xvfb() {
     // The 3D view (left half of the central panel) shows the GPU-drawn points: its
     // background is the renderer's clear colour (20, 20, 26) and many of its pixels are
     // colours of the height map, which nothing else draws.
+    std::fs::copy(
+        &png,
+        std::env::temp_dir().join("mlsslice-view-test-shot.png"),
+    )
+    .ok();
     let px = |x: u32, y: u32| {
         let i = 4 * (y * w + x) as usize;
         [rgba[i], rgba[i + 1], rgba[i + 2]]
@@ -123,7 +128,7 @@ fn screenshot_of_a_sliced_shape_under_xvfb() {
     let viridis = (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
         .filter(|&(x, y)| {
-            let [r, g, b] = px(x, y);
+            let [r, g, b] = px(x, y).map(u16::from);
             // Green-dominant or purple-blue: viridis hues; egui's greys have r ≈ g ≈ b.
             (g > r + 30 && g > 90) || (b > r + 40 && b > g + 40)
         })
