@@ -32,8 +32,9 @@ pub enum Command {
     View(ViewArgs),
 }
 
-/// `mlsslice view`: everything after it goes to `mlsslice-view`.
+/// `mlsslice view`: everything after it, `--help` included, goes to `mlsslice-view`.
 #[derive(Debug, Args)]
+#[command(disable_help_flag = true)]
 pub struct ViewArgs {
     /// The viewer's arguments (see `mlsslice-view --help`).
     #[arg(trailing_var_arg = true, allow_hyphen_values = true)]

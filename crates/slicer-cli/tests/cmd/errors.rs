@@ -82,3 +82,40 @@ fn bad_slice_parameters_are_refused_and_nothing_is_written() {
         &["format"],
     );
 }
+
+/// `mlsslice view`: a clear error without the viewer; with one beside the binary, the
+/// arguments (`--help` too) go to it and its exit code comes back.
+#[cfg(unix)]
+#[test]
+fn view_runs_the_viewer_beside_the_binary_or_explains() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = tempfile::tempdir().unwrap();
+    let empty_path = tempfile::tempdir().unwrap();
+    let exe = dir.path().join("mlsslice");
+    std::fs::copy(env!("CARGO_BIN_EXE_mlsslice"), &exe).unwrap();
+    let run = |args: &[&str]| {
+        std::process::Command::new(&exe)
+            .args(args)
+            .env("PATH", empty_path.path())
+            .output()
+            .unwrap()
+    };
+    let o = run(&["view", "scan.ply"]);
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("the viewer is not installed"), "{stderr}");
+    assert!(
+        stderr.contains("cargo install --path crates/viewer"),
+        "{stderr}"
+    );
+
+    let fake = dir.path().join("mlsslice-view");
+    std::fs::write(&fake, "#!/bin/sh\necho \"viewer got: $*\"\nexit 3\n").unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let o = run(&["view", "scan.ply", "--axis", "y", "--help"]);
+    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        "viewer got: scan.ply --axis y --help\n"
+    );
+}
