@@ -159,10 +159,14 @@ impl ViewerApp {
                 self.frame_times.push(Instant::now());
                 self.model.camera.orbit(4.0, 0.0);
                 if self.frame_times.len() > frames {
-                    let report = crate::screenshot::frame_report(
-                        &self.frame_times,
-                        self.model.doc.positions().len(),
-                        self.has_gpu(),
+                    let report = format!(
+                        "{}; geometry built once in {:.1} ms",
+                        crate::screenshot::frame_report(
+                            &self.frame_times,
+                            self.model.doc.positions().len(),
+                            self.has_gpu(),
+                        ),
+                        1e3 * self.model.geometry_seconds
                     );
                     self.finish(ctx, Ok(report));
                 }

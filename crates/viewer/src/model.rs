@@ -37,6 +37,8 @@ pub struct Model {
     geometry: Arc<Geometry>,
     geometry_key: Option<(u64, ViewKey)>,
     geometry_rev: u64,
+    /// How long the last geometry rebuild took (on the UI thread).
+    pub geometry_seconds: f64,
     pending_source: Option<Source>,
 }
 
@@ -256,6 +258,7 @@ impl Model {
     pub fn geometry(&mut self) -> (Arc<Geometry>, u64) {
         let key = (self.doc.generation, ViewKey::of(&self.state.view));
         if self.geometry_key != Some(key) {
+            let t = std::time::Instant::now();
             self.geometry = Arc::new(Geometry::build(
                 &self.doc,
                 &self.state.view,
@@ -263,6 +266,7 @@ impl Model {
             ));
             self.geometry_key = Some(key);
             self.geometry_rev += 1;
+            self.geometry_seconds = t.elapsed().as_secs_f64();
         }
         (Arc::clone(&self.geometry), self.geometry_rev)
     }
