@@ -88,15 +88,15 @@ pub trait Progress: Sync {
     fn stage(&self, _stage: Stage) {}
     /// One more layer's contours are done.
     fn layer_done(&self) {}
-    /// Whether the caller wants the run stopped. [`slice`] asks between stages and before
-    /// each layer; once it answers `true`, the remaining layers are skipped and [`slice`]
+    /// Whether the caller wants the run stopped. [`slice()`] asks between stages and before
+    /// each layer; once it answers `true`, the remaining layers are skipped and [`slice()`]
     /// returns [`Cancelled`]. Default: never.
     fn cancelled(&self) -> bool {
         false
     }
 }
 
-/// The error [`slice`] returns when [`Progress::cancelled`] asked it to stop (find it with
+/// The error [`slice()`] returns when [`Progress::cancelled`] asked it to stop (find it with
 /// `err.downcast_ref::<Cancelled>()`). Nothing was computed that the caller could use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("slicing was cancelled")]

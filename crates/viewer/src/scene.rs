@@ -400,12 +400,13 @@ impl Geometry {
         if view.normals
             && let Some(normals) = doc.normals()
         {
-            // At most 20 000 normals, evenly spread, 2% of the diagonal long.
-            let step = (positions.len() / 20_000).max(1);
-            let len = 0.02 * diag;
+            // At most 5 000 normals, evenly spread, 3% of the diagonal long, dark at the
+            // foot and light at the tip so the direction reads.
+            let step = positions.len().div_ceil(5_000).max(1);
+            let len = 0.03 * diag;
             for (p, n) in positions.iter().zip(normals).step_by(step) {
-                g.lines.push(rel(*p, [0.9, 0.9, 0.9]));
-                g.lines.push(rel(*p + *n * len, [0.3, 0.8, 1.0]));
+                g.lines.push(rel(*p, [0.2, 0.2, 0.25]));
+                g.lines.push(rel(*p + *n * len, [0.85, 0.95, 1.0]));
             }
         }
         if let Some(result) = &doc.result {

@@ -192,6 +192,7 @@ fn geometry_follows_the_display_options() {
     let (g3, rev3) = model.geometry();
     assert_ne!(rev, rev3);
     let layers = model.doc.result.as_ref().unwrap().layers.len();
+    // 3000 points: every one gets a normal (at most 5000 are drawn).
     assert_eq!(g3.lines.len(), contour_lines + 2 * 3000 + 8 * layers);
 
     model.state.view.color = ColorMode::Curvature;

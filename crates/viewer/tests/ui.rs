@@ -77,6 +77,11 @@ fn open_a_shape_slice_it_and_move_through_the_layers() {
     let mut harness = app_harness(model);
     harness.run_steps(2);
     assert!(!harness.state().has_gpu(), "kittest has no GL context");
+    assert!(
+        harness
+            .query_by_label_contains("no GL: CPU fallback")
+            .is_some()
+    );
     // Slice is disabled until a cloud is open.
     assert!(harness.query_by_label("no layers yet").is_some());
 
