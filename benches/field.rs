@@ -125,7 +125,11 @@ fn curvature(c: &mut Criterion) {
         b.iter(|| {
             samples
                 .iter()
-                .map(|s| field.curvature(&surface, s).map_or(0.0, |c| c.shape.x_axis.x))
+                .map(|s| {
+                    field
+                        .curvature(&surface, s)
+                        .map_or(0.0, |c| c.shape.x_axis.x)
+                })
                 .sum::<f64>()
         });
     });
