@@ -4,7 +4,8 @@
 //! [`read_cloud_from`] (any reader, format given), [`write_ply`] / [`write_ply_file`].
 //! One file per format: `ply.rs` (reader and writer), `text.rs` (XYZ/TXT/CSV/PTS),
 //! `pcd.rs` (PCL's PCD, with `lzf.rs` for `binary_compressed`), `obj.rs` (Wavefront `v`
-//! lines); `lines.rs` holds the shared bounded line reader.
+//! lines), `conf.rs` (Stanford `.conf` alignments: several scans, each read by the others
+//! and moved by its rigid transform); `lines.rs` holds the shared bounded line reader.
 //!
 //! All readers stream through a [`BufRead`]: memory is the cloud plus one line (at most
 //! [`MAX_LINE_BYTES`]) or one binary record. Point counts declared in a header are checked
@@ -20,6 +21,7 @@
 //!   no bytes at all is an error ("empty file").
 //! - Normals are taken as they are written (not normalised, which `validate` does).
 
+mod conf;
 mod lines;
 mod lzf;
 mod obj;
@@ -46,6 +48,7 @@ use std::path::{Path, PathBuf};
 use crate::cloud::PointCloud;
 use crate::error::{MlsError, Result};
 
+pub use conf::QUAT_TOLERANCE;
 pub use lines::MAX_LINE_BYTES;
 
 /// The path put into [`MlsError::Io`] by [`read_cloud_from`], which knows no file name;
@@ -70,11 +73,15 @@ pub enum InputFormat {
     Pcd,
     /// Wavefront OBJ: `v x y z` lines; everything else is ignored.
     Obj,
+    /// A Stanford `.conf` alignment (`bmesh FILE tx ty tz qx qy qz qw` lines): the scans it
+    /// names, read in their own formats, moved into one frame and merged. It references
+    /// other files, so only [`read_cloud`] (which knows the `.conf`'s folder) reads it.
+    Conf,
 }
 
 impl InputFormat {
     /// The format a file name's extension stands for (case-insensitive): `.ply`; `.xyz`,
-    /// `.txt`, `.csv`, `.pts`, `.asc`; `.pcd`; `.obj`. `None` for anything else.
+    /// `.txt`, `.csv`, `.pts`, `.asc`; `.pcd`; `.obj`; `.conf`. `None` for anything else.
     #[must_use]
     pub fn from_path(path: &Path) -> Option<Self> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
@@ -83,14 +90,16 @@ impl InputFormat {
             "xyz" | "txt" | "csv" | "pts" | "asc" => Some(Self::Xyz),
             "pcd" => Some(Self::Pcd),
             "obj" => Some(Self::Obj),
+            "conf" => Some(Self::Conf),
             _ => None,
         }
     }
 
     /// Guesses the format from the first bytes of a file: `ply` on the first line → PLY; a
     /// `# .PCD` comment or a `VERSION` line before any data → PCD; a `v ` line before any
-    /// data → OBJ; a line of numbers (after at most one header row) → XYZ. `None` when
-    /// nothing matches (no data line, NUL bytes, several lines of words).
+    /// data → OBJ; a `camera ` or `bmesh ` line before any data → CONF; a line of numbers
+    /// (after at most one header row) → XYZ. `None` when nothing matches (no data line, NUL
+    /// bytes, several lines of words).
     #[must_use]
     pub fn sniff(head: &[u8]) -> Option<Self> {
         let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
@@ -114,6 +123,9 @@ impl InputFormat {
             }
             if line.starts_with(b"v ") || line.starts_with(b"v\t") {
                 return Some(Self::Obj);
+            }
+            if line.starts_with(b"bmesh ") || line.starts_with(b"camera ") {
+                return Some(Self::Conf);
             }
             let obj_keyword = [
                 &b"vn "[..],
@@ -145,7 +157,8 @@ impl InputFormat {
         None
     }
 
-    /// The format's name as used in error messages (`"PLY"`, `"XYZ"`, `"PCD"`, `"OBJ"`).
+    /// The format's name as used in error messages (`"PLY"`, `"XYZ"`, `"PCD"`, `"OBJ"`,
+    /// `"CONF"`).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -153,6 +166,7 @@ impl InputFormat {
             Self::Xyz => "XYZ",
             Self::Pcd => "PCD",
             Self::Obj => "OBJ",
+            Self::Conf => "CONF",
         }
     }
 }
@@ -181,8 +195,16 @@ pub enum PlyEncoding {
 /// # Errors
 /// [`MlsError::Io`] when the file cannot be opened or read; [`MlsError::Unsupported`] when
 /// the format cannot be recognised; otherwise the reader's error wrapped in
-/// [`MlsError::InFile`], so that the message names the path, then the line or byte.
+/// [`MlsError::InFile`], so that the message names the path, then the line or byte. For a
+/// `.conf`, an error in a scan it names is reported at the `.conf`'s line, with the scan's
+/// own error (its path, line or byte) in the message.
 pub fn read_cloud(path: &Path) -> Result<PointCloud> {
+    read_cloud_file(path, true)
+}
+
+/// [`read_cloud`]; with `allow_conf` false a `.conf` (by extension or content) is refused,
+/// so that an alignment cannot name itself or another alignment.
+fn read_cloud_file(path: &Path, allow_conf: bool) -> Result<PointCloud> {
     let io_err = |source| MlsError::Io {
         path: path.to_path_buf(),
         error: source,
@@ -212,7 +234,19 @@ pub fn read_cloud(path: &Path) -> Result<PointCloud> {
             })?
         }
     };
-    read_buffered(reader, format, Some(len)).map_err(|err| name_file(err, path))
+    let result = if format == InputFormat::Conf {
+        if allow_conf {
+            conf::read(reader, path.parent().unwrap_or(Path::new("")))
+        } else {
+            Err(MlsError::Unsupported {
+                message: "a .conf alignment cannot name another .conf; list its scans instead"
+                    .to_string(),
+            })
+        }
+    } else {
+        read_buffered(reader, format, Some(len))
+    };
+    result.map_err(|err| name_file(err, path))
 }
 
 /// Puts the path into an error from a reader.
@@ -250,10 +284,12 @@ fn name_file(err: MlsError, path: &Path) -> MlsError {
 /// - **PCD**: fields `x y z` required, `normal_x normal_y normal_z` optional, others
 ///   skipped (SIZE/TYPE/COUNT respected). Points whose x, y or z is NaN are dropped.
 /// - **OBJ**: `v x y z [w | r g b]` lines; the extra values and every other line are ignored.
+/// - **CONF** is not read here: its scan names are relative to the `.conf`'s folder, which
+///   a reader does not know. Use [`read_cloud`].
 ///
 /// # Errors
 /// [`MlsError::Parse`] naming the line (text) or byte offset (binary) and what was expected;
-/// [`MlsError::Unsupported`] for format variants not read; [`MlsError::Io`] (path
+/// [`MlsError::Unsupported`] for format variants not read (and for [`InputFormat::Conf`]); [`MlsError::Io`] (path
 /// `<input>`) when the reader fails.
 pub fn read_cloud_from<R: Read>(
     reader: R,
@@ -273,6 +309,11 @@ fn read_buffered<R: BufRead>(
         InputFormat::Xyz => text::read(reader),
         InputFormat::Pcd => pcd::read(reader, len),
         InputFormat::Obj => obj::read(reader),
+        InputFormat::Conf => Err(MlsError::Unsupported {
+            message: "a .conf alignment names other files relative to its folder; read it from \
+                      a path (read_cloud), not from a stream"
+                .to_string(),
+        }),
     }
 }
 
@@ -330,6 +371,7 @@ mod tests {
         assert_eq!(f("x.pts"), Some(InputFormat::Xyz));
         assert_eq!(f("x.pcd"), Some(InputFormat::Pcd));
         assert_eq!(f("x.obj"), Some(InputFormat::Obj));
+        assert_eq!(f("scans/bun.CONF"), Some(InputFormat::Conf));
         assert_eq!(f("x.stl"), None);
         assert_eq!(f("noext"), None);
     }
@@ -348,6 +390,10 @@ mod tests {
         assert_eq!(s(b"1 2 3\n4 5 6\n"), Some(InputFormat::Xyz));
         assert_eq!(s(b"x,y,z\n1,2,3\n"), Some(InputFormat::Xyz));
         assert_eq!(s(b"-1.5 2 3\n"), Some(InputFormat::Xyz));
+        assert_eq!(
+            s(b"camera 0 0 0 0 0 0 1\nbmesh a.ply 0 0 0 0 0 0 1\n"),
+            Some(InputFormat::Conf)
+        );
         assert_eq!(s(b""), None);
         assert_eq!(s(b"  \n# only a comment\n"), None);
         assert_eq!(s(b"hello\nworld\n"), None);

@@ -537,5 +537,8 @@ property float z\nproperty float nx\nproperty float ny\nproperty float nz\nend_h
     assert_eq!(with_len.positions[0], Vec3::new(1.0, 2.0, 3.0));
     // One byte fewer cannot hold the six values and is still refused by the length check.
     let short = &bytes[..bytes.len() - 2];
-    assert_contains(&error(short), &["line 3", "at least 11 bytes", "only 9 bytes"]);
+    assert_contains(
+        &error(short),
+        &["line 3", "at least 11 bytes", "only 9 bytes"],
+    );
 }
