@@ -5,20 +5,22 @@ use std::process::ExitCode;
 
 use clap::Parser as _;
 
-/// Exit code after Ctrl-C (128 + SIGINT, what shells use).
+/// Exit code after Ctrl-C, SIGTERM or SIGHUP (128 + SIGINT, what shells use after Ctrl-C;
+/// the handler is not told which of the three signals arrived).
 const INTERRUPTED: i32 = 130;
 
 fn main() -> ExitCode {
     let cli = slicer_cli::Cli::parse();
-    // Ctrl-C: outputs are written to a temporary file and renamed, so the target is never
-    // partial; remove the temporary files in progress and stop. (Without the handler the
-    // default SIGINT would leave them as `.NAME.*.partial` beside the target.)
+    // Ctrl-C, SIGTERM, SIGHUP (ctrlc's `termination` feature): outputs are written to a
+    // temporary file and renamed, so the target is never partial; remove the temporary
+    // files in progress and stop. (Without the handler the default action of these signals
+    // would leave them as `.NAME.*.partial` beside the target.)
     let handler = ctrlc::set_handler(|| {
         let removed = mls_core::remove_partial_files();
         #[allow(clippy::print_stderr)] // the binary's one place to report an interruption
         {
             eprintln!(
-                "error: interrupted (Ctrl-C): stopped with no partial output left{}",
+                "error: interrupted (Ctrl-C, SIGTERM or SIGHUP): stopped with no partial output left{}",
                 if removed.is_empty() {
                     String::new()
                 } else {
@@ -32,7 +34,7 @@ fn main() -> ExitCode {
         #[allow(clippy::print_stderr)]
         {
             eprintln!(
-                "warning: cannot install the Ctrl-C handler ({err}); Ctrl-C may leave a .partial temporary file"
+                "warning: cannot install the Ctrl-C/SIGTERM handler ({err}); an interruption may leave a .partial temporary file"
             );
         }
     }

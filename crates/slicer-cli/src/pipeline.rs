@@ -88,6 +88,9 @@ pub trait Progress: Sync {
     fn stage(&self, _stage: Stage) {}
     /// One more layer's contours are done.
     fn layer_done(&self) {}
+    /// During [`Stage::Samples`]: `done` of `total` planning samples evaluated (called
+    /// every few thousand samples, from any worker thread, `done` not always increasing).
+    fn samples_done(&self, _done: usize, _total: usize) {}
 }
 
 /// No progress reporting.
@@ -105,6 +108,18 @@ impl Progress for Silent {}
 /// The extreme points along the axis are always kept, so the plan covers the whole part.
 #[must_use]
 pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec3, SurfaceSample)> {
+    surface_samples_reporting(surface, axis, cell, &Silent)
+}
+
+/// [`surface_samples`], telling `progress` how many are done.
+fn surface_samples_reporting(
+    surface: &MlsSurface,
+    axis: Vec3,
+    cell: Real,
+    progress: &dyn Progress,
+) -> Vec<(Vec3, SurfaceSample)> {
+    /// Samples between two progress reports.
+    const REPORT_EVERY: usize = 4096;
     let positions = surface.positions();
     let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
     for (i, p) in positions.iter().enumerate() {
@@ -127,9 +142,15 @@ pub fn surface_samples(surface: &MlsSurface, axis: Vec3, cell: Real) -> Vec<(Vec
     }
     indices.sort_unstable();
     indices.dedup();
+    let total = indices.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
     indices
         .par_iter()
         .filter_map(|&i| {
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n % REPORT_EVERY == 0 {
+                progress.samples_done(n, total);
+            }
             let mut x = positions[i];
             // One neighbour query for the three evaluations.
             let mut patch = surface.patch(x, 0.5 * surface.h());
@@ -181,7 +202,8 @@ pub fn slice(
 
     progress.stage(Stage::Samples);
     let t = Instant::now();
-    let samples = surface_samples(surface, axis, opts.sample_cell * surface.h());
+    let samples =
+        surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     if samples.is_empty() {
         anyhow::bail!(
             "no input point could be moved onto the MLS surface; check h (--h) and the normals"

@@ -228,21 +228,62 @@ fn containment(arg: ContainmentArg) -> Containment {
     }
 }
 
-/// A progress bar on stderr (only when it is a terminal).
+/// A progress bar on stderr (only when it is a terminal): a ticking spinner with the
+/// elapsed time through every stage (reading, the surface with its normals, planning), and
+/// a count where the stage has one (surface samples, layers).
 struct Bar {
     bar: Option<indicatif::ProgressBar>,
+}
+
+impl Bar {
+    /// A bar when `show`, else a silent one.
+    fn new(show: bool) -> Self {
+        Self {
+            bar: show.then(|| {
+                let bar = indicatif::ProgressBar::new(0);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{spinner} {msg:32} [{bar:30}] {pos}/{len} {elapsed}",
+                    )
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                    .progress_chars("=> "),
+                );
+                // Redraw (spinner, elapsed time) during stages that report no count.
+                bar.enable_steady_tick(std::time::Duration::from_millis(250));
+                bar
+            }),
+        }
+    }
+
+    /// A stage without a count begins.
+    fn message(&self, message: &'static str) {
+        if let Some(bar) = &self.bar {
+            bar.set_length(0);
+            bar.set_position(0);
+            bar.set_message(message);
+        }
+    }
+}
+
+impl Drop for Bar {
+    /// Clears the bar on every way out, errors included, so a message is not drawn over.
+    fn drop(&mut self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 impl Progress for Bar {
     fn stage(&self, stage: Stage) {
         let Some(bar) = &self.bar else { return };
         match stage {
-            Stage::Samples => bar.set_message("sampling the surface"),
-            Stage::Plan => bar.set_message("planning layers"),
+            Stage::Samples => self.message("sampling the surface (samples)"),
+            Stage::Plan => self.message("planning layers"),
             Stage::Contours { total } => {
                 bar.set_length(total as u64);
                 bar.set_position(0);
-                bar.set_message("tracing contours");
+                bar.set_message("tracing contours (layers)");
             }
         }
     }
@@ -250,6 +291,16 @@ impl Progress for Bar {
     fn layer_done(&self) {
         if let Some(bar) = &self.bar {
             bar.inc(1);
+        }
+    }
+
+    fn samples_done(&self, done: usize, total: usize) {
+        if let Some(bar) = &self.bar {
+            bar.set_length(total as u64);
+            // Reports from several threads may arrive out of order: never step back.
+            if done as u64 > bar.position() {
+                bar.set_position(done as u64);
+            }
         }
     }
 }
@@ -305,10 +356,19 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     }
     let pool = pool.build().context("cannot start the worker threads")?;
 
+    let bar = Bar::new(!args.quiet && std::io::stderr().is_terminal());
+    bar.message("reading the input");
     let t = Instant::now();
     let (cloud, outliers) = load_input_report(&args.input)?;
     let read_seconds = t.elapsed().as_secs_f64();
     let points_in = cloud.len();
+    bar.message(
+        if cloud.normals.is_some() && !surface_opts.recompute_normals {
+            "indexing the points"
+        } else {
+            "indexing, estimating normals"
+        },
+    );
     let t = Instant::now();
     let surface = pool.install(|| build_surface(cloud, &surface_opts))?;
     let surface_seconds = t.elapsed().as_secs_f64();
@@ -364,20 +424,6 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         },
     };
 
-    let show = !args.quiet && std::io::stderr().is_terminal();
-    let bar = Bar {
-        bar: show.then(|| {
-            let bar = indicatif::ProgressBar::new(0);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{msg:20} [{bar:40}] {pos}/{len} layers {elapsed}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-                .progress_chars("=> "),
-            );
-            bar
-        }),
-    };
     let (mut result, plan) = pool.install(|| slice(&surface, &opts, &bar))?;
     if let Some(bar) = &bar.bar {
         bar.finish_and_clear();

@@ -467,6 +467,12 @@ impl Mesh {
     /// Exact distance from `p` to the nearest triangle: cubes of cells of growing radius
     /// around p's cell until the best distance is within the searched cube.
     pub fn distance(&self, p: Vec3) -> Real {
+        self.distance_within(p, Real::INFINITY)
+    }
+
+    /// [`Mesh::distance`] when it is at most about `cap`; beyond, some value ≥ `cap` (the
+    /// search stops there: far points would otherwise visit most of the grid).
+    pub fn distance_within(&self, p: Vec3, cap: Real) -> Real {
         let c = self.key(p);
         let inside = self.origin.cmple(p).all()
             && p.cmplt(
@@ -478,7 +484,10 @@ impl Mesh {
                     ) * self.cell,
             )
             .all();
-        let max_r = self.dims[0].max(self.dims[1]).max(self.dims[2]);
+        let mut max_r = self.dims[0].max(self.dims[1]).max(self.dims[2]);
+        if cap.is_finite() {
+            max_r = max_r.min((cap / self.cell).ceil() as usize + 1);
+        }
         let mut best = Real::INFINITY;
         for r in 0..=max_r {
             let r = r as isize;

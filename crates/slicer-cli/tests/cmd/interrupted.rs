@@ -1,5 +1,5 @@
 //! Interrupted and concurrent runs: a slice killed at any moment leaves at the target
-//! either the old file or a complete new one; Ctrl-C stops with code 130 and leaves
+//! either the old file or a complete new one; Ctrl-C, SIGTERM and SIGHUP stop with code 130 and leave
 //! nothing behind; two runs writing to different paths at once do not interfere.
 
 use std::fs;
@@ -101,9 +101,11 @@ fn a_killed_run_leaves_the_old_file_or_a_complete_new_one() {
     );
 }
 
+/// Sends `signal` (a `kill -SIGNAL` name) at 30% and 70% of a run: exit 130, the
+/// handler's message, the old output intact, no temporary file. Returns how many runs the
+/// signal interrupted (a run may finish before a late signal).
 #[cfg(unix)]
-#[test]
-fn ctrl_c_stops_with_130_and_leaves_nothing() {
+fn interrupt_with(signal: &str) -> usize {
     let dir = tempfile::tempdir().unwrap();
     big_cloud(dir.path());
     let full = reference(dir.path());
@@ -114,7 +116,7 @@ fn ctrl_c_stops_with_130_and_leaves_nothing() {
         let child = spawn(dir.path(), "out.json");
         std::thread::sleep(full.mul_f64(fraction));
         let sent = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
+            .args([&format!("-{signal}"), &child.id().to_string()])
             .status()
             .unwrap();
         assert!(sent.success());
@@ -124,16 +126,40 @@ fn ctrl_c_stops_with_130_and_leaves_nothing() {
             // Finished before the signal arrived (a very slow start of `kill`).
             continue;
         }
-        assert_eq!(o.status.code(), Some(130), "{err}");
+        assert_eq!(o.status.code(), Some(130), "SIG{signal}: {err}");
         assert!(
-            err.contains("interrupted") && !err.contains("panicked"),
-            "{err}"
+            err.contains("error: interrupted (Ctrl-C, SIGTERM or SIGHUP)")
+                && err.contains("no partial output left")
+                && !err.contains("panicked"),
+            "SIG{signal}: {err}"
         );
         assert_eq!(fs::read_to_string(&out).unwrap(), "old output");
         assert!(partial_files(dir.path()).is_empty(), "temporary file left");
         interrupted += 1;
     }
-    assert!(interrupted > 0, "no run was interrupted");
+    interrupted
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_with_130_and_leaves_nothing() {
+    assert!(interrupt_with("INT") > 0, "no run was interrupted");
+}
+
+/// SIGTERM (what `kill`, systemd and container runtimes send) and SIGHUP (a closed
+/// terminal) are handled like Ctrl-C; before the `termination` feature of `ctrlc` they
+/// ended the process at once and could leave a `.partial` file.
+#[cfg(unix)]
+#[test]
+fn sigterm_and_sighup_stop_like_ctrl_c() {
+    assert!(
+        interrupt_with("TERM") > 0,
+        "no run was interrupted by SIGTERM"
+    );
+    assert!(
+        interrupt_with("HUP") > 0,
+        "no run was interrupted by SIGHUP"
+    );
 }
 
 #[test]

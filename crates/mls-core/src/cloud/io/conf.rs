@@ -9,19 +9,22 @@
 //! ```
 //!
 //! Each scan `FILE` (relative to the `.conf`'s folder unless absolute) is read with the
-//! ordinary readers, and every point becomes p' = R(q)·p + t, where R(q) is the rotation of
-//! the unit quaternion q = (qx, qy, qz, qw) (scalar last) acting on column vectors, that
-//! is p' = q p q* + t. Normals, when every scan has them, are rotated by R(q); when some
-//! scan lacks them the merged cloud has none (they are estimated later).
+//! ordinary readers, and every point becomes p' = R(q)ᵀ·p + t, where R(q) is the rotation
+//! matrix of the unit quaternion q = (qx, qy, qz, qw) (scalar last) acting on column
+//! vectors: p' = q* p q + t, the *inverse* rotation of q, then the translation. (scanalyze
+//! multiplies row vectors, so its matrix is the transpose of the usual one.) Normals, when
+//! every scan has them, are rotated the same way; when some scan lacks them the merged
+//! cloud has none (they are estimated later).
 //!
-//! The convention was checked against the bunny: with it, the merged points of the ten
-//! scans lie at a median 0.07 mm (95%: 0.5 mm) from `bun_zipper.ply`, which is in bun000's
-//! frame; with the conjugate quaternion (the inverse rotation), the same percentiles are
-//! centimetres (see `crates/slicer-cli/tests/accuracy/scans.rs`).
+//! The convention was measured on the bunny (`cargo run --release -p slicer-cli --example
+//! scans`): with R(q)ᵀ·p + t every scan lies at a median 0.06–0.08 mm (95th percentile
+//! 0.26–0.4 mm) from `bun_zipper.ply`, which is in bun000's frame; with R(q)·p + t seven of
+//! the ten scans are 16–86 mm away (median), and R(q)ᵀ·(p − t) misplaces four. The test
+//! `crates/slicer-cli/tests/accuracy/scans.rs` keeps it so.
 //!
 //! `mesh` is accepted as a synonym of `bmesh` (scanalyze writes both). Blank lines and
-//! `#` comments are skipped. A quaternion must have length 1 within [`QUAT_TOLERANCE`]
-//! (the files print 6 significant digits); it is then normalised.
+//! `#` comments are skipped. A quaternion must have length 1 within 10⁻³ (the files print
+//! 6 significant digits); it is then normalised.
 
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
@@ -36,7 +39,7 @@ use super::{InputFormat, parse_number};
 const FORMAT: &str = "CONF";
 
 /// Largest accepted |‖q‖ − 1| of a `.conf` quaternion.
-pub const QUAT_TOLERANCE: f64 = 1e-3;
+const QUAT_TOLERANCE: f64 = 1e-3;
 
 /// One `bmesh` statement: a scan file and its rigid transform.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,7 +169,8 @@ fn merge(scans: &[Scan], base: &Path) -> Result<PointCloud> {
             // `e` names the scan's full path (and its line or byte).
             err(format!("cannot read the scan {:?}: {e}", scan.name))
         })?;
-        let rotation = glam::DMat3::from_quat(scan.rotation);
+        // The inverse rotation: see the module docs for the measurement behind it.
+        let rotation = glam::DMat3::from_quat(scan.rotation.conjugate());
         positions.extend(
             cloud
                 .positions
@@ -224,9 +228,10 @@ mod tests {
         assert_eq!(c.len(), 4);
         assert!(c.normals.is_none());
         assert_eq!(c.positions[0], Vec3::new(1.0, 0.0, 0.0));
-        // 90° about +z (q = (0, 0, sin 45°, cos 45°)): x → y, y → −x; then + t.
-        assert!(c.positions[2].distance(Vec3::new(10.0, 21.0, 30.0)) < 1e-12);
-        assert!(c.positions[3].distance(Vec3::new(9.0, 20.0, 30.0)) < 1e-12);
+        // q = (0, 0, sin 45°, cos 45°) is 90° about +z; the points get its inverse,
+        // −90° about +z: x → −y, y → x; then + t.
+        assert!(c.positions[2].distance(Vec3::new(10.0, 19.0, 30.0)) < 1e-12);
+        assert!(c.positions[3].distance(Vec3::new(11.0, 20.0, 30.0)) < 1e-12);
     }
 
     #[test]
@@ -234,8 +239,8 @@ mod tests {
         let c = read_conf_text("bmesh n.ply 5 0 0 0 0 0.7071067811865476 0.7071067811865476\n")
             .unwrap();
         let n = c.normals.as_ref().unwrap();
-        assert!(n[0].distance(Vec3::Y) < 1e-12, "{n:?}");
-        assert!(c.positions[0].distance(Vec3::new(5.0, 1.0, 0.0)) < 1e-12);
+        assert!(n[0].distance(-Vec3::Y) < 1e-12, "{n:?}");
+        assert!(c.positions[0].distance(Vec3::new(5.0, -1.0, 0.0)) < 1e-12);
         let c = read_conf_text("bmesh n.ply 0 0 0 0 0 0 1\nbmesh a.ply 0 0 0 0 0 0 1\n").unwrap();
         assert_eq!(c.len(), 3);
         assert!(c.normals.is_none());

@@ -48,7 +48,6 @@ use std::path::{Path, PathBuf};
 use crate::cloud::PointCloud;
 use crate::error::{MlsError, Result};
 
-pub use conf::QUAT_TOLERANCE;
 pub use lines::MAX_LINE_BYTES;
 
 /// The path put into [`MlsError::Io`] by [`read_cloud_from`], which knows no file name;
