@@ -200,6 +200,12 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
         run_cli("merged scans", &conf, &[], tmp.path()),
         run_cli("merged, --outliers", &conf, &["--outliers"], tmp.path()),
         run_cli(
+            "merged, --close-gaps 2e-3",
+            &conf,
+            &["--close-gaps", "0.002"],
+            tmp.path(),
+        ),
+        run_cli(
             "merged, --outliers, h 4e-3",
             &conf,
             &["--outliers", "--h", "0.004"],

@@ -8,4 +8,5 @@ mod measure;
 mod bunny;
 mod can;
 mod chord;
+mod scans;
 mod stack;
