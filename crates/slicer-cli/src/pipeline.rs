@@ -218,8 +218,12 @@ pub fn slice(
         (lo.min(h), hi.max(h))
     });
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
+    // The samples are not needed past here, nor their copy past the plan: free them
+    // before the seeds are made (10 M points: about 240 + 150 MB).
+    drop(samples);
     let plan =
         plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
+    drop(plan_samples);
     seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
 
     progress.stage(Stage::Contours {
@@ -232,7 +236,11 @@ pub fn slice(
         copts = copts.with_r_max(r_max);
     }
     let seeds = surface_seeds(surface, axis);
-    let sorted_points: Vec<Vec3> = seeds.iter().map(|s| s.point).collect();
+    // Only the projection baseline uses the bare points (10 M points: 240 MB).
+    let sorted_points: Vec<Vec3> = match opts.method {
+        Method::Projection { .. } => seeds.iter().map(|s| s.point).collect(),
+        Method::Mls => Vec::new(),
+    };
     let traced: Vec<(Layer, Real)> = plan
         .layers
         .par_iter()

@@ -241,13 +241,7 @@ impl Bar {
         Self {
             bar: show.then(|| {
                 let bar = indicatif::ProgressBar::new(0);
-                bar.set_style(
-                    indicatif::ProgressStyle::with_template(
-                        "{spinner} {msg:32} [{bar:30}] {pos}/{len} {elapsed}",
-                    )
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-                    .progress_chars("=> "),
-                );
+                bar.set_style(Self::style(false));
                 // Redraw (spinner, elapsed time) during stages that report no count.
                 bar.enable_steady_tick(std::time::Duration::from_millis(250));
                 bar
@@ -255,10 +249,33 @@ impl Bar {
         }
     }
 
+    /// The look of a stage with a count (a bar, done/total) or without (a spinner).
+    fn style(counted: bool) -> indicatif::ProgressStyle {
+        let template = if counted {
+            "{spinner} {msg:32} [{bar:30}] {pos}/{len} {elapsed_precise}"
+        } else {
+            "{spinner} {msg:32} {elapsed_precise}"
+        };
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> ")
+    }
+
     /// A stage without a count begins.
     fn message(&self, message: &'static str) {
         if let Some(bar) = &self.bar {
+            bar.set_style(Self::style(false));
             bar.set_length(0);
+            bar.set_position(0);
+            bar.set_message(message);
+        }
+    }
+
+    /// A stage counting to `total` begins.
+    fn counted(&self, message: &'static str, total: usize) {
+        if let Some(bar) = &self.bar {
+            bar.set_style(Self::style(true));
+            bar.set_length(total as u64);
             bar.set_position(0);
             bar.set_message(message);
         }
@@ -276,15 +293,10 @@ impl Drop for Bar {
 
 impl Progress for Bar {
     fn stage(&self, stage: Stage) {
-        let Some(bar) = &self.bar else { return };
         match stage {
-            Stage::Samples => self.message("sampling the surface (samples)"),
+            Stage::Samples => self.message("sampling the surface"),
             Stage::Plan => self.message("planning layers"),
-            Stage::Contours { total } => {
-                bar.set_length(total as u64);
-                bar.set_position(0);
-                bar.set_message("tracing contours (layers)");
-            }
+            Stage::Contours { total } => self.counted("tracing contours (layers)", total),
         }
     }
 
@@ -296,7 +308,9 @@ impl Progress for Bar {
 
     fn samples_done(&self, done: usize, total: usize) {
         if let Some(bar) = &self.bar {
-            bar.set_length(total as u64);
+            if bar.length() != Some(total as u64) {
+                self.counted("sampling the surface (samples)", total);
+            }
             // Reports from several threads may arrive out of order: never step back.
             if done as u64 > bar.position() {
                 bar.set_position(done as u64);
