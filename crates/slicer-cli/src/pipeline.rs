@@ -148,7 +148,7 @@ fn surface_samples_reporting(
         .par_iter()
         .filter_map(|&i| {
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n % REPORT_EVERY == 0 {
+            if n.is_multiple_of(REPORT_EVERY) {
                 progress.samples_done(n, total);
             }
             let mut x = positions[i];

@@ -388,7 +388,7 @@ fn absurd_counts_are_refused_before_allocating() {
         &[
             "PLY line 3",
             "header declares 4000000000 vertices",
-            "at least 24000000000 bytes",
+            "at least 23999999999 bytes", // 6 bytes a vertex, the last with no newline
             "only 6 bytes after the header",
         ],
     );
