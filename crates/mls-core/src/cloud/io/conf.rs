@@ -72,14 +72,14 @@ fn parse<R: BufRead>(reader: R) -> Result<Vec<Scan>> {
         let err = |message: String| MlsError::parse(FORMAT, Location::Line(line), message);
         match tokens.as_slice() {
             ["camera", rest @ ..] => {
-                if rest.len() != 7 {
+                let Ok(values) = <&[&str; 7]>::try_from(rest) else {
                     return Err(err(format!(
                         "expected 'camera tx ty tz qx qy qz qw' (7 numbers), found {} value(s)",
                         rest.len()
                     )));
-                }
+                };
                 // The camera is the viewer's, not the data's: checked, then ignored.
-                numbers(rest, &err)?;
+                numbers(values, &err)?;
             }
             [keyword @ ("bmesh" | "mesh"), rest @ ..] => {
                 let Some((name, values)) = rest.split_first() else {
@@ -87,28 +87,27 @@ fn parse<R: BufRead>(reader: R) -> Result<Vec<Scan>> {
                         "expected '{keyword} FILE tx ty tz qx qy qz qw', found no file name"
                     )));
                 };
-                if values.len() != 7 {
+                let Ok(values) = <&[&str; 7]>::try_from(values) else {
                     return Err(err(format!(
                         "expected '{keyword} FILE tx ty tz qx qy qz qw' (a file name and 7 \
                          numbers), found {} number(s) after {name:?}",
                         values.len()
                     )));
-                }
-                let v = numbers(values, &err)?;
-                let q = glam::DQuat::from_xyzw(v[3], v[4], v[5], v[6]);
+                };
+                let [tx, ty, tz, qx, qy, qz, qw] = numbers(values, &err)?;
+                let q = glam::DQuat::from_xyzw(qx, qy, qz, qw);
                 let len = q.length();
                 if !((len - 1.0).abs() <= QUAT_TOLERANCE) {
                     return Err(err(format!(
-                        "the rotation quaternion (qx qy qz qw) = ({}, {}, {}, {}) has length \
-                         {len:.6}, expected a unit quaternion (length 1 within {QUAT_TOLERANCE}); \
-                         the identity is 0 0 0 1",
-                        v[3], v[4], v[5], v[6]
+                        "the rotation quaternion (qx qy qz qw) = ({qx}, {qy}, {qz}, {qw}) has \
+                         length {len:.6}, expected a unit quaternion (length 1 within \
+                         {QUAT_TOLERANCE}); the identity is 0 0 0 1"
                     )));
                 }
                 scans.push(Scan {
                     line,
                     name: (*name).to_string(),
-                    translation: Vec3::new(v[0], v[1], v[2]),
+                    translation: Vec3::new(tx, ty, tz),
                     rotation: q / len,
                 });
             }
@@ -132,23 +131,21 @@ fn parse<R: BufRead>(reader: R) -> Result<Vec<Scan>> {
     Ok(scans)
 }
 
-/// Parses finite numbers, naming the first bad token and its column.
-fn numbers(tokens: &[&str], err: &dyn Fn(String) -> MlsError) -> Result<Vec<f64>> {
+/// Parses the seven finite numbers of a statement, naming the first bad one.
+fn numbers(tokens: &[&str; 7], err: &dyn Fn(String) -> MlsError) -> Result<[f64; 7]> {
     const NAMES: [&str; 7] = ["tx", "ty", "tz", "qx", "qy", "qz", "qw"];
-    tokens
-        .iter()
-        .zip(NAMES)
-        .map(|(token, name)| {
-            parse_number(token)
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    err(format!(
-                        "expected a finite number for {name}, found '{}'",
-                        token.chars().take(40).collect::<String>()
-                    ))
-                })
-        })
-        .collect()
+    let mut out = [0.0; 7];
+    for ((token, name), value) in tokens.iter().zip(NAMES).zip(&mut out) {
+        *value = parse_number(token)
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                err(format!(
+                    "expected a finite number for {name}, found '{}'",
+                    token.chars().take(40).collect::<String>()
+                ))
+            })?;
+    }
+    Ok(out)
 }
 
 /// Reads every scan, transforms it, and concatenates the points in file order.
@@ -330,6 +327,24 @@ mod tests {
         assert!(m.contains("nested alignments"), "{m}");
         let m = message("bmesh a.ply 0 0 0 0 0 0 1\n\u{0}\u{ff}\n");
         assert!(m.contains("CONF line 2"), "{m}");
+    }
+
+    #[test]
+    fn sniffed_without_extension_and_refused_from_a_stream() {
+        let dir = dir_with(&[
+            ("a.ply", PLY),
+            ("alignment", b"bmesh a.ply 0 0 0 0 0 0 1\n"),
+        ]);
+        let c = super::super::read_cloud(&dir.path().join("alignment")).unwrap();
+        assert_eq!(c.len(), 2);
+        let err = super::super::read_cloud_from(
+            Cursor::new(&b"bmesh a.ply 0 0 0 0 0 0 1\n"[..]),
+            InputFormat::Conf,
+            None,
+        )
+        .unwrap_err();
+        assert!(matches!(err, MlsError::Unsupported { .. }), "{err}");
+        assert!(err.to_string().contains("read it from a path"), "{err}");
     }
 
     #[test]
