@@ -73,6 +73,41 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
         median < 1e-4 && p95 < 5e-4,
         "median {median:.2e}, 95th {p95:.2e}"
     );
+
+    // The bounds tell the conventions apart: the same file with every quaternion
+    // conjugated (R(q)·p + t) puts the merged median beyond 5 mm (measured: ≥ 10 mm).
+    let tmp = tempfile::tempdir().unwrap();
+    let text: String = std::fs::read_to_string(&conf)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            if w.first() != Some(&"bmesh") {
+                return format!("{l}\n");
+            }
+            let neg = |s: &str| -s.parse::<Real>().unwrap();
+            format!(
+                "bmesh {} {} {} {} {} {} {} {}\n",
+                dir.join(w[1]).display(),
+                w[2],
+                w[3],
+                w[4],
+                neg(w[5]),
+                neg(w[6]),
+                neg(w[7]),
+                w[8]
+            )
+        })
+        .collect();
+    let wrong = tmp.path().join("conjugated.conf");
+    std::fs::write(&wrong, text).unwrap();
+    let other = mls_core::read_cloud(&wrong).unwrap();
+    let d = sorted_distances(&mesh, other.positions.iter().step_by(16).copied());
+    assert!(
+        quantile(&d, 0.5) > 5e-3,
+        "the conjugated convention is as close: median {:.2e}",
+        quantile(&d, 0.5)
+    );
 }
 
 /// `mlsslice slice bun.conf --axis 0,1,0` with the defaults. Measured: 90 layers, 127
