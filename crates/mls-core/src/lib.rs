@@ -4,8 +4,9 @@
 //! without any mesh: the *moving-least-squares* (MLS) surface of Amenta and Kil. This crate
 //! builds that surface and evaluates it exactly:
 //!
-//! 1. **Points** ([`PointCloud`]) are read from PLY, XYZ/CSV, PCD or OBJ ([`read_cloud`])
-//!    and validated (no NaN, no degenerate cloud).
+//! 1. **Points** ([`PointCloud`]) are read from PLY, XYZ/CSV, PCD, OBJ, or a Stanford
+//!    `.conf` alignment that merges several scans ([`read_cloud`]), and validated (no NaN,
+//!    no degenerate cloud).
 //! 2. A **k-d index** ([`SpatialIndex`]) answers radius and k-nearest queries and gives the
 //!    point spacing, from which an automatic Gaussian scale `h` is chosen.
 //! 3. **Normals**, when the scan has none, come from Gaussian-weighted PCA and are oriented

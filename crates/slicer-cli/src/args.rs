@@ -32,9 +32,9 @@ pub enum Command {
 /// Where the points come from.
 #[derive(Debug, Args, Clone)]
 pub struct InputArgs {
-    /// The point cloud: a .ply, .xyz/.txt/.csv, .pcd or .obj file, or `synth:SHAPE` for a
-    /// generated shape (sphere, torus, can, wine-glass, reducer), optionally
-    /// `synth:SHAPE:N` for N points.
+    /// The point cloud: a .ply, .xyz/.txt/.csv, .pcd or .obj file, a Stanford .conf
+    /// alignment (its scans merged into one frame), or `synth:SHAPE` for a generated shape
+    /// (sphere, torus, can, wine-glass, reducer), optionally `synth:SHAPE:N` for N points.
     pub input: String,
     /// Drop statistical outliers first: points whose mean distance to their
     /// --outlier-neighbors nearest neighbours is more than N_SIGMA standard deviations above
