@@ -96,6 +96,9 @@ pub trait Progress: Sync {
     fn cancelled(&self) -> bool {
         false
     }
+    /// During [`Stage::Samples`]: `done` of `total` planning samples evaluated (called
+    /// every few thousand samples, from any worker thread, `done` not always increasing).
+    fn samples_done(&self, _done: usize, _total: usize) {}
 }
 
 /// The error [`slice()`] returns when [`Progress::cancelled`] asked it to stop (find it with
@@ -130,6 +133,18 @@ pub fn surface_samples_and_field(
     axis: Vec3,
     cell: Real,
 ) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>) {
+    surface_samples_reporting(surface, axis, cell, &Silent)
+}
+
+/// [`surface_samples_and_field`], telling `progress` how many samples are done.
+fn surface_samples_reporting(
+    surface: &MlsSurface,
+    axis: Vec3,
+    cell: Real,
+    progress: &dyn Progress,
+) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>) {
+    /// Samples between two progress reports.
+    const REPORT_EVERY: usize = 4096;
     let positions = surface.positions();
     let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
     for (i, p) in positions.iter().enumerate() {
@@ -152,10 +167,16 @@ pub fn surface_samples_and_field(
     }
     indices.sort_unstable();
     indices.dedup();
+    let total = indices.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
     // First the points on the surface, with the closed-form curvature.
     let mut samples: Vec<(Vec3, SurfaceSample)> = indices
         .par_iter()
         .filter_map(|&i| {
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n.is_multiple_of(REPORT_EVERY) {
+                progress.samples_done(n, total);
+            }
             let mut x = positions[i];
             // One neighbour query for the three evaluations.
             let mut patch = surface.patch(x, 0.5 * surface.h());
@@ -227,7 +248,8 @@ pub fn slice(
 
     progress.stage(Stage::Samples);
     let t = Instant::now();
-    let (samples, field) = surface_samples_and_field(surface, axis, opts.sample_cell * surface.h());
+    let (samples, field) =
+        surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     if samples.is_empty() {
         anyhow::bail!(
             "no input point could be moved onto the MLS surface; check h (--h) and the normals"
@@ -245,8 +267,12 @@ pub fn slice(
         (lo.min(h), hi.max(h))
     });
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
+    // The samples are not needed past here, nor their copy past the plan: free them
+    // before the seeds are made (10 M points: about 240 + 150 MB).
+    drop(samples);
     let plan =
         plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
+    drop(plan_samples);
     seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(Cancelled.into());
@@ -262,7 +288,11 @@ pub fn slice(
         copts = copts.with_r_max(r_max);
     }
     let seeds = surface_seeds(surface, axis);
-    let sorted_points: Vec<Vec3> = seeds.iter().map(|s| s.point).collect();
+    // Only the projection baseline uses the bare points (10 M points: 240 MB).
+    let sorted_points: Vec<Vec3> = match opts.method {
+        Method::Projection { .. } => seeds.iter().map(|s| s.point).collect(),
+        Method::Mls => Vec::new(),
+    };
     let traced: Vec<(Layer, Real)> = plan
         .layers
         .par_iter()
