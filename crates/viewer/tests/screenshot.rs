@@ -32,8 +32,11 @@ fn start_xvfb() -> Option<Xvfb> {
         );
         return None;
     };
-    // A display number unlikely to be taken, different per process.
-    for n in (0..20).map(|i| 200 + (std::process::id() % 500) + i * 7) {
+    // A display number unlikely to be taken: different per process and, through the
+    // counter, per test within it (the tests of this file run in parallel threads).
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let base = 200 + (std::process::id() % 500) * 4;
+    for n in (0..20).map(|_| base + NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
         if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
             || Path::new(&format!("/tmp/.X{n}-lock")).exists()
         {
@@ -56,11 +59,13 @@ fn start_xvfb() -> Option<Xvfb> {
         let mut server = Xvfb { child, display };
         let start = Instant::now();
         while start.elapsed() < Duration::from_secs(10) {
-            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                return Some(server);
-            }
+            // Ours only while it still runs: a server that lost the display to another
+            // exits, and the socket it sees is the other's.
             if let Ok(Some(_)) = server.child.try_wait() {
                 break; // it exited: try another display
+            }
+            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+                return Some(server);
             }
             std::thread::sleep(Duration::from_millis(50));
         }
