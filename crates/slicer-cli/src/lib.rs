@@ -15,7 +15,7 @@
 //! 4. **Writers** ([`write_output`], atomic): JSON, Common Layer Interface (ASCII and
 //!    binary), SVG and G-code.
 //!
-//! [`slice`] runs 1–3; the output is the same for any number of threads, byte for byte.
+//! [`slice()`] runs 1–3; the output is the same for any number of threads, byte for byte.
 //!
 //! ## Example
 //! ```
