@@ -81,4 +81,6 @@ pub use crate::normals::{
 };
 pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
 pub use crate::outliers::{OutlierFilter, OutlierReport, remove_outliers};
-pub use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
+pub use crate::spatial::{
+    Neighbor, SpatialIndex, density_spacing, grid_cell, point_spacing, thin_on_grid,
+};

@@ -172,6 +172,26 @@ pub fn density_spacing(
     *median
 }
 
+/// The cell of the cubic grid of side `cell` that holds `p`.
+#[must_use]
+pub fn grid_cell(p: Vec3, cell: Real) -> (i64, i64, i64) {
+    (
+        (p.x / cell).floor() as i64,
+        (p.y / cell).floor() as i64,
+        (p.z / cell).floor() as i64,
+    )
+}
+
+/// Thins `points` on a cubic grid of side `cell`: the index of the first point of each
+/// occupied cell, in increasing order (so the result does not depend on threads).
+#[must_use]
+pub fn thin_on_grid(points: &[Vec3], cell: Real) -> Vec<usize> {
+    let mut seen = std::collections::HashSet::new();
+    (0..points.len())
+        .filter(|&i| seen.insert(grid_cell(points[i], cell)))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -48,35 +48,6 @@ fn scans(conf: &Path) -> Vec<(String, usize)> {
         .collect()
 }
 
-/// `bun.conf` with every quaternion conjugated (scan paths made absolute): what the
-/// reader would give with the other convention, R(q)·p + t.
-fn conjugated_conf(conf: &Path, out: &Path) {
-    let dir = conf.parent().unwrap();
-    let text: String = std::fs::read_to_string(conf)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            if w.first() != Some(&"bmesh") {
-                return format!("{l}\n");
-            }
-            let neg = |s: &str| -> String { format!("{}", -s.parse::<Real>().unwrap()) };
-            format!(
-                "bmesh {} {} {} {} {} {} {} {}\n",
-                dir.join(w[1]).display(),
-                w[2],
-                w[3],
-                w[4],
-                neg(w[5]),
-                neg(w[6]),
-                neg(w[7]),
-                w[8]
-            )
-        })
-        .collect();
-    std::fs::write(out, text).unwrap();
-}
-
 /// Distances are searched up to this (10 mm); farther ones are reported as "≥ 10".
 const CAP: Real = 0.01;
 
@@ -98,7 +69,7 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
     let conf = data.join("range_scans/bun.conf");
     let tmp = tempfile::tempdir().unwrap();
     let wrong = tmp.path().join("conjugated.conf");
-    conjugated_conf(&conf, &wrong);
+    measure::write_conjugated_conf(&conf, &wrong);
     let merged = mls_core::read_cloud(&conf).unwrap();
     let other = mls_core::read_cloud(&wrong).unwrap();
     println!("## (a) Aligning the range scans\n");

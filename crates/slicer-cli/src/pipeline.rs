@@ -4,7 +4,7 @@
 //! sequential function of the surface and the plane, so the result is the same for any
 //! number of threads, byte for byte.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
@@ -146,16 +146,7 @@ fn surface_samples_reporting(
     /// Samples between two progress reports.
     const REPORT_EVERY: usize = 4096;
     let positions = surface.positions();
-    let mut chosen: HashMap<(i64, i64, i64), usize> = HashMap::new();
-    for (i, p) in positions.iter().enumerate() {
-        let key = (
-            (p.x / cell).floor() as i64,
-            (p.y / cell).floor() as i64,
-            (p.z / cell).floor() as i64,
-        );
-        chosen.entry(key).or_insert(i);
-    }
-    let mut indices: Vec<usize> = chosen.into_values().collect();
+    let mut indices = mls_core::thin_on_grid(positions, cell);
     let by_height =
         |a: &usize, b: &usize| positions[*a].dot(axis).total_cmp(&positions[*b].dot(axis));
     if let (Some(lo), Some(hi)) = (

@@ -199,13 +199,7 @@ impl Document {
             return None;
         }
         let cell = surface.h();
-        let key = |p: Vec3| {
-            (
-                (p.x / cell).floor() as i64,
-                (p.y / cell).floor() as i64,
-                (p.z / cell).floor() as i64,
-            )
-        };
+        let key = |p: Vec3| mls_core::grid_cell(p, cell);
         let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
         for (i, (p, _)) in self.samples.iter().enumerate() {
             grid.entry(key(*p)).or_default().push(i);

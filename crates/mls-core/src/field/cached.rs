@@ -18,7 +18,7 @@ use super::robust::LocalCurvature;
 use super::{FieldSample, MlsSurface};
 use crate::math::{Mat3, Real, Vec3, outer};
 use crate::options::CurvatureEstimator;
-use crate::spatial::SpatialIndex;
+use crate::spatial::{SpatialIndex, thin_on_grid};
 
 /// A curvature estimate sampled on a grid of surface points; see the module docs.
 #[derive(Debug)]
@@ -67,17 +67,9 @@ impl CurvatureField {
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        let mut seen = std::collections::HashSet::new();
-        let chosen: Vec<Vec3> = surface_points
-            .iter()
-            .filter(|p| {
-                seen.insert((
-                    (p.x / cell).floor() as i64,
-                    (p.y / cell).floor() as i64,
-                    (p.z / cell).floor() as i64,
-                ))
-            })
-            .copied()
+        let chosen: Vec<Vec3> = thin_on_grid(surface_points, cell)
+            .into_iter()
+            .map(|i| surface_points[i])
             .collect();
         let tensors: Vec<LocalCurvature> = chosen
             .par_iter()

@@ -11,7 +11,7 @@
 //!   u = normalize(N × t), N = ∇g/|∇g|.
 
 use super::FieldSample;
-use crate::math::{Real, Vec3, any_perpendicular, bilinear};
+use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear};
 
 /// Principal curvatures and directions at a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,12 +94,25 @@ impl FieldSample {
     #[must_use]
     pub fn curvature(&self) -> Option<Curvature> {
         let normal = self.surface_normal()?;
+        Some(Curvature::of_form(
+            normal,
+            &self.hessian,
+            -1.0 / self.gradient.length(),
+        ))
+    }
+}
+
+impl Curvature {
+    /// Principal curvatures and directions of the symmetric form `scale × form` restricted
+    /// to the plane normal to the unit `normal` (the eigen-decomposition of its 2 × 2 matrix
+    /// in a tangent basis): for the closed form `form` = H and `scale` = −1/|∇g|, for an
+    /// estimated shape tensor `form` = S and `scale` = 1.
+    pub(crate) fn of_form(normal: Vec3, form: &Mat3, scale: Real) -> Self {
         let e1 = any_perpendicular(normal);
         let e2 = normal.cross(e1);
-        let scale = -1.0 / self.gradient.length();
-        let a = bilinear(e1, &self.hessian, e1) * scale;
-        let b = bilinear(e1, &self.hessian, e2) * scale;
-        let c = bilinear(e2, &self.hessian, e2) * scale;
+        let a = bilinear(e1, form, e1) * scale;
+        let b = bilinear(e1, form, e2) * scale;
+        let c = bilinear(e2, form, e2) * scale;
         let mean = 0.5 * (a + c);
         let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
         let (k1, k2) = (mean + disc, mean - disc);
@@ -107,7 +120,7 @@ impl FieldSample {
         let angle = 0.5 * (2.0 * b).atan2(a - c);
         let dir1 = e1 * angle.cos() + e2 * angle.sin();
         let dir2 = normal.cross(dir1);
-        Some(Curvature {
+        Self {
             mean,
             gaussian: k1 * k2,
             k1,
@@ -115,6 +128,6 @@ impl FieldSample {
             dir1,
             dir2,
             normal,
-        })
+        }
     }
 }

@@ -112,27 +112,7 @@ impl LocalCurvature {
     /// Principal curvatures and directions (eigen-decomposition of S on the tangent plane).
     #[must_use]
     pub fn principal(&self) -> Curvature {
-        let normal = self.normal;
-        let e1 = any_perpendicular(normal);
-        let e2 = normal.cross(e1);
-        let a = bilinear(e1, &self.shape, e1);
-        let b = bilinear(e1, &self.shape, e2);
-        let c = bilinear(e2, &self.shape, e2);
-        let mean = 0.5 * (a + c);
-        let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
-        let (k1, k2) = (mean + disc, mean - disc);
-        let angle = 0.5 * (2.0 * b).atan2(a - c);
-        let dir1 = e1 * angle.cos() + e2 * angle.sin();
-        let dir2 = normal.cross(dir1);
-        Curvature {
-            mean,
-            gaussian: k1 * k2,
-            k1,
-            k2,
-            dir1,
-            dir2,
-            normal,
-        }
+        Curvature::of_form(self.normal, &self.shape, 1.0)
     }
 }
 

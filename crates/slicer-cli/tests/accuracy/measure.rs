@@ -587,3 +587,33 @@ pub fn quantile(sorted: &[Real], q: Real) -> Real {
     let i = ((q * sorted.len() as Real).ceil() as usize).clamp(1, sorted.len()) - 1;
     sorted[i]
 }
+
+/// `bun.conf` with every quaternion conjugated (scan paths made absolute): what the
+/// reader would give with the other convention, R(q)·p + t.
+#[allow(clippy::unwrap_used)] // a test helper: a bad file fails the test
+pub fn write_conjugated_conf(conf: &Path, out: &Path) {
+    let dir = conf.parent().unwrap();
+    let text: String = std::fs::read_to_string(conf)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            if w.first() != Some(&"bmesh") {
+                return format!("{l}\n");
+            }
+            let neg = |s: &str| -s.parse::<Real>().unwrap();
+            format!(
+                "bmesh {} {} {} {} {} {} {} {}\n",
+                dir.join(w[1]).display(),
+                w[2],
+                w[3],
+                w[4],
+                neg(w[5]),
+                neg(w[6]),
+                neg(w[7]),
+                w[8]
+            )
+        })
+        .collect();
+    std::fs::write(out, text).unwrap();
+}

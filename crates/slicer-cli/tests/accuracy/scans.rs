@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::Parser as _;
 use mls_core::{Real, Vec3};
 
-use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile};
+use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile, write_conjugated_conf};
 
 /// Distances are searched up to 10 mm (a misaligned scan is farther; see `distance_within`).
 const CAP: Real = 0.01;
@@ -77,30 +77,8 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
     // The bounds tell the conventions apart: the same file with every quaternion
     // conjugated (R(q)·p + t) puts the merged median beyond 5 mm (measured: ≥ 10 mm).
     let tmp = tempfile::tempdir().unwrap();
-    let text: String = std::fs::read_to_string(&conf)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            if w.first() != Some(&"bmesh") {
-                return format!("{l}\n");
-            }
-            let neg = |s: &str| -s.parse::<Real>().unwrap();
-            format!(
-                "bmesh {} {} {} {} {} {} {} {}\n",
-                dir.join(w[1]).display(),
-                w[2],
-                w[3],
-                w[4],
-                neg(w[5]),
-                neg(w[6]),
-                neg(w[7]),
-                w[8]
-            )
-        })
-        .collect();
     let wrong = tmp.path().join("conjugated.conf");
-    std::fs::write(&wrong, text).unwrap();
+    write_conjugated_conf(&conf, &wrong);
     let other = mls_core::read_cloud(&wrong).unwrap();
     let d = sorted_distances(&mesh, other.positions.iter().step_by(16).copied());
     assert!(
