@@ -425,41 +425,6 @@ fn stats(dev: impl Iterator<Item = Real>) -> (Real, Real, usize) {
 // ---------------------------------------------------------------------------------------
 // Fig. 2: projection with a large and a small band against MLS intersection, the bunny.
 
-/// The triangles of an ASCII PLY mesh (for drawing its exact section).
-fn read_triangles(path: &Path) -> Vec<[Vec3; 3]> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let (mut nv, mut nf) = (0usize, 0usize);
-    for line in lines.by_ref() {
-        let w: Vec<&str> = line.split_whitespace().collect();
-        match w.as_slice() {
-            ["element", "vertex", n] => nv = n.parse().unwrap(),
-            ["element", "face", n] => nf = n.parse().unwrap(),
-            ["end_header"] => break,
-            _ => {}
-        }
-    }
-    let verts: Vec<Vec3> = lines
-        .by_ref()
-        .take(nv)
-        .map(|l| {
-            let v: Vec<Real> = l
-                .split_whitespace()
-                .take(3)
-                .map(|x| x.parse().unwrap())
-                .collect();
-            Vec3::new(v[0], v[1], v[2])
-        })
-        .collect();
-    lines
-        .take(nf)
-        .filter_map(|l| {
-            let v: Vec<usize> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            (v.first() == Some(&3)).then(|| [verts[v[1]], verts[v[2]], verts[v[3]]])
-        })
-        .collect()
-}
-
 /// The segments where the plane `p·axis = height` cuts the triangles.
 fn mesh_section(tris: &[[Vec3; 3]], axis: Vec3, height: Real) -> Vec<(Vec3, Vec3)> {
     let mut segs = Vec::new();
@@ -493,7 +458,7 @@ fn fig2(page: &mut Page) {
     let n_in = cloud.positions.len();
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
     let mesh = Mesh::read_ascii_ply(&path);
-    let tris = read_triangles(&path);
+    let tris = measure::read_ascii_triangles(&path);
     let axis = Vec3::Y;
     let (lo, hi) = surface
         .positions()

@@ -370,40 +370,9 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// Reads `element vertex N` (x y z first), `element face M` (`3 i j k` lines).
+    /// Reads an ASCII PLY mesh ([`read_ascii_triangles`]) and indexes it.
     pub fn read_ascii_ply(path: &Path) -> Self {
-        let text = std::fs::read_to_string(path).unwrap();
-        let mut lines = text.lines();
-        let (mut nv, mut nf) = (0usize, 0usize);
-        for line in lines.by_ref() {
-            let w: Vec<&str> = line.split_whitespace().collect();
-            match w.as_slice() {
-                ["element", "vertex", n] => nv = n.parse().unwrap(),
-                ["element", "face", n] => nf = n.parse().unwrap(),
-                ["end_header"] => break,
-                _ => {}
-            }
-        }
-        let verts: Vec<Vec3> = lines
-            .by_ref()
-            .take(nv)
-            .map(|l| {
-                let v: Vec<Real> = l
-                    .split_whitespace()
-                    .take(3)
-                    .map(|x| x.parse().unwrap())
-                    .collect();
-                Vec3::new(v[0], v[1], v[2])
-            })
-            .collect();
-        let tris: Vec<[Vec3; 3]> = lines
-            .take(nf)
-            .filter_map(|l| {
-                let v: Vec<usize> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-                (v.first() == Some(&3)).then(|| [verts[v[1]], verts[v[2]], verts[v[3]]])
-            })
-            .collect();
-        Self::new(tris)
+        Self::new(read_ascii_triangles(path))
     }
 
     /// Builds the grid: cell about twice the mean edge length.
@@ -616,4 +585,41 @@ pub fn write_conjugated_conf(conf: &Path, out: &Path) {
         })
         .collect();
     std::fs::write(out, text).unwrap();
+}
+
+/// The triangles of an ASCII PLY mesh: `element vertex N` (x y z first), `element face M`
+/// (`3 i j k` lines).
+#[allow(clippy::unwrap_used)] // a test helper: a bad file fails the test
+pub fn read_ascii_triangles(path: &Path) -> Vec<[Vec3; 3]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let (mut nv, mut nf) = (0usize, 0usize);
+    for line in lines.by_ref() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        match w.as_slice() {
+            ["element", "vertex", n] => nv = n.parse().unwrap(),
+            ["element", "face", n] => nf = n.parse().unwrap(),
+            ["end_header"] => break,
+            _ => {}
+        }
+    }
+    let verts: Vec<Vec3> = lines
+        .by_ref()
+        .take(nv)
+        .map(|l| {
+            let v: Vec<Real> = l
+                .split_whitespace()
+                .take(3)
+                .map(|x| x.parse().unwrap())
+                .collect();
+            Vec3::new(v[0], v[1], v[2])
+        })
+        .collect();
+    lines
+        .take(nf)
+        .filter_map(|l| {
+            let v: Vec<usize> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            (v.first() == Some(&3)).then(|| [verts[v[1]], verts[v[2]], verts[v[3]]])
+        })
+        .collect()
 }
