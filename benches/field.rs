@@ -55,14 +55,14 @@ fn field(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("g", &label), |b| {
             b.iter(|| {
                 qs.iter()
-                    .map(|q| surface.implicit(*q).map_or(0.0, |v| v.0))
+                    .map(|q| surface.implicit(*q).map_or(0.0, |v| v.g))
                     .sum::<f64>()
             });
         });
         group.bench_function(BenchmarkId::new("g_gradient", &label), |b| {
             b.iter(|| {
                 qs.iter()
-                    .map(|q| surface.gradient(*q).map_or(0.0, |v| v.0))
+                    .map(|q| surface.gradient(*q).map_or(0.0, |v| v.g))
                     .sum::<f64>()
             });
         });

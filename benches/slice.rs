@@ -25,9 +25,9 @@ use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
 use mlsslice::core::synth::{self, Sampling};
-use mlsslice::core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3, read_cloud};
+use mlsslice::core::{MlsSurface, PointCloud, SurfaceOptions, Vec3, read_cloud};
 use mlsslice::slicer::{
-    ContourOptions, LayerFrame, OutputFormat, OutputOptions, PlanOptions, Silent, SliceOptions,
+    ContourOptions, LayerFrame, OutputFormat, OutputOptions, Silent, SliceOptions, SliceSettings,
     seeds_near, slice, surface_samples, trace_slice, write_to,
 };
 
@@ -65,30 +65,21 @@ impl Input {
     }
 }
 
-/// The CLI's default slicing options for a surface: cusp `cusp_fraction` of the height
-/// along `axis`, chord half the cusp, layer limits `[cusp/4, min(25 cusp, height/8)]`.
-fn cli_options(surface: &MlsSurface, axis: Vec3, cusp_fraction: Real) -> SliceOptions {
-    let (lo, hi) = surface
-        .positions()
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
-        });
-    let height = hi - lo;
-    let cusp = cusp_fraction * height;
-    let layer_min = 0.25 * cusp;
-    let layer_max = (25.0 * cusp).min(height / 8.0).max(layer_min);
-    let plan = PlanOptions::default()
-        .with_cusp(cusp)
-        .with_layer_limits(layer_min, layer_max);
-    SliceOptions::new(axis, plan, 0.5 * cusp)
+/// The CLI's default slicing options for a surface along `axis` (the library's
+/// [`SliceSettings`] defaults: cusp 0.5% of the height, chord half the cusp, layer limits
+/// as the CLI sets them).
+fn cli_options(surface: &MlsSurface, axis: Vec3) -> SliceOptions {
+    SliceSettings::default()
+        .with_axis(axis)
+        .resolve(surface)
+        .unwrap()
 }
 
 /// read → surface → slice → JSON in memory; returns the JSON's length.
 fn pipeline(input: &Input, axis: Vec3) -> usize {
     let cloud = input.load();
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
-    let opts = cli_options(&surface, axis, 0.005);
+    let opts = cli_options(&surface, axis);
     let (result, _plan) = slice(&surface, &opts, &Silent).unwrap();
     let mut json = Vec::new();
     write_to(
@@ -112,7 +103,7 @@ fn whole_pipeline(c: &mut Criterion) {
     let (input, axis) = Input::find();
     {
         let surface = MlsSurface::new(input.load(), &SurfaceOptions::default()).unwrap();
-        let opts = cli_options(&surface, axis, 0.005);
+        let opts = cli_options(&surface, axis);
         let (result, _) = slice(&surface, &opts, &Silent).unwrap();
         println!(
             "slice bench: {} points, h = {:.4e}, {} layers, {} contours, {} contour points",
@@ -141,7 +132,7 @@ fn stages(c: &mut Criterion) {
     let (input, axis) = Input::find();
     let cloud = input.load();
     let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
-    let opts = cli_options(&surface, axis, 0.005);
+    let opts = cli_options(&surface, axis);
     let cell = opts.sample_cell * surface.h();
     let mut group = c.benchmark_group("stages_bunny");
     group.sampling_mode(SamplingMode::Flat);
@@ -205,9 +196,9 @@ fn one_layer(c: &mut Criterion) {
         let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
         let frame = LayerFrame::from_axis(Vec3::Z);
         let chord = 0.5 * 0.005 * model_height;
-        let copts = ContourOptions::new(chord, &surface);
+        let copts = ContourOptions::new(chord);
         let seeds = mlsslice::slicer::surface_seeds(&surface, frame.axis);
-        let near = seeds_near(&seeds, height, copts.seed_band);
+        let near = seeds_near(&seeds, height, copts.seed_band_for(&surface));
         let out = trace_slice(&surface, frame, height, &near, &copts);
         let points: usize = out.contours.iter().map(|c| c.points.len()).sum();
         println!(

@@ -24,7 +24,7 @@ fn fd_errors(s: &MlsSurface, points: &[Vec3], eps: Real) -> (Real, Real) {
     let (mut eg, mut eh): (Real, Real) = (0.0, 0.0);
     for &x in points {
         let exact = s.sample(x).unwrap();
-        let g = |p: Vec3| s.implicit(p).unwrap().0;
+        let g = |p: Vec3| s.implicit(p).unwrap().g;
         let grad = |p: Vec3| s.sample(p).unwrap().gradient;
         let fd = Vec3::new(
             (g(x + axes[0] * eps) - g(x - axes[0] * eps)) / (2.0 * eps),

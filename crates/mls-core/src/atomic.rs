@@ -2,70 +2,123 @@
 //!
 //! A failure at any point (an error, a panic, a kill) leaves either the old file or the new
 //! one at the target path, never a half-written one. A kill (SIGKILL, a crash) may leave the
-//! temporary file `.NAME.XXXXXX.partial` beside the target, since nothing runs to remove it;
-//! a signal handler can remove the ones in progress with [`remove_partial_files`].
+//! temporary file `.NAME.XXXXXX.partial` beside the target, since nothing runs to remove it.
+//! [`AtomicFile`] names its temporary file ([`AtomicFile::temp_path`]) so that an
+//! application that handles signals can remove the ones in progress itself (the `mlsslice`
+//! binary keeps that registry; a library has no business with process-wide state).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, PoisonError};
-
-/// Temporary files of the atomic writes in progress.
-static IN_PROGRESS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-/// Removes the temporary files of every atomic write in progress, and returns their paths.
-///
-/// For a signal handler (Ctrl-C) that is about to end the process: the targets are never
-/// touched (they change only by a rename of a complete file), so after this nothing of an
-/// interrupted write is left. A write that finishes after this call fails to rename its
-/// (removed) temporary file and leaves the target as it was.
-pub fn remove_partial_files() -> Vec<PathBuf> {
-    remove_partial_files_where(|_| true)
-}
-
-/// [`remove_partial_files`] for the temporary files that `select` picks.
-fn remove_partial_files_where(select: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
-    let mut in_progress = IN_PROGRESS.lock().unwrap_or_else(PoisonError::into_inner);
-    let (removed, kept): (Vec<PathBuf>, Vec<PathBuf>) =
-        in_progress.drain(..).partition(|p| select(p));
-    *in_progress = kept;
-    for path in &removed {
-        // Already gone (renamed an instant ago, or removed) is fine.
-        let _ = std::fs::remove_file(path);
-    }
-    removed
-}
-
-/// Registers a temporary file for [`remove_partial_files`] while it lives.
-struct Registered(PathBuf);
-
-impl Registered {
-    fn new(path: &Path) -> Self {
-        IN_PROGRESS
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .push(path.to_path_buf());
-        Self(path.to_path_buf())
-    }
-}
-
-impl Drop for Registered {
-    fn drop(&mut self) {
-        IN_PROGRESS
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .retain(|p| *p != self.0);
-    }
-}
 
 use crate::error::{MlsError, Result};
 
-/// Writes `path` atomically: `write` fills a buffered temporary file in the same directory,
-/// which is flushed, synced and renamed over `path` only if `write` succeeds.
+/// A file being written atomically: a temporary file in the target's directory, renamed
+/// over the target by [`AtomicFile::commit`]. Dropped without a commit, the temporary file
+/// is removed and the target is left as it was.
+#[derive(Debug)]
+pub struct AtomicFile {
+    target: PathBuf,
+    tmp: tempfile::NamedTempFile,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file `.NAME.XXXXXX.partial` beside `path`, with the
+    /// permissions the target has (or those of a new file: 0666 less the umask).
+    ///
+    /// # Errors
+    /// [`MlsError::Io`] when the directory is not writable.
+    pub fn create(path: &Path) -> Result<Self> {
+        let io_err = |source: std::io::Error| MlsError::Io {
+            path: path.to_path_buf(),
+            error: source,
+        };
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".partial");
+        // A temporary file is private (0600); the output is a normal file: 0666 less the
+        // umask, as `File::create` would make it.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let tmp = builder.tempfile_in(dir).map_err(io_err)?;
+        // Replacing a file keeps its permissions.
+        if let Ok(old) = std::fs::metadata(path) {
+            tmp.as_file()
+                .set_permissions(old.permissions())
+                .map_err(io_err)?;
+        }
+        Ok(Self {
+            target: path.to_path_buf(),
+            tmp,
+        })
+    }
+
+    /// The temporary file's path (gone after [`AtomicFile::commit`] or a drop).
+    #[must_use]
+    pub fn temp_path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    /// The target's path.
+    #[must_use]
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Runs `write` on a buffered writer over the temporary file and flushes it (call it
+    /// once, or several times to append).
+    ///
+    /// # Errors
+    /// `write`'s error, or [`MlsError::Io`] when the flush fails.
+    pub fn write_with<E>(
+        &mut self,
+        write: impl FnOnce(&mut BufWriter<&mut File>) -> std::result::Result<(), E>,
+    ) -> std::result::Result<(), E>
+    where
+        E: From<MlsError>,
+    {
+        let mut writer = BufWriter::new(self.tmp.as_file_mut());
+        write(&mut writer)?;
+        writer.flush().map_err(|source| {
+            E::from(MlsError::Io {
+                path: self.target.clone(),
+                error: source,
+            })
+        })
+    }
+
+    /// Syncs the temporary file and renames it over the target.
+    ///
+    /// # Errors
+    /// [`MlsError::Io`] when the sync or the rename fails (the temporary file was removed
+    /// meanwhile, say); the target is then as it was.
+    pub fn commit(self) -> Result<()> {
+        let target = self.target;
+        let io_err = |source: std::io::Error| MlsError::Io {
+            path: target.clone(),
+            error: source,
+        };
+        self.tmp.as_file().sync_all().map_err(io_err)?;
+        self.tmp.persist(&target).map_err(|e| io_err(e.error))?;
+        Ok(())
+    }
+}
+
+/// Writes `path` atomically: `write` fills a buffered temporary file in the same directory
+/// ([`AtomicFile`]), which is flushed, synced and renamed over `path` only if `write`
+/// succeeds.
 ///
 /// # Errors
 /// [`MlsError::Io`] when the directory is not writable, or any error `write` returns
-/// (converted with `From<std::io::Error>` into `E`).
+/// (converted with `From<MlsError>` into `E`).
 pub fn write_atomically<E>(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<&mut File>) -> std::result::Result<(), E>,
@@ -73,42 +126,9 @@ pub fn write_atomically<E>(
 where
     E: From<MlsError>,
 {
-    let io_err = |source: std::io::Error| {
-        E::from(MlsError::Io {
-            path: path.to_path_buf(),
-            error: source,
-        })
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let prefix = format!(".{name}.");
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(".partial");
-    // A temporary file is private (0600); the output is a normal file: 0666 less the
-    // umask, as `File::create` would make it.
-    #[cfg(unix)]
-    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let mut tmp = builder.tempfile_in(dir).map_err(io_err)?;
-    // Replacing a file keeps its permissions.
-    if let Ok(old) = std::fs::metadata(path) {
-        tmp.as_file()
-            .set_permissions(old.permissions())
-            .map_err(io_err)?;
-    }
-    let _registered = Registered::new(tmp.path());
-    {
-        let mut writer = BufWriter::new(tmp.as_file_mut());
-        write(&mut writer)?;
-        writer.flush().map_err(io_err)?;
-    }
-    tmp.as_file().sync_all().map_err(io_err)?;
-    tmp.persist(path).map_err(|e| io_err(e.error))?;
+    let mut file = AtomicFile::create(path)?;
+    file.write_with(write)?;
+    file.commit()?;
     Ok(())
 }
 
@@ -150,28 +170,40 @@ mod tests {
     }
 
     #[test]
-    fn partial_files_in_progress_can_be_removed() {
+    fn a_removed_temporary_file_keeps_the_old_target() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("out.txt");
         std::fs::write(&path, "old").unwrap();
-        let result = write_file_atomically(&path, |w| {
-            w.write_all(b"half")?;
-            w.flush()?;
-            // What a Ctrl-C handler does while the write is in progress.
-            // (Only this test's files: tests run in parallel in one process.)
-            let removed = remove_partial_files_where(|p| p.starts_with(dir.path()));
-            assert_eq!(removed.len(), 1);
-            assert!(removed.iter().all(|p| !p.exists()));
-            Ok(())
-        });
+        let mut file = AtomicFile::create(&path).unwrap();
+        let temp = file.temp_path().to_path_buf();
+        assert!(temp.exists() && temp.starts_with(dir.path()));
+        let name = temp.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(
+            name.starts_with(".out.txt.") && name.ends_with(".partial"),
+            "{name}"
+        );
+        file.write_with(|w| {
+            w.write_all(b"half").map_err(|error| MlsError::Io {
+                path: PathBuf::new(),
+                error,
+            })
+        })
+        .unwrap();
+        // What a signal handler does while the write is in progress.
+        std::fs::remove_file(&temp).unwrap();
         // The rename of the removed file fails: the old file stays, nothing else is left.
-        assert!(result.is_err());
+        assert!(file.commit().is_err());
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-        // Finished writes are no longer registered.
-        write_file_atomically(&path, |w| w.write_all(b"new")).unwrap();
-        assert!(remove_partial_files_where(|p| p.starts_with(dir.path())).is_empty());
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+    }
+
+    #[test]
+    fn a_dropped_atomic_file_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
+        let file = AtomicFile::create(&path).unwrap();
+        drop(file);
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 
     #[cfg(unix)]

@@ -120,12 +120,26 @@ pub enum MlsError {
     /// How to fix: follow the hint in the message.
     #[error("invalid {name} = {value}: {hint}")]
     InvalidParameter {
-        /// The option's name, as the CLI spells it.
+        /// The option's field name in its options struct (`h`, `cutoff`,
+        /// `normal_neighbors`, `std_ratio`, …), for an application to name in its own
+        /// terms.
         name: &'static str,
         /// The value given.
         value: String,
         /// What the valid range is and what to try.
         hint: String,
+    },
+
+    /// A synthetic shape name that [`crate::synth`] does not know (only with its
+    /// `synth` feature).
+    ///
+    /// How to fix: choose one of the names listed in the message.
+    #[error("unknown shape {name:?}; choose one of {known}")]
+    UnknownShape {
+        /// The name given.
+        name: String,
+        /// The names known, comma-separated.
+        known: String,
     },
 
     /// There is no MLS surface near the point: the Gaussian weights of all points within the

@@ -31,10 +31,19 @@
 //!
 //! ## Example
 //! ```
-//! use mls_core::{MlsSurface, SurfaceOptions, Vec3, synth};
+//! use mls_core::{MlsSurface, PointCloud, SurfaceOptions, Vec3};
 //!
-//! // A unit sphere of 5000 evenly spread points, with exact normals.
-//! let cloud = synth::sphere(5000, 1.0, synth::Sampling::QuasiUniform);
+//! // A unit sphere of 5000 evenly spread points (a Fibonacci lattice), with exact normals.
+//! let n = 5000;
+//! let golden_angle = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
+//! let points: Vec<Vec3> = (0..n)
+//!     .map(|i| {
+//!         let z = 1.0 - (2.0 * f64::from(i) + 1.0) / f64::from(n);
+//!         let (sin, cos) = (golden_angle * f64::from(i)).sin_cos();
+//!         Vec3::new(cos, sin, 0.0) * (1.0 - z * z).sqrt() + Vec3::Z * z
+//!     })
+//!     .collect();
+//! let cloud = PointCloud::with_normals(points.clone(), points)?;
 //! let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.15))?;
 //!
 //! let p = surface.project(Vec3::new(0.3, 0.2, 1.1))?;
@@ -46,7 +55,11 @@
 //! assert!((curvature.mean + 1.0).abs() < 0.05); // convex: −1/r
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! Synthetic test shapes (spheres, tori, the seed paper's revolved shapes, noise) are in
+//! `mls_core::synth`, behind the `synth` feature.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 #![warn(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
 
 mod atomic;
@@ -60,19 +73,20 @@ mod normals;
 mod options;
 mod outliers;
 mod spatial;
+#[cfg(any(test, feature = "synth"))]
 pub mod synth;
 
 pub use glam;
 
-pub use crate::atomic::{remove_partial_files, write_atomically, write_file_atomically};
+pub use crate::atomic::{AtomicFile, write_atomically, write_file_atomically};
 pub use crate::cloud::{
     Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
     write_ply, write_ply_file,
 };
 pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{
-    Curvature, CurvatureField, FieldSample, LocalCurvature, MIN_POINTS, MlsSurface, Patch,
-    Projection,
+    Curvature, CurvatureField, FieldGradient, FieldSample, FieldValue, LocalCurvature, MIN_POINTS,
+    MlsSurface, NormalFieldValue, Patch, Projection,
 };
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{

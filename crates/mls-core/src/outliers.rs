@@ -87,14 +87,14 @@ pub fn remove_outliers(
     let k = filter.neighbors;
     if k == 0 {
         return Err(MlsError::invalid(
-            "outlier-neighbors",
+            "neighbors",
             k,
             "give at least 1 neighbour (16 is typical)",
         ));
     }
     if !(filter.std_ratio.is_finite() && filter.std_ratio > 0.0) {
         return Err(MlsError::invalid(
-            "outliers",
+            "std_ratio",
             filter.std_ratio,
             "the threshold is a positive number of standard deviations (2 to 3 is typical)",
         ));

@@ -249,8 +249,8 @@ fn section(
 ) -> (LayerFrame, Vec<Contour>) {
     let frame = LayerFrame::from_axis(axis);
     let seeds = measure::cloud_seeds(surface, axis);
-    let copts = ContourOptions::new(chord, surface);
-    let near = seeds_near(&seeds, height, copts.seed_band);
+    let copts = ContourOptions::new(chord);
+    let near = seeds_near(&seeds, height, copts.seed_band_for(surface));
     (
         frame,
         trace_slice(surface, frame, height, &near, &copts).contours,

@@ -13,9 +13,8 @@
 #[path = "../tests/accuracy/measure.rs"]
 mod measure;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use clap::Parser as _;
 use measure::{BUNNY_HOLE_BANDS, Mesh, quantile};
 use mls_core::{Real, Vec3};
 
@@ -128,23 +127,48 @@ struct Run {
     json: serde_json::Value,
 }
 
-fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> Run {
-    let out: PathBuf = out_dir.join(format!("{}.json", name.replace(' ', "_")));
-    let mut args: Vec<String> = vec![
-        "mlsslice".into(),
-        "slice".into(),
-        input.display().to_string(),
-        "--axis".into(),
-        "0,1,0".into(),
-        "--quiet".into(),
-        "-o".into(),
-        out.display().to_string(),
-    ];
-    args.extend(extra.iter().map(|s| (*s).to_string()));
-    let cli = slicer_cli::Cli::parse_from(&args);
-    slicer_cli::run(cli, &mut std::io::sink()).unwrap();
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+/// What `mlsslice slice INPUT --axis 0,1,0 EXTRA -o out.json` does, through the library:
+/// read (dropping outliers for `--outliers`), build the surface (h from `--h`, else
+/// automatic), slice with the defaults for the part (`--close-gaps` bridged), and the JSON
+/// document with every stage's time.
+fn slice_like_cli(input: &Path, extra: &[&str]) -> serde_json::Value {
+    let flag = |name: &str| extra.iter().position(|e| *e == name);
+    let value = |name: &str| flag(name).and_then(|i| extra.get(i + 1)?.parse::<f64>().ok());
+    let started = std::time::Instant::now();
+    let mut cloud = mls_core::read_cloud(input).unwrap();
+    if flag("--outliers").is_some() {
+        cloud = mls_core::remove_outliers(&cloud, &mls_core::OutlierFilter::default())
+            .unwrap()
+            .0;
+    }
+    let read = started.elapsed().as_secs_f64();
+    let points_in = cloud.len();
+    let t = std::time::Instant::now();
+    let mut surface_opts = mls_core::SurfaceOptions::default();
+    if let Some(h) = value("--h") {
+        surface_opts = surface_opts.with_h(h);
+    }
+    let surface = mls_core::MlsSurface::new(cloud, &surface_opts).unwrap();
+    let surface_seconds = t.elapsed().as_secs_f64();
+    let mut settings = slicer_cli::SliceSettings::default().with_axis(Vec3::Y);
+    if let Some(gap) = value("--close-gaps") {
+        settings.close_gaps = gap;
+    }
+    let opts = settings.resolve(&surface).unwrap();
+    let (mut result, _) = slicer_cli::slice(&surface, &opts, &slicer_cli::Silent).unwrap();
+    result.stats.points_in = points_in;
+    result.stats.seconds.read = Some(read);
+    result.stats.seconds.surface = Some(surface_seconds);
+    let t = std::time::Instant::now();
+    let mut text = Vec::new();
+    slicer_cli::write_json(&mut text, &result).unwrap();
+    result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
+    result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
+    serde_json::to_value(&result).unwrap()
+}
+
+fn run_cli(name: &str, input: &Path, extra: &[&str]) -> Run {
+    let json = slice_like_cli(input, extra);
     let short = input
         .strip_prefix(DATA)
         .unwrap_or(input)
@@ -165,22 +189,19 @@ fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> Run {
 fn slicing_table(data: &Path, mesh: &Mesh) {
     let conf = data.join("range_scans/bun.conf");
     let zipper = data.join("reconstruction/bun_zipper.ply");
-    let tmp = tempfile::tempdir().unwrap();
     let runs = [
-        run_cli("mesh vertices", &zipper, &[], tmp.path()),
-        run_cli("merged scans", &conf, &[], tmp.path()),
-        run_cli("merged, --outliers", &conf, &["--outliers"], tmp.path()),
+        run_cli("mesh vertices", &zipper, &[]),
+        run_cli("merged scans", &conf, &[]),
+        run_cli("merged, --outliers", &conf, &["--outliers"]),
         run_cli(
             "merged, --close-gaps 2e-3",
             &conf,
             &["--close-gaps", "0.002"],
-            tmp.path(),
         ),
         run_cli(
             "merged, --outliers, h 4e-3",
             &conf,
             &["--outliers", "--h", "0.004"],
-            tmp.path(),
         ),
     ];
     println!("## (b) Slicing the merged scans\n");

@@ -1,7 +1,12 @@
 //! # slicer-cli: adaptive direct slicing of point clouds
 //!
 //! Turns an [`mls_core::MlsSurface`] into manufacturing layers without a mesh, as the
-//! seed paper does, plus the `mlsslice` binary:
+//! seed paper does. The library has no command line in it: the `mlsslice` binary (the
+//! `cli` feature, on by default) is a thin layer over it, as the viewer is.
+//!
+//! 0. **Settings** ([`SliceSettings`]): what the user chose, with the defaults for the
+//!    part filled in and checked by [`SliceSettings::resolve`] → [`SliceOptions`]. Errors
+//!    are typed ([`SliceError`]) and name the option ([`Field`]) they are about.
 //!
 //! 1. **Planning samples** ([`surface_samples`]): input points thinned on a grid and moved
 //!    onto the surface, with their normal and vertical curvature (the surface's curvature
@@ -16,19 +21,28 @@
 //!    binary), SVG and G-code.
 //!
 //! [`slice()`] runs 1–3; the output is the same for any number of threads, byte for byte.
+//! [`probe()`] reports the field at a point, as `mlsslice probe` does.
 //!
 //! ## Example
 //! ```
-//! use mls_core::{MlsSurface, SurfaceOptions, Vec3, synth};
-//! use slicer_cli::{OutputFormat, OutputOptions, PlanOptions, Silent, SliceOptions, slice, write_to};
+//! use mls_core::{MlsSurface, PointCloud, SurfaceOptions, Vec3};
+//! use slicer_cli::{OutputFormat, OutputOptions, Silent, SliceSettings, slice, write_to};
 //!
-//! // A unit sphere of 5000 random points (with exact normals).
-//! let cloud = synth::sphere(5000, 1.0, synth::Sampling::Random(1));
-//! let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
+//! // A unit sphere of 5000 points on a Fibonacci lattice, with exact normals.
+//! let n = 5000;
+//! let golden_angle = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
+//! let points: Vec<Vec3> = (0..n)
+//!     .map(|i| {
+//!         let z = 1.0 - (2.0 * f64::from(i) + 1.0) / f64::from(n);
+//!         let (sin, cos) = (golden_angle * f64::from(i)).sin_cos();
+//!         Vec3::new(cos, sin, 0.0) * (1.0 - z * z).sqrt() + Vec3::Z * z
+//!     })
+//!     .collect();
+//! let surface = MlsSurface::new(PointCloud::with_normals(points.clone(), points)?, &SurfaceOptions::default())?;
 //!
-//! // Cusp 0.01, chord 0.005, along +z.
-//! let plan = PlanOptions::default().with_cusp(0.01).with_layer_limits(0.01, 0.2);
-//! let (result, _plan) = slice(&surface, &SliceOptions::new(Vec3::Z, plan, 0.005), &Silent)?;
+//! // Cusp 0.01 along +z; the chord bound and the layer limits take their defaults.
+//! let opts = SliceSettings::default().with_cusp(0.01).resolve(&surface)?;
+//! let (result, _plan) = slice(&surface, &opts, &Silent)?;
 //! assert!(result.layers.len() > 10);
 //! // Thin layers where the sphere is flat seen from z (the poles), thick at the equator.
 //! let thickest = result.layers.iter().map(|l| l.thickness).fold(0.0, f64::max);
@@ -42,42 +56,39 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
-mod model;
-
-pub use model::{Containment, Contour, Layer, LayerFrame, SliceResult, SliceStats};
 mod contour;
+mod error;
+mod model;
+mod output;
+mod pipeline;
+mod plan;
+mod probe;
+mod settings;
 
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,
 };
-mod args;
-mod job;
-mod run;
-
-pub use args::Cli;
-pub use job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
-pub use run::{VIEWER, build_surface, find_viewer, probe_one, run};
-mod output;
-
+pub use error::{Field, SliceError};
+pub use model::{
+    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
+    StageSeconds,
+};
 pub use output::{
     CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
-    write_cli_ascii, write_cli_binary, write_gcode, write_json, write_output, write_svg, write_to,
+    WriteError, check_result, write_cli_ascii, write_cli_binary, write_gcode, write_json,
+    write_output, write_svg, write_to,
 };
-mod pipeline;
-
-pub use job::{SHAPES, synth_shape};
 pub use pipeline::{
-    Cancelled, Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
+    Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
     surface_samples_and_field,
 };
-pub use run::summary;
-
-mod plan;
-
 pub use plan::{
     CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
     WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
     wall_deviation,
 };
+pub use probe::{ProbeReport, ProbeSample, probe};
+pub use settings::{MethodSetting, SliceSettings, part_height};

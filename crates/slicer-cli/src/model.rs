@@ -1,7 +1,5 @@
 //! The slicing result: layers of oriented contours, as every writer and the viewer see it.
 
-use std::collections::BTreeMap;
-
 use mls_core::{Real, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -102,6 +100,93 @@ pub struct Layer {
     pub contours: Vec<Contour>,
 }
 
+/// Wall-clock seconds of each stage of a run; a stage that did not run (or whose time was
+/// not measured yet, as `write` in the JSON document itself) is `None` and left out of
+/// the JSON.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct StageSeconds {
+    /// Tracing the contours.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contours: Option<Real>,
+    /// Planning the layers.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plan: Option<Real>,
+    /// Reading the input.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub read: Option<Real>,
+    /// Evaluating the planning samples.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Real>,
+    /// Building the surface (index, spacing, normals).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface: Option<Real>,
+    /// The whole run up to the moment it was recorded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub total: Option<Real>,
+    /// Writing the output.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub write: Option<Real>,
+}
+
+impl StageSeconds {
+    /// Every stage by its JSON name, in the order a run goes through them.
+    #[must_use]
+    pub fn stages(&self) -> [(&'static str, Option<Real>); 7] {
+        [
+            ("read", self.read),
+            ("surface", self.surface),
+            ("samples", self.samples),
+            ("plan", self.plan),
+            ("contours", self.contours),
+            ("write", self.write),
+            ("total", self.total),
+        ]
+    }
+}
+
+/// How the contours of a result were made, as recorded in its parameters: `"mls"`, or
+/// `{"projection": {"band": Δd}}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum MethodParam {
+    /// The plane intersected with the MLS surface.
+    #[default]
+    Mls,
+    /// The projection baseline.
+    Projection {
+        /// Half-width Δd of the band.
+        band: Real,
+    },
+}
+
+/// The parameters a result was made with (the JSON's `params`). Fields are in the
+/// alphabetical order of their JSON names, as format version 1 has always written them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct ResultParams {
+    /// Chord error bound δs.
+    pub chord: Real,
+    /// Gap-bridging length (0: none).
+    pub close_gaps: Real,
+    /// The containment asked for.
+    pub containment: Containment,
+    /// Cusp height bound δ.
+    pub cusp: Real,
+    /// Gaussian cutoff in units of h.
+    pub cutoff: Real,
+    /// The Gaussian scale h.
+    pub h: Real,
+    /// Thickest layer allowed.
+    pub layer_max: Real,
+    /// Thinnest layer allowed.
+    pub layer_min: Real,
+    /// How the contours were made.
+    pub method: MethodParam,
+    /// The uniform thickness, or `None` for adaptive layers.
+    pub uniform: Option<Real>,
+}
+
 /// Summary figures of a run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SliceStats {
@@ -119,8 +204,8 @@ pub struct SliceStats {
     pub max_chord_error: Real,
     /// Largest cusp height measured from the surface samples.
     pub max_cusp: Real,
-    /// Seconds per stage (`read`, `surface`, `plan`, `contours`, `write`, `total`).
-    pub seconds: BTreeMap<String, Real>,
+    /// Seconds per stage.
+    pub seconds: StageSeconds,
 }
 
 /// Everything a run produces; the JSON output is this, serialised (format version 1).
@@ -130,8 +215,8 @@ pub struct SliceResult {
     pub version: u32,
     /// The build axis (unit).
     pub axis: Vec3,
-    /// The parameters used, by name (`h`, `cusp`, `chord`, `containment`, …).
-    pub params: BTreeMap<String, serde_json::Value>,
+    /// The parameters used.
+    pub params: ResultParams,
     /// The layers, bottom-up.
     pub layers: Vec<Layer>,
     /// Summary figures.

@@ -4,19 +4,19 @@
 //! sequential function of the surface and the plane, so the result is the same for any
 //! number of threads, byte for byte.
 
-use std::collections::BTreeMap;
 use std::time::Instant;
 
-use anyhow::{Context as _, Result};
 use mls_core::{CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
-use serde_json::json;
 
 use crate::contour::{
     ContourOptions, projection_contours, seeds_near, surface_seeds, trace_slice_with,
 };
-use crate::model::{Layer, LayerFrame, SliceResult, SliceStats};
-use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers};
+use crate::error::{Field, SliceError};
+use crate::model::{
+    Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
+};
+use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers, positive_length};
 
 /// How contours are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,7 +30,9 @@ pub enum Method {
     },
 }
 
-/// Everything the pipeline needs besides the surface.
+/// Everything the pipeline needs besides the surface: plain data, checked by
+/// [`SliceOptions::validate`] (which [`slice()`] calls). Build it from a user's choices with
+/// [`crate::SliceSettings::resolve`], which fills in the defaults for the part.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SliceOptions {
@@ -38,36 +40,78 @@ pub struct SliceOptions {
     pub axis: Vec3,
     /// Layer planning (cusp, containment, limits, uniform).
     pub plan: PlanOptions,
-    /// Chord error bound δs.
-    pub chord: Real,
-    /// Largest osculating radius for eq. 10 (`None`: the model's diagonal).
-    pub r_max: Option<Real>,
-    /// Bridge gaps in open contours up to this length (0: never).
-    pub close_gaps: Real,
-    /// Hole threshold: see [`ContourOptions::hole_weight_ratio`].
-    pub hole_weight_ratio: Real,
+    /// Contour tracing (chord bound, gap bridging, hole threshold, step limits).
+    pub contour: ContourOptions,
     /// Contour method.
     pub method: Method,
     /// Planning samples are the input points thinned to one per cube of this edge (in units
-    /// of h). Default: 0.5.
+    /// of h). Default: [`SliceOptions::DEFAULT_SAMPLE_CELL`].
     pub sample_cell: Real,
 }
 
 impl SliceOptions {
+    /// Default planning-sample grid, in units of h.
+    pub const DEFAULT_SAMPLE_CELL: Real = 0.75;
+
     /// Options with the given axis, plan and chord; no gap bridging, MLS method.
     #[must_use]
-    pub fn new(axis: Vec3, plan: PlanOptions, chord: Real) -> Self {
+    pub const fn new(axis: Vec3, plan: PlanOptions, chord: Real) -> Self {
         Self {
             axis,
             plan,
-            chord,
-            r_max: None,
-            close_gaps: 0.0,
-            hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
+            contour: ContourOptions::new(chord),
             method: Method::Mls,
-            sample_cell: 0.75,
+            sample_cell: Self::DEFAULT_SAMPLE_CELL,
         }
     }
+
+    /// Checks every option: a non-zero finite axis, the plan ([`PlanOptions::validate`]),
+    /// a positive chord, gap length ≥ 0, hole threshold in [0, 1), positive `r_max`, band
+    /// and sample cell.
+    ///
+    /// # Errors
+    /// [`SliceError::InvalidValue`] naming the field, or [`SliceError::Plan`].
+    pub fn validate(&self) -> Result<(), SliceError> {
+        if !(self.axis.is_finite() && self.axis.length() > 1e-12) {
+            return Err(SliceError::InvalidValue {
+                field: Field::Axis,
+                value: self.axis.length(),
+                expected: "the build axis has zero length; give a direction such as 0,0,1",
+            });
+        }
+        self.plan.validate()?;
+        positive_length(Field::Chord, self.contour.chord)?;
+        if let Some(r_max) = self.contour.r_max {
+            positive_length(Field::RMax, r_max)?;
+        }
+        if let Method::Projection { band } = self.method {
+            positive_length(Field::Band, band)?;
+        }
+        positive_length(Field::SampleCell, self.sample_cell)?;
+        check_contour_fractions(self.contour.close_gaps, self.contour.hole_weight_ratio)
+    }
+}
+
+/// The checks of the gap length (≥ 0) and the hole threshold (a fraction in [0, 1)).
+pub(crate) fn check_contour_fractions(
+    close_gaps: Real,
+    hole_weight_ratio: Real,
+) -> Result<(), SliceError> {
+    if !(close_gaps.is_finite() && close_gaps >= 0.0) {
+        return Err(SliceError::InvalidValue {
+            field: Field::CloseGaps,
+            value: close_gaps,
+            expected: "must be a length ≥ 0",
+        });
+    }
+    if !(hole_weight_ratio.is_finite() && (0.0..1.0).contains(&hole_weight_ratio)) {
+        return Err(SliceError::InvalidValue {
+            field: Field::HoleWeightRatio,
+            value: hole_weight_ratio,
+            expected: "must be a fraction in [0, 1)",
+        });
+    }
+    Ok(())
 }
 
 /// A pipeline stage, for progress reporting.
@@ -92,7 +136,7 @@ pub trait Progress: Sync {
     fn layer_done(&self) {}
     /// Whether the caller wants the run stopped. [`slice()`] asks between stages and before
     /// each layer; once it answers `true`, the remaining layers are skipped and [`slice()`]
-    /// returns [`Cancelled`]. Default: never.
+    /// returns [`SliceError::Cancelled`]. Default: never.
     fn cancelled(&self) -> bool {
         false
     }
@@ -100,12 +144,6 @@ pub trait Progress: Sync {
     /// every few thousand samples, from any worker thread, `done` not always increasing).
     fn samples_done(&self, _done: usize, _total: usize) {}
 }
-
-/// The error [`slice()`] returns when [`Progress::cancelled`] asked it to stop (find it with
-/// `err.downcast_ref::<Cancelled>()`). Nothing was computed that the caller could use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("slicing was cancelled")]
-pub struct Cancelled;
 
 /// No progress reporting.
 #[derive(Debug, Clone, Copy, Default)]
@@ -172,7 +210,9 @@ fn surface_samples_reporting(
             // One neighbour query for the three evaluations.
             let mut patch = surface.patch(x, 0.5 * surface.h());
             for _ in 0..2 {
-                let (g, grad, _, _) = patch.gradient(x).ok()?;
+                let mls_core::FieldGradient {
+                    g, gradient: grad, ..
+                } = patch.gradient(x).ok()?;
                 let len2 = grad.length_squared();
                 if !(len2 > 0.0) {
                     return None;
@@ -226,14 +266,16 @@ fn surface_samples_reporting(
 /// Slices the surface. `points_in` is reported in the stats.
 ///
 /// # Errors
-/// Planning errors (invalid cusp or limits, too many layers), with their explanation;
-/// [`Cancelled`] when `progress` asked to stop.
+/// Invalid options ([`SliceOptions::validate`]); planning errors (too many layers, …),
+/// with their explanation; [`SliceError::NoSurfaceSamples`] when no point reaches the
+/// surface; [`SliceError::Cancelled`] when `progress` asked to stop.
 pub fn slice(
     surface: &MlsSurface,
     opts: &SliceOptions,
     progress: &dyn Progress,
-) -> Result<(SliceResult, LayerPlan)> {
-    let mut seconds = BTreeMap::new();
+) -> Result<(SliceResult, LayerPlan), SliceError> {
+    opts.validate()?;
+    let mut seconds = StageSeconds::default();
     let frame = LayerFrame::from_axis(opts.axis);
     let axis = frame.axis;
 
@@ -242,13 +284,11 @@ pub fn slice(
     let (samples, field) =
         surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     if samples.is_empty() {
-        anyhow::bail!(
-            "no input point could be moved onto the MLS surface; check h (--h) and the normals"
-        );
+        return Err(SliceError::NoSurfaceSamples);
     }
-    seconds.insert("samples".to_string(), t.elapsed().as_secs_f64());
+    seconds.samples = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(Cancelled.into());
+        return Err(SliceError::Cancelled);
     }
 
     progress.stage(Stage::Plan);
@@ -261,23 +301,19 @@ pub fn slice(
     // The samples are not needed past here, nor their copy past the plan: free them
     // before the seeds are made (10 M points: about 240 + 150 MB).
     drop(samples);
-    let plan =
-        plan_layers(&plan_samples, axis, range, &opts.plan).context("cannot plan the layers")?;
+    let plan = plan_layers(&plan_samples, axis, range, &opts.plan)?;
     drop(plan_samples);
-    seconds.insert("plan".to_string(), t.elapsed().as_secs_f64());
+    seconds.plan = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(Cancelled.into());
+        return Err(SliceError::Cancelled);
     }
 
     progress.stage(Stage::Contours {
         total: plan.layers.len(),
     });
     let t = Instant::now();
-    let mut copts = ContourOptions::new(opts.chord, surface).with_close_gaps(opts.close_gaps);
-    copts.hole_weight_ratio = opts.hole_weight_ratio;
-    if let Some(r_max) = opts.r_max {
-        copts = copts.with_r_max(r_max);
-    }
+    let copts = &opts.contour;
+    let seed_band = copts.seed_band_for(surface);
     let seeds = surface_seeds(surface, axis);
     // Only the projection baseline uses the bare points (10 M points: 240 MB).
     let sorted_points: Vec<Vec3> = match opts.method {
@@ -294,9 +330,9 @@ pub fn slice(
                 // Cancelled: skip the work; the result is dropped below.
                 _ if progress.cancelled() => (Vec::new(), 0.0),
                 Method::Mls => {
-                    let near = seeds_near(&seeds, height, copts.seed_band);
+                    let near = seeds_near(&seeds, height, seed_band);
                     let out =
-                        trace_slice_with(surface, frame, height, &near, &copts, field.as_ref());
+                        trace_slice_with(surface, frame, height, &near, copts, field.as_ref());
                     (out.contours, out.max_chord_error)
                 }
                 Method::Projection { band } => {
@@ -321,9 +357,9 @@ pub fn slice(
             )
         })
         .collect();
-    seconds.insert("contours".to_string(), t.elapsed().as_secs_f64());
+    seconds.contours = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(Cancelled.into());
+        return Err(SliceError::Cancelled);
     }
 
     let max_chord_error = traced.iter().map(|(_, e)| *e).fold(0.0, Real::max);
@@ -339,23 +375,21 @@ pub fn slice(
         .flat_map(|l| &l.contours)
         .map(|c| c.points.len())
         .sum();
-    let mut params = BTreeMap::new();
-    params.insert("h".to_string(), json!(surface.h()));
-    params.insert("cusp".to_string(), json!(opts.plan.cusp));
-    params.insert("chord".to_string(), json!(opts.chord));
-    params.insert("containment".to_string(), json!(opts.plan.containment));
-    params.insert("layer_min".to_string(), json!(opts.plan.layer_min));
-    params.insert("layer_max".to_string(), json!(opts.plan.layer_max));
-    params.insert("uniform".to_string(), json!(opts.plan.uniform));
-    params.insert("close_gaps".to_string(), json!(opts.close_gaps));
-    params.insert("cutoff".to_string(), json!(surface.options().cutoff));
-    params.insert(
-        "method".to_string(),
-        match opts.method {
-            Method::Mls => json!("mls"),
-            Method::Projection { band } => json!({"projection": {"band": band}}),
+    let params = ResultParams {
+        chord: copts.chord,
+        close_gaps: copts.close_gaps,
+        containment: opts.plan.containment,
+        cusp: opts.plan.cusp,
+        cutoff: surface.options().cutoff,
+        h: surface.h(),
+        layer_max: opts.plan.layer_max,
+        layer_min: opts.plan.layer_min,
+        method: match opts.method {
+            Method::Mls => MethodParam::Mls,
+            Method::Projection { band } => MethodParam::Projection { band },
         },
-    );
+        uniform: opts.plan.uniform,
+    };
     let result = SliceResult {
         version: 1,
         axis,
@@ -415,7 +449,7 @@ mod tests {
             done: AtomicUsize::new(0),
         };
         let err = slice(&surface, &opts, &progress).unwrap_err();
-        assert!(err.downcast_ref::<Cancelled>().is_some(), "{err:#}");
+        assert!(matches!(err, SliceError::Cancelled), "{err:#}");
         assert_eq!(progress.done.load(Ordering::SeqCst), 0);
     }
 
@@ -429,7 +463,7 @@ mod tests {
             done: AtomicUsize::new(0),
         };
         let err = slice(&surface, &opts, &progress).unwrap_err();
-        assert!(err.downcast_ref::<Cancelled>().is_some(), "{err:#}");
+        assert!(matches!(err, SliceError::Cancelled), "{err:#}");
         // Every layer still reports done (skipped ones quickly), but the run stopped.
         assert_eq!(progress.done.load(Ordering::SeqCst), full.layers.len());
     }

@@ -7,9 +7,9 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::command::Command;
-use crate::jobs::Source;
 use crate::model::Model;
 use crate::panels::{layer, params, plots, view3d};
+use crate::source::Source;
 
 /// What the app does besides being interactive.
 #[derive(Debug, Clone, PartialEq)]

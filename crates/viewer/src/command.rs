@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use slicer_cli::OutputFormat;
 
-use crate::jobs::Source;
+use crate::source::Source;
 
 /// A request from the UI (or a test) to change the model.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,59 +5,16 @@
 //! the Cancel button sets a flag the pipeline checks between stages and before each layer
 //! ([`slicer_cli::Progress::cancelled`]).
 
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 use std::sync::{Arc, Mutex};
 
 use anyhow::{Context as _, Result};
 use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceOptions};
-use slicer_cli::{Cancelled, LayerPlan, SliceOptions, SliceResult, Stage, SurfaceSample};
+use slicer_cli::{LayerPlan, SliceError, SliceResult, Stage, SurfaceSample};
 
 use crate::scene::Analysis;
-
-/// What to load.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Source {
-    /// A point cloud file (PLY, XYZ/CSV/TXT, PCD, OBJ).
-    Cloud(PathBuf),
-    /// A generated shape, `synth:SHAPE[:N]` as on the CLI.
-    Synth(String),
-    /// A saved JSON slice result.
-    Result(PathBuf),
-}
-
-impl Source {
-    /// What a command-line argument or a typed path means: `synth:…`, a `.json` result, or
-    /// a point cloud.
-    #[must_use]
-    pub fn parse(text: &str) -> Self {
-        if text.starts_with("synth:") {
-            return Source::Synth(text.to_owned());
-        }
-        let path = PathBuf::from(text);
-        if path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-        {
-            Source::Result(path)
-        } else {
-            Source::Cloud(path)
-        }
-    }
-
-    /// A short name for titles and messages.
-    #[must_use]
-    pub fn name(&self) -> String {
-        match self {
-            Source::Cloud(p) | Source::Result(p) => p
-                .file_name()
-                .map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into()),
-            Source::Synth(s) => s.clone(),
-        }
-    }
-}
+use crate::source::Source;
 
 /// The outcome of a slicing job.
 #[derive(Debug)]
@@ -290,7 +247,7 @@ impl Job {
         Self::spawn("slicing".into(), move |progress| {
             match slice_job(&cloud, surface, h, &params, progress) {
                 Ok(sliced) => JobEvent::Sliced(Box::new(sliced)),
-                Err(e) if e.downcast_ref::<Cancelled>().is_some() => JobEvent::Cancelled,
+                Err(SliceError::Cancelled) => JobEvent::Cancelled,
                 Err(e) => JobEvent::Failed(format!("{e:#}")),
             }
         })
@@ -311,18 +268,9 @@ pub fn load(source: &Source) -> Result<JobEvent> {
         }
         Source::Synth(spec) => {
             let rest = spec.strip_prefix("synth:").unwrap_or(spec);
-            let (name, count) = match rest.split_once(':') {
-                Some((name, n)) => (
-                    name,
-                    n.parse::<usize>()
-                        .ok()
-                        .filter(|&n| n >= mls_core::MIN_POINTS)
-                        .with_context(|| format!("{spec}: bad point count {n:?}"))?,
-                ),
-                None => (rest, 20_000),
-            };
-            let cloud =
-                slicer_cli::synth_shape(name, count, mls_core::synth::Sampling::QuasiUniform)?;
+            let cloud = mls_core::synth::from_spec(rest)
+                .map_err(anyhow::Error::from)
+                .with_context(|| spec.clone())?;
             Ok(JobEvent::CloudLoaded(Arc::new(cloud)))
         }
         Source::Result(path) => Ok(JobEvent::ResultLoaded(Box::new(read_result(path)?))),
@@ -354,32 +302,25 @@ fn slice_job(
     h: Option<Real>,
     params: &crate::state::SliceParams,
     progress: &JobProgress,
-) -> Result<Sliced> {
+) -> Result<Sliced, SliceError> {
     let surface = match surface {
         Some(s) => s,
         None => {
             progress.set_phase(Phase::Surface);
             let scale = h.map_or(Scale::Auto { factor: 2.5 }, Scale::Fixed);
             let opts = SurfaceOptions::default().with_scale(scale);
-            Arc::new(slicer_cli::build_surface(cloud.clone(), &opts)?)
+            Arc::new(MlsSurface::new(cloud.clone(), &opts)?)
         }
     };
     if progress.is_cancelled() {
-        return Err(Cancelled.into());
+        return Err(SliceError::Cancelled);
     }
-    let axis = params.axis.vector();
-    let (lo, hi) = surface
-        .positions()
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
-        });
-    let opts = params.slice_options(hi - lo)?;
+    let opts = params.slice_options(&surface)?;
     let (result, plan) = slicer_cli::slice(&surface, &opts, progress)?;
     progress.set_phase(Phase::Analysis);
-    let samples = slicer_cli::surface_samples(&surface, axis, opts.sample_cell * surface.h());
+    let samples = slicer_cli::surface_samples(&surface, opts.axis, opts.sample_cell * surface.h());
     if progress.is_cancelled() {
-        return Err(Cancelled.into());
+        return Err(SliceError::Cancelled);
     }
     let analysis = Analysis::new(&result, &plan, &samples, &opts);
     Ok(Sliced {
@@ -389,11 +330,4 @@ fn slice_job(
         analysis,
         samples,
     })
-}
-
-/// Converts options for the uniform comparison (see [`Analysis::new`]).
-pub(crate) fn uniform_options(opts: &SliceOptions, t: Real) -> slicer_cli::PlanOptions {
-    opts.plan
-        .with_uniform(Some(t))
-        .with_layer_limits(t.min(opts.plan.layer_min), t.max(opts.plan.layer_max))
 }

@@ -52,15 +52,15 @@ mod model;
 pub mod panels;
 mod scene;
 mod screenshot;
+mod source;
 mod state;
 
 pub use crate::app::{Outcome, RunMode, ViewerApp};
 pub use crate::camera::OrbitCamera;
 pub use crate::command::Command;
-pub use crate::jobs::{Job, JobEvent, JobProgress, Phase, Sliced, Source, load, read_result};
+pub use crate::jobs::{Job, JobEvent, JobProgress, Phase, Sliced, load, read_result};
 pub use crate::model::{Model, Status};
 pub use crate::scene::{Analysis, Document, Geometry, LayerRow, colormap, diverging, layer_color};
 pub use crate::screenshot::{frame_report, frame_stats, write_png};
-pub use crate::state::{
-    Axis, ColorMode, LayerMode, ParamsError, SliceParams, ViewOptions, ViewerState,
-};
+pub use crate::source::Source;
+pub use crate::state::{Axis, ColorMode, LayerMode, SliceParams, ViewOptions, ViewerState};

@@ -8,8 +8,9 @@ use slicer_cli::{Layer, OutputOptions};
 
 use crate::camera::OrbitCamera;
 use crate::command::Command;
-use crate::jobs::{Job, JobEvent, Source};
+use crate::jobs::{Job, JobEvent};
 use crate::scene::{Document, Geometry};
+use crate::source::Source;
 use crate::state::{Axis, ViewOptions, ViewerState};
 
 /// A line for the status bar.

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use mls_core::{MlsSurface, PointCloud, Real, Vec3};
 use slicer_cli::{LayerFrame, LayerPlan, SliceOptions, SliceResult, SurfaceSample};
 
-use crate::jobs::Source;
+use crate::source::Source;
 use crate::state::{ColorMode, ViewOptions};
 
 /// Per-layer figures for the plots (the seed's Fig. 12(b)), and the uniform comparison.
@@ -80,6 +80,14 @@ impl Analysis {
     }
 }
 
+/// The plan options of uniform layers of thickness `t`, for the comparison with the
+/// adaptive plan (the limits widened to take `t`).
+fn uniform_options(opts: &SliceOptions, t: Real) -> slicer_cli::PlanOptions {
+    opts.plan
+        .with_uniform(Some(t))
+        .with_layer_limits(t.min(opts.plan.layer_min), t.max(opts.plan.layer_max))
+}
+
 /// The fewest uniform layers whose cusp does not exceed the adaptive plan's.
 fn uniform_count(
     result: &SliceResult,
@@ -100,14 +108,9 @@ fn uniform_count(
     let cusp_of = |n: usize| {
         #[allow(clippy::cast_precision_loss)] // counts are at most 2^16
         let t = (range.1 - range.0) / n as Real;
-        slicer_cli::plan_layers(
-            &plan_samples,
-            result.axis,
-            range,
-            &crate::jobs::uniform_options(opts, t),
-        )
-        .ok()
-        .map(|p| p.max_cusp)
+        slicer_cli::plan_layers(&plan_samples, result.axis, range, &uniform_options(opts, t))
+            .ok()
+            .map(|p| p.max_cusp)
     };
     let (mut lo, mut hi) = (1usize, 2 * result.layers.len().max(1));
     while cusp_of(hi)? > target {

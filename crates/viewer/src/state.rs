@@ -1,8 +1,9 @@
 //! The persistent settings: slicing parameters and display options. Plain data, no egui.
 
+use mls_core::MlsSurface;
 use mls_core::{Real, Vec3};
 use serde::{Deserialize, Serialize};
-use slicer_cli::{Containment, PlanOptions, SliceOptions};
+use slicer_cli::{Containment, SliceError, SliceOptions, SliceSettings};
 
 /// The build axis, one of the coordinate axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -86,59 +87,35 @@ impl Default for SliceParams {
     }
 }
 
-/// Why parameters cannot be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ParamsError {
-    /// A length is zero, negative or not a number. Fix: give a positive length in input
-    /// units, or leave it automatic.
-    #[error("{name} = {value}: must be a positive length in input units (or automatic)")]
-    NotPositive {
-        /// The parameter.
-        name: &'static str,
-        /// Its value.
-        value: Real,
-    },
-    /// The part has no height along the axis. Fix: choose another axis.
-    #[error("the part is flat along the build axis (height {height:e}); choose another axis")]
-    Flat {
-        /// The height along the axis.
-        height: Real,
-    },
-}
-
 impl SliceParams {
-    /// The pipeline options for a part of `height` along the axis, with the CLI's defaults
-    /// for whatever is automatic.
+    /// The library's settings for these parameters (`None` stays automatic: the same
+    /// defaults as `mlsslice slice`, [`SliceSettings`]); a uniform thickness left automatic
+    /// is [`SliceSettings::DEFAULT_UNIFORM_FRACTION`] of `height`.
+    #[must_use]
+    pub fn settings(&self, height: Real) -> SliceSettings {
+        let mut s = SliceSettings::default()
+            .with_axis(self.axis.vector())
+            .with_containment(self.containment);
+        s.cusp = self.cusp;
+        s.chord = self.chord;
+        if self.mode == LayerMode::Uniform {
+            s.uniform = Some(
+                self.uniform
+                    .unwrap_or(SliceSettings::DEFAULT_UNIFORM_FRACTION * height),
+            );
+        }
+        s
+    }
+
+    /// The pipeline options for `surface`, with the CLI's defaults for whatever is
+    /// automatic.
     ///
     /// # Errors
-    /// [`ParamsError`] for a non-positive length or a flat part.
-    pub fn slice_options(&self, height: Real) -> Result<SliceOptions, ParamsError> {
-        if !(height.is_finite() && height > 0.0) {
-            return Err(ParamsError::Flat { height });
-        }
-        let check = |name: &'static str, v: Option<Real>| match v {
-            Some(value) if !(value.is_finite() && value > 0.0) => {
-                Err(ParamsError::NotPositive { name, value })
-            }
-            other => Ok(other),
-        };
-        let cusp = check("cusp", self.cusp)?.unwrap_or(0.005 * height);
-        let chord = check("chord", self.chord)?.unwrap_or(0.5 * cusp);
-        check("h", self.h)?;
-        let layer_min = 0.25 * cusp;
-        let layer_max = (25.0 * cusp).min(height / 8.0).max(layer_min);
-        let mut plan = PlanOptions::default()
-            .with_cusp(cusp)
-            .with_containment(self.containment)
-            .with_layer_limits(layer_min, layer_max);
-        if self.mode == LayerMode::Uniform {
-            let t = check("uniform", self.uniform)?.unwrap_or(0.02 * height);
-            plan = plan
-                .with_uniform(Some(t))
-                .with_layer_limits(t.min(layer_min), t.max(layer_max));
-        }
-        Ok(SliceOptions::new(self.axis.vector(), plan, chord))
+    /// [`SliceError`] for a value out of range (naming its field) or a part that is flat
+    /// along the axis.
+    pub fn slice_options(&self, surface: &MlsSurface) -> Result<SliceOptions, SliceError> {
+        let height = slicer_cli::part_height(surface, self.axis.vector());
+        self.settings(height).resolve(surface)
     }
 }
 
@@ -208,9 +185,12 @@ mod tests {
 
     #[test]
     fn defaults_follow_the_cli() {
-        let o = SliceParams::default().slice_options(10.0).unwrap();
+        let o = SliceParams::default()
+            .settings(10.0)
+            .resolve_for(10.0, 0.1)
+            .unwrap();
         assert!((o.plan.cusp - 0.05).abs() < 1e-12);
-        assert!((o.chord - 0.025).abs() < 1e-12);
+        assert!((o.contour.chord - 0.025).abs() < 1e-12);
         assert!((o.plan.layer_min - 0.0125).abs() < 1e-12);
         assert!((o.plan.layer_max - 1.25).abs() < 1e-12);
         assert_eq!(o.plan.uniform, None);
@@ -225,9 +205,15 @@ mod tests {
             axis: Axis::Y,
             ..SliceParams::default()
         };
-        let o = p.slice_options(10.0).unwrap();
+        let o = p.settings(10.0).resolve_for(10.0, 0.1).unwrap();
         assert_eq!(o.plan.uniform, Some(0.3));
         assert_eq!(o.axis, Vec3::Y);
+        // Automatic: 2% of the height.
+        let p = SliceParams {
+            mode: LayerMode::Uniform,
+            ..SliceParams::default()
+        };
+        assert_eq!(p.settings(10.0).uniform, Some(0.2));
     }
 
     #[test]
@@ -236,13 +222,11 @@ mod tests {
             cusp: Some(-1.0),
             ..SliceParams::default()
         };
+        let e = p.settings(1.0).resolve_for(1.0, 0.1).unwrap_err();
+        assert_eq!(e.field(), Some(slicer_cli::Field::Cusp), "{e}");
         assert!(matches!(
-            p.slice_options(1.0),
-            Err(ParamsError::NotPositive { name: "cusp", .. })
-        ));
-        assert!(matches!(
-            SliceParams::default().slice_options(0.0),
-            Err(ParamsError::Flat { .. })
+            SliceParams::default().settings(0.0).resolve_for(0.0, 0.1),
+            Err(SliceError::FlatAlongAxis { .. })
         ));
     }
 

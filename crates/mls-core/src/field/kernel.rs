@@ -251,7 +251,7 @@ pub(crate) fn jet(near: &[Near]) -> Option<Jet> {
 }
 
 /// g and ∇g only (first derivatives of n), for distance estimates.
-pub(crate) fn value_gradient(near: &[Near]) -> Option<(Real, Vec3, Vec3, Real)> {
+pub(crate) fn value_gradient(near: &[Near]) -> Option<super::FieldGradient> {
     let mut m = Vec3::ZERO;
     let mut weight_sum = 0.0;
     let mut s_cols = [Vec3::ZERO; 3];
@@ -282,5 +282,10 @@ pub(crate) fn value_gradient(near: &[Near]) -> Option<(Real, Vec3, Vec3, Real)> 
         g += p.theta * phi;
         grad += (p.r * (-2.0 * p.alpha * phi) + (n + gt * p.r) * phi1) * p.theta;
     }
-    Some((g, grad, n, weight_sum))
+    Some(super::FieldGradient {
+        g,
+        gradient: grad,
+        normal: n,
+        weight_sum,
+    })
 }

@@ -55,6 +55,38 @@ pub struct FieldSample {
     pub neighbors: usize,
 }
 
+/// The normal field n(x) of eq. 2 at one point ([`MlsSurface::normal_field`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalFieldValue {
+    /// n(x), unit.
+    pub normal: Vec3,
+    /// Σ θᵢ over the neighbours within the cutoff: how much data supports x.
+    pub weight_sum: Real,
+}
+
+/// g(x) without derivatives ([`MlsSurface::implicit`], [`Patch::implicit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldValue {
+    /// g(x), eq. 9. Zero on the surface, growing outward (with outward normals).
+    pub g: Real,
+    /// Σ θᵢ over the neighbours within the cutoff.
+    pub weight_sum: Real,
+}
+
+/// g(x) with its exact gradient, without the Hessian ([`MlsSurface::gradient`],
+/// [`Patch::gradient`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldGradient {
+    /// g(x), eq. 9.
+    pub g: Real,
+    /// ∇g(x), exact.
+    pub gradient: Vec3,
+    /// The normal field n(x) (eq. 2), unit.
+    pub normal: Vec3,
+    /// Σ θᵢ over the neighbours within the cutoff.
+    pub weight_sum: Real,
+}
+
 /// The moving-least-squares surface of a point cloud.
 ///
 /// Built once by [`MlsSurface::new`], which validates the cloud and options, computes
@@ -107,14 +139,14 @@ impl MlsSurface {
         if !(options.min_weight_ratio.is_finite() && (0.0..1.0).contains(&options.min_weight_ratio))
         {
             return Err(MlsError::invalid(
-                "min-weight-ratio",
+                "min_weight_ratio",
                 options.min_weight_ratio,
                 "must be in [0, 1)",
             ));
         }
         if !(options.projection_tolerance > 0.0 && options.projection_tolerance < 1e-2) {
             return Err(MlsError::invalid(
-                "projection-tolerance",
+                "projection_tolerance",
                 options.projection_tolerance,
                 "must be in (0, 0.01) (units of h)",
             ));
@@ -356,12 +388,15 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where no point is within the cutoff or the weighted
     /// normals cancel.
-    pub fn normal_field(&self, x: Vec3) -> Result<(Vec3, Real)> {
+    pub fn normal_field(&self, x: Vec3) -> Result<NormalFieldValue> {
         self.with_neighbors(x, |near| {
             let sum = kernel::normal_sum(near);
             let len = sum.m.length();
             if len > 0.0 && sum.weight_sum > 0.0 {
-                Ok((sum.m / len, sum.weight_sum))
+                Ok(NormalFieldValue {
+                    normal: sum.m / len,
+                    weight_sum: sum.weight_sum,
+                })
             } else {
                 Err(MlsError::NoSurfaceNearby {
                     point: x,
@@ -388,7 +423,7 @@ impl MlsSurface {
     ///
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
-    pub fn implicit(&self, x: Vec3) -> Result<(Real, Real)> {
+    pub fn implicit(&self, x: Vec3) -> Result<FieldValue> {
         self.with_neighbors(x, |near| {
             let sum = kernel::normal_sum(near);
             let len = sum.m.length();
@@ -398,7 +433,10 @@ impl MlsSurface {
                     weight_sum: sum.weight_sum,
                 });
             }
-            Ok((kernel::implicit_value(near, sum.m / len), sum.weight_sum))
+            Ok(FieldValue {
+                g: kernel::implicit_value(near, sum.m / len),
+                weight_sum: sum.weight_sum,
+            })
         })
     }
 
@@ -407,7 +445,7 @@ impl MlsSurface {
     ///
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
-    pub fn gradient(&self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
+    pub fn gradient(&self, x: Vec3) -> Result<FieldGradient> {
         self.with_neighbors(x, |near| {
             kernel::value_gradient(near).ok_or(MlsError::NoSurfaceNearby {
                 point: x,
@@ -457,7 +495,7 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         Scale::Auto { factor } | Scale::Adaptive { factor } => {
             if !(factor.is_finite() && factor > 0.0) {
                 return Err(MlsError::invalid(
-                    "h-factor",
+                    "factor",
                     factor,
                     "the automatic h is factor × spacing; the factor must be positive (4 is usual)",
                 ));
@@ -485,7 +523,7 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             h,
             format!(
                 "h is so large that the surface blurs away: it exceeds half the model size \
-                 ({size:.4e}). The point spacing is {spacing:.4e}; try h ≈ {:.4e} (--h auto)",
+                 ({size:.4e}). The point spacing is {spacing:.4e}; try h ≈ {:.4e}, the automatic h",
                 SurfaceOptions::DEFAULT_AUTO_FACTOR * spacing
             ),
         ));

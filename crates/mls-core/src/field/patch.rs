@@ -7,7 +7,7 @@
 //! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
 
 use super::kernel::{self, Near};
-use super::{FieldSample, MlsSurface};
+use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
 use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3};
 use crate::spatial::Neighbor;
@@ -94,7 +94,7 @@ impl Patch<'_> {
     ///
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
-    pub fn implicit(&mut self, x: Vec3) -> Result<(Real, Real)> {
+    pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         self.gather(x);
         let sum = kernel::normal_sum(&self.near);
         let len = sum.m.length();
@@ -104,17 +104,17 @@ impl Patch<'_> {
                 weight_sum: sum.weight_sum,
             });
         }
-        Ok((
-            kernel::implicit_value(&self.near, sum.m / len),
-            sum.weight_sum,
-        ))
+        Ok(FieldValue {
+            g: kernel::implicit_value(&self.near, sum.m / len),
+            weight_sum: sum.weight_sum,
+        })
     }
 
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
     ///
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
-    pub fn gradient(&mut self, x: Vec3) -> Result<(Real, Vec3, Vec3, Real)> {
+    pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         self.gather(x);
         kernel::value_gradient(&self.near).ok_or(MlsError::NoSurfaceNearby {
             point: x,
@@ -145,8 +145,10 @@ mod tests {
         for k in 0..50 {
             let t = f64::from(k) * 0.01;
             let x = Vec3::new(0.3 * t, 0.6 - 0.2 * t, 0.8 + 0.05 * t);
-            let (g1, w1) = s.implicit(x).unwrap();
-            let (g2, w2) = patch.implicit(x).unwrap();
+            let a0 = s.implicit(x).unwrap();
+            let (g1, w1) = (a0.g, a0.weight_sum);
+            let b0 = patch.implicit(x).unwrap();
+            let (g2, w2) = (b0.g, b0.weight_sum);
             assert!((g1 - g2).abs() <= 1e-12 * w1 && (w1 - w2).abs() <= 1e-12 * w1);
             let a = s.sample(x).unwrap();
             let b = patch.sample(x).unwrap();

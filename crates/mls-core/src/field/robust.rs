@@ -168,13 +168,13 @@ impl MlsSurface {
             CurvatureEstimator::Smoothed { radius, rings } => {
                 if !(radius.is_finite() && radius > 0.0 && radius <= 5.0) {
                     return Err(MlsError::invalid(
-                        "smoothing-radius",
+                        "radius",
                         radius,
                         "in units of h, in (0, 5]; 1 is usual",
                     ));
                 }
                 if !(1..=4).contains(&rings) {
-                    return Err(MlsError::invalid("smoothing-rings", rings, "1 to 4 rings"));
+                    return Err(MlsError::invalid("rings", rings, "1 to 4 rings"));
                 }
                 Ok(self.smoothed(&base, radius * self.h, rings))
             }
@@ -184,14 +184,14 @@ impl MlsSurface {
             } => {
                 if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
                     return Err(MlsError::invalid(
-                        "quadric-scale",
+                        "scale",
                         scale,
                         "in units of h, in (0, 5]; 1 is usual",
                     ));
                 }
                 if !(normal_weight.is_finite() && normal_weight >= 0.0) {
                     return Err(MlsError::invalid(
-                        "quadric-normal-weight",
+                        "normal_weight",
                         normal_weight,
                         "must be ≥ 0; 1 is usual",
                     ));
@@ -230,7 +230,10 @@ impl MlsSurface {
                 // Alternate rings are turned by half a step, for a hexagonal stencil.
                 let angle = TAU * (j as Real + 0.5 * (k % 2) as Real) / count as Real;
                 let mut y = base.point + (e1 * angle.cos() + e2 * angle.sin()) * rho;
-                let Ok((g, grad, _, _)) = patch.gradient(y) else {
+                let Ok(super::FieldGradient {
+                    g, gradient: grad, ..
+                }) = patch.gradient(y)
+                else {
                     continue;
                 };
                 let len2 = grad.length_squared();

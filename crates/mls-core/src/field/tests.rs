@@ -30,7 +30,7 @@ fn random_points_near_unit_sphere(count: usize, band: Real, seed: u64) -> Vec<Ve
 /// Central differences of g (for ∇g) and of ∇g (for H), with step `eps`.
 fn finite_differences(s: &MlsSurface, x: Vec3, eps: Real) -> (Vec3, Mat3) {
     let axes = [Vec3::X, Vec3::Y, Vec3::Z];
-    let g = |p: Vec3| s.implicit(p).unwrap().0;
+    let g = |p: Vec3| s.implicit(p).unwrap().g;
     let grad = |p: Vec3| s.sample(p).unwrap().gradient;
     let fd_grad = Vec3::new(
         (g(x + axes[0] * eps) - g(x - axes[0] * eps)) / (2.0 * eps),
@@ -64,7 +64,12 @@ fn gradient_and_hessian_match_finite_differences() {
             .map(|v| v * v)
             .sum::<Real>()
             .sqrt();
-        let (g1, grad1, n1, w1) = s.gradient(x).unwrap();
+        let FieldGradient {
+            g: g1,
+            gradient: grad1,
+            normal: n1,
+            weight_sum: w1,
+        } = s.gradient(x).unwrap();
         assert!((g1 - exact.g).abs() <= 1e-12 * exact.g.abs().max(1.0));
         assert!((grad1 - exact.gradient).length() <= 1e-12 * exact.gradient.length());
         assert!((n1 - exact.normal).length() < 1e-14 && (w1 - exact.weight_sum).abs() < 1e-9);

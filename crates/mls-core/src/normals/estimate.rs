@@ -62,7 +62,7 @@ pub(super) fn check_arguments(
     }
     if k < 3 {
         return Err(MlsError::invalid(
-            "normal-neighbors",
+            "normal_neighbors",
             k,
             "a tangent plane needs at least 3 neighbours; 16 is a good default",
         ));

@@ -10,6 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, Normal};
 
 use crate::cloud::PointCloud;
+use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3};
 
 use std::f64::consts::{PI, TAU};
@@ -17,6 +18,64 @@ use std::f64::consts::{PI, TAU};
 mod revolved;
 
 pub use revolved::{ProfileFrame, ProfilePoint, ProfileSegment, RevolvedShape};
+
+/// The names [`named`] and [`from_spec`] know, in the order they are listed to a user.
+pub const SHAPES: [&str; 5] = ["sphere", "torus", "can", "wine-glass", "reducer"];
+
+/// Points [`from_spec`] generates when the spec gives no count.
+pub const DEFAULT_COUNT: usize = 20_000;
+
+/// A shape by name, `count` points with exact normals: `sphere` (unit radius), `torus`
+/// (radii 1 and 0.35), `can`, `wine-glass` (also `wineglass`, `glass`), `reducer` (the
+/// seed paper's revolved shapes, [`RevolvedShape`]).
+///
+/// # Errors
+/// [`MlsError::UnknownShape`] for any other name.
+pub fn named(name: &str, count: usize, sampling: Sampling) -> Result<PointCloud> {
+    Ok(match name {
+        "sphere" => sphere(count, 1.0, sampling),
+        "torus" => Torus {
+            big_r: 1.0,
+            small_r: 0.35,
+        }
+        .sample(count, sampling),
+        "can" => RevolvedShape::can().sample(count, sampling),
+        "wine-glass" | "wineglass" | "glass" => RevolvedShape::wine_glass().sample(count, sampling),
+        "reducer" => RevolvedShape::reducer().sample(count, sampling),
+        other => {
+            return Err(MlsError::UnknownShape {
+                name: other.to_owned(),
+                known: SHAPES.join(", "),
+            });
+        }
+    })
+}
+
+/// The quasi-uniform cloud a spec `SHAPE` or `SHAPE:N` names (what follows `synth:` on
+/// the command line): [`named`] with `N` points, [`DEFAULT_COUNT`] without.
+///
+/// # Errors
+/// [`MlsError::InvalidParameter`] for a count that is not a whole number of at least
+/// [`crate::MIN_POINTS`]; [`MlsError::UnknownShape`] for an unknown name.
+pub fn from_spec(spec: &str) -> Result<PointCloud> {
+    let (name, count) = match spec.split_once(':') {
+        Some((name, n)) => (
+            name,
+            n.parse::<usize>()
+                .ok()
+                .filter(|&n| n >= crate::MIN_POINTS)
+                .ok_or_else(|| {
+                    MlsError::invalid(
+                        "point count",
+                        format!("{n:?}"),
+                        format!("must be a whole number ≥ {}", crate::MIN_POINTS),
+                    )
+                })?,
+        ),
+        None => (spec, DEFAULT_COUNT),
+    };
+    named(name, count, Sampling::QuasiUniform)
+}
 
 /// How points are spread over a shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -8,21 +8,23 @@ use super::assemble::{Piece, assemble};
 use super::seed::Seed;
 use crate::model::{Contour, LayerFrame};
 
-/// Options of contour tracing. Lengths are in input units.
+/// Options of contour tracing: plain data. Lengths are in input units; a length left
+/// `None` is derived from the surface when tracing ([`ContourOptions::seed_band_for`] and
+/// the like say how).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct ContourOptions {
     /// The chord error bound δs: no segment deviates from the MLS section by more.
-    /// Default: none (the caller must set it; see [`ContourOptions::new`]).
+    /// Default: none (the caller sets it; see [`ContourOptions::new`]).
     pub chord: Real,
     /// Largest osculating radius used in eq. 10 (limits steps on flat parts).
-    /// Default: the model's bounding-box diagonal.
-    pub r_max: Real,
-    /// Largest step, whatever the curvature. Default: `2 h`.
-    pub max_step: Real,
-    /// Seeds are the surface samples within this distance of the plane. Default: `2 ×
-    /// spacing`.
-    pub seed_band: Real,
+    /// Default: `None` = the model's bounding-box diagonal.
+    pub r_max: Option<Real>,
+    /// Largest step, whatever the curvature. Default: `None` = `2 h`.
+    pub max_step: Option<Real>,
+    /// Seeds are the surface samples within this distance of the plane. Default: `None` =
+    /// `2 × spacing`.
+    pub seed_band: Option<Real>,
     /// A march stops where the weight sum falls below this fraction of the typical weight
     /// sum: the data ends there (a hole in the scan). Default:
     /// [`ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO`].
@@ -33,9 +35,9 @@ pub struct ContourOptions {
     /// Roots on a line are found to this tolerance, in units of h.
     /// Default: [`ContourOptions::DEFAULT_ROOT_TOLERANCE`].
     pub root_tolerance: Real,
-    /// How the section curvature of eq. 10 is estimated. Default: the surface's
+    /// How the section curvature of eq. 10 is estimated. Default: `None` = the surface's
     /// ([`mls_core::SurfaceOptions::curvature`]).
-    pub curvature: CurvatureEstimator,
+    pub curvature: Option<CurvatureEstimator>,
 }
 
 impl ContourOptions {
@@ -44,18 +46,18 @@ impl ContourOptions {
     /// Default root tolerance (units of h).
     pub const DEFAULT_ROOT_TOLERANCE: Real = 1e-9;
 
-    /// The defaults for a chord bound and a surface.
+    /// The defaults for a chord bound.
     #[must_use]
-    pub fn new(chord: Real, surface: &MlsSurface) -> Self {
+    pub const fn new(chord: Real) -> Self {
         Self {
             chord,
-            r_max: surface.bbox().diagonal(),
-            max_step: 2.0 * surface.h(),
-            seed_band: 2.0 * surface.spacing(),
+            r_max: None,
+            max_step: None,
+            seed_band: None,
             hole_weight_ratio: Self::DEFAULT_HOLE_WEIGHT_RATIO,
             close_gaps: 0.0,
             root_tolerance: Self::DEFAULT_ROOT_TOLERANCE,
-            curvature: surface.options().curvature,
+            curvature: None,
         }
     }
 
@@ -69,9 +71,49 @@ impl ContourOptions {
     /// Sets the largest osculating radius.
     #[must_use]
     pub const fn with_r_max(mut self, r_max: Real) -> Self {
-        self.r_max = r_max;
+        self.r_max = Some(r_max);
         self
     }
+
+    /// Sets the hole threshold.
+    #[must_use]
+    pub const fn with_hole_weight_ratio(mut self, ratio: Real) -> Self {
+        self.hole_weight_ratio = ratio;
+        self
+    }
+
+    /// The seed band on `surface`: [`ContourOptions::seed_band`], or `2 × spacing`.
+    #[must_use]
+    pub fn seed_band_for(&self, surface: &MlsSurface) -> Real {
+        self.seed_band.unwrap_or(2.0 * surface.spacing())
+    }
+
+    /// Every length made concrete for `surface`.
+    fn resolve(&self, surface: &MlsSurface) -> Limits {
+        Limits {
+            chord: self.chord,
+            r_max: self.r_max.unwrap_or_else(|| surface.bbox().diagonal()),
+            max_step: self.max_step.unwrap_or(2.0 * surface.h()),
+            seed_band: self.seed_band_for(surface),
+            hole_weight_ratio: self.hole_weight_ratio,
+            close_gaps: self.close_gaps,
+            root_tolerance: self.root_tolerance,
+            curvature: self.curvature.unwrap_or(surface.options().curvature),
+        }
+    }
+}
+
+/// [`ContourOptions`] with every default made concrete for one surface.
+#[derive(Debug, Clone, Copy)]
+struct Limits {
+    chord: Real,
+    r_max: Real,
+    max_step: Real,
+    seed_band: Real,
+    hole_weight_ratio: Real,
+    close_gaps: Real,
+    root_tolerance: Real,
+    curvature: CurvatureEstimator,
 }
 
 /// The contours of one slice with what was measured while tracing them.
@@ -108,7 +150,7 @@ struct Tracer<'a> {
     patch: Patch<'a>,
     frame: LayerFrame,
     height: Real,
-    opts: &'a ContourOptions,
+    opts: Limits,
     field: Option<&'a CurvatureField>,
     stop_weight: Real,
     tol: Real,
@@ -159,7 +201,7 @@ impl<'a> Tracer<'a> {
     }
 
     fn g(&mut self, p: Vec3) -> Option<Real> {
-        let (g, w) = self.patch.implicit(p).ok()?;
+        let mls_core::FieldValue { g, weight_sum: w } = self.patch.implicit(p).ok()?;
         (w >= self.stop_weight && g.is_finite()).then_some(g)
     }
 
@@ -251,7 +293,12 @@ impl<'a> Tracer<'a> {
     /// the plane is nearly tangent to the surface (the in-plane gradient is under a tenth of
     /// the gradient), no surface supports the seed, or the root is farther than `width`.
     fn seed_root(&mut self, c: Vec3, width: Real) -> Option<Station> {
-        let (g, grad, _, w) = self.patch.gradient(c).ok()?;
+        let mls_core::FieldGradient {
+            g,
+            gradient: grad,
+            weight_sum: w,
+            ..
+        } = self.patch.gradient(c).ok()?;
         if w < self.stop_weight {
             return None;
         }
@@ -278,7 +325,9 @@ impl<'a> Tracer<'a> {
         let mut worst: Real = 0.0;
         for f in [0.25, 0.5, 0.75] {
             let p = a.lerp(b, f);
-            let (g, grad, _, _) = self.patch.gradient(p).ok()?;
+            let mls_core::FieldGradient {
+                g, gradient: grad, ..
+            } = self.patch.gradient(p).ok()?;
             let in_plane = (grad - axis * grad.dot(axis)).length();
             if !(in_plane > 0.0) {
                 return None;
@@ -445,6 +494,7 @@ pub fn trace_slice_with(
     opts: &ContourOptions,
     field: Option<&CurvatureField>,
 ) -> SliceContours {
+    let opts = &opts.resolve(surface);
     let stop_weight = surface
         .min_weight()
         .max(opts.hole_weight_ratio * surface.typical_weight());
@@ -453,7 +503,7 @@ pub fn trace_slice_with(
         patch: surface.patch(frame.axis * height, 0.5 * surface.h()),
         frame,
         height,
-        opts,
+        opts: *opts,
         field,
         stop_weight,
         tol: opts.root_tolerance * surface.h(),

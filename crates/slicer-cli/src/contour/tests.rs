@@ -44,9 +44,9 @@ fn sphere_slice_is_one_ccw_circle_within_the_chord_bound() {
     let seeds = seeds_of(&cloud, &frame);
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
     let chord = 1e-3;
-    let opts = ContourOptions::new(chord, &surface);
+    let opts = ContourOptions::new(chord);
     for height in [-0.8, -0.3, 0.0, 0.45, 0.9] {
-        let near = seeds_near(&seeds, height, opts.seed_band);
+        let near = seeds_near(&seeds, height, opts.seed_band_for(&surface));
         let out = trace_slice(&surface, frame, height, &near, &opts);
         assert_eq!(
             out.contours.len(),
@@ -94,8 +94,8 @@ fn torus_equator_gives_an_outer_loop_and_a_hole() {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = seeds_of(&cloud, &frame);
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
-    let opts = ContourOptions::new(5e-4, &surface);
-    let near = seeds_near(&seeds, 0.1, opts.seed_band);
+    let opts = ContourOptions::new(5e-4);
+    let near = seeds_near(&seeds, 0.1, opts.seed_band_for(&surface));
     let out = trace_slice(&surface, frame, 0.1, &near, &opts);
     assert_eq!(out.contours.len(), 2);
     assert!(out.contours[0].closed && !out.contours[0].hole);
@@ -105,7 +105,7 @@ fn torus_equator_gives_an_outer_loop_and_a_hole() {
         check_on_surface_and_plane(&surface, c, &frame, 0.1);
     }
     // Above the tube: no contour at all.
-    let near = seeds_near(&seeds, 0.5, opts.seed_band);
+    let near = seeds_near(&seeds, 0.5, opts.seed_band_for(&surface));
     assert!(
         trace_slice(&surface, frame, 0.5, &near, &opts)
             .contours
@@ -128,8 +128,8 @@ fn a_hole_in_the_scan_gives_an_open_contour() {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = seeds_of(&cloud, &frame);
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
-    let opts = ContourOptions::new(1e-3, &surface);
-    let near = seeds_near(&seeds, 0.0, opts.seed_band);
+    let opts = ContourOptions::new(1e-3);
+    let near = seeds_near(&seeds, 0.0, opts.seed_band_for(&surface));
     let out = trace_slice(&surface, frame, 0.0, &near, &opts);
     assert_eq!(out.contours.len(), 1);
     let c = &out.contours[0];
@@ -158,9 +158,9 @@ fn a_grazing_plane_near_a_flat_cap_gives_each_loop_once() {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = seeds_of(&cloud, &frame);
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
-    let opts = ContourOptions::new(0.005, &surface);
+    let opts = ContourOptions::new(0.005);
     for height in [1.9476795536130416, 1.988241063475063, 1.99875] {
-        let near = seeds_near(&seeds, height, opts.seed_band);
+        let near = seeds_near(&seeds, height, opts.seed_band_for(&surface));
         let out = trace_slice(&surface, frame, height, &near, &opts);
         assert_eq!(
             out.contours.len(),

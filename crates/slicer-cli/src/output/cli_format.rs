@@ -226,7 +226,7 @@ fn write_header<W: Write>(
 /// [`io::ErrorKind::InvalidData`] for a non-finite number or zero axis in `r`,
 /// [`io::ErrorKind::InvalidInput`] for bad options; otherwise the error of `w`.
 pub fn write_cli_ascii<W: Write>(mut w: W, r: &SliceResult, o: &CliOptions) -> io::Result<()> {
-    super::validate(r)?;
+    super::check_result(r)?;
     o.validate()?;
     let frame = LayerFrame::from_axis(r.axis);
     let d = o.decimals;
@@ -270,7 +270,7 @@ fn real32(x: Real, what: &str) -> io::Result<[u8; 4]> {
 /// coordinate beyond the `f32` range or more points than an `int32` counts;
 /// [`io::ErrorKind::InvalidInput`] for bad options; otherwise the error of `w`.
 pub fn write_cli_binary<W: Write>(mut w: W, r: &SliceResult, o: &CliOptions) -> io::Result<()> {
-    super::validate(r)?;
+    super::check_result(r)?;
     o.validate()?;
     let id = i32::try_from(o.label_id)
         .map_err(|_| invalid_input(format!("CLI label id {} exceeds int32", o.label_id)))?;

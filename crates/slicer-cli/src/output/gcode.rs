@@ -230,7 +230,7 @@ fn printed(x: Real) -> (Real, String) {
 /// whose Z does not grow strictly; [`io::ErrorKind::InvalidInput`] for bad options;
 /// otherwise the error of `w`.
 pub fn write_gcode<W: Write>(mut w: W, r: &SliceResult, o: &GcodeOptions) -> io::Result<()> {
-    super::validate(r)?;
+    super::check_result(r)?;
     o.validate()?;
     let frame = LayerFrame::from_axis(r.axis);
     let mm = o.units_mm;

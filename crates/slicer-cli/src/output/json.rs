@@ -24,7 +24,7 @@ use crate::model::SliceResult;
 /// numbers, and `serde_json` would quietly write `null`) or a zero axis; otherwise the error
 /// of `w`.
 pub fn write_json<W: Write>(mut w: W, r: &SliceResult) -> io::Result<()> {
-    super::validate(r)?;
+    super::check_result(r)?;
     let mut ser = serde_json::Serializer::with_formatter(&mut w, LineFormatter::default());
     r.serialize(&mut ser).map_err(io::Error::from)?;
     w.write_all(b"\n")?;

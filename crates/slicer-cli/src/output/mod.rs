@@ -23,7 +23,6 @@ use std::io::{self, Write};
 use std::path::Path;
 use std::str::FromStr;
 
-use anyhow::Context as _;
 use mls_core::Real;
 
 pub use cli_format::{CliOptions, write_cli_ascii, write_cli_binary};
@@ -34,7 +33,7 @@ pub use svg::{SvgLayout, SvgOptions, write_svg};
 use crate::model::{Contour, LayerFrame, SliceResult};
 
 /// An output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum OutputFormat {
     /// The JSON layers document, format version 1 (`json`).
     Json,
@@ -189,6 +188,21 @@ pub fn write_to<W: Write>(
     }
 }
 
+/// Why [`write_output`] could not write a file. Its message names the format, the path and
+/// the cause.
+#[derive(Debug, thiserror::Error)]
+#[error("writing {format} to {}: {error}", path.display())]
+pub struct WriteError {
+    /// The file that was to be written.
+    pub path: std::path::PathBuf,
+    /// The format.
+    pub format: OutputFormat,
+    /// The cause: [`io::ErrorKind::InvalidData`] for a non-finite number in the result,
+    /// [`io::ErrorKind::InvalidInput`] for bad options, or the file system's error. Part of
+    /// the message, not a separate `source`, so a printed chain names it once.
+    pub error: io::Error,
+}
+
 /// Writes `r` in `format` to the file `path`, atomically: the data goes to a temporary file
 /// beside `path`, which replaces `path` only when everything was written. On any error an
 /// existing file at `path` is left as it was, and no file is created where none was.
@@ -201,17 +215,39 @@ pub fn write_output(
     format: OutputFormat,
     r: &SliceResult,
     opts: &OutputOptions,
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
+    let fail = |error: io::Error| WriteError {
+        path: path.to_path_buf(),
+        format,
+        error,
+    };
     // Check before touching the file system, so bad data never even creates a temp file.
-    validate(r).with_context(|| format!("writing {format} to {}", path.display()))?;
-    mls_core::write_atomically::<anyhow::Error>(path, |w| {
-        write_to(w, format, r, opts).map_err(anyhow::Error::from)
+    check_result(r).map_err(fail)?;
+    let mut file = mls_core::AtomicFile::create(path).map_err(|e| fail(io_error(e)))?;
+    file.write_with(|w| {
+        write_to(w, format, r, opts).map_err(|error| mls_core::MlsError::Io {
+            path: path.to_path_buf(),
+            error,
+        })
     })
-    .with_context(|| format!("writing {format} to {}", path.display()))
+    .map_err(|e| fail(io_error(e)))?;
+    file.commit().map_err(|e| fail(io_error(e)))
 }
 
-/// Checks that every number of `r` is finite and the axis is not zero.
-pub(crate) fn validate(r: &SliceResult) -> io::Result<()> {
+/// The I/O error inside an error of the atomic writer.
+fn io_error(e: mls_core::MlsError) -> io::Error {
+    match e {
+        mls_core::MlsError::Io { error, .. } => error,
+        other => io::Error::other(other.to_string()),
+    }
+}
+
+/// Checks that every number of `r` is finite and the axis is not zero: what every writer
+/// checks before it writes a byte.
+///
+/// # Errors
+/// [`io::ErrorKind::InvalidData`] naming the first bad number.
+pub fn check_result(r: &SliceResult) -> io::Result<()> {
     let bad = |what: String| Err(invalid_data(format!("{what} is not finite")));
     if !r.axis.is_finite() {
         return bad("the axis".to_owned());
@@ -244,7 +280,12 @@ pub(crate) fn validate(r: &SliceResult) -> io::Result<()> {
     if !s.max_cusp.is_finite() {
         return bad("stats.max_cusp".to_owned());
     }
-    if let Some((k, _)) = s.seconds.iter().find(|(_, v)| !v.is_finite()) {
+    if let Some((k, _)) = s
+        .seconds
+        .stages()
+        .into_iter()
+        .find(|(_, v)| v.is_some_and(|v| !v.is_finite()))
+    {
         return bad(format!("stats.seconds.{k}"));
     }
     Ok(())
@@ -338,8 +379,6 @@ mod tests {
     fn formats_from_names_and_extensions() {
         for f in OutputFormat::ALL {
             assert_eq!(f.name().parse::<OutputFormat>().unwrap(), f);
-            let v = <OutputFormat as clap::ValueEnum>::from_str(f.name(), false).unwrap();
-            assert_eq!(v, f);
         }
         assert!("pdf".parse::<OutputFormat>().is_err());
         let ext = |s: &str| OutputFormat::from_extension(Path::new(s));

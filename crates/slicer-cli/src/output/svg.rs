@@ -135,7 +135,7 @@ const PX: usize = 3;
 /// [`io::ErrorKind::InvalidInput`] for bad options or a [`SvgLayout::OneLayer`] index
 /// beyond the layers; otherwise the error of `w`.
 pub fn write_svg<W: Write>(mut w: W, r: &SliceResult, o: &SvgOptions) -> io::Result<()> {
-    super::validate(r)?;
+    super::check_result(r)?;
     o.validate()?;
     let frame = LayerFrame::from_axis(r.axis);
     let layers: Vec<&Layer> = match o.layout {

@@ -112,7 +112,7 @@ fn greedy_stack(
 /// compare it with a dynamic programme. Use it to judge a plan's layer count.
 ///
 /// # Errors
-/// [`PlanError::InvalidRange`] for a bad range, [`PlanError::InvalidLayerLimit`] when
+/// [`PlanError::InvalidRange`] for a bad range, [`PlanError::InvalidThickness`] when
 /// `thickness` is not positive and finite somewhere, [`PlanError::TooManyLayers`] beyond
 /// 10⁷ layers.
 pub fn fewest_layers(
@@ -134,8 +134,8 @@ pub fn fewest_layers(
     for &z in &heights {
         let d = thickness(z);
         if !(d.is_finite() && d > 0.0) {
-            return Err(PlanError::InvalidLayerLimit {
-                name: "thickness(z)",
+            return Err(PlanError::InvalidThickness {
+                height: z,
                 value: d,
             });
         }

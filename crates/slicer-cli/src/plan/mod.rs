@@ -40,6 +40,7 @@ mod uniform;
 
 use mls_core::{Real, Vec3};
 
+use crate::error::Field;
 use crate::model::Containment;
 
 pub use adaptive::fewest_layers;
@@ -239,27 +240,24 @@ pub struct LayerPlan {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlanError {
-    /// The cusp height is not a positive finite number.
+    /// An option is not a positive finite length (the cusp, a layer limit, the uniform
+    /// thickness).
     ///
-    /// How to fix: pass a positive cusp in model units (e.g. `--cusp 0.05`).
-    #[error("cusp height must be a positive finite number, got {value}; pass e.g. --cusp 0.05")]
-    InvalidCusp {
+    /// How to fix: give a positive length in model units.
+    #[error("{field} = {value}: {expected}")]
+    InvalidValue {
+        /// The option.
+        field: Field,
         /// The value given.
         value: Real,
-    },
-    /// A layer limit is not a positive finite number.
-    #[error("{name} must be a positive finite number, got {value}")]
-    InvalidLayerLimit {
-        /// `layer_min` or `layer_max`.
-        name: &'static str,
-        /// The value given.
-        value: Real,
+        /// What it must be.
+        expected: &'static str,
     },
     /// `layer_min > layer_max`.
     ///
-    /// How to fix: swap them, or lower `--layer-min` / raise `--layer-max`.
+    /// How to fix: swap them, or lower `layer_min` / raise `layer_max`.
     #[error(
-        "layer_min {layer_min} is greater than layer_max {layer_max}; lower --layer-min or raise --layer-max"
+        "layer_min {layer_min} is larger than layer_max {layer_max}: the thinnest layer cannot be thicker than the thickest"
     )]
     ContradictoryLayerLimits {
         /// The thinnest layer asked for.
@@ -267,10 +265,13 @@ pub enum PlanError {
         /// The thickest layer asked for.
         layer_max: Real,
     },
-    /// The uniform thickness is not a positive finite number.
-    #[error("uniform layer thickness must be a positive finite number, got {value}")]
-    InvalidUniform {
-        /// The value given.
+    /// A thickness function given to [`fewest_layers`] returned a value that is not a
+    /// positive finite length.
+    #[error("the admissible thickness at height {height} is {value}, not a positive length")]
+    InvalidThickness {
+        /// Where.
+        height: Real,
+        /// The value returned.
         value: Real,
     },
     /// The osculating-radius limits are negative, NaN, or `rho_min > rho_max`.
@@ -391,32 +392,63 @@ pub fn plan_layers(
     }
 }
 
-fn validate(axis: Vec3, range: (Real, Real), opts: &PlanOptions) -> Result<(), PlanError> {
-    if !(opts.cusp.is_finite() && opts.cusp > 0.0) {
-        return Err(PlanError::InvalidCusp { value: opts.cusp });
+/// The one check of a length option: positive and finite.
+pub(crate) fn positive_length(field: Field, value: Real) -> Result<Real, PlanError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(PlanError::InvalidValue {
+            field,
+            value,
+            expected: "must be a positive length in input units",
+        })
     }
-    for (name, value) in [("layer_min", opts.layer_min), ("layer_max", opts.layer_max)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(PlanError::InvalidLayerLimit { name, value });
+}
+
+impl PlanOptions {
+    /// Checks the options on their own (positive lengths, ordered limits, radius limits).
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidValue`], [`PlanError::ContradictoryLayerLimits`],
+    /// [`PlanError::InvalidRadiusLimits`].
+    pub fn validate(&self) -> Result<(), PlanError> {
+        positive_length(Field::Cusp, self.cusp)?;
+        positive_length(Field::LayerMin, self.layer_min)?;
+        positive_length(Field::LayerMax, self.layer_max)?;
+        if self.layer_min > self.layer_max {
+            return Err(PlanError::ContradictoryLayerLimits {
+                layer_min: self.layer_min,
+                layer_max: self.layer_max,
+            });
+        }
+        if let Some(value) = self.uniform {
+            positive_length(Field::Uniform, value)?;
+        }
+        if !(self.rho_min >= 0.0 && self.rho_max > 0.0 && self.rho_min <= self.rho_max) {
+            return Err(PlanError::InvalidRadiusLimits {
+                rho_min: self.rho_min,
+                rho_max: self.rho_max,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl PlanError {
+    /// The option the error is about, if any.
+    #[must_use]
+    pub fn field(&self) -> Option<Field> {
+        match self {
+            PlanError::InvalidValue { field, .. } => Some(*field),
+            PlanError::ContradictoryLayerLimits { .. } => Some(Field::LayerMin),
+            PlanError::InvalidAxis { .. } | PlanError::InvalidRange { .. } => Some(Field::Axis),
+            _ => None,
         }
     }
-    if opts.layer_min > opts.layer_max {
-        return Err(PlanError::ContradictoryLayerLimits {
-            layer_min: opts.layer_min,
-            layer_max: opts.layer_max,
-        });
-    }
-    if let Some(value) = opts.uniform
-        && !(value.is_finite() && value > 0.0)
-    {
-        return Err(PlanError::InvalidUniform { value });
-    }
-    if !(opts.rho_min >= 0.0 && opts.rho_max > 0.0 && opts.rho_min <= opts.rho_max) {
-        return Err(PlanError::InvalidRadiusLimits {
-            rho_min: opts.rho_min,
-            rho_max: opts.rho_max,
-        });
-    }
+}
+
+fn validate(axis: Vec3, range: (Real, Real), opts: &PlanOptions) -> Result<(), PlanError> {
+    opts.validate()?;
     if !(axis.is_finite() && axis.length() > 0.0) {
         return Err(PlanError::InvalidAxis { axis });
     }

@@ -472,7 +472,10 @@ fn bad_input_gives_typed_errors() {
     for cusp in [0.0, -1.0, f64::NAN] {
         assert!(matches!(
             err(&good, Vec3::Z, (-1.0, 1.0), &o.with_cusp(cusp)),
-            PlanError::InvalidCusp { .. }
+            PlanError::InvalidValue {
+                field: Field::Cusp,
+                ..
+            }
         ));
     }
     let e = err(&good, Vec3::Z, (-1.0, 1.0), &o.with_layer_limits(0.3, 0.1));
@@ -481,14 +484,17 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(e, PlanError::ContradictoryLayerLimits { .. }));
     assert!(matches!(
         err(&good, Vec3::Z, (-1.0, 1.0), &o.with_layer_limits(0.0, 0.1)),
-        PlanError::InvalidLayerLimit {
-            name: "layer_min",
+        PlanError::InvalidValue {
+            field: Field::LayerMin,
             ..
         }
     ));
     assert!(matches!(
         err(&good, Vec3::Z, (-1.0, 1.0), &o.with_uniform(Some(0.0))),
-        PlanError::InvalidUniform { .. }
+        PlanError::InvalidValue {
+            field: Field::Uniform,
+            ..
+        }
     ));
     assert!(matches!(
         err(&good, Vec3::ZERO, (-1.0, 1.0), &o),

@@ -237,8 +237,8 @@ pub fn cloud_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
 pub fn slice_z(surface: &MlsSurface, height: Real, chord: Real) -> SliceContours {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = cloud_seeds(surface, Vec3::Z);
-    let copts = ContourOptions::new(chord, surface);
-    let near = seeds_near(&seeds, height, copts.seed_band);
+    let copts = ContourOptions::new(chord);
+    let near = seeds_near(&seeds, height, copts.seed_band_for(surface));
     trace_slice(surface, frame, height, &near, &copts)
 }
 
@@ -311,14 +311,14 @@ pub fn chord_error_independent(
 
 /// Distance from `x` to the root of g on the line through `x` along the in-plane gradient.
 fn in_plane_root_distance(surface: &MlsSurface, x: Vec3, axis: Vec3, reach: Real) -> Real {
-    let Ok((_, grad, _, _)) = surface.gradient(x) else {
+    let Ok(mls_core::FieldGradient { gradient: grad, .. }) = surface.gradient(x) else {
         return Real::INFINITY;
     };
     let d = (grad - axis * grad.dot(axis)).normalize_or_zero();
     if d == Vec3::ZERO {
         return Real::INFINITY;
     }
-    let g = |t: Real| surface.implicit(x + d * t).map_or(Real::NAN, |v| v.0);
+    let g = |t: Real| surface.implicit(x + d * t).map_or(Real::NAN, |v| v.g);
     let g0 = g(0.0);
     if g0 == 0.0 {
         return 0.0;

@@ -5,7 +5,6 @@
 
 use std::path::PathBuf;
 
-use clap::Parser as _;
 use mls_core::{Real, Vec3};
 
 use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile, write_conjugated_conf};
@@ -102,17 +101,19 @@ fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
     };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("merged.json");
-    let cli = slicer_cli::Cli::parse_from([
-        "mlsslice",
-        "slice",
-        conf.to_str().unwrap(),
-        "--axis",
-        "0,1,0",
-        "--quiet",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    slicer_cli::run(cli, &mut std::io::sink()).unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mlsslice"))
+        .args([
+            "slice",
+            conf.to_str().unwrap(),
+            "--axis",
+            "0,1,0",
+            "--quiet",
+            "-o",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let h = json["params"]["h"].as_f64().unwrap();

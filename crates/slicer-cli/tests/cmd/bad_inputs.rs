@@ -443,7 +443,7 @@ fn ten_percent_far_outliers_still_slice_the_sphere() {
 #[test]
 fn plan_layers_returns_typed_errors() {
     use mls_core::Vec3;
-    use slicer_cli::{PlanError, PlanOptions, SurfaceSample, plan_layers};
+    use slicer_cli::{Field, PlanError, PlanOptions, SurfaceSample, plan_layers};
     let samples: Vec<SurfaceSample> = (0..20)
         .map(|i| SurfaceSample {
             height: f64::from(i) / 19.0,
@@ -461,11 +461,17 @@ fn plan_layers_returns_typed_errors() {
     let z = Vec3::Z;
     assert!(matches!(
         check(ok.with_cusp(-0.1), z, (0.0, 1.0), &samples),
-        PlanError::InvalidCusp { .. }
+        PlanError::InvalidValue {
+            field: Field::Cusp,
+            ..
+        }
     ));
     assert!(matches!(
         check(ok.with_cusp(f64::NAN), z, (0.0, 1.0), &samples),
-        PlanError::InvalidCusp { .. }
+        PlanError::InvalidValue {
+            field: Field::Cusp,
+            ..
+        }
     ));
     assert!(matches!(
         check(ok.with_layer_limits(0.5, 0.1), z, (0.0, 1.0), &samples),
@@ -473,11 +479,17 @@ fn plan_layers_returns_typed_errors() {
     ));
     assert!(matches!(
         check(ok.with_layer_limits(-1.0, 0.1), z, (0.0, 1.0), &samples),
-        PlanError::InvalidLayerLimit { .. }
+        PlanError::InvalidValue {
+            field: Field::LayerMin,
+            ..
+        }
     ));
     assert!(matches!(
         check(ok.with_uniform(Some(-1.0)), z, (0.0, 1.0), &samples),
-        PlanError::InvalidUniform { .. }
+        PlanError::InvalidValue {
+            field: Field::Uniform,
+            ..
+        }
     ));
     assert!(matches!(
         check(ok, Vec3::ZERO, (0.0, 1.0), &samples),

@@ -1,8 +1,9 @@
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use mls_core::Vec3;
-use slicer_cli::{Contour, Layer, LayerFrame, SliceResult, SliceStats};
+use slicer_cli::{
+    Containment, Contour, Layer, LayerFrame, ResultParams, SliceResult, SliceStats, StageSeconds,
+};
 
 /// Thickness of every sample layer (exact in binary).
 pub const THICKNESS: f64 = 0.25;
@@ -64,19 +65,22 @@ pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
         .flat_map(|l| &l.contours)
         .map(|c| c.points.len())
         .sum();
-    let params: BTreeMap<String, serde_json::Value> = [
-        ("h", serde_json::json!(0.5)),
-        ("cusp", serde_json::json!(0.05)),
-        ("chord", serde_json::json!(0.01)),
-        ("containment", serde_json::json!("mid")),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_owned(), v))
-    .collect();
-    let seconds = [("read", 0.125), ("contours", 0.5), ("total", 1.0)]
-        .into_iter()
-        .map(|(k, v)| (k.to_owned(), v))
-        .collect();
+    let params = ResultParams {
+        h: 0.5,
+        cusp: 0.05,
+        chord: 0.01,
+        containment: Containment::Mid,
+        cutoff: 3.0,
+        layer_min: 0.0125,
+        layer_max: 0.5,
+        ..ResultParams::default()
+    };
+    let seconds = StageSeconds {
+        read: Some(0.125),
+        contours: Some(0.5),
+        total: Some(1.0),
+        ..StageSeconds::default()
+    };
     SliceResult {
         version: 1,
         axis,

@@ -92,7 +92,7 @@ fn json_refuses_non_finite_numbers_and_writes_nothing() {
     assert!(buf.is_empty());
 
     let mut r = sample();
-    r.stats.seconds.insert("plan".to_owned(), f64::INFINITY);
+    r.stats.seconds.plan = Some(f64::INFINITY);
     assert!(write_json(&mut buf, &r).is_err());
     let mut r = sample();
     r.layers[2].top = f64::NAN;

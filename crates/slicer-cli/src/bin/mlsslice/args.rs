@@ -1,5 +1,6 @@
 //! Raw command-line arguments, close to the flags. Validation into real types happens in
-//! [`crate::job`].
+//! [`crate::job`]; defaults that depend on the part are the library's
+//! ([`slicer_cli::SliceSettings`]).
 
 use std::path::PathBuf;
 
@@ -185,6 +186,33 @@ pub enum ContainmentArg {
     Mid,
 }
 
+/// Output formats, as the CLI spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FormatArg {
+    /// The JSON layers document, format version 1.
+    Json,
+    /// Common Layer Interface, ASCII.
+    Cli,
+    /// Common Layer Interface, binary (long format).
+    CliBinary,
+    /// An SVG picture of the layers.
+    Svg,
+    /// Marlin G-code.
+    Gcode,
+}
+
+impl From<FormatArg> for slicer_cli::OutputFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Json => Self::Json,
+            FormatArg::Cli => Self::Cli,
+            FormatArg::CliBinary => Self::CliBinary,
+            FormatArg::Svg => Self::Svg,
+            FormatArg::Gcode => Self::Gcode,
+        }
+    }
+}
+
 /// Contour method, as the CLI spells it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum MethodArg {
@@ -206,7 +234,7 @@ pub struct SliceArgs {
     pub output: PathBuf,
     /// Output format (overrides the extension).
     #[arg(long, value_enum)]
-    pub format: Option<crate::output::OutputFormat>,
+    pub format: Option<FormatArg>,
     /// Cusp height bound δ in input units. Default: 0.5% of the model's height along the axis.
     #[arg(long, allow_negative_numbers = true)]
     pub cusp: Option<f64>,
@@ -246,7 +274,7 @@ pub struct SliceArgs {
     /// A march stops (the contour is open there) where the weight sum drops below this
     /// fraction of the typical weight: the data ends. Lower values follow sparse edges
     /// further.
-    #[arg(long, allow_negative_numbers = true, default_value_t = crate::contour::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = slicer_cli::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
     pub hole_weight: f64,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]

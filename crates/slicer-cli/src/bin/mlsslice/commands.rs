@@ -8,16 +8,16 @@ use anyhow::{Context as _, Result};
 use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
-use serde_json::json;
-
-use crate::args::{
-    Cli, Command, ContainmentArg, InfoArgs, MethodArg, NormalsArgs, ProbeArgs, SliceArgs,
+use slicer_cli::{
+    CliOptions, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, SliceResult, slice,
 };
-use crate::job::{load_input, load_input_report, parse_axis, parse_vec3, surface_options};
-use crate::model::{Containment, SliceResult};
-use crate::output::{CliOptions, GcodeOptions, OutputFormat, OutputOptions, write_output};
-use crate::pipeline::{Method, Progress, SliceOptions, Stage, slice};
-use crate::plan::{LayerPlan, PlanOptions};
+
+use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs, SliceArgs};
+use crate::flags::{core_error, slice_error};
+use crate::job::{
+    load_input, load_input_report, parse_axis, parse_vec3, slice_settings, surface_options,
+};
+use crate::progress::Bar;
 
 /// Runs a parsed command line, writing its report to `out`.
 ///
@@ -29,7 +29,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<ExitCode> {
         Command::Probe(args) => probe(&args, out),
         Command::Normals(args) => normals(&args, out),
         Command::Slice(args) => slice_cmd(&args, out),
-        Command::Synth(args) => crate::job::synth_cmd(&args, out),
+        Command::Synth(args) => crate::job::synth(&args, out),
         Command::View(args) => view(&args.args),
     }
 }
@@ -77,17 +77,10 @@ fn view(args: &[std::ffi::OsString]) -> Result<ExitCode> {
     })
 }
 
-fn surface_error(e: mls_core::MlsError) -> anyhow::Error {
-    anyhow::anyhow!(e)
-}
-
 /// Builds the MLS surface of a loaded cloud.
-///
-/// # Errors
-/// Invalid clouds or options, with the library's explanation.
-pub fn build_surface(cloud: PointCloud, opts: &mls_core::SurfaceOptions) -> Result<MlsSurface> {
+fn build_surface(cloud: PointCloud, opts: &mls_core::SurfaceOptions) -> Result<MlsSurface> {
     MlsSurface::new(cloud, opts)
-        .map_err(surface_error)
+        .map_err(core_error)
         .context("cannot build the MLS surface")
 }
 
@@ -95,15 +88,15 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let (mut cloud, outliers) = load_input_report(&args.input)?;
     cloud
         .validate(mls_core::MIN_POINTS)
-        .map_err(surface_error)
+        .map_err(core_error)
         .with_context(|| format!("{} is not a usable point cloud", args.input.input))?;
     let bbox = cloud.bbox().context("empty cloud")?;
-    let index = SpatialIndex::new(&cloud.positions).map_err(surface_error)?;
+    let index = SpatialIndex::new(&cloud.positions).map_err(core_error)?;
     let spacing = density_spacing(&index, &cloud.positions, 16, 4096);
     let nn = point_spacing(&index, &cloud.positions, 4096);
     let suggested_h = args.h_factor * spacing;
     if args.json {
-        let report = json!({
+        let report = serde_json::json!({
             "points": cloud.len(),
             "bbox": {"min": bbox.min.to_array(), "max": bbox.max.to_array()},
             "size": bbox.size().to_array(),
@@ -172,12 +165,12 @@ fn probe(args: &ProbeArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let surface = build_surface(cloud, &surface_options(&args.surface)?)?;
     let mut failed = 0usize;
     for q in queries {
-        let report = probe_one(&surface, q, axis);
-        if report.get("error").is_some() {
+        let report = slicer_cli::probe(&surface, q, axis);
+        if report.is_failed() {
             failed += 1;
         }
         if args.json {
-            writeln!(out, "{report}")?;
+            writeln!(out, "{}", serde_json::to_string(&report)?)?;
         } else {
             writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
         }
@@ -189,46 +182,6 @@ fn probe(args: &ProbeArgs, out: &mut dyn Write) -> Result<ExitCode> {
     })
 }
 
-/// The probe report of one query point (DESIGN.md contract).
-#[must_use]
-pub fn probe_one(surface: &MlsSurface, q: Vec3, axis: Vec3) -> serde_json::Value {
-    let at_query = surface.sample(q);
-    let projection = surface.project(q);
-    let (Ok(field), Ok(p)) = (at_query, projection) else {
-        let message = match (surface.sample(q), surface.project(q)) {
-            (Err(e), _) | (_, Err(e)) => e.to_string(),
-            _ => "unknown".to_string(),
-        };
-        return json!({"query": q.to_array(), "error": message});
-    };
-    let on_surface = match surface.sample(p.point) {
-        Ok(s) => s,
-        Err(e) => return json!({"query": q.to_array(), "error": e.to_string()}),
-    };
-    let curvature = on_surface.curvature();
-    json!({
-        "query": q.to_array(),
-        "projected": p.point.to_array(),
-        "normal": on_surface.surface_normal().map(|n| n.to_array()),
-        "g": field.g,
-        "gradient": field.gradient.to_array(),
-        "hessian": field.hessian.transpose().to_cols_array_2d(),
-        "normal_field": field.normal.to_array(),
-        "weight_sum": field.weight_sum,
-        "neighbors": field.neighbors,
-        "g_projected": on_surface.g,
-        "valid_root": surface.is_valid_root(&on_surface),
-        "section_curvature": on_surface.section_curvature(axis),
-        "vertical_curvature": on_surface.vertical_curvature(axis),
-        "mean_curvature": curvature.map(|c| c.mean),
-        "gaussian_curvature": curvature.map(|c| c.gaussian),
-        "principal_curvatures": curvature.map(|c| [c.k1, c.k2]),
-        "iterations": p.iterations,
-        "h": surface.h(),
-        "typical_weight": surface.typical_weight(),
-    })
-}
-
 fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let cloud = load_input(&args.input)?;
     let surface = build_surface(cloud, &surface_options(&args.surface)?)?;
@@ -236,15 +189,16 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
         surface.positions().to_vec(),
         surface.point_normals().to_vec(),
     )
-    .map_err(surface_error)?;
+    .map_err(core_error)?;
     let encoding = if args.ascii {
         PlyEncoding::Ascii
     } else {
         PlyEncoding::BinaryLittleEndian
     };
-    mls_core::write_ply_file(&args.output, &with_normals, encoding)
-        .map_err(surface_error)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    crate::interrupt::write_file(&args.output, |w| {
+        Ok(mls_core::write_ply(w, &with_normals, encoding)?)
+    })
+    .with_context(|| format!("cannot write {}", args.output.display()))?;
     writeln!(
         out,
         "wrote {} points with {} normals to {}{}",
@@ -264,119 +218,10 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn containment(arg: ContainmentArg) -> Containment {
-    match arg {
-        ContainmentArg::Excess => Containment::Excess,
-        ContainmentArg::Deficient => Containment::Deficient,
-        ContainmentArg::Mid => Containment::Mid,
-    }
-}
-
-/// A progress bar on stderr (only when it is a terminal): a ticking spinner with the
-/// elapsed time through every stage (reading, the surface with its normals, planning), and
-/// a count where the stage has one (surface samples, layers).
-struct Bar {
-    bar: Option<indicatif::ProgressBar>,
-}
-
-impl Bar {
-    /// A bar when `show`, else a silent one.
-    fn new(show: bool) -> Self {
-        Self {
-            bar: show.then(|| {
-                let bar = indicatif::ProgressBar::new(0);
-                bar.set_style(Self::style(false));
-                // Redraw (spinner, elapsed time) during stages that report no count.
-                bar.enable_steady_tick(std::time::Duration::from_millis(250));
-                bar
-            }),
-        }
-    }
-
-    /// The look of a stage with a count (a bar, done/total) or without (a spinner).
-    fn style(counted: bool) -> indicatif::ProgressStyle {
-        let template = if counted {
-            "{spinner} {msg:32} [{bar:30}] {pos}/{len} {elapsed_precise}"
-        } else {
-            "{spinner} {msg:32} {elapsed_precise}"
-        };
-        indicatif::ProgressStyle::with_template(template)
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> ")
-    }
-
-    /// A stage without a count begins.
-    fn message(&self, message: &'static str) {
-        if let Some(bar) = &self.bar {
-            bar.set_style(Self::style(false));
-            bar.set_length(0);
-            bar.set_position(0);
-            bar.set_message(message);
-        }
-    }
-
-    /// A stage counting to `total` begins.
-    fn counted(&self, message: &'static str, total: usize) {
-        if let Some(bar) = &self.bar {
-            bar.set_style(Self::style(true));
-            bar.set_length(total as u64);
-            bar.set_position(0);
-            bar.set_message(message);
-        }
-    }
-}
-
-impl Drop for Bar {
-    /// Clears the bar on every way out, errors included, so a message is not drawn over.
-    fn drop(&mut self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-impl Progress for Bar {
-    fn stage(&self, stage: Stage) {
-        match stage {
-            Stage::Samples => self.message("sampling the surface"),
-            Stage::Plan => self.message("planning layers"),
-            Stage::Contours { total } => self.counted("tracing contours (layers)", total),
-        }
-    }
-
-    fn layer_done(&self) {
-        if let Some(bar) = &self.bar {
-            bar.inc(1);
-        }
-    }
-
-    fn samples_done(&self, done: usize, total: usize) {
-        if let Some(bar) = &self.bar {
-            if bar.length() != Some(total as u64) {
-                self.counted("sampling the surface (samples)", total);
-            }
-            // Reports from several threads may arrive out of order: never step back.
-            if done as u64 > bar.position() {
-                bar.set_position(done as u64);
-            }
-        }
-    }
-}
-
-fn positive(flag: &str, value: Option<f64>) -> Result<Option<f64>> {
-    match value {
-        Some(v) if !(v.is_finite() && v > 0.0) => {
-            anyhow::bail!("--{flag} {v}: must be a positive length in input units")
-        }
-        other => Ok(other),
-    }
-}
-
 fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let started = Instant::now();
-    let axis = parse_axis(&args.axis)?;
     let format = match args.format {
-        Some(f) => f,
+        Some(f) => OutputFormat::from(f),
         None => OutputFormat::from_extension(&args.output).with_context(|| {
             format!(
                 "cannot tell the output format from {:?}; use --format json|cli|cli-binary|svg|gcode or an extension .json .cli .clib .svg .gcode",
@@ -384,17 +229,8 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
             )
         })?,
     };
-    let cusp = positive("cusp", args.cusp)?;
-    let chord = positive("chord", args.chord)?;
-    let layer_min = positive("layer-min", args.layer_min)?;
-    let layer_max = positive("layer-max", args.layer_max)?;
-    let uniform = positive("uniform", args.uniform)?;
-    let band = positive("band", args.band)?;
-    let close_gaps = if args.close_gaps.is_finite() && args.close_gaps >= 0.0 {
-        args.close_gaps
-    } else {
-        anyhow::bail!("--close-gaps {}: must be a length ≥ 0", args.close_gaps);
-    };
+    // Every flag is checked before anything is read.
+    let settings = slice_settings(args)?;
     if let Some(0) = args.threads {
         anyhow::bail!("--threads 0: give at least one thread (or leave it out for all cores)");
     }
@@ -431,70 +267,18 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let surface = pool.install(|| build_surface(cloud, &surface_opts))?;
     let surface_seconds = t.elapsed().as_secs_f64();
 
-    let (lo, hi) = surface
-        .positions()
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
-        });
-    let height = hi - lo;
-    // A flat cloud is a valid surface, but one lying across the build axis has no height to
-    // stack layers on (a flat part along the axis slices into open line contours).
-    let first = surface.positions().first().copied().unwrap_or(Vec3::ZERO);
-    let extent = surface
-        .positions()
-        .iter()
-        .fold(0.0_f64, |m, p| m.max((*p - first).length()));
-    if !(height > 1e-9 * extent) {
-        anyhow::bail!(
-            "the cloud is flat across the build axis (height {height:e} along {axis}): there are \
-             no layers to slice; choose an --axis along which the part has some height"
-        );
-    }
-    let cusp = cusp.unwrap_or(0.005 * height);
-    let chord = chord.unwrap_or(0.5 * cusp);
-    let layer_min = layer_min.unwrap_or(0.25 * cusp);
-    let layer_max = layer_max.unwrap_or((25.0 * cusp).min(height / 8.0).max(layer_min));
-    if layer_min > layer_max {
-        anyhow::bail!(
-            "--layer-min {layer_min} is larger than --layer-max {layer_max}: the thinnest layer cannot be thicker than the thickest"
-        );
-    }
-    let plan = PlanOptions::default()
-        .with_cusp(cusp)
-        .with_containment(containment(args.containment))
-        .with_layer_limits(layer_min, layer_max)
-        .with_uniform(uniform);
-    let mut opts = SliceOptions::new(axis, plan, chord);
-    opts.close_gaps = close_gaps;
-    if !(args.hole_weight.is_finite() && (0.0..1.0).contains(&args.hole_weight)) {
-        anyhow::bail!(
-            "--hole-weight {}: must be a fraction in [0, 1)",
-            args.hole_weight
-        );
-    }
-    opts.hole_weight_ratio = args.hole_weight;
-    opts.r_max = positive("r-max", args.r_max)?;
-    opts.method = match args.method {
-        MethodArg::Mls => Method::Mls,
-        MethodArg::Projection => Method::Projection {
-            band: band.unwrap_or(2.0 * surface.spacing()),
-        },
-    };
-
-    let (mut result, plan) = pool.install(|| slice(&surface, &opts, &bar))?;
+    let opts = settings
+        .resolve(&surface)
+        .map_err(|e| slice_error(e, &args.axis))?;
+    let (mut result, plan) = pool
+        .install(|| slice(&surface, &opts, &bar))
+        .map_err(|e| slice_error(e, &args.axis))?;
     if let Some(bar) = &bar.bar {
         bar.finish_and_clear();
     }
     result.stats.points_in = points_in;
-    result
-        .stats
-        .seconds
-        .insert("read".to_string(), read_seconds);
-    result
-        .stats
-        .seconds
-        .insert("surface".to_string(), surface_seconds);
+    result.stats.seconds.read = Some(read_seconds);
+    result.stats.seconds.surface = Some(surface_seconds);
 
     let output_opts = OutputOptions::default()
         .with_cli(CliOptions::default().with_units_mm(args.units))
@@ -509,19 +293,10 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         );
     let t = Instant::now();
     // Write once to learn the write time, with total filled as the time up to here.
-    result
-        .stats
-        .seconds
-        .insert("total".to_string(), started.elapsed().as_secs_f64());
+    result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
     write_output(&args.output, format, &result, &output_opts)?;
-    result
-        .stats
-        .seconds
-        .insert("write".to_string(), t.elapsed().as_secs_f64());
-    result
-        .stats
-        .seconds
-        .insert("total".to_string(), started.elapsed().as_secs_f64());
+    result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
+    result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
 
     if !args.quiet {
         let mut summary = summary(&result, &plan, &surface, format, &args.output);
@@ -544,9 +319,24 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Writes `r` to `path` atomically ([`slicer_cli::write_to`] through the signal-aware
+/// [`crate::interrupt::write_file`]); bad data is refused before any file is made.
+fn write_output(
+    path: &std::path::Path,
+    format: OutputFormat,
+    r: &SliceResult,
+    opts: &OutputOptions,
+) -> Result<()> {
+    let context = || format!("writing {format} to {}", path.display());
+    // Bad data never even creates a temporary file.
+    slicer_cli::check_result(r).with_context(context)?;
+    crate::interrupt::write_file(path, |w| Ok(slicer_cli::write_to(w, format, r, opts)?))
+        .with_context(context)
+}
+
 /// The one-screen summary printed after a slice.
 #[must_use]
-pub fn summary(
+fn summary(
     r: &SliceResult,
     plan: &LayerPlan,
     surface: &MlsSurface,
@@ -581,23 +371,19 @@ pub fn summary(
     let _ = writeln!(
         s,
         "  chord error       {:.4e} max (bound {:.4e})",
-        r.stats.max_chord_error,
-        r.params
-            .get("chord")
-            .and_then(serde_json::Value::as_f64)
-            .unwrap_or(f64::NAN)
+        r.stats.max_chord_error, r.params.chord
     );
     let _ = writeln!(
         s,
         "  cusp              {:.4e} max over the surface samples (bound {:.4e}; {} layer(s) over it at the minimum thickness)",
         r.stats.max_cusp, plan.cusp, plan.cusp_violations
     );
-    let stages = [
-        "read", "surface", "samples", "plan", "contours", "write", "total",
-    ];
-    let times: Vec<String> = stages
+    let times: Vec<String> = r
+        .stats
+        .seconds
+        .stages()
         .iter()
-        .filter_map(|k| r.stats.seconds.get(*k).map(|v| format!("{k} {v:.3}")))
+        .filter_map(|(k, v)| v.map(|v| format!("{k} {v:.3}")))
         .collect();
     let _ = writeln!(s, "  seconds           {}", times.join(", "));
     s

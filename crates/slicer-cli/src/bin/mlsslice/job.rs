@@ -5,8 +5,10 @@ use anyhow::{Context as _, Result, bail};
 use mls_core::{
     OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceOptions, Vec3, synth,
 };
+use slicer_cli::{Containment, MethodSetting, SliceSettings};
 
-use crate::args::{InputArgs, SurfaceArgs};
+use crate::args::{ContainmentArg, InputArgs, MethodArg, SliceArgs, SurfaceArgs};
+use crate::flags::{core_error, slice_error};
 
 /// Parses `x,y,z` (commas or spaces) into a vector of finite numbers.
 ///
@@ -109,7 +111,7 @@ pub fn load_input_report(args: &InputArgs) -> Result<(PointCloud, Option<Outlier
         synth_cloud(spec)?
     } else {
         let path = std::path::Path::new(&args.input);
-        mls_core::read_cloud(path).map_err(anyhow::Error::from)?
+        mls_core::read_cloud(path).map_err(core_error)?
     };
     let Some(std_ratio) = args.outliers else {
         return Ok((cloud, None));
@@ -120,63 +122,54 @@ pub fn load_input_report(args: &InputArgs) -> Result<(PointCloud, Option<Outlier
         ..OutlierFilter::default()
     };
     let (kept, report) = mls_core::remove_outliers(&cloud, &filter)
-        .map_err(anyhow::Error::from)
+        .map_err(core_error)
         .with_context(|| format!("--outliers on {}", args.input))?;
     Ok((kept, Some(report)))
 }
 
-/// The names of the synthetic shapes.
-pub const SHAPES: [&str; 5] = ["sphere", "torus", "can", "wine-glass", "reducer"];
-
-/// A synthetic shape by name: `count` points with exact normals.
-///
-/// # Errors
-/// An unknown name (the message lists the known ones).
-pub fn synth_shape(name: &str, count: usize, sampling: synth::Sampling) -> Result<PointCloud> {
-    Ok(match name {
-        "sphere" => synth::sphere(count, 1.0, sampling),
-        "torus" => synth::Torus {
-            big_r: 1.0,
-            small_r: 0.35,
-        }
-        .sample(count, sampling),
-        "can" => synth::RevolvedShape::can().sample(count, sampling),
-        "wine-glass" | "wineglass" | "glass" => {
-            synth::RevolvedShape::wine_glass().sample(count, sampling)
-        }
-        "reducer" => synth::RevolvedShape::reducer().sample(count, sampling),
-        other => bail!(
-            "unknown shape {other:?}; choose one of {}",
-            SHAPES.join(", ")
-        ),
-    })
-}
-
 /// The generated clouds behind `synth:SHAPE[:N]`.
 fn synth_cloud(spec: &str) -> Result<PointCloud> {
-    let (name, count) = match spec.split_once(':') {
-        Some((name, n)) => (
-            name,
-            n.parse::<usize>()
-                .ok()
-                .filter(|&n| n >= mls_core::MIN_POINTS)
-                .with_context(|| {
-                    format!(
-                        "synth:{spec}: the point count {n:?} must be a whole number ≥ {}",
-                        mls_core::MIN_POINTS
-                    )
-                })?,
-        ),
-        None => (spec, 20_000),
+    synth::from_spec(spec)
+        .map_err(anyhow::Error::from)
+        .with_context(|| format!("synth:{spec}"))
+}
+
+/// The slicer settings the flags ask for (what they leave out stays automatic), checked
+/// before anything is read.
+///
+/// # Errors
+/// A value out of range, named by its flag.
+pub fn slice_settings(args: &SliceArgs) -> Result<SliceSettings> {
+    let mut settings = SliceSettings::default();
+    settings.axis = parse_vec3("axis", &args.axis)?;
+    settings.cusp = args.cusp;
+    settings.chord = args.chord;
+    settings.layer_min = args.layer_min;
+    settings.layer_max = args.layer_max;
+    settings.uniform = args.uniform;
+    settings.containment = match args.containment {
+        ContainmentArg::Excess => Containment::Excess,
+        ContainmentArg::Deficient => Containment::Deficient,
+        ContainmentArg::Mid => Containment::Mid,
     };
-    synth_shape(name, count, synth::Sampling::QuasiUniform).with_context(|| format!("synth:{spec}"))
+    settings.close_gaps = args.close_gaps;
+    settings.hole_weight_ratio = args.hole_weight;
+    settings.r_max = args.r_max;
+    settings.method = match args.method {
+        MethodArg::Mls => MethodSetting::Mls,
+        MethodArg::Projection => MethodSetting::Projection { band: args.band },
+    };
+    settings
+        .validate()
+        .map_err(|e| slice_error(e, &args.axis))?;
+    Ok(settings)
 }
 
 /// `mlsslice synth`: writes a synthetic shape.
 ///
 /// # Errors
 /// Unknown shapes, bad counts or noise, unwritable outputs.
-pub fn synth_cmd(
+pub fn synth(
     args: &crate::args::SynthArgs,
     out: &mut dyn std::io::Write,
 ) -> Result<std::process::ExitCode> {
@@ -196,7 +189,7 @@ pub fn synth_cmd(
     let sampling = args
         .random
         .map_or(synth::Sampling::QuasiUniform, synth::Sampling::Random);
-    let mut cloud = synth_shape(&args.shape, args.n, sampling)?;
+    let mut cloud = synth::named(&args.shape, args.n, sampling)?;
     synth::add_normal_noise(&mut cloud, args.noise, args.random.unwrap_or(0) ^ 0x5eed);
     use std::io::Write as _;
     let ext = args
@@ -205,7 +198,7 @@ pub fn synth_cmd(
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("xyz" | "txt") => mls_core::write_file_atomically(&args.output, |w| {
+        Some("xyz" | "txt") => crate::interrupt::write_file(&args.output, |w| {
             let normals = cloud.normals.as_deref().unwrap_or_default();
             for (i, p) in cloud.positions.iter().enumerate() {
                 match normals.get(i) {
@@ -215,11 +208,13 @@ pub fn synth_cmd(
             }
             Ok(())
         })?,
-        Some("ply") => mls_core::write_ply_file(
-            &args.output,
-            &cloud,
-            mls_core::PlyEncoding::BinaryLittleEndian,
-        )?,
+        Some("ply") => crate::interrupt::write_file(&args.output, |w| {
+            Ok(mls_core::write_ply(
+                w,
+                &cloud,
+                mls_core::PlyEncoding::BinaryLittleEndian,
+            )?)
+        })?,
         _ => bail!("{}: write a .ply or .xyz file", args.output.display()),
     }
     writeln!(
