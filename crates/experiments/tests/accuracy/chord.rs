@@ -3,7 +3,7 @@
 use mls_core::synth::{Sampling, sphere};
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
 
-use crate::measure::{chord_error_independent, slice_z};
+use mlsslice_experiments::{chord_error_independent, slice_z};
 
 #[test]
 fn sphere_slice_segments_are_within_the_chord_bound() {

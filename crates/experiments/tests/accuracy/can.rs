@@ -3,7 +3,7 @@
 use mls_core::synth::{RevolvedShape, Sampling, add_normal_noise};
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
 
-use crate::measure::{Nominal, mls_residual, slice_z};
+use mlsslice_experiments::{Nominal, mls_residual, slice_z};
 
 #[test]
 fn noisy_can_slice_is_within_sigma_of_the_nominal_can() {

@@ -1,22 +1,17 @@
 //! The bunny's raw range scans merged by `bun.conf` (the `.conf` reader's quaternion
 //! convention, and slicing a noisy, overlapping, misregistered cloud), against the
 //! reconstruction mesh `bun_zipper.ply`. Skipped (with a message) when the data is absent.
-//! Full figures: `cargo run --release -p slicer-cli --example scans` (docs/reliability.md).
-
-use std::path::PathBuf;
+//! Full figures: `cargo run --release -p mlsslice-experiments --bin scans`
+//! (docs/reliability.md).
 
 use clap::Parser as _;
 use mls_core::{Real, Vec3};
-
-use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile, write_conjugated_conf};
+use mlsslice_experiments::{
+    BUNNY_HOLE_BANDS, Mesh, bunny_conf_path, bunny_path, quantile, write_conjugated_conf,
+};
 
 /// Distances are searched up to 10 mm (a misaligned scan is farther; see `distance_within`).
 const CAP: Real = 0.01;
-
-fn conf_path() -> Option<PathBuf> {
-    let p = PathBuf::from("/work/shared/data/real/stanford_bunny/range_scans/bun.conf");
-    p.exists().then_some(p)
-}
 
 fn sorted_distances(mesh: &Mesh, pts: impl Iterator<Item = Vec3>) -> Vec<Real> {
     let mut d: Vec<Real> = pts.map(|p| mesh.distance_within(p, CAP)).collect();
@@ -25,19 +20,19 @@ fn sorted_distances(mesh: &Mesh, pts: impl Iterator<Item = Vec3>) -> Vec<Real> {
 }
 
 /// Every scan, moved by its `bmesh` line, lands on the mesh (which is in bun000's frame).
-/// Measured (every point, example `scans`): per-scan medians 0.047–0.073 mm, 95th
+/// Measured (every point, binary `scans`): per-scan medians 0.047–0.073 mm, 95th
 /// percentiles 0.25–0.40 mm; all points 0.064 / 0.323 mm. With the other quaternion
 /// convention (R(q)·p + t) the medians of 7 scans are beyond 10 mm, so a bound of 0.15 mm
 /// per scan catches it on any of them. Every 4th point is measured here.
 #[test]
 fn merged_range_scans_lie_on_the_bunny_mesh() {
-    let (Some(conf), Some(mesh_path)) = (conf_path(), bunny_path()) else {
+    let (Some(conf), Some(mesh_path)) = (bunny_conf_path(), bunny_path()) else {
         eprintln!("skipped: the bunny range scans or bun_zipper.ply are absent");
         return;
     };
     let merged = mls_core::read_cloud(&conf).unwrap();
     assert_eq!(merged.len(), 362_272, "the ten scans' points");
-    let mesh = Mesh::read_ascii_ply(&mesh_path);
+    let mesh = Mesh::read_ascii_ply(&mesh_path).unwrap();
     let dir = conf.parent().unwrap();
     let mut start = 0;
     for name in [
@@ -78,7 +73,7 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
     // conjugated (R(q)·p + t) puts the merged median beyond 5 mm (measured: ≥ 10 mm).
     let tmp = tempfile::tempdir().unwrap();
     let wrong = tmp.path().join("conjugated.conf");
-    write_conjugated_conf(&conf, &wrong);
+    write_conjugated_conf(&conf, &wrong).unwrap();
     let other = mls_core::read_cloud(&wrong).unwrap();
     let d = sorted_distances(&mesh, other.positions.iter().step_by(16).copied());
     assert!(
@@ -96,7 +91,7 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
 /// median < 0.05 mm, 95th < 0.25 mm, max < 3 mm (h is 0.96 mm).
 #[test]
 fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
-    let (Some(conf), Some(mesh_path)) = (conf_path(), bunny_path()) else {
+    let (Some(conf), Some(mesh_path)) = (bunny_conf_path(), bunny_path()) else {
         eprintln!("skipped: the bunny range scans or bun_zipper.ply are absent");
         return;
     };
@@ -153,7 +148,7 @@ fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
         "{} open contours away from the base's holes, at y = {open_elsewhere:?}",
         open_elsewhere.len()
     );
-    let mesh = Mesh::read_ascii_ply(&mesh_path);
+    let mesh = Mesh::read_ascii_ply(&mesh_path).unwrap();
     let d = sorted_distances(&mesh, pts.into_iter());
     let (median, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), d[d.len() - 1]);
     assert!(

@@ -4,17 +4,13 @@
 //! projected copies, with normals, as binary PLY. Copies whose projection fails are
 //! dropped (the count is printed).
 //!
-//! Run: `cargo run --release -p slicer-cli --example upsample -- IN.ply OUT.ply K [SEED]`
-
-#![allow(
-    clippy::unwrap_used,
-    clippy::print_stdout,
-    clippy::print_stderr,
-    reason = "a command-line tool for benchmarks: bad arguments end it with a message"
-)]
+//! Run: `cargo run --release -p mlsslice-experiments --bin upsample -- IN.ply OUT.ply K
+//! [SEED]`
 
 use std::path::Path;
 use std::process::ExitCode;
+
+use anyhow::Context as _;
 
 use mls_core::{MlsSurface, PlyEncoding, PointCloud, SurfaceOptions, Vec3};
 use rayon::prelude::*;
@@ -49,14 +45,27 @@ impl SplitMix {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() < 4 {
+    let [_, input, output, k, rest @ ..] = args.as_slice() else {
         eprintln!("usage: upsample IN OUT.ply K [SEED]");
         return ExitCode::FAILURE;
+    };
+    match upsample(input, output, k, rest.first()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("upsample: {err:#}");
+            ExitCode::FAILURE
+        }
     }
-    let k: usize = args[3].parse().unwrap();
-    let seed: u64 = args.get(4).map_or(1, |s| s.parse().unwrap());
-    let cloud = mls_core::read_cloud(Path::new(&args[1])).unwrap();
-    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+}
+
+fn upsample(input: &str, output: &str, k: &str, seed: Option<&String>) -> anyhow::Result<()> {
+    let k: usize = k.parse().with_context(|| format!("K = {k:?}"))?;
+    let seed: u64 = seed.map_or(Ok(1), |s| {
+        s.parse().with_context(|| format!("SEED = {s:?}"))
+    })?;
+    let cloud =
+        mls_core::read_cloud(Path::new(input)).with_context(|| format!("reading {input:?}"))?;
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
     let radius = surface.h() / 3.0;
     let copies: Vec<Option<(Vec3, Vec3)>> = surface
         .positions()
@@ -80,13 +89,13 @@ fn main() -> ExitCode {
         normals.push(n);
     }
     let n = positions.len();
-    let out = PointCloud::with_normals(positions, normals).unwrap();
-    mls_core::write_ply_file(Path::new(&args[2]), &out, PlyEncoding::BinaryLittleEndian).unwrap();
+    let out = PointCloud::with_normals(positions, normals)?;
+    mls_core::write_ply_file(Path::new(output), &out, PlyEncoding::BinaryLittleEndian)
+        .with_context(|| format!("writing {output:?}"))?;
     println!(
-        "upsample: {} input points, k = {k}, h = {:.4e}: wrote {n} points to {} ({failed} projections failed)",
+        "upsample: {} input points, k = {k}, h = {:.4e}: wrote {n} points to {output} ({failed} projections failed)",
         surface.positions().len(),
         surface.h(),
-        args[2]
     );
-    ExitCode::SUCCESS
+    Ok(())
 }

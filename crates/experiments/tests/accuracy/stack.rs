@@ -4,11 +4,11 @@ use mls_core::synth::{Sampling, sphere};
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
 use slicer_cli::{Containment, PlanOptions, Silent, SliceOptions, slice};
 
-use crate::measure::{Nominal, cli_layer_limits, optimum_layers, sphere_shape};
+use mlsslice_experiments::{Nominal, cli_layer_limits, optimum_layers, sphere_shape};
 
 #[test]
 fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
-    let nominal = Nominal::new(sphere_shape(1.0));
+    let nominal = Nominal::new(sphere_shape(1.0).unwrap());
     let surface = MlsSurface::new(
         sphere(20_000, 1.0, Sampling::QuasiUniform),
         &SurfaceOptions::default(),
@@ -26,7 +26,7 @@ fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
         &Silent,
     )
     .unwrap();
-    let optimum = optimum_layers(&nominal, &plan, 40_000);
+    let optimum = optimum_layers(&nominal, &plan, 40_000).unwrap();
     let ratio = result.layers.len() as Real / optimum as Real;
     println!(
         "layers {} optimum {optimum} ratio {ratio:.3}",

@@ -4,12 +4,12 @@
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
 use slicer_cli::{PlanOptions, Silent, SliceOptions, SliceResult, slice};
 
-use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile};
+use mlsslice_experiments::{BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile};
 
 /// Slices the bunny as `mlsslice slice bun_zipper.ply --axis 0,1,0` does by default.
-fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
-    let cloud = mls_core::read_cloud(path).unwrap();
-    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+fn slice_bunny(path: &std::path::Path) -> anyhow::Result<(SliceResult, MlsSurface)> {
+    let cloud = mls_core::read_cloud(path)?;
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
     let (lo, hi) = surface
         .positions()
         .iter()
@@ -25,9 +25,8 @@ fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
         &surface,
         &SliceOptions::new(Vec3::Y, plan, 0.5 * cusp),
         &Silent,
-    )
-    .unwrap();
-    (result, surface)
+    )?;
+    Ok((result, surface))
 }
 
 /// Every slice through the body gives closed loops except where the scan has holes. A
@@ -41,7 +40,7 @@ fn bunny_contours_away_from_the_holes_are_closed() {
         eprintln!("skipped: the bunny data is absent");
         return;
     };
-    let (result, surface) = slice_bunny(&path);
+    let (result, surface) = slice_bunny(&path).unwrap();
     let h = surface.h();
     let open: Vec<Real> = result
         .layers
@@ -84,8 +83,8 @@ fn bunny_contours_lie_near_the_mesh() {
         eprintln!("skipped: the bunny data is absent");
         return;
     };
-    let (result, surface) = slice_bunny(&path);
-    let mesh = Mesh::read_ascii_ply(&path);
+    let (result, surface) = slice_bunny(&path).unwrap();
+    let mesh = Mesh::read_ascii_ply(&path).unwrap();
     let mut d: Vec<Real> = result
         .layers
         .iter()

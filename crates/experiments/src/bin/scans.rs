@@ -1,51 +1,47 @@
 //! The Stanford bunny's raw range scans, merged by `bun.conf` and sliced, against the
 //! reconstruction mesh `bun_zipper.ply`.
 //!
-//! Run: `cargo run --release -p slicer-cli --example scans` (about a minute on 2 cores).
+//! Run: `cargo run --release -p mlsslice-experiments --bin scans` (about a minute on 2
+//! cores).
 //! Prints Markdown: (a) how far each aligned scan lies from the mesh, with the reader's
 //! quaternion convention and with the other one; (b) slicing the merged scans (with the
 //! defaults, `--outliers`, and choices of h) next to slicing the mesh's vertices, each
 //! through the `mlsslice` command line, with contour points measured against the mesh.
 //! Skips with a message when `../shared/data/real/stanford_bunny` is absent.
-#![allow(clippy::unwrap_used, clippy::print_stdout)]
-
-#[allow(dead_code)]
-#[path = "../tests/accuracy/measure.rs"]
-mod measure;
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context as _;
 use clap::Parser as _;
-use measure::{BUNNY_HOLE_BANDS, Mesh, quantile};
 use mls_core::{Real, Vec3};
+use mlsslice_experiments::{
+    BUNNY_DATA as DATA, BUNNY_HOLE_BANDS, Mesh, quantile, write_conjugated_conf,
+};
+use serde_json::Value;
 
-const DATA: &str = "/work/shared/data/real/stanford_bunny";
-
-fn main() {
+fn main() -> anyhow::Result<()> {
     let data = Path::new(DATA);
     if !data.is_dir() {
         println!("_Skipped: {DATA} is absent._");
-        return;
+        return Ok(());
     }
-    let mesh = Mesh::read_ascii_ply(&data.join("reconstruction/bun_zipper.ply"));
-    alignment_table(data, &mesh);
-    slicing_table(data, &mesh);
+    let mesh = Mesh::read_ascii_ply(&data.join("reconstruction/bun_zipper.ply"))?;
+    alignment_table(data, &mesh)?;
+    slicing_table(data, &mesh)
 }
 
 /// (scan name, point count) in the order of `bun.conf`.
-fn scans(conf: &Path) -> Vec<(String, usize)> {
-    let dir = conf.parent().unwrap();
-    std::fs::read_to_string(conf)
-        .unwrap()
-        .lines()
-        .filter_map(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            (w.first() == Some(&"bmesh")).then(|| {
-                let n = mls_core::read_cloud(&dir.join(w[1])).unwrap().len();
-                (w[1].to_string(), n)
-            })
-        })
-        .collect()
+fn scans(conf: &Path) -> anyhow::Result<Vec<(String, usize)>> {
+    let dir = conf.parent().context("bun.conf has no directory")?;
+    let mut out = Vec::new();
+    for l in std::fs::read_to_string(conf)?.lines() {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        if let ["bmesh", name, ..] = w.as_slice() {
+            let n = mls_core::read_cloud(&dir.join(name))?.len();
+            out.push(((*name).to_string(), n));
+        }
+    }
+    Ok(out)
 }
 
 /// Distances are searched up to this (10 mm); farther ones are reported as "≥ 10".
@@ -65,13 +61,18 @@ fn mm(x: Real) -> String {
     }
 }
 
-fn alignment_table(data: &Path, mesh: &Mesh) {
+/// The largest of the ascending distances `d`, or NaN if there are none.
+fn last(d: &[Real]) -> Real {
+    d.last().copied().unwrap_or(Real::NAN)
+}
+
+fn alignment_table(data: &Path, mesh: &Mesh) -> anyhow::Result<()> {
     let conf = data.join("range_scans/bun.conf");
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir()?;
     let wrong = tmp.path().join("conjugated.conf");
-    measure::write_conjugated_conf(&conf, &wrong);
-    let merged = mls_core::read_cloud(&conf).unwrap();
-    let other = mls_core::read_cloud(&wrong).unwrap();
+    write_conjugated_conf(&conf, &wrong)?;
+    let merged = mls_core::read_cloud(&conf)?;
+    let other = mls_core::read_cloud(&wrong)?;
     println!("## (a) Aligning the range scans\n");
     println!(
         "`mls_core::read_cloud(\"…/range_scans/bun.conf\")` reads the ten scans and moves each \
@@ -88,14 +89,21 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
     println!("|---|---|---|---|---|---|---|");
     let mut start = 0;
     let mut all = Vec::new();
-    for (name, n) in scans(&conf) {
-        let d = sorted_distances(mesh, &merged.positions[start..start + n]);
-        let w = sorted_distances(mesh, &other.positions[start..start + n]);
+    for (name, n) in scans(&conf)? {
+        let range = start..start + n;
+        let (Some(these), Some(those)) = (
+            merged.positions.get(range.clone()),
+            other.positions.get(range),
+        ) else {
+            anyhow::bail!("{name}: the merged cloud has fewer points than the scans");
+        };
+        let d = sorted_distances(mesh, these);
+        let w = sorted_distances(mesh, those);
         println!(
             "| {name} | {n} | {} | {} | {} | {} | {} |",
             mm(quantile(&d, 0.5)),
             mm(quantile(&d, 0.95)),
-            mm(*d.last().unwrap()),
+            mm(last(&d)),
             mm(quantile(&w, 0.5)),
             mm(quantile(&w, 0.95)),
         );
@@ -109,7 +117,7 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
         all.len(),
         mm(quantile(&all, 0.5)),
         mm(quantile(&all, 0.95)),
-        mm(*all.last().unwrap()),
+        mm(last(&all)),
         mm(quantile(&w, 0.5)),
         mm(quantile(&w, 0.95)),
     );
@@ -119,16 +127,17 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
          reconstruction left out (the support under the base, stray returns).\n",
         100.0 * far as Real / all.len() as Real
     );
+    Ok(())
 }
 
 /// One slicing run through the command line, measured.
 struct Run {
     name: String,
     command: String,
-    json: serde_json::Value,
+    json: Value,
 }
 
-fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> Run {
+fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> anyhow::Result<Run> {
     let out: PathBuf = out_dir.join(format!("{}.json", name.replace(' ', "_")));
     let mut args: Vec<String> = vec![
         "mlsslice".into(),
@@ -141,10 +150,9 @@ fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> Run {
         out.display().to_string(),
     ];
     args.extend(extra.iter().map(|s| (*s).to_string()));
-    let cli = slicer_cli::Cli::parse_from(&args);
-    slicer_cli::run(cli, &mut std::io::sink()).unwrap();
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let cli = slicer_cli::Cli::try_parse_from(&args)?;
+    slicer_cli::run(cli, &mut std::io::sink())?;
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out)?)?;
     let short = input
         .strip_prefix(DATA)
         .unwrap_or(input)
@@ -155,33 +163,43 @@ fn run_cli(name: &str, input: &Path, extra: &[&str], out_dir: &Path) -> Run {
         command.push(' ');
         command.push_str(e);
     }
-    Run {
+    Ok(Run {
         name: name.to_string(),
         command,
         json,
-    }
+    })
 }
 
-fn slicing_table(data: &Path, mesh: &Mesh) {
+/// A number in the run's JSON.
+fn number(v: &Value) -> anyhow::Result<Real> {
+    v.as_f64().with_context(|| format!("not a number: {v}"))
+}
+
+/// An array in the run's JSON.
+fn array(v: &Value) -> anyhow::Result<&Vec<Value>> {
+    v.as_array().with_context(|| format!("not an array: {v}"))
+}
+
+fn slicing_table(data: &Path, mesh: &Mesh) -> anyhow::Result<()> {
     let conf = data.join("range_scans/bun.conf");
     let zipper = data.join("reconstruction/bun_zipper.ply");
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir()?;
     let runs = [
-        run_cli("mesh vertices", &zipper, &[], tmp.path()),
-        run_cli("merged scans", &conf, &[], tmp.path()),
-        run_cli("merged, --outliers", &conf, &["--outliers"], tmp.path()),
+        run_cli("mesh vertices", &zipper, &[], tmp.path())?,
+        run_cli("merged scans", &conf, &[], tmp.path())?,
+        run_cli("merged, --outliers", &conf, &["--outliers"], tmp.path())?,
         run_cli(
             "merged, --close-gaps 2e-3",
             &conf,
             &["--close-gaps", "0.002"],
             tmp.path(),
-        ),
+        )?,
         run_cli(
             "merged, --outliers, h 4e-3",
             &conf,
             &["--outliers", "--h", "0.004"],
             tmp.path(),
-        ),
+        )?,
     ];
     println!("## (b) Slicing the merged scans\n");
     println!(
@@ -200,24 +218,26 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
     let mut notes = Vec::new();
     for r in &runs {
         let j = &r.json;
-        let h = j["params"]["h"].as_f64().unwrap();
+        let h = number(&j["params"]["h"])?;
         let mut pts = Vec::new();
         let (mut contours, mut open, mut near, mut elsewhere) = (0, 0, 0, 0);
         let mut open_heights = Vec::new();
-        for l in j["layers"].as_array().unwrap() {
-            let y = l["slice_height"].as_f64().unwrap();
-            for c in l["contours"].as_array().unwrap() {
+        for l in array(&j["layers"])? {
+            let y = number(&l["slice_height"])?;
+            for c in array(&l["contours"])? {
                 contours += 1;
-                for p in c["points"].as_array().unwrap() {
-                    let v: Vec<Real> = p
-                        .as_array()
-                        .unwrap()
+                for p in array(&c["points"])? {
+                    let v = array(p)?
                         .iter()
-                        .map(|x| x.as_f64().unwrap())
-                        .collect();
-                    pts.push(Vec3::new(v[0], v[1], v[2]));
+                        .map(number)
+                        .collect::<anyhow::Result<Vec<Real>>>()?;
+                    let &[px, py, pz] = v.as_slice() else {
+                        anyhow::bail!("a contour point without three coordinates: {p}");
+                    };
+                    pts.push(Vec3::new(px, py, pz));
                 }
-                if !c["closed"].as_bool().unwrap() {
+                let closed = c["closed"].as_bool().context("`closed` is not a boolean")?;
+                if !closed {
                     open += 1;
                     open_heights.push(y);
                     if BUNNY_HOLE_BANDS
@@ -232,13 +252,13 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
             }
         }
         let d = sorted_distances(mesh, &pts);
-        let (med, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), *d.last().unwrap());
+        let (med, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), last(&d));
         println!(
             "| {} | {} | {:.3} | {} | {contours} | {} | {open} | {near} | {elsewhere} | {} | {} | {} | {:.3} | {:.3} | {:.2} | {:.2} |",
             r.name,
             j["stats"]["points_in"],
             h * 1000.0,
-            j["layers"].as_array().unwrap().len(),
+            array(&j["layers"])?.len(),
             contours - open,
             mm(med),
             mm(p95),
@@ -246,7 +266,7 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
             med / h,
             p95 / h,
             max / h,
-            j["stats"]["seconds"]["total"].as_f64().unwrap(),
+            number(&j["stats"]["seconds"]["total"])?,
         );
         let hs: Vec<String> = open_heights.iter().map(|y| format!("{y:.4}")).collect();
         notes.push(format!(
@@ -265,4 +285,5 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
         println!("{n}");
     }
     println!();
+    Ok(())
 }

@@ -1,0 +1,87 @@
+//! The experiments behind `docs/`: measurements of mlsslice against exact geometry, and
+//! the programs that write the reports.
+//!
+//! An experiment slices a shape whose surface is known exactly (a surface of revolution
+//! from [`mls_core::synth`], or the Stanford bunny against its reconstruction mesh) and
+//! measures the result against that truth, not against the slicer's own estimates. This
+//! library holds the measurements; the binaries of this crate (`src/bin/`, one per
+//! report: `reproduce`, `accuracy`, `scans`, `curvature_table`, `curvature_effect`,
+//! `verification`, `upsample`) and the accuracy tests (`tests/accuracy/`) share it. Run a
+//! report with `cargo run --release -p mlsslice-experiments --bin NAME`.
+//!
+//! # Brief overview
+//!
+//! - [`Nominal`]: a surface of revolution around z (the sphere is one too) with its exact
+//!   distance, sections and the cusp of a vertical layer wall against it ([`Deviation`]).
+//! - [`optimum_layers`]: the fewest layers any stack can have when every layer must be
+//!   no thicker than the admissible thickness of the exact geometry inside it.
+//! - [`chord_error_independent`]: the chord error of a contour, measured by projecting
+//!   points of each segment onto the MLS section (not the marcher's estimate).
+//! - [`Mesh`]: an ASCII PLY triangle mesh with exact point-to-triangle distance over a
+//!   grid, the reference for the real scans ([`bunny_path`]).
+//!
+//! # Example
+//!
+//! The layer stack of a noise-free sphere against the fewest layers its exact geometry
+//! allows:
+//!
+//! ```
+//! use mls_core::synth::{Sampling, sphere};
+//! use mls_core::{MlsSurface, SurfaceOptions, Vec3};
+//! use mlsslice_experiments::{Nominal, cli_layer_limits, optimum_layers, sphere_shape};
+//! use slicer_cli::{PlanOptions, Silent, SliceOptions, slice};
+//!
+//! let nominal = Nominal::new(sphere_shape(1.0)?);
+//! let surface = MlsSurface::new(
+//!     sphere(4000, 1.0, Sampling::QuasiUniform),
+//!     &SurfaceOptions::default(),
+//! )?;
+//! let cusp = 0.04;
+//! let (layer_min, layer_max) = cli_layer_limits(cusp, 2.0);
+//! let plan = PlanOptions::default()
+//!     .with_cusp(cusp)
+//!     .with_layer_limits(layer_min, layer_max);
+//! let (result, _) = slice(&surface, &SliceOptions::new(Vec3::Z, plan, 0.5 * cusp), &Silent)?;
+//! let optimum = optimum_layers(&nominal, &plan, 10_000)?;
+//! assert!(result.layers.len() >= optimum);
+//! // Every contour point lies near the exact sphere.
+//! let (_, worst, _) = nominal.stack_at_contours(&result);
+//! assert!(worst < 0.01, "{worst}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Items that build shapes or clouds use [`mls_core::synth`]: [`sphere_shape`],
+//! [`Nominal`] (its field and constructor take a `RevolvedShape`) and [`optimum_layers`].
+#![deny(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
+
+/// The chord error of a contour, measured independently.
+mod chord;
+/// The real data under `../shared/data`, and helpers to read it.
+mod data;
+/// The CLI's default layer limits.
+mod limits;
+/// Triangle meshes as exact references.
+mod mesh;
+/// Exact nominal surfaces of revolution.
+mod nominal;
+/// The fewest layers under the planner's cusp model.
+mod optimum;
+/// Order statistics.
+mod quantile;
+/// Distances of points from the MLS projection's fixed points.
+mod residual;
+/// One horizontal section of an MLS surface.
+mod section;
+
+pub use crate::chord::chord_error_independent;
+pub use crate::data::{
+    BUNNY_DATA, BUNNY_HOLE_BANDS, bunny_conf_path, bunny_path, write_conjugated_conf,
+};
+pub use crate::limits::cli_layer_limits;
+pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
+pub use crate::nominal::{Deviation, Nominal, sphere_shape};
+pub use crate::optimum::{optimum_for_samples, optimum_layers};
+pub use crate::quantile::quantile;
+pub use crate::residual::mls_residual;
+pub use crate::section::{cloud_seeds, slice_z};
