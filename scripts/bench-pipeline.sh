@@ -9,9 +9,10 @@
 # Prints Markdown tables: the median of every stage time the binary reports and of the wall
 # time (date +%s.%N around the process) for --threads 1 and 2 with the speed-up; then how
 # the time grows with the number of points (the bunny subsampled to every 2nd / 4th point,
-# and MLS-upsampled with the `upsample` example, k = 1 and 3 projected jittered copies per
-# point) and with 1/δ (cusp 1 %, 0.5 %, 0.25 %, 0.125 % of the height, chord half the
-# cusp), with a least-squares exponent of each. Needs bash, python3 and cargo only.
+# and MLS-upsampled with the `upsample` binary of mlsslice-experiments, k = 1 and 3
+# projected jittered copies per point) and with 1/δ (cusp 1 %, 0.5 %, 0.25 %, 0.125 % of
+# the height, chord half the cusp), with a least-squares exponent of each. Needs bash,
+# python3 and cargo only.
 #
 # The machine may be shared: the medians are what to read, and two runs of this script
 # can differ by 10 % or more.
@@ -29,9 +30,10 @@ if [[ ! -f "$INPUT" ]]; then
 fi
 
 echo "building release binaries..." >&2
-cargo build --release -q -p slicer-cli --bin mlsslice --example upsample
+cargo build --release -q -p slicer-cli --bin mlsslice
+cargo build --release -q -p mlsslice-experiments --bin upsample
 BIN=target/release/mlsslice
-UPSAMPLE=target/release/examples/upsample
+UPSAMPLE=target/release/upsample
 
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
