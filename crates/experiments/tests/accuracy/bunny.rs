@@ -4,7 +4,9 @@
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
 use slicer_cli::{PlanOptions, Silent, SliceOptions, SliceResult, slice};
 
-use mlsslice_experiments::{BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile};
+use mlsslice_experiments::{
+    BUNNY_DATA, BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile,
+};
 
 /// Slices the bunny as `mlsslice slice bun_zipper.ply --axis 0,1,0` does by default.
 fn slice_bunny(path: &std::path::Path) -> anyhow::Result<(SliceResult, MlsSurface)> {
@@ -37,7 +39,7 @@ fn slice_bunny(path: &std::path::Path) -> anyhow::Result<(SliceResult, MlsSurfac
 #[test]
 fn bunny_contours_away_from_the_holes_are_closed() {
     let Some(path) = bunny_path() else {
-        eprintln!("skipped: the bunny data is absent");
+        eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
         return;
     };
     let (result, surface) = slice_bunny(&path).unwrap();
@@ -80,7 +82,7 @@ fn bunny_contours_away_from_the_holes_are_closed() {
 #[test]
 fn bunny_contours_lie_near_the_mesh() {
     let Some(path) = bunny_path() else {
-        eprintln!("skipped: the bunny data is absent");
+        eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
         return;
     };
     let (result, surface) = slice_bunny(&path).unwrap();

@@ -7,7 +7,8 @@
 use clap::Parser as _;
 use mls_core::{Real, Vec3};
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, Mesh, bunny_conf_path, bunny_path, quantile, write_conjugated_conf,
+    BUNNY_DATA, BUNNY_HOLE_BANDS, Mesh, bunny_conf_path, bunny_path, quantile,
+    write_conjugated_conf,
 };
 
 /// Distances are searched up to 10 mm (a misaligned scan is farther; see `distance_within`).
@@ -27,7 +28,7 @@ fn sorted_distances(mesh: &Mesh, pts: impl Iterator<Item = Vec3>) -> Vec<Real> {
 #[test]
 fn merged_range_scans_lie_on_the_bunny_mesh() {
     let (Some(conf), Some(mesh_path)) = (bunny_conf_path(), bunny_path()) else {
-        eprintln!("skipped: the bunny range scans or bun_zipper.ply are absent");
+        eprintln!("skipped: the bunny range scans or bun_zipper.ply ({BUNNY_DATA}) are absent");
         return;
     };
     let merged = mls_core::read_cloud(&conf).unwrap();
@@ -92,7 +93,7 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
 #[test]
 fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
     let (Some(conf), Some(mesh_path)) = (bunny_conf_path(), bunny_path()) else {
-        eprintln!("skipped: the bunny range scans or bun_zipper.ply are absent");
+        eprintln!("skipped: the bunny range scans or bun_zipper.ply ({BUNNY_DATA}) are absent");
         return;
     };
     let dir = tempfile::tempdir().unwrap();
