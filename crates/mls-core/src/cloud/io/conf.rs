@@ -16,11 +16,11 @@
 //! every scan has them, are rotated the same way; when some scan lacks them the merged
 //! cloud has none (they are estimated later).
 //!
-//! The convention was measured on the bunny (`cargo run --release -p slicer-cli --example
-//! scans`): with R(q)ᵀ·p + t every scan lies at a median 0.06–0.08 mm (95th percentile
+//! The convention was measured on the bunny (`cargo run --release -p mlsslice-experiments
+//! --bin scans`): with R(q)ᵀ·p + t every scan lies at a median 0.06–0.08 mm (95th percentile
 //! 0.26–0.4 mm) from `bun_zipper.ply`, which is in bun000's frame; with R(q)·p + t seven of
 //! the ten scans are 16–86 mm away (median), and R(q)ᵀ·(p − t) misplaces four. The test
-//! `crates/slicer-cli/tests/accuracy/scans.rs` keeps it so.
+//! `crates/experiments/tests/accuracy/scans.rs` keeps it so.
 //!
 //! `mesh` is accepted as a synonym of `bmesh` (scanalyze writes both). Blank lines and
 //! `#` comments are skipped. A quaternion must have length 1 within 10⁻³ (the files print

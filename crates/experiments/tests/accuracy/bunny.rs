@@ -2,32 +2,19 @@
 //! reconstruction mesh. Skipped (with a message) when the data is absent.
 
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
-use slicer_cli::{PlanOptions, Silent, SliceOptions, SliceResult, slice};
+use slicer_cli::{Silent, SliceResult, SliceSettings, slice};
 
-use crate::measure::{BUNNY_HOLE_BANDS, Mesh, bunny_path, cli_layer_limits, quantile};
+use mlsslice_experiments::{BUNNY_DATA, BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile};
 
 /// Slices the bunny as `mlsslice slice bun_zipper.ply --axis 0,1,0` does by default.
-fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
-    let cloud = mls_core::read_cloud(path).unwrap();
-    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
-    let (lo, hi) = surface
-        .positions()
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.y), hi.max(p.y))
-        });
-    let cusp = 0.005 * (hi - lo);
-    let (layer_min, layer_max) = cli_layer_limits(cusp, hi - lo);
-    let plan = PlanOptions::default()
-        .with_cusp(cusp)
-        .with_layer_limits(layer_min, layer_max);
-    let (result, _) = slice(
-        &surface,
-        &SliceOptions::new(Vec3::Y, plan, 0.5 * cusp),
-        &Silent,
-    )
-    .unwrap();
-    (result, surface)
+fn slice_bunny(path: &std::path::Path) -> anyhow::Result<(SliceResult, MlsSurface)> {
+    let cloud = mls_core::read_cloud(path)?;
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
+    let opts = SliceSettings::default()
+        .with_axis(Vec3::Y)
+        .resolve(&surface)?;
+    let (result, _) = slice(&surface, &opts, &Silent)?;
+    Ok((result, surface))
 }
 
 /// Every slice through the body gives closed loops except where the scan has holes. A
@@ -38,10 +25,10 @@ fn slice_bunny(path: &std::path::Path) -> (SliceResult, MlsSurface) {
 #[test]
 fn bunny_contours_away_from_the_holes_are_closed() {
     let Some(path) = bunny_path() else {
-        eprintln!("skipped: the bunny data is absent");
+        eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
         return;
     };
-    let (result, surface) = slice_bunny(&path);
+    let (result, surface) = slice_bunny(&path).unwrap();
     let h = surface.h();
     let open: Vec<Real> = result
         .layers
@@ -81,11 +68,11 @@ fn bunny_contours_away_from_the_holes_are_closed() {
 #[test]
 fn bunny_contours_lie_near_the_mesh() {
     let Some(path) = bunny_path() else {
-        eprintln!("skipped: the bunny data is absent");
+        eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
         return;
     };
-    let (result, surface) = slice_bunny(&path);
-    let mesh = Mesh::read_ascii_ply(&path);
+    let (result, surface) = slice_bunny(&path).unwrap();
+    let mesh = Mesh::read_ascii_ply(&path).unwrap();
     let mut d: Vec<Real> = result
         .layers
         .iter()

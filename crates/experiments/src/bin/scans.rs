@@ -1,50 +1,47 @@
 //! The Stanford bunny's raw range scans, merged by `bun.conf` and sliced, against the
 //! reconstruction mesh `bun_zipper.ply`.
 //!
-//! Run: `cargo run --release -p slicer-cli --example scans` (about a minute on 2 cores).
+//! Run: `cargo run --release -p mlsslice-experiments --bin scans` (about a minute on 2
+//! cores).
 //! Prints Markdown: (a) how far each aligned scan lies from the mesh, with the reader's
 //! quaternion convention and with the other one; (b) slicing the merged scans (with the
 //! defaults, `--outliers`, and choices of h) next to slicing the mesh's vertices, each
 //! through the `mlsslice` command line, with contour points measured against the mesh.
 //! Skips with a message when `../shared/data/real/stanford_bunny` is absent.
-#![allow(clippy::unwrap_used, clippy::print_stdout)]
-
-#[allow(dead_code)]
-#[path = "../tests/accuracy/measure.rs"]
-mod measure;
 
 use std::path::Path;
 
-use measure::{BUNNY_HOLE_BANDS, Mesh, quantile};
+use anyhow::Context as _;
 use mls_core::{Real, Vec3};
+use mlsslice_experiments::{
+    BUNNY_DATA as DATA, BUNNY_HOLE_BANDS, CliRun, Mesh, quantile, slice_as_cli,
+    write_conjugated_conf,
+};
+use serde_json::Value;
 
-const DATA: &str = "/work/shared/data/real/stanford_bunny";
-
-fn main() {
+fn main() -> anyhow::Result<()> {
     let data = Path::new(DATA);
     if !data.is_dir() {
         println!("_Skipped: {DATA} is absent._");
-        return;
+        return Ok(());
     }
-    let mesh = Mesh::read_ascii_ply(&data.join("reconstruction/bun_zipper.ply"));
-    alignment_table(data, &mesh);
-    slicing_table(data, &mesh);
+    let mesh = Mesh::read_ascii_ply(&data.join("reconstruction/bun_zipper.ply"))?;
+    alignment_table(data, &mesh)?;
+    slicing_table(data, &mesh)
 }
 
 /// (scan name, point count) in the order of `bun.conf`.
-fn scans(conf: &Path) -> Vec<(String, usize)> {
-    let dir = conf.parent().unwrap();
-    std::fs::read_to_string(conf)
-        .unwrap()
-        .lines()
-        .filter_map(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            (w.first() == Some(&"bmesh")).then(|| {
-                let n = mls_core::read_cloud(&dir.join(w[1])).unwrap().len();
-                (w[1].to_string(), n)
-            })
-        })
-        .collect()
+fn scans(conf: &Path) -> anyhow::Result<Vec<(String, usize)>> {
+    let dir = conf.parent().context("bun.conf has no directory")?;
+    let mut out = Vec::new();
+    for l in std::fs::read_to_string(conf)?.lines() {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        if let ["bmesh", name, ..] = w.as_slice() {
+            let n = mls_core::read_cloud(&dir.join(name))?.len();
+            out.push(((*name).to_string(), n));
+        }
+    }
+    Ok(out)
 }
 
 /// Distances are searched up to this (10 mm); farther ones are reported as "≥ 10".
@@ -64,13 +61,18 @@ fn mm(x: Real) -> String {
     }
 }
 
-fn alignment_table(data: &Path, mesh: &Mesh) {
+/// The largest of the ascending distances `d`, or NaN if there are none.
+fn last(d: &[Real]) -> Real {
+    d.last().copied().unwrap_or(Real::NAN)
+}
+
+fn alignment_table(data: &Path, mesh: &Mesh) -> anyhow::Result<()> {
     let conf = data.join("range_scans/bun.conf");
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = tempfile::tempdir()?;
     let wrong = tmp.path().join("conjugated.conf");
-    measure::write_conjugated_conf(&conf, &wrong);
-    let merged = mls_core::read_cloud(&conf).unwrap();
-    let other = mls_core::read_cloud(&wrong).unwrap();
+    write_conjugated_conf(&conf, &wrong)?;
+    let merged = mls_core::read_cloud(&conf)?;
+    let other = mls_core::read_cloud(&wrong)?;
     println!("## (a) Aligning the range scans\n");
     println!(
         "`mls_core::read_cloud(\"…/range_scans/bun.conf\")` reads the ten scans and moves each \
@@ -87,14 +89,21 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
     println!("|---|---|---|---|---|---|---|");
     let mut start = 0;
     let mut all = Vec::new();
-    for (name, n) in scans(&conf) {
-        let d = sorted_distances(mesh, &merged.positions[start..start + n]);
-        let w = sorted_distances(mesh, &other.positions[start..start + n]);
+    for (name, n) in scans(&conf)? {
+        let range = start..start + n;
+        let (Some(these), Some(those)) = (
+            merged.positions.get(range.clone()),
+            other.positions.get(range),
+        ) else {
+            anyhow::bail!("{name}: the merged cloud has fewer points than the scans");
+        };
+        let d = sorted_distances(mesh, these);
+        let w = sorted_distances(mesh, those);
         println!(
             "| {name} | {n} | {} | {} | {} | {} | {} |",
             mm(quantile(&d, 0.5)),
             mm(quantile(&d, 0.95)),
-            mm(*d.last().unwrap()),
+            mm(last(&d)),
             mm(quantile(&w, 0.5)),
             mm(quantile(&w, 0.95)),
         );
@@ -108,7 +117,7 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
         all.len(),
         mm(quantile(&all, 0.5)),
         mm(quantile(&all, 0.95)),
-        mm(*all.last().unwrap()),
+        mm(last(&all)),
         mm(quantile(&w, 0.5)),
         mm(quantile(&w, 0.95)),
     );
@@ -118,57 +127,35 @@ fn alignment_table(data: &Path, mesh: &Mesh) {
          reconstruction left out (the support under the base, stray returns).\n",
         100.0 * far as Real / all.len() as Real
     );
+    Ok(())
 }
 
 /// One slicing run through the command line, measured.
 struct Run {
     name: String,
     command: String,
-    json: serde_json::Value,
+    json: Value,
 }
 
-/// What `mlsslice slice INPUT --axis 0,1,0 EXTRA -o out.json` does, through the library:
-/// read (dropping outliers for `--outliers`), build the surface (h from `--h`, else
-/// automatic), slice with the defaults for the part (`--close-gaps` bridged), and the JSON
-/// document with every stage's time.
-fn slice_like_cli(input: &Path, extra: &[&str]) -> serde_json::Value {
+fn run_cli(name: &str, input: &Path, extra: &[&str]) -> anyhow::Result<Run> {
     let flag = |name: &str| extra.iter().position(|e| *e == name);
-    let value = |name: &str| flag(name).and_then(|i| extra.get(i + 1)?.parse::<f64>().ok());
-    let started = std::time::Instant::now();
-    let mut cloud = mls_core::read_cloud(input).unwrap();
-    if flag("--outliers").is_some() {
-        cloud = mls_core::remove_outliers(&cloud, &mls_core::OutlierFilter::default())
-            .unwrap()
-            .0;
-    }
-    let read = started.elapsed().as_secs_f64();
-    let points_in = cloud.len();
-    let t = std::time::Instant::now();
-    let mut surface_opts = mls_core::SurfaceOptions::default();
-    if let Some(h) = value("--h") {
-        surface_opts = surface_opts.with_h(h);
-    }
-    let surface = mls_core::MlsSurface::new(cloud, &surface_opts).unwrap();
-    let surface_seconds = t.elapsed().as_secs_f64();
-    let mut settings = slicer_cli::SliceSettings::default().with_axis(Vec3::Y);
-    if let Some(gap) = value("--close-gaps") {
-        settings.close_gaps = gap;
-    }
-    let opts = settings.resolve(&surface).unwrap();
-    let (mut result, _) = slicer_cli::slice(&surface, &opts, &slicer_cli::Silent).unwrap();
-    result.stats.points_in = points_in;
-    result.stats.seconds.read = Some(read);
-    result.stats.seconds.surface = Some(surface_seconds);
-    let t = std::time::Instant::now();
-    let mut text = Vec::new();
-    slicer_cli::write_json(&mut text, &result).unwrap();
-    result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
-    result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
-    serde_json::to_value(&result).unwrap()
-}
-
-fn run_cli(name: &str, input: &Path, extra: &[&str]) -> Run {
-    let json = slice_like_cli(input, extra);
+    let value = |name: &str| -> anyhow::Result<Option<Real>> {
+        flag(name)
+            .map(|i| {
+                let text = extra
+                    .get(i + 1)
+                    .with_context(|| format!("{name} needs a value"))?;
+                text.parse::<Real>()
+                    .with_context(|| format!("{name} {text:?} is not a number"))
+            })
+            .transpose()
+    };
+    let run = CliRun {
+        outliers: flag("--outliers").is_some(),
+        h: value("--h")?,
+        close_gaps: value("--close-gaps")?,
+    };
+    let json = serde_json::to_value(slice_as_cli(input, Vec3::Y, &run)?)?;
     let short = input
         .strip_prefix(DATA)
         .unwrap_or(input)
@@ -179,30 +166,40 @@ fn run_cli(name: &str, input: &Path, extra: &[&str]) -> Run {
         command.push(' ');
         command.push_str(e);
     }
-    Run {
+    Ok(Run {
         name: name.to_string(),
         command,
         json,
-    }
+    })
 }
 
-fn slicing_table(data: &Path, mesh: &Mesh) {
+/// A number in the run's JSON.
+fn number(v: &Value) -> anyhow::Result<Real> {
+    v.as_f64().with_context(|| format!("not a number: {v}"))
+}
+
+/// An array in the run's JSON.
+fn array(v: &Value) -> anyhow::Result<&Vec<Value>> {
+    v.as_array().with_context(|| format!("not an array: {v}"))
+}
+
+fn slicing_table(data: &Path, mesh: &Mesh) -> anyhow::Result<()> {
     let conf = data.join("range_scans/bun.conf");
     let zipper = data.join("reconstruction/bun_zipper.ply");
     let runs = [
-        run_cli("mesh vertices", &zipper, &[]),
-        run_cli("merged scans", &conf, &[]),
-        run_cli("merged, --outliers", &conf, &["--outliers"]),
+        run_cli("mesh vertices", &zipper, &[])?,
+        run_cli("merged scans", &conf, &[])?,
+        run_cli("merged, --outliers", &conf, &["--outliers"])?,
         run_cli(
             "merged, --close-gaps 2e-3",
             &conf,
             &["--close-gaps", "0.002"],
-        ),
+        )?,
         run_cli(
             "merged, --outliers, h 4e-3",
             &conf,
             &["--outliers", "--h", "0.004"],
-        ),
+        )?,
     ];
     println!("## (b) Slicing the merged scans\n");
     println!(
@@ -221,24 +218,26 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
     let mut notes = Vec::new();
     for r in &runs {
         let j = &r.json;
-        let h = j["params"]["h"].as_f64().unwrap();
+        let h = number(&j["params"]["h"])?;
         let mut pts = Vec::new();
         let (mut contours, mut open, mut near, mut elsewhere) = (0, 0, 0, 0);
         let mut open_heights = Vec::new();
-        for l in j["layers"].as_array().unwrap() {
-            let y = l["slice_height"].as_f64().unwrap();
-            for c in l["contours"].as_array().unwrap() {
+        for l in array(&j["layers"])? {
+            let y = number(&l["slice_height"])?;
+            for c in array(&l["contours"])? {
                 contours += 1;
-                for p in c["points"].as_array().unwrap() {
-                    let v: Vec<Real> = p
-                        .as_array()
-                        .unwrap()
+                for p in array(&c["points"])? {
+                    let v = array(p)?
                         .iter()
-                        .map(|x| x.as_f64().unwrap())
-                        .collect();
-                    pts.push(Vec3::new(v[0], v[1], v[2]));
+                        .map(number)
+                        .collect::<anyhow::Result<Vec<Real>>>()?;
+                    let &[px, py, pz] = v.as_slice() else {
+                        anyhow::bail!("a contour point without three coordinates: {p}");
+                    };
+                    pts.push(Vec3::new(px, py, pz));
                 }
-                if !c["closed"].as_bool().unwrap() {
+                let closed = c["closed"].as_bool().context("`closed` is not a boolean")?;
+                if !closed {
                     open += 1;
                     open_heights.push(y);
                     if BUNNY_HOLE_BANDS
@@ -253,13 +252,13 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
             }
         }
         let d = sorted_distances(mesh, &pts);
-        let (med, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), *d.last().unwrap());
+        let (med, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), last(&d));
         println!(
             "| {} | {} | {:.3} | {} | {contours} | {} | {open} | {near} | {elsewhere} | {} | {} | {} | {:.3} | {:.3} | {:.2} | {:.2} |",
             r.name,
             j["stats"]["points_in"],
             h * 1000.0,
-            j["layers"].as_array().unwrap().len(),
+            array(&j["layers"])?.len(),
             contours - open,
             mm(med),
             mm(p95),
@@ -267,7 +266,7 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
             med / h,
             p95 / h,
             max / h,
-            j["stats"]["seconds"]["total"].as_f64().unwrap(),
+            number(&j["stats"]["seconds"]["total"])?,
         );
         let hs: Vec<String> = open_heights.iter().map(|y| format!("{y:.4}")).collect();
         notes.push(format!(
@@ -286,4 +285,5 @@ fn slicing_table(data: &Path, mesh: &Mesh) {
         println!("{n}");
     }
     println!();
+    Ok(())
 }

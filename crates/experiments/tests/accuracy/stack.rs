@@ -1,32 +1,28 @@
 //! The sphere's adaptive stack against the exact optimum and the nominal sphere.
 
 use mls_core::synth::{Sampling, sphere};
-use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
-use slicer_cli::{Containment, PlanOptions, Silent, SliceOptions, slice};
+use mls_core::{MlsSurface, Real, SurfaceOptions};
+use slicer_cli::{Containment, Silent, SliceSettings, slice};
 
-use crate::measure::{Nominal, cli_layer_limits, optimum_layers, sphere_shape};
+use mlsslice_experiments::{Nominal, optimum_layers, sphere_shape};
 
 #[test]
 fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
-    let nominal = Nominal::new(sphere_shape(1.0));
+    let nominal = Nominal::new(sphere_shape(1.0).unwrap());
     let surface = MlsSurface::new(
         sphere(20_000, 1.0, Sampling::QuasiUniform),
         &SurfaceOptions::default(),
     )
     .unwrap();
     let cusp = 0.02; // 1% of the height
-    let (lo, hi) = cli_layer_limits(cusp, 2.0);
-    let plan = PlanOptions::default()
+    let opts = SliceSettings::default()
         .with_cusp(cusp)
         .with_containment(Containment::Mid)
-        .with_layer_limits(lo, hi);
-    let (result, _) = slice(
-        &surface,
-        &SliceOptions::new(Vec3::Z, plan, 0.5 * cusp),
-        &Silent,
-    )
-    .unwrap();
-    let optimum = optimum_layers(&nominal, &plan, 40_000);
+        .resolve_for(2.0, surface.spacing())
+        .unwrap();
+    let plan = opts.plan;
+    let (result, _) = slice(&surface, &opts, &Silent).unwrap();
+    let optimum = optimum_layers(&nominal, &plan, 40_000).unwrap();
     let ratio = result.layers.len() as Real / optimum as Real;
     println!(
         "layers {} optimum {optimum} ratio {ratio:.3}",

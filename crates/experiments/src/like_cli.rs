@@ -1,0 +1,57 @@
+//! What `mlsslice slice` does with its default flags, through the libraries: for the
+//! experiments that report the command line's results without running the binary.
+
+use std::path::Path;
+use std::time::Instant;
+
+use mls_core::{MlsSurface, OutlierFilter, Real, SurfaceOptions, Vec3};
+use slicer_cli::{Silent, SliceResult, SliceSettings};
+
+/// The flags of a run that differ from the defaults.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CliRun {
+    /// `--outliers` (with its default threshold).
+    pub outliers: bool,
+    /// `--h H`.
+    pub h: Option<Real>,
+    /// `--close-gaps MAX`.
+    pub close_gaps: Option<Real>,
+}
+
+/// `mlsslice slice INPUT --axis AXIS [flags of run]`: read (dropping outliers), build the
+/// surface (automatic h unless given), slice with the defaults for the part, and the
+/// result with every stage's time as the command records it (`write` is the time to
+/// serialise the JSON in memory).
+///
+/// # Errors
+/// Unreadable input, and every error the command would report.
+pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<SliceResult> {
+    let started = Instant::now();
+    let mut cloud = mls_core::read_cloud(input)?;
+    if run.outliers {
+        cloud = mls_core::remove_outliers(&cloud, &OutlierFilter::default())?.0;
+    }
+    let read = started.elapsed().as_secs_f64();
+    let points_in = cloud.len();
+    let t = Instant::now();
+    let mut surface_opts = SurfaceOptions::default();
+    if let Some(h) = run.h {
+        surface_opts = surface_opts.with_h(h);
+    }
+    let surface = MlsSurface::new(cloud, &surface_opts)?;
+    let surface_seconds = t.elapsed().as_secs_f64();
+    let mut settings = SliceSettings::default().with_axis(axis);
+    if let Some(gap) = run.close_gaps {
+        settings.close_gaps = gap;
+    }
+    let opts = settings.resolve(&surface)?;
+    let (mut result, _) = slicer_cli::slice(&surface, &opts, &Silent)?;
+    result.stats.points_in = points_in;
+    result.stats.seconds.read = Some(read);
+    result.stats.seconds.surface = Some(surface_seconds);
+    let t = Instant::now();
+    slicer_cli::write_json(std::io::sink(), &result)?;
+    result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
+    result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
+    Ok(result)
+}
