@@ -18,6 +18,8 @@ pub struct Patch<'a> {
     surface: &'a MlsSurface,
     center: Vec3,
     reach: Real,
+    /// The reach asked for at creation: [`Patch::ensure_ball`] never goes below it.
+    min_reach: Real,
     candidates: Vec<(Vec3, Vec3, Real)>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
@@ -31,6 +33,7 @@ impl MlsSurface {
             surface: self,
             center,
             reach: reach.max(0.0),
+            min_reach: reach.max(0.0),
             candidates: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
@@ -68,6 +71,19 @@ impl Patch<'_> {
         if !self.covers(x) {
             self.recenter(x);
         }
+    }
+
+    /// Makes the patch cover the whole ball of `radius` around `center` (every evaluation
+    /// there then uses the one neighbour query): nothing if it already does, else one query
+    /// centred on `center` with a reach of at least `radius` (and never less than the reach
+    /// the patch was made with).
+    pub fn ensure_ball(&mut self, center: Vec3, radius: Real) {
+        let radius = radius.max(0.0);
+        if center.distance(self.center) + radius <= self.reach {
+            return;
+        }
+        self.reach = radius.max(self.min_reach);
+        self.recenter(center);
     }
 
     fn gather(&mut self, x: Vec3) {

@@ -142,6 +142,9 @@ struct Station {
     tangent: Vec3,
     /// Section curvature (eq. 8), negative where convex.
     curvature: Real,
+    /// |∇g projected into the plane|: the slope of g along `normal`, which starts the root
+    /// search of the next step.
+    slope: Real,
 }
 
 struct Tracer<'a> {
@@ -181,6 +184,7 @@ impl<'a> Tracer<'a> {
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
+        let slope = (s.gradient - axis * s.gradient.dot(axis)).length();
         // A fit can be degenerate where the data thins out (a scan's edge): the closed form
         // then still sizes the step, which the chord check verifies anyway.
         let estimate = match self.field {
@@ -197,6 +201,7 @@ impl<'a> Tracer<'a> {
             normal,
             tangent,
             curvature,
+            slope,
         })
     }
 
@@ -205,12 +210,49 @@ impl<'a> Tracer<'a> {
         (w >= self.stop_weight && g.is_finite()).then_some(g)
     }
 
-    /// The root of g on the line `c + t dir` nearest `c` within |t| ≤ `width`.
-    fn root_on_line(&mut self, c: Vec3, dir: Vec3, width: Real) -> Option<Vec3> {
+    /// The root of g on the line `c + t dir` nearest `c` within |t| ≤ `width`, where
+    /// `slope` ≈ dg/dt near `c` (known from the previous station or the seed's gradient).
+    ///
+    /// Secant steps from a Newton start (−g(c)/slope): near a simple root of a smooth g,
+    /// 3–4 evaluations reach the tolerance where a bracket search and regula falsi take
+    /// about ten. The steps must stay within `width`/16 of `c` (the narrowest bracket the
+    /// search below would try first), so they cannot reach another sheet; where they do not
+    /// converge there, the bracket search decides.
+    fn root_near(&mut self, c: Vec3, dir: Vec3, width: Real, slope: Real) -> Option<Vec3> {
+        /// Secant steps before the bracket search takes over.
+        const MAX_SECANT: usize = 8;
         let g0 = self.g(c)?;
         if g0 == 0.0 {
             return Some(c);
         }
+        let limit = width / 16.0;
+        let (mut t_prev, mut g_prev) = (0.0, g0);
+        let mut t = -g0 / slope;
+        for _ in 0..MAX_SECANT {
+            if !(t.is_finite() && t.abs() <= limit) {
+                break;
+            }
+            let Some(gt) = self.g(c + dir * t) else {
+                break;
+            };
+            if gt == 0.0 {
+                return Some(self.on_plane(c + dir * t));
+            }
+            let next = t - gt * (t - t_prev) / (gt - g_prev);
+            if !(next.is_finite() && next.abs() <= limit) {
+                break;
+            }
+            if (next - t).abs() <= self.tol {
+                return Some(self.on_plane(c + dir * next));
+            }
+            (t_prev, g_prev, t) = (t, gt, next);
+        }
+        self.bracket_root(c, dir, width, g0)
+    }
+
+    /// The root of g on the line `c + t dir` nearest `c` within |t| ≤ `width`, given
+    /// `g0` = g(c) ≠ 0: a widening bracket search, then regula falsi.
+    fn bracket_root(&mut self, c: Vec3, dir: Vec3, width: Real, g0: Real) -> Option<Vec3> {
         // Widen the search in both directions until g changes sign; keep the bracket whose
         // interpolated root is nearest c (never a farther sheet when a nearer one exists).
         let mut prev = [(0.0, g0), (0.0, g0)];
@@ -314,7 +356,7 @@ impl<'a> Tracer<'a> {
             return None;
         }
         let search = (2.0 * t0.abs()).max(self.surface.spacing()).min(width);
-        let root = self.root_on_line(self.on_plane(c + dir * t0), dir, search)?;
+        let root = self.root_near(self.on_plane(c + dir * t0), dir, search, slope)?;
         self.station(root)
     }
 
@@ -353,8 +395,14 @@ impl<'a> Tracer<'a> {
             let guess =
                 from.point + t * length + from.normal * (0.5 * from.curvature * length * length);
             let width = 0.5 * length.min(self.surface.h());
+            // Everything this step evaluates (the root search around the guess, the station,
+            // the chord probes between `from` and the root) lies within this ball: one
+            // neighbour query for the step.
+            let mid = from.point.lerp(guess, 0.5);
+            self.patch
+                .ensure_ball(mid, 0.5 * from.point.distance(guess) + width);
             let next = self
-                .root_on_line(self.on_plane(guess), from.normal, width)
+                .root_near(self.on_plane(guess), from.normal, width, from.slope)
                 .and_then(|p| self.station(p));
             if let Some(next) = next {
                 // Same sheet: the normal turned by less than 60°, and we moved forward.
