@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use mls_core::{CurvatureField, MlsSurface, Real, Vec3};
+use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 
 use crate::contour::{
@@ -198,7 +198,14 @@ fn surface_samples_reporting(
     indices.dedup();
     let total = indices.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    // First the points on the surface, with the closed-form curvature.
+    // A robust estimator gives the curvature below; the first pass then needs only g and
+    // ∇g at the sample (its normal and validity), not the Hessian.
+    let robust = matches!(
+        surface.curvature_estimator(),
+        CurvatureEstimator::Quadric { .. } | CurvatureEstimator::Smoothed { .. }
+    );
+    // First the points on the surface, with the closed-form curvature (NaN for now with a
+    // robust estimator).
     let mut samples: Vec<(Vec3, SurfaceSample)> = indices
         .par_iter()
         .filter_map(|&i| {
@@ -224,13 +231,32 @@ fn surface_samples_reporting(
             if x.distance(positions[i]) > 0.5 * surface.h() {
                 return None;
             }
-            let s = patch.sample(x).ok()?;
-            if !surface.is_valid_root(&s) || s.g.abs() > 1e-3 * surface.h() * s.gradient.length() {
-                return None;
-            }
-            let normal = s.surface_normal()?;
-            let kappa = s.vertical_curvature(axis)?;
-            kappa.is_finite().then_some((
+            let (normal, kappa) = if robust {
+                let s = patch.gradient(x).ok()?;
+                if !surface.is_valid_gradient_root(&s)
+                    || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
+                {
+                    return None;
+                }
+                let len = s.gradient.length();
+                if !(len > 0.0 && len.is_finite()) {
+                    return None;
+                }
+                (s.gradient / len, Real::NAN)
+            } else {
+                let s = patch.sample(x).ok()?;
+                if !surface.is_valid_root(&s)
+                    || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
+                {
+                    return None;
+                }
+                let kappa = s.vertical_curvature(axis)?;
+                if !kappa.is_finite() {
+                    return None;
+                }
+                (s.surface_normal()?, kappa)
+            };
+            Some((
                 x,
                 SurfaceSample {
                     height: x.dot(axis),
@@ -240,25 +266,36 @@ fn surface_samples_reporting(
             ))
         })
         .collect();
-    // Then, for a robust estimator, its curvature: sampled once on a coarser grid and
-    // transported to each sample (evaluated at the sample itself where the field cannot
-    // answer; the closed form where the fit is degenerate).
-    let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
-    let field = CurvatureField::for_surface(surface, &points);
+    // Then, for a robust estimator, its curvature: sampled once on a coarser grid (at the
+    // samples, whose normals are known) and transported to each sample (evaluated at the
+    // sample itself where the field cannot answer; the closed form where the fit is
+    // degenerate).
+    let field = if robust {
+        let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
+        let normals: Vec<Vec3> = samples.iter().map(|(_, s)| s.normal).collect();
+        CurvatureField::for_surface_with_normals(surface, &points, &normals)
+    } else {
+        None
+    };
     if let Some(field) = &field {
         samples.par_iter_mut().for_each(|(x, sample)| {
             let kappa = match field.at(*x, sample.normal) {
                 Some(c) => c.vertical_curvature(axis),
-                None => surface
-                    .sample(*x)
-                    .ok()
-                    .and_then(|s| field.curvature(surface, &s))
-                    .and_then(|c| c.vertical_curvature(axis)),
+                None => surface.sample(*x).ok().and_then(|s| {
+                    field
+                        .curvature(surface, &s)
+                        .and_then(|c| c.vertical_curvature(axis))
+                        .filter(|k| k.is_finite())
+                        .or_else(|| s.vertical_curvature(axis))
+                }),
             };
             if let Some(kappa) = kappa.filter(|k| k.is_finite()) {
                 sample.vertical_curvature = kappa;
             }
         });
+        // A sample with no finite curvature at all (pathological) is dropped, as the first
+        // pass drops it for the closed form.
+        samples.retain(|(_, s)| s.vertical_curvature.is_finite());
     }
     (samples, field)
 }

@@ -44,17 +44,39 @@ impl CurvatureField {
     #[must_use]
     pub fn for_surface(surface: &MlsSurface, surface_points: &[Vec3]) -> Option<Self> {
         let estimator = surface.curvature_estimator();
+        let cell = Self::default_cell(surface, estimator)?;
+        Some(Self::new(surface, surface_points, cell, estimator))
+    }
+
+    /// [`CurvatureField::for_surface`] for surface points whose unit outward normals are
+    /// known (`normals[i]` at `surface_points[i]`, e.g. the gradient directions of the
+    /// planning samples): the quadric fit then needs no exact sample at each point
+    /// ([`MlsSurface::curvature_with_normal`]).
+    #[must_use]
+    pub fn for_surface_with_normals(
+        surface: &MlsSurface,
+        surface_points: &[Vec3],
+        normals: &[Vec3],
+    ) -> Option<Self> {
+        let estimator = surface.curvature_estimator();
+        let cell = Self::default_cell(surface, estimator)?;
+        Some(Self::build(
+            surface,
+            surface_points,
+            Some(normals),
+            cell,
+            estimator,
+        ))
+    }
+
+    /// The grid cell of [`CurvatureField::for_surface`]; `None` for the closed form.
+    fn default_cell(surface: &MlsSurface, estimator: CurvatureEstimator) -> Option<Real> {
         let width = match estimator {
             CurvatureEstimator::Quadric { scale, .. } => scale,
             CurvatureEstimator::Smoothed { radius, .. } => radius,
             CurvatureEstimator::ClosedForm | CurvatureEstimator::Auto => return None,
         } * surface.h();
-        Some(Self::new(
-            surface,
-            surface_points,
-            Self::CELL_OF_WIDTH * width,
-            estimator,
-        ))
+        Some(Self::CELL_OF_WIDTH * width)
     }
 
     /// Samples `estimator` at `surface_points` thinned on a grid of `cell` (the first point
@@ -67,13 +89,28 @@ impl CurvatureField {
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        let chosen: Vec<Vec3> = thin_on_grid(surface_points, cell)
-            .into_iter()
-            .map(|i| surface_points[i])
-            .collect();
+        Self::build(surface, surface_points, None, cell, estimator)
+    }
+
+    /// [`CurvatureField::new`], with the points' normals when known.
+    fn build(
+        surface: &MlsSurface,
+        surface_points: &[Vec3],
+        normals: Option<&[Vec3]>,
+        cell: Real,
+        estimator: CurvatureEstimator,
+    ) -> Self {
+        let chosen = thin_on_grid(surface_points, cell);
         let tensors: Vec<LocalCurvature> = chosen
             .par_iter()
-            .filter_map(|p| surface.curvature_at(*p, estimator).ok())
+            .filter_map(|&i| {
+                let p = surface_points[i];
+                match normals.and_then(|n| n.get(i)) {
+                    Some(&n) => surface.curvature_with_normal(p, n, estimator),
+                    None => surface.curvature_at(p, estimator),
+                }
+                .ok()
+            })
             .filter(|c| c.shape.is_finite() && c.normal.is_finite())
             .collect();
         let points: Vec<Vec3> = tensors.iter().map(|c| c.point).collect();

@@ -469,6 +469,13 @@ impl MlsSurface {
     pub fn is_valid_root(&self, s: &FieldSample) -> bool {
         s.weight_sum >= self.min_weight && s.gradient.dot(s.normal) > 0.0
     }
+
+    /// [`MlsSurface::is_valid_root`] for a [`FieldGradient`] (the same test: it needs no
+    /// Hessian).
+    #[must_use]
+    pub fn is_valid_gradient_root(&self, s: &FieldGradient) -> bool {
+        s.weight_sum >= self.min_weight && s.gradient.dot(s.normal) > 0.0
+    }
 }
 
 /// The full [`FieldSample`] of one neighbourhood (shared by the surface and [`Patch`]).

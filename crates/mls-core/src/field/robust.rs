@@ -181,38 +181,81 @@ impl MlsSurface {
             CurvatureEstimator::Quadric {
                 scale,
                 normal_weight,
-            } => {
-                if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
-                    return Err(MlsError::invalid(
-                        "scale",
-                        scale,
-                        "in units of h, in (0, 5]; 1 is usual",
-                    ));
-                }
-                if !(normal_weight.is_finite() && normal_weight >= 0.0) {
-                    return Err(MlsError::invalid(
-                        "normal_weight",
-                        normal_weight,
-                        "must be ≥ 0; 1 is usual",
-                    ));
-                }
-                let degenerate = || undefined("the quadric fit is degenerate (too few points)");
-                let width = scale * self.h;
-                // One neighbour query for both fits: the narrower one uses a subset.
-                self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
-                    let first = quadric_fit(near, &base, width, normal_weight)?;
-                    let c = first.principal();
-                    let kappa = c.k1.abs().max(c.k2.abs());
-                    if kappa * width <= FEATURE_FRACTION {
-                        return Some(first);
-                    }
-                    let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
-                    quadric_fit(near, &base, narrow, normal_weight)
-                })
-                .ok_or_else(degenerate)
-            }
+            } => self.quadric(&base, scale, normal_weight),
         }
     }
+
+    /// As [`MlsSurface::curvature_at`] at a surface point `x` whose unit outward normal is
+    /// already known (e.g. from a [`crate::FieldGradient`] taken there): the quadric fit
+    /// needs only the tangent frame, so it then costs one neighbour query and no exact
+    /// sample. Other estimators evaluate the sample at `x` as [`MlsSurface::curvature_at`].
+    ///
+    /// # Errors
+    /// As [`MlsSurface::curvature_at`].
+    pub fn curvature_with_normal(
+        &self,
+        x: Vec3,
+        normal: Vec3,
+        estimator: CurvatureEstimator,
+    ) -> Result<LocalCurvature> {
+        match estimator.resolve(self.normals_computed()) {
+            CurvatureEstimator::Quadric {
+                scale,
+                normal_weight,
+            } if normal.is_finite() && normal.length_squared() > 0.0 => {
+                let base = LocalCurvature {
+                    point: x,
+                    normal: normal.normalize(),
+                    shape: Mat3::ZERO,
+                };
+                self.quadric(&base, scale, normal_weight)
+            }
+            _ => self.curvature_at(x, estimator),
+        }
+    }
+
+    /// The quadric estimate at `base.point` in the tangent frame of `base.normal` (the
+    /// closed-form shape of `base` is not used).
+    fn quadric(
+        &self,
+        base: &LocalCurvature,
+        scale: Real,
+        normal_weight: Real,
+    ) -> Result<LocalCurvature> {
+        let undefined = |reason: &str| MlsError::CurvatureUndefined {
+            point: base.point,
+            reason: reason.to_string(),
+        };
+        if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
+            return Err(MlsError::invalid(
+                "scale",
+                scale,
+                "in units of h, in (0, 5]; 1 is usual",
+            ));
+        }
+        if !(normal_weight.is_finite() && normal_weight >= 0.0) {
+            return Err(MlsError::invalid(
+                "normal_weight",
+                normal_weight,
+                "must be ≥ 0; 1 is usual",
+            ));
+        }
+        let degenerate = || undefined("the quadric fit is degenerate (too few points)");
+        let width = scale * self.h;
+        // One neighbour query for both fits: the narrower one uses a subset.
+        self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
+            let first = quadric_fit(near, base, width, normal_weight)?;
+            let c = first.principal();
+            let kappa = c.k1.abs().max(c.k2.abs());
+            if kappa * width <= FEATURE_FRACTION {
+                return Some(first);
+            }
+            let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
+            quadric_fit(near, base, narrow, normal_weight)
+        })
+        .ok_or_else(degenerate)
+    }
+
 
     /// The closed-form tensor averaged over a disc of radius `radius` (see the module docs).
     fn smoothed(&self, base: &LocalCurvature, radius: Real, rings: usize) -> LocalCurvature {

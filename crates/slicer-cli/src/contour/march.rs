@@ -215,9 +215,8 @@ impl<'a> Tracer<'a> {
     ///
     /// Secant steps from a Newton start (−g(c)/slope): near a simple root of a smooth g,
     /// 3–4 evaluations reach the tolerance where a bracket search and regula falsi take
-    /// about ten. The steps must stay within `width`/16 of `c` (the narrowest bracket the
-    /// search below would try first), so they cannot reach another sheet; where they do not
-    /// converge there, the bracket search decides.
+    /// about ten. The steps must stay within `width` of `c`; where they leave it or do not
+    /// converge, the bracket search decides.
     fn root_near(&mut self, c: Vec3, dir: Vec3, width: Real, slope: Real) -> Option<Vec3> {
         /// Secant steps before the bracket search takes over.
         const MAX_SECANT: usize = 8;
@@ -225,7 +224,7 @@ impl<'a> Tracer<'a> {
         if g0 == 0.0 {
             return Some(c);
         }
-        let limit = width / 16.0;
+        let limit = width;
         let (mut t_prev, mut g_prev) = (0.0, g0);
         let mut t = -g0 / slope;
         for _ in 0..MAX_SECANT {
