@@ -117,3 +117,73 @@ mod tests {
         }
     }
 }
+
+/// e^x for the Gaussian weights, x ≤ 0: within 1 ulp of `f64::exp` over [−700, 0] (0 below
+/// −745, where `exp` is subnormal or 0), and branch-free, so a loop of it vectorises.
+///
+/// `f64::exp` is a call into libm that no loop can vectorise; every field evaluation takes
+/// one exp per neighbour, and they were the largest single cost of the slicer (docs/
+/// performance.md). Range reduction x = k ln 2 + f with |f| ≤ ln 2 / 2 (Cody–Waite: ln 2 in
+/// two parts so k ln 2 is exact), e^f by its Taylor series to f¹³ (truncation < 5e-18
+/// relative), 2^k by building the exponent bits.
+#[inline]
+#[must_use]
+pub fn exp_weight(x: Real) -> Real {
+    // 1.5 × 2^52: adding it rounds to an integer in the low mantissa bits.
+    const SHIFTER: Real = 6_755_399_441_055_744.0;
+    const LN2_HI: Real = 6.931_471_803_691_238_164_9e-1;
+    const LN2_LO: Real = 1.908_214_929_270_587_700_02e-10;
+    const INV: [Real; 14] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    let below = x < -745.0;
+    let x = x.clamp(-708.0, 0.0);
+    let shifted = x * std::f64::consts::LOG2_E + SHIFTER;
+    let k = shifted - SHIFTER;
+    let f = (x - k * LN2_HI) - k * LN2_LO;
+    let mut p = INV[13];
+    for c in INV[..13].iter().rev() {
+        p = p * f + c;
+    }
+    // k is in [−1022, 0]: the biased exponent k + 1023 is in [1, 1023].
+    let k_int = shifted.to_bits().wrapping_sub(SHIFTER.to_bits());
+    let scale = Real::from_bits(k_int.wrapping_add(1023) << 52);
+    if below { 0.0 } else { p * scale }
+}
+
+#[cfg(test)]
+mod exp_tests {
+    use super::exp_weight;
+
+    #[test]
+    fn exp_weight_is_within_one_ulp_of_exp() {
+        let mut worst: u64 = 0;
+        for i in 0..=200_000 {
+            let x = -700.0 * f64::from(i) / 200_000.0;
+            let (a, b) = (exp_weight(x), x.exp());
+            worst = worst.max(a.to_bits().abs_diff(b.to_bits()));
+        }
+        // Dense near 0, where the Gaussian weights live (−9 at the default cutoff).
+        for i in 0..=200_000 {
+            let x = -12.0 * f64::from(i) / 200_000.0;
+            let (a, b) = (exp_weight(x), x.exp());
+            worst = worst.max(a.to_bits().abs_diff(b.to_bits()));
+        }
+        assert!(worst <= 1, "{worst} ulp");
+        assert_eq!(exp_weight(0.0), 1.0);
+        assert_eq!(exp_weight(-800.0), 0.0);
+    }
+}

@@ -31,7 +31,7 @@ use kernel::Near;
 
 use crate::cloud::{Aabb, PointCloud};
 use crate::error::{MlsError, Result};
-use crate::math::{Mat3, Real, Vec3};
+use crate::math::{Mat3, Real, Vec3, exp_weight};
 use crate::normals::compute_normals_with;
 use crate::options::{Scale, SurfaceOptions};
 use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
@@ -283,7 +283,7 @@ impl MlsSurface {
                 let alpha = self.alphas[nb.index];
                 (!filter || alpha * nb.dist2 <= c2).then(|| Near {
                     r: x - self.positions[nb.index],
-                    theta: (-alpha * nb.dist2).exp(),
+                    theta: exp_weight(-alpha * nb.dist2),
                     v: self.normals[nb.index],
                     alpha,
                 })

@@ -9,7 +9,7 @@
 use super::kernel::{self, Near};
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
 use crate::error::{MlsError, Result};
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, exp_weight};
 use crate::spatial::Neighbor;
 
 /// The field near a centre point; see the module docs.
@@ -20,9 +20,26 @@ pub struct Patch<'a> {
     reach: Real,
     /// The reach asked for at creation: [`Patch::ensure_ball`] never goes below it.
     min_reach: Real,
-    candidates: Vec<(Vec3, Vec3, Real)>,
+    /// The candidates (points within `cutoff + reach` of the centre), structure of arrays:
+    /// the cutoff test of every evaluation reads only the positions, in a loop the
+    /// compiler vectorises.
+    candidates: Candidates,
+    /// Scratch: |x − qᵢ|² of every candidate for the current evaluation.
+    dist2: Vec<Real>,
+    /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff.
+    exponents: Vec<Real>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
+}
+
+/// The candidates of a [`Patch`], one array per coordinate.
+#[derive(Debug, Default)]
+struct Candidates {
+    x: Vec<Real>,
+    y: Vec<Real>,
+    z: Vec<Real>,
+    /// Index into the surface's points (for the normal and αᵢ).
+    index: Vec<usize>,
 }
 
 impl MlsSurface {
@@ -34,7 +51,9 @@ impl MlsSurface {
             center,
             reach: reach.max(0.0),
             min_reach: reach.max(0.0),
-            candidates: Vec::new(),
+            candidates: Candidates::default(),
+            dist2: Vec::new(),
+            exponents: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
         };
@@ -52,12 +71,18 @@ impl Patch<'_> {
             .within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
         // The sums run in the tree's order from this centre, so a result may differ in the
         // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
-        self.candidates.clear();
-        self.candidates.extend(
-            self.found
-                .iter()
-                .map(|n| (s.positions[n.index], s.normals[n.index], s.alphas[n.index])),
-        );
+        let c = &mut self.candidates;
+        c.x.clear();
+        c.y.clear();
+        c.z.clear();
+        c.index.clear();
+        for n in &self.found {
+            let q = s.positions[n.index];
+            c.x.push(q.x);
+            c.y.push(q.y);
+            c.z.push(q.z);
+            c.index.push(n.index);
+        }
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -91,18 +116,43 @@ impl Patch<'_> {
         let s = self.surface;
         let cut2 = s.cutoff_radius * s.cutoff_radius;
         let c2 = s.options.cutoff * s.options.cutoff;
+        let c = &self.candidates;
+        // |x − q|² of every candidate, as `(x − q).length_squared()` computes it.
+        self.dist2.clear();
+        self.dist2.extend(
+            c.x.iter()
+                .zip(&c.y)
+                .zip(&c.z)
+                .map(|((&qx, &qy), &qz)| {
+                    let (dx, dy, dz) = (x.x - qx, x.y - qy, x.z - qz);
+                    dx * dx + dy * dy + dz * dz
+                }),
+        );
         self.near.clear();
-        for &(q, v, alpha) in &self.candidates {
-            let r = x - q;
-            let r2 = r.length_squared();
-            if r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2) {
-                self.near.push(Near {
-                    r,
-                    theta: (-alpha * r2).exp(),
-                    v,
-                    alpha,
-                });
+        self.exponents.clear();
+        for (k, &r2) in self.dist2.iter().enumerate() {
+            if r2 > cut2 {
+                continue;
             }
+            let i = c.index[k];
+            let alpha = s.alphas[i];
+            if s.adaptive && alpha * r2 > c2 {
+                continue;
+            }
+            self.near.push(Near {
+                r: x - s.positions[i],
+                theta: 0.0,
+                v: s.normals[i],
+                alpha,
+            });
+            self.exponents.push(-alpha * r2);
+        }
+        // The weights in one pass of a vectorisable exp.
+        for e in &mut self.exponents {
+            *e = exp_weight(*e);
+        }
+        for (p, &theta) in self.near.iter_mut().zip(&self.exponents) {
+            p.theta = theta;
         }
     }
 

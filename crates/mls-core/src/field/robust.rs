@@ -27,7 +27,7 @@ use std::f64::consts::TAU;
 
 use super::{FieldSample, MlsSurface, Near};
 use crate::error::{MlsError, Result};
-use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer};
+use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer};
 use crate::options::CurvatureEstimator;
 
 use super::curvature::Curvature;
@@ -404,7 +404,7 @@ fn quadric_fit(
         if !(vn > 0.0) {
             continue;
         }
-        let theta = (-r2).exp();
+        let theta = exp_weight(-r2);
         count += 1;
         for k in 1..M {
             up[k] = up[k - 1] * u;
