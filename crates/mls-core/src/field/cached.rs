@@ -25,6 +25,8 @@ use crate::spatial::{SpatialIndex, thin_on_grid};
 pub struct CurvatureField {
     index: Option<SpatialIndex>,
     tensors: Vec<LocalCurvature>,
+    /// max(|k₁|, |k₂|) of each tensor, computed once (every lookup tests it).
+    kappas: Vec<Real>,
     cell: Real,
     estimator: CurvatureEstimator,
 }
@@ -114,11 +116,19 @@ impl CurvatureField {
             .filter(|c| c.shape.is_finite() && c.normal.is_finite())
             .collect();
         let points: Vec<Vec3> = tensors.iter().map(|c| c.point).collect();
+        let kappas = tensors
+            .iter()
+            .map(|t| {
+                let c = t.principal();
+                c.k1.abs().max(c.k2.abs())
+            })
+            .collect();
         // An empty field (no estimate succeeded) answers nothing; callers fall back.
         let index = SpatialIndex::new(&points).ok();
         Self {
             index,
             tensors,
+            kappas,
             cell,
             estimator,
         }
@@ -160,8 +170,7 @@ impl CurvatureField {
         if !(sample.normal.dot(normal) > 0.5) {
             return None;
         }
-        let c = sample.principal();
-        let kappa = c.k1.abs().max(c.k2.abs());
+        let kappa = *self.kappas.get(nearest.index)?;
         if !(nearest.dist2 * kappa * kappa <= Self::TRANSPORT_FRACTION * Self::TRANSPORT_FRACTION) {
             return None;
         }

@@ -49,25 +49,13 @@ struct Sym {
 impl Sym {
     #[inline]
     fn add_outer_scaled(&mut self, a: Vec3, b: Vec3, s: Real) {
-        // s (a bᵀ + b aᵀ)/2 is not what we want here; this adds s a bᵀ symmetrised only
-        // when a == b. Callers pass a == b.
+        // Adds s a bᵀ, symmetric only when a == b: callers pass a == b.
         self.xx += s * a.x * b.x;
         self.xy += s * a.x * b.y;
         self.xz += s * a.x * b.z;
         self.yy += s * a.y * b.y;
         self.yz += s * a.y * b.z;
         self.zz += s * a.z * b.z;
-    }
-
-    #[inline]
-    fn add_sym_outer(&mut self, a: Vec3, b: Vec3, s: Real) {
-        // s (a bᵀ + b aᵀ)
-        self.xx += s * 2.0 * a.x * b.x;
-        self.xy += s * (a.x * b.y + b.x * a.y);
-        self.xz += s * (a.x * b.z + b.x * a.z);
-        self.yy += s * 2.0 * a.y * b.y;
-        self.yz += s * (a.y * b.z + b.y * a.z);
-        self.zz += s * 2.0 * a.z * b.z;
     }
 
     #[inline]
@@ -205,14 +193,27 @@ pub(crate) fn normal_jet(near: &[Near]) -> Option<(NormalJet, Real)> {
 }
 
 /// g, ∇g and H g, exactly.
+///
+/// The per-neighbour work is kept to sums that do not involve G (∇d = n + Gᵀr is linear
+/// in r): with sᵢ the scalar weights below,
+/// - Σ s r ∇dᵀ = (Σ s r) nᵀ + (Σ s r rᵀ) G,
+/// - Σ s ∇d ∇dᵀ = (Σ s) n nᵀ + n (Gᵀ Σ s r)ᵀ + (Gᵀ Σ s r) nᵀ + Gᵀ (Σ s r rᵀ) G,
+///
+/// so each neighbour adds to three symmetric matrices and a few vectors, and G is applied
+/// once per evaluation.
 pub(crate) fn jet(near: &[Near]) -> Option<Jet> {
     let (nj, weight_sum) = normal_jet(near)?;
     let n = nj.n;
-    let gt = nj.jacobian.transpose();
+    let gm = nj.jacobian;
+    let gt = gm.transpose();
     let mut g = 0.0;
-    let mut grad = Vec3::ZERO;
-    let mut quad = Sym::default();
-    let mut cross = Sym::default();
+    let mut grad_r = Vec3::ZERO; // Σ θ(−2αφ) r
+    let mut quad = Sym::default(); // Σ 4α²θφ r rᵀ
+    let mut cross_rr = Sym::default(); // Σ −2αφ'θ r rᵀ
+    let mut cross_r = Vec3::ZERO; // Σ −2αφ'θ r
+    let mut dd_rr = Sym::default(); // Σ θφ'' r rᵀ
+    let mut dd_r = Vec3::ZERO; // Σ θφ'' r
+    let mut dd_c = 0.0; // Σ θφ''
     let mut c_iso = 0.0; // Σ αθ φ  (for the −2α I term)
     let mut c_phi1 = 0.0; // Σ θ φ'
     let mut w_phi1 = Vec3::ZERO; // Σ θ φ' r
@@ -223,20 +224,36 @@ pub(crate) fn jet(near: &[Near]) -> Option<Jet> {
         let phi = 2.0 * d * (1.0 - ad2);
         let phi1 = 2.0 - 6.0 * ad2;
         let phi2 = -12.0 * alpha * d;
-        let grad_d = n + gt * p.r;
         let th = p.theta;
-        g += th * phi;
-        grad += (p.r * (-2.0 * alpha * phi) + grad_d * phi1) * th;
-        // θ [4α²φ r rᵀ − 2αφ'(r∇dᵀ + ∇d rᵀ) + φ'' ∇d∇dᵀ]
-        quad.add_outer_scaled(p.r, p.r, th * 4.0 * alpha * alpha * phi);
-        cross.add_sym_outer(p.r, grad_d, -2.0 * alpha * phi1 * th);
-        quad.add_outer_scaled(grad_d, grad_d, th * phi2);
-        c_iso += alpha * th * phi;
-        c_phi1 += th * phi1;
-        w_phi1 += p.r * (th * phi1);
+        let th_phi = th * phi;
+        let th_phi1 = th * phi1;
+        let th_phi2 = th * phi2;
+        g += th_phi;
+        grad_r += p.r * (-2.0 * alpha * th_phi);
+        quad.add_outer_scaled(p.r, p.r, 4.0 * alpha * alpha * th_phi);
+        let s_cross = -2.0 * alpha * th_phi1;
+        cross_rr.add_outer_scaled(p.r, p.r, s_cross);
+        cross_r += p.r * s_cross;
+        dd_rr.add_outer_scaled(p.r, p.r, th_phi2);
+        dd_r += p.r * th_phi2;
+        dd_c += th_phi2;
+        c_iso += alpha * th_phi;
+        c_phi1 += th_phi1;
+        w_phi1 += p.r * th_phi1;
     }
-    let gg = nj.jacobian + gt;
-    let hessian = quad.to_mat() + cross.to_mat() - Mat3::from_diagonal(Vec3::splat(2.0 * c_iso))
+    // ∇g = Σ θ(−2αφ r + φ' ∇d) = Σθ(−2αφ) r + (Σθφ') n + Gᵀ Σθφ' r.
+    let grad = grad_r + n * c_phi1 + gt * w_phi1;
+    // Σ s (r∇dᵀ + ∇d rᵀ) with s = −2αφ'θ.
+    let cross_m = outer(cross_r, n) + cross_rr.to_mat() * gm;
+    let cross = cross_m + cross_m.transpose();
+    // Σ θφ'' ∇d∇dᵀ.
+    let gt_dd_r = gt * dd_r;
+    let dd = outer(n, n) * dd_c
+        + outer(n, gt_dd_r)
+        + outer(gt_dd_r, n)
+        + gt * dd_rr.to_mat() * gm;
+    let gg = gm + gt;
+    let hessian = quad.to_mat() + cross + dd - Mat3::from_diagonal(Vec3::splat(2.0 * c_iso))
         + gg * c_phi1
         + nj.hessians[0] * w_phi1.x
         + nj.hessians[1] * w_phi1.y
@@ -272,16 +289,24 @@ pub(crate) fn value_gradient(near: &[Near]) -> Option<super::FieldGradient> {
     let jm = Mat3::from_cols(s_cols[0], s_cols[1], s_cols[2]) * -2.0;
     let s_grad = jm.transpose() * n;
     let gt = ((jm - outer(n, s_grad)) * (1.0 / s)).transpose();
+    // ∇g = Σθ(−2αφ) r + (Σθφ') n + Gᵀ Σθφ' r: G applied once, not per neighbour.
     let mut g = 0.0;
-    let mut grad = Vec3::ZERO;
+    let mut grad_r = Vec3::ZERO;
+    let mut c_phi1 = 0.0;
+    let mut w_phi1 = Vec3::ZERO;
     for p in near {
         let d = p.r.dot(n);
         let ad2 = p.alpha * d * d;
         let phi = 2.0 * d * (1.0 - ad2);
         let phi1 = 2.0 - 6.0 * ad2;
-        g += p.theta * phi;
-        grad += (p.r * (-2.0 * p.alpha * phi) + (n + gt * p.r) * phi1) * p.theta;
+        let th_phi = p.theta * phi;
+        let th_phi1 = p.theta * phi1;
+        g += th_phi;
+        grad_r += p.r * (-2.0 * p.alpha * th_phi);
+        c_phi1 += th_phi1;
+        w_phi1 += p.r * th_phi1;
     }
+    let grad = grad_r + n * c_phi1 + gt * w_phi1;
     Some(super::FieldGradient {
         g,
         gradient: grad,

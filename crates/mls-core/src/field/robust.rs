@@ -347,20 +347,65 @@ const FIT_RADIUS: Real = 2.5;
 /// Weighted moments Σ w uᵃ vᵇ (a + b ≤ 2·[`DEGREE`]), indexed `[a][b]`.
 type Moments = [[Real; 2 * DEGREE + 1]; 2 * DEGREE + 1];
 
-/// Adds `weight × uᵃ vᵇ` to `m[a][b]` for a + b ≤ `D`, given the powers of u and v. `D` is
-/// a constant (at most 2·[`DEGREE`]), so the loops unroll without bounds checks.
+/// Σ aᵢ bᵢ with four partial sums, so the loop vectorises (a fixed order: the result does
+/// not depend on threads).
 #[inline]
-fn add_moments<const D: usize>(m: &mut Moments, weight: Real, up: &Powers, vp: &Powers) {
-    for a in 0..D + 1 {
-        let t = weight * up[a];
-        for b in 0..D + 1 - a {
-            m[a][b] += t * vp[b];
+fn dot(a: &[Real], b: &[Real]) -> Real {
+    let mut acc = [0.0; 4];
+    let (a4, a_rest) = a.as_chunks::<4>();
+    let (b4, b_rest) = b.as_chunks::<4>();
+    for (x, y) in a4.iter().zip(b4) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
         }
+    }
+    let mut tail = 0.0;
+    for (x, y) in a_rest.iter().zip(b_rest) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// The points of one fit as columns (structure of arrays): row `b` of `v_powers` is vᵇ
+/// for every point; with the rows weight × uᵃ ([`weighted_powers`]), every moment
+/// Σ weight uᵃ vᵇ is one vectorised [`dot`] of two rows.
+struct Columns {
+    len: usize,
+    v_powers: Vec<Real>,
+}
+
+impl Columns {
+    fn row(rows: &[Real], len: usize, k: usize) -> &[Real] {
+        &rows[k * len..(k + 1) * len]
+    }
+
+    /// Moments Σ wᵢ uᵢᵃ vᵢᵇ for a + b ≤ `degree`, where row a of `weighted` holds wᵢ uᵢᵃ.
+    fn moments(&self, weighted: &[Real], degree: usize) -> Moments {
+        let mut m = [[0.0; 2 * DEGREE + 1]; 2 * DEGREE + 1];
+        for (a, row) in m.iter_mut().enumerate().take(degree + 1) {
+            let wa = Self::row(weighted, self.len, a);
+            for (b, entry) in row.iter_mut().enumerate().take(degree + 1 - a) {
+                *entry = dot(wa, Self::row(&self.v_powers, self.len, b));
+            }
+        }
+        m
     }
 }
 
-/// Powers 0 to 2·[`DEGREE`] of one coordinate.
-type Powers = [Real; 2 * DEGREE + 1];
+/// Fills rows 0..rows of `out` (row-major, `len` columns) with `weights[i] × u[i]^a`.
+fn weighted_powers(out: &mut Vec<Real>, weights: &[Real], u: &[Real], rows: usize) {
+    let len = weights.len();
+    out.clear();
+    out.resize(rows * len, 0.0);
+    out[..len].copy_from_slice(weights);
+    for a in 1..rows {
+        let (done, rest) = out.split_at_mut(a * len);
+        let prev = &done[(a - 1) * len..];
+        for ((c, p), x) in rest[..len].iter_mut().zip(prev).zip(u) {
+            *c = p * x;
+        }
+    }
+}
 
 /// The quadric height-field fit of width `width` to the points `near` (see the module
 /// docs). `None` where the normal equations are singular.
@@ -368,8 +413,9 @@ type Powers = [Real; 2 * DEGREE + 1];
 /// Every entry of the least-squares normal equations is a weighted moment of the scaled
 /// tangent coordinates (u, v): the position equations give Σθ uᵃvᵇ (degree ≤ 8) and
 /// Σθ w uᵃvᵇ, the slope equations Σθₙ uᵃvᵇ (degree ≤ 6) and Σθₙ s uᵃvᵇ. Accumulating the
-/// 45 + 15 (+ 28 + 20) moments per point instead of the 15 × 15 outer products of its rows
-/// does the same sums in a third of the work.
+/// 45 + 15 (+ 28 + 20) moments instead of the 15 × 15 outer products of the rows does the
+/// same sums in a third of the work; computing them as dot products of power columns
+/// ([`Columns`]) lets them vectorise.
 fn quadric_fit(
     near: &[Near],
     base: &LocalCurvature,
@@ -381,15 +427,18 @@ fn quadric_fit(
     let e1 = any_perpendicular(n);
     let e2 = n.cross(e1);
     let inv_w = 1.0 / width;
-    let mut pos = [[0.0; M]; M]; // Σ θ uᵃvᵇ
-    let mut pos_w = [[0.0; M]; M]; // Σ θ w uᵃvᵇ
-    let mut slope = [[0.0; M]; M]; // Σ θₙ uᵃvᵇ
-    let mut slope_u = [[0.0; M]; M]; // Σ θₙ s_u uᵃvᵇ
-    let mut slope_v = [[0.0; M]; M]; // Σ θₙ s_v uᵃvᵇ
-    let mut up: Powers = [1.0; M];
-    let mut vp: Powers = [1.0; M];
-    let mut count = 0usize;
     let reach2 = FIT_RADIUS * FIT_RADIUS;
+    // The accepted points' coordinates and weights, as columns.
+    let cap = near.len();
+    let (mut us, mut vs, mut ws, mut thetas) = (
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+    );
+    // The slope equations' weight θₙ (0 where the normal is too oblique) and slopes.
+    let use_slopes = normal_weight > 0.0;
+    let (mut slope_w, mut slope_wu, mut slope_wv) = (Vec::new(), Vec::new(), Vec::new());
     for p in near {
         // Scaled local coordinates of the point qᵢ = x − rᵢ.
         let d = -p.r;
@@ -404,23 +453,54 @@ fn quadric_fit(
         if !(vn > 0.0) {
             continue;
         }
-        let theta = exp_weight(-r2);
-        count += 1;
-        for k in 1..M {
-            up[k] = up[k - 1] * u;
-            vp[k] = vp[k - 1] * v;
-        }
-        add_moments::<{ 2 * DEGREE }>(&mut pos, theta, &up, &vp);
-        add_moments::<DEGREE>(&mut pos_w, theta * w, &up, &vp);
-        if normal_weight > 0.0 && vn > 0.2 {
+        us.push(u);
+        vs.push(v);
+        ws.push(w);
+        thetas.push(-r2);
+        if use_slopes {
             // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
-            let su = -p.v.dot(e1) / vn;
-            let sv = -p.v.dot(e2) / vn;
-            let wn = theta * normal_weight;
-            add_moments::<{ 2 * DEGREE - 2 }>(&mut slope, wn, &up, &vp);
-            add_moments::<{ DEGREE - 1 }>(&mut slope_u, wn * su, &up, &vp);
-            add_moments::<{ DEGREE - 1 }>(&mut slope_v, wn * sv, &up, &vp);
+            let (wn, su, sv) = if vn > 0.2 {
+                (normal_weight, -p.v.dot(e1) / vn, -p.v.dot(e2) / vn)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            slope_w.push(wn);
+            slope_wu.push(wn * su);
+            slope_wv.push(wn * sv);
         }
+    }
+    let count = us.len();
+    for t in &mut thetas {
+        *t = exp_weight(*t);
+    }
+    let mut v_powers = Vec::with_capacity(M * count);
+    let ones = vec![1.0; count];
+    weighted_powers(&mut v_powers, &ones, &vs, M);
+    let cols = Columns {
+        len: count,
+        v_powers,
+    };
+    let mut buf = Vec::with_capacity(M * count);
+    weighted_powers(&mut buf, &thetas, &us, M);
+    let pos = cols.moments(&buf, 2 * DEGREE); // Σ θ uᵃvᵇ
+    let theta_w: Vec<Real> = thetas.iter().zip(&ws).map(|(t, w)| t * w).collect();
+    weighted_powers(&mut buf, &theta_w, &us, DEGREE + 1);
+    let pos_w = cols.moments(&buf, DEGREE); // Σ θ w uᵃvᵇ
+    let (mut slope, mut slope_u, mut slope_v) = ([[0.0; M]; M], [[0.0; M]; M], [[0.0; M]; M]);
+    if use_slopes {
+        let mut weights: Vec<Real> = thetas.iter().zip(&slope_w).map(|(t, w)| t * w).collect();
+        weighted_powers(&mut buf, &weights, &us, 2 * DEGREE - 1);
+        slope = cols.moments(&buf, 2 * DEGREE - 2); // Σ θₙ uᵃvᵇ
+        for (w, (t, s)) in weights.iter_mut().zip(thetas.iter().zip(&slope_wu)) {
+            *w = t * s;
+        }
+        weighted_powers(&mut buf, &weights, &us, DEGREE);
+        slope_u = cols.moments(&buf, DEGREE - 1); // Σ θₙ s_u uᵃvᵇ
+        for (w, (t, s)) in weights.iter_mut().zip(thetas.iter().zip(&slope_wv)) {
+            *w = t * s;
+        }
+        weighted_powers(&mut buf, &weights, &us, DEGREE);
+        slope_v = cols.moments(&buf, DEGREE - 1); // Σ θₙ s_v uᵃvᵇ
     }
     if count < TERMS {
         return None;
