@@ -174,6 +174,9 @@ pub fn surface_samples_and_field(
     surface_samples_reporting(surface, axis, cell, &Silent)
 }
 
+/// Edge of the blocks of planning samples that share one neighbour query, in units of h.
+const SAMPLE_BLOCK: Real = 2.0;
+
 /// [`surface_samples_and_field`], telling `progress` how many samples are done.
 fn surface_samples_reporting(
     surface: &MlsSurface,
@@ -204,68 +207,89 @@ fn surface_samples_reporting(
         surface.curvature_estimator(),
         CurvatureEstimator::Quadric { .. } | CurvatureEstimator::Smoothed { .. }
     );
-    // First the points on the surface, with the closed-form curvature (NaN for now with a
-    // robust estimator).
-    let mut samples: Vec<(Vec3, SurfaceSample)> = indices
-        .par_iter()
-        .filter_map(|&i| {
-            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n.is_multiple_of(REPORT_EVERY) {
-                progress.samples_done(n, total);
-            }
-            let mut x = positions[i];
-            // One neighbour query for the three evaluations.
-            let mut patch = surface.patch(x, 0.5 * surface.h());
-            for _ in 0..2 {
-                let mls_core::FieldGradient {
-                    g, gradient: grad, ..
-                } = patch.gradient(x).ok()?;
-                let len2 = grad.length_squared();
-                if !(len2 > 0.0) {
-                    return None;
-                }
-                x -= grad * (g / len2);
-            }
-            // A sample that ran far from its point (near a scan's edge the field's slope
-            // fades) is not a surface sample of this point.
-            if x.distance(positions[i]) > 0.5 * surface.h() {
+    // Samples are evaluated in blocks of nearby samples sharing one neighbour query (a
+    // patch around the block: every evaluation within reach sees exactly the neighbours a
+    // fresh query would), in the order of `indices` whatever the threads.
+    let block = SAMPLE_BLOCK * surface.h();
+    let mut by_block: Vec<((i64, i64, i64), usize)> = indices
+        .iter()
+        .map(|&i| (mls_core::grid_cell(positions[i], block), i))
+        .collect();
+    by_block.sort_unstable();
+    let groups: Vec<&[((i64, i64, i64), usize)]> = by_block.chunk_by(|a, b| a.0 == b.0).collect();
+    // The block's centre is within half a diagonal of its points, which move by at most h/2.
+    let reach = (0.5 * 3.0f64.sqrt() * block) + 0.5 * surface.h();
+    let one_sample = |patch: &mut mls_core::Patch<'_>, i: usize| -> Option<(Vec3, SurfaceSample)> {
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if n.is_multiple_of(REPORT_EVERY) {
+            progress.samples_done(n, total);
+        }
+        let mut x = positions[i];
+        for _ in 0..2 {
+            let mls_core::FieldGradient {
+                g, gradient: grad, ..
+            } = patch.gradient(x).ok()?;
+            let len2 = grad.length_squared();
+            if !(len2 > 0.0) {
                 return None;
             }
-            let (normal, kappa) = if robust {
-                let s = patch.gradient(x).ok()?;
-                if !surface.is_valid_gradient_root(&s)
-                    || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
-                {
-                    return None;
-                }
-                let len = s.gradient.length();
-                if !(len > 0.0 && len.is_finite()) {
-                    return None;
-                }
-                (s.gradient / len, Real::NAN)
-            } else {
-                let s = patch.sample(x).ok()?;
-                if !surface.is_valid_root(&s)
-                    || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
-                {
-                    return None;
-                }
-                let kappa = s.vertical_curvature(axis)?;
-                if !kappa.is_finite() {
-                    return None;
-                }
-                (s.surface_normal()?, kappa)
-            };
-            Some((
-                x,
-                SurfaceSample {
-                    height: x.dot(axis),
-                    normal,
-                    vertical_curvature: kappa,
-                },
-            ))
+            x -= grad * (g / len2);
+        }
+        // A sample that ran far from its point (near a scan's edge the field's slope
+        // fades) is not a surface sample of this point.
+        if x.distance(positions[i]) > 0.5 * surface.h() {
+            return None;
+        }
+        let (normal, kappa) = if robust {
+            let s = patch.gradient(x).ok()?;
+            if !surface.is_valid_gradient_root(&s)
+                || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
+            {
+                return None;
+            }
+            let len = s.gradient.length();
+            if !(len > 0.0 && len.is_finite()) {
+                return None;
+            }
+            (s.gradient / len, Real::NAN)
+        } else {
+            let s = patch.sample(x).ok()?;
+            if !surface.is_valid_root(&s) || s.g.abs() > 1e-3 * surface.h() * s.gradient.length() {
+                return None;
+            }
+            let kappa = s.vertical_curvature(axis)?;
+            if !kappa.is_finite() {
+                return None;
+            }
+            (s.surface_normal()?, kappa)
+        };
+        Some((
+            x,
+            SurfaceSample {
+                height: x.dot(axis),
+                normal,
+                vertical_curvature: kappa,
+            },
+        ))
+    };
+    // First the points on the surface, with the closed-form curvature (NaN for now with a
+    // robust estimator).
+    let mut numbered: Vec<(usize, (Vec3, SurfaceSample))> = groups
+        .par_iter()
+        .flat_map_iter(|group| {
+            let (cell, _) = group[0];
+            let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
+            let mut patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
+            group
+                .iter()
+                .filter_map(|&(_, i)| one_sample(&mut patch, i).map(|s| (i, s)))
+                .collect::<Vec<_>>()
         })
         .collect();
+    drop(groups);
+    drop(by_block);
+    numbered.sort_unstable_by_key(|(i, _)| *i);
+    let mut samples: Vec<(Vec3, SurfaceSample)> = numbered.into_iter().map(|(_, s)| s).collect();
     // Then, for a robust estimator, its curvature: sampled once on a coarser grid (at the
     // samples, whose normals are known) and transported to each sample (evaluated at the
     // sample itself where the field cannot answer; the closed form where the fit is

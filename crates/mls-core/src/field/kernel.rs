@@ -248,10 +248,7 @@ pub(crate) fn jet(near: &[Near]) -> Option<Jet> {
     let cross = cross_m + cross_m.transpose();
     // Σ θφ'' ∇d∇dᵀ.
     let gt_dd_r = gt * dd_r;
-    let dd = outer(n, n) * dd_c
-        + outer(n, gt_dd_r)
-        + outer(gt_dd_r, n)
-        + gt * dd_rr.to_mat() * gm;
+    let dd = outer(n, n) * dd_c + outer(n, gt_dd_r) + outer(gt_dd_r, n) + gt * dd_rr.to_mat() * gm;
     let gg = gm + gt;
     let hessian = quad.to_mat() + cross + dd - Mat3::from_diagonal(Vec3::splat(2.0 * c_iso))
         + gg * c_phi1

@@ -119,15 +119,11 @@ impl Patch<'_> {
         let c = &self.candidates;
         // |x − q|² of every candidate, as `(x − q).length_squared()` computes it.
         self.dist2.clear();
-        self.dist2.extend(
-            c.x.iter()
-                .zip(&c.y)
-                .zip(&c.z)
-                .map(|((&qx, &qy), &qz)| {
-                    let (dx, dy, dz) = (x.x - qx, x.y - qy, x.z - qz);
-                    dx * dx + dy * dy + dz * dz
-                }),
-        );
+        self.dist2
+            .extend(c.x.iter().zip(&c.y).zip(&c.z).map(|((&qx, &qy), &qz)| {
+                let (dx, dy, dz) = (x.x - qx, x.y - qy, x.z - qz);
+                dx * dx + dy * dy + dz * dz
+            }));
         self.near.clear();
         self.exponents.clear();
         for (k, &r2) in self.dist2.iter().enumerate() {

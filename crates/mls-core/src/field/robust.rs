@@ -23,6 +23,7 @@
 //! - `Quadric`: a height field fitted to the input points and normals in the tangent frame
 //!   of the MLS surface; S is its second fundamental form at the foot of the query.
 
+use std::cell::RefCell;
 use std::f64::consts::TAU;
 
 use super::{FieldSample, MlsSurface, Near};
@@ -256,7 +257,6 @@ impl MlsSurface {
         .ok_or_else(degenerate)
     }
 
-
     /// The closed-form tensor averaged over a disc of radius `radius` (see the module docs).
     fn smoothed(&self, base: &LocalCurvature, radius: Real, rings: usize) -> LocalCurvature {
         let n = base.normal;
@@ -366,45 +366,78 @@ fn dot(a: &[Real], b: &[Real]) -> Real {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-/// The points of one fit as columns (structure of arrays): row `b` of `v_powers` is vᵇ
-/// for every point; with the rows weight × uᵃ ([`weighted_powers`]), every moment
-/// Σ weight uᵃ vᵇ is one vectorised [`dot`] of two rows.
-struct Columns {
-    len: usize,
-    v_powers: Vec<Real>,
+/// Σ aᵢ with four partial sums (as [`dot`]).
+#[inline]
+fn sum(a: &[Real]) -> Real {
+    let mut acc = [0.0; 4];
+    let (a4, rest) = a.as_chunks::<4>();
+    for x in a4 {
+        for k in 0..4 {
+            acc[k] += x[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest.iter().sum::<Real>()
 }
 
-impl Columns {
-    fn row(rows: &[Real], len: usize, k: usize) -> &[Real] {
-        &rows[k * len..(k + 1) * len]
-    }
+/// The points of one fit as columns (structure of arrays), kept per thread so that fits
+/// allocate nothing: every moment Σ weight uᵃ vᵇ is then one vectorised [`dot`] of a row
+/// weight × uᵃ ([`FitScratch::weighted`]) and a row vᵇ ([`FitScratch::v_powers`]).
+#[derive(Debug, Default)]
+struct FitScratch {
+    u: Vec<Real>,
+    v: Vec<Real>,
+    w: Vec<Real>,
+    theta: Vec<Real>,
+    /// The slope equations' weight θₙ / θ (0 where the normal is too oblique) and the
+    /// slopes times it.
+    slope_w: Vec<Real>,
+    slope_wu: Vec<Real>,
+    slope_wv: Vec<Real>,
+    /// Row b − 1 is vᵇ, b = 1 … 2·[`DEGREE`].
+    v_powers: Vec<Real>,
+    /// Row a is weight × uᵃ.
+    weighted: Vec<Real>,
+    weights: Vec<Real>,
+}
 
-    /// Moments Σ wᵢ uᵢᵃ vᵢᵇ for a + b ≤ `degree`, where row a of `weighted` holds wᵢ uᵢᵃ.
-    fn moments(&self, weighted: &[Real], degree: usize) -> Moments {
+thread_local! {
+    static FIT: RefCell<FitScratch> = RefCell::new(FitScratch::default());
+}
+
+/// Rows 0 … rows − 1 of `out` (row-major, `first.len()` columns): `first` × uᵃ.
+fn fill_powers(out: &mut Vec<Real>, first: &[Real], u: &[Real], rows: usize) {
+    let len = first.len();
+    out.clear();
+    out.extend_from_slice(first);
+    for a in 1..rows {
+        out.extend_from_within((a - 1) * len..a * len);
+        for (x, ui) in out[a * len..].iter_mut().zip(u) {
+            *x *= ui;
+        }
+    }
+}
+
+impl FitScratch {
+    /// Moments Σ wᵢ uᵢᵃ vᵢᵇ for a + b ≤ `degree` with weights `weights`.
+    fn moments(&mut self, degree: usize) -> Moments {
+        let len = self.u.len();
+        fill_powers(&mut self.weighted, &self.weights, &self.u, degree + 1);
         let mut m = [[0.0; 2 * DEGREE + 1]; 2 * DEGREE + 1];
         for (a, row) in m.iter_mut().enumerate().take(degree + 1) {
-            let wa = Self::row(weighted, self.len, a);
-            for (b, entry) in row.iter_mut().enumerate().take(degree + 1 - a) {
-                *entry = dot(wa, Self::row(&self.v_powers, self.len, b));
+            let wa = &self.weighted[a * len..(a + 1) * len];
+            row[0] = sum(wa);
+            for (b, entry) in row.iter_mut().enumerate().take(degree + 1 - a).skip(1) {
+                *entry = dot(wa, &self.v_powers[(b - 1) * len..b * len]);
             }
         }
         m
     }
 }
 
-/// Fills rows 0..rows of `out` (row-major, `len` columns) with `weights[i] × u[i]^a`.
-fn weighted_powers(out: &mut Vec<Real>, weights: &[Real], u: &[Real], rows: usize) {
-    let len = weights.len();
+/// `out` = `a` × `b`, element by element.
+fn product(out: &mut Vec<Real>, a: &[Real], b: &[Real]) {
     out.clear();
-    out.resize(rows * len, 0.0);
-    out[..len].copy_from_slice(weights);
-    for a in 1..rows {
-        let (done, rest) = out.split_at_mut(a * len);
-        let prev = &done[(a - 1) * len..];
-        for ((c, p), x) in rest[..len].iter_mut().zip(prev).zip(u) {
-            *c = p * x;
-        }
-    }
+    out.extend(a.iter().zip(b).map(|(x, y)| x * y));
 }
 
 /// The quadric height-field fit of width `width` to the points `near` (see the module
@@ -415,30 +448,44 @@ fn weighted_powers(out: &mut Vec<Real>, weights: &[Real], u: &[Real], rows: usiz
 /// Σθ w uᵃvᵇ, the slope equations Σθₙ uᵃvᵇ (degree ≤ 6) and Σθₙ s uᵃvᵇ. Accumulating the
 /// 45 + 15 (+ 28 + 20) moments instead of the 15 × 15 outer products of the rows does the
 /// same sums in a third of the work; computing them as dot products of power columns
-/// ([`Columns`]) lets them vectorise.
+/// ([`FitScratch`]) lets them vectorise.
 fn quadric_fit(
     near: &[Near],
     base: &LocalCurvature,
     width: Real,
     normal_weight: Real,
 ) -> Option<LocalCurvature> {
-    const M: usize = 2 * DEGREE + 1;
+    FIT.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut scratch) => quadric_fit_in(&mut scratch, near, base, width, normal_weight),
+        Err(_) => quadric_fit_in(&mut FitScratch::default(), near, base, width, normal_weight),
+    })
+}
+
+/// [`quadric_fit`] with its scratch columns.
+fn quadric_fit_in(
+    f: &mut FitScratch,
+    near: &[Near],
+    base: &LocalCurvature,
+    width: Real,
+    normal_weight: Real,
+) -> Option<LocalCurvature> {
     let n = base.normal;
     let e1 = any_perpendicular(n);
     let e2 = n.cross(e1);
     let inv_w = 1.0 / width;
     let reach2 = FIT_RADIUS * FIT_RADIUS;
-    // The accepted points' coordinates and weights, as columns.
-    let cap = near.len();
-    let (mut us, mut vs, mut ws, mut thetas) = (
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-        Vec::with_capacity(cap),
-    );
-    // The slope equations' weight θₙ (0 where the normal is too oblique) and slopes.
     let use_slopes = normal_weight > 0.0;
-    let (mut slope_w, mut slope_wu, mut slope_wv) = (Vec::new(), Vec::new(), Vec::new());
+    for col in [
+        &mut f.u,
+        &mut f.v,
+        &mut f.w,
+        &mut f.theta,
+        &mut f.slope_w,
+        &mut f.slope_wu,
+        &mut f.slope_wv,
+    ] {
+        col.clear();
+    }
     for p in near {
         // Scaled local coordinates of the point qᵢ = x − rᵢ.
         let d = -p.r;
@@ -453,10 +500,10 @@ fn quadric_fit(
         if !(vn > 0.0) {
             continue;
         }
-        us.push(u);
-        vs.push(v);
-        ws.push(w);
-        thetas.push(-r2);
+        f.u.push(u);
+        f.v.push(v);
+        f.w.push(w);
+        f.theta.push(-r2);
         if use_slopes {
             // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
             let (wn, su, sv) = if vn > 0.2 {
@@ -464,46 +511,33 @@ fn quadric_fit(
             } else {
                 (0.0, 0.0, 0.0)
             };
-            slope_w.push(wn);
-            slope_wu.push(wn * su);
-            slope_wv.push(wn * sv);
+            f.slope_w.push(wn);
+            f.slope_wu.push(wn * su);
+            f.slope_wv.push(wn * sv);
         }
     }
-    let count = us.len();
-    for t in &mut thetas {
-        *t = exp_weight(*t);
-    }
-    let mut v_powers = Vec::with_capacity(M * count);
-    let ones = vec![1.0; count];
-    weighted_powers(&mut v_powers, &ones, &vs, M);
-    let cols = Columns {
-        len: count,
-        v_powers,
-    };
-    let mut buf = Vec::with_capacity(M * count);
-    weighted_powers(&mut buf, &thetas, &us, M);
-    let pos = cols.moments(&buf, 2 * DEGREE); // Σ θ uᵃvᵇ
-    let theta_w: Vec<Real> = thetas.iter().zip(&ws).map(|(t, w)| t * w).collect();
-    weighted_powers(&mut buf, &theta_w, &us, DEGREE + 1);
-    let pos_w = cols.moments(&buf, DEGREE); // Σ θ w uᵃvᵇ
-    let (mut slope, mut slope_u, mut slope_v) = ([[0.0; M]; M], [[0.0; M]; M], [[0.0; M]; M]);
-    if use_slopes {
-        let mut weights: Vec<Real> = thetas.iter().zip(&slope_w).map(|(t, w)| t * w).collect();
-        weighted_powers(&mut buf, &weights, &us, 2 * DEGREE - 1);
-        slope = cols.moments(&buf, 2 * DEGREE - 2); // Σ θₙ uᵃvᵇ
-        for (w, (t, s)) in weights.iter_mut().zip(thetas.iter().zip(&slope_wu)) {
-            *w = t * s;
-        }
-        weighted_powers(&mut buf, &weights, &us, DEGREE);
-        slope_u = cols.moments(&buf, DEGREE - 1); // Σ θₙ s_u uᵃvᵇ
-        for (w, (t, s)) in weights.iter_mut().zip(thetas.iter().zip(&slope_wv)) {
-            *w = t * s;
-        }
-        weighted_powers(&mut buf, &weights, &us, DEGREE);
-        slope_v = cols.moments(&buf, DEGREE - 1); // Σ θₙ s_v uᵃvᵇ
-    }
+    let count = f.u.len();
     if count < TERMS {
         return None;
+    }
+    for t in &mut f.theta {
+        *t = exp_weight(*t);
+    }
+    fill_powers(&mut f.v_powers, &f.v, &f.v, 2 * DEGREE);
+    f.weights.clear();
+    f.weights.extend_from_slice(&f.theta);
+    let pos = f.moments(2 * DEGREE); // Σ θ uᵃvᵇ
+    product(&mut f.weights, &f.theta, &f.w);
+    let pos_w = f.moments(DEGREE); // Σ θ w uᵃvᵇ
+    let mut slope = [[0.0; 2 * DEGREE + 1]; 2 * DEGREE + 1];
+    let (mut slope_u, mut slope_v) = (slope, slope);
+    if use_slopes {
+        product(&mut f.weights, &f.theta, &f.slope_w);
+        slope = f.moments(2 * DEGREE - 2); // Σ θₙ uᵃvᵇ
+        product(&mut f.weights, &f.theta, &f.slope_wu);
+        slope_u = f.moments(DEGREE - 1); // Σ θₙ s_u uᵃvᵇ
+        product(&mut f.weights, &f.theta, &f.slope_wv);
+        slope_v = f.moments(DEGREE - 1); // Σ θₙ s_v uᵃvᵇ
     }
     let mut ata = [[0.0; TERMS]; TERMS];
     let mut atb = [0.0; TERMS];
