@@ -26,8 +26,11 @@ pub struct Patch<'a> {
     candidates: Candidates,
     /// Scratch: |x − qᵢ|² of every candidate for the current evaluation.
     dist2: Vec<Real>,
-    /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff.
+    /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff, then
+    /// their weights θᵢ.
     exponents: Vec<Real>,
+    /// Scratch: which candidates are within the cutoff.
+    selected: Vec<usize>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
 }
@@ -38,8 +41,10 @@ struct Candidates {
     x: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
-    /// Index into the surface's points (for the normal and αᵢ).
-    index: Vec<usize>,
+    /// The points' unit normals vᵢ.
+    normal: Vec<Vec3>,
+    /// αᵢ of each point.
+    alpha: Vec<Real>,
 }
 
 impl MlsSurface {
@@ -54,6 +59,7 @@ impl MlsSurface {
             candidates: Candidates::default(),
             dist2: Vec::new(),
             exponents: Vec::new(),
+            selected: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
         };
@@ -72,17 +78,15 @@ impl Patch<'_> {
         // The sums run in the tree's order from this centre, so a result may differ in the
         // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
         let c = &mut self.candidates;
-        c.x.clear();
-        c.y.clear();
-        c.z.clear();
-        c.index.clear();
-        for n in &self.found {
-            let q = s.positions[n.index];
-            c.x.push(q.x);
-            c.y.push(q.y);
-            c.z.push(q.z);
-            c.index.push(n.index);
+        let found = &self.found;
+        for (col, coord) in [(&mut c.x, 0), (&mut c.y, 1), (&mut c.z, 2)] {
+            col.clear();
+            col.extend(found.iter().map(|n| s.positions[n.index][coord]));
         }
+        c.normal.clear();
+        c.normal.extend(found.iter().map(|n| s.normals[n.index]));
+        c.alpha.clear();
+        c.alpha.extend(found.iter().map(|n| s.alphas[n.index]));
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -124,32 +128,31 @@ impl Patch<'_> {
                 let (dx, dy, dz) = (x.x - qx, x.y - qy, x.z - qz);
                 dx * dx + dy * dy + dz * dz
             }));
-        self.near.clear();
+        // The candidates within the cutoff, in candidate order.
+        self.selected.clear();
         self.exponents.clear();
-        for (k, &r2) in self.dist2.iter().enumerate() {
-            if r2 > cut2 {
-                continue;
+        for (k, (&r2, &alpha)) in self.dist2.iter().zip(&c.alpha).enumerate() {
+            if r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2) {
+                self.selected.push(k);
+                self.exponents.push(-alpha * r2);
             }
-            let i = c.index[k];
-            let alpha = s.alphas[i];
-            if s.adaptive && alpha * r2 > c2 {
-                continue;
-            }
-            self.near.push(Near {
-                r: x - s.positions[i],
-                theta: 0.0,
-                v: s.normals[i],
-                alpha,
-            });
-            self.exponents.push(-alpha * r2);
         }
         // The weights in one pass of a vectorisable exp.
         for e in &mut self.exponents {
             *e = exp_weight(*e);
         }
-        for (p, &theta) in self.near.iter_mut().zip(&self.exponents) {
-            p.theta = theta;
-        }
+        self.near.clear();
+        self.near.extend(
+            self.selected
+                .iter()
+                .zip(&self.exponents)
+                .map(|(&k, &theta)| Near {
+                    r: Vec3::new(x.x - c.x[k], x.y - c.y[k], x.z - c.z[k]),
+                    theta,
+                    v: c.normal[k],
+                    alpha: c.alpha[k],
+                }),
+        );
     }
 
     /// g(x) and the weight sum, as [`MlsSurface::implicit`].
