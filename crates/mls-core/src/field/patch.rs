@@ -29,22 +29,27 @@ pub struct Patch<'a> {
     /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff, then
     /// their weights θᵢ.
     exponents: Vec<Real>,
-    /// Scratch: which candidates are within the cutoff.
-    selected: Vec<usize>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
 }
 
-/// The candidates of a [`Patch`], one array per coordinate.
+/// The candidates of a [`Patch`]: the positions one array per coordinate (for the
+/// vectorised distance pass), and each point with its normal and scale (copied once per
+/// query, so evaluations read them in order instead of across the whole cloud).
 #[derive(Debug, Default)]
 struct Candidates {
     x: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
-    /// The points' unit normals vᵢ.
-    normal: Vec<Vec3>,
-    /// αᵢ of each point.
-    alpha: Vec<Real>,
+    points: Vec<Candidate>,
+}
+
+/// One candidate of a [`Patch`].
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    q: Vec3,
+    v: Vec3,
+    alpha: Real,
 }
 
 impl MlsSurface {
@@ -59,7 +64,6 @@ impl MlsSurface {
             candidates: Candidates::default(),
             dist2: Vec::new(),
             exponents: Vec::new(),
-            selected: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
         };
@@ -78,15 +82,21 @@ impl Patch<'_> {
         // The sums run in the tree's order from this centre, so a result may differ in the
         // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
         let c = &mut self.candidates;
-        let found = &self.found;
-        for (col, coord) in [(&mut c.x, 0), (&mut c.y, 1), (&mut c.z, 2)] {
-            col.clear();
-            col.extend(found.iter().map(|n| s.positions[n.index][coord]));
+        c.x.clear();
+        c.y.clear();
+        c.z.clear();
+        c.points.clear();
+        for n in &self.found {
+            let q = s.positions[n.index];
+            c.x.push(q.x);
+            c.y.push(q.y);
+            c.z.push(q.z);
+            c.points.push(Candidate {
+                q,
+                v: s.normals[n.index],
+                alpha: s.alphas[n.index],
+            });
         }
-        c.normal.clear();
-        c.normal.extend(found.iter().map(|n| s.normals[n.index]));
-        c.alpha.clear();
-        c.alpha.extend(found.iter().map(|n| s.alphas[n.index]));
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -129,30 +139,26 @@ impl Patch<'_> {
                 dx * dx + dy * dy + dz * dz
             }));
         // The candidates within the cutoff, in candidate order.
-        self.selected.clear();
+        self.near.clear();
         self.exponents.clear();
-        for (k, (&r2, &alpha)) in self.dist2.iter().zip(&c.alpha).enumerate() {
-            if r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2) {
-                self.selected.push(k);
-                self.exponents.push(-alpha * r2);
+        for (&r2, cand) in self.dist2.iter().zip(&c.points) {
+            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
+                self.near.push(Near {
+                    r: x - cand.q,
+                    theta: 0.0,
+                    v: cand.v,
+                    alpha: cand.alpha,
+                });
+                self.exponents.push(-cand.alpha * r2);
             }
         }
         // The weights in one pass of a vectorisable exp.
         for e in &mut self.exponents {
             *e = exp_weight(*e);
         }
-        self.near.clear();
-        self.near.extend(
-            self.selected
-                .iter()
-                .zip(&self.exponents)
-                .map(|(&k, &theta)| Near {
-                    r: Vec3::new(x.x - c.x[k], x.y - c.y[k], x.z - c.z[k]),
-                    theta,
-                    v: c.normal[k],
-                    alpha: c.alpha[k],
-                }),
-        );
+        for (p, &theta) in self.near.iter_mut().zip(&self.exponents) {
+            p.theta = theta;
+        }
     }
 
     /// g(x) and the weight sum, as [`MlsSurface::implicit`].
