@@ -237,10 +237,13 @@ impl MlsSurface {
     }
 
     fn measure_typical_weight(&self) -> Real {
+        use rayon::prelude::*;
         let stride = (self.positions.len() / 2048).max(1);
+        // In parallel (the surface stage is otherwise sequential here); the median of the
+        // collected sums does not depend on the threads.
         let mut weights: Vec<Real> = self
             .positions
-            .iter()
+            .par_iter()
             .step_by(stride)
             .map(|p| self.with_neighbors(*p, |near| near.iter().map(|n| n.theta).sum::<Real>()))
             .collect();
