@@ -1,4 +1,6 @@
-//! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature.
+//! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature, the patch
+//! evaluations of the march, the Gaussian-weight exp, the quadric fit at a known normal and
+//! the curvature field build.
 //!
 //! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
 //! per evaluation is printed once per cloud (it sets the cost).
@@ -136,5 +138,129 @@ fn curvature(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tree_build, field, curvature);
+/// The evaluations the march and the planning samples make: many near one place through
+/// one [`mlsslice::core::Patch`] (one neighbour query, then the cutoff filter and the
+/// weights per evaluation), 256 points within reach of the patch centre.
+fn patch(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::QuasiUniform);
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.082)).expect("valid sphere");
+    let h = surface.h();
+    let center = Vec3::new(0.0, 0.6, 0.8);
+    let points: Vec<Vec3> = (0..256)
+        .map(|k| {
+            let t = f64::from(k) / 256.0;
+            center + Vec3::new(t.cos(), t.sin(), 0.3 * t) * (1.4 * h * t)
+        })
+        .collect();
+    let mut group = c.benchmark_group("patch");
+    group.throughput(Throughput::Elements(points.len() as u64));
+    let mut p = surface.patch(center, 1.5 * h);
+    group.bench_function("implicit", |b| {
+        b.iter(|| {
+            points
+                .iter()
+                .map(|x| p.implicit(*x).map_or(0.0, |v| v.g))
+                .sum::<f64>()
+        });
+    });
+    group.bench_function("gradient", |b| {
+        b.iter(|| {
+            points
+                .iter()
+                .map(|x| p.gradient(*x).map_or(0.0, |v| v.g))
+                .sum::<f64>()
+        });
+    });
+    group.bench_function("sample", |b| {
+        b.iter(|| {
+            points
+                .iter()
+                .map(|x| p.sample(*x).map_or(0.0, |s| s.hessian.x_axis.x))
+                .sum::<f64>()
+        });
+    });
+    group.bench_function("query", |b| {
+        b.iter(|| {
+            p.recenter(black_box(center));
+        });
+    });
+    group.finish();
+}
+
+/// The Gaussian weights' exp: libm's `f64::exp` against the vectorisable
+/// [`mlsslice::core::exp_weight`], over 1024 arguments in [−9, 0] (the default cutoff).
+fn exp(c: &mut Criterion) {
+    let args: Vec<f64> = (0..1024).map(|i| -9.0 * f64::from(i) / 1023.0).collect();
+    let mut out = vec![0.0; args.len()];
+    let mut group = c.benchmark_group("exp");
+    group.throughput(Throughput::Elements(args.len() as u64));
+    group.bench_function("libm", |b| {
+        b.iter(|| {
+            for (o, a) in out.iter_mut().zip(black_box(&args)) {
+                *o = a.exp();
+            }
+            out[7]
+        });
+    });
+    group.bench_function("exp_weight", |b| {
+        b.iter(|| {
+            for (o, a) in out.iter_mut().zip(black_box(&args)) {
+                *o = mlsslice::core::exp_weight(*a);
+            }
+            out[7]
+        });
+    });
+    group.finish();
+}
+
+/// The robust curvature as the planning samples use it: the quadric fit at points whose
+/// normal is known (no exact sample first), and the whole curvature field over the
+/// random 20 000-point sphere (h = 0.1), with the normals given and estimated.
+fn quadric(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).expect("valid sphere");
+    let on_surface: Vec<(Vec3, Vec3)> = queries(&surface, 256)
+        .iter()
+        .filter_map(|q| surface.project(*q).ok().map(|p| (p.point, p.normal)))
+        .collect();
+    let mut group = c.benchmark_group("quadric");
+    group.throughput(Throughput::Elements(on_surface.len() as u64));
+    for estimator in [
+        CurvatureEstimator::DEFAULT,
+        CurvatureEstimator::DEFAULT_POSITIONS_ONLY,
+    ] {
+        group.bench_function(BenchmarkId::new("with_normal", estimator.name()), |b| {
+            b.iter(|| {
+                on_surface
+                    .iter()
+                    .map(|(p, n)| {
+                        surface
+                            .curvature_with_normal(*p, *n, estimator)
+                            .map_or(0.0, |c| c.shape.x_axis.x)
+                    })
+                    .sum::<f64>()
+            });
+        });
+    }
+    group.finish();
+    let points: Vec<Vec3> = surface.positions().to_vec();
+    let normals: Vec<Vec3> = surface.point_normals().to_vec();
+    let mut group = c.benchmark_group("curvature_field");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(points.len() as u64));
+    group.bench_function("for_surface_with_normals", |b| {
+        b.iter(|| {
+            CurvatureField::for_surface_with_normals(&surface, &points, &normals)
+                .map_or(0, |f| f.len())
+        });
+    });
+    group.bench_function("for_surface", |b| {
+        b.iter(|| CurvatureField::for_surface(&surface, &points).map_or(0, |f| f.len()));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, tree_build, field, curvature, patch, exp, quadric);
 criterion_main!(benches);

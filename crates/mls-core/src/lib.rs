@@ -88,7 +88,9 @@ pub use crate::field::{
     Curvature, CurvatureField, FieldGradient, FieldSample, FieldValue, LocalCurvature, MIN_POINTS,
     MlsSurface, NormalFieldValue, Patch, Projection,
 };
-pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
+pub use crate::math::{
+    Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer, symmetric_eigen,
+};
 pub use crate::normals::{
     DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION, NormalEstimate, Orientation, compute_normals,
     compute_normals_with, estimate_unoriented, orient_normals,
