@@ -39,6 +39,7 @@ mod adaptive;
 mod uniform;
 
 use mls_core::{Real, Vec3};
+use rayon::prelude::*;
 
 use crate::error::Field;
 use crate::model::Containment;
@@ -549,8 +550,7 @@ impl Problem {
             return Err(PlanError::NoSamples);
         }
         let axis = axis.normalize();
-        let mut prepared = Vec::with_capacity(samples.len());
-        let mut outside = 0;
+        // Check every sample first (the first invalid one is reported, as in a plain loop).
         for (index, s) in samples.iter().enumerate() {
             if !s.height.is_finite() {
                 return Err(PlanError::InvalidSample {
@@ -571,21 +571,29 @@ impl Problem {
                     field: "vertical_curvature",
                 });
             }
-            if s.height < range.0 || s.height > range.1 {
-                outside += 1;
-                continue;
-            }
-            let normal_z = (s.normal.dot(axis) / len).clamp(-1.0, 1.0);
-            let kappa = clamp_curvature(s.vertical_curvature, opts.rho_min, opts.rho_max);
-            prepared.push(Prepared {
-                height: s.height,
-                normal_z,
-                kappa,
-                admissible: admissible_thickness(normal_z, kappa, opts),
-                at_cut: thickness_at_cut(normal_z, kappa, opts),
-                index,
-            });
         }
+        let inside = |s: &SurfaceSample| s.height >= range.0 && s.height <= range.1;
+        let outside = samples.iter().filter(|s| !inside(s)).count();
+        // Each sample's admissible thickness is a pure function of the sample (a bisection
+        // of up to 32 steps): computed in parallel, collected in sample order, so the plan
+        // does not depend on the threads. (The stack itself stays sequential.)
+        let mut prepared: Vec<Prepared> = samples
+            .par_iter()
+            .enumerate()
+            .filter(|(_, s)| inside(s))
+            .map(|(index, s)| {
+                let normal_z = (s.normal.dot(axis) / s.normal.length()).clamp(-1.0, 1.0);
+                let kappa = clamp_curvature(s.vertical_curvature, opts.rho_min, opts.rho_max);
+                Prepared {
+                    height: s.height,
+                    normal_z,
+                    kappa,
+                    admissible: admissible_thickness(normal_z, kappa, opts),
+                    at_cut: thickness_at_cut(normal_z, kappa, opts),
+                    index,
+                }
+            })
+            .collect();
         prepared.sort_by(|a, b| a.height.total_cmp(&b.height));
         Ok(Self {
             samples: prepared,
