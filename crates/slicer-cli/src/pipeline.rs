@@ -279,16 +279,10 @@ fn surface_samples_reporting(
         .flat_map_iter(|group| {
             let (cell, _) = group[0];
             let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
-            let block_patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
-            // Each sample's evaluations (within h/2 of its point) filter only the block's
-            // candidates near that point.
-            let mut patch = surface.patch_without_query(0.5 * surface.h());
+            let mut patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
             group
                 .iter()
-                .filter_map(|&(_, i)| {
-                    patch.narrow_from(&block_patch, positions[i], 0.5 * surface.h());
-                    one_sample(&mut patch, i).map(|s| (i, s))
-                })
+                .filter_map(|&(_, i)| one_sample(&mut patch, i).map(|s| (i, s)))
                 .collect::<Vec<_>>()
         })
         .collect();

@@ -72,26 +72,6 @@ impl MlsSurface {
     }
 }
 
-impl MlsSurface {
-    /// An empty patch of reach `reach`, to be placed by [`Patch::narrow_from`] (or
-    /// [`Patch::recenter`]) before use; until then it covers no point, and the first
-    /// evaluation queries.
-    #[must_use]
-    pub fn patch_without_query(&self, reach: Real) -> Patch<'_> {
-        Patch {
-            surface: self,
-            center: Vec3::splat(Real::INFINITY),
-            reach: reach.max(0.0),
-            min_reach: reach.max(0.0),
-            candidates: Candidates::default(),
-            dist2: Vec::new(),
-            exponents: Vec::new(),
-            near: Vec::new(),
-            found: Vec::new(),
-        }
-    }
-}
-
 impl Patch<'_> {
     /// Moves the patch to a new centre (one neighbour query).
     pub fn recenter(&mut self, center: Vec3) {
@@ -116,35 +96,6 @@ impl Patch<'_> {
                 v: s.normals[n.index],
                 alpha: s.alphas[n.index],
             });
-        }
-    }
-
-    /// Moves the patch to `center` with reach `reach`, taking its candidates from `parent`
-    /// (no neighbour query) when `parent` covers that whole ball, else by a query. Either
-    /// way the evaluations are exact within the new reach; a patch narrowed this way
-    /// filters fewer candidates per evaluation than its parent would.
-    pub fn narrow_from(&mut self, parent: &Patch<'_>, center: Vec3, reach: Real) {
-        let reach = reach.max(0.0);
-        self.reach = reach;
-        if center.distance(parent.center) + reach > parent.reach {
-            self.recenter(center);
-            return;
-        }
-        self.center = center;
-        let keep = self.surface.cutoff_radius + reach;
-        let keep2 = keep * keep;
-        let (from, to) = (&parent.candidates, &mut self.candidates);
-        to.x.clear();
-        to.y.clear();
-        to.z.clear();
-        to.points.clear();
-        for cand in &from.points {
-            if cand.q.distance_squared(center) <= keep2 {
-                to.x.push(cand.q.x);
-                to.y.push(cand.q.y);
-                to.z.push(cand.q.z);
-                to.points.push(*cand);
-            }
         }
     }
 
