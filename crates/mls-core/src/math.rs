@@ -131,8 +131,9 @@ mod tests {
 pub fn exp_weight(x: Real) -> Real {
     // 1.5 × 2^52: adding it rounds to an integer in the low mantissa bits.
     const SHIFTER: Real = 6_755_399_441_055_744.0;
-    const LN2_HI: Real = 6.931_471_803_691_238_164_9e-1;
-    const LN2_LO: Real = 1.908_214_929_270_587_700_02e-10;
+    // ln 2 = LN2_HI + LN2_LO, the high part with 32 significant bits (fdlibm's values).
+    const LN2_HI: Real = Real::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: Real = Real::from_bits(0x3dea_39ef_3579_3c76);
     const INV: [Real; 14] = [
         1.0,
         1.0,

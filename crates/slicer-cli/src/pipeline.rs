@@ -177,6 +177,9 @@ pub fn surface_samples_and_field(
 /// Edge of the blocks of planning samples that share one neighbour query, in units of h.
 const SAMPLE_BLOCK: Real = 2.0;
 
+/// A cell of a cubic grid ([`mls_core::grid_cell`]).
+type Cell = (i64, i64, i64);
+
 /// [`surface_samples_and_field`], telling `progress` how many samples are done.
 fn surface_samples_reporting(
     surface: &MlsSurface,
@@ -211,12 +214,12 @@ fn surface_samples_reporting(
     // patch around the block: every evaluation within reach sees exactly the neighbours a
     // fresh query would), in the order of `indices` whatever the threads.
     let block = SAMPLE_BLOCK * surface.h();
-    let mut by_block: Vec<((i64, i64, i64), usize)> = indices
+    let mut by_block: Vec<(Cell, usize)> = indices
         .iter()
         .map(|&i| (mls_core::grid_cell(positions[i], block), i))
         .collect();
     by_block.sort_unstable();
-    let groups: Vec<&[((i64, i64, i64), usize)]> = by_block.chunk_by(|a, b| a.0 == b.0).collect();
+    let groups: Vec<&[(Cell, usize)]> = by_block.chunk_by(|a, b| a.0 == b.0).collect();
     // The block's centre is within half a diagonal of its points, which move by at most h/2.
     let reach = (0.5 * 3.0f64.sqrt() * block) + 0.5 * surface.h();
     let one_sample = |patch: &mut mls_core::Patch<'_>, i: usize| -> Option<(Vec3, SurfaceSample)> {

@@ -131,13 +131,16 @@ impl Patch<'_> {
         let cut2 = s.cutoff_radius * s.cutoff_radius;
         let c2 = s.options.cutoff * s.options.cutoff;
         let c = &self.candidates;
-        // |x − q|² of every candidate, as `(x − q).length_squared()` computes it.
-        self.dist2.clear();
-        self.dist2
-            .extend(c.x.iter().zip(&c.y).zip(&c.z).map(|((&qx, &qy), &qz)| {
-                let (dx, dy, dz) = (x.x - qx, x.y - qy, x.z - qz);
-                dx * dx + dy * dy + dz * dz
-            }));
+        // |x − q|² of every candidate, as `(x − q).length_squared()` computes it: a plain
+        // indexed loop over slices of one length, which the compiler vectorises.
+        let n = c.points.len();
+        let (xs, ys, zs) = (&c.x[..n], &c.y[..n], &c.z[..n]);
+        self.dist2.resize(n, 0.0);
+        let dist2 = &mut self.dist2[..n];
+        for i in 0..n {
+            let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
+            dist2[i] = dx * dx + dy * dy + dz * dz;
+        }
         // The candidates within the cutoff, in candidate order.
         self.near.clear();
         self.exponents.clear();
