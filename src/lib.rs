@@ -8,13 +8,21 @@
 //! ## Example
 //! ```
 //! use mlsslice::core::{MlsSurface, SurfaceOptions, Vec3, synth};
-//! use mlsslice::slicer::{PlanOptions, Silent, SliceOptions, slice};
+//! use mlsslice::slicer::{OutputFormat, OutputOptions, Silent, SliceSettings, slice, write_output};
 //!
+//! // (Test shapes need the `synth` feature; a scan comes from `mlsslice::core::read_cloud`.)
 //! let cloud = synth::sphere(3000, 1.0, synth::Sampling::QuasiUniform);
 //! let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
-//! let plan = PlanOptions::default().with_uniform(Some(0.25));
-//! let (result, _) = slice(&surface, &SliceOptions::new(Vec3::Z, plan, 0.01), &Silent)?;
+//! // What `mlsslice slice --uniform 0.25` does: the other settings take the defaults for
+//! // the part, and every value is checked.
+//! let opts = SliceSettings::default().with_uniform(Some(0.25)).resolve(&surface)?;
+//! let (result, _plan) = slice(&surface, &opts, &Silent)?;
 //! assert_eq!(result.layers.len(), 8); // 2 / 0.25
+//!
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("sphere.cli");
+//! write_output(&path, OutputFormat::Cli, &result, &OutputOptions::default())?;
+//! assert!(std::fs::read_to_string(&path)?.starts_with("$$HEADERSTART"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
