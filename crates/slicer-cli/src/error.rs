@@ -84,19 +84,6 @@ pub enum SliceError {
         expected: &'static str,
     },
 
-    /// The thinnest layer is thicker than the thickest.
-    ///
-    /// How to fix: lower `layer_min` or raise `layer_max`.
-    #[error(
-        "layer_min {layer_min} is larger than layer_max {layer_max}: the thinnest layer cannot be thicker than the thickest"
-    )]
-    ContradictoryLayerLimits {
-        /// The thinnest layer asked for.
-        layer_min: Real,
-        /// The thickest layer asked for.
-        layer_max: Real,
-    },
-
     /// The part has no height along the build axis: there is nothing to stack layers on.
     ///
     /// How to fix: choose an axis along which the part has some height.
@@ -132,7 +119,6 @@ impl SliceError {
     pub fn field(&self) -> Option<Field> {
         match self {
             SliceError::InvalidValue { field, .. } => Some(*field),
-            SliceError::ContradictoryLayerLimits { .. } => Some(Field::LayerMin),
             SliceError::FlatAlongAxis { .. } => Some(Field::Axis),
             SliceError::Plan(e) => e.field(),
             _ => None,
