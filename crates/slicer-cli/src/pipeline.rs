@@ -1,8 +1,9 @@
 //! The slicing pipeline: surface samples → layer plan → contours (in parallel) → result.
 //!
-//! This is the one place rayon runs. Each layer's contours are computed by a pure,
-//! sequential function of the surface and the plane, so the result is the same for any
-//! number of threads, byte for byte.
+//! This is where rayon runs (besides the plan's per-sample thickness bounds, a pure map
+//! collected in sample order). Each layer's contours are computed by a pure, sequential
+//! function of the surface and the plane, and the planning samples in blocks collected in
+//! sample order, so the result is the same for any number of threads, byte for byte.
 
 use std::time::Instant;
 
