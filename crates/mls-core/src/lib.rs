@@ -93,7 +93,7 @@ pub use crate::normals::{
     DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION, NormalEstimate, Orientation, compute_normals,
     compute_normals_with, estimate_unoriented, orient_normals,
 };
-pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
+pub use crate::options::{CurvatureEstimator, Scale, SurfaceKind, SurfaceOptions};
 pub use crate::outliers::{OutlierFilter, OutlierReport, remove_outliers};
 pub use crate::spatial::{
     Neighbor, SpatialIndex, density_spacing, grid_cell, point_spacing, thin_on_grid,

@@ -34,6 +34,33 @@ impl Default for Scale {
     }
 }
 
+/// Which moving-least-squares surface the points define (see `docs/accuracy.md` for the
+/// measured comparison).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SurfaceKind {
+    /// Amenta–Kil (the seed's surface): the zero set of g(x) = Σ 2θᵢ dᵢ(1 − dᵢ²/h²) along
+    /// the averaged normal n(x). A weighted plane fit at heart: it rounds every bend by
+    /// about h²κ/2 (a convex part shrinks).
+    #[default]
+    AmentaKil,
+    /// Algebraic point set surfaces (Guennebaud & Gross 2007): at each x a sphere is
+    /// fitted to the neighbours' positions and normals with the same weights, and the
+    /// surface is where x lies on its own sphere. Exact on spheres and planes whatever h
+    /// and the sampling, second order elsewhere: the bend is not rounded off.
+    Apss,
+}
+
+impl SurfaceKind {
+    /// A short name for tables and logs (`ak`, `apss`, as the command line spells them).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::AmentaKil => "ak",
+            Self::Apss => "apss",
+        }
+    }
+}
+
 /// How curvature is estimated by [`crate::MlsSurface::curvature_at`] (see
 /// `docs/curvature.md` for the measured comparison).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -131,6 +158,10 @@ impl CurvatureEstimator {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SurfaceOptions {
+    /// Which MLS surface: [`SurfaceKind::Apss`] (fitted spheres) or
+    /// [`SurfaceKind::AmentaKil`] (the seed's). Every query (g and its derivatives, the
+    /// projection, curvature) follows it. Default: [`SurfaceKind::AmentaKil`].
+    pub kind: SurfaceKind,
     /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 2.5 }`.
     pub scale: Scale,
     /// The Gaussian is cut off at `cutoff × h` (weight `e^{-cutoff²}` there).
@@ -177,6 +208,7 @@ impl SurfaceOptions {
 
     /// The defaults.
     pub const DEFAULT: Self = Self {
+        kind: SurfaceKind::AmentaKil,
         scale: Scale::Auto {
             factor: Self::DEFAULT_AUTO_FACTOR,
         },
@@ -194,6 +226,13 @@ impl SurfaceOptions {
     #[must_use]
     pub const fn with_h(mut self, h: Real) -> Self {
         self.scale = Scale::Fixed(h);
+        self
+    }
+
+    /// Sets the MLS surface definition.
+    #[must_use]
+    pub const fn with_kind(mut self, kind: SurfaceKind) -> Self {
+        self.kind = kind;
         self
     }
 

@@ -12,6 +12,7 @@
 //! - robust curvature: [`MlsSurface::curvature_at`] with a [`crate::CurvatureEstimator`]
 //!   ([`LocalCurvature`])
 
+mod apss;
 mod cached;
 mod curvature;
 mod kernel;
@@ -33,7 +34,7 @@ use crate::cloud::{Aabb, PointCloud};
 use crate::error::{MlsError, Result};
 use crate::math::{Mat3, Real, Vec3};
 use crate::normals::compute_normals_with;
-use crate::options::{Scale, SurfaceOptions};
+use crate::options::{Scale, SurfaceKind, SurfaceOptions};
 use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
 
 /// g and its exact derivatives at one point.
@@ -424,20 +425,7 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&self, x: Vec3) -> Result<FieldValue> {
-        self.with_neighbors(x, |near| {
-            let sum = kernel::normal_sum(near);
-            let len = sum.m.length();
-            if !(len > 0.0) {
-                return Err(MlsError::NoSurfaceNearby {
-                    point: x,
-                    weight_sum: sum.weight_sum,
-                });
-            }
-            Ok(FieldValue {
-                g: kernel::implicit_value(near, sum.m / len),
-                weight_sum: sum.weight_sum,
-            })
-        })
+        self.with_neighbors(x, |near| self.value_near(near, x))
     }
 
     /// g, its exact gradient, the normal field n(x) and the weight sum, without the
@@ -446,12 +434,7 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&self, x: Vec3) -> Result<FieldGradient> {
-        self.with_neighbors(x, |near| {
-            kernel::value_gradient(near).ok_or(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: 0.0,
-            })
-        })
+        self.with_neighbors(x, |near| self.gradient_near(near, x))
     }
 
     /// g with its exact gradient and Hessian at `x`.
@@ -459,7 +442,66 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&self, x: Vec3) -> Result<FieldSample> {
-        self.with_neighbors(x, |near| field_sample(near, x))
+        self.with_neighbors(x, |near| self.sample_near(near, x))
+    }
+
+    /// Which MLS surface this is ([`SurfaceOptions::kind`]).
+    #[must_use]
+    pub fn kind(&self) -> SurfaceKind {
+        self.options.kind
+    }
+
+    /// g of one neighbourhood of `x`, by the surface's definition (the one place
+    /// [`MlsSurface::implicit`] and [`Patch::implicit`] choose it).
+    fn value_near(&self, near: &[Near], x: Vec3) -> Result<FieldValue> {
+        let value = match self.options.kind {
+            SurfaceKind::AmentaKil => {
+                let sum = kernel::normal_sum(near);
+                let len = sum.m.length();
+                (len > 0.0).then(|| FieldValue {
+                    g: kernel::implicit_value(near, sum.m / len),
+                    weight_sum: sum.weight_sum,
+                })
+            }
+            SurfaceKind::Apss => apss::value(near),
+        };
+        value.ok_or_else(|| MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: near.iter().map(|n| n.theta).sum(),
+        })
+    }
+
+    /// g and ∇g of one neighbourhood of `x`, by the surface's definition.
+    fn gradient_near(&self, near: &[Near], x: Vec3) -> Result<FieldGradient> {
+        match self.options.kind {
+            SurfaceKind::AmentaKil => kernel::value_gradient(near),
+            SurfaceKind::Apss => apss::value_gradient(near),
+        }
+        .ok_or(MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: 0.0,
+        })
+    }
+
+    /// The full [`FieldSample`] of one neighbourhood of `x`, by the surface's definition.
+    fn sample_near(&self, near: &[Near], x: Vec3) -> Result<FieldSample> {
+        match self.options.kind {
+            SurfaceKind::AmentaKil => field_sample(near, x),
+            SurfaceKind::Apss => apss::jet(near)
+                .map(|j| FieldSample {
+                    point: x,
+                    g: j.g,
+                    gradient: j.gradient,
+                    hessian: j.hessian,
+                    normal: j.normal,
+                    weight_sum: j.weight_sum,
+                    neighbors: near.len(),
+                })
+                .ok_or(MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: 0.0,
+                }),
+        }
     }
 
     /// Whether a zero of g at this sample is a true surface point rather than a spurious
@@ -558,5 +600,7 @@ fn local_spacings(index: &SpatialIndex, positions: &[Vec3]) -> Vec<Real> {
         .collect()
 }
 
+#[cfg(test)]
+mod apss_tests;
 #[cfg(test)]
 mod tests;

@@ -6,9 +6,9 @@
 //! neighbour set a fresh query would, and the results are identical to
 //! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
 
-use super::kernel::{self, Near};
+use super::kernel::Near;
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
-use crate::error::{MlsError, Result};
+use crate::error::Result;
 use crate::math::{Real, Vec3};
 use crate::spatial::Neighbor;
 
@@ -96,18 +96,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         self.gather(x);
-        let sum = kernel::normal_sum(&self.near);
-        let len = sum.m.length();
-        if !(len > 0.0) {
-            return Err(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: sum.weight_sum,
-            });
-        }
-        Ok(FieldValue {
-            g: kernel::implicit_value(&self.near, sum.m / len),
-            weight_sum: sum.weight_sum,
-        })
+        self.surface.value_near(&self.near, x)
     }
 
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
@@ -116,10 +105,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         self.gather(x);
-        kernel::value_gradient(&self.near).ok_or(MlsError::NoSurfaceNearby {
-            point: x,
-            weight_sum: 0.0,
-        })
+        self.surface.gradient_near(&self.near, x)
     }
 
     /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
@@ -128,7 +114,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
-        super::field_sample(&self.near, x)
+        self.surface.sample_near(&self.near, x)
     }
 }
 

@@ -9,6 +9,7 @@
 use super::{MlsSurface, kernel};
 use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3};
+use crate::options::SurfaceKind;
 
 /// The result of projecting a point onto the surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +25,9 @@ pub struct Projection {
 }
 
 impl MlsSurface {
-    /// Projects `x` onto the MLS surface (Amenta–Kil).
+    /// Projects `x` onto the MLS surface: Amenta–Kil's energy minimisation along n(x), or
+    /// for [`SurfaceKind::Apss`] the iterated projection onto the sphere fitted at the
+    /// current point (Guennebaud & Gross 2007), whose fixed points are the roots of g.
     ///
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined or the result lies where the
@@ -33,6 +36,9 @@ impl MlsSurface {
     pub fn project(&self, x: Vec3) -> Result<Projection> {
         if !x.is_finite() {
             return Err(MlsError::NonFiniteCoordinate { index: 0, value: x });
+        }
+        if self.options.kind == SurfaceKind::Apss {
+            return self.project_apss(x);
         }
         let h = self.h;
         let tol = self.options.projection_tolerance * h;
