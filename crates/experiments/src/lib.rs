@@ -77,7 +77,9 @@ pub use crate::data::{
     BUNNY_DATA, BUNNY_HOLE_BANDS, bunny_conf_path, bunny_path, write_conjugated_conf,
 };
 pub use crate::like_cli::{CliRun, slice_as_cli};
-pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
+pub use crate::mesh::{
+    Mesh, closest_point_on_triangle, point_triangle_distance, read_ascii_triangles,
+};
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{optimum_for_samples, optimum_layers};
 pub use crate::quantile::quantile;

@@ -16,6 +16,9 @@ pub struct CliRun {
     pub h: Option<Real>,
     /// `--close-gaps MAX`.
     pub close_gaps: Option<Real>,
+    /// The surface flags (`--surface`, `--h`, `--h-factor`, …) as options; `None` = the
+    /// defaults. `h` above, when given, overrides their scale.
+    pub surface: Option<SurfaceOptions>,
 }
 
 /// `mlsslice slice INPUT --axis AXIS [flags of run]`: read (dropping outliers), build the
@@ -34,7 +37,7 @@ pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<Sl
     let read = started.elapsed().as_secs_f64();
     let points_in = cloud.len();
     let t = Instant::now();
-    let mut surface_opts = SurfaceOptions::default();
+    let mut surface_opts = run.surface.unwrap_or_default();
     if let Some(h) = run.h {
         surface_opts = surface_opts.with_h(h);
     }

@@ -151,51 +151,89 @@ impl Mesh {
         }
         best
     }
+
+    /// The distance to the nearest triangle (searched up to about `cap`, as
+    /// [`Mesh::distance_within`]), negative where `p` lies behind that triangle's face (the
+    /// side its winding's normal points away from: inside, for an outward-wound mesh). At a
+    /// shared edge or vertex the sign is that of one of the triangles sharing it.
+    #[must_use]
+    pub fn signed_distance_within(&self, p: Vec3, cap: Real) -> Real {
+        let d = self.distance_within(p, cap);
+        if !d.is_finite() {
+            return d;
+        }
+        // The triangle that gave d, among those of the cells within d of p.
+        let lo = self.key(p - Vec3::splat(d + self.cell));
+        let hi = self.key(p + Vec3::splat(d + self.cell));
+        let mut best = (Real::INFINITY, 1.0);
+        for x in lo[0]..=hi[0] {
+            for y in lo[1]..=hi[1] {
+                for z in lo[2]..=hi[2] {
+                    for &t in &self.cells[(x * self.dims[1] + y) * self.dims[2] + z] {
+                        let [a, b, c] = self.tris[t as usize];
+                        let q = closest_point_on_triangle(p, a, b, c);
+                        let dist = p.distance(q);
+                        if dist < best.0 {
+                            let side = (p - q).dot((b - a).cross(c - a));
+                            best = (dist, if side < 0.0 { -1.0 } else { 1.0 });
+                        }
+                    }
+                }
+            }
+        }
+        d * best.1
+    }
 }
 
 /// Exact distance from `p` to the triangle `abc` (Ericson, Real-Time Collision Detection
 /// §5.1.5: the closest point by Voronoi regions).
 #[must_use]
 pub fn point_triangle_distance(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Real {
+    p.distance(closest_point_on_triangle(p, a, b, c))
+}
+
+/// The point of the triangle `abc` closest to `p` ([`point_triangle_distance`]).
+#[must_use]
+pub fn closest_point_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     let ab = b - a;
     let ac = c - a;
     let ap = p - a;
     let d1 = ab.dot(ap);
     let d2 = ac.dot(ap);
     if d1 <= 0.0 && d2 <= 0.0 {
-        return p.distance(a);
+        return a;
     }
     let bp = p - b;
     let d3 = ab.dot(bp);
     let d4 = ac.dot(bp);
     if d3 >= 0.0 && d4 <= d3 {
-        return p.distance(b);
+        return b;
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
         let v = d1 / (d1 - d3);
-        return p.distance(a + ab * v);
+        return a + ab * v;
     }
     let cp = p - c;
     let d5 = ab.dot(cp);
     let d6 = ac.dot(cp);
     if d6 >= 0.0 && d5 <= d6 {
-        return p.distance(c);
+        return c;
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
         let w = d2 / (d2 - d6);
-        return p.distance(a + ac * w);
+        return a + ac * w;
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return p.distance(b + (c - b) * w);
+        return b + (c - b) * w;
     }
     let denom = 1.0 / (va + vb + vc);
     let v = vb * denom;
     let w = vc * denom;
-    p.distance(a + ab * v + ac * w)
+    a + ab * v + ac * w
 }
 
 /// The triangles of an ASCII PLY mesh: `element vertex N` (x y z first), `element face M`

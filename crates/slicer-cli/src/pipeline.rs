@@ -67,10 +67,11 @@ impl SliceOptions {
 
     /// Checks every option: a non-zero finite axis, the plan ([`PlanOptions::validate`]),
     /// a positive chord, gap length ≥ 0, hole threshold in [0, 1), positive `r_max`, band
-    /// and sample cell.
+    /// and sample cell, the data-edge test ([`mls_core::DataEdge::validate`]).
     ///
     /// # Errors
-    /// [`SliceError::InvalidValue`] naming the field, or [`SliceError::Plan`].
+    /// [`SliceError::InvalidValue`] naming the field, [`SliceError::Plan`], or
+    /// [`SliceError::Surface`] for the data-edge test.
     pub fn validate(&self) -> Result<(), SliceError> {
         if !(self.axis.is_finite() && self.axis.length() > 1e-12) {
             return Err(SliceError::InvalidValue {
@@ -88,6 +89,9 @@ impl SliceOptions {
             positive_length(Field::Band, band)?;
         }
         positive_length(Field::SampleCell, self.sample_cell)?;
+        if let Some(edge) = &self.contour.data_edge {
+            edge.validate()?;
+        }
         check_contour_fractions(self.contour.close_gaps, self.contour.hole_weight_ratio)
     }
 }

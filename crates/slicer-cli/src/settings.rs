@@ -2,7 +2,7 @@
 //! [`SliceSettings::resolve`] → [`SliceOptions`]. The one place the default policy lives;
 //! the `mlsslice` binary, the viewer, the benchmarks and the experiments all go through it.
 
-use mls_core::{MlsSurface, Real, Vec3};
+use mls_core::{DataEdge, MlsSurface, Real, Vec3};
 
 use crate::contour::ContourOptions;
 use crate::error::{Field, SliceError};
@@ -51,6 +51,10 @@ pub struct SliceSettings {
     /// The hole threshold ([`ContourOptions::hole_weight_ratio`]). Default:
     /// [`ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO`].
     pub hole_weight_ratio: Real,
+    /// Where open contours end: at the data's edge by this test
+    /// ([`ContourOptions::data_edge`]), or (`None`) only where the weight fades. Default:
+    /// `Some(DataEdge::DEFAULT)`.
+    pub data_edge: Option<DataEdge>,
     /// Largest osculating radius for the step length. Default: `None` = the model's
     /// diagonal.
     pub r_max: Option<Real>,
@@ -70,6 +74,7 @@ impl Default for SliceSettings {
             containment: Containment::Mid,
             close_gaps: 0.0,
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
+            data_edge: Some(DataEdge::DEFAULT),
             r_max: None,
             method: MethodSetting::Mls,
         }
@@ -155,6 +160,9 @@ impl SliceSettings {
             }
             .into());
         }
+        if let Some(edge) = &self.data_edge {
+            edge.validate()?;
+        }
         check_contour_fractions(self.close_gaps, self.hole_weight_ratio)
     }
 
@@ -213,7 +221,8 @@ impl SliceSettings {
             .with_uniform(self.uniform);
         let mut contour = ContourOptions::new(chord)
             .with_close_gaps(self.close_gaps)
-            .with_hole_weight_ratio(self.hole_weight_ratio);
+            .with_hole_weight_ratio(self.hole_weight_ratio)
+            .with_data_edge(self.data_edge);
         contour.r_max = self.r_max;
         let method = match self.method {
             MethodSetting::Mls => Method::Mls,

@@ -11,8 +11,13 @@
 //!   ([`Patch`])
 //! - robust curvature: [`MlsSurface::curvature_at`] with a [`crate::CurvatureEstimator`]
 //!   ([`LocalCurvature`])
+//! - where the data stops: [`MlsSurface::data_coverage`], [`MlsSurface::is_within_data`]
+//!   ([`DataEdge`])
+//! - the data-driven scale: [`MlsSurface::leave_one_out`] ([`LeaveOneOut`])
 
 mod apss;
+mod bandwidth;
+mod boundary;
 mod cached;
 mod curvature;
 mod kernel;
@@ -20,6 +25,8 @@ mod patch;
 mod projection;
 mod robust;
 
+pub use bandwidth::LeaveOneOut;
+pub use boundary::{DataCoverage, DataEdge};
 pub use cached::CurvatureField;
 pub use curvature::Curvature;
 pub use patch::Patch;

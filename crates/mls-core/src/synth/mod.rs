@@ -204,6 +204,22 @@ impl Torus {
     }
 }
 
+/// The cloud without the points where `cut` is true: a shape with holes at known places
+/// (the exact edge is where `cut` changes).
+#[must_use]
+pub fn cut_out(cloud: &PointCloud, cut: impl Fn(Vec3) -> bool) -> PointCloud {
+    let keep: Vec<usize> = (0..cloud.positions.len())
+        .filter(|&i| !cut(cloud.positions[i]))
+        .collect();
+    PointCloud {
+        positions: keep.iter().map(|&i| cloud.positions[i]).collect(),
+        normals: cloud
+            .normals
+            .as_ref()
+            .map(|n| keep.iter().map(|&i| n[i]).collect()),
+    }
+}
+
 /// Moves each point along its normal by Gaussian noise of standard deviation `sigma`.
 /// The normals are kept (they are the nominal surface's). No-op without normals.
 pub fn add_normal_noise(cloud: &mut PointCloud, sigma: Real, seed: u64) {

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Patch, Real, Vec3};
+use mls_core::{CurvatureEstimator, CurvatureField, DataEdge, MlsSurface, Patch, Real, Vec3};
 
 use super::assemble::{Piece, assemble};
 use super::seed::Seed;
@@ -29,6 +29,22 @@ pub struct ContourOptions {
     /// sum: the data ends there (a hole in the scan). Default:
     /// [`ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO`].
     pub hole_weight_ratio: Real,
+    /// Where the data ends ([`MlsSurface::is_within_data`]): a march that passes the
+    /// data's edge, or runs into a hole (off the data longer or deeper than a gap of the
+    /// sampling: [`ContourOptions::gap_length`]), is cut back to the data's edge and ends
+    /// there, so an open contour stops where the scan stops instead of following the
+    /// surface's extrapolation past it. `None`: only the weight threshold stops it.
+    /// Default: `Some(DataEdge::DEFAULT)`.
+    pub data_edge: Option<DataEdge>,
+    /// The gaps of the sampling a contour crosses: a stretch off the data (no input point
+    /// within [`DataEdge::max_distance`], though the points surround it) at most this
+    /// long, in point spacings, and nowhere farther than [`ContourOptions::gap_depth`]
+    /// from an input point. Longer or deeper, it is a hole: the contour ends at its edge.
+    /// Default: [`ContourOptions::DEFAULT_GAP_LENGTH`].
+    pub gap_length: Real,
+    /// See [`ContourOptions::gap_length`], in point spacings. Default:
+    /// [`ContourOptions::DEFAULT_GAP_DEPTH`].
+    pub gap_depth: Real,
     /// Bridge gaps between ends of open contours up to this length (0: never).
     /// Default: 0.
     pub close_gaps: Real,
@@ -45,6 +61,11 @@ impl ContourOptions {
     pub const DEFAULT_HOLE_WEIGHT_RATIO: Real = 0.2;
     /// Default root tolerance (units of h).
     pub const DEFAULT_ROOT_TOLERANCE: Real = 1e-9;
+    /// Default longest sampling gap crossed, in point spacings.
+    pub const DEFAULT_GAP_LENGTH: Real = 3.0;
+    /// Default deepest sampling gap crossed, in point spacings (the deepest along the
+    /// noisy random cans' contours: 1.5).
+    pub const DEFAULT_GAP_DEPTH: Real = 2.0;
 
     /// The defaults for a chord bound.
     #[must_use]
@@ -55,6 +76,9 @@ impl ContourOptions {
             max_step: None,
             seed_band: None,
             hole_weight_ratio: Self::DEFAULT_HOLE_WEIGHT_RATIO,
+            data_edge: Some(DataEdge::DEFAULT),
+            gap_length: Self::DEFAULT_GAP_LENGTH,
+            gap_depth: Self::DEFAULT_GAP_DEPTH,
             close_gaps: 0.0,
             root_tolerance: Self::DEFAULT_ROOT_TOLERANCE,
             curvature: None,
@@ -72,6 +96,13 @@ impl ContourOptions {
     #[must_use]
     pub const fn with_r_max(mut self, r_max: Real) -> Self {
         self.r_max = Some(r_max);
+        self
+    }
+
+    /// Sets the data-edge test (`None`: none).
+    #[must_use]
+    pub const fn with_data_edge(mut self, edge: Option<DataEdge>) -> Self {
+        self.data_edge = edge;
         self
     }
 
@@ -96,6 +127,9 @@ impl ContourOptions {
             max_step: self.max_step.unwrap_or(2.0 * surface.h()),
             seed_band: self.seed_band_for(surface),
             hole_weight_ratio: self.hole_weight_ratio,
+            data_edge: self.data_edge,
+            gap_length: self.gap_length * surface.spacing(),
+            gap_depth: self.gap_depth * surface.spacing(),
             close_gaps: self.close_gaps,
             root_tolerance: self.root_tolerance,
             curvature: self.curvature.unwrap_or(surface.options().curvature),
@@ -111,6 +145,11 @@ struct Limits {
     max_step: Real,
     seed_band: Real,
     hole_weight_ratio: Real,
+    data_edge: Option<DataEdge>,
+    /// In input units.
+    gap_length: Real,
+    /// In input units.
+    gap_depth: Real,
     close_gaps: Real,
     root_tolerance: Real,
     curvature: CurvatureEstimator,
@@ -142,6 +181,20 @@ struct Station {
     tangent: Vec3,
     /// Section curvature (eq. 8), negative where convex.
     curvature: Real,
+    /// Where it lies against the data ([`Tracer::data_side`]).
+    data: DataSide,
+}
+
+/// Where a station lies against the input points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DataSide {
+    /// Within the data ([`MlsSurface::is_within_data`]).
+    Inside,
+    /// In a gap of the sampling: surrounded by points, none near, none deeper than
+    /// `gap_depth`.
+    Gap,
+    /// Past the data's edge, or deep in a hole.
+    Outside,
 }
 
 struct Tracer<'a> {
@@ -178,6 +231,7 @@ impl<'a> Tracer<'a> {
         if !self.surface.is_valid_root(&s) || s.weight_sum < self.stop_weight {
             return None;
         }
+        let data = self.data_side(p, s.surface_normal()?);
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
@@ -197,7 +251,29 @@ impl<'a> Tracer<'a> {
             normal,
             tangent,
             curvature,
+            data,
         })
+    }
+
+    /// Where the surface point `p` (unit normal `normal`) lies against the data
+    /// (`opts.data_edge`); always inside without a data-edge test.
+    fn data_side(&self, p: Vec3, normal: Vec3) -> DataSide {
+        let Some(edge) = &self.opts.data_edge else {
+            return DataSide::Inside;
+        };
+        let spacing = self.surface.spacing();
+        let c = self
+            .surface
+            .data_coverage(p, normal, edge.radius * spacing);
+        if !edge.surrounds(&c) {
+            DataSide::Outside
+        } else if edge.is_near(&c, spacing) {
+            DataSide::Inside
+        } else if c.nearest <= self.opts.gap_depth {
+            DataSide::Gap
+        } else {
+            DataSide::Outside
+        }
     }
 
     fn g(&mut self, p: Vec3) -> Option<Real> {
@@ -315,7 +391,7 @@ impl<'a> Tracer<'a> {
         }
         let search = (2.0 * t0.abs()).max(self.surface.spacing()).min(width);
         let root = self.root_on_line(self.on_plane(c + dir * t0), dir, search)?;
-        self.station(root)
+        self.station(root).filter(|s| s.data == DataSide::Inside)
     }
 
     /// The largest in-plane distance from the chord `a`–`b` to the section curve, sampled at
@@ -381,12 +457,18 @@ impl<'a> Tracer<'a> {
         None
     }
 
-    /// Follows the curve from `start` in direction `sign` until back at the start or lost.
+    /// Follows the curve from `start` in direction `sign` until back at the start, lost,
+    /// or run off the data.
     fn march(&mut self, start: &Station, sign: Real, max_points: usize) -> (Vec<Vec3>, End) {
         let mut points = vec![start.point];
         let mut current = *start;
         let mut travelled = 0.0;
+        let mut off = OffData::default();
         while points.len() < max_points {
+            if off.length > self.opts.gap_length {
+                Self::end_at_data_edge(&mut points, &off);
+                return (points, End::Lost);
+            }
             let length = self.step_length(current.curvature);
             let to_start = start.point - current.point;
             let dist = to_start.length();
@@ -402,22 +484,96 @@ impl<'a> Tracer<'a> {
                     return (points, End::Closed);
                 }
                 let Some(next) = self.step(&current, sign, 0.5 * dist) else {
+                    Self::end_at_data_edge(&mut points, &off);
                     return (points, End::Lost);
                 };
                 travelled += (next.point - current.point).length();
+                self.note_data(&mut off, &current, &next, points.len());
                 points.push(next.point);
                 current = next;
                 continue;
             }
             let Some(next) = self.step(&current, sign, length) else {
+                Self::end_at_data_edge(&mut points, &off);
                 return (points, End::Lost);
             };
             travelled += (next.point - current.point).length();
+            self.note_data(&mut off, &current, &next, points.len());
             points.push(next.point);
             current = next;
         }
         (points, End::Lost)
     }
+
+    /// Notes station `next`, stored at `index`, reached from `prev`: while off the data,
+    /// the length marched beyond the data's edge (found on the first step off it).
+    fn note_data(&mut self, off: &mut OffData, prev: &Station, next: &Station, index: usize) {
+        if next.data == DataSide::Inside {
+            off.last_inside = index;
+            off.length = 0.0;
+            off.edge = None;
+            return;
+        }
+        if off.edge.is_none() {
+            let edge = self.data_edge_between(prev, next);
+            off.length = next.point.distance(edge.unwrap_or(prev.point));
+            off.edge = Some(edge);
+        } else {
+            off.length += next.point.distance(prev.point);
+        }
+        if next.data == DataSide::Outside {
+            off.length = Real::INFINITY;
+        }
+    }
+
+    /// The point of the section curve between `inside` (within the data) and `outside`
+    /// (off it, one step on) where the data ends, by bisection along the chord (each
+    /// point moved onto the curve): `None` if no point past `inside` is within the data.
+    fn data_edge_between(&mut self, inside: &Station, outside: &Station) -> Option<Vec3> {
+        let (a, b) = (inside.point, outside.point);
+        let dir = (b - a).cross(self.frame.axis).try_normalize()?;
+        let width = 0.25 * a.distance(b);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut edge = None;
+        for _ in 0..10 {
+            let mid = 0.5 * (lo + hi);
+            let station = self
+                .root_on_line(self.on_plane(a.lerp(b, mid)), dir, width)
+                .and_then(|p| self.station(p));
+            match station {
+                Some(s) if s.data == DataSide::Inside => {
+                    lo = mid;
+                    edge = Some(s.point);
+                }
+                _ => hi = mid,
+            }
+        }
+        edge
+    }
+
+    /// A march that ends off the data (run off it too long, or lost there) is cut back to
+    /// the last station within the data and ends at the data's edge beyond it.
+    fn end_at_data_edge(points: &mut Vec<Vec3>, off: &OffData) {
+        let Some(edge) = off.edge else {
+            return;
+        };
+        points.truncate(off.last_inside + 1);
+        if let Some(edge) = edge {
+            points.push(edge);
+        }
+    }
+}
+
+/// The march's stretch off the data (stations the input points do not surround).
+#[derive(Debug, Default)]
+struct OffData {
+    /// Index of the last station within the data.
+    last_inside: usize,
+    /// While off the data: where it ended (`Some(None)` if not found between the stations).
+    edge: Option<Option<Vec3>>,
+    /// Length marched past that edge (0 while within the data, ∞ once past an edge or
+    /// deep in a hole).
+    length: Real,
 }
 
 /// A sign change of g on a line: the interval [a, b] and the interpolated root.
