@@ -85,7 +85,7 @@ pub use crate::cloud::{
 };
 pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{
-    Curvature, CurvatureField, DataCoverage, DataEdge, FieldGradient, FieldSample, FieldValue, LeaveOneOut, LocalCurvature, MIN_POINTS,
+    Curvature, CurvatureField, DataCoverage, DataEdge, FieldGradient, FieldSample, FieldValue, LeaveOneOut, LocalCurvature, MIN_POINTS, ScaleOffset,
     MlsSurface, NormalFieldValue, Patch, Projection,
 };
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};

@@ -24,6 +24,43 @@ pub enum Scale {
         /// The multiple of the local spacing (as for [`Scale::Auto`]).
         factor: Real,
     },
+    /// A per-point h read from the data: its noise and the size of its features. The noise
+    /// σ̂ is the leave-one-out error at 2 × spacing ([`crate::MlsSurface::leave_one_out`]);
+    /// then, at input points spread over the cloud, the surface's offset from the point is
+    /// evaluated on a ladder of scales from `min_factor` to `max_factor` × spacing
+    /// ([`crate::MlsSurface::offsets_at_scales`]) and the largest scale is kept whose offset
+    /// agrees with those of every smaller scale within `confidence` × its noise (the
+    /// intersection of confidence intervals of Goldenshluger & Nemirovski 1997, Katkovnik
+    /// 1999: the noise of the estimate falls as h grows, until the bias of a feature moves it
+    /// out of the band). Each input point takes the mean scale of the 16 nearest of those
+    /// points. Large h on noisy, flat or spherical parts, small h at features and on clean
+    /// data; the surface is then evaluated as for [`Scale::Adaptive`] (exact derivatives).
+    /// See [`SurfaceOptions::DEFAULT_FROM_DATA`] and `docs/accuracy.md` for the measured
+    /// rule and its limits.
+    FromData {
+        /// Smallest h, in spacings.
+        min_factor: Real,
+        /// Largest h, in spacings.
+        max_factor: Real,
+        /// Half-width of the confidence interval of an offset, in units of its noise.
+        confidence: Real,
+    },
+    /// One h for the cloud, read from its noise: h = clamp(2.5 (σ̂ / (`reference` × s))^⅓,
+    /// `min_factor`, `max_factor`) × s, with s the spacing and σ̂ the leave-one-out error
+    /// at 2 s ([`crate::MlsSurface::leave_one_out`]). The exponent balances the noise the
+    /// surface keeps (∝ σ̂ s / h) against what smoothing a feature costs (∝ h² for a fixed
+    /// feature): h ∝ (σ̂ s)^⅓. A clean scan (σ̂ below `reference` spacings) keeps the
+    /// classic 2.5 s; noisier clouds get a larger h, up to `max_factor`. See
+    /// [`SurfaceOptions::DEFAULT_SCALE`] and `docs/accuracy.md` for the measured rule and
+    /// its limits.
+    FromNoise {
+        /// The noise, in spacings, at which h is 2.5 spacings.
+        reference: Real,
+        /// Smallest h, in spacings.
+        min_factor: Real,
+        /// Largest h, in spacings.
+        max_factor: Real,
+    },
 }
 
 impl Default for Scale {
@@ -195,6 +232,18 @@ pub struct SurfaceOptions {
 impl SurfaceOptions {
     /// Default multiple of the point spacing for an automatic `h`.
     pub const DEFAULT_AUTO_FACTOR: Real = 2.5;
+    /// The noise-driven scale: 2.5 spacings up to a noise of 0.1 spacing, at most 4.
+    pub const DEFAULT_SCALE: Scale = Scale::FromNoise {
+        reference: 0.1,
+        min_factor: 2.5,
+        max_factor: 4.0,
+    };
+    /// The per-point data-driven scale: 2 to 6 spacings, intervals of ± 2 noise widths.
+    pub const DEFAULT_FROM_DATA: Scale = Scale::FromData {
+        min_factor: 2.0,
+        max_factor: 6.0,
+        confidence: 2.0,
+    };
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;
     /// Default minimum weight-sum ratio for a valid root.

@@ -28,6 +28,13 @@ struct Args {
     /// Multiples of the spacing for a fixed-factor automatic h.
     #[arg(long, value_delimiter = ',', default_value = "2,2.5,3,4")]
     factor: Vec<Real>,
+    /// Confidences (interval half-widths) of the data-driven h (`Scale::FromData`, 2 to 6
+    /// spacings); none to skip.
+    #[arg(long, value_delimiter = ',', default_value = "1", num_args = 0..)]
+    from_data: Vec<Real>,
+    /// Reference noises of the noise-driven h (`Scale::FromNoise`, 2.5 to 4 spacings).
+    #[arg(long, value_delimiter = ',', default_value = "0.1", num_args = 0..)]
+    from_noise: Vec<Real>,
 }
 
 /// One choice of surface and scale.
@@ -43,6 +50,16 @@ impl Choice {
             Scale::Auto { factor } => format!("{factor} × spacing"),
             Scale::Fixed(h) => format!("h = {h}"),
             Scale::Adaptive { factor } => format!("adaptive {factor} × local spacing"),
+            Scale::FromData {
+                min_factor,
+                max_factor,
+                confidence,
+            } => format!("from data ({min_factor}–{max_factor} × spacing, ±{confidence})"),
+            Scale::FromNoise {
+                reference,
+                min_factor,
+                max_factor,
+            } => format!("from noise (ref {reference}, {min_factor}–{max_factor} × spacing)"),
         };
         format!("{}, {scale}", self.kind.name())
     }
@@ -71,6 +88,26 @@ fn main() -> anyhow::Result<()> {
             choices.push(Choice {
                 kind,
                 scale: Scale::Auto { factor },
+            });
+        }
+        for &reference in &args.from_noise {
+            choices.push(Choice {
+                kind,
+                scale: Scale::FromNoise {
+                    reference,
+                    min_factor: 2.5,
+                    max_factor: 4.0,
+                },
+            });
+        }
+        for &confidence in &args.from_data {
+            choices.push(Choice {
+                kind,
+                scale: Scale::FromData {
+                    min_factor: 2.0,
+                    max_factor: 6.0,
+                    confidence,
+                },
             });
         }
     }

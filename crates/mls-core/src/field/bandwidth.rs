@@ -12,6 +12,7 @@
 use super::MlsSurface;
 use super::kernel::Near;
 use crate::math::Real;
+use crate::options::SurfaceOptions;
 
 /// The leave-one-out error of the surface at one trial scale
 /// ([`MlsSurface::leave_one_out`]).
@@ -24,8 +25,11 @@ pub struct LeaveOneOut {
     pub rms: Real,
     /// Points where the field of the others is undefined (too few neighbours) or the
     /// distance exceeds h (a point off the data: an outlier, or a sheet thinner than h).
-    /// They count as h in `rms`.
+    /// They count as h in `rms` and `median`.
     pub failed: usize,
+    /// Median of the left-out points' distances (robust to the few points at features
+    /// the trial h smooths away).
+    pub median: Real,
     /// Points evaluated.
     pub points: usize,
 }
@@ -50,19 +54,24 @@ impl MlsSurface {
         };
         let mut sum = 0.0;
         let mut failed = 0;
+        let mut sorted = Vec::with_capacity(residuals.len());
         for r in &residuals {
-            match r {
-                Some(d) if *d <= h => sum += d * d,
+            let d = match r {
+                Some(d) if *d <= h => *d,
                 _ => {
                     failed += 1;
-                    sum += h * h;
+                    h
                 }
-            }
+            };
+            sum += d * d;
+            sorted.push(d);
         }
+        sorted.sort_unstable_by(Real::total_cmp);
         LeaveOneOut {
             h,
             rms: (sum / residuals.len().max(1) as Real).sqrt(),
             failed,
+            median: sorted.get(sorted.len() / 2).copied().unwrap_or(Real::NAN),
             points: residuals.len(),
         }
     }
@@ -88,5 +97,175 @@ impl MlsSurface {
         let f = self.gradient_near(&near, x).ok()?;
         let len = f.gradient.length();
         (len > 0.0 && f.g.is_finite()).then(|| f.g.abs() / len)
+    }
+}
+
+/// The surface's offset from a point at one trial scale, with the spread of the weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaleOffset {
+    /// The trial scale.
+    pub h: Real,
+    /// The signed first-order distance g/|∇g| from the point to the surface of the other
+    /// points at that scale.
+    pub offset: Real,
+    /// √(Σθ²)/Σθ: the noise of a weighted mean of the neighbours, per unit of noise.
+    pub spread: Real,
+}
+
+impl MlsSurface {
+    /// The offsets of input point `j` from the surface of the other points at each trial
+    /// scale of `hs` (ascending), `None` where undefined (one neighbour query at the largest
+    /// scale).
+    #[must_use]
+    pub fn offsets_at_scales(&self, j: usize, hs: &[Real]) -> Vec<Option<ScaleOffset>> {
+        let Some(&x) = self.positions.get(j) else {
+            return vec![None; hs.len()];
+        };
+        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        let mut found = Vec::new();
+        self.index
+            .within_radius(x, self.options.cutoff * h_max, &mut found);
+        let c2 = self.options.cutoff * self.options.cutoff;
+        hs.iter()
+            .map(|&h| {
+                let alpha = 1.0 / (h * h);
+                let near: Vec<Near> = found
+                    .iter()
+                    .filter(|nb| nb.index != j && alpha * nb.dist2 <= c2)
+                    .map(|nb| Near {
+                        r: x - self.positions[nb.index],
+                        theta: (-alpha * nb.dist2).exp(),
+                        v: self.normals[nb.index],
+                        alpha,
+                    })
+                    .collect();
+                if near.len() < 6 {
+                    return None;
+                }
+                let f = self.gradient_near(&near, x).ok()?;
+                let len = f.gradient.length();
+                let (w, w2) = near
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), n| (a + n.theta, b + n.theta * n.theta));
+                (len > 0.0 && f.g.is_finite() && w > 0.0).then(|| ScaleOffset {
+                    h,
+                    offset: f.g / len,
+                    spread: w2.sqrt() / w,
+                })
+            })
+            .collect()
+    }
+}
+
+impl MlsSurface {
+    /// Most input points at which the data-driven scale is chosen ([`crate::Scale::FromData`]).
+    const DATA_SCALE_SAMPLES: usize = 20_000;
+    /// Each input point takes the mean chosen scale of this many nearest of them.
+    const DATA_SCALE_NEIGHBORS: usize = 16;
+
+    /// The ladder of trial scales of [`crate::Scale::FromData`]: from `min_factor` to
+    /// `max_factor` spacings in steps of half a spacing up to 4, then of one.
+    fn scale_ladder(&self, min_factor: Real, max_factor: Real) -> Vec<Real> {
+        let mut factors = Vec::new();
+        let mut f = min_factor;
+        while f < max_factor - 1e-9 {
+            factors.push(f);
+            f += if f < 4.0 { 0.5 } else { 1.0 };
+        }
+        factors.push(max_factor);
+        factors.into_iter().map(|f| f * self.spacing).collect()
+    }
+
+    /// The largest scale of `ladder` at input point `j` whose offset agrees with those of
+    /// every smaller scale within `confidence` noise widths (σ̂ = `noise`): the
+    /// intersection of confidence intervals. At least the first scale.
+    fn intersection_of_confidence_intervals(
+        &self,
+        j: usize,
+        ladder: &[Real],
+        noise: Real,
+        confidence: Real,
+    ) -> Real {
+        let (mut lo, mut hi) = (Real::NEG_INFINITY, Real::INFINITY);
+        let mut chosen = ladder.first().copied().unwrap_or(self.h);
+        for offset in self.offsets_at_scales(j, ladder) {
+            let Some(o) = offset else { break };
+            // The noise of the fitted surface's position, a weighted mean of noisy points:
+            // σ̂ √Σθ² / Σθ; a sphere fit's is about twice that of a mean (measured on the
+            // noisy cans), which the factor 2 allows for.
+            let half = confidence * 2.0 * noise * o.spread;
+            lo = lo.max(o.offset - half);
+            hi = hi.min(o.offset + half);
+            if lo > hi {
+                break;
+            }
+            chosen = o.h;
+        }
+        chosen
+    }
+
+    /// Replaces the surface's scale by the data-driven one of [`crate::Scale::FromData`]: per-point
+    /// hᵢ (αᵢ = 1/hᵢ²), the reported h their median, the cutoff at the largest.
+    pub(super) fn adopt_data_scale(&mut self, min_factor: Real, max_factor: Real, confidence: Real) {
+        use rayon::prelude::*;
+        let ladder = self.scale_ladder(min_factor, max_factor);
+        let noise = self.leave_one_out(2.0 * self.spacing, 4000).rms;
+        let n = self.positions.len();
+        let stride = n.div_ceil(Self::DATA_SCALE_SAMPLES).max(1);
+        let samples: Vec<usize> = (0..n).step_by(stride).collect();
+        let chosen: Vec<Real> = samples
+            .par_iter()
+            .map(|&j| self.intersection_of_confidence_intervals(j, &ladder, noise, confidence))
+            .collect();
+        let sample_points: Vec<crate::math::Vec3> =
+            samples.iter().map(|&j| self.positions[j]).collect();
+        let Ok(index) = crate::spatial::SpatialIndex::new(&sample_points) else {
+            return;
+        };
+        let hs: Vec<Real> = self
+            .positions
+            .par_iter()
+            .map_init(Vec::new, |found, p| {
+                index.k_nearest(*p, Self::DATA_SCALE_NEIGHBORS, found);
+                let sum: Real = found.iter().map(|nb| chosen[nb.index]).sum();
+                sum / found.len().max(1) as Real
+            })
+            .collect();
+        let mut sorted = hs.clone();
+        let mid = sorted.len() / 2;
+        let (_, median, _) = sorted.select_nth_unstable_by(mid, Real::total_cmp);
+        let median = *median;
+        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        if !(median > 0.0 && h_max.is_finite()) {
+            return;
+        }
+        self.alphas = hs.iter().map(|h| 1.0 / (h * h)).collect();
+        self.adaptive = true;
+        self.h = median;
+        self.cutoff_radius = self.options.cutoff * h_max;
+    }
+}
+
+impl MlsSurface {
+    /// The noise of the cloud: the leave-one-out error at 2 × spacing (see the module docs;
+    /// at that scale the surface's own error is small against the noise of scans).
+    #[must_use]
+    pub fn noise_estimate(&self) -> Real {
+        self.leave_one_out(2.0 * self.spacing, 4000).rms
+    }
+
+    /// The h of [`crate::Scale::FromNoise`]: clamp(2.5 (σ̂ / (reference × s))^⅓, min, max) × s.
+    pub(super) fn noise_scale(&self, reference: Real, min_factor: Real, max_factor: Real) -> Real {
+        let ratio = self.noise_estimate() / (reference * self.spacing);
+        let factor = SurfaceOptions::DEFAULT_AUTO_FACTOR * ratio.max(0.0).cbrt();
+        factor.clamp(min_factor, max_factor) * self.spacing
+    }
+
+    /// One scale h for every point.
+    pub(super) fn set_uniform_scale(&mut self, h: Real) {
+        self.alphas = vec![1.0 / (h * h); self.positions.len()];
+        self.adaptive = false;
+        self.h = h;
+        self.cutoff_radius = self.options.cutoff * h;
     }
 }

@@ -5,15 +5,17 @@
 //! past the last sample, until the weight sum fades. A slice that follows it there invents
 //! geometry. [`MlsSurface::data_coverage`] measures, at a surface point x with unit normal
 //! n, how the input points around it are spread over its tangent plane: the points within
-//! [`DataEdge::radius`] × spacing whose normals face the same way (v·n > 0, so the other
-//! side of a thin wall does not count) are projected onto the tangent plane, and
+//! [`DataEdge::radius`] local spacings whose normals face the same way (v·n > 0, so the
+//! other side of a thin wall does not count) are projected onto the tangent plane, and
 //!
 //! - the **angular gap** is the widest angle around x with no projected point (the
 //!   boundary criterion of PCL's `BoundaryEstimation`): small inside the data, π on a
 //!   straight edge, up to 2π beyond it;
 //! - the **centroid offset** is the distance of their Gaussian-weighted centroid from x,
 //!   in units of the radius: about 0 inside, 1/√π ≈ 0.56 on a straight edge;
-//! - the **nearest** distance to an input point.
+//! - the **nearest** distance to an input point,
+//!
+//! all against the local spacing at the nearest input point ([`DataCoverage::spacing`]).
 //!
 //! [`DataEdge`] turns them into a yes/no answer ([`MlsSurface::is_within_data`]): by
 //! default the angular gap (the scan's edges) and the nearest distance (holes smaller than
@@ -39,6 +41,13 @@ pub struct DataCoverage {
     pub nearest: Real,
     /// How many points were projected.
     pub neighbors: usize,
+    /// The local point spacing the distances are compared with: the cloud's
+    /// [`MlsSurface::spacing`], or where the data is clearly sparser (by a quarter)
+    /// √(π r₁₆²/32) at the nearest input point (r₁₆ the distance to its 16th neighbour:
+    /// the density spacing with the area halved, as on a straight edge half the neighbours
+    /// are missing); so that the sparser parts of a scan (one scan where elsewhere several
+    /// overlap) are judged by their own spacing.
+    pub spacing: Real,
 }
 
 /// Where the data ends: the options of [`MlsSurface::is_within_data`]. A point is within
@@ -46,8 +55,8 @@ pub struct DataCoverage {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct DataEdge {
-    /// Radius of the tangent disc searched, in units of the point spacing
-    /// ([`MlsSurface::spacing`]). Default: [`DataEdge::DEFAULT_RADIUS`].
+    /// Radius of the tangent disc searched, in local point spacings
+    /// ([`DataCoverage::spacing`]). Default: [`DataEdge::DEFAULT_RADIUS`].
     pub radius: Real,
     /// Largest empty angle around a point within the data, radians (PCL's boundary
     /// criterion): finds the edges of the scan. Default: [`DataEdge::DEFAULT_MAX_GAP`].
@@ -63,10 +72,13 @@ pub struct DataEdge {
 }
 
 impl DataEdge {
-    /// Default radius: 3 spacings (about 28 points on the disc).
-    pub const DEFAULT_RADIUS: Real = 3.0;
-    /// Default angular-gap limit: 0.8π (an edge is π).
-    pub const DEFAULT_MAX_GAP: Real = 0.8 * PI;
+    /// Default radius: 4 spacings (about 50 points on the disc). At 3 spacings the widest
+    /// empty angle inside a noisy random sample reaches 0.94π in 20 000 places; at 4 it
+    /// stays below 0.57π.
+    pub const DEFAULT_RADIUS: Real = 4.0;
+    /// Default angular-gap limit: 0.9π (a straight edge is π; the limit is reached about
+    /// 4 cos(0.45π) ≈ 0.6 spacings inside the edge).
+    pub const DEFAULT_MAX_GAP: Real = 0.9 * PI;
     /// Default distance limit: 1 spacing.
     pub const DEFAULT_MAX_DISTANCE: Real = 1.0;
 
@@ -135,11 +147,11 @@ impl DataEdge {
         Ok(())
     }
 
-    /// Whether `c` is within the data by every test that is set, for a cloud of point
-    /// spacing `spacing`: [`DataEdge::surrounds`] and [`DataEdge::is_near`].
+    /// Whether `c` is within the data by every test that is set: [`DataEdge::surrounds`]
+    /// and [`DataEdge::is_near`].
     #[must_use]
-    pub fn accepts(&self, c: &DataCoverage, spacing: Real) -> bool {
-        self.surrounds(c) && self.is_near(c, spacing)
+    pub fn accepts(&self, c: &DataCoverage) -> bool {
+        self.surrounds(c) && self.is_near(c)
     }
 
     /// The edge tests: the points surround the place (angular gap, centroid offset). False
@@ -150,11 +162,12 @@ impl DataEdge {
             && self.max_offset.is_none_or(|o| c.centroid_offset <= o)
     }
 
-    /// The distance test: an input point within [`DataEdge::max_distance`] spacings. False
-    /// inside a hole (and in the largest gaps of an irregular sampling).
+    /// The distance test: an input point within [`DataEdge::max_distance`] local spacings
+    /// ([`DataCoverage::spacing`]). False inside a hole (and in the largest gaps of an
+    /// irregular sampling).
     #[must_use]
-    pub fn is_near(&self, c: &DataCoverage, spacing: Real) -> bool {
-        self.max_distance.is_none_or(|d| c.nearest <= d * spacing)
+    pub fn is_near(&self, c: &DataCoverage) -> bool {
+        self.max_distance.is_none_or(|d| c.nearest <= d * c.spacing)
     }
 }
 
@@ -165,21 +178,37 @@ impl Default for DataEdge {
 }
 
 impl MlsSurface {
-    /// How the input points cover the tangent disc of radius `radius` (input units) at
-    /// the surface point `x` with unit normal `normal`; see the module docs. Only points
-    /// whose normals face the same side (v·n > 0) are projected.
+    /// How the input points cover the tangent disc of [`DataEdge::radius`] local spacings
+    /// ([`DataCoverage::spacing`]) at the surface point `x` with unit normal `normal`; see
+    /// the module docs. Only points whose normals face the same side (v·n > 0) are
+    /// projected.
     #[must_use]
-    pub fn data_coverage(&self, x: Vec3, normal: Vec3, radius: Real) -> DataCoverage {
+    pub fn data_coverage(&self, x: Vec3, normal: Vec3, edge: &DataEdge) -> DataCoverage {
+        let nearest = self.index.nearest(x);
+        let mut found = Vec::new();
+        // The density spacing at the nearest point, halved in area (on a straight edge half
+        // of its neighbours are missing, which would double the area each seems to own); it
+        // replaces the cloud's only where it is clearly sparser (a single point's r₁₆
+        // fluctuates by ±10% on an even sampling).
+        let local = self.positions.get(nearest.index).map_or(0.0, |q| {
+            self.index.k_nearest(*q, LOCAL_NEIGHBORS + 1, &mut found);
+            let r2 = found.last().map_or(0.0, |n| n.dist2);
+            let k = found.len().saturating_sub(1).max(1) as Real;
+            (0.5 * PI * r2 / k).sqrt()
+        });
+        let spacing = if local.is_finite() && local > SPARSER * self.spacing {
+            local
+        } else {
+            self.spacing
+        };
+        let radius = edge.radius * spacing;
         let e1 = any_perpendicular(normal);
         let e2 = normal.cross(e1);
         let inv_r2 = 1.0 / (radius * radius);
         let mut angles: Vec<Real> = Vec::new();
         let (mut sum_w, mut cu, mut cv) = (0.0, 0.0, 0.0);
-        let mut nearest2 = Real::INFINITY;
-        let mut found = Vec::new();
         self.index.within_radius(x, radius, &mut found);
         for nb in &found {
-            nearest2 = nearest2.min(nb.dist2);
             if !(self.normals[nb.index].dot(normal) > 0.0) {
                 continue;
             }
@@ -193,11 +222,6 @@ impl MlsSurface {
                 angles.push(v.atan2(u));
             }
         }
-        let nearest = if nearest2.is_finite() {
-            nearest2.sqrt()
-        } else {
-            self.index.nearest(x).dist2.sqrt()
-        };
         DataCoverage {
             angular_gap: widest_gap(&mut angles),
             centroid_offset: if sum_w > 0.0 {
@@ -205,21 +229,26 @@ impl MlsSurface {
             } else {
                 1.0
             },
-            nearest,
+            nearest: nearest.dist2.sqrt(),
             neighbors: angles.len(),
+            spacing,
         }
     }
 
     /// Whether the surface point `x` with unit normal `normal` lies within the data by
-    /// `edge` (see the module docs): false past a scan's edge, where the MLS surface only
-    /// extrapolates.
+    /// `edge` (see the module docs): false past a scan's edge or inside a hole, where the
+    /// MLS surface only extrapolates.
     #[must_use]
     pub fn is_within_data(&self, x: Vec3, normal: Vec3, edge: &DataEdge) -> bool {
-        let radius = edge.radius * self.spacing;
-        let c = self.data_coverage(x, normal, radius);
-        edge.accepts(&c, self.spacing)
+        edge.accepts(&self.data_coverage(x, normal, edge))
     }
 }
+
+/// Neighbours whose farthest sets the local spacing.
+const LOCAL_NEIGHBORS: usize = 16;
+
+/// The local spacing counts where it exceeds the cloud's by this factor.
+const SPARSER: Real = 1.25;
 
 /// The widest empty angle between consecutive angles (in (−π, π]), wrapping around; 2π
 /// for none. Sorts `angles`.

@@ -25,7 +25,7 @@ mod patch;
 mod projection;
 mod robust;
 
-pub use bandwidth::LeaveOneOut;
+pub use bandwidth::{LeaveOneOut, ScaleOffset};
 pub use boundary::{DataCoverage, DataEdge};
 pub use cached::CurvatureField;
 pub use curvature::Curvature;
@@ -239,6 +239,36 @@ impl MlsSurface {
                     SurfaceOptions::DEFAULT_AUTO_FACTOR * spacing
                 ),
             ));
+        }
+        if let Scale::FromData {
+            min_factor,
+            max_factor,
+            confidence,
+        } = options.scale
+        {
+            surface.adopt_data_scale(min_factor, max_factor, confidence);
+            surface.typical_weight = surface.measure_typical_weight();
+        }
+        if let Scale::FromNoise {
+            reference,
+            min_factor,
+            max_factor,
+        } = options.scale
+        {
+            let h = surface.noise_scale(reference, min_factor, max_factor);
+            let changed = h != surface.h;
+            surface.set_uniform_scale(h);
+            if surface.normals_computed && changed {
+                surface.normals = compute_normals_with(
+                    &surface.positions,
+                    &surface.index,
+                    h,
+                    options.normal_neighbors,
+                    options.normal_smoothing,
+                )?
+                .normals;
+            }
+            surface.typical_weight = surface.measure_typical_weight();
         }
         surface.min_weight = options.min_weight_ratio * surface.typical_weight;
         Ok(surface)
@@ -558,6 +588,73 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             factor * spacing
         }
         Scale::Fixed(h) => h,
+        Scale::FromNoise {
+            reference,
+            min_factor,
+            max_factor,
+        } => {
+            if !(min_factor.is_finite()
+                && min_factor > 0.0
+                && max_factor.is_finite()
+                && max_factor >= min_factor
+                && max_factor <= 20.0)
+            {
+                return Err(MlsError::invalid(
+                    "max_factor",
+                    max_factor,
+                    "the noise-driven h ranges over [min_factor, max_factor] × spacing: \
+                     0 < min_factor ≤ max_factor ≤ 20 (2.5 and 4 are usual)",
+                ));
+            }
+            if !(reference.is_finite() && reference > 0.0) {
+                return Err(MlsError::invalid(
+                    "reference",
+                    reference,
+                    "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
+                ));
+            }
+            if !(spacing > 0.0) {
+                return Err(MlsError::DegenerateCloud {
+                    reason: "every point has duplicates at the same place; cannot estimate spacing"
+                        .to_string(),
+                });
+            }
+            SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing
+        }
+        Scale::FromData {
+            min_factor,
+            max_factor,
+            confidence,
+        } => {
+            if !(min_factor.is_finite()
+                && min_factor > 0.0
+                && max_factor.is_finite()
+                && max_factor >= min_factor
+                && max_factor <= 20.0)
+            {
+                return Err(MlsError::invalid(
+                    "max_factor",
+                    max_factor,
+                    "the data-driven h ranges over [min_factor, max_factor] × spacing: \
+                     0 < min_factor ≤ max_factor ≤ 20 (2 and 6 are usual)",
+                ));
+            }
+            if !(confidence.is_finite() && confidence > 0.0) {
+                return Err(MlsError::invalid(
+                    "confidence",
+                    confidence,
+                    "the half-width of the confidence intervals, in noise widths; 2 is usual",
+                ));
+            }
+            if !(spacing > 0.0) {
+                return Err(MlsError::DegenerateCloud {
+                    reason: "every point has duplicates at the same place; cannot estimate spacing"
+                        .to_string(),
+                });
+            }
+            // The normals and the noise estimate use the usual automatic h.
+            SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing
+        }
     };
     if !(h.is_finite() && h > 0.0) {
         return Err(MlsError::invalid(
@@ -609,5 +706,7 @@ fn local_spacings(index: &SpatialIndex, positions: &[Vec3]) -> Vec<Real> {
 
 #[cfg(test)]
 mod apss_tests;
+#[cfg(test)]
+mod boundary_tests;
 #[cfg(test)]
 mod tests;

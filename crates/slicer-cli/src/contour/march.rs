@@ -129,7 +129,7 @@ impl ContourOptions {
             hole_weight_ratio: self.hole_weight_ratio,
             data_edge: self.data_edge,
             gap_length: self.gap_length * surface.spacing(),
-            gap_depth: self.gap_depth * surface.spacing(),
+            gap_depth: self.gap_depth,
             close_gaps: self.close_gaps,
             root_tolerance: self.root_tolerance,
             curvature: self.curvature.unwrap_or(surface.options().curvature),
@@ -148,7 +148,7 @@ struct Limits {
     data_edge: Option<DataEdge>,
     /// In input units.
     gap_length: Real,
-    /// In input units.
+    /// In local spacings.
     gap_depth: Real,
     close_gaps: Real,
     root_tolerance: Real,
@@ -183,6 +183,8 @@ struct Station {
     curvature: Real,
     /// Where it lies against the data ([`Tracer::data_side`]).
     data: DataSide,
+    /// The local point spacing there ([`mls_core::DataCoverage::spacing`]).
+    spacing: Real,
 }
 
 /// Where a station lies against the input points.
@@ -231,7 +233,7 @@ impl<'a> Tracer<'a> {
         if !self.surface.is_valid_root(&s) || s.weight_sum < self.stop_weight {
             return None;
         }
-        let data = self.data_side(p, s.surface_normal()?);
+        let (data, spacing) = self.data_side(p, s.surface_normal()?);
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
@@ -252,28 +254,27 @@ impl<'a> Tracer<'a> {
             tangent,
             curvature,
             data,
+            spacing,
         })
     }
 
     /// Where the surface point `p` (unit normal `normal`) lies against the data
-    /// (`opts.data_edge`); always inside without a data-edge test.
-    fn data_side(&self, p: Vec3, normal: Vec3) -> DataSide {
+    /// (`opts.data_edge`; always inside without a data-edge test), and the local spacing.
+    fn data_side(&self, p: Vec3, normal: Vec3) -> (DataSide, Real) {
         let Some(edge) = &self.opts.data_edge else {
-            return DataSide::Inside;
+            return (DataSide::Inside, self.surface.spacing());
         };
-        let spacing = self.surface.spacing();
-        let c = self
-            .surface
-            .data_coverage(p, normal, edge.radius * spacing);
-        if !edge.surrounds(&c) {
+        let c = self.surface.data_coverage(p, normal, edge);
+        let side = if !edge.surrounds(&c) {
             DataSide::Outside
-        } else if edge.is_near(&c, spacing) {
+        } else if edge.is_near(&c) {
             DataSide::Inside
-        } else if c.nearest <= self.opts.gap_depth {
+        } else if c.nearest <= self.opts.gap_depth * c.spacing {
             DataSide::Gap
         } else {
             DataSide::Outside
-        }
+        };
+        (side, c.spacing)
     }
 
     fn g(&mut self, p: Vec3) -> Option<Real> {
@@ -506,59 +507,58 @@ impl<'a> Tracer<'a> {
     }
 
     /// Notes station `next`, stored at `index`, reached from `prev`: while off the data,
-    /// the length marched beyond the data's edge (found on the first step off it).
+    /// the length of curve since the data's edge. A step that ends off the data is walked
+    /// in sub-steps of a quarter of the local spacing (each point moved onto the curve),
+    /// so that a long step over a short gap does not count as a long stretch off the data.
     fn note_data(&mut self, off: &mut OffData, prev: &Station, next: &Station, index: usize) {
         if next.data == DataSide::Inside {
-            off.last_inside = index;
-            off.length = 0.0;
-            off.edge = None;
+            *off = OffData {
+                last_inside: index,
+                ..OffData::default()
+            };
             return;
         }
-        if off.edge.is_none() {
-            let edge = self.data_edge_between(prev, next);
-            off.length = next.point.distance(edge.unwrap_or(prev.point));
-            off.edge = Some(edge);
-        } else {
-            off.length += next.point.distance(prev.point);
-        }
-        if next.data == DataSide::Outside {
-            off.length = Real::INFINITY;
-        }
-    }
-
-    /// The point of the section curve between `inside` (within the data) and `outside`
-    /// (off it, one step on) where the data ends, by bisection along the chord (each
-    /// point moved onto the curve): `None` if no point past `inside` is within the data.
-    fn data_edge_between(&mut self, inside: &Station, outside: &Station) -> Option<Vec3> {
-        let (a, b) = (inside.point, outside.point);
-        let dir = (b - a).cross(self.frame.axis).try_normalize()?;
-        let width = 0.25 * a.distance(b);
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let mut edge = None;
-        for _ in 0..10 {
-            let mid = 0.5 * (lo + hi);
-            let station = self
-                .root_on_line(self.on_plane(a.lerp(b, mid)), dir, width)
-                .and_then(|p| self.station(p));
-            match station {
-                Some(s) if s.data == DataSide::Inside => {
-                    lo = mid;
-                    edge = Some(s.point);
+        let (a, b) = (prev.point, next.point);
+        let length = a.distance(b);
+        let sub = 0.25 * next.spacing;
+        let steps = ((length / sub).ceil() as usize).clamp(1, 64);
+        let dir = (b - a).cross(self.frame.axis).try_normalize();
+        let mut last = a;
+        for k in 1..=steps {
+            let t = k as Real / steps as Real;
+            let (point, side) = if k == steps {
+                (b, next.data)
+            } else {
+                let on_curve = dir
+                    .and_then(|d| {
+                        self.root_on_line(self.on_plane(a.lerp(b, t)), d, 0.25 * length)
+                    })
+                    .and_then(|p| self.station(p));
+                match on_curve {
+                    Some(s) => (s.point, s.data),
+                    None => (a.lerp(b, t), DataSide::Outside),
                 }
-                _ => hi = mid,
+            };
+            match side {
+                DataSide::Inside => {
+                    off.length = 0.0;
+                    off.edge = Some(point);
+                }
+                DataSide::Gap => off.length += point.distance(last),
+                DataSide::Outside => off.length = Real::INFINITY,
             }
+            last = point;
         }
-        edge
     }
 
     /// A march that ends off the data (run off it too long, or lost there) is cut back to
-    /// the last station within the data and ends at the data's edge beyond it.
+    /// the last station within the data and ends at the last point of the curve within it.
     fn end_at_data_edge(points: &mut Vec<Vec3>, off: &OffData) {
-        let Some(edge) = off.edge else {
+        if off.length == 0.0 {
             return;
-        };
+        }
         points.truncate(off.last_inside + 1);
-        if let Some(edge) = edge {
+        if let Some(edge) = off.edge {
             points.push(edge);
         }
     }
@@ -569,9 +569,9 @@ impl<'a> Tracer<'a> {
 struct OffData {
     /// Index of the last station within the data.
     last_inside: usize,
-    /// While off the data: where it ended (`Some(None)` if not found between the stations).
-    edge: Option<Option<Vec3>>,
-    /// Length marched past that edge (0 while within the data, ∞ once past an edge or
+    /// The last point of the curve within the data after that station, if any.
+    edge: Option<Vec3>,
+    /// Length of curve off the data since it (0 within the data, ∞ once past an edge or
     /// deep in a hole).
     length: Real,
 }
