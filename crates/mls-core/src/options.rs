@@ -64,10 +64,9 @@ pub enum Scale {
 }
 
 impl Default for Scale {
+    /// [`SurfaceOptions::DEFAULT_SCALE`].
     fn default() -> Self {
-        Scale::Auto {
-            factor: SurfaceOptions::DEFAULT_AUTO_FACTOR,
-        }
+        SurfaceOptions::DEFAULT_SCALE
     }
 }
 
@@ -78,12 +77,13 @@ pub enum SurfaceKind {
     /// Amenta–Kil (the seed's surface): the zero set of g(x) = Σ 2θᵢ dᵢ(1 − dᵢ²/h²) along
     /// the averaged normal n(x). A weighted plane fit at heart: it rounds every bend by
     /// about h²κ/2 (a convex part shrinks).
-    #[default]
     AmentaKil,
     /// Algebraic point set surfaces (Guennebaud & Gross 2007): at each x a sphere is
     /// fitted to the neighbours' positions and normals with the same weights, and the
     /// surface is where x lies on its own sphere. Exact on spheres and planes whatever h
-    /// and the sampling, second order elsewhere: the bend is not rounded off.
+    /// and the sampling, second order elsewhere: the bend is not rounded off. The
+    /// default.
+    #[default]
     Apss,
 }
 
@@ -197,9 +197,11 @@ impl CurvatureEstimator {
 pub struct SurfaceOptions {
     /// Which MLS surface: [`SurfaceKind::Apss`] (fitted spheres) or
     /// [`SurfaceKind::AmentaKil`] (the seed's). Every query (g and its derivatives, the
-    /// projection, curvature) follows it. Default: [`SurfaceKind::AmentaKil`].
+    /// projection, curvature) follows it. Default: [`SurfaceKind::Apss`], the winner of
+    /// `docs/accuracy.md` (d).
     pub kind: SurfaceKind,
-    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 2.5 }`.
+    /// The Gaussian scale `h` of eq. 3. Default: [`SurfaceOptions::DEFAULT_SCALE`], read
+    /// from the cloud's noise ([`Scale::FromNoise`]).
     pub scale: Scale,
     /// The Gaussian is cut off at `cutoff × h` (weight `e^{-cutoff²}` there).
     /// Default: [`Self::DEFAULT_CUTOFF`] (3, weight 1.2e-4).
@@ -257,10 +259,8 @@ impl SurfaceOptions {
 
     /// The defaults.
     pub const DEFAULT: Self = Self {
-        kind: SurfaceKind::AmentaKil,
-        scale: Scale::Auto {
-            factor: Self::DEFAULT_AUTO_FACTOR,
-        },
+        kind: SurfaceKind::Apss,
+        scale: Self::DEFAULT_SCALE,
         cutoff: Self::DEFAULT_CUTOFF,
         min_weight_ratio: Self::DEFAULT_MIN_WEIGHT_RATIO,
         projection_tolerance: Self::DEFAULT_PROJECTION_TOLERANCE,

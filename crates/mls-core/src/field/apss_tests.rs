@@ -181,7 +181,7 @@ fn a_cylinder_keeps_its_radius() {
     // spheres do not round it off, though a sphere cannot be a cylinder.
     let cloud = RevolvedShape::can().sample(20_000, Sampling::QuasiUniform);
     let opts = SurfaceOptions::default().with_h(0.1);
-    let ak = MlsSurface::new(cloud.clone(), &opts).unwrap();
+    let ak = MlsSurface::new(cloud.clone(), &opts.with_kind(SurfaceKind::AmentaKil)).unwrap();
     let ap = apss(cloud, opts);
     let worst = |s: &MlsSurface| {
         (0..40)

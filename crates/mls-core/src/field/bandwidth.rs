@@ -258,7 +258,8 @@ impl MlsSurface {
     pub(super) fn noise_scale(&self, reference: Real, min_factor: Real, max_factor: Real) -> Real {
         let ratio = self.noise_estimate() / (reference * self.spacing);
         let factor = SurfaceOptions::DEFAULT_AUTO_FACTOR * ratio.max(0.0).cbrt();
-        factor.clamp(min_factor, max_factor) * self.spacing
+        // Not above the largest h a surface accepts (half the model's size).
+        (factor.clamp(min_factor, max_factor) * self.spacing).min(0.5 * self.bbox.diagonal())
     }
 
     /// One scale h for every point.

@@ -255,19 +255,11 @@ impl MlsSurface {
             max_factor,
         } = options.scale
         {
+            // The normals stay those of the usual automatic h: estimated again at the
+            // larger h of a noisy cloud, they made no difference on the noisy cans and
+            // were worse on the merged range scans (docs/accuracy.md), at twice the cost.
             let h = surface.noise_scale(reference, min_factor, max_factor);
-            let changed = h != surface.h;
             surface.set_uniform_scale(h);
-            if surface.normals_computed && changed {
-                surface.normals = compute_normals_with(
-                    &surface.positions,
-                    &surface.index,
-                    h,
-                    options.normal_neighbors,
-                    options.normal_smoothing,
-                )?
-                .normals;
-            }
             surface.typical_weight = surface.measure_typical_weight();
         }
         surface.min_weight = options.min_weight_ratio * surface.typical_weight;

@@ -121,12 +121,15 @@ impl Patch<'_> {
 #[cfg(test)]
 mod tests {
     use crate::synth::{self, Sampling};
-    use crate::{MlsSurface, SurfaceOptions, Vec3};
+    use crate::{MlsSurface, SurfaceKind, SurfaceOptions, Vec3};
 
     #[test]
     fn patch_agrees_with_fresh_queries() {
         let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
-        let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.12)).unwrap();
+        let opts = SurfaceOptions::default()
+            .with_h(0.12)
+            .with_kind(SurfaceKind::AmentaKil);
+        let s = MlsSurface::new(cloud, &opts).unwrap();
         let mut patch = s.patch(Vec3::new(0.0, 0.6, 0.8), 0.06);
         for k in 0..50 {
             let t = f64::from(k) * 0.01;

@@ -7,11 +7,19 @@ use crate::synth::{self, Sampling, Torus};
 use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 
+/// The Amenta–Kil surface with the classic automatic h (2.5 × spacing): the field these
+/// tests check (APSS has its own, `apss_tests.rs`).
+fn ak() -> SurfaceOptions {
+    SurfaceOptions::default()
+        .with_kind(SurfaceKind::AmentaKil)
+        .with_scale(Scale::Auto { factor: 2.5 })
+}
+
 fn sphere_surface(n: usize, h: Real, cutoff: Real) -> MlsSurface {
     let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
     MlsSurface::new(
         cloud,
-        &SurfaceOptions::default().with_h(h).with_cutoff(cutoff),
+        &ak().with_h(h).with_cutoff(cutoff),
     )
     .unwrap()
 }
@@ -97,7 +105,7 @@ fn gradient_matches_finite_differences_on_a_noisy_random_torus() {
     synth::add_normal_noise(&mut cloud, 0.01, 9);
     let s = MlsSurface::new(
         cloud,
-        &SurfaceOptions::default().with_h(0.08).with_cutoff(6.0),
+        &ak().with_h(0.08).with_cutoff(6.0),
     )
     .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -194,7 +202,7 @@ fn torus_curvature_matches_analytic_values() {
     };
     let cloud = t.sample(40_000, Sampling::QuasiUniform);
     let spacing = (t.area() / 40_000.0).sqrt();
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(4.0 * spacing)).unwrap();
+    let s = MlsSurface::new(cloud, &ak().with_h(4.0 * spacing)).unwrap();
     let mut worst: Real = 0.0;
     for i in 0..60 {
         let u = i as Real * 0.1047;
@@ -248,7 +256,7 @@ fn spurious_zero_between_sheets_is_rejected() {
         }
     }
     let cloud = PointCloud::with_normals(positions, normals).unwrap();
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
+    let s = MlsSurface::new(cloud, &ak().with_h(0.1)).unwrap();
     let mid = s.sample(Vec3::ZERO).unwrap();
     assert!(mid.g.abs() < 1e-9, "g = {} midway", mid.g);
     assert!(!s.is_valid_root(&mid), "energy maximum accepted as surface");
@@ -273,7 +281,7 @@ fn far_field_is_no_surface() {
 #[test]
 fn h_too_small_or_too_large_is_explained() {
     let cloud = synth::sphere(2000, 1.0, Sampling::QuasiUniform);
-    let small = MlsSurface::new(cloud.clone(), &SurfaceOptions::default().with_h(1e-4));
+    let small = MlsSurface::new(cloud.clone(), &ak().with_h(1e-4));
     let Err(MlsError::InvalidParameter {
         name: "h", hint, ..
     }) = small
@@ -281,7 +289,7 @@ fn h_too_small_or_too_large_is_explained() {
         panic!("{small:?}")
     };
     assert!(hint.contains("too small"), "{hint}");
-    let large = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(10.0));
+    let large = MlsSurface::new(cloud, &ak().with_h(10.0));
     let Err(MlsError::InvalidParameter {
         name: "h", hint, ..
     }) = large
@@ -315,7 +323,7 @@ fn results_do_not_depend_on_point_order_or_rigid_motion() {
             .collect(),
     )
     .unwrap();
-    let opts = SurfaceOptions::default().with_h(0.15);
+    let opts = ak().with_h(0.15);
     let a = MlsSurface::new(cloud, &opts).unwrap();
     let b = MlsSurface::new(shuffled, &opts).unwrap();
     let c = MlsSurface::new(moved, &opts).unwrap();
@@ -354,7 +362,7 @@ fn adaptive_scale_derivatives_match_finite_differences() {
     let cloud = PointCloud::with_normals(positions, normals).unwrap();
     let s = MlsSurface::new(
         cloud,
-        &SurfaceOptions::default()
+        &ak()
             .with_scale(Scale::Adaptive { factor: 4.0 })
             .with_cutoff(6.0),
     )
@@ -406,7 +414,7 @@ fn random_sphere_errors(estimator: CurvatureEstimator) -> (Real, Real, Real) {
 /// [`random_sphere_errors`], with the normals recomputed from the points if `recompute`.
 fn random_sphere_errors_with(estimator: CurvatureEstimator, recompute: bool) -> (Real, Real, Real) {
     let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
-    let opts = SurfaceOptions::default()
+    let opts = ak()
         .with_h(0.1)
         .with_recompute_normals(recompute);
     let s = MlsSurface::new(cloud, &opts).unwrap();
@@ -496,7 +504,7 @@ fn every_estimator_keeps_the_sign_conventions_on_a_torus() {
     };
     let cloud = t.sample(40_000, Sampling::Random(9));
     let spacing = (t.area() / 40_000.0).sqrt();
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(4.0 * spacing)).unwrap();
+    let s = MlsSurface::new(cloud, &ak().with_h(4.0 * spacing)).unwrap();
     for estimator in [
         CurvatureEstimator::ClosedForm,
         CurvatureEstimator::DEFAULT_SMOOTHED,
@@ -587,12 +595,12 @@ fn estimator_parameters_are_validated() {
 #[test]
 fn auto_estimator_fits_positions_only_when_the_normals_were_computed() {
     let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
-    let given = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    let given = MlsSurface::new(cloud.clone(), &ak()).unwrap();
     assert!(!given.normals_computed());
     assert_eq!(given.curvature_estimator(), CurvatureEstimator::DEFAULT);
     let computed = MlsSurface::new(
         cloud,
-        &SurfaceOptions::default().with_recompute_normals(true),
+        &ak().with_recompute_normals(true),
     )
     .unwrap();
     assert!(computed.normals_computed());
@@ -623,7 +631,7 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     // Random sphere, normals recomputed: `Auto` is the positions-only fit, sampled on a
     // grid and answered for other points from the nearest sample.
     let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
-    let opts = SurfaceOptions::default()
+    let opts = ak()
         .with_h(0.1)
         .with_recompute_normals(true);
     let s = MlsSurface::new(cloud, &opts).unwrap();
@@ -668,7 +676,7 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     // The closed form needs no field.
     let closed = MlsSurface::new(
         synth::sphere(2000, 1.0, Sampling::QuasiUniform),
-        &SurfaceOptions::default().with_curvature(CurvatureEstimator::ClosedForm),
+        &ak().with_curvature(CurvatureEstimator::ClosedForm),
     )
     .unwrap();
     assert!(crate::CurvatureField::for_surface(&closed, &on_surface).is_none());

@@ -22,4 +22,6 @@ pub use projection::projection_contours;
 pub use seed::{Seed, seeds_near, surface_seeds};
 
 #[cfg(test)]
+mod data_edge_tests;
+#[cfg(test)]
 mod tests;

@@ -68,17 +68,24 @@ pub struct InputArgs {
 /// Options of the MLS surface.
 #[derive(Debug, Args, Clone)]
 pub struct SurfaceArgs {
-    /// The Gaussian scale h in input units, or `auto` (h-factor × point spacing).
+    /// The MLS surface: `apss` (spheres fitted to the points and normals, Guennebaud &
+    /// Gross 2007: a curved part keeps its size) or `ak` (Amenta–Kil, the seed's: plane
+    /// fits, which round every bend by about h²κ/2).
+    #[arg(long, value_enum, default_value = "apss")]
+    pub surface: SurfaceArg,
+    /// The Gaussian scale h in input units; `auto`: read from the data's noise (2.5 ×
+    /// point spacing on a clean scan, up to 4 × on a noisy one); `data`: per point, from
+    /// the noise and the local features (slower).
     #[arg(
         long,
         allow_negative_numbers = true,
         default_value = "auto",
-        value_name = "H|auto"
+        value_name = "H|auto|data"
     )]
     pub h: String,
-    /// Multiple of the point spacing for `--h auto`.
-    #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_AUTO_FACTOR)]
-    pub h_factor: f64,
+    /// With `--h auto`: a fixed multiple of the point spacing instead of the noise rule.
+    #[arg(long, allow_negative_numbers = true)]
+    pub h_factor: Option<f64>,
     /// Gaussian cutoff radius in units of h (the weight there is e^-c²).
     #[arg(long, allow_negative_numbers = true, default_value_t = mls_core::SurfaceOptions::DEFAULT_CUTOFF)]
     pub cutoff: f64,
@@ -99,6 +106,24 @@ pub struct SurfaceArgs {
     /// surface either way.
     #[arg(long, value_enum, default_value = "auto")]
     pub curvature: CurvatureArg,
+}
+
+/// On or off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+/// MLS surfaces, as the CLI spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SurfaceArg {
+    /// Algebraic point set surfaces (fitted spheres).
+    Apss,
+    /// Amenta–Kil (the seed's surface).
+    Ak,
 }
 
 /// Curvature estimators, as the CLI spells them.
@@ -276,6 +301,12 @@ pub struct SliceArgs {
     /// further.
     #[arg(long, allow_negative_numbers = true, default_value_t = slicer_cli::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
     pub hole_weight: f64,
+    /// `on`: open contours end where the data does (the points no longer surround the
+    /// surface, or none is within a spacing for longer than a gap of the sampling), so no
+    /// contour runs past a scan's edge or across a hole; `off`: only where the weight
+    /// fades (--hole-weight), which follows the surface's extrapolation for about h.
+    #[arg(long, value_enum, default_value = "on")]
+    pub data_edge: Switch,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,

@@ -3,7 +3,8 @@
 
 use anyhow::{Context as _, Result, bail};
 use mls_core::{
-    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceOptions, Vec3, synth,
+    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3,
+    synth,
 };
 use slicer_cli::{Containment, MethodSetting, SliceSettings};
 
@@ -56,20 +57,29 @@ pub fn parse_axis(text: &str) -> Result<Vec3> {
 /// An `--h` that is neither `auto` nor a positive number.
 pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
     let scale = if args.h.eq_ignore_ascii_case("auto") {
-        Scale::Auto {
-            factor: args.h_factor,
+        match args.h_factor {
+            Some(factor) => Scale::Auto { factor },
+            None => SurfaceOptions::DEFAULT_SCALE,
         }
+    } else if args.h.eq_ignore_ascii_case("data") {
+        SurfaceOptions::DEFAULT_FROM_DATA
     } else {
-        let h: Real = args
-            .h
-            .parse()
-            .with_context(|| format!("--h {:?}: expected a positive length or `auto`", args.h))?;
+        let h: Real = args.h.parse().with_context(|| {
+            format!(
+                "--h {:?}: expected a positive length, `auto` or `data`",
+                args.h
+            )
+        })?;
         if !(h.is_finite() && h > 0.0) {
             bail!("--h {h}: h must be a positive length in input units, or `auto`");
         }
         Scale::Fixed(h)
     };
     let mut opts = SurfaceOptions::default()
+        .with_kind(match args.surface {
+            crate::args::SurfaceArg::Apss => SurfaceKind::Apss,
+            crate::args::SurfaceArg::Ak => SurfaceKind::AmentaKil,
+        })
         .with_scale(scale)
         .with_cutoff(args.cutoff)
         .with_recompute_normals(args.recompute_normals);
@@ -154,6 +164,10 @@ pub fn slice_settings(args: &SliceArgs) -> Result<SliceSettings> {
     };
     settings.close_gaps = args.close_gaps;
     settings.hole_weight_ratio = args.hole_weight;
+    settings.data_edge = match args.data_edge {
+        crate::args::Switch::On => Some(mls_core::DataEdge::DEFAULT),
+        crate::args::Switch::Off => None,
+    };
     settings.r_max = args.r_max;
     settings.method = match args.method {
         MethodArg::Mls => MethodSetting::Mls,

@@ -1,0 +1,131 @@
+//! Open contours end where the data does ([`ContourOptions::data_edge`]): shapes with
+//! holes cut at known places, whose exact edges are known.
+
+use mls_core::synth::{self, RevolvedShape, Sampling};
+use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
+
+use super::*;
+use crate::model::{Contour, LayerFrame};
+
+fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
+    let normals = cloud.normals.as_ref().unwrap();
+    let mut seeds: Vec<Seed> = cloud
+        .positions
+        .iter()
+        .zip(normals)
+        .map(|(p, n)| Seed {
+            point: *p,
+            normal: *n,
+            height: frame.height(*p),
+        })
+        .collect();
+    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
+    seeds
+}
+
+/// The contours of the plane z = `height`.
+fn slice(cloud: &PointCloud, surface: &MlsSurface, height: Real, opts: &ContourOptions) -> Vec<Contour> {
+    let frame = LayerFrame::from_axis(Vec3::Z);
+    let seeds = seeds_of(cloud, &frame);
+    let near = seeds_near(&seeds, height, opts.seed_band_for(surface));
+    trace_slice(surface, frame, height, &near, opts).contours
+}
+
+/// The largest distance from a contour point to the nearest input point, in spacings.
+fn farthest_from_data(surface: &MlsSurface, c: &Contour) -> Real {
+    c.points
+        .iter()
+        .map(|p| surface.index().nearest(*p).dist2.sqrt())
+        .fold(0.0, Real::max)
+        / surface.spacing()
+}
+
+/// The can with the window |φ| < 0.5, 0.6 < z < 1.4 cut out of its wall.
+fn windowed_can(n: usize, sampling: Sampling) -> PointCloud {
+    synth::cut_out(&RevolvedShape::can().sample(n, sampling), |p| {
+        p.y.atan2(p.x).abs() < 0.5 && p.z > 0.6 && p.z < 1.4
+    })
+}
+
+#[test]
+fn a_slice_across_a_window_ends_at_its_exact_edges() {
+    for sampling in [Sampling::QuasiUniform, Sampling::Random(5)] {
+        let cloud = windowed_can(40_000, sampling);
+        let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+        let spacing = surface.spacing();
+        let opts = ContourOptions::new(1e-3);
+        for height in [0.8, 1.0, 1.2] {
+            let contours = slice(&cloud, &surface, height, &opts);
+            assert_eq!(contours.len(), 1, "{sampling:?} z {height}");
+            let c = &contours[0];
+            assert!(!c.closed, "{sampling:?} z {height}: closed across the window");
+            // Both ends at the window's edges φ = ±0.5 (arc length = angle on the unit
+            // circle), within a spacing: not past them, and not short of them by more.
+            // Measured: 0.2 to 0.7 spacings short of the edge, on the data's side.
+            for end in [c.points[0], c.points[c.points.len() - 1]] {
+                let off = (end.y.atan2(end.x).abs() - 0.5) / spacing;
+                assert!(
+                    (-1.0..=1.0).contains(&off),
+                    "{sampling:?} z {height}: end {off:.2} spacings from the edge"
+                );
+            }
+            // On the even sampling every point is within a spacing of the data (measured:
+            // 0.92 at most); a random one has gaps the contour crosses (1.32).
+            let far = farthest_from_data(&surface, c);
+            let limit = if sampling == Sampling::QuasiUniform { 1.0 } else { 2.0 };
+            assert!(far <= limit, "{sampling:?} z {height}: a point {far:.2} spacings off");
+        }
+        // Below and above the window the wall is whole: one closed loop.
+        for height in [0.4, 1.6] {
+            let contours = slice(&cloud, &surface, height, &opts);
+            assert!(
+                contours.len() == 1 && contours[0].closed,
+                "{sampling:?} z {height}"
+            );
+        }
+    }
+}
+
+#[test]
+fn without_the_data_edge_the_contour_runs_past_it() {
+    // The feature's counter-test: with only the fading weight to stop it, the march
+    // follows the surface's extrapolation into the window, by more than a spacing
+    // (measured: 1.57, with a point 2.1 spacings from the data).
+    let cloud = windowed_can(40_000, Sampling::QuasiUniform);
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    let opts = ContourOptions::new(1e-3).with_data_edge(None);
+    let contours = slice(&cloud, &surface, 1.0, &opts);
+    let past = contours
+        .iter()
+        .flat_map(|c| [c.points[0], c.points[c.points.len() - 1]])
+        .map(|end| (end.y.atan2(end.x).abs() - 0.5) / surface.spacing())
+        .fold(Real::INFINITY, Real::min);
+    assert!(past < -1.0, "ends only {past:.2} spacings into the window");
+    assert!(contours.iter().any(|c| farthest_from_data(&surface, c) > 1.5));
+}
+
+#[test]
+fn a_small_round_hole_is_not_bridged() {
+    // A hole of radius 3 spacings on the wall: its rim surrounds its middle (the angular
+    // test alone would miss it); the slice through its middle ends at the rim, ±3 spacings
+    // from the centre along the wall (measured: ends 0.56 and 0.70 spacings inside the
+    // rim, every point within 0.96 spacings of the data).
+    let base = RevolvedShape::can().sample(40_000, Sampling::QuasiUniform);
+    let spacing = MlsSurface::new(base.clone(), &SurfaceOptions::default())
+        .unwrap()
+        .spacing();
+    let centre = Vec3::new(2.0_f64.cos(), 2.0_f64.sin(), 1.0);
+    let radius = 3.0 * spacing;
+    let cloud = synth::cut_out(&base, |p| p.distance(centre) < radius);
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    let contours = slice(&cloud, &surface, 1.0, &ContourOptions::new(1e-3));
+    assert_eq!(contours.len(), 1);
+    let c = &contours[0];
+    assert!(!c.closed, "the small hole was bridged");
+    for end in [c.points[0], c.points[c.points.len() - 1]] {
+        // Angle from the hole's centre along the unit circle, against the rim at ±radius.
+        let off = ((end.y.atan2(end.x) - 2.0).abs() - radius) / spacing;
+        assert!((-1.0..=1.0).contains(&off), "end {off:.2} spacings from the rim");
+    }
+    assert!(farthest_from_data(&surface, c) <= 1.0);
+}
