@@ -240,11 +240,12 @@ impl SurfaceOptions {
         min_factor: 2.5,
         max_factor: 4.0,
     };
-    /// The per-point data-driven scale: 2 to 6 spacings, intervals of ± 2 noise widths.
+    /// The per-point data-driven scale: 2 to 6 spacings, intervals of ± 1 noise width
+    /// (the best of ±0.5 to ±3 on the noisy cans; `docs/accuracy.md` (d)).
     pub const DEFAULT_FROM_DATA: Scale = Scale::FromData {
         min_factor: 2.0,
         max_factor: 6.0,
-        confidence: 2.0,
+        confidence: 1.0,
     };
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;

@@ -699,6 +699,8 @@ fn local_spacings(index: &SpatialIndex, positions: &[Vec3]) -> Vec<Real> {
 #[cfg(test)]
 mod apss_tests;
 #[cfg(test)]
+mod bandwidth_tests;
+#[cfg(test)]
 mod boundary_tests;
 #[cfg(test)]
 mod tests;
