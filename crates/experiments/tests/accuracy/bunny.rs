@@ -65,6 +65,12 @@ fn bunny_contours_away_from_the_holes_are_closed() {
     assert!(in_bands > 0, "no open contour across the base's holes");
 }
 
+/// Issue 14's targets with the defaults (APSS, the noise-driven h, contours ending at the
+/// data's edge): every contour point within 1.3 mm (one spacing) of the mesh; away from
+/// the holes (layers farther than 3.2 mm, the classic h, from the hole bands) at most
+/// 0.8 mm, 95th percentile at most 0.35 mm. Measured (docs/accuracy.md (c)): 1.26 mm;
+/// 0.73 mm, 0.26 mm, median 0.055 mm (Amenta–Kil with 2.5 × spacing, the earlier
+/// default: 2.89 mm; 1.34, 0.51 and 0.19 mm).
 #[test]
 fn bunny_contours_lie_near_the_mesh() {
     let Some(path) = bunny_path() else {
@@ -73,22 +79,60 @@ fn bunny_contours_lie_near_the_mesh() {
     };
     let (result, surface) = slice_bunny(&path).unwrap();
     let mesh = Mesh::read_ascii_ply(&path).unwrap();
-    let mut d: Vec<Real> = result
+    let margin = 3.233e-3;
+    let (mut all, mut away) = (Vec::new(), Vec::new());
+    for l in &result.layers {
+        let near_holes = BUNNY_HOLE_BANDS
+            .iter()
+            .any(|&(a, b)| l.slice_height >= a - margin && l.slice_height <= b + margin);
+        for p in l.contours.iter().flat_map(|c| c.points.iter()) {
+            let d = mesh.distance(*p);
+            all.push(d);
+            if !near_holes {
+                away.push(d);
+            }
+        }
+    }
+    all.sort_by(Real::total_cmp);
+    away.sort_by(Real::total_cmp);
+    let max = all[all.len() - 1];
+    let (away_max, away_p95) = (away[away.len() - 1], quantile(&away, 0.95));
+    println!(
+        "{} points, h {:.4e}: max {max:.4e}; away from the holes max {away_max:.4e}, 95th \
+         {away_p95:.4e}, median {:.4e}",
+        all.len(),
+        surface.h(),
+        quantile(&away, 0.5)
+    );
+    assert!(max <= 1.3e-3, "max distance to the mesh {max}");
+    assert!(away_max <= 0.8e-3, "away from the holes: max {away_max}");
+    assert!(away_p95 <= 0.35e-3, "away from the holes: 95th percentile {away_p95}");
+}
+
+/// Contours stop where the scan does: every contour point lies within a spacing of an
+/// input point but where a contour crosses a gap of the sampling (no point farther than
+/// two spacings). Measured: 4 of 4574 points beyond one spacing; without the data edge
+/// (`--data-edge off`), 163 of 4730, up to 2.6 spacings (across the base's holes).
+#[test]
+fn bunny_contours_stay_on_the_data() {
+    let Some(path) = bunny_path() else {
+        eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
+        return;
+    };
+    let (result, surface) = slice_bunny(&path).unwrap();
+    let spacing = surface.spacing();
+    let d: Vec<Real> = result
         .layers
         .iter()
         .flat_map(|l| l.contours.iter().flat_map(|c| c.points.iter()))
-        .map(|p| mesh.distance(*p))
+        .map(|p| surface.index().nearest(*p).dist2.sqrt() / spacing)
         .collect();
-    d.sort_by(Real::total_cmp);
-    let (max, median, p95) = (d[d.len() - 1], quantile(&d, 0.5), quantile(&d, 0.95));
-    println!(
-        "{} points, h {:.4e}: max {max:.4e}, median {median:.4e}, 95th {p95:.4e}",
-        d.len(),
-        surface.h()
+    let beyond = d.iter().filter(|x| **x > 1.0).count();
+    let farthest = d.iter().copied().fold(0.0, Real::max);
+    assert!(
+        beyond * 500 <= d.len(),
+        "{beyond} of {} contour points farther than a spacing from the data",
+        d.len()
     );
-    // Measured (docs/accuracy.md): max 4.63e-3 (≈ 0.9 h, at the base's holes), median
-    // 4.3e-4, 95th percentile 2.45e-3.
-    assert!(max < 5e-3, "max distance to the mesh {max}");
-    assert!(median < 6e-4, "median distance to the mesh {median}");
-    assert!(p95 < 3e-3, "95th percentile distance to the mesh {p95}");
+    assert!(farthest <= 2.0, "a contour point {farthest:.2} spacings from the data");
 }

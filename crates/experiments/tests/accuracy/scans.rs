@@ -83,12 +83,14 @@ fn merged_range_scans_lie_on_the_bunny_mesh() {
     );
 }
 
-/// `mlsslice slice bun.conf --axis 0,1,0` with the defaults. Measured: 90 layers, 127
-/// contours of which 103 closed (81%); of the 24 open, 20 lie in or within h of the base's
-/// holes, 4 elsewhere (near the base at y = 0.049 and 0.061, the top of the ears at 0.164
-/// and 0.1875); contour points at a median 0.022 mm, 95th percentile 0.104 mm, max
-/// 1.39 mm from the mesh. Bounds with margin: ≥ 70% closed, ≤ 8 open away from the holes,
-/// median < 0.05 mm, 95th < 0.25 mm, max < 3 mm (h is 0.96 mm).
+/// `mlsslice slice bun.conf --axis 0,1,0` with the defaults (APSS, the noise-driven h:
+/// 1.47 mm, contours ending at the data's edge). Measured (docs/accuracy.md (d)): 88
+/// layers, 142 contours of which 116 closed (82%); contour points at a median 0.037 mm,
+/// 95th percentile 0.162 mm, max 0.73 mm from the mesh (issue 14's target: max ≤ 1 mm;
+/// its median target of 0.02 mm is missed: the scans' points lie a median 0.014 mm
+/// outside the mesh, and a surface that keeps curved parts' size follows them). Bounds:
+/// ≥ 70% closed, ≤ 8 open away from the holes, median < 0.05 mm, 95th < 0.25 mm, max
+/// ≤ 1 mm.
 #[test]
 fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
     let (Some(conf), Some(mesh_path)) = (bunny_conf_path(), bunny_path()) else {
@@ -139,7 +141,7 @@ fn merged_range_scans_slice_into_closed_contours_on_the_mesh() {
     let d = sorted_distances(&mesh, pts.into_iter());
     let (median, p95, max) = (quantile(&d, 0.5), quantile(&d, 0.95), d[d.len() - 1]);
     assert!(
-        median < 5e-5 && p95 < 2.5e-4 && max < 3e-3,
+        median < 5e-5 && p95 < 2.5e-4 && max <= 1e-3,
         "contour points from the mesh: median {median:.2e}, 95th {p95:.2e}, max {max:.2e} m"
     );
 }
