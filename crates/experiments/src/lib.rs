@@ -84,4 +84,4 @@ pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{optimum_for_samples, optimum_layers};
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
-pub use crate::section::{cloud_seeds, slice_z};
+pub use crate::section::{cloud_seeds, slice_z, slice_z_with};

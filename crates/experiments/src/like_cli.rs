@@ -19,6 +19,9 @@ pub struct CliRun {
     /// The surface flags (`--surface`, `--h`, `--h-factor`, …) as options; `None` = the
     /// defaults. `h` above, when given, overrides their scale.
     pub surface: Option<SurfaceOptions>,
+    /// The slicing flags as settings (`--data-edge`, …); `None` = the defaults. The axis
+    /// and `close_gaps` above override theirs.
+    pub settings: Option<SliceSettings>,
 }
 
 /// `mlsslice slice INPUT --axis AXIS [flags of run]`: read (dropping outliers), build the
@@ -43,7 +46,7 @@ pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<Sl
     }
     let surface = MlsSurface::new(cloud, &surface_opts)?;
     let surface_seconds = t.elapsed().as_secs_f64();
-    let mut settings = SliceSettings::default().with_axis(axis);
+    let mut settings = run.settings.unwrap_or_default().with_axis(axis);
     if let Some(gap) = run.close_gaps {
         settings.close_gaps = gap;
     }

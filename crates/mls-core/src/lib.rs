@@ -1,26 +1,35 @@
 //! # mls-core: point set surfaces with exact curvature
 //!
 //! A raw point cloud (a scan: noisy, irregular, with holes) defines a smooth surface
-//! without any mesh: the *moving-least-squares* (MLS) surface of Amenta and Kil. This crate
-//! builds that surface and evaluates it exactly:
+//! without any mesh: a *moving-least-squares* (MLS) surface. This crate builds that surface
+//! and evaluates it exactly:
 //!
 //! 1. **Points** ([`PointCloud`]) are read from PLY, XYZ/CSV, PCD, OBJ, or a Stanford
 //!    `.conf` alignment that merges several scans ([`read_cloud`]), and validated (no NaN,
 //!    no degenerate cloud).
 //! 2. A **k-d index** ([`SpatialIndex`]) answers radius and k-nearest queries and gives the
-//!    point spacing, from which an automatic Gaussian scale `h` is chosen.
+//!    point spacing.
 //! 3. **Normals**, when the scan has none, come from Gaussian-weighted PCA and are oriented
 //!    outward along a minimum spanning tree ([`compute_normals`]).
-//! 4. The **normal field** n(x) (a Gaussian-weighted average of the point normals), the
-//!    **energy** e(y, a), and the **implicit function** g(x) = n(x)ᵀ ∂e/∂y whose zero set is
-//!    the surface, are evaluated by [`MlsSurface`], with g's exact gradient and Hessian
-//!    ([`FieldSample`]).
-//! 5. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
-//! 6. **Curvature**, from the closed formulas on g: of the section by any plane, in any
+//! 4. The **implicit function** g(x), zero on the surface and growing outward, is evaluated
+//!    by [`MlsSurface`] with its exact gradient and Hessian ([`FieldSample`]), for one of two
+//!    surfaces ([`SurfaceKind`]): **APSS** (the default; Guennebaud & Gross 2007), where g(x)
+//!    is the algebraic sphere fitted to the neighbours' positions and normals at x,
+//!    evaluated at x — exact on spheres and planes, so a curved part keeps its size; or
+//!    **Amenta–Kil** (the seed paper's), g(x) = n(x)ᵀ ∂e/∂y from the normal field n(x) and
+//!    the energy e(y, a), a plane fit that rounds every bend by about h²κ/2.
+//! 5. The **Gaussian scale** h is read from the data by default ([`Scale::FromNoise`]: the
+//!    noise measured as the leave-one-out error, [`MlsSurface::leave_one_out`]), or per
+//!    point ([`Scale::FromData`]), or given.
+//! 6. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
+//! 7. **Curvature**, from the closed formulas on g: of the section by any plane, in any
 //!    tangent direction, and principal ([`Curvature`]). Convex is negative. On irregular
 //!    samples the closed formula is noisy; [`MlsSurface::curvature_at`] offers robust
 //!    estimators ([`CurvatureEstimator`]: a smoothed closed form, and the default, a fitted
 //!    height field) returning a [`LocalCurvature`] (see `docs/curvature.md`).
+//! 8. **Where the data stops**: the surface extends past the last points; whether a surface
+//!    point is within the data (surrounded by points, one of them near) is
+//!    [`MlsSurface::is_within_data`] ([`DataEdge`], [`DataCoverage`]).
 //!
 //! ## Brief overview
 //! - [`MlsSurface`]: the surface; built by [`MlsSurface::new`] from a cloud and
@@ -47,8 +56,8 @@
 //! let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.15))?;
 //!
 //! let p = surface.project(Vec3::new(0.3, 0.2, 1.1))?;
-//! // The MLS sphere lies slightly inside the samples (by about h²/2).
-//! assert!((p.point.length() - 1.0).abs() < 0.02);
+//! // The default surface (APSS) of a sampled sphere is the sphere itself.
+//! assert!((p.point.length() - 1.0).abs() < 1e-9);
 //!
 //! let s = surface.sample(p.point)?;
 //! let curvature = s.curvature().expect("the gradient does not vanish on the surface");
@@ -85,8 +94,9 @@ pub use crate::cloud::{
 };
 pub use crate::error::{Location, MlsError, Result};
 pub use crate::field::{
-    Curvature, CurvatureField, DataCoverage, DataEdge, FieldGradient, FieldSample, FieldValue, LeaveOneOut, LocalCurvature, MIN_POINTS, ScaleOffset,
-    MlsSurface, NormalFieldValue, Patch, Projection,
+    Curvature, CurvatureField, DataCoverage, DataEdge, FieldGradient, FieldSample, FieldValue,
+    LeaveOneOut, LocalCurvature, MIN_POINTS, MlsSurface, NormalFieldValue, Patch, Projection,
+    ScaleOffset,
 };
 pub use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer, symmetric_eigen};
 pub use crate::normals::{

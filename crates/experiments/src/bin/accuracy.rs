@@ -12,10 +12,10 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use mls_core::synth::{self, RevolvedShape, Sampling};
-use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceOptions, Vec3};
+use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3};
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, Mesh, Nominal, bunny_path, mls_residual, optimum_for_samples, optimum_layers,
-    quantile, slice_z, sphere_shape,
+    BUNNY_HOLE_BANDS, CliRun, Mesh, Nominal, bunny_conf_path, bunny_path, mls_residual,
+    optimum_for_samples, optimum_layers, quantile, slice_as_cli, slice_z, sphere_shape,
 };
 use slicer_cli::{
     Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
@@ -31,9 +31,10 @@ fn main() -> anyhow::Result<()> {
          command printed. Units are the models' (inches for the synthetic shapes, metres for \
          the bunny).\n"
     );
-    can_table()?;
+    let can = can_table()?;
     stack_table()?;
     bunny_table()?;
+    targets_table(can)?;
     println!(
         "\n_Total run time: {:.1} s._",
         start.elapsed().as_secs_f64()
@@ -61,7 +62,15 @@ fn sampling_name(s: Sampling) -> &'static str {
 // ---------------------------------------------------------------------------------------
 // (a) The can of the seed's Fig. 11 / Table 2.
 
-fn can_table() -> anyhow::Result<()> {
+/// What (a) found: rows below σ, rows, the worst max/σ with the automatic h.
+#[derive(Clone, Copy)]
+struct CanFigures {
+    holds: usize,
+    rows: usize,
+    worst_auto: Real,
+}
+
+fn can_table() -> anyhow::Result<CanFigures> {
     const HEIGHT: Real = 1.2;
     const CHORD: Real = 1e-3;
     println!("## (a) Seed Fig. 11 / Table 2: the noisy can sliced at z = {HEIGHT}\n");
@@ -69,8 +78,10 @@ fn can_table() -> anyhow::Result<()> {
         "Shape: `RevolvedShape::can()` (radius 1, z ∈ [0, 2], rim fillets 0.2), sampled with \
          `sample(n, …)`, Gaussian noise of σ along the exact normal (`add_normal_noise`, seed \
          7). One plane: `trace_slice` at z = {HEIGHT} with seeds from the cloud \
-         (`seeds_near`, default band), chord δs = {CHORD}. h = 0.12 (the seed's Table 3) or \
-         automatic (4 × spacing). Normals: the exact nominal normals (the generator's), or \
+         (`seeds_near`, default band), chord δs = {CHORD}. Surface: the default, APSS \
+         (fitted spheres). h = 0.12 (the seed's Table 3) or automatic (the default rule, read \
+         from the noise: 2.5 (σ̂ / 0.1 s)^⅓ spacings s, within [2.5, 4], σ̂ the leave-one-out \
+         error at 2 s). Normals: the exact nominal normals (the generator's), or \
          re-estimated by PCA + MST orientation from the noisy points (`recompute_normals`). \
          Distance = `RevolvedShape::distance` to the nominal can. `max<σ` is the seed's claim \
          (Fig. 11). `|z−1.2|` is the largest distance of a contour point from the plane; \
@@ -83,6 +94,7 @@ fn can_table() -> anyhow::Result<()> {
     let can = Nominal::new(RevolvedShape::can());
     let (mut holds, mut rows) = (0, 0);
     let mut worst_ratio: Real = 0.0;
+    let mut worst_auto: Real = 0.0;
     for recompute in [false, true] {
         for n in [2500, 5000] {
             for sampling in [Sampling::QuasiUniform, Sampling::Random(11)] {
@@ -117,6 +129,9 @@ fn can_table() -> anyhow::Result<()> {
                         rows += 1;
                         holds += usize::from(ok);
                         worst_ratio = worst_ratio.max(max / sigma);
+                        if h.is_none() {
+                            worst_auto = worst_auto.max(max / sigma);
+                        }
                         println!(
                             "| {n} | {} | {} | {sigma} | {} | {} | {} | {closed} | {} | {} | {} | {:.2} | {} | {} |",
                             sampling_name(sampling),
@@ -140,23 +155,36 @@ fn can_table() -> anyhow::Result<()> {
         }
     }
     println!(
-        "\n**Summary:** max distance < σ in {holds} of {rows} rows; worst max/σ = {worst_ratio:.2}.\n"
+        "\n**Summary:** max distance < σ in {holds} of {rows} rows; worst max/σ = \
+         {worst_ratio:.2}; with the automatic h, worst max/σ = {worst_auto:.2} (issue 14's \
+         target: every row below σ, the automatic h's worst at most 0.8σ; Amenta–Kil with \
+         2.5 × spacing, the earlier default: 39 of 48 rows, worst 1.60σ; every choice \
+         tried: docs/choices.md (a)).\n"
     );
     println!(
         "**How measured / what is weak.** The nominal surface is exact (lines and arcs of the \
          profile, exact point–profile distance). One plane and one noise draw per row: the \
          max over ~{} points is itself noisy, and a different seed moves it by tens of per \
-         cent; the claim `max < σ` is about the noise amplitude, so rows near max/σ ≈ 1 are \
-         not decisive either way. With exact normals the MLS only has to average positions; \
-         with PCA normals it also has to find the normals from the noisy points, which is \
-         the realistic case (the seed's data carried no normals). At z = 1.2 the can is a \
-         straight cylinder, so the MLS shrinkage on curvature (≈ h²/(2r)) is the main bias \
-         beside the noise; the slice does not test the fillets. Points on the plane and on \
-         the MLS surface are checked by construction (`|z−1.2|` at rounding level, \
+         cent; the claim `max < σ` is about the noise amplitude. With exact normals the MLS \
+         only has to average positions; with PCA normals it also has to find the normals \
+         from the noisy points, which is the realistic case (the seed's data carried no \
+         normals) and the worse one for APSS, which fits its spheres' gradients to the \
+         normals. At z = 1.2 the can is a straight cylinder: Amenta–Kil's surface lies \
+         inside it by about h²/(2r) (0.012 at 2.5 spacings on 5 000 points, 0.022 on 2 500: \
+         as large as σ), APSS's not (1.7e-6 at h = 0.1 noise-free, \
+         `a_cylinder_keeps_its_radius`), so what is left is \
+         the noise the surface keeps, which falls as h grows (∝ s/h) until the fillets at \
+         0.6 from the plane come within the kernel (h ≳ 0.35 on 2 500 points): the rule \
+         caps h at 4 spacings. The slice does not test the fillets. Points on the plane and \
+         on the MLS surface are checked by construction (`|z−1.2|` at rounding level, \
          ‖ψ(p)−p‖ ≤ ~1e-9 h).\n",
         (2.0 * std::f64::consts::PI / (2.0 * (2.0 * CHORD).sqrt())).round()
     );
-    Ok(())
+    Ok(CanFigures {
+        holds,
+        rows,
+        worst_auto,
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -358,57 +386,124 @@ fn bunny_table() -> anyhow::Result<()> {
         return Ok(());
     };
     let cloud = mls_core::read_cloud(&path)?;
-    let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default())?;
+    let earlier = MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default()
+            .with_kind(SurfaceKind::AmentaKil)
+            .with_scale(Scale::Auto { factor: 2.5 }),
+    )?;
     let mesh = Mesh::read_ascii_ply(&path)?;
     let axis = Vec3::Y;
     let defaults = SliceSettings::default().with_axis(axis).resolve(&surface)?;
-    let (plan, cusp, chord) = (defaults.plan, defaults.plan.cusp, defaults.contour.chord);
+    let (cusp, chord) = (defaults.plan.cusp, defaults.contour.chord);
     let spacing = surface.spacing();
+    // The classic h (2.5 spacings), so that the split does not move with the choice's h.
+    let margin = 2.5 * spacing;
     println!(
         "Input `bun_zipper.ply` ({} points, normals estimated; {} mesh triangles used only \
          as the reference). `slice` with axis y (`0,1,0`), δ = 0.5% of the height along y = \
-         {}, δs = δ/2 = {}, containment mid, layer limits [δ/4, min(25δ, H/8)], automatic h = \
-         {} (spacing {}). Equivalent CLI: `mlsslice slice bun_zipper.ply -o out.json --axis \
-         0,1,0` (its defaults are these). Projection baseline: `Method::Projection {{ band }}` \
-         (`--method projection --band B`) on the same layers. Distance = exact \
-         point-to-triangle distance to the mesh (uniform grid over triangle bounding \
-         boxes). The scan's holes (mesh boundary loops) lie at y ∈ [0.033, 0.0396] (4 loops) \
-         and y ∈ [0.0558, 0.0592].\n",
+         {}, δs = δ/2 = {}, containment mid, layer limits [δ/4, min(25δ, H/8)]; surface APSS, \
+         automatic h = {} (the noise rule: σ̂ = {:.3} spacings, below 0.1, so 2.5 × the \
+         spacing {}), open contours ending at the data's edge. Equivalent CLI: `mlsslice \
+         slice bun_zipper.ply -o out.json --axis 0,1,0` (its defaults are these). Rows \
+         below it: the same without the data edge (`--data-edge off`), the earlier default \
+         (`--surface ak --h-factor 2.5 --data-edge off`), and the projection baseline \
+         (`--method projection --band B`) on the default's layers. Distance = exact \
+         point-to-triangle distance to the mesh (uniform grid over triangle bounding boxes), \
+         mm. The scan's holes (mesh boundary loops) lie at y ∈ [0.033, 0.0396] (4 loops) and \
+         y ∈ [0.0558, 0.0592]; *away from the holes* are the layers farther than {} (2.5 \
+         spacings) from those bands. *Off data*: contour points farther than one spacing \
+         from every input point. Issue 14's targets: max ≤ 1.3 mm (one spacing) everywhere; \
+         away from the holes max ≤ 0.8 mm, 95th percentile ≤ 0.35 mm.\n",
         surface.positions().len(),
         mesh.len(),
         fmt(cusp),
         fmt(chord),
         fmt(surface.h()),
+        surface.noise_estimate() / spacing,
         fmt(spacing),
+        fmt(margin),
     );
     println!(
-        "| method | layers | contours | closed | open | open in hole bands | open within h of a band | open elsewhere | contour pts | max dist | median | 95th pct | max ‖ψ(p)−p‖/h |"
+        "| method | layers | contours | closed | open | open in hole bands | open within 2.5 spacings of a band | open elsewhere | contour pts | max | near the holes: max | away: max | away: 95th pct | away: median | off data | inside the mesh | max ‖ψ(p)−p‖/h |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut open_rows = Vec::new();
     let mut worst_y = None;
-    for method in [
-        Method::Mls,
-        Method::Projection {
-            band: 4.0 * spacing,
-        },
-        Method::Projection {
-            band: 0.25 * spacing,
-        },
-    ] {
-        let mut opts = SliceOptions::new(axis, plan, chord);
-        opts.method = method;
-        let (result, _) = slice(&surface, &opts, &Silent)?;
-        let pts: Vec<Vec3> = result
-            .layers
+    let no_edge = {
+        let mut o = defaults;
+        o.contour.data_edge = None;
+        o
+    };
+    let runs: Vec<(String, &MlsSurface, SliceOptions)> = vec![
+        ("MLS (APSS, defaults)".to_string(), &surface, defaults),
+        ("MLS, `--data-edge off`".to_string(), &surface, no_edge),
+        (
+            "MLS, Amenta–Kil 2.5 × spacing, no data edge (the earlier default)".to_string(),
+            &earlier,
+            {
+                let mut o = SliceSettings::default().with_axis(axis).resolve(&earlier)?;
+                o.contour.data_edge = None;
+                o
+            },
+        ),
+        (
+            format!("projection, band {}", fmt(4.0 * spacing)),
+            &surface,
+            {
+                let mut o = defaults;
+                o.method = Method::Projection {
+                    band: 4.0 * spacing,
+                };
+                o
+            },
+        ),
+        (
+            format!("projection, band {}", fmt(0.25 * spacing)),
+            &surface,
+            {
+                let mut o = defaults;
+                o.method = Method::Projection {
+                    band: 0.25 * spacing,
+                };
+                o
+            },
+        ),
+    ];
+    for (row, (name, surf, opts)) in runs.iter().enumerate() {
+        let (result, _) = slice(surf, opts, &Silent)?;
+        let near = |y: Real| {
+            BUNNY_HOLE_BANDS
+                .iter()
+                .any(|&(a, b)| y >= a - margin && y <= b + margin)
+        };
+        let mut pts = Vec::new();
+        let (mut all, mut away, mut near_holes) = (Vec::new(), Vec::new(), Vec::new());
+        for l in &result.layers {
+            for p in l.contours.iter().flat_map(|c| c.points.iter()) {
+                let d = mesh.distance(*p);
+                pts.push(*p);
+                all.push(d);
+                if near(l.slice_height) {
+                    near_holes.push(d);
+                } else {
+                    away.push(d);
+                }
+            }
+        }
+        for v in [&mut all, &mut away, &mut near_holes] {
+            v.sort_by(Real::total_cmp);
+        }
+        let off = pts
             .iter()
-            .flat_map(|l| l.contours.iter().flat_map(|c| c.points.iter().copied()))
-            .collect();
-        let raw: Vec<Real> = pts.iter().map(|p| mesh.distance(*p)).collect();
-        let mut d = raw.clone();
-        d.sort_by(Real::total_cmp);
+            .filter(|p| surf.index().nearest(**p).dist2 > spacing * spacing)
+            .count();
+        let inside = pts
+            .iter()
+            .filter(|p| mesh.signed_distance_within(**p, 0.01) < 0.0)
+            .count();
         let (mut in_band, mut near_band, mut elsewhere) = (0, 0, 0);
-        let h = surface.h();
         for l in &result.layers {
             let open = l.contours.iter().filter(|c| !c.closed).count();
             if open == 0 {
@@ -418,74 +513,265 @@ fn bunny_table() -> anyhow::Result<()> {
             let class = if BUNNY_HOLE_BANDS.iter().any(|&(a, b)| y >= a && y <= b) {
                 in_band += open;
                 "hole band"
-            } else if BUNNY_HOLE_BANDS
-                .iter()
-                .any(|&(a, b)| y >= a - h && y <= b + h)
-            {
+            } else if near(y) {
                 near_band += open;
-                "within h of a band"
+                "within 2.5 spacings of a band"
             } else {
                 elsewhere += open;
                 "**elsewhere**"
             };
-            if method == Method::Mls {
+            if row == 0 {
                 open_rows.push(format!("{y:.5} ({open}, {class})"));
             }
         }
-        let name = match method {
-            Method::Mls => "MLS intersection".to_string(),
-            Method::Projection { band } => format!("projection, band {}", fmt(band)),
-        };
-        let resid = if method == Method::Mls {
-            let (r, failed) = mls_residual(&surface, &pts);
-            let worst = pts
-                .iter()
-                .zip(&raw)
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map_or(Real::NAN, |(p, _)| p.y);
-            worst_y = Some(worst);
-            format!("{} ({failed} of {} do not project)", fmt(r / h), pts.len())
+        let is_mls = matches!(opts.method, Method::Mls);
+        let resid = if is_mls {
+            let (r, failed) = mls_residual(surf, &pts);
+            if row == 0 {
+                worst_y = pts
+                    .iter()
+                    .map(|p| (p.y, mesh.distance(*p)))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|w| w.0);
+            }
+            format!(
+                "{} ({failed} of {} do not project)",
+                fmt(r / surf.h()),
+                pts.len()
+            )
         } else {
             "–".to_string()
         };
+        let last = |v: &[Real]| v.last().copied().unwrap_or(Real::NAN);
+        let mm = |x: Real| format!("{:.3}", x * 1e3);
         println!(
-            "| {name} | {} | {} | {} | {} | {in_band} | {near_band} | {elsewhere} | {} | {} | {} | {} | {resid} |",
+            "| {name} | {} | {} | {} | {} | {in_band} | {near_band} | {elsewhere} | {} | {} | {} | {} | {} | {} | {off} | {:.0}% | {resid} |",
             result.layers.len(),
             result.stats.contours,
             result.stats.contours - result.stats.open_contours,
             result.stats.open_contours,
             pts.len(),
-            fmt(d.last().copied().unwrap_or(Real::NAN)),
-            fmt(quantile(&d, 0.5)),
-            fmt(quantile(&d, 0.95)),
+            mm(last(&all)),
+            mm(last(&near_holes)),
+            mm(last(&away)),
+            mm(quantile(&away, 0.95)),
+            mm(quantile(&away, 0.5)),
+            100.0 * inside as Real / pts.len().max(1) as Real,
         );
     }
     println!(
-        "\nOpen MLS contours by layer height y (count, where): {}. The MLS contour point \
-         farthest from the mesh is at y = {:.4}.\n",
+        "\nOpen contours of the defaults by layer height y (count, where): {}. The default's \
+         contour point farthest from the mesh is at y = {:.4}.\n",
         open_rows.join("; "),
         worst_y.unwrap_or(Real::NAN)
     );
     println!(
         "**How measured / what is weak.** The reference is the reconstruction mesh of the same \
          scan, not the physical bunny: its triangles are chords of the scanned surface, so \
-         distances of ~1e-4 are at the mesh's own resolution (mean edge ≈ spacing). The MLS \
-         contour points are exact MLS roots on the plane; their distance to the mesh is the \
-         MLS's smoothing of a real scan (largest at the ears' rims and the base's edges). \
-         Open contours *elsewhere* are failures of the march (the thin ears, where both \
-         sides of an ear lie within the kernel), *within h of a band* are the data's \
-         fading weight beside a hole, which the march treats as the hole's edge. The \
-         projection baseline's points are input points projected on the plane, so their \
-         distance to the mesh is the projection error (large band) and they leave gaps where \
-         no point is within the band (small band: open contours), seed Fig. 2. The projection residual column \
-         is a finding: of the MLS contour points, some do not project (on the ears, where \
-         both sides of an ear fall within the kernel, the projection runs off to where the \
-         weight is 0 or does not settle), and there some g = 0 roots are moved by ψ by more \
-         than h: the root of g that the march follows and the fixed points of ψ are not the \
-         same surface. (An earlier run also showed projections that crawled to a last step \
-         of ~1e-13 above a 1e-11 h tolerance; the tolerance is now 1e-10 h and a crawl \
-         below 100× it after 50 iterations counts as settled.) The largest distance to the mesh is \
-         at the base's holes (the MLS extrapolates past the hole's rim).\n"
+         distances of ~1e-4 are at the mesh's own resolution (mean edge ≈ spacing), and on \
+         convex parts the chords lie inside a smooth surface through the vertices (by about \
+         e²κ/8, 0.01 mm at an edge of 1.3 mm and a radius of 20 mm). The MLS contour points \
+         are exact MLS roots on the plane; their distance to the mesh is the MLS's smoothing \
+         of a real scan. Amenta–Kil rounds the bends by about h²κ/2 (its contour lies inside \
+         the mesh at most points), APSS's fitted spheres do not: the median away from the \
+         holes falls threefold, the 95th percentile twofold. *Near the holes* is where the \
+         surface runs past the data: without the data edge the march follows it until the \
+         weight fades, up to 2.5 spacings from the last point and 3.5 mm from the mesh; with \
+         it the open contours end within one (local) spacing of the data, which also bounds \
+         their distance to the mesh. The few points off the data left are where a contour \
+         crosses a gap of the sampling (no input point within a spacing, but none farther \
+         than two, over less than three spacings of contour). Open contours *elsewhere* would \
+         be failures of the march (the thin ears, where both sides of an ear lie within the \
+         kernel). The projection baseline's points are input points projected on the plane, \
+         so their distance to the mesh is the projection error (large band) and they leave \
+         gaps where no point is within the band (small band: open contours), seed Fig. 2. \
+         The projection residual column: the contour points are roots of g, and ψ's fixed \
+         points are the same set (APSS's projection moves a point onto the sphere fitted at \
+         it; a fixed point lies on its own sphere, a root).\n"
+    );
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// (d) Issue 14's targets.
+
+/// The earlier default: Amenta–Kil, 2.5 × spacing, no data edge.
+fn earlier_default() -> CliRun {
+    CliRun {
+        surface: Some(
+            SurfaceOptions::default()
+                .with_kind(SurfaceKind::AmentaKil)
+                .with_scale(Scale::Auto { factor: 2.5 }),
+        ),
+        settings: Some({
+            let mut s = SliceSettings::default();
+            s.data_edge = None;
+            s
+        }),
+        ..CliRun::default()
+    }
+}
+
+/// The contour points of a result and the fastest of `runs` runs' total seconds.
+fn timed(
+    path: &std::path::Path,
+    run: &CliRun,
+    runs: usize,
+) -> anyhow::Result<(slicer_cli::SliceResult, Real)> {
+    let mut best = Real::INFINITY;
+    let mut last = None;
+    for _ in 0..runs.max(1) {
+        let r = slice_as_cli(path, Vec3::Y, run)?;
+        best = best.min(r.stats.seconds.total.unwrap_or(Real::NAN));
+        last = Some(r);
+    }
+    Ok((last.context("no run")?, best))
+}
+
+fn points_of(r: &slicer_cli::SliceResult) -> Vec<(Real, Vec3)> {
+    r.layers
+        .iter()
+        .flat_map(|l| {
+            l.contours
+                .iter()
+                .flat_map(move |c| c.points.iter().map(move |p| (l.slice_height, *p)))
+        })
+        .collect()
+}
+
+fn targets_table(can: CanFigures) -> anyhow::Result<()> {
+    println!("## (d) Issue 14's targets with the defaults\n");
+    let (Some(bunny), Some(conf)) = (bunny_path(), bunny_conf_path()) else {
+        println!("_Skipped: the bunny data is absent._\n");
+        return Ok(());
+    };
+    let mesh = Mesh::read_ascii_ply(&bunny)?;
+    let defaults = CliRun::default();
+    let (new_b, new_b_s) = timed(&bunny, &defaults, 3)?;
+    let (old_b, old_b_s) = timed(&bunny, &earlier_default(), 3)?;
+    let (new_s, new_s_s) = timed(&conf, &defaults, 1)?;
+    let (old_s, old_s_s) = timed(&conf, &earlier_default(), 1)?;
+    let spacing =
+        MlsSurface::new(mls_core::read_cloud(&bunny)?, &SurfaceOptions::default())?.spacing();
+    let margin = 2.5 * spacing;
+    let bunny_figures = |r: &slicer_cli::SliceResult| {
+        let (mut all, mut away) = (Vec::new(), Vec::new());
+        for (y, p) in points_of(r) {
+            let d = mesh.distance(p);
+            all.push(d);
+            if !BUNNY_HOLE_BANDS
+                .iter()
+                .any(|&(a, b)| y >= a - margin && y <= b + margin)
+            {
+                away.push(d);
+            }
+        }
+        all.sort_by(Real::total_cmp);
+        away.sort_by(Real::total_cmp);
+        (
+            all.last().copied().unwrap_or(Real::NAN),
+            away.last().copied().unwrap_or(Real::NAN),
+            quantile(&away, 0.95),
+        )
+    };
+    let scan_figures = |r: &slicer_cli::SliceResult| {
+        let mut d: Vec<Real> = points_of(r)
+            .iter()
+            .map(|(_, p)| mesh.distance_within(*p, 0.01))
+            .collect();
+        d.sort_by(Real::total_cmp);
+        (quantile(&d, 0.5), d.last().copied().unwrap_or(Real::NAN))
+    };
+    let (b_max, b_away, b_p95) = bunny_figures(&new_b);
+    let (o_max, o_away, o_p95) = bunny_figures(&old_b);
+    let (s_med, s_max) = scan_figures(&new_s);
+    let (os_med, os_max) = scan_figures(&old_s);
+    let mm = |x: Real| format!("{:.3} mm", x * 1e3);
+    let met = |ok: bool| if ok { "met" } else { "**missed**" };
+    println!(
+        "Defaults: `mlsslice slice INPUT --axis 0,1,0` (APSS, the noise-driven h, data edge \
+         on) against the earlier default (`--surface ak --h-factor 2.5 --data-edge off`), \
+         both through the library as the command runs them (`slice_as_cli`). Seconds: the \
+         whole run (read to write), the fastest of {} runs for the bunny and one for the \
+         scans, on 2 cores shared with other work: only large differences mean anything.\n",
+        3
+    );
+    println!("| target | earlier default | now | |");
+    println!("|---|---|---|---|");
+    println!(
+        "| bunny: every contour point within 1.3 mm of the mesh | {} | {} | {} |",
+        mm(o_max),
+        mm(b_max),
+        met(b_max <= 1.3e-3)
+    );
+    println!(
+        "| bunny, away from the holes: max ≤ 0.8 mm | {} | {} | {} |",
+        mm(o_away),
+        mm(b_away),
+        met(b_away <= 0.8e-3)
+    );
+    println!(
+        "| bunny, away from the holes: 95th percentile ≤ 0.35 mm | {} | {} | {} |",
+        mm(o_p95),
+        mm(b_p95),
+        met(b_p95 <= 0.35e-3)
+    );
+    println!(
+        "| merged range scans: median ≤ 0.02 mm | {} | {} | {} |",
+        mm(os_med),
+        mm(s_med),
+        met(s_med <= 0.02e-3)
+    );
+    println!(
+        "| merged range scans: max ≤ 1.0 mm | {} | {} | {} |",
+        mm(os_max),
+        mm(s_max),
+        met(s_max <= 1.0e-3)
+    );
+    println!(
+        "| Fig. 11: every row below σ | 39 of 48 | {} of {} | {} |",
+        can.holds,
+        can.rows,
+        met(can.holds == can.rows)
+    );
+    println!(
+        "| Fig. 11: worst row with the automatic h ≤ 0.8σ | 1.60σ | {:.2}σ | {} |",
+        can.worst_auto,
+        met(can.worst_auto <= 0.8)
+    );
+    let ratio = |a: usize, b: usize| a as Real / b.max(1) as Real;
+    println!(
+        "| bunny: layers (no more than 20% more) | {} | {} | {} |",
+        old_b.layers.len(),
+        new_b.layers.len(),
+        met(ratio(new_b.layers.len(), old_b.layers.len()) <= 1.2)
+    );
+    println!(
+        "| scans: layers | {} | {} | {} |",
+        old_s.layers.len(),
+        new_s.layers.len(),
+        met(ratio(new_s.layers.len(), old_s.layers.len()) <= 1.2)
+    );
+    println!(
+        "| bunny: seconds (no more than 20% slower) | {old_b_s:.2} | {new_b_s:.2} | {} |",
+        met(new_b_s <= 1.2 * old_b_s)
+    );
+    println!(
+        "| scans: seconds | {old_s_s:.1} | {new_s_s:.1} | {} |",
+        met(new_s_s <= 1.2 * old_s_s)
+    );
+    println!(
+        "\n**The misses.** *Scans' median:* the scans' own points lie a median 0.064 mm from \
+         the mesh and, signed, 0.014 mm *outside* it (the zippered mesh's triangles are \
+         chords, inside a smooth surface through its vertices, and its consensus step \
+         averaged the scans along the normal); a surface that keeps curved parts' size \
+         follows the points, so its median against the mesh is 0.03–0.04 mm at every h \
+         tried (docs/choices.md (c)); Amenta–Kil's inward bias of h²κ/2 happens to cancel \
+         that offset (signed median +0.004 mm at 3 spacings), which is why it is nearer in \
+         the median and farther at the maximum. *Seconds*, where slower: the scans' noise \
+         (σ̂ ≈ 0.38 spacings) makes the rule choose h ≈ 3.8 spacings, and the cost of an \
+         evaluation grows with the neighbours within 3h; the data-edge test adds a \
+         neighbour query per contour station.\n"
     );
     Ok(())
 }

@@ -155,6 +155,7 @@ fn run_cli(name: &str, input: &Path, extra: &[&str]) -> anyhow::Result<Run> {
         h: value("--h")?,
         close_gaps: value("--close-gaps")?,
         surface: None,
+        settings: None,
     };
     let json = serde_json::to_value(slice_as_cli(input, Vec3::Y, &run)?)?;
     let short = input

@@ -106,7 +106,10 @@ fn bunny_contours_lie_near_the_mesh() {
     );
     assert!(max <= 1.3e-3, "max distance to the mesh {max}");
     assert!(away_max <= 0.8e-3, "away from the holes: max {away_max}");
-    assert!(away_p95 <= 0.35e-3, "away from the holes: 95th percentile {away_p95}");
+    assert!(
+        away_p95 <= 0.35e-3,
+        "away from the holes: 95th percentile {away_p95}"
+    );
 }
 
 /// Contours stop where the scan does: every contour point lies within a spacing of an
@@ -134,5 +137,8 @@ fn bunny_contours_stay_on_the_data() {
         "{beyond} of {} contour points farther than a spacing from the data",
         d.len()
     );
-    assert!(farthest <= 2.0, "a contour point {farthest:.2} spacings from the data");
+    assert!(
+        farthest <= 2.0,
+        "a contour point {farthest:.2} spacings from the data"
+    );
 }

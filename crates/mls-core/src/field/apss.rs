@@ -110,7 +110,20 @@ fn dot(a: &[Jet; 3], b: &[Jet; 3]) -> Jet {
 fn quantities(n: &Near) -> (Vec3, [Real; QUANTITIES]) {
     let p = -n.r;
     let v = n.v;
-    (p, [1.0, p.x, p.y, p.z, v.x, v.y, v.z, p.dot(v), p.length_squared()])
+    (
+        p,
+        [
+            1.0,
+            p.x,
+            p.y,
+            p.z,
+            v.x,
+            v.y,
+            v.z,
+            p.dot(v),
+            p.length_squared(),
+        ],
+    )
 }
 
 /// The weighted sums as plain values: W, P, N, A, B.
@@ -247,7 +260,14 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
         let (p, a) = quantities(n);
         let c1 = 2.0 * n.alpha * n.theta;
         let c2 = 2.0 * n.alpha * c1;
-        let pp = [p.x * p.x, p.x * p.y, p.x * p.z, p.y * p.y, p.y * p.z, p.z * p.z];
+        let pp = [
+            p.x * p.x,
+            p.x * p.y,
+            p.x * p.z,
+            p.y * p.y,
+            p.y * p.z,
+            p.z * p.z,
+        ];
         for k in 0..QUANTITIES {
             val[k] += n.theta * a[k];
             let ck = c1 * a[k];
@@ -374,14 +394,13 @@ impl MlsSurface {
         let mut current = x;
         let mut last_step = Real::INFINITY;
         for iteration in 1..=self.options.max_projection_iters {
-            let fitted = self.with_neighbors(current, sphere).ok_or_else(|| {
-                MlsError::NoSurfaceNearby {
-                    point: current,
-                    weight_sum: self.with_neighbors(current, |near| {
-                        near.iter().map(|n| n.theta).sum()
-                    }),
-                }
-            })?;
+            let fitted =
+                self.with_neighbors(current, sphere)
+                    .ok_or_else(|| MlsError::NoSurfaceNearby {
+                        point: current,
+                        weight_sum: self
+                            .with_neighbors(current, |near| near.iter().map(|n| n.theta).sum()),
+                    })?;
             let (direction, t) = fitted.step().ok_or(MlsError::NoSurfaceNearby {
                 point: current,
                 weight_sum: fitted.weight_sum,

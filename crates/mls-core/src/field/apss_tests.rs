@@ -59,7 +59,10 @@ fn derivatives_match_finite_differences_on_a_noisy_random_torus() {
     };
     let mut cloud = t.sample(8000, Sampling::Random(5));
     synth::add_normal_noise(&mut cloud, 0.01, 9);
-    let s = apss(cloud, SurfaceOptions::default().with_h(0.08).with_cutoff(6.0));
+    let s = apss(
+        cloud,
+        SurfaceOptions::default().with_h(0.08).with_cutoff(6.0),
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let points: Vec<Vec3> = (0..30)
         .map(|_| {
@@ -88,7 +91,11 @@ fn derivatives_match_finite_differences_with_an_adaptive_scale() {
     let mut it = keep.iter();
     cloud.positions.retain(|_| *it.next().unwrap());
     let mut it = keep.iter();
-    cloud.normals.as_mut().unwrap().retain(|_| *it.next().unwrap());
+    cloud
+        .normals
+        .as_mut()
+        .unwrap()
+        .retain(|_| *it.next().unwrap());
     let s = apss(
         cloud,
         SurfaceOptions::default()
@@ -131,7 +138,11 @@ fn the_field_of_a_sampled_sphere_is_the_sphere_itself() {
             let f = s.sample(x).unwrap();
             let want = (d.length_squared() - r * r) / (2.0 * r);
             assert!((f.g - want).abs() <= 1e-10, "h {h}: g {} want {want}", f.g);
-            assert!((f.gradient - d / r).length() <= 1e-9, "h {h}: ∇g {}", f.gradient);
+            assert!(
+                (f.gradient - d / r).length() <= 1e-9,
+                "h {h}: ∇g {}",
+                f.gradient
+            );
             assert!(
                 frobenius(f.hessian - Mat3::IDENTITY / r) <= 1e-7,
                 "h {h}: H {}",
@@ -196,7 +207,10 @@ fn a_cylinder_keeps_its_radius() {
     let (e_ak, e_apss) = (worst(&ak), worst(&ap));
     assert!(e_ak > 2e-3, "Amenta–Kil radius error {e_ak:e}");
     // Measured: 2.5e-3 against 1.7e-6.
-    assert!(e_apss < 1e-3 * e_ak, "APSS {e_apss:e} against Amenta–Kil {e_ak:e}");
+    assert!(
+        e_apss < 1e-3 * e_ak,
+        "APSS {e_apss:e} against Amenta–Kil {e_ak:e}"
+    );
 }
 
 #[test]

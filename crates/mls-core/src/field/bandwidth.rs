@@ -206,7 +206,12 @@ impl MlsSurface {
 
     /// Replaces the surface's scale by the data-driven one of [`crate::Scale::FromData`]: per-point
     /// hᵢ (αᵢ = 1/hᵢ²), the reported h their median, the cutoff at the largest.
-    pub(super) fn adopt_data_scale(&mut self, min_factor: Real, max_factor: Real, confidence: Real) {
+    pub(super) fn adopt_data_scale(
+        &mut self,
+        min_factor: Real,
+        max_factor: Real,
+        confidence: Real,
+    ) {
         use rayon::prelude::*;
         let ladder = self.scale_ladder(min_factor, max_factor);
         let noise = self.leave_one_out(2.0 * self.spacing, 4000).rms;

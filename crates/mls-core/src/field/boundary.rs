@@ -258,8 +258,5 @@ fn widest_gap(angles: &mut [Real]) -> Real {
     }
     angles.sort_unstable_by(Real::total_cmp);
     let wrap = angles[0] + TAU - angles[angles.len() - 1];
-    angles
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(wrap, Real::max)
+    angles.windows(2).map(|w| w[1] - w[0]).fold(wrap, Real::max)
 }

@@ -14,7 +14,11 @@ fn windowed_can(n: usize, sampling: Sampling) -> MlsSurface {
     let cloud = synth::cut_out(&RevolvedShape::can().sample(n, sampling), |p| {
         p.y.atan2(p.x).abs() < 0.5 && p.z > 0.6 && p.z < 1.4
     });
-    MlsSurface::new(cloud, &SurfaceOptions::default().with_kind(SurfaceKind::Apss)).unwrap()
+    MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default().with_kind(SurfaceKind::Apss),
+    )
+    .unwrap()
 }
 
 /// The point of the can's wall (radius 1) at angle φ and height z, with its normal.
@@ -90,8 +94,11 @@ fn the_interior_of_random_and_noisy_samples_is_surrounded() {
     // No false edge anywhere inside the data: 5000 random places on a noisy random sphere.
     let mut cloud = synth::sphere(20_000, 1.0, Sampling::Random(9));
     synth::add_normal_noise(&mut cloud, 0.005, 2);
-    let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_recompute_normals(true))
-        .unwrap();
+    let s = MlsSurface::new(
+        cloud,
+        &SurfaceOptions::default().with_recompute_normals(true),
+    )
+    .unwrap();
     let edge = DataEdge::DEFAULT;
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     let mut worst: Real = 0.0;

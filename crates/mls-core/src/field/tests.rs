@@ -17,11 +17,7 @@ fn ak() -> SurfaceOptions {
 
 fn sphere_surface(n: usize, h: Real, cutoff: Real) -> MlsSurface {
     let cloud = synth::sphere(n, 1.0, Sampling::QuasiUniform);
-    MlsSurface::new(
-        cloud,
-        &ak().with_h(h).with_cutoff(cutoff),
-    )
-    .unwrap()
+    MlsSurface::new(cloud, &ak().with_h(h).with_cutoff(cutoff)).unwrap()
 }
 
 fn random_points_near_unit_sphere(count: usize, band: Real, seed: u64) -> Vec<Vec3> {
@@ -103,11 +99,7 @@ fn gradient_matches_finite_differences_on_a_noisy_random_torus() {
     };
     let mut cloud = t.sample(8000, Sampling::Random(5));
     synth::add_normal_noise(&mut cloud, 0.01, 9);
-    let s = MlsSurface::new(
-        cloud,
-        &ak().with_h(0.08).with_cutoff(6.0),
-    )
-    .unwrap();
+    let s = MlsSurface::new(cloud, &ak().with_h(0.08).with_cutoff(6.0)).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for _ in 0..30 {
         let (p, n) = t.point_normal(
@@ -414,9 +406,7 @@ fn random_sphere_errors(estimator: CurvatureEstimator) -> (Real, Real, Real) {
 /// [`random_sphere_errors`], with the normals recomputed from the points if `recompute`.
 fn random_sphere_errors_with(estimator: CurvatureEstimator, recompute: bool) -> (Real, Real, Real) {
     let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
-    let opts = ak()
-        .with_h(0.1)
-        .with_recompute_normals(recompute);
+    let opts = ak().with_h(0.1).with_recompute_normals(recompute);
     let s = MlsSurface::new(cloud, &opts).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut max, mut sum2, mut vmax): (Real, Real, Real) = (0.0, 0.0, 0.0);
@@ -598,11 +588,7 @@ fn auto_estimator_fits_positions_only_when_the_normals_were_computed() {
     let given = MlsSurface::new(cloud.clone(), &ak()).unwrap();
     assert!(!given.normals_computed());
     assert_eq!(given.curvature_estimator(), CurvatureEstimator::DEFAULT);
-    let computed = MlsSurface::new(
-        cloud,
-        &ak().with_recompute_normals(true),
-    )
-    .unwrap();
+    let computed = MlsSurface::new(cloud, &ak().with_recompute_normals(true)).unwrap();
     assert!(computed.normals_computed());
     assert_eq!(
         computed.curvature_estimator(),
@@ -631,9 +617,7 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     // Random sphere, normals recomputed: `Auto` is the positions-only fit, sampled on a
     // grid and answered for other points from the nearest sample.
     let cloud = synth::sphere(20_000, 1.0, Sampling::Random(42));
-    let opts = ak()
-        .with_h(0.1)
-        .with_recompute_normals(true);
+    let opts = ak().with_h(0.1).with_recompute_normals(true);
     let s = MlsSurface::new(cloud, &opts).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut on_surface = Vec::new();

@@ -24,7 +24,12 @@ fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
 }
 
 /// The contours of the plane z = `height`.
-fn slice(cloud: &PointCloud, surface: &MlsSurface, height: Real, opts: &ContourOptions) -> Vec<Contour> {
+fn slice(
+    cloud: &PointCloud,
+    surface: &MlsSurface,
+    height: Real,
+    opts: &ContourOptions,
+) -> Vec<Contour> {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let seeds = seeds_of(cloud, &frame);
     let near = seeds_near(&seeds, height, opts.seed_band_for(surface));
@@ -58,7 +63,10 @@ fn a_slice_across_a_window_ends_at_its_exact_edges() {
             let contours = slice(&cloud, &surface, height, &opts);
             assert_eq!(contours.len(), 1, "{sampling:?} z {height}");
             let c = &contours[0];
-            assert!(!c.closed, "{sampling:?} z {height}: closed across the window");
+            assert!(
+                !c.closed,
+                "{sampling:?} z {height}: closed across the window"
+            );
             // Both ends at the window's edges φ = ±0.5 (arc length = angle on the unit
             // circle), within a spacing: not past them, and not short of them by more.
             // Measured: 0.2 to 0.7 spacings short of the edge, on the data's side.
@@ -72,8 +80,15 @@ fn a_slice_across_a_window_ends_at_its_exact_edges() {
             // On the even sampling every point is within a spacing of the data (measured:
             // 0.92 at most); a random one has gaps the contour crosses (1.32).
             let far = farthest_from_data(&surface, c);
-            let limit = if sampling == Sampling::QuasiUniform { 1.0 } else { 2.0 };
-            assert!(far <= limit, "{sampling:?} z {height}: a point {far:.2} spacings off");
+            let limit = if sampling == Sampling::QuasiUniform {
+                1.0
+            } else {
+                2.0
+            };
+            assert!(
+                far <= limit,
+                "{sampling:?} z {height}: a point {far:.2} spacings off"
+            );
         }
         // Below and above the window the wall is whole: one closed loop.
         for height in [0.4, 1.6] {
@@ -101,7 +116,11 @@ fn without_the_data_edge_the_contour_runs_past_it() {
         .map(|end| (end.y.atan2(end.x).abs() - 0.5) / surface.spacing())
         .fold(Real::INFINITY, Real::min);
     assert!(past < -1.0, "ends only {past:.2} spacings into the window");
-    assert!(contours.iter().any(|c| farthest_from_data(&surface, c) > 1.5));
+    assert!(
+        contours
+            .iter()
+            .any(|c| farthest_from_data(&surface, c) > 1.5)
+    );
 }
 
 #[test]
@@ -125,7 +144,10 @@ fn a_small_round_hole_is_not_bridged() {
     for end in [c.points[0], c.points[c.points.len() - 1]] {
         // Angle from the hole's centre along the unit circle, against the rim at ±radius.
         let off = ((end.y.atan2(end.x) - 2.0).abs() - radius) / spacing;
-        assert!((-1.0..=1.0).contains(&off), "end {off:.2} spacings from the rim");
+        assert!(
+            (-1.0..=1.0).contains(&off),
+            "end {off:.2} spacings from the rim"
+        );
     }
     assert!(farthest_from_data(&surface, c) <= 1.0);
 }

@@ -530,9 +530,7 @@ impl<'a> Tracer<'a> {
                 (b, next.data)
             } else {
                 let on_curve = dir
-                    .and_then(|d| {
-                        self.root_on_line(self.on_plane(a.lerp(b, t)), d, 0.25 * length)
-                    })
+                    .and_then(|d| self.root_on_line(self.on_plane(a.lerp(b, t)), d, 0.25 * length))
                     .and_then(|p| self.station(p));
                 match on_curve {
                     Some(s) => (s.point, s.data),

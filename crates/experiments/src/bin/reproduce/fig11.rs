@@ -216,16 +216,24 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
         .max_by(|a, b| (a.2 / a.1).total_cmp(&(b.2 / b.1)))
         .context("no row of the main case")?;
     let qu_ok = verdicts.iter().filter(|v| v.0 == 1 && v.2 < v.1).count();
+    let (lo, hi) = verdicts
+        .iter()
+        .map(|v| v.2 / v.1)
+        .fold((Real::INFINITY, 0.0), |(a, b): (Real, Real), r| {
+            (a.min(r), b.max(r))
+        });
     page.p(format!(
         "**Against the seed.** The seed reports the max error below σ for all six data sets \
          (Fig. 11). Ours: {main_ok} of 6 in the main case (random points, estimated normals; \
          worst max/σ = {:.2} at σ = {}), {qu_ok} of 6 with quasi-uniform points and exact \
-         normals. The max error grows about linearly with σ, at 0.5–1.0 σ: the MLS removes \
-         part of the noise, not all, and the sparser and more irregular the cloud, the less \
-         (the 2500 random points with estimated normals sit on the line y = σ). One plane \
-         and one noise draw per row: a different seed moves the max by tens of per cent, so \
-         rows near max/σ = 1 decide nothing either way. A wider study (both samplings, both \
-         normal sources, automatic h): [accuracy.md](accuracy.md) (a).",
+         normals. The max error grows about linearly with σ, at {lo:.2}–{hi:.2} σ: the MLS \
+         removes part of the noise, not all, and the sparser and more irregular the cloud, \
+         the less. The surface is APSS (the default): its fitted spheres keep the can's \
+         radius, where Amenta–Kil's surface at this h lies inside it by about h²/2r = 0.007, \
+         which alone is 0.7 σ at σ = 0.01 (its rows: 1.04 σ at worst, \
+         docs/choices.md (a) for every choice). One plane and one noise draw per row: a \
+         different seed moves the max by tens of per cent. A wider study (both samplings, \
+         both normal sources, automatic h): [accuracy.md](accuracy.md) (a).",
         worst.2 / worst.1,
         worst.1
     ));

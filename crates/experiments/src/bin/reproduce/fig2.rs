@@ -243,8 +243,9 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
          leave gaps and the chained contours are open (Fig. 2(c), truncation error). The \
          MLS intersection (Fig. 2(d)) gives one closed, ordered contour with points on the \
          plane, spaced by the chord bound rather than by the data; its distance to the mesh \
-         is the MLS's smoothing of the scan over h ≈ 3 × spacing, largest at the sharp \
-         bends (the zoom: the MLS rounds the bend by a few tenths of a mm). The seed shows \
+         is the MLS's smoothing of the scan over h = 2.5 × spacing, largest at the sharp \
+         bends (the zoom; APSS, the default, fits spheres and keeps a bend's size, where \
+         Amenta–Kil's plane fits round it by about h²κ/2). The seed shows \
          the three point sets only; the distances are ours. The reference mesh is the \
          reconstruction of the same scan, not the physical bunny, so distances of ~0.1 mm \
          are at the mesh's own resolution.",

@@ -474,7 +474,7 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
          of lines and arcs, whose sections at z = 0.5, 1, 1.5 are all the unit circle \
          (k = −1), so the three panels of (a) differ only by the ripple the discrete \
          sampling leaves on the MLS surface. At z = 1 the contour's mean radius is 1 {:+.2e} \
-         (the MLS surface of a convex shape lies inside its samples), which alone would \
+         ({}), which alone would \
          give k = {:.4}; the formula's mean there is {:.4}, the ripple's mean. The map \
          (b) adds sections through the fillets, where the deviation is largest, as the seed \
          observes. With h fixed, the deviation falls with density (c): on quasi-uniform \
@@ -490,6 +490,12 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
          seed's fit was through points of its own contour, whose accuracy we do not know. \
          We do not reproduce the seed's finding that the fit is worse.",
         z1.0,
+        if z1.0.abs() < 1e-3 {
+            "APSS's fitted spheres keep the radius; Amenta–Kil's surface lies inside its \
+             samples by about h²/2r = 7e-3"
+        } else {
+            "the MLS surface of a convex shape lies inside its samples"
+        },
         -1.0 / (1.0 + z1.0),
         z1.1,
         fmt(formula_max(2500, true)?),

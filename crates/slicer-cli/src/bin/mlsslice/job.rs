@@ -3,8 +3,7 @@
 
 use anyhow::{Context as _, Result, bail};
 use mls_core::{
-    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3,
-    synth,
+    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3, synth,
 };
 use slicer_cli::{Containment, MethodSetting, SliceSettings};
 
