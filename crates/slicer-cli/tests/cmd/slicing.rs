@@ -114,3 +114,114 @@ fn projection_method_runs_as_the_baseline() {
     assert_eq!(layers(&v).len(), 20);
     assert!(v["stats"]["contour_points"].as_u64().unwrap() > 100);
 }
+
+/// The largest |‖p‖ − 1| over the contour points of a unit sphere's slice, and its sign.
+fn sphere_radius_error(args: &[&str]) -> f64 {
+    let (dir, run) = setup();
+    let mut all = vec![
+        "slice",
+        "synth:sphere:20000",
+        "--cusp",
+        "0.02",
+        "-o",
+        "s.json",
+    ];
+    all.extend_from_slice(args);
+    let o = run(&all);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    let mut worst: f64 = 0.0;
+    for l in layers(&v) {
+        for c in l["contours"].as_array().unwrap() {
+            for p in c["points"].as_array().unwrap() {
+                let r = (0..3)
+                    .map(|i| p[i].as_f64().unwrap().powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if (r - 1.0).abs() > worst.abs() {
+                    worst = r - 1.0;
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_surface_flag_chooses_apss_or_amenta_kil() {
+    // APSS (the default) is the sphere itself; Amenta–Kil's sphere is smaller by about
+    // h²/2 (h = 2.5 × spacing ≈ 0.044 here: 1e-3).
+    let apss = sphere_radius_error(&[]);
+    let ak = sphere_radius_error(&["--surface", "ak"]);
+    assert!(apss.abs() < 1e-6, "APSS radius error {apss:e}");
+    assert!(ak < -5e-4, "Amenta–Kil radius error {ak:e}");
+    let (_dir, run) = setup();
+    assert_fails_with(
+        &run(&[
+            "slice",
+            "synth:sphere:2000",
+            "--surface",
+            "rimls",
+            "-o",
+            "x.json",
+        ]),
+        &["--surface", "rimls"],
+    );
+}
+
+#[test]
+fn h_auto_reads_the_noise_and_h_factor_fixes_the_multiple() {
+    let (dir, run) = setup();
+    let h_of = |args: &[&str]| {
+        let mut all = vec!["slice", "synth:can:5000", "--cusp", "0.05", "-o", "c.json"];
+        all.extend_from_slice(args);
+        let o = run(&all);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.path().join("c.json")).unwrap()).unwrap();
+        v["params"]["h"].as_f64().unwrap()
+    };
+    let o = run(&["info", "synth:can:5000", "--json"]);
+    let info: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let spacing = info["spacing"].as_f64().unwrap();
+    // A clean cloud: the noise rule keeps 2.5 spacings.
+    assert!((h_of(&[]) / spacing - 2.5).abs() < 1e-9);
+    assert!((h_of(&["--h-factor", "3"]) / spacing - 3.0).abs() < 1e-9);
+    let per_point = h_of(&["--h", "data"]);
+    assert!(
+        per_point > 1.9 * spacing && per_point < 6.1 * spacing,
+        "{per_point}"
+    );
+    assert_fails_with(
+        &run(&["slice", "synth:can:5000", "--h", "maybe", "-o", "x.json"]),
+        &["--h", "auto", "data"],
+    );
+}
+
+#[test]
+fn data_edge_off_is_the_earlier_behaviour_and_bad_values_are_refused() {
+    let (_dir, run) = setup();
+    let o = run(&[
+        "slice",
+        "synth:sphere:5000",
+        "--data-edge",
+        "off",
+        "--cusp",
+        "0.05",
+        "-o",
+        "s.json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_fails_with(
+        &run(&[
+            "slice",
+            "synth:sphere:5000",
+            "--data-edge",
+            "sometimes",
+            "-o",
+            "x.json",
+        ]),
+        &["--data-edge", "sometimes"],
+    );
+}
