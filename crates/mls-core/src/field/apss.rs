@@ -249,8 +249,9 @@ pub(crate) struct ApssJet {
     pub weight_sum: Real,
 }
 
-/// g, ∇g and H g, exactly (see the module docs). `None` where the fit is undefined.
-pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
+/// The jets of the nine weighted sums Σ θ aₖ (aₖ the [`quantities`] of each neighbour):
+/// value and gradient, and with `HESSIAN` the Hessian too (zero otherwise).
+fn sum_jets<const HESSIAN: bool>(near: &[Near]) -> [Jet; QUANTITIES] {
     let mut val = [0.0; QUANTITIES];
     let mut grad = [Vec3::ZERO; QUANTITIES];
     let mut iso = [0.0; QUANTITIES];
@@ -260,26 +261,21 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
         let (p, a) = quantities(n);
         let c1 = 2.0 * n.alpha * n.theta;
         let c2 = 2.0 * n.alpha * c1;
-        let pp = [
-            p.x * p.x,
-            p.x * p.y,
-            p.x * p.z,
-            p.y * p.y,
-            p.y * p.z,
-            p.z * p.z,
-        ];
+        let pp = [p.x * p.x, p.x * p.y, p.x * p.z, p.y * p.y, p.y * p.z, p.z * p.z];
         for k in 0..QUANTITIES {
             val[k] += n.theta * a[k];
             let ck = c1 * a[k];
             grad[k] += p * ck;
-            iso[k] += ck;
-            let qk = c2 * a[k];
-            for (q, e) in quad[k].iter_mut().zip(pp) {
-                *q += qk * e;
+            if HESSIAN {
+                iso[k] += ck;
+                let qk = c2 * a[k];
+                for (q, e) in quad[k].iter_mut().zip(pp) {
+                    *q += qk * e;
+                }
             }
         }
     }
-    let jets: [Jet; QUANTITIES] = std::array::from_fn(|k| {
+    std::array::from_fn(|k| {
         let [xx, xy, xz, yy, yz, zz] = quad[k];
         let h = Mat3::from_cols(
             Vec3::new(xx, xy, xz),
@@ -291,15 +287,30 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
             g: grad[k],
             h,
         }
-    });
+    })
+}
+
+/// The fitted sphere's coefficients as jets of the query point (origin held at it).
+struct SphereJets {
+    uc: Jet,
+    ul: [Jet; 3],
+    uq: Jet,
+    /// n(x), unit.
+    normal: Vec3,
+    /// Σθ.
+    weight_sum: Real,
+}
+
+/// The fit's closed form (module docs) on the jets of the sums. `None` where the fit is
+/// undefined (the same checks as the value-only [`fit`], so that every evaluation agrees
+/// on where the field is defined).
+fn sphere_jets(jets: [Jet; QUANTITIES]) -> Option<SphereJets> {
     let [w, px, py, pz, nx, ny, nz, a, b] = jets;
     let n_value = Vec3::new(nx.v, ny.v, nz.v);
     let n_len = n_value.length();
     if !(n_len > 0.0) {
         return None;
     }
-    // The same checks as the value-only fit, so the three evaluations agree on where the
-    // field is defined.
     fit(&Sums {
         w: w.v,
         p: Vec3::new(px.v, py.v, pz.v),
@@ -318,68 +329,47 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
         .add(uq.mul(b))
         .mul(inv_w)
         .mul(Jet::constant(-1.0));
-    let ul_value = Vec3::new(ul[0].v, ul[1].v, ul[2].v);
-    // J: row a is ∇u_l,a; Mat3 is column major, so build Jᵀ from columns and transpose.
-    let jt = Mat3::from_cols(ul[0].g, ul[1].g, ul[2].g);
-    let hessian = uc.h + jt + jt.transpose() + Mat3::from_diagonal(Vec3::splat(2.0 * uq.v));
-    let gradient = uc.g + ul_value;
-    (uc.v.is_finite() && gradient.is_finite() && hessian.is_finite()).then_some(ApssJet {
-        g: uc.v,
-        gradient,
-        hessian,
+    Some(SphereJets {
+        uc,
+        ul,
+        uq,
         normal: n_value / n_len,
         weight_sum: w.v,
     })
 }
 
-/// g and ∇g only (first derivatives of the sums).
-pub(crate) fn value_gradient(near: &[Near]) -> Option<FieldGradient> {
-    let mut val = [0.0; QUANTITIES];
-    let mut grad = [Vec3::ZERO; QUANTITIES];
-    for n in near {
-        let (p, a) = quantities(n);
-        let c1 = 2.0 * n.alpha * n.theta;
-        for k in 0..QUANTITIES {
-            val[k] += n.theta * a[k];
-            grad[k] += p * (c1 * a[k]);
-        }
+impl SphereJets {
+    /// ∇g = ∇u_c + u_l at the query.
+    fn gradient(&self) -> Vec3 {
+        self.uc.g + Vec3::new(self.ul[0].v, self.ul[1].v, self.ul[2].v)
     }
-    let jets: [Jet; QUANTITIES] = std::array::from_fn(|k| Jet {
-        v: val[k],
-        g: grad[k],
-        h: Mat3::ZERO,
-    });
-    let [w, px, py, pz, nx, ny, nz, a, b] = jets;
-    let n_value = Vec3::new(nx.v, ny.v, nz.v);
-    let n_len = n_value.length();
-    if !(n_len > 0.0) {
-        return None;
-    }
-    fit(&Sums {
-        w: w.v,
-        p: Vec3::new(px.v, py.v, pz.v),
-        n: n_value,
-        a: a.v,
-        b: b.v,
-    })?;
-    // First order only: the Hessians stay zero and are not read.
-    let p = [px, py, pz];
-    let nn = [nx, ny, nz];
-    let inv_w = w.recip();
-    let num = a.sub(dot(&p, &nn).mul(inv_w));
-    let den = b.sub(dot(&p, &p).mul(inv_w));
-    let uq = num.mul(den.recip()).scale(0.5);
-    let ul: [Jet; 3] = std::array::from_fn(|k| nn[k].sub(p[k].mul(uq).scale(2.0)).mul(inv_w));
-    let uc = dot(&ul, &p)
-        .add(uq.mul(b))
-        .mul(inv_w)
-        .mul(Jet::constant(-1.0));
-    let gradient = uc.g + Vec3::new(ul[0].v, ul[1].v, ul[2].v);
-    (uc.v.is_finite() && gradient.is_finite()).then_some(FieldGradient {
-        g: uc.v,
+}
+
+/// g, ∇g and H g, exactly (see the module docs). `None` where the fit is undefined.
+pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
+    let s = sphere_jets(sum_jets::<true>(near))?;
+    // J: row a is ∇u_l,a; Mat3 is column major, so build Jᵀ from columns and transpose.
+    let jt = Mat3::from_cols(s.ul[0].g, s.ul[1].g, s.ul[2].g);
+    let hessian = s.uc.h + jt + jt.transpose() + Mat3::from_diagonal(Vec3::splat(2.0 * s.uq.v));
+    let gradient = s.gradient();
+    (s.uc.v.is_finite() && gradient.is_finite() && hessian.is_finite()).then_some(ApssJet {
+        g: s.uc.v,
         gradient,
-        normal: n_value / n_len,
-        weight_sum: w.v,
+        hessian,
+        normal: s.normal,
+        weight_sum: s.weight_sum,
+    })
+}
+
+/// g and ∇g only (first derivatives of the sums; the Hessians stay zero, unread).
+pub(crate) fn value_gradient(near: &[Near]) -> Option<FieldGradient> {
+    let s = sphere_jets(sum_jets::<false>(near))?;
+    let gradient = s.gradient();
+    (s.uc.v.is_finite() && gradient.is_finite()).then_some(FieldGradient {
+        g: s.uc.v,
+        gradient,
+        normal: s.normal,
+        weight_sum: s.weight_sum,
     })
 }
 

@@ -11,7 +11,7 @@
 
 use super::MlsSurface;
 use super::kernel::Near;
-use crate::math::Real;
+use crate::math::{Real, Vec3};
 use crate::options::SurfaceOptions;
 
 /// The leave-one-out error of the surface at one trial scale
@@ -81,9 +81,26 @@ impl MlsSurface {
         let x = *self.positions.get(j)?;
         let mut found = Vec::new();
         self.index.within_radius(x, radius, &mut found);
+        let near = self.others(j, x, &found, alpha, radius);
+        let f = self.gradient_near(near.as_deref()?, x).ok()?;
+        let len = f.gradient.length();
+        (len > 0.0 && f.g.is_finite()).then(|| f.g.abs() / len)
+    }
+
+    /// The neighbours of input point `j` at `x` among `found`, without `j` itself (nor its
+    /// duplicates: a copy of the point is no other data) and within `radius`, weighted at
+    /// the fixed scale α; `None` for fewer than six.
+    fn others(
+        &self,
+        j: usize,
+        x: Vec3,
+        found: &[crate::spatial::Neighbor],
+        alpha: Real,
+        radius: Real,
+    ) -> Option<Vec<Near>> {
         let near: Vec<Near> = found
             .iter()
-            .filter(|nb| nb.index != j && nb.dist2 > 0.0)
+            .filter(|nb| nb.index != j && nb.dist2 > 0.0 && nb.dist2 <= radius * radius)
             .map(|nb| Near {
                 r: x - self.positions[nb.index],
                 theta: (-alpha * nb.dist2).exp(),
@@ -91,12 +108,7 @@ impl MlsSurface {
                 alpha,
             })
             .collect();
-        if near.len() < 6 {
-            return None;
-        }
-        let f = self.gradient_near(&near, x).ok()?;
-        let len = f.gradient.length();
-        (len > 0.0 && f.g.is_finite()).then(|| f.g.abs() / len)
+        (near.len() >= 6).then_some(near)
     }
 }
 
@@ -125,23 +137,9 @@ impl MlsSurface {
         let mut found = Vec::new();
         self.index
             .within_radius(x, self.options.cutoff * h_max, &mut found);
-        let c2 = self.options.cutoff * self.options.cutoff;
         hs.iter()
             .map(|&h| {
-                let alpha = 1.0 / (h * h);
-                let near: Vec<Near> = found
-                    .iter()
-                    .filter(|nb| nb.index != j && alpha * nb.dist2 <= c2)
-                    .map(|nb| Near {
-                        r: x - self.positions[nb.index],
-                        theta: (-alpha * nb.dist2).exp(),
-                        v: self.normals[nb.index],
-                        alpha,
-                    })
-                    .collect();
-                if near.len() < 6 {
-                    return None;
-                }
+                let near = self.others(j, x, &found, 1.0 / (h * h), self.options.cutoff * h)?;
                 let f = self.gradient_near(&near, x).ok()?;
                 let len = f.gradient.length();
                 let (w, w2) = near
@@ -222,7 +220,7 @@ impl MlsSurface {
             .par_iter()
             .map(|&j| self.intersection_of_confidence_intervals(j, &ladder, noise, confidence))
             .collect();
-        let sample_points: Vec<crate::math::Vec3> =
+        let sample_points: Vec<Vec3> =
             samples.iter().map(|&j| self.positions[j]).collect();
         let Ok(index) = crate::spatial::SpatialIndex::new(&sample_points) else {
             return;

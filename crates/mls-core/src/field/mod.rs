@@ -585,19 +585,6 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             min_factor,
             max_factor,
         } => {
-            if !(min_factor.is_finite()
-                && min_factor > 0.0
-                && max_factor.is_finite()
-                && max_factor >= min_factor
-                && max_factor <= 20.0)
-            {
-                return Err(MlsError::invalid(
-                    "max_factor",
-                    max_factor,
-                    "the noise-driven h ranges over [min_factor, max_factor] × spacing: \
-                     0 < min_factor ≤ max_factor ≤ 20 (2.5 and 4 are usual)",
-                ));
-            }
             if !(reference.is_finite() && reference > 0.0) {
                 return Err(MlsError::invalid(
                     "reference",
@@ -605,47 +592,21 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
                     "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
                 ));
             }
-            if !(spacing > 0.0) {
-                return Err(MlsError::DegenerateCloud {
-                    reason: "every point has duplicates at the same place; cannot estimate spacing"
-                        .to_string(),
-                });
-            }
-            SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing
+            data_scale_start(min_factor, max_factor, spacing, "2.5 and 4")?
         }
         Scale::FromData {
             min_factor,
             max_factor,
             confidence,
         } => {
-            if !(min_factor.is_finite()
-                && min_factor > 0.0
-                && max_factor.is_finite()
-                && max_factor >= min_factor
-                && max_factor <= 20.0)
-            {
-                return Err(MlsError::invalid(
-                    "max_factor",
-                    max_factor,
-                    "the data-driven h ranges over [min_factor, max_factor] × spacing: \
-                     0 < min_factor ≤ max_factor ≤ 20 (2 and 6 are usual)",
-                ));
-            }
             if !(confidence.is_finite() && confidence > 0.0) {
                 return Err(MlsError::invalid(
                     "confidence",
                     confidence,
-                    "the half-width of the confidence intervals, in noise widths; 2 is usual",
+                    "the half-width of the confidence intervals, in noise widths; 1 is usual",
                 ));
             }
-            if !(spacing > 0.0) {
-                return Err(MlsError::DegenerateCloud {
-                    reason: "every point has duplicates at the same place; cannot estimate spacing"
-                        .to_string(),
-                });
-            }
-            // The normals and the noise estimate use the usual automatic h.
-            SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing
+            data_scale_start(min_factor, max_factor, spacing, "2 and 6")?
         }
     };
     if !(h.is_finite() && h > 0.0) {
@@ -667,6 +628,34 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         ));
     }
     Ok(h)
+}
+
+/// The h the data-driven scales start from (for the normals and the noise estimate): the
+/// usual automatic h within [`min_factor`, `max_factor`] × spacing, once the range is
+/// checked (`usual` names the usual bounds in the message).
+fn data_scale_start(min_factor: Real, max_factor: Real, spacing: Real, usual: &str) -> Result<Real> {
+    if !(min_factor.is_finite()
+        && min_factor > 0.0
+        && max_factor.is_finite()
+        && max_factor >= min_factor
+        && max_factor <= 20.0)
+    {
+        return Err(MlsError::invalid(
+            "max_factor",
+            max_factor,
+            format!(
+                "the data-driven h ranges over [min_factor, max_factor] × spacing: \
+                 0 < min_factor ≤ max_factor ≤ 20 ({usual} are usual)"
+            ),
+        ));
+    }
+    if !(spacing > 0.0) {
+        return Err(MlsError::DegenerateCloud {
+            reason: "every point has duplicates at the same place; cannot estimate spacing"
+                .to_string(),
+        });
+    }
+    Ok(SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing)
 }
 
 /// The local density spacing `sqrt(π r_k² / k)` (k = 16) at every point, averaged over the

@@ -4,24 +4,9 @@
 use mls_core::synth::{self, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
 
+use super::tests::seeds_of;
 use super::*;
 use crate::model::{Contour, LayerFrame};
-
-fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
-    let normals = cloud.normals.as_ref().unwrap();
-    let mut seeds: Vec<Seed> = cloud
-        .positions
-        .iter()
-        .zip(normals)
-        .map(|(p, n)| Seed {
-            point: *p,
-            normal: *n,
-            height: frame.height(*p),
-        })
-        .collect();
-    seeds.sort_by(|a, b| a.height.total_cmp(&b.height));
-    seeds
-}
 
 /// The contours of the plane z = `height`.
 fn slice(

@@ -6,7 +6,8 @@ use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
 use super::*;
 use crate::model::{Contour, LayerFrame};
 
-fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
+/// The seeds of a cloud with normals (its points), sorted by height.
+pub(super) fn seeds_of(cloud: &PointCloud, frame: &LayerFrame) -> Vec<Seed> {
     let normals = cloud.normals.as_ref().unwrap();
     let mut seeds: Vec<Seed> = cloud
         .positions
