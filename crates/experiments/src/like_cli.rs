@@ -16,6 +16,12 @@ pub struct CliRun {
     pub h: Option<Real>,
     /// `--close-gaps MAX`.
     pub close_gaps: Option<Real>,
+    /// The surface flags (`--surface`, `--h`, `--h-factor`, …) as options; `None` = the
+    /// defaults. `h` above, when given, overrides their scale.
+    pub surface: Option<SurfaceOptions>,
+    /// The slicing flags as settings (`--data-edge`, …); `None` = the defaults. The axis
+    /// and `close_gaps` above override theirs.
+    pub settings: Option<SliceSettings>,
 }
 
 /// `mlsslice slice INPUT --axis AXIS [flags of run]`: read (dropping outliers), build the
@@ -34,13 +40,13 @@ pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<Sl
     let read = started.elapsed().as_secs_f64();
     let points_in = cloud.len();
     let t = Instant::now();
-    let mut surface_opts = SurfaceOptions::default();
+    let mut surface_opts = run.surface.unwrap_or_default();
     if let Some(h) = run.h {
         surface_opts = surface_opts.with_h(h);
     }
     let surface = MlsSurface::new(cloud, &surface_opts)?;
     let surface_seconds = t.elapsed().as_secs_f64();
-    let mut settings = SliceSettings::default().with_axis(axis);
+    let mut settings = run.settings.unwrap_or_default().with_axis(axis);
     if let Some(gap) = run.close_gaps {
         settings.close_gaps = gap;
     }

@@ -24,12 +24,76 @@ pub enum Scale {
         /// The multiple of the local spacing (as for [`Scale::Auto`]).
         factor: Real,
     },
+    /// A per-point h read from the data: its noise and the size of its features. The noise
+    /// σ̂ is the leave-one-out error at 2 × spacing ([`crate::MlsSurface::leave_one_out`]);
+    /// then, at input points spread over the cloud, the surface's offset from the point is
+    /// evaluated on a ladder of scales from `min_factor` to `max_factor` × spacing
+    /// ([`crate::MlsSurface::offsets_at_scales`]) and the largest scale is kept whose offset
+    /// agrees with those of every smaller scale within `confidence` × its noise (the
+    /// intersection of confidence intervals of Goldenshluger & Nemirovski 1997, Katkovnik
+    /// 1999: the noise of the estimate falls as h grows, until the bias of a feature moves it
+    /// out of the band). Each input point takes the mean scale of the 16 nearest of those
+    /// points. Large h on noisy, flat or spherical parts, small h at features and on clean
+    /// data; the surface is then evaluated as for [`Scale::Adaptive`] (exact derivatives).
+    /// See [`SurfaceOptions::DEFAULT_FROM_DATA`] and `docs/accuracy.md` for the measured
+    /// rule and its limits.
+    FromData {
+        /// Smallest h, in spacings.
+        min_factor: Real,
+        /// Largest h, in spacings.
+        max_factor: Real,
+        /// Half-width of the confidence interval of an offset, in units of its noise.
+        confidence: Real,
+    },
+    /// One h for the cloud, read from its noise: h = clamp(2.5 (σ̂ / (`reference` × s))^⅓,
+    /// `min_factor`, `max_factor`) × s, with s the spacing and σ̂ the leave-one-out error
+    /// at 2 s ([`crate::MlsSurface::leave_one_out`]). The exponent balances the noise the
+    /// surface keeps (∝ σ̂ s / h) against what smoothing a feature costs (∝ h² for a fixed
+    /// feature): h ∝ (σ̂ s)^⅓. A clean scan (σ̂ below `reference` spacings) keeps the
+    /// classic 2.5 s; noisier clouds get a larger h, up to `max_factor`. See
+    /// [`SurfaceOptions::DEFAULT_SCALE`] and `docs/accuracy.md` for the measured rule and
+    /// its limits.
+    FromNoise {
+        /// The noise, in spacings, at which h is 2.5 spacings.
+        reference: Real,
+        /// Smallest h, in spacings.
+        min_factor: Real,
+        /// Largest h, in spacings.
+        max_factor: Real,
+    },
 }
 
 impl Default for Scale {
+    /// [`SurfaceOptions::DEFAULT_SCALE`].
     fn default() -> Self {
-        Scale::Auto {
-            factor: SurfaceOptions::DEFAULT_AUTO_FACTOR,
+        SurfaceOptions::DEFAULT_SCALE
+    }
+}
+
+/// Which moving-least-squares surface the points define (see `docs/accuracy.md` for the
+/// measured comparison).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SurfaceKind {
+    /// Amenta–Kil (the seed's surface): the zero set of g(x) = Σ 2θᵢ dᵢ(1 − dᵢ²/h²) along
+    /// the averaged normal n(x). A weighted plane fit at heart: it rounds every bend by
+    /// about h²κ/2 (a convex part shrinks).
+    AmentaKil,
+    /// Algebraic point set surfaces (Guennebaud & Gross 2007): at each x a sphere is
+    /// fitted to the neighbours' positions and normals with the same weights, and the
+    /// surface is where x lies on its own sphere. Exact on spheres and planes whatever h
+    /// and the sampling, second order elsewhere: the bend is not rounded off. The
+    /// default.
+    #[default]
+    Apss,
+}
+
+impl SurfaceKind {
+    /// A short name for tables and logs (`ak`, `apss`, as the command line spells them).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::AmentaKil => "ak",
+            Self::Apss => "apss",
         }
     }
 }
@@ -131,7 +195,13 @@ impl CurvatureEstimator {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SurfaceOptions {
-    /// The Gaussian scale `h` of eq. 3. Default: `Scale::Auto { factor: 2.5 }`.
+    /// Which MLS surface: [`SurfaceKind::Apss`] (fitted spheres) or
+    /// [`SurfaceKind::AmentaKil`] (the seed's). Every query (g and its derivatives, the
+    /// projection, curvature) follows it. Default: [`SurfaceKind::Apss`], the winner of
+    /// `docs/accuracy.md` (d).
+    pub kind: SurfaceKind,
+    /// The Gaussian scale `h` of eq. 3. Default: [`SurfaceOptions::DEFAULT_SCALE`], read
+    /// from the cloud's noise ([`Scale::FromNoise`]).
     pub scale: Scale,
     /// The Gaussian is cut off at `cutoff × h` (weight `e^{-cutoff²}` there).
     /// Default: [`Self::DEFAULT_CUTOFF`] (3, weight 1.2e-4).
@@ -164,6 +234,19 @@ pub struct SurfaceOptions {
 impl SurfaceOptions {
     /// Default multiple of the point spacing for an automatic `h`.
     pub const DEFAULT_AUTO_FACTOR: Real = 2.5;
+    /// The noise-driven scale: 2.5 spacings up to a noise of 0.1 spacing, at most 4.
+    pub const DEFAULT_SCALE: Scale = Scale::FromNoise {
+        reference: 0.1,
+        min_factor: 2.5,
+        max_factor: 4.0,
+    };
+    /// The per-point data-driven scale: 2 to 6 spacings, intervals of ± 1 noise width
+    /// (the best of ±0.5 to ±3 on the noisy cans; `docs/accuracy.md` (d)).
+    pub const DEFAULT_FROM_DATA: Scale = Scale::FromData {
+        min_factor: 2.0,
+        max_factor: 6.0,
+        confidence: 1.0,
+    };
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;
     /// Default minimum weight-sum ratio for a valid root.
@@ -177,9 +260,8 @@ impl SurfaceOptions {
 
     /// The defaults.
     pub const DEFAULT: Self = Self {
-        scale: Scale::Auto {
-            factor: Self::DEFAULT_AUTO_FACTOR,
-        },
+        kind: SurfaceKind::Apss,
+        scale: Self::DEFAULT_SCALE,
         cutoff: Self::DEFAULT_CUTOFF,
         min_weight_ratio: Self::DEFAULT_MIN_WEIGHT_RATIO,
         projection_tolerance: Self::DEFAULT_PROJECTION_TOLERANCE,
@@ -194,6 +276,13 @@ impl SurfaceOptions {
     #[must_use]
     pub const fn with_h(mut self, h: Real) -> Self {
         self.scale = Scale::Fixed(h);
+        self
+    }
+
+    /// Sets the MLS surface definition.
+    #[must_use]
+    pub const fn with_kind(mut self, kind: SurfaceKind) -> Self {
+        self.kind = kind;
         self
     }
 

@@ -307,7 +307,8 @@ fn slice_job(
         Some(s) => s,
         None => {
             progress.set_phase(Phase::Surface);
-            let scale = h.map_or(Scale::Auto { factor: 2.5 }, Scale::Fixed);
+            // The command line's automatic h (read from the cloud's noise) unless given.
+            let scale = h.map_or(SurfaceOptions::DEFAULT_SCALE, Scale::Fixed);
             let opts = SurfaceOptions::default().with_scale(scale);
             Arc::new(MlsSurface::new(cloud.clone(), &opts)?)
         }

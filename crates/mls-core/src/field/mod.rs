@@ -11,7 +11,13 @@
 //!   ([`Patch`])
 //! - robust curvature: [`MlsSurface::curvature_at`] with a [`crate::CurvatureEstimator`]
 //!   ([`LocalCurvature`])
+//! - where the data stops: [`MlsSurface::data_coverage`], [`MlsSurface::is_within_data`]
+//!   ([`DataEdge`])
+//! - the data-driven scale: [`MlsSurface::leave_one_out`] ([`LeaveOneOut`])
 
+mod apss;
+mod bandwidth;
+mod boundary;
 mod cached;
 mod curvature;
 mod kernel;
@@ -19,6 +25,8 @@ mod patch;
 mod projection;
 mod robust;
 
+pub use bandwidth::{LeaveOneOut, ScaleOffset};
+pub use boundary::{DataCoverage, DataEdge};
 pub use cached::CurvatureField;
 pub use curvature::Curvature;
 pub use patch::Patch;
@@ -33,7 +41,7 @@ use crate::cloud::{Aabb, PointCloud};
 use crate::error::{MlsError, Result};
 use crate::math::{Mat3, Real, Vec3, exp_weight};
 use crate::normals::compute_normals_with;
-use crate::options::{Scale, SurfaceOptions};
+use crate::options::{Scale, SurfaceKind, SurfaceOptions};
 use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
 
 /// g and its exact derivatives at one point.
@@ -232,6 +240,28 @@ impl MlsSurface {
                 ),
             ));
         }
+        if let Scale::FromData {
+            min_factor,
+            max_factor,
+            confidence,
+        } = options.scale
+        {
+            surface.adopt_data_scale(min_factor, max_factor, confidence);
+            surface.typical_weight = surface.measure_typical_weight();
+        }
+        if let Scale::FromNoise {
+            reference,
+            min_factor,
+            max_factor,
+        } = options.scale
+        {
+            // The normals stay those of the usual automatic h: estimated again at the
+            // larger h of a noisy cloud, they made no difference on the noisy cans and
+            // were worse on the merged range scans (docs/accuracy.md), at twice the cost.
+            let h = surface.noise_scale(reference, min_factor, max_factor);
+            surface.set_uniform_scale(h);
+            surface.typical_weight = surface.measure_typical_weight();
+        }
         surface.min_weight = options.min_weight_ratio * surface.typical_weight;
         Ok(surface)
     }
@@ -427,20 +457,7 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&self, x: Vec3) -> Result<FieldValue> {
-        self.with_neighbors(x, |near| {
-            let sum = kernel::normal_sum(near);
-            let len = sum.m.length();
-            if !(len > 0.0) {
-                return Err(MlsError::NoSurfaceNearby {
-                    point: x,
-                    weight_sum: sum.weight_sum,
-                });
-            }
-            Ok(FieldValue {
-                g: kernel::implicit_value(near, sum.m / len),
-                weight_sum: sum.weight_sum,
-            })
-        })
+        self.with_neighbors(x, |near| self.value_near(near, x))
     }
 
     /// g, its exact gradient, the normal field n(x) and the weight sum, without the
@@ -449,12 +466,7 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&self, x: Vec3) -> Result<FieldGradient> {
-        self.with_neighbors(x, |near| {
-            kernel::value_gradient(near).ok_or(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: 0.0,
-            })
-        })
+        self.with_neighbors(x, |near| self.gradient_near(near, x))
     }
 
     /// g with its exact gradient and Hessian at `x`.
@@ -462,7 +474,66 @@ impl MlsSurface {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&self, x: Vec3) -> Result<FieldSample> {
-        self.with_neighbors(x, |near| field_sample(near, x))
+        self.with_neighbors(x, |near| self.sample_near(near, x))
+    }
+
+    /// Which MLS surface this is ([`SurfaceOptions::kind`]).
+    #[must_use]
+    pub fn kind(&self) -> SurfaceKind {
+        self.options.kind
+    }
+
+    /// g of one neighbourhood of `x`, by the surface's definition (the one place
+    /// [`MlsSurface::implicit`] and [`Patch::implicit`] choose it).
+    fn value_near(&self, near: &[Near], x: Vec3) -> Result<FieldValue> {
+        let value = match self.options.kind {
+            SurfaceKind::AmentaKil => {
+                let sum = kernel::normal_sum(near);
+                let len = sum.m.length();
+                (len > 0.0).then(|| FieldValue {
+                    g: kernel::implicit_value(near, sum.m / len),
+                    weight_sum: sum.weight_sum,
+                })
+            }
+            SurfaceKind::Apss => apss::value(near),
+        };
+        value.ok_or_else(|| MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: near.iter().map(|n| n.theta).sum(),
+        })
+    }
+
+    /// g and ∇g of one neighbourhood of `x`, by the surface's definition.
+    fn gradient_near(&self, near: &[Near], x: Vec3) -> Result<FieldGradient> {
+        match self.options.kind {
+            SurfaceKind::AmentaKil => kernel::value_gradient(near),
+            SurfaceKind::Apss => apss::value_gradient(near),
+        }
+        .ok_or(MlsError::NoSurfaceNearby {
+            point: x,
+            weight_sum: 0.0,
+        })
+    }
+
+    /// The full [`FieldSample`] of one neighbourhood of `x`, by the surface's definition.
+    fn sample_near(&self, near: &[Near], x: Vec3) -> Result<FieldSample> {
+        match self.options.kind {
+            SurfaceKind::AmentaKil => field_sample(near, x),
+            SurfaceKind::Apss => apss::jet(near)
+                .map(|j| FieldSample {
+                    point: x,
+                    g: j.g,
+                    gradient: j.gradient,
+                    hessian: j.hessian,
+                    normal: j.normal,
+                    weight_sum: j.weight_sum,
+                    neighbors: near.len(),
+                })
+                .ok_or(MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: 0.0,
+                }),
+        }
     }
 
     /// Whether a zero of g at this sample is a true surface point rather than a spurious
@@ -519,6 +590,34 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             factor * spacing
         }
         Scale::Fixed(h) => h,
+        Scale::FromNoise {
+            reference,
+            min_factor,
+            max_factor,
+        } => {
+            if !(reference.is_finite() && reference > 0.0) {
+                return Err(MlsError::invalid(
+                    "reference",
+                    reference,
+                    "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
+                ));
+            }
+            data_scale_start(min_factor, max_factor, spacing, "2.5 and 4")?
+        }
+        Scale::FromData {
+            min_factor,
+            max_factor,
+            confidence,
+        } => {
+            if !(confidence.is_finite() && confidence > 0.0) {
+                return Err(MlsError::invalid(
+                    "confidence",
+                    confidence,
+                    "the half-width of the confidence intervals, in noise widths; 1 is usual",
+                ));
+            }
+            data_scale_start(min_factor, max_factor, spacing, "2 and 6")?
+        }
     };
     if !(h.is_finite() && h > 0.0) {
         return Err(MlsError::invalid(
@@ -539,6 +638,39 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         ));
     }
     Ok(h)
+}
+
+/// The h the data-driven scales start from (for the normals and the noise estimate): the
+/// usual automatic h within [`min_factor`, `max_factor`] × spacing, once the range is
+/// checked (`usual` names the usual bounds in the message).
+fn data_scale_start(
+    min_factor: Real,
+    max_factor: Real,
+    spacing: Real,
+    usual: &str,
+) -> Result<Real> {
+    if !(min_factor.is_finite()
+        && min_factor > 0.0
+        && max_factor.is_finite()
+        && max_factor >= min_factor
+        && max_factor <= 20.0)
+    {
+        return Err(MlsError::invalid(
+            "max_factor",
+            max_factor,
+            format!(
+                "the data-driven h ranges over [min_factor, max_factor] × spacing: \
+                 0 < min_factor ≤ max_factor ≤ 20 ({usual} are usual)"
+            ),
+        ));
+    }
+    if !(spacing > 0.0) {
+        return Err(MlsError::DegenerateCloud {
+            reason: "every point has duplicates at the same place; cannot estimate spacing"
+                .to_string(),
+        });
+    }
+    Ok(SurfaceOptions::DEFAULT_AUTO_FACTOR.clamp(min_factor, max_factor) * spacing)
 }
 
 /// The local density spacing `sqrt(π r_k² / k)` (k = 16) at every point, averaged over the
@@ -568,5 +700,11 @@ fn local_spacings(index: &SpatialIndex, positions: &[Vec3]) -> Vec<Real> {
         .collect()
 }
 
+#[cfg(test)]
+mod apss_tests;
+#[cfg(test)]
+mod bandwidth_tests;
+#[cfg(test)]
+mod boundary_tests;
 #[cfg(test)]
 mod tests;

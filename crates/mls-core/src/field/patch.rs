@@ -6,9 +6,9 @@
 //! neighbour set a fresh query would, and the results are identical to
 //! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
 
-use super::kernel::{self, Near};
+use super::kernel::Near;
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
-use crate::error::{MlsError, Result};
+use crate::error::Result;
 use crate::math::{Real, Vec3, exp_weight};
 use crate::spatial::Neighbor;
 
@@ -170,18 +170,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         self.gather(x);
-        let sum = kernel::normal_sum(&self.near);
-        let len = sum.m.length();
-        if !(len > 0.0) {
-            return Err(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: sum.weight_sum,
-            });
-        }
-        Ok(FieldValue {
-            g: kernel::implicit_value(&self.near, sum.m / len),
-            weight_sum: sum.weight_sum,
-        })
+        self.surface.value_near(&self.near, x)
     }
 
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
@@ -190,10 +179,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         self.gather(x);
-        kernel::value_gradient(&self.near).ok_or(MlsError::NoSurfaceNearby {
-            point: x,
-            weight_sum: 0.0,
-        })
+        self.surface.gradient_near(&self.near, x)
     }
 
     /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
@@ -202,19 +188,22 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
-        super::field_sample(&self.near, x)
+        self.surface.sample_near(&self.near, x)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use crate::synth::{self, Sampling};
-    use crate::{MlsSurface, SurfaceOptions, Vec3};
+    use crate::{MlsSurface, SurfaceKind, SurfaceOptions, Vec3};
 
     #[test]
     fn patch_agrees_with_fresh_queries() {
         let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
-        let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.12)).unwrap();
+        let opts = SurfaceOptions::default()
+            .with_h(0.12)
+            .with_kind(SurfaceKind::AmentaKil);
+        let s = MlsSurface::new(cloud, &opts).unwrap();
         let mut patch = s.patch(Vec3::new(0.0, 0.6, 0.8), 0.06);
         for k in 0..50 {
             let t = f64::from(k) * 0.01;
