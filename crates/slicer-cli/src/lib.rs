@@ -64,6 +64,7 @@ mod model;
 mod output;
 mod pipeline;
 mod plan;
+pub mod polygon;
 mod probe;
 mod settings;
 
