@@ -33,6 +33,58 @@ pub enum Field {
     Band,
     /// The planning-sample grid, in units of h.
     SampleCell,
+    /// The size of one input unit in mm.
+    Units,
+    /// The nozzle diameter.
+    Nozzle,
+    /// The FDM extrusion width.
+    LineWidth,
+    /// The number of perimeters.
+    Perimeters,
+    /// The sparse infill density.
+    Infill,
+    /// The infill angle.
+    InfillAngle,
+    /// The top skin thickness.
+    TopThickness,
+    /// The bottom skin thickness.
+    BottomThickness,
+    /// The first layer's height.
+    FirstLayerHeight,
+    /// The motor step layer heights are rounded to.
+    ZStep,
+    /// The filament diameter.
+    Filament,
+    /// The nozzle temperature.
+    Temperature,
+    /// The bed temperature.
+    BedTemperature,
+    /// The printing speed.
+    PrintSpeed,
+    /// The first layer's printing speed.
+    FirstLayerSpeed,
+    /// The travel speed.
+    TravelSpeed,
+    /// The retraction length.
+    Retract,
+    /// The retraction speed.
+    RetractSpeed,
+    /// The bed size.
+    BedSize,
+    /// The SLM beam offset.
+    BeamOffset,
+    /// The SLM hatch spacing.
+    HatchSpacing,
+    /// The SLM hatch angle of the first layer.
+    HatchAngle,
+    /// The SLM hatch rotation per layer.
+    HatchRotation,
+    /// The SLM stripe width.
+    HatchStripes,
+    /// The start G-code template.
+    StartGcode,
+    /// The end G-code template.
+    EndGcode,
 }
 
 impl Field {
@@ -51,6 +103,32 @@ impl Field {
             Field::RMax => "r_max",
             Field::Band => "band",
             Field::SampleCell => "sample_cell",
+            Field::Units => "units",
+            Field::Nozzle => "nozzle",
+            Field::LineWidth => "line_width",
+            Field::Perimeters => "perimeters",
+            Field::Infill => "infill",
+            Field::InfillAngle => "infill_angle",
+            Field::TopThickness => "top_thickness",
+            Field::BottomThickness => "bottom_thickness",
+            Field::FirstLayerHeight => "first_layer_height",
+            Field::ZStep => "z_step",
+            Field::Filament => "filament",
+            Field::Temperature => "temperature",
+            Field::BedTemperature => "bed_temperature",
+            Field::PrintSpeed => "print_speed",
+            Field::FirstLayerSpeed => "first_layer_speed",
+            Field::TravelSpeed => "travel_speed",
+            Field::Retract => "retract",
+            Field::RetractSpeed => "retract_speed",
+            Field::BedSize => "bed_size",
+            Field::BeamOffset => "beam_offset",
+            Field::HatchSpacing => "hatch_spacing",
+            Field::HatchAngle => "hatch_angle",
+            Field::HatchRotation => "hatch_rotation",
+            Field::HatchStripes => "hatch_stripes",
+            Field::StartGcode => "start_gcode",
+            Field::EndGcode => "end_gcode",
         }
     }
 }
@@ -83,6 +161,53 @@ pub enum SliceError {
         /// What the value must be.
         expected: &'static str,
     },
+
+    /// A layer option (`layer_min`, `layer_max`, `uniform`, `first_layer_height`) asks
+    /// for a thickness the process cannot build.
+    ///
+    /// How to fix: give a thickness inside the process's range (the values are in input
+    /// units; the range is in mm through `units`), or leave the option to its default.
+    #[error(
+        "{field} = {value} ({value_mm} mm at {units} mm per unit): {process} {machine}builds layers from {min_mm} to {max_mm} mm"
+    )]
+    OutsideProcessLimits {
+        /// The option.
+        field: Field,
+        /// The value given, input units.
+        value: Real,
+        /// The value in mm.
+        value_mm: Real,
+        /// mm per input unit.
+        units: Real,
+        /// The process.
+        process: crate::process::Process,
+        /// What sets the range (`"with a 0.4 mm nozzle "`), or empty.
+        machine: String,
+        /// Thinnest buildable layer, mm.
+        min_mm: Real,
+        /// Thickest buildable layer, mm.
+        max_mm: Real,
+    },
+
+    /// No whole number of motor steps lies between the layer limits.
+    ///
+    /// How to fix: a finer `z_step`, or wider layer limits.
+    #[error(
+        "z_step {step_mm} mm: no whole number of steps lies between the layer limits {min_mm} and {max_mm} mm"
+    )]
+    NoWholeSteps {
+        /// The step, mm.
+        step_mm: Real,
+        /// Thinnest layer, mm.
+        min_mm: Real,
+        /// Thickest layer, mm.
+        max_mm: Real,
+    },
+
+    /// A polygon operation of the process stage refused its input (a non-finite contour
+    /// point: a bug upstream, or a hand-made result).
+    #[error("process stage: {0}")]
+    Polygon(#[from] crate::polygon::PolygonError),
 
     /// The thinnest layer is thicker than the thickest.
     ///
@@ -134,6 +259,8 @@ impl SliceError {
             SliceError::InvalidValue { field, .. } => Some(*field),
             SliceError::ContradictoryLayerLimits { .. } => Some(Field::LayerMin),
             SliceError::FlatAlongAxis { .. } => Some(Field::Axis),
+            SliceError::OutsideProcessLimits { field, .. } => Some(*field),
+            SliceError::NoWholeSteps { .. } => Some(Field::ZStep),
             SliceError::Plan(e) => e.field(),
             _ => None,
         }

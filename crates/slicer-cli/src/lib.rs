@@ -66,6 +66,7 @@ mod pipeline;
 mod plan;
 pub mod polygon;
 mod probe;
+pub mod process;
 mod settings;
 
 pub use contour::{
@@ -84,7 +85,7 @@ pub use output::{
 };
 pub use pipeline::{
     Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
-    surface_samples_and_field,
+    surface_samples_and_field, toolpaths,
 };
 pub use plan::{
     CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
@@ -92,4 +93,10 @@ pub use plan::{
     wall_deviation,
 };
 pub use probe::{ProbeReport, ProbeSample, probe};
-pub use settings::{MethodSetting, SliceSettings, part_height};
+pub use process::{
+    FdmOptions, PathRole, Process, ProcessLimits, ProcessOptions, SlmOptions, Toolpath, Toolpaths,
+};
+pub use settings::{
+    MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
+    suggest_units,
+};

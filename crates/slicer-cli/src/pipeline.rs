@@ -16,7 +16,12 @@ use crate::error::{Field, SliceError};
 use crate::model::{
     Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
 };
-use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers, positive_length};
+use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, adjust, plan_layers, positive_length};
+use crate::polygon::Point2;
+use crate::process::{
+    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
+    fdm_layer, order, slm_layer,
+};
 
 /// How contours are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +52,17 @@ pub struct SliceOptions {
     /// Planning samples are the input points thinned to one per cube of this edge (in units
     /// of h). Default: [`SliceOptions::DEFAULT_SAMPLE_CELL`].
     pub sample_cell: Real,
+    /// The process stage after the contours ([`toolpaths`]). Default:
+    /// [`ProcessOptions::Contours`] (none).
+    pub process: ProcessOptions,
+    /// Size of one input unit in mm, for the process stage. Default: 1.
+    pub units_mm: Real,
+    /// The first layer is made this thick (input units; adhesion on an FDM bed), the
+    /// planned layers above it adjusted within the layer limits. Default: `None`.
+    pub first_layer: Option<Real>,
+    /// Layer boundaries are rounded to whole multiples of this motor step (input units),
+    /// within the layer limits. Default: `None`.
+    pub z_step: Option<Real>,
 }
 
 impl SliceOptions {
@@ -62,6 +78,10 @@ impl SliceOptions {
             contour: ContourOptions::new(chord),
             method: Method::Mls,
             sample_cell: Self::DEFAULT_SAMPLE_CELL,
+            process: ProcessOptions::Contours,
+            units_mm: 1.0,
+            first_layer: None,
+            z_step: None,
         }
     }
 
@@ -88,6 +108,13 @@ impl SliceOptions {
             positive_length(Field::Band, band)?;
         }
         positive_length(Field::SampleCell, self.sample_cell)?;
+        positive_length(Field::Units, self.units_mm)?;
+        if let Some(h) = self.first_layer {
+            positive_length(Field::FirstLayerHeight, h)?;
+        }
+        if let Some(step) = self.z_step {
+            positive_length(Field::ZStep, step)?;
+        }
         check_contour_fractions(self.contour.close_gaps, self.contour.hole_weight_ratio)
     }
 }
@@ -301,8 +328,15 @@ pub fn slice(
     // The samples are not needed past here, nor their copy past the plan: free them
     // before the seeds are made (10 M points: about 240 + 150 MB).
     drop(samples);
-    let plan = plan_layers(&plan_samples, axis, range, &opts.plan)?;
+    let mut plan = plan_layers(&plan_samples, axis, range, &opts.plan)?;
     drop(plan_samples);
+    let (layer_min, layer_max) = (opts.plan.layer_min, opts.plan.layer_max);
+    if let Some(h) = opts.first_layer {
+        adjust::with_first_layer(&mut plan, h, layer_min, layer_max);
+    }
+    if let Some(step) = opts.z_step {
+        adjust::snap_to_steps(&mut plan, step, layer_min, layer_max);
+    }
     seconds.plan = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -407,6 +441,103 @@ pub fn slice(
         layers,
     };
     Ok((result, plan))
+}
+
+/// The process stage: the toolpaths of every layer of `result` for `process`, in mm
+/// (`units_mm` per input unit), heights above the lowest layer bottom. Sections and layers
+/// in parallel; the travel order layer after layer, each starting where the last ended.
+/// The result is the same for any number of threads.
+///
+/// With [`ProcessOptions::Contours`] there is no stage: the result has no layers.
+///
+/// # Errors
+/// [`SliceError::Polygon`] for a non-finite contour point; [`SliceError::InvalidValue`]
+/// for a non-positive `units_mm`.
+pub fn toolpaths(
+    result: &SliceResult,
+    process: &ProcessOptions,
+    units_mm: Real,
+) -> Result<Toolpaths, SliceError> {
+    positive_length(Field::Units, units_mm)?;
+    let frame = LayerFrame::from_axis(result.axis);
+    let base = result
+        .layers
+        .iter()
+        .map(|l| l.bottom)
+        .reduce(Real::min)
+        .unwrap_or(0.0);
+    let mut out = Toolpaths {
+        process: process.process(),
+        units_mm,
+        base,
+        layers: Vec::new(),
+        stats: ProcessStats::default(),
+    };
+    if matches!(process, ProcessOptions::Contours) {
+        return Ok(out);
+    }
+    let sections: Vec<Section> = result
+        .layers
+        .par_iter()
+        .map(|l| Section::of_layer(l, &frame, units_mm))
+        .collect::<Result<_, _>>()?;
+    let slabs: Vec<Slab> = result
+        .layers
+        .iter()
+        .map(|l| Slab {
+            bottom: (l.bottom - base) * units_mm,
+            top: (l.top - base) * units_mm,
+        })
+        .collect();
+    let regions: Vec<_> = sections.iter().map(|s| s.region.clone()).collect();
+    let works = (0..sections.len())
+        .into_par_iter()
+        .map(|i| {
+            let height = slabs[i].top - slabs[i].bottom;
+            match process {
+                ProcessOptions::Fdm(o) => {
+                    let c = if o.infill >= 1.0 {
+                        // Solid everywhere: no skin needed.
+                        Cover::Everything
+                    } else {
+                        cover(&regions, &slabs, i, o.top_thickness, o.bottom_thickness)
+                    };
+                    fdm_layer(&sections[i], &c, height, i, o)
+                }
+                ProcessOptions::Slm(o) => slm_layer(&sections[i], i, o),
+                ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut pos: Point2 = [0.0, 0.0];
+    for ((work, slab), layer) in works.into_iter().zip(&slabs).zip(&result.layers) {
+        let s = &mut out.stats;
+        let w = work.stats;
+        s.islands += w.islands;
+        s.dropped_features += w.dropped_features;
+        s.dropped_area += w.dropped_area;
+        s.open_lines += w.open_lines;
+        s.skin_area += w.skin_area;
+        s.fill_area += w.fill_area;
+        s.hatches += w.hatches;
+        let (paths, end) = order(work.islands, pos);
+        pos = end;
+        s.path_length += paths
+            .iter()
+            .map(crate::process::Toolpath::length)
+            .sum::<Real>();
+        if paths.is_empty() {
+            s.empty_layers += 1;
+        }
+        out.layers.push(LayerToolpaths {
+            index: layer.index,
+            bottom: slab.bottom,
+            top: slab.top,
+            height: slab.top - slab.bottom,
+            paths,
+        });
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

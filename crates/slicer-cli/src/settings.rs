@@ -9,6 +9,7 @@ use crate::error::{Field, SliceError};
 use crate::model::Containment;
 use crate::pipeline::{Method, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
+use crate::process::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
 
 /// How the contours are made, as a user chooses it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -56,6 +57,271 @@ pub struct SliceSettings {
     pub r_max: Option<Real>,
     /// Contour method. Default: [`MethodSetting::Mls`].
     pub method: MethodSetting,
+    /// What the layers are made into. Default: [`Process::Contours`] (no process stage;
+    /// every other setting below is then only checked, not used).
+    pub process: Process,
+    /// Size of one input unit in mm: the process works in mm. Default: `None` = 1 (input
+    /// in mm); see [`suggest_units`] for a part whose size says otherwise.
+    pub units: Option<Real>,
+    /// The machine's and the process's parameters, in mm. Default: every one `None`, the
+    /// process's default ([`MachineSettings`]).
+    pub machine: MachineSettings,
+}
+
+/// The machine's and the process's parameters as a user chooses them, in mm, °C, mm/s
+/// and degrees; `None` takes the default given with each (for the process chosen in
+/// [`SliceSettings::process`]). Plain data; [`SliceSettings::resolve`] checks.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
+pub struct MachineSettings {
+    /// FDM nozzle diameter. Default: [`MachineSettings::DEFAULT_NOZZLE`].
+    pub nozzle: Option<Real>,
+    /// FDM extrusion width. Default: [`MachineSettings::DEFAULT_LINE_WIDTH_PER_NOZZLE`] ×
+    /// nozzle.
+    pub line_width: Option<Real>,
+    /// FDM perimeter loops. Default: [`MachineSettings::DEFAULT_PERIMETERS`].
+    pub perimeters: Option<usize>,
+    /// FDM sparse infill density in [0, 1]. Default: [`MachineSettings::DEFAULT_INFILL`].
+    pub infill: Option<Real>,
+    /// FDM infill angle of even layers, degrees (odd layers turn by 90°). Default: 45.
+    pub infill_angle: Option<Real>,
+    /// FDM top skin thickness. Default: [`MachineSettings::DEFAULT_TOP_THICKNESS`].
+    pub top_thickness: Option<Real>,
+    /// FDM bottom skin thickness. Default: [`MachineSettings::DEFAULT_BOTTOM_THICKNESS`].
+    pub bottom_thickness: Option<Real>,
+    /// Height of the first layer. Default: FDM half the nozzle (0.2 mm for 0.4) within the
+    /// layer limits; SLM the plan's own first layer.
+    pub first_layer_height: Option<Real>,
+    /// Layer heights are rounded to whole multiples of this motor step (the layer limits
+    /// still hold). Default: `None` (no rounding).
+    pub z_step: Option<Real>,
+    /// FDM filament diameter. Default: 1.75.
+    pub filament: Option<Real>,
+    /// FDM nozzle temperature, °C, at most [`MachineSettings::MAX_TEMPERATURE`].
+    /// Default: [`MachineSettings::DEFAULT_TEMPERATURE`].
+    pub temperature: Option<Real>,
+    /// FDM bed temperature, °C (0: unheated). Default:
+    /// [`MachineSettings::DEFAULT_BED_TEMPERATURE`].
+    pub bed_temperature: Option<Real>,
+    /// FDM printing speed, mm/s. Default: 40.
+    pub print_speed: Option<Real>,
+    /// FDM first-layer printing speed, mm/s. Default: 20.
+    pub first_layer_speed: Option<Real>,
+    /// FDM travel speed, mm/s. Default: 150.
+    pub travel_speed: Option<Real>,
+    /// FDM retraction length (0: none). Default: 0.8.
+    pub retract: Option<Real>,
+    /// FDM retraction speed, mm/s. Default: 35.
+    pub retract_speed: Option<Real>,
+    /// FDM bed size (x, y); the part is centred on it. Default:
+    /// [`MachineSettings::DEFAULT_BED`].
+    pub bed: Option<[Real; 2]>,
+    /// SLM beam offset. Default: [`MachineSettings::DEFAULT_BEAM_OFFSET`].
+    pub beam_offset: Option<Real>,
+    /// SLM hatch spacing. Default: [`MachineSettings::DEFAULT_HATCH_SPACING`].
+    pub hatch_spacing: Option<Real>,
+    /// SLM hatch angle of layer 0, degrees. Default: 0.
+    pub hatch_angle: Option<Real>,
+    /// SLM hatch rotation per layer, degrees. Default:
+    /// [`MachineSettings::DEFAULT_HATCH_ROTATION`].
+    pub hatch_rotation: Option<Real>,
+    /// SLM stripe width (hatch lines cut into stripes). Default: `None` (whole lines).
+    pub hatch_stripes: Option<Real>,
+}
+
+impl MachineSettings {
+    /// Default nozzle, mm.
+    pub const DEFAULT_NOZZLE: Real = 0.4;
+    /// Default extrusion width per nozzle diameter.
+    pub const DEFAULT_LINE_WIDTH_PER_NOZZLE: Real = 1.125;
+    /// Default perimeter count.
+    pub const DEFAULT_PERIMETERS: usize = 2;
+    /// Default infill density.
+    pub const DEFAULT_INFILL: Real = 0.2;
+    /// Default infill angle, degrees.
+    pub const DEFAULT_INFILL_ANGLE: Real = 45.0;
+    /// Default top skin, mm.
+    pub const DEFAULT_TOP_THICKNESS: Real = 0.8;
+    /// Default bottom skin, mm.
+    pub const DEFAULT_BOTTOM_THICKNESS: Real = 0.6;
+    /// Default first layer per nozzle diameter (FDM).
+    pub const DEFAULT_FIRST_LAYER_PER_NOZZLE: Real = 0.5;
+    /// Default filament diameter, mm.
+    pub const DEFAULT_FILAMENT: Real = 1.75;
+    /// Default nozzle temperature, °C (PLA).
+    pub const DEFAULT_TEMPERATURE: Real = 210.0;
+    /// Default bed temperature, °C (PLA).
+    pub const DEFAULT_BED_TEMPERATURE: Real = 60.0;
+    /// Hottest temperature accepted, °C.
+    pub const MAX_TEMPERATURE: Real = 450.0;
+    /// Default printing speed, mm/s.
+    pub const DEFAULT_PRINT_SPEED: Real = 40.0;
+    /// Default first-layer speed, mm/s.
+    pub const DEFAULT_FIRST_LAYER_SPEED: Real = 20.0;
+    /// Default travel speed, mm/s.
+    pub const DEFAULT_TRAVEL_SPEED: Real = 150.0;
+    /// Default retraction, mm.
+    pub const DEFAULT_RETRACT: Real = 0.8;
+    /// Default retraction speed, mm/s.
+    pub const DEFAULT_RETRACT_SPEED: Real = 35.0;
+    /// Travels shorter than this do not retract, mm (PrusaSlicer's `retract_before_travel`).
+    pub const RETRACT_MIN_TRAVEL: Real = 2.0;
+    /// Default bed, mm (a common 220 × 220 bed).
+    pub const DEFAULT_BED: [Real; 2] = [220.0, 220.0];
+    /// Default SLM beam offset, mm.
+    pub const DEFAULT_BEAM_OFFSET: Real = 0.05;
+    /// Default SLM hatch spacing, mm.
+    pub const DEFAULT_HATCH_SPACING: Real = 0.1;
+    /// Default SLM hatch rotation per layer, degrees.
+    pub const DEFAULT_HATCH_ROTATION: Real = 67.0;
+    /// The FDM default cusp as a fraction of the thickest layer.
+    pub const FDM_CUSP_PER_LAYER_MAX: Real = 1.0 / 3.0;
+    /// The SLM default cusp as a fraction of the thickest layer.
+    pub const SLM_CUSP_PER_LAYER_MAX: Real = 1.0 / 3.0;
+
+    /// Checks the values given, each on its own: positive lengths and speeds, fractions
+    /// in range, temperatures in [0, 450] °C, finite angles.
+    ///
+    /// # Errors
+    /// [`SliceError::InvalidValue`] naming the field.
+    pub fn validate(&self) -> Result<(), SliceError> {
+        let bad = |field, value, expected| {
+            Err(SliceError::InvalidValue {
+                field,
+                value,
+                expected,
+            })
+        };
+        for (field, value) in [
+            (Field::Nozzle, self.nozzle),
+            (Field::LineWidth, self.line_width),
+            (Field::FirstLayerHeight, self.first_layer_height),
+            (Field::ZStep, self.z_step),
+            (Field::Filament, self.filament),
+            (Field::PrintSpeed, self.print_speed),
+            (Field::FirstLayerSpeed, self.first_layer_speed),
+            (Field::TravelSpeed, self.travel_speed),
+            (Field::RetractSpeed, self.retract_speed),
+            (Field::HatchSpacing, self.hatch_spacing),
+            (Field::HatchStripes, self.hatch_stripes),
+        ] {
+            if let Some(v) = value
+                && !(v.is_finite() && v > 0.0)
+            {
+                return bad(
+                    field,
+                    v,
+                    "must be a positive number (mm, or mm/s for speeds)",
+                );
+            }
+        }
+        for (field, value) in [
+            (Field::TopThickness, self.top_thickness),
+            (Field::BottomThickness, self.bottom_thickness),
+            (Field::Retract, self.retract),
+            (Field::BeamOffset, self.beam_offset),
+        ] {
+            if let Some(v) = value
+                && !(v.is_finite() && v >= 0.0)
+            {
+                return bad(field, v, "must be a length ≥ 0 in mm");
+            }
+        }
+        if let Some(v) = self.infill
+            && !(0.0..=1.0).contains(&v)
+        {
+            return bad(
+                Field::Infill,
+                v,
+                "must be a density from 0 (hollow) to 1 (solid)",
+            );
+        }
+        for (field, value) in [
+            (Field::Temperature, self.temperature),
+            (Field::BedTemperature, self.bed_temperature),
+        ] {
+            if let Some(v) = value
+                && !(0.0..=Self::MAX_TEMPERATURE).contains(&v)
+            {
+                return bad(field, v, "must be a temperature from 0 to 450 °C");
+            }
+        }
+        for (field, value) in [
+            (Field::InfillAngle, self.infill_angle),
+            (Field::HatchAngle, self.hatch_angle),
+            (Field::HatchRotation, self.hatch_rotation),
+        ] {
+            if let Some(v) = value
+                && !v.is_finite()
+            {
+                return bad(field, v, "must be a finite angle in degrees");
+            }
+        }
+        if let Some(n) = self.perimeters
+            && n > 100
+        {
+            #[expect(clippy::cast_precision_loss, reason = "a small count, for the message")]
+            return bad(Field::Perimeters, n as Real, "must be at most 100 loops");
+        }
+        if let Some(bed) = self.bed
+            && let Some(&v) = bed.iter().find(|v| !(v.is_finite() && **v > 0.0))
+        {
+            return bad(Field::BedSize, v, "must be two positive lengths in mm");
+        }
+        Ok(())
+    }
+
+    /// The FDM options these settings give, with the defaults filled in (`layer_max` in mm
+    /// for the line-width check).
+    fn fdm(&self, layer_max: Real) -> Result<FdmOptions, SliceError> {
+        let nozzle = self.nozzle.unwrap_or(Self::DEFAULT_NOZZLE);
+        let line_width = self
+            .line_width
+            .unwrap_or(Self::DEFAULT_LINE_WIDTH_PER_NOZZLE * nozzle);
+        if line_width < layer_max {
+            return Err(SliceError::InvalidValue {
+                field: Field::LineWidth,
+                value: line_width,
+                expected: "must be at least the thickest layer (a line is wider than it is high)",
+            });
+        }
+        Ok(FdmOptions {
+            nozzle,
+            line_width,
+            perimeters: self.perimeters.unwrap_or(Self::DEFAULT_PERIMETERS),
+            infill: self.infill.unwrap_or(Self::DEFAULT_INFILL),
+            infill_angle: self.infill_angle.unwrap_or(Self::DEFAULT_INFILL_ANGLE),
+            top_thickness: self.top_thickness.unwrap_or(Self::DEFAULT_TOP_THICKNESS),
+            bottom_thickness: self
+                .bottom_thickness
+                .unwrap_or(Self::DEFAULT_BOTTOM_THICKNESS),
+            filament: self.filament.unwrap_or(Self::DEFAULT_FILAMENT),
+            temperature: self.temperature.unwrap_or(Self::DEFAULT_TEMPERATURE),
+            bed_temperature: self
+                .bed_temperature
+                .unwrap_or(Self::DEFAULT_BED_TEMPERATURE),
+            print_speed: self.print_speed.unwrap_or(Self::DEFAULT_PRINT_SPEED),
+            first_layer_speed: self
+                .first_layer_speed
+                .unwrap_or(Self::DEFAULT_FIRST_LAYER_SPEED),
+            travel_speed: self.travel_speed.unwrap_or(Self::DEFAULT_TRAVEL_SPEED),
+            retract: self.retract.unwrap_or(Self::DEFAULT_RETRACT),
+            retract_speed: self.retract_speed.unwrap_or(Self::DEFAULT_RETRACT_SPEED),
+            retract_min_travel: Self::RETRACT_MIN_TRAVEL,
+            bed: self.bed.unwrap_or(Self::DEFAULT_BED),
+        })
+    }
+
+    /// The SLM options these settings give, with the defaults filled in.
+    fn slm(&self) -> SlmOptions {
+        SlmOptions {
+            beam_offset: self.beam_offset.unwrap_or(Self::DEFAULT_BEAM_OFFSET),
+            hatch_spacing: self.hatch_spacing.unwrap_or(Self::DEFAULT_HATCH_SPACING),
+            hatch_angle: self.hatch_angle.unwrap_or(0.0),
+            hatch_rotation: self.hatch_rotation.unwrap_or(Self::DEFAULT_HATCH_ROTATION),
+            stripe_width: self.hatch_stripes,
+        }
+    }
 }
 
 impl Default for SliceSettings {
@@ -72,6 +338,9 @@ impl Default for SliceSettings {
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
             r_max: None,
             method: MethodSetting::Mls,
+            process: Process::Contours,
+            units: None,
+            machine: MachineSettings::default(),
         }
     }
 }
@@ -118,6 +387,27 @@ impl SliceSettings {
         self
     }
 
+    /// With this process.
+    #[must_use]
+    pub const fn with_process(mut self, process: Process) -> Self {
+        self.process = process;
+        self
+    }
+
+    /// With this size of one input unit in mm.
+    #[must_use]
+    pub const fn with_units(mut self, units: Option<Real>) -> Self {
+        self.units = units;
+        self
+    }
+
+    /// With these machine parameters.
+    #[must_use]
+    pub const fn with_machine(mut self, machine: MachineSettings) -> Self {
+        self.machine = machine;
+        self
+    }
+
     /// Checks the values that were given, before the part is known (so a bad flag fails
     /// before a long read): positive lengths, fractions in range, a non-zero axis, ordered
     /// layer limits when both are given. [`SliceSettings::resolve`] checks everything
@@ -155,7 +445,23 @@ impl SliceSettings {
             }
             .into());
         }
-        check_contour_fractions(self.close_gaps, self.hole_weight_ratio)
+        check_contour_fractions(self.close_gaps, self.hole_weight_ratio)?;
+        self.units_mm()?;
+        self.machine.validate()
+    }
+
+    /// The size of one input unit in mm, checked (`None` is 1).
+    fn units_mm(&self) -> Result<Real, SliceError> {
+        let units = self.units.unwrap_or(1.0);
+        if units.is_finite() && units > 0.0 {
+            Ok(units)
+        } else {
+            Err(SliceError::InvalidValue {
+                field: Field::Units,
+                value: units,
+                expected: "the size of one input unit in mm must be positive (1000 for metres, 25.4 for inches)",
+            })
+        }
     }
 
     /// The pipeline options for `surface`: the part's height along the axis sets the
@@ -191,21 +497,14 @@ impl SliceSettings {
         if !(height.is_finite() && height > 0.0) {
             return Err(SliceError::FlatAlongAxis { height, axis });
         }
-        let cusp = self.cusp.unwrap_or(Self::DEFAULT_CUSP_FRACTION * height);
+        self.validate()?;
+        let units = self.units_mm()?;
+        let (cusp, layer_min, layer_max) = match self.process {
+            Process::Contours => self.contour_defaults(height),
+            Process::Fdm | Process::Slm => self.process_defaults(units)?,
+        };
         let chord = self.chord.unwrap_or(0.5 * cusp);
-        let mut layer_min = self.layer_min.unwrap_or(0.25 * cusp);
-        let mut layer_max = self
-            .layer_max
-            .unwrap_or((25.0 * cusp).min(height / 8.0).max(layer_min));
-        // Uniform layers: the default limits widen to take the thickness asked for.
-        if let Some(t) = self.uniform {
-            if self.layer_min.is_none() {
-                layer_min = layer_min.min(t);
-            }
-            if self.layer_max.is_none() {
-                layer_max = layer_max.max(t);
-            }
-        }
+        let (process, first_layer, z_step) = self.process_options(units, layer_min, layer_max)?;
         let plan = PlanOptions::default()
             .with_cusp(cusp)
             .with_containment(self.containment)
@@ -227,10 +526,173 @@ impl SliceSettings {
             contour,
             method,
             sample_cell: SliceOptions::DEFAULT_SAMPLE_CELL,
+            process,
+            units_mm: units,
+            first_layer,
+            z_step,
         };
         opts.validate()?;
         Ok(opts)
     }
+
+    /// Cusp and layer limits (input units) without a process: relative to the part.
+    fn contour_defaults(&self, height: Real) -> (Real, Real, Real) {
+        let cusp = self.cusp.unwrap_or(Self::DEFAULT_CUSP_FRACTION * height);
+        let mut layer_min = self.layer_min.unwrap_or(0.25 * cusp);
+        let mut layer_max = self
+            .layer_max
+            .unwrap_or((25.0 * cusp).min(height / 8.0).max(layer_min));
+        // Uniform layers: the default limits widen to take the thickness asked for.
+        if let Some(t) = self.uniform {
+            if self.layer_min.is_none() {
+                layer_min = layer_min.min(t);
+            }
+            if self.layer_max.is_none() {
+                layer_max = layer_max.max(t);
+            }
+        }
+        (cusp, layer_min, layer_max)
+    }
+
+    /// What the process can build, and in what words an error says so.
+    fn limits(&self) -> (ProcessLimits, String) {
+        match self.process {
+            Process::Fdm => {
+                let nozzle = self
+                    .machine
+                    .nozzle
+                    .unwrap_or(MachineSettings::DEFAULT_NOZZLE);
+                (
+                    ProcessLimits::fdm(nozzle),
+                    format!("with a {nozzle} mm nozzle "),
+                )
+            }
+            Process::Slm | Process::Contours => (ProcessLimits::slm(), String::new()),
+        }
+    }
+
+    /// Cusp and layer limits (input units) of a process: the machine's range in mm,
+    /// every layer option given checked against it.
+    fn process_defaults(&self, units: Real) -> Result<(Real, Real, Real), SliceError> {
+        let (limits, machine) = self.limits();
+        let check = |field: Field, value: Option<Real>| -> Result<(), SliceError> {
+            match value {
+                Some(value) if !limits.admits(value * units) => {
+                    Err(SliceError::OutsideProcessLimits {
+                        field,
+                        value,
+                        value_mm: value * units,
+                        units,
+                        process: self.process,
+                        machine: machine.clone(),
+                        min_mm: limits.layer_min,
+                        max_mm: limits.layer_max,
+                    })
+                }
+                _ => Ok(()),
+            }
+        };
+        check(Field::LayerMin, self.layer_min)?;
+        check(Field::LayerMax, self.layer_max)?;
+        check(Field::Uniform, self.uniform)?;
+        check(
+            Field::FirstLayerHeight,
+            self.machine.first_layer_height.map(|mm| mm / units),
+        )?;
+        let layer_min = self.layer_min.unwrap_or(limits.layer_min / units);
+        let layer_max = self.layer_max.unwrap_or(limits.layer_max / units);
+        let per_max = match self.process {
+            Process::Slm => MachineSettings::SLM_CUSP_PER_LAYER_MAX,
+            _ => MachineSettings::FDM_CUSP_PER_LAYER_MAX,
+        };
+        let cusp = self.cusp.unwrap_or(per_max * layer_max);
+        Ok((cusp, layer_min, layer_max))
+    }
+
+    /// The process stage's options, the first layer's height and the motor step (both in
+    /// input units) for layer limits `layer_min`, `layer_max` (input units).
+    fn process_options(
+        &self,
+        units: Real,
+        layer_min: Real,
+        layer_max: Real,
+    ) -> Result<(ProcessOptions, Option<Real>, Option<Real>), SliceError> {
+        let m = &self.machine;
+        let (min_mm, max_mm) = (layer_min * units, layer_max * units);
+        let process = match self.process {
+            Process::Contours => return Ok((ProcessOptions::Contours, None, None)),
+            Process::Fdm => ProcessOptions::Fdm(m.fdm(max_mm)?),
+            Process::Slm => ProcessOptions::Slm(m.slm()),
+        };
+        let first_layer_mm = match (self.process, m.first_layer_height) {
+            (_, Some(mm)) => Some(mm),
+            (Process::Fdm, None) => Some(
+                (MachineSettings::DEFAULT_FIRST_LAYER_PER_NOZZLE
+                    * m.nozzle.unwrap_or(MachineSettings::DEFAULT_NOZZLE))
+                .clamp(min_mm, max_mm),
+            ),
+            _ => None,
+        };
+        if let Some(step) = m.z_step {
+            let tol = 1e-9;
+            if (min_mm / step - tol).ceil() > (max_mm / step + tol).floor() {
+                return Err(SliceError::NoWholeSteps {
+                    step_mm: step,
+                    min_mm,
+                    max_mm,
+                });
+            }
+        }
+        Ok((
+            process,
+            first_layer_mm.map(|mm| mm / units),
+            m.z_step.map(|mm| mm / units),
+        ))
+    }
+}
+
+/// A unit size that makes a part of `size` (input units, its largest extent) a plausible
+/// size, when 1 unit = 1 mm would make it under 2 mm or over 2 m: what
+/// [`suggest_units`] answers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitsSuggestion {
+    /// The part's size at 1 unit = 1 mm, mm.
+    pub size_mm: Real,
+    /// The suggested mm per unit (1000, 25.4, 10 or 0.001).
+    pub units: Real,
+    /// What that unit is: `metres`, `inches`, `centimetres`, `micrometres`.
+    pub name: &'static str,
+}
+
+/// The smallest and largest part (mm) taken at face value without a unit.
+pub const PLAUSIBLE_PART_MM: (Real, Real) = (2.0, 2000.0);
+
+/// When no unit was given and a part of `size` input units (its largest extent) would be
+/// under 2 mm or over 2 m at 1 unit = 1 mm: the unit that makes it closest to a hand-sized
+/// 100 mm. `None` when the size is plausible in mm.
+#[must_use]
+pub fn suggest_units(size: Real) -> Option<UnitsSuggestion> {
+    let (lo, hi) = PLAUSIBLE_PART_MM;
+    if !(size.is_finite() && size > 0.0) || (lo..=hi).contains(&size) {
+        return None;
+    }
+    [
+        (1000.0, "metres"),
+        (25.4, "inches"),
+        (10.0, "centimetres"),
+        (0.001, "micrometres"),
+    ]
+    .into_iter()
+    .filter(|(u, _)| (lo..=hi).contains(&(size * u)))
+    .min_by(|a, b| {
+        let d = |u: Real| (size * u / 100.0).ln().abs();
+        d(a.0).total_cmp(&d(b.0))
+    })
+    .map(|(units, name)| UnitsSuggestion {
+        size_mm: size,
+        units,
+        name,
+    })
 }
 
 /// The part's height along a unit `axis`: the extent of the surface's points along it.

@@ -36,6 +36,7 @@
 pub mod cusp;
 
 mod adaptive;
+pub(crate) mod adjust;
 mod uniform;
 
 use mls_core::{Real, Vec3};

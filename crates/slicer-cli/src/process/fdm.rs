@@ -1,0 +1,90 @@
+//! One FDM layer: compensation, perimeters, skins and infill of every island, and its
+//! open contours as single lines.
+
+use mls_core::Real;
+
+use super::compensation::{Section, compensate};
+use super::extrusion::spacing;
+use super::infill::rectilinear;
+use super::limits::FdmOptions;
+use super::perimeters::perimeters;
+use super::skins::Cover;
+use super::toolpath::{PathRole, ProcessStats, Toolpath};
+use super::travel::IslandPaths;
+use crate::polygon::{Point2, PolygonError};
+
+/// Joins of infill lines may be this many line spacings long.
+pub const MAX_JOIN_SPACINGS: Real = 3.0;
+
+/// A layer's paths by island (unordered) and what was counted.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LayerWork {
+    /// The islands' paths, class by class in print order.
+    pub islands: Vec<IslandPaths>,
+    /// Counts of this layer.
+    pub stats: ProcessStats,
+}
+
+fn paths(role: PathRole, width: Real, lines: Vec<Vec<Point2>>) -> Vec<Toolpath> {
+    lines
+        .into_iter()
+        .map(|points| Toolpath {
+            role,
+            closed: false,
+            width,
+            points,
+        })
+        .collect()
+}
+
+/// The FDM paths of layer `index` (`height` mm thick) of `section`, where `cover` is what
+/// the layers around it cover (the rest is skin).
+///
+/// # Errors
+/// A polygon operation's refusal (non-finite data).
+pub fn fdm_layer(
+    section: &Section,
+    cover: &Cover,
+    height: Real,
+    index: usize,
+    o: &FdmOptions,
+) -> Result<LayerWork, PolygonError> {
+    let width = o.line_width;
+    let s = spacing(width, height);
+    let comp = compensate(&section.region, 0.5 * width)?;
+    let mut stats = ProcessStats {
+        islands: section.region.polygons().len(),
+        dropped_features: comp.dropped,
+        dropped_area: comp.dropped_area,
+        open_lines: section.open.len(),
+        ..ProcessStats::default()
+    };
+    let turn = if index % 2 == 1 { 90.0 } else { 0.0 };
+    let angle = (o.infill_angle + turn).to_radians();
+    let mut islands = Vec::with_capacity(comp.islands.len() + section.open.len());
+    for island in &comp.islands {
+        let per = perimeters(&island.compensated, o.perimeters, width, s)?;
+        let (sparse, skin) = cover.split(&per.inside);
+        stats.skin_area += skin.area();
+        stats.fill_area += sparse.area();
+        let mut classes: IslandPaths = per.levels.into_iter().rev().collect();
+        classes.push(paths(
+            PathRole::Skin,
+            width,
+            rectilinear(&skin, angle, s, MAX_JOIN_SPACINGS * s)?,
+        ));
+        if o.infill > 0.0 {
+            let d = s / o.infill;
+            classes.push(paths(
+                PathRole::Fill,
+                width,
+                rectilinear(&sparse, angle, d, MAX_JOIN_SPACINGS * d)?,
+            ));
+        }
+        islands.push(classes);
+    }
+    for line in &section.open {
+        islands.push(vec![paths(PathRole::OpenLine, width, vec![line.clone()])]);
+    }
+    Ok(LayerWork { islands, stats })
+}

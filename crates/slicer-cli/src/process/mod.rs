@@ -1,0 +1,46 @@
+//! The process stage: from a slice's contours to the paths a machine builds, in
+//! millimetres (through the slice's unit size).
+//!
+//! Per layer, as `DESIGN.md` orders it: the section (the closed contours as a region,
+//! [`Section`]) → compensation (outer loops in, holes out, by half the line width or the
+//! beam offset; narrower islands dropped and counted, [`compensate`]) → FDM: perimeters
+//! ([`perimeters`]), skins where the layers within the skin thickness above or below do not
+//! cover ([`cover`], in mm, right for any layer heights), rectilinear infill
+//! ([`rectilinear`]), alternating 90° per layer and joined where cheap; SLM: the
+//! compensated contours and the hatches inside them ([`hatches`]), turning by the hatch
+//! rotation per layer. Open contours are not offset: they are written as single lines and
+//! counted. Then the travel order ([`order`]).
+//!
+//! All polygon work is [`crate::polygon`]'s. The orchestration over layers (in
+//! parallel) is [`crate::toolpaths`]; the writers are [`crate::write_fdm_gcode`],
+//! [`crate::write_toolpaths_cli_ascii`], [`crate::write_toolpaths_cli_binary`] and
+//! [`crate::write_toolpaths_svg`].
+//!
+//! One concept per file: `limits` (the processes and their options), `compensation`,
+//! `perimeters`, `infill`, `skins`, `hatches`, `extrusion` (the line's cross-section),
+//! `toolpath` (the result types), `travel`, and one file per process assembling a
+//! layer (`fdm`, `slm`).
+
+mod compensation;
+mod extrusion;
+mod fdm;
+mod hatches;
+mod infill;
+mod limits;
+mod perimeters;
+mod skins;
+mod slm;
+mod toolpath;
+mod travel;
+
+pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
+pub use extrusion::{cross_section, filament_per_mm, spacing};
+pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
+pub use hatches::hatches;
+pub use infill::{LineGrid, Piece, rectilinear};
+pub use limits::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
+pub use perimeters::{Perimeters, perimeters};
+pub use skins::{Cover, Slab, cover};
+pub use slm::slm_layer;
+pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};
+pub use travel::{IslandPaths, order};

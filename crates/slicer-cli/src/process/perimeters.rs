@@ -1,0 +1,104 @@
+//! FDM perimeters: loops at constant distance inside an island's compensated outline.
+//!
+//! Loop 0 (the outer wall) runs on the compensated outline itself, so its centre line lies
+//! half a line width inside the nominal contour and its outer edge on it. Loop k runs k
+//! spacings further in, the spacing being the distance at which neighbouring lines fill
+//! the plane exactly ([`super::extrusion::spacing`]). What is left inside the last loop
+//! (half a spacing inside its centre line) is for the infill.
+
+use mls_core::Real;
+
+use super::compensation::JOIN;
+use super::toolpath::{PathRole, Toolpath};
+use crate::polygon::{PolygonError, Region};
+
+/// The loops of one island and the region inside them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Perimeters {
+    /// The loops, level by level: `levels[0]` the outer wall (outer ring and hole rings),
+    /// `levels[k]` the k-th inner wall.
+    pub levels: Vec<Vec<Toolpath>>,
+    /// The region inside the last loop, for the infill: half a spacing inside its centre
+    /// line (with no loops: the compensated outline grown by half a spacing, what one line
+    /// of the outer band covers).
+    pub inside: Region,
+}
+
+/// `count` loops inside `compensated` (the island inset by half the line `width`), each
+/// `spacing` apart; loops stop early where the island is too narrow for more.
+///
+/// # Errors
+/// [`PolygonError::BadParameter`] for a non-finite spacing.
+pub fn perimeters(
+    compensated: &Region,
+    count: usize,
+    width: Real,
+    spacing: Real,
+) -> Result<Perimeters, PolygonError> {
+    let mut levels = Vec::with_capacity(count);
+    let mut level = compensated.clone();
+    for k in 0..count {
+        if k > 0 {
+            level = level.offset(-spacing, JOIN)?;
+        }
+        if level.is_empty() {
+            break;
+        }
+        let role = if k == 0 {
+            PathRole::WallOuter
+        } else {
+            PathRole::WallInner
+        };
+        levels.push(
+            level
+                .rings()
+                .map(|ring| Toolpath {
+                    role,
+                    closed: true,
+                    width,
+                    points: ring.to_vec(),
+                })
+                .collect(),
+        );
+    }
+    let inside = if count == 0 {
+        compensated.offset(0.5 * spacing, JOIN)?
+    } else if levels.len() < count {
+        Region::empty()
+    } else {
+        level.offset(-0.5 * spacing, JOIN)?
+    };
+    Ok(Perimeters { levels, inside })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polygon::FillRule;
+
+    #[test]
+    fn loops_are_a_spacing_apart_and_the_inside_half_a_spacing_further() {
+        let side = 20.0;
+        let sq = vec![[0.0, 0.0], [side, 0.0], [side, side], [0.0, side]];
+        let compensated = Region::from_rings(&[sq], FillRule::EvenOdd).unwrap();
+        let p = perimeters(&compensated, 3, 0.45, 0.4).unwrap();
+        assert_eq!(p.levels.len(), 3);
+        assert_eq!(p.levels[0][0].role, PathRole::WallOuter);
+        assert_eq!(p.levels[2][0].role, PathRole::WallInner);
+        let len = |k: usize| p.levels[k][0].length();
+        assert!((len(0) - 80.0).abs() < 1e-6);
+        assert!((len(1) - 4.0 * (side - 0.8)).abs() < 1e-6);
+        let inner = side - 2.0 * (2.0 * 0.4 + 0.2);
+        assert!(
+            (p.inside.area() - inner * inner).abs() < 1e-6,
+            "{}",
+            p.inside.area()
+        );
+        // An island too narrow for three loops has two and nothing inside.
+        let thin = vec![[0.0, 0.0], [side, 0.0], [side, 0.6], [0.0, 0.6]];
+        let thin = Region::from_rings(&[thin], FillRule::EvenOdd).unwrap();
+        let p = perimeters(&thin, 3, 0.45, 0.4).unwrap();
+        assert_eq!(p.levels.len(), 1);
+        assert!(p.inside.is_empty());
+    }
+}

@@ -1,0 +1,182 @@
+//! The process stage's result: per layer, the paths a machine follows, in order.
+
+use mls_core::Real;
+use serde::{Deserialize, Serialize};
+
+use super::limits::Process;
+use crate::polygon::{Point2, distance, polyline_length, ring_length};
+
+/// What a path is for; the G-code's `;TYPE:` comment and the SVG's colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PathRole {
+    /// FDM: the outermost perimeter, half a line width inside the nominal contour.
+    WallOuter,
+    /// FDM: the perimeters inside it.
+    WallInner,
+    /// FDM: solid infill under top and over bottom surfaces.
+    Skin,
+    /// FDM: sparse infill.
+    Fill,
+    /// An open contour (where the scan has a hole), written as a single line, not offset.
+    OpenLine,
+    /// SLM: a beam-compensated contour.
+    Contour,
+    /// SLM: one hatch segment (two points).
+    Hatch,
+}
+
+impl PathRole {
+    /// Cura's `;TYPE:` name, which common G-code viewers know: `WALL-OUTER`,
+    /// `WALL-INNER`, `SKIN`, `FILL` (open lines are `WALL-OUTER`, the surface's own
+    /// outline; SLM roles have no G-code name and say `CONTOUR`/`HATCH`).
+    #[must_use]
+    pub const fn cura_name(self) -> &'static str {
+        match self {
+            PathRole::WallOuter | PathRole::OpenLine => "WALL-OUTER",
+            PathRole::WallInner => "WALL-INNER",
+            PathRole::Skin => "SKIN",
+            PathRole::Fill => "FILL",
+            PathRole::Contour => "CONTOUR",
+            PathRole::Hatch => "HATCH",
+        }
+    }
+
+    /// All roles, in print order within an island.
+    pub const ALL: [PathRole; 7] = [
+        PathRole::WallInner,
+        PathRole::WallOuter,
+        PathRole::OpenLine,
+        PathRole::Skin,
+        PathRole::Fill,
+        PathRole::Contour,
+        PathRole::Hatch,
+    ];
+}
+
+/// One path: a polyline (or a closed loop) of one role and width, in layer (u, v)
+/// coordinates in mm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Toolpath {
+    /// What it is.
+    pub role: PathRole,
+    /// Whether the last point connects back to the first (not repeated).
+    pub closed: bool,
+    /// Line width, mm (FDM: the extrusion width; SLM: twice the beam offset, informative).
+    pub width: Real,
+    /// The points, (u, v) in mm.
+    pub points: Vec<Point2>,
+}
+
+impl Toolpath {
+    /// Length of the path, the closing edge included for a loop.
+    #[must_use]
+    pub fn length(&self) -> Real {
+        if self.closed {
+            ring_length(&self.points)
+        } else {
+            polyline_length(&self.points)
+        }
+    }
+
+    /// Where the path starts.
+    #[must_use]
+    pub fn start(&self) -> Option<Point2> {
+        self.points.first().copied()
+    }
+
+    /// Where the path ends (a loop ends where it starts).
+    #[must_use]
+    pub fn end(&self) -> Option<Point2> {
+        if self.closed {
+            self.start()
+        } else {
+            self.points.last().copied()
+        }
+    }
+
+    /// The points as travelled: a loop's first point repeated at the end.
+    #[must_use]
+    pub fn travelled(&self) -> Vec<Point2> {
+        let mut pts = self.points.clone();
+        if self.closed
+            && let Some(&first) = pts.first()
+        {
+            pts.push(first);
+        }
+        pts
+    }
+
+    /// The distance from `p` to where the path starts (∞ for an empty path).
+    #[must_use]
+    pub fn distance_to_start(&self, p: Point2) -> Real {
+        self.start().map_or(Real::INFINITY, |s| distance(p, s))
+    }
+}
+
+/// One layer's paths, in the order the machine runs them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LayerToolpaths {
+    /// The layer's index in the slice result.
+    pub index: usize,
+    /// Bottom of the layer above the part's bottom, mm.
+    pub bottom: Real,
+    /// Top of the layer above the part's bottom, mm: the G-code's Z and the CLI's layer
+    /// height.
+    pub top: Real,
+    /// `top − bottom`, mm.
+    pub height: Real,
+    /// The paths, in print order.
+    pub paths: Vec<Toolpath>,
+}
+
+/// What the process stage counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ProcessStats {
+    /// Connected areas of the layers (before compensation).
+    pub islands: usize,
+    /// Islands narrower than the line width (or beam offset) everywhere, dropped.
+    pub dropped_features: usize,
+    /// Their area summed over the layers, mm².
+    pub dropped_area: Real,
+    /// Open contours written as single lines.
+    pub open_lines: usize,
+    /// Layers with no path at all.
+    pub empty_layers: usize,
+    /// Area of the solid skins summed over the layers, mm².
+    pub skin_area: Real,
+    /// Area of the sparse infill regions summed over the layers, mm².
+    pub fill_area: Real,
+    /// Total length of the paths, mm.
+    pub path_length: Real,
+    /// Hatch segments (SLM).
+    pub hatches: usize,
+}
+
+/// The process stage's result: the toolpaths of every layer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Toolpaths {
+    /// The process they are for.
+    pub process: Process,
+    /// mm per input unit of the slice they came from.
+    pub units_mm: Real,
+    /// The lowest layer bottom of the slice, input units: heights here are above it.
+    pub base: Real,
+    /// The layers, bottom-up.
+    pub layers: Vec<LayerToolpaths>,
+    /// What was counted.
+    pub stats: ProcessStats,
+}
+
+impl Toolpaths {
+    /// The (u, v) bounding box `[min, max]` of every path, mm; `None` without paths.
+    #[must_use]
+    pub fn bounds(&self) -> Option<[Point2; 2]> {
+        crate::polygon::bounds_of(
+            self.layers
+                .iter()
+                .flat_map(|l| &l.paths)
+                .flat_map(|p| p.points.iter().copied()),
+        )
+    }
+}
