@@ -79,9 +79,11 @@ pub use model::{
     StageSeconds,
 };
 pub use output::{
-    CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
-    WriteError, check_result, write_cli_ascii, write_cli_binary, write_gcode, write_json,
-    write_output, write_svg, write_to,
+    BED_MARGIN, CliOptions, GcodeOptions, GcodeScripts, GcodeTemplate, OutputFormat, OutputOptions,
+    PLACEHOLDERS, SvgLayout, SvgOptions, TemplateError, UnknownFormat, WriteError, bed_placement,
+    check_result, check_toolpaths, role_colour, write_cli_ascii, write_cli_binary, write_fdm_gcode,
+    write_gcode, write_json, write_output, write_svg, write_to, write_toolpaths_cli_ascii,
+    write_toolpaths_cli_binary, write_toolpaths_svg, write_toolpaths_to,
 };
 pub use pipeline::{
     Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,

@@ -249,7 +249,7 @@ impl Region {
     /// Total length of every ring (outer and holes).
     #[must_use]
     pub fn perimeter(&self) -> Real {
-        self.rings().map(|r| ring_length(r)).sum()
+        self.rings().map(ring_length).sum()
     }
 
     /// The bounding box `[min, max]`, `None` when empty.

@@ -5,10 +5,13 @@ use std::io::{self, Write};
 
 use mls_core::Real;
 
+use super::fdm_gcode::check_toolpaths;
 use super::{
     Fixed, check_option, contour_uv, invalid_data, invalid_input, signed_area2, uv_bounds,
 };
 use crate::model::{Contour, LayerFrame, SliceResult};
+use crate::polygon::Point2;
+use crate::process::{LayerToolpaths, PathRole, Toolpaths};
 
 /// Binary command id of Start Layer Long (`real32` z).
 const CMD_START_LAYER_LONG: u16 = 127;
@@ -148,21 +151,6 @@ fn write_header<W: Write>(
     binary: bool,
 ) -> io::Result<()> {
     let frame = LayerFrame::from_axis(r.axis);
-    let d = o.decimals;
-    writeln!(w, "$$HEADERSTART")?;
-    writeln!(w, "{}", if binary { "$$BINARY" } else { "$$ASCII" })?;
-    // Eight decimals, as the spec's examples, unless the unit needs more.
-    let units = Fixed(o.units_mm, 8).to_string();
-    if units.parse::<Real>().ok() == Some(o.units_mm) {
-        writeln!(w, "$$UNITS/{units}")?;
-    } else {
-        writeln!(w, "$$UNITS/{}", o.units_mm)?;
-    }
-    writeln!(w, "$$VERSION/200")?;
-    writeln!(w, "$$LABEL/{},{}", o.label_id, o.label_name)?;
-    if let Some((day, month, year)) = o.date {
-        writeln!(w, "$$DATE/{day:02}{month:02}{:02}", year % 100)?;
-    }
     let [lo, hi] = uv_bounds(&frame, r).unwrap_or([[0.0; 2]; 2]);
     let z_lo = r
         .layers
@@ -176,18 +164,61 @@ fn write_header<W: Write>(
         .map(|l| l.top)
         .reduce(Real::max)
         .unwrap_or(0.0);
-    let mm = |x: Real| Fixed(x * o.units_mm, d);
+    let dims = Dimensions {
+        units_mm: o.units_mm,
+        lo,
+        hi,
+        z: [z_lo, z_hi],
+        layers: r.layers.len(),
+    };
+    write_header_with(w, o, binary, &dims)
+}
+
+/// What the header says of the geometry: the unit and the bounding box in it.
+struct Dimensions {
+    /// mm per coordinate unit (`$$UNITS`).
+    units_mm: Real,
+    /// (u, v) box, coordinate units.
+    lo: [Real; 2],
+    hi: [Real; 2],
+    /// Height range, coordinate units.
+    z: [Real; 2],
+    layers: usize,
+}
+
+fn write_header_with<W: Write>(
+    w: &mut W,
+    o: &CliOptions,
+    binary: bool,
+    dims: &Dimensions,
+) -> io::Result<()> {
+    let d = o.decimals;
+    writeln!(w, "$$HEADERSTART")?;
+    writeln!(w, "{}", if binary { "$$BINARY" } else { "$$ASCII" })?;
+    // Eight decimals, as the spec's examples, unless the unit needs more.
+    let units = Fixed(dims.units_mm, 8).to_string();
+    if units.parse::<Real>().ok() == Some(dims.units_mm) {
+        writeln!(w, "$$UNITS/{units}")?;
+    } else {
+        writeln!(w, "$$UNITS/{}", dims.units_mm)?;
+    }
+    writeln!(w, "$$VERSION/200")?;
+    writeln!(w, "$$LABEL/{},{}", o.label_id, o.label_name)?;
+    if let Some((day, month, year)) = o.date {
+        writeln!(w, "$$DATE/{day:02}{month:02}{:02}", year % 100)?;
+    }
+    let mm = |x: Real| Fixed(x * dims.units_mm, d);
     writeln!(
         w,
         "$$DIMENSION/{},{},{},{},{},{}",
-        mm(lo[0]),
-        mm(lo[1]),
-        mm(z_lo),
-        mm(hi[0]),
-        mm(hi[1]),
-        mm(z_hi)
+        mm(dims.lo[0]),
+        mm(dims.lo[1]),
+        mm(dims.z[0]),
+        mm(dims.hi[0]),
+        mm(dims.hi[1]),
+        mm(dims.z[1])
     )?;
-    writeln!(w, "$$LAYERS/{}", r.layers.len())?;
+    writeln!(w, "$$LAYERS/{}", dims.layers)?;
     if binary {
         write!(w, "$$HEADEREND")
     } else {
@@ -292,6 +323,159 @@ pub fn write_cli_binary<W: Write>(mut w: W, r: &SliceResult, o: &CliOptions) -> 
             for p in &pl.pts {
                 buf.extend_from_slice(&real32(p[0], "u coordinate")?);
                 buf.extend_from_slice(&real32(p[1], "v coordinate")?);
+            }
+        }
+        w.write_all(&buf)?;
+    }
+    w.flush()
+}
+
+/// Binary command id of Start Hatches Long (`int32` id, n, `4n real32`).
+const CMD_START_HATCHES_LONG: u16 = 132;
+
+/// One layer's toolpaths as CLI commands: polylines and hatch groups, in order.
+enum CliCommand<'a> {
+    Polyline(Polyline),
+    Hatches(Vec<&'a [Point2]>),
+}
+
+fn toolpath_commands(layer: &LayerToolpaths) -> Vec<CliCommand<'_>> {
+    let mut out: Vec<CliCommand<'_>> = Vec::new();
+    for path in &layer.paths {
+        if path.role == PathRole::Hatch {
+            if let Some(CliCommand::Hatches(group)) = out.last_mut() {
+                group.push(&path.points);
+            } else {
+                out.push(CliCommand::Hatches(vec![&path.points]));
+            }
+            continue;
+        }
+        let mut pts = path.points.clone();
+        let dir = if path.closed {
+            let area = signed_area2(&pts);
+            if let Some(&first) = pts.first() {
+                pts.push(first);
+            }
+            u8::from(area > 0.0)
+        } else {
+            2
+        };
+        out.push(CliCommand::Polyline(Polyline { dir, pts }));
+    }
+    out
+}
+
+fn toolpath_dimensions(t: &Toolpaths) -> Dimensions {
+    let [lo, hi] = t.bounds().unwrap_or([[0.0; 2]; 2]);
+    Dimensions {
+        units_mm: 1.0,
+        lo,
+        hi,
+        z: [
+            t.layers.first().map_or(0.0, |l| l.bottom),
+            t.layers.last().map_or(0.0, |l| l.top),
+        ],
+        layers: t.layers.len(),
+    }
+}
+
+/// Writes process toolpaths ([`crate::toolpaths`], e.g. SLM's) as an ASCII CLI file.
+///
+/// As [`write_cli_ascii`], but the coordinates are the toolpaths' own: (u, v) **in mm**
+/// (`$$UNITS/1.00000000`, whatever [`CliOptions::units_mm`] says: the process already
+/// applied the unit), layer heights (`$$LAYER/z`, the layer's top) in mm above the part's
+/// bottom, so the part stands on the platform. Per layer, in the process's order:
+/// `$$POLYLINE/id,dir,n,…` for contours (dir 1 counter-clockwise, 0 clockwise, the first
+/// point repeated) and open lines (dir 2), and `$$HATCHES/id,n,x1,y1,x2,y2,…` for each
+/// run of hatch segments (n segments).
+///
+/// # Errors
+/// [`io::ErrorKind::InvalidData`] for a non-finite number or layers that do not rise,
+/// [`io::ErrorKind::InvalidInput`] for bad options; otherwise the error of `w`.
+pub fn write_toolpaths_cli_ascii<W: Write>(
+    mut w: W,
+    t: &Toolpaths,
+    o: &CliOptions,
+) -> io::Result<()> {
+    check_toolpaths(t)?;
+    o.validate()?;
+    let d = o.decimals;
+    write_header_with(&mut w, o, false, &toolpath_dimensions(t))?;
+    writeln!(w, "$$GEOMETRYSTART")?;
+    for layer in &t.layers {
+        writeln!(w, "$$LAYER/{}", Fixed(layer.top, d))?;
+        for cmd in toolpath_commands(layer) {
+            match cmd {
+                CliCommand::Polyline(pl) => {
+                    write!(w, "$$POLYLINE/{},{},{}", o.label_id, pl.dir, pl.pts.len())?;
+                    for p in &pl.pts {
+                        write!(w, ",{},{}", Fixed(p[0], d), Fixed(p[1], d))?;
+                    }
+                }
+                CliCommand::Hatches(group) => {
+                    write!(w, "$$HATCHES/{},{}", o.label_id, group.len())?;
+                    for seg in group {
+                        for p in seg.iter().take(2) {
+                            write!(w, ",{},{}", Fixed(p[0], d), Fixed(p[1], d))?;
+                        }
+                    }
+                }
+            }
+            writeln!(w)?;
+        }
+    }
+    writeln!(w, "$$GEOMETRYEND")?;
+    w.flush()
+}
+
+/// Writes process toolpaths as a binary CLI file: the ASCII header of
+/// [`write_toolpaths_cli_ascii`], then long-format little-endian commands: Start Layer
+/// Long (127, `real32` z), Start PolyLine Long (130, `int32` id, dir, n, `n × 2 real32`),
+/// Start Hatches Long (132, `int32` id, n, `n × 4 real32`: each segment's start and end).
+///
+/// # Errors
+/// As [`write_toolpaths_cli_ascii`], and a coordinate beyond the `f32` range.
+pub fn write_toolpaths_cli_binary<W: Write>(
+    mut w: W,
+    t: &Toolpaths,
+    o: &CliOptions,
+) -> io::Result<()> {
+    check_toolpaths(t)?;
+    o.validate()?;
+    let id = i32::try_from(o.label_id)
+        .map_err(|_| invalid_input(format!("CLI label id {} exceeds int32", o.label_id)))?;
+    write_header_with(&mut w, o, true, &toolpath_dimensions(t))?;
+    let count = |n: usize| {
+        i32::try_from(n).map_err(|_| invalid_data("more than 2^31 items in one command".to_owned()))
+    };
+    let mut buf = Vec::new();
+    for layer in &t.layers {
+        buf.clear();
+        buf.extend_from_slice(&CMD_START_LAYER_LONG.to_le_bytes());
+        buf.extend_from_slice(&real32(layer.top, "layer top")?);
+        for cmd in toolpath_commands(layer) {
+            match cmd {
+                CliCommand::Polyline(pl) => {
+                    buf.extend_from_slice(&CMD_START_POLYLINE_LONG.to_le_bytes());
+                    buf.extend_from_slice(&id.to_le_bytes());
+                    buf.extend_from_slice(&i32::from(pl.dir).to_le_bytes());
+                    buf.extend_from_slice(&count(pl.pts.len())?.to_le_bytes());
+                    for p in &pl.pts {
+                        buf.extend_from_slice(&real32(p[0], "u coordinate")?);
+                        buf.extend_from_slice(&real32(p[1], "v coordinate")?);
+                    }
+                }
+                CliCommand::Hatches(group) => {
+                    buf.extend_from_slice(&CMD_START_HATCHES_LONG.to_le_bytes());
+                    buf.extend_from_slice(&id.to_le_bytes());
+                    buf.extend_from_slice(&count(group.len())?.to_le_bytes());
+                    for seg in group {
+                        for p in seg.iter().take(2) {
+                            buf.extend_from_slice(&real32(p[0], "u coordinate")?);
+                            buf.extend_from_slice(&real32(p[1], "v coordinate")?);
+                        }
+                    }
+                }
             }
         }
         w.write_all(&buf)?;

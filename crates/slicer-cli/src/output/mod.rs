@@ -14,9 +14,12 @@
 //! `(u, v) = LayerFrame::from_axis(r.axis).to_layer(p)`; for `--axis z` that is plain (x, y).
 
 mod cli_format;
+mod fdm_gcode;
 mod gcode;
 mod json;
 mod svg;
+mod template;
+mod toolpath_svg;
 
 use std::fmt;
 use std::io::{self, Write};
@@ -25,10 +28,16 @@ use std::str::FromStr;
 
 use mls_core::Real;
 
-pub use cli_format::{CliOptions, write_cli_ascii, write_cli_binary};
+pub use cli_format::{
+    CliOptions, write_cli_ascii, write_cli_binary, write_toolpaths_cli_ascii,
+    write_toolpaths_cli_binary,
+};
+pub use fdm_gcode::{BED_MARGIN, GcodeScripts, bed_placement, check_toolpaths, write_fdm_gcode};
 pub use gcode::{GcodeOptions, write_gcode};
 pub use json::write_json;
 pub use svg::{SvgLayout, SvgOptions, write_svg};
+pub use template::{GcodeTemplate, PLACEHOLDERS, TemplateError};
+pub use toolpath_svg::{role_colour, write_toolpaths_svg};
 
 use crate::model::{Contour, LayerFrame, SliceResult};
 
@@ -185,6 +194,37 @@ pub fn write_to<W: Write>(
         OutputFormat::CliBinary => write_cli_binary(w, r, &opts.cli),
         OutputFormat::Svg => write_svg(w, r, &opts.svg),
         OutputFormat::Gcode => write_gcode(w, r, &opts.gcode),
+    }
+}
+
+/// Writes process toolpaths in `format` to `w`: G-code (FDM toolpaths only, with
+/// `scripts`), CLI ASCII or binary, or SVG. JSON holds contours, not toolpaths.
+///
+/// # Errors
+/// [`io::ErrorKind::InvalidInput`] for JSON, G-code of toolpaths that are not FDM's, or
+/// bad options; otherwise as the format's writer.
+pub fn write_toolpaths_to<W: Write>(
+    w: W,
+    format: OutputFormat,
+    t: &crate::process::Toolpaths,
+    process: &crate::process::ProcessOptions,
+    opts: &OutputOptions,
+    scripts: &GcodeScripts,
+) -> io::Result<()> {
+    match (format, process) {
+        (OutputFormat::Gcode, crate::process::ProcessOptions::Fdm(o)) => {
+            write_fdm_gcode(w, t, o, scripts)
+        }
+        (OutputFormat::Gcode, _) => Err(invalid_input(format!(
+            "G-code is written for the fdm process, not {}",
+            process.process()
+        ))),
+        (OutputFormat::Cli, _) => write_toolpaths_cli_ascii(w, t, &opts.cli),
+        (OutputFormat::CliBinary, _) => write_toolpaths_cli_binary(w, t, &opts.cli),
+        (OutputFormat::Svg, _) => write_toolpaths_svg(w, t, &opts.svg),
+        (OutputFormat::Json, _) => Err(invalid_input(
+            "JSON holds the contours, not toolpaths; write it with the contours process".to_owned(),
+        )),
     }
 }
 

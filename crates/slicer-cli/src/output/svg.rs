@@ -87,6 +87,11 @@ impl SvgOptions {
         self
     }
 
+    /// Checks the options (what every SVG writer does first).
+    pub(crate) fn check(&self) -> io::Result<()> {
+        self.validate()
+    }
+
     fn validate(&self) -> io::Result<()> {
         check_option("cell_px", self.cell_px, false)?;
         check_option("margin_px", self.margin_px, true)?;
