@@ -152,6 +152,7 @@ impl<W: Write> Machine<'_, W> {
 ///   when it is at least [`FdmOptions::retract_min_travel`] long), an unretract, `;TYPE:`
 ///   (Cura's names: `WALL-OUTER`, `WALL-INNER`, `SKIN`, `FILL`) and `;WIDTH:` when they
 ///   change, then `G1 X Y E` moves (a loop returns to its first point).
+/// - Moves between points that print the same are left out.
 /// - E of a move: its length (between the coordinates as printed) × the line's
 ///   cross-section ([`cross_section`] of its width and the layer's height) / the
 ///   filament's area.
@@ -282,17 +283,24 @@ pub fn write_fdm_gcode<W: Write>(
                 m.width = path.width;
             }
             let per_mm = cross_section(path.width, layer.height) / m.filament_area;
-            for (i, pair) in pts.windows(2).enumerate() {
-                let (a, b) = (&pair[0], &pair[1]);
-                let e = (b.0 - a.0).hypot(b.1 - a.1) * per_mm;
+            let mut at = (first.0, first.1);
+            let mut with_feed = true;
+            for b in &pts[1..] {
+                // Points that print the same are one point.
+                if (b.0, b.1) == at {
+                    continue;
+                }
+                let e = (b.0 - at.0).hypot(b.1 - at.1) * per_mm;
                 m.filament += e;
                 write!(m.w, "G1 X{} Y{} E{}", b.2, b.3, Fixed(e, 5))?;
-                if i == 0 {
+                if with_feed {
                     write!(m.w, " F{f_print}")?;
+                    with_feed = false;
                 }
                 writeln!(m.w)?;
+                at = (b.0, b.1);
             }
-            m.pos = pts.last().map(|p| [p.0, p.1]);
+            m.pos = Some([at.0, at.1]);
         }
     }
     writeln!(m.w, ";END")?;

@@ -213,6 +213,27 @@ impl From<FormatArg> for slicer_cli::OutputFormat {
     }
 }
 
+/// Processes, as the CLI spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProcessArg {
+    /// The contours as sliced, no process stage.
+    Contours,
+    /// Fused deposition: perimeters, infill, skins, Marlin G-code.
+    Fdm,
+    /// Powder bed fusion: compensated contours and hatches, CLI.
+    Slm,
+}
+
+impl From<ProcessArg> for slicer_cli::Process {
+    fn from(p: ProcessArg) -> Self {
+        match p {
+            ProcessArg::Contours => Self::Contours,
+            ProcessArg::Fdm => Self::Fdm,
+            ProcessArg::Slm => Self::Slm,
+        }
+    }
+}
+
 /// Contour method, as the CLI spells it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum MethodArg {
@@ -282,24 +303,95 @@ pub struct SliceArgs {
     /// Band half-width Δd for --method projection. Default: 2 × point spacing.
     #[arg(long, allow_negative_numbers = true)]
     pub band: Option<f64>,
-    /// Size of one input unit in mm (CLI $$UNITS, G-code coordinates).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 1.0)]
-    pub units: f64,
-    /// G-code: nozzle diameter in mm.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.4)]
-    pub nozzle: f64,
-    /// G-code: filament diameter in mm.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 1.75)]
-    pub filament: f64,
-    /// G-code: printing speed in mm/s.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 40.0)]
-    pub print_speed: f64,
-    /// G-code: travel speed in mm/s.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 150.0)]
-    pub travel_speed: f64,
-    /// G-code: retraction length in mm.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.8)]
-    pub retract: f64,
+    /// Size of one input unit in mm (CLI $$UNITS, G-code coordinates, the process's
+    /// millimetres): 1000 for metres, 25.4 for inches. Default: 1 (input in mm), with a
+    /// warning and a suggestion when the part would be under 2 mm or over 2 m.
+    #[arg(long, allow_negative_numbers = true)]
+    pub units: Option<f64>,
+    /// What the layers are made into: `contours` (the contours as sliced), `fdm`
+    /// (perimeters, infill, skins: G-code a Marlin printer runs), `slm` (compensated
+    /// contours and hatches: CLI for a powder-bed machine). Default: fdm for G-code
+    /// output, contours otherwise.
+    #[arg(long, value_enum)]
+    pub process: Option<ProcessArg>,
+    /// Layers rounded to whole multiples of this motor step, mm (the layer limits hold).
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub z_step: Option<f64>,
+    /// Height of the first layer, mm. Default: fdm half the nozzle (0.2 mm).
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub first_layer_height: Option<f64>,
+    /// FDM (and the contours G-code): nozzle diameter in mm. Default: 0.4.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub nozzle: Option<f64>,
+    /// FDM: extrusion width in mm. Default: 1.125 × nozzle.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub line_width: Option<f64>,
+    /// FDM: number of perimeters. Default: 2.
+    #[arg(long, allow_negative_numbers = true)]
+    pub perimeters: Option<usize>,
+    /// FDM: sparse infill density, 0 (hollow) to 1 (solid). Default: 0.2.
+    #[arg(long, allow_negative_numbers = true, value_name = "DENSITY")]
+    pub infill: Option<f64>,
+    /// FDM: infill angle of even layers in degrees (odd layers turn by 90). Default: 45.
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
+    pub infill_angle: Option<f64>,
+    /// FDM: solid skin under top surfaces, mm. Default: 0.8.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub top_thickness: Option<f64>,
+    /// FDM: solid skin over bottom surfaces, mm. Default: 0.6.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub bottom_thickness: Option<f64>,
+    /// FDM: nozzle temperature in °C. Default: 210.
+    #[arg(long, allow_negative_numbers = true, value_name = "C")]
+    pub temperature: Option<f64>,
+    /// FDM: bed temperature in °C (0: unheated). Default: 60.
+    #[arg(long, allow_negative_numbers = true, value_name = "C")]
+    pub bed_temperature: Option<f64>,
+    /// FDM: bed size X,Y in mm; the part is centred on it. Default: 220,220.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub bed_size: Option<String>,
+    /// FDM: the start G-code, a file with placeholders such as {temperature},
+    /// {bed_temperature}, {first_layer_height}. Default: a built-in Marlin start (heat,
+    /// home, wait, prime line).
+    #[arg(long, value_name = "FILE")]
+    pub start_gcode: Option<PathBuf>,
+    /// FDM: the end G-code, a file with placeholders. Default: built in (retract, lift,
+    /// heaters and motors off).
+    #[arg(long, value_name = "FILE")]
+    pub end_gcode: Option<PathBuf>,
+    /// FDM (and the contours G-code): filament diameter in mm. Default: 1.75.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub filament: Option<f64>,
+    /// FDM (and the contours G-code): printing speed in mm/s. Default: 40.
+    #[arg(long, allow_negative_numbers = true)]
+    pub print_speed: Option<f64>,
+    /// FDM: first-layer printing speed in mm/s. Default: 20.
+    #[arg(long, allow_negative_numbers = true)]
+    pub first_layer_speed: Option<f64>,
+    /// FDM (and the contours G-code): travel speed in mm/s. Default: 150.
+    #[arg(long, allow_negative_numbers = true)]
+    pub travel_speed: Option<f64>,
+    /// FDM (and the contours G-code): retraction length in mm. Default: 0.8.
+    #[arg(long, allow_negative_numbers = true)]
+    pub retract: Option<f64>,
+    /// FDM: retraction speed in mm/s. Default: 35.
+    #[arg(long, allow_negative_numbers = true)]
+    pub retract_speed: Option<f64>,
+    /// SLM: beam offset in mm (outer contours in, holes out). Default: 0.05.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub beam_offset: Option<f64>,
+    /// SLM: distance between hatch lines in mm. Default: 0.1.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub hatch_spacing: Option<f64>,
+    /// SLM: hatch angle of the first layer, degrees. Default: 0.
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
+    pub hatch_angle: Option<f64>,
+    /// SLM: the hatch angle turns by this each layer, degrees. Default: 67.
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
+    pub hatch_rotation: Option<f64>,
+    /// SLM: cut the hatches into stripes of this width, mm. Default: whole lines.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub hatch_stripes: Option<f64>,
     /// No progress bar and no summary on stderr.
     #[arg(short, long)]
     pub quiet: bool,

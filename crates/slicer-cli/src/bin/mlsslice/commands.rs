@@ -9,7 +9,8 @@ use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
 use slicer_cli::{
-    CliOptions, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, SliceResult, slice,
+    CliOptions, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, ProcessOptions, SliceResult,
+    slice,
 };
 
 use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs, SliceArgs};
@@ -230,15 +231,11 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         })?,
     };
     // Every flag is checked before anything is read.
-    let settings = slice_settings(args)?;
+    let process = crate::job::process(args, format)?;
+    let settings = slice_settings(args, process)?;
+    let scripts = crate::job::gcode_scripts(args)?;
     if let Some(0) = args.threads {
         anyhow::bail!("--threads 0: give at least one thread (or leave it out for all cores)");
-    }
-    if !(args.units.is_finite() && args.units > 0.0) {
-        anyhow::bail!(
-            "--units {}: the size of one input unit in mm must be positive",
-            args.units
-        );
     }
     let surface_opts = surface_options(&args.surface)?;
 
@@ -266,6 +263,15 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let t = Instant::now();
     let surface = pool.install(|| build_surface(cloud, &surface_opts))?;
     let surface_seconds = t.elapsed().as_secs_f64();
+    let units_warning = units_warning(&surface, args.units);
+    if let Some(w) = &units_warning
+        && !args.quiet
+    {
+        #[allow(clippy::print_stderr)] // a warning for the person at the terminal
+        {
+            eprintln!("{w}");
+        }
+    }
 
     let opts = settings
         .resolve(&surface)
@@ -280,28 +286,80 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     result.stats.seconds.read = Some(read_seconds);
     result.stats.seconds.surface = Some(surface_seconds);
 
+    let units = args.units.unwrap_or(1.0);
     let output_opts = OutputOptions::default()
-        .with_cli(CliOptions::default().with_units_mm(args.units))
+        .with_cli(CliOptions::default().with_units_mm(units))
         .with_gcode(
             GcodeOptions::default()
-                .with_units_mm(args.units)
-                .with_nozzle_diameter_mm(args.nozzle)
-                .with_filament_diameter_mm(args.filament)
-                .with_print_speed_mm_s(args.print_speed)
-                .with_travel_speed_mm_s(args.travel_speed)
-                .with_retract_mm(args.retract),
+                .with_units_mm(units)
+                .with_nozzle_diameter_mm(
+                    args.nozzle
+                        .unwrap_or(GcodeOptions::DEFAULT_NOZZLE_DIAMETER_MM),
+                )
+                .with_filament_diameter_mm(
+                    args.filament
+                        .unwrap_or(GcodeOptions::DEFAULT_FILAMENT_DIAMETER_MM),
+                )
+                .with_print_speed_mm_s(
+                    args.print_speed
+                        .unwrap_or(GcodeOptions::DEFAULT_PRINT_SPEED_MM_S),
+                )
+                .with_travel_speed_mm_s(
+                    args.travel_speed
+                        .unwrap_or(GcodeOptions::DEFAULT_TRAVEL_SPEED_MM_S),
+                )
+                .with_retract_mm(args.retract.unwrap_or(GcodeOptions::DEFAULT_RETRACT_MM)),
         );
+    // The process stage, after the contours.
+    let t = Instant::now();
+    let toolpaths = match opts.process {
+        ProcessOptions::Contours => None,
+        process => Some(
+            pool.install(|| slicer_cli::toolpaths(&result, &process, opts.units_mm))
+                .map_err(|e| slice_error(e, &args.axis))?,
+        ),
+    };
+    let toolpath_seconds = t.elapsed().as_secs_f64();
+    if let (Some(tp), ProcessOptions::Fdm(o)) = (&toolpaths, &opts.process) {
+        slicer_cli::bed_placement(tp, o).map_err(|e| {
+            anyhow::anyhow!(
+                "--bed-size: {}",
+                e.to_string().trim_start_matches("bed_size: ")
+            )
+        })?;
+    }
+
     let t = Instant::now();
     // Write once to learn the write time, with total filled as the time up to here.
     result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
-    write_output(&args.output, format, &result, &output_opts)?;
+    match &toolpaths {
+        None => write_output(&args.output, format, &result, &output_opts)?,
+        Some(tp) => {
+            let context = || format!("writing {format} to {}", args.output.display());
+            slicer_cli::check_toolpaths(tp).with_context(context)?;
+            crate::interrupt::write_file(&args.output, |w| {
+                Ok(slicer_cli::write_toolpaths_to(
+                    w,
+                    format,
+                    tp,
+                    &opts.process,
+                    &output_opts,
+                    &scripts,
+                )?)
+            })
+            .with_context(context)?;
+        }
+    }
     result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
     result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
 
     if !args.quiet {
         let mut summary = summary(&result, &plan, &surface, format, &args.output);
+        use std::fmt::Write as _;
+        if let Some(tp) = &toolpaths {
+            process_summary(&mut summary, tp, &result, toolpath_seconds);
+        }
         if let Some(r) = outliers {
-            use std::fmt::Write as _;
             let _ = writeln!(
                 summary,
                 "  outliers          {} of {} points removed (mean neighbour distance > {:.4e})",
@@ -310,6 +368,9 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
                 r.threshold
             );
         }
+        if let Some(w) = &units_warning {
+            let _ = writeln!(summary, "  {w}");
+        }
         #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
         {
             eprint!("{summary}");
@@ -317,6 +378,80 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     }
     let _ = out;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The warning when `--units` is absent and the part's size in mm looks wrong.
+fn units_warning(surface: &MlsSurface, units: Option<f64>) -> Option<String> {
+    if units.is_some() {
+        return None;
+    }
+    let (lo, hi) = surface.positions().iter().fold(
+        (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let size = (hi - lo).max_element();
+    let s = slicer_cli::suggest_units(size)?;
+    Some(format!(
+        "warning: without --units the part is {:.4} mm across (1 unit = 1 mm), which is {}; \
+         if the input is in {}, give --units {} ({:.1} mm)",
+        s.size_mm,
+        if s.size_mm < slicer_cli::PLAUSIBLE_PART_MM.0 {
+            "very small"
+        } else {
+            "very large"
+        },
+        s.name,
+        s.units,
+        s.size_mm * s.units
+    ))
+}
+
+/// The process stage's lines of the summary.
+fn process_summary(s: &mut String, tp: &slicer_cli::Toolpaths, r: &SliceResult, seconds: f64) {
+    use std::fmt::Write as _;
+    let st = &tp.stats;
+    let (hmin, hmax) = tp
+        .layers
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(a, b), l| {
+            (a.min(l.height), b.max(l.height))
+        });
+    let _ = writeln!(
+        s,
+        "  process           {}: {} layers {hmin:.3} … {hmax:.3} mm, {} islands, {:.0} mm of paths ({:.3} s, {:.0}% of the contours' time)",
+        tp.process,
+        tp.layers.len(),
+        st.islands,
+        st.path_length,
+        seconds,
+        100.0 * seconds / r.stats.seconds.contours.unwrap_or(f64::NAN).max(1e-9)
+    );
+    if tp.process == slicer_cli::Process::Fdm {
+        let _ = writeln!(
+            s,
+            "  skins / infill    {:.0} mm² solid skin, {:.0} mm² sparse infill over all layers",
+            st.skin_area, st.fill_area
+        );
+    } else {
+        let _ = writeln!(s, "  hatches           {} segments", st.hatches);
+    }
+    let _ = writeln!(
+        s,
+        "  open contours     {} written as single lines (not offset)",
+        st.open_lines
+    );
+    let _ = writeln!(
+        s,
+        "  dropped features  {} islands narrower than the line width ({:.3} mm² in all)",
+        st.dropped_features, st.dropped_area
+    );
+    if st.empty_layers > 0 {
+        let _ = writeln!(
+            s,
+            "  empty layers      {} (nothing to build)",
+            st.empty_layers
+        );
+    }
 }
 
 /// Writes `r` to `path` atomically ([`slicer_cli::write_to`] through the signal-aware

@@ -18,6 +18,32 @@ fn slice_flag(field: Field) -> &'static str {
         Field::HoleWeightRatio => "--hole-weight",
         Field::RMax => "--r-max",
         Field::Band => "--band",
+        Field::Units => "--units",
+        Field::Nozzle => "--nozzle",
+        Field::LineWidth => "--line-width",
+        Field::Perimeters => "--perimeters",
+        Field::Infill => "--infill",
+        Field::InfillAngle => "--infill-angle",
+        Field::TopThickness => "--top-thickness",
+        Field::BottomThickness => "--bottom-thickness",
+        Field::FirstLayerHeight => "--first-layer-height",
+        Field::ZStep => "--z-step",
+        Field::Filament => "--filament",
+        Field::Temperature => "--temperature",
+        Field::BedTemperature => "--bed-temperature",
+        Field::PrintSpeed => "--print-speed",
+        Field::FirstLayerSpeed => "--first-layer-speed",
+        Field::TravelSpeed => "--travel-speed",
+        Field::Retract => "--retract",
+        Field::RetractSpeed => "--retract-speed",
+        Field::BedSize => "--bed-size",
+        Field::BeamOffset => "--beam-offset",
+        Field::HatchSpacing => "--hatch-spacing",
+        Field::HatchAngle => "--hatch-angle",
+        Field::HatchRotation => "--hatch-rotation",
+        Field::HatchStripes => "--hatch-stripes",
+        Field::StartGcode => "--start-gcode",
+        Field::EndGcode => "--end-gcode",
         // Not a flag; the field name is the best there is.
         _ => field.name(),
     }
@@ -59,6 +85,44 @@ pub fn slice_error(err: SliceError, axis_text: &str) -> anyhow::Error {
             layer_max,
         }) => anyhow::anyhow!(
             "--layer-min {layer_min} is larger than --layer-max {layer_max}: the thinnest layer cannot be thicker than the thickest"
+        ),
+        SliceError::OutsideProcessLimits {
+            field,
+            value,
+            value_mm,
+            units,
+            process,
+            machine,
+            min_mm,
+            max_mm,
+        } => {
+            // The first layer's flag is in mm; the layer flags in input units.
+            let value = if field == Field::FirstLayerHeight {
+                value_mm
+            } else {
+                value
+            };
+            let unit_note =
+                if (units - 1.0).abs() < f64::EPSILON || field == Field::FirstLayerHeight {
+                    String::new()
+                } else {
+                    format!(" ({value_mm} mm at --units {units})")
+                };
+            let hint = match field {
+                Field::FirstLayerHeight => "",
+                _ => " (the value is in input units; leave the flag out for the process's range)",
+            };
+            anyhow::anyhow!(
+                "{} {value}{unit_note}: --process {process} {machine}builds layers from {min_mm} to {max_mm} mm{hint}",
+                slice_flag(field)
+            )
+        }
+        SliceError::NoWholeSteps {
+            step_mm,
+            min_mm,
+            max_mm,
+        } => anyhow::anyhow!(
+            "--z-step {step_mm}: no whole number of steps lies between the layer limits {min_mm} and {max_mm} mm; give a finer step or wider --layer-min/--layer-max"
         ),
         SliceError::FlatAlongAxis { height, axis } => anyhow::anyhow!(
             "the cloud is flat across the build axis (height {height:e} along {axis}): there \

@@ -5,7 +5,10 @@ use anyhow::{Context as _, Result, bail};
 use mls_core::{
     OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceOptions, Vec3, synth,
 };
-use slicer_cli::{Containment, MethodSetting, SliceSettings};
+use slicer_cli::{
+    Containment, GcodeScripts, GcodeTemplate, MachineSettings, MethodSetting, OutputFormat,
+    Process, SliceSettings,
+};
 
 use crate::args::{ContainmentArg, InputArgs, MethodArg, SliceArgs, SurfaceArgs};
 use crate::flags::{core_error, slice_error};
@@ -134,13 +137,109 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
         .with_context(|| format!("synth:{spec}"))
 }
 
+/// The process the flags ask for: `--process`, else fdm for G-code and contours for every
+/// other format.
+///
+/// # Errors
+/// A process that cannot write the format (slm to G-code, fdm or slm to JSON).
+pub fn process(args: &SliceArgs, format: OutputFormat) -> Result<Process> {
+    let process = args.process.map_or(
+        if format == OutputFormat::Gcode {
+            Process::Fdm
+        } else {
+            Process::Contours
+        },
+        Process::from,
+    );
+    match (process, format) {
+        (Process::Slm, OutputFormat::Gcode) => bail!(
+            "--process slm writes CLI (.cli, .clib) or SVG for a powder-bed machine, not G-code; use --process fdm for G-code"
+        ),
+        (Process::Fdm | Process::Slm, OutputFormat::Json) => bail!(
+            "--process {process}: JSON holds the contours, not toolpaths; write .gcode, .cli, .clib or .svg, or leave --process out"
+        ),
+        _ => Ok(process),
+    }
+}
+
+/// Parses `--bed-size X,Y`.
+fn bed_size(text: &str) -> Result<[f64; 2]> {
+    let parts: Vec<&str> = text
+        .split(|c: char| c == ',' || c == 'x' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .collect();
+    let [x, y] = parts.as_slice() else {
+        bail!("--bed-size {text:?}: expected two numbers X,Y in mm, such as 220,220");
+    };
+    let num = |s: &str| -> Result<f64> {
+        s.parse()
+            .with_context(|| format!("--bed-size {text:?}: {s:?} is not a number"))
+    };
+    Ok([num(x)?, num(y)?])
+}
+
+/// The machine settings of the flags (mm, °C, mm/s, degrees; what they leave out is the
+/// process's default).
+fn machine(args: &SliceArgs) -> Result<MachineSettings> {
+    let mut m = MachineSettings::default();
+    m.nozzle = args.nozzle;
+    m.line_width = args.line_width;
+    m.perimeters = args.perimeters;
+    m.infill = args.infill;
+    m.infill_angle = args.infill_angle;
+    m.top_thickness = args.top_thickness;
+    m.bottom_thickness = args.bottom_thickness;
+    m.first_layer_height = args.first_layer_height;
+    m.z_step = args.z_step;
+    m.filament = args.filament;
+    m.temperature = args.temperature;
+    m.bed_temperature = args.bed_temperature;
+    m.print_speed = args.print_speed;
+    m.first_layer_speed = args.first_layer_speed;
+    m.travel_speed = args.travel_speed;
+    m.retract = args.retract;
+    m.retract_speed = args.retract_speed;
+    m.bed = args.bed_size.as_deref().map(bed_size).transpose()?;
+    m.beam_offset = args.beam_offset;
+    m.hatch_spacing = args.hatch_spacing;
+    m.hatch_angle = args.hatch_angle;
+    m.hatch_rotation = args.hatch_rotation;
+    m.hatch_stripes = args.hatch_stripes;
+    Ok(m)
+}
+
+/// Reads and checks a G-code template named by `flag`.
+fn template(flag: &str, path: Option<&std::path::Path>) -> Result<Option<GcodeTemplate>> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{flag} {}: cannot read the template", path.display()))?;
+    GcodeTemplate::parse(&text)
+        .map(Some)
+        .with_context(|| format!("{flag} {}", path.display()))
+}
+
+/// The start and end scripts of `--start-gcode` / `--end-gcode`, read and checked.
+///
+/// # Errors
+/// A missing or unreadable file, or an unknown placeholder, named with its flag.
+pub fn gcode_scripts(args: &SliceArgs) -> Result<GcodeScripts> {
+    Ok(GcodeScripts::default()
+        .with_start(template("--start-gcode", args.start_gcode.as_deref())?)
+        .with_end(template("--end-gcode", args.end_gcode.as_deref())?))
+}
+
 /// The slicer settings the flags ask for (what they leave out stays automatic), checked
 /// before anything is read.
 ///
 /// # Errors
 /// A value out of range, named by its flag.
-pub fn slice_settings(args: &SliceArgs) -> Result<SliceSettings> {
+pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSettings> {
     let mut settings = SliceSettings::default();
+    settings.process = process;
+    settings.units = args.units;
+    settings.machine = machine(args)?;
     settings.axis = parse_vec3("axis", &args.axis)?;
     settings.cusp = args.cusp;
     settings.chord = args.chord;
