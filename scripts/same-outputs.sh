@@ -4,6 +4,8 @@
 #   scripts/same-outputs.sh OLD_BINARY /tmp/before
 #   scripts/same-outputs.sh target/release/mlsslice /tmp/after
 #   scripts/same-outputs.sh --compare /tmp/before /tmp/after
+# (With a binary that has --process, the G-code runs ask for --process contours; every
+# other format runs with the defaults.)
 # JSON files are compared with their "seconds" object (wall-clock stage times) emptied;
 # every other byte must match.
 set -euo pipefail
@@ -28,11 +30,20 @@ PY
 fi
 bin=$1 out=$2
 mkdir -p "$out"
+# A binary with a process stage makes G-code into FDM toolpaths by default; the contours
+# process is the old behaviour, so the G-code runs ask for it (older binaries have no
+# --process). The other formats default to contours and run as they are.
+process=()
+if "$bin" slice --help | grep -q -- '--process'; then process=(--process contours); fi
 bunny="$(dirname "$0")/../../shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply"
 run() { # name input extra-args...
   local name=$1 input=$2; shift 2
   for ext in json cli clib svg gcode; do
-    "$bin" slice "$input" -o "$out/$name.$ext" --quiet "$@"
+    if [ "$ext" = gcode ]; then
+      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "${process[@]}" "$@"
+    else
+      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "$@"
+    fi
   done
 }
 if [ -f "$bunny" ]; then
