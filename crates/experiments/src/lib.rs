@@ -65,6 +65,8 @@ mod mesh;
 mod nominal;
 /// The fewest layers under the planner's cusp model.
 mod optimum;
+/// The process stage against exact geometry: volumes, shapes, deposited filament.
+mod process;
 /// Order statistics.
 mod quantile;
 /// Distances of points from the MLS projection's fixed points.
@@ -80,6 +82,10 @@ pub use crate::like_cli::{CliRun, slice_as_cli};
 pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{optimum_for_samples, optimum_layers};
+pub use crate::process::{
+    ProcessShape, deposited_volume, hollow_cup, process_shapes, revolved_volume, slice_shape,
+    torus_shape,
+};
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z};

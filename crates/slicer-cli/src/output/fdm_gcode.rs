@@ -151,7 +151,9 @@ impl<W: Write> Machine<'_, W> {
 ///   on (`M106 S255`) from the second layer. Per path: a travel (`G0`, with a retraction
 ///   when it is at least [`FdmOptions::retract_min_travel`] long), an unretract, `;TYPE:`
 ///   (Cura's names: `WALL-OUTER`, `WALL-INNER`, `SKIN`, `FILL`) and `;WIDTH:` when they
-///   change, then `G1 X Y E` moves (a loop returns to its first point).
+///   change, then `G1 X Y E` moves (a loop returns to its first point); the path's
+///   [`crate::Toolpath::travel`] segments (joins of sparse infill, inside the part) as
+///   `G0` moves without retraction.
 /// - Moves between points that print the same are left out.
 /// - E of a move: its length (between the coordinates as printed) × the line's
 ///   cross-section ([`cross_section`] of its width and the layer's height) / the
@@ -285,9 +287,22 @@ pub fn write_fdm_gcode<W: Write>(
             let per_mm = cross_section(path.width, layer.height) / m.filament_area;
             let mut at = (first.0, first.1);
             let mut with_feed = true;
-            for b in &pts[1..] {
+            for (i, b) in pts[1..].iter().enumerate() {
                 // Points that print the same are one point.
                 if (b.0, b.1) == at {
+                    continue;
+                }
+                if path.is_travel(i) {
+                    // A join inside the part: a move without extrusion, no retraction.
+                    writeln!(
+                        m.w,
+                        "G0 X{} Y{} F{}",
+                        b.2,
+                        b.3,
+                        Fixed(o.travel_speed * 60.0, 0)
+                    )?;
+                    at = (b.0, b.1);
+                    with_feed = true;
                     continue;
                 }
                 let e = (b.0 - at.0).hypot(b.1 - at.1) * per_mm;

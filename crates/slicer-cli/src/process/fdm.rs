@@ -5,7 +5,7 @@ use mls_core::Real;
 
 use super::compensation::{Section, compensate};
 use super::extrusion::spacing;
-use super::infill::rectilinear;
+use super::infill::{Zigzag, rectilinear};
 use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
@@ -25,16 +25,28 @@ pub struct LayerWork {
     pub stats: ProcessStats,
 }
 
-fn paths(role: PathRole, width: Real, lines: Vec<Vec<Point2>>) -> Vec<Toolpath> {
-    lines
+/// Zigzags as paths; `extrude_joins` false makes the joins travel moves.
+fn paths(role: PathRole, width: Real, zigzags: Vec<Zigzag>, extrude_joins: bool) -> Vec<Toolpath> {
+    zigzags
         .into_iter()
-        .map(|points| Toolpath {
+        .map(|z| Toolpath {
             role,
             closed: false,
             width,
-            points,
+            points: z.points,
+            travel: if extrude_joins { Vec::new() } else { z.joins },
         })
         .collect()
+}
+
+fn open_line(width: Real, points: Vec<Point2>) -> Toolpath {
+    Toolpath {
+        role: PathRole::OpenLine,
+        closed: false,
+        width,
+        points,
+        travel: Vec::new(),
+    }
 }
 
 /// The FDM paths of layer `index` (`height` mm thick) of `section`, where `cover` is what
@@ -68,10 +80,15 @@ pub fn fdm_layer(
         stats.skin_area += skin.area();
         stats.fill_area += sparse.area();
         let mut classes: IslandPaths = per.levels.into_iter().rev().collect();
+        // Lines are joined by travel inside the part (no retraction), not by extruded
+        // joins: a join runs in the strip its lines' ends already fill, so extruding it
+        // would overfill narrow regions (a 0.7 mm band of solid infill by half) and make
+        // the density wrong.
         classes.push(paths(
             PathRole::Skin,
             width,
             rectilinear(&skin, angle, s, MAX_JOIN_SPACINGS * s)?,
+            false,
         ));
         if o.infill > 0.0 {
             let d = s / o.infill;
@@ -79,12 +96,13 @@ pub fn fdm_layer(
                 PathRole::Fill,
                 width,
                 rectilinear(&sparse, angle, d, MAX_JOIN_SPACINGS * d)?,
+                false,
             ));
         }
         islands.push(classes);
     }
     for line in &section.open {
-        islands.push(vec![paths(PathRole::OpenLine, width, vec![line.clone()])]);
+        islands.push(vec![vec![open_line(width, line.clone())]]);
     }
     Ok(LayerWork { islands, stats })
 }

@@ -126,10 +126,20 @@ impl LineGrid {
     }
 }
 
+/// A zigzag of infill lines: the polyline, and its joins (by the index of their first
+/// point: segment i runs from point i to i + 1).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Zigzag {
+    /// The points, (u, v) in mm.
+    pub points: Vec<Point2>,
+    /// The segments that join two lines, ascending.
+    pub joins: Vec<usize>,
+}
+
 /// Rectilinear infill of `region`: lines at `angle` radians, `spacing` apart, clipped to
 /// it and chained into zigzags. Consecutive lines are joined at the ends where the joint
 /// is at most `max_join` long and lies inside the region (checked at its quarter points),
-/// else a new path starts. Each path is a polyline, in mm.
+/// else a new path starts.
 ///
 /// # Errors
 /// As [`LineGrid::clip`].
@@ -138,14 +148,14 @@ pub fn rectilinear(
     angle: Real,
     spacing: Real,
     max_join: Real,
-) -> Result<Vec<Vec<Point2>>, PolygonError> {
+) -> Result<Vec<Zigzag>, PolygonError> {
     let grid = LineGrid::new(angle, spacing);
     let pieces = grid.clip(region)?;
     Ok(chain(&grid, &pieces, region, max_join))
 }
 
 /// Joins pieces into zigzag polylines (see [`rectilinear`]).
-fn chain(grid: &LineGrid, pieces: &[Piece], region: &Region, max_join: Real) -> Vec<Vec<Point2>> {
+fn chain(grid: &LineGrid, pieces: &[Piece], region: &Region, max_join: Real) -> Vec<Zigzag> {
     let mut used = vec![false; pieces.len()];
     let mut paths = Vec::new();
     for start in 0..pieces.len() {
@@ -155,6 +165,7 @@ fn chain(grid: &LineGrid, pieces: &[Piece], region: &Region, max_join: Real) -> 
         used[start] = true;
         let p = pieces[start];
         let mut path = vec![grid.point(p.line, p.t0), grid.point(p.line, p.t1)];
+        let mut joins = Vec::new();
         let (mut line, mut at_end, mut forward) = (p.line, p.t1, true);
         let mut next = start + 1;
         loop {
@@ -185,13 +196,17 @@ fn chain(grid: &LineGrid, pieces: &[Piece], region: &Region, max_join: Real) -> 
                 break;
             }
             used[j] = true;
+            joins.push(path.len() - 1);
             path.push(b);
             path.push(grid.point(q.line, to_t));
             line = q.line;
             at_end = to_t;
             forward = !forward;
         }
-        paths.push(path);
+        paths.push(Zigzag {
+            points: path,
+            joins,
+        });
     }
     paths
 }
@@ -231,7 +246,8 @@ mod tests {
         // A convex region is one zigzag, but where the boundary runs along the lines (the
         // first and last lines) the joins are too long.
         assert!(paths.len() <= 5, "{} paths", paths.len());
-        let len: Real = paths.iter().map(|p| polyline_length(p)).sum();
+        let len: Real = paths.iter().map(|p| polyline_length(&p.points)).sum();
+        assert!(paths.iter().any(|p| !p.joins.is_empty()));
         assert!(len > covered / spacing, "the joins add to the lines");
     }
 
@@ -243,7 +259,7 @@ mod tests {
         let paths = rectilinear(&region, 0.0, 1.0, 3.0).unwrap();
         assert!(paths.len() >= 2);
         for path in &paths {
-            for w in path.windows(2) {
+            for w in path.points.windows(2) {
                 let m = [0.5 * (w[0][0] + w[1][0]), 0.5 * (w[0][1] + w[1][1])];
                 assert!(m[0].hypot(m[1]) > 4.0 - 1e-6, "{m:?}");
             }

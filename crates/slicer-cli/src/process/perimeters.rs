@@ -25,7 +25,9 @@ pub struct Perimeters {
 }
 
 /// `count` loops inside `compensated` (the island inset by half the line `width`), each
-/// `spacing` apart; loops stop early where the island is too narrow for more.
+/// `spacing` apart; an inner loop goes only where there is room for its strip (the next
+/// level opened by half a spacing), and what is left inside the last loop is the
+/// infill's.
 ///
 /// # Errors
 /// [`PolygonError::BadParameter`] for a non-finite spacing.
@@ -39,7 +41,17 @@ pub fn perimeters(
     let mut level = compensated.clone();
     for k in 0..count {
         if k > 0 {
-            level = level.offset(-spacing, JOIN)?;
+            // Loop k goes only where there is room for its own strip: the parts of the
+            // next level narrower than a spacing vanish in the opening (two loops there
+            // would overlap), and are left to the infill.
+            let next = level
+                .offset(-spacing, JOIN)?
+                .offset(-0.5 * spacing, JOIN)?
+                .offset(0.5 * spacing, JOIN)?;
+            if next.is_empty() {
+                break;
+            }
+            level = next;
         }
         if level.is_empty() {
             break;
@@ -57,14 +69,13 @@ pub fn perimeters(
                     closed: true,
                     width,
                     points: ring.to_vec(),
+                    travel: Vec::new(),
                 })
                 .collect(),
         );
     }
-    let inside = if count == 0 {
+    let inside = if levels.is_empty() {
         compensated.offset(0.5 * spacing, JOIN)?
-    } else if levels.len() < count {
-        Region::empty()
     } else {
         level.offset(-0.5 * spacing, JOIN)?
     };
@@ -94,11 +105,17 @@ mod tests {
             "{}",
             p.inside.area()
         );
-        // An island too narrow for three loops has two and nothing inside.
-        let thin = vec![[0.0, 0.0], [side, 0.0], [side, 0.6], [0.0, 0.6]];
-        let thin = Region::from_rings(&[thin], FillRule::EvenOdd).unwrap();
-        let p = perimeters(&thin, 3, 0.45, 0.4).unwrap();
+        // An island too narrow for a second loop has one, and the infill takes the rest:
+        // a band 0.9 wide holds the outer loop's 0.4 and 0.5 of infill, not a second
+        // loop overlapping the first.
+        let band = vec![[0.0, 0.0], [side, 0.0], [side, 0.9], [0.0, 0.9]];
+        let band = Region::from_rings(&[band], FillRule::EvenOdd).unwrap();
+        let p = perimeters(&band, 3, 0.45, 0.4).unwrap();
         assert_eq!(p.levels.len(), 1);
-        assert!(p.inside.is_empty());
+        let inside = p.inside.bounds().unwrap();
+        assert!(
+            (inside[1][1] - inside[0][1] - 0.5).abs() < 1e-6,
+            "{inside:?}"
+        );
     }
 }

@@ -39,6 +39,7 @@ pub fn slm_layer(
                 closed: true,
                 width,
                 points: ring.to_vec(),
+                travel: Vec::new(),
             })
             .collect();
         let segments = hatches(&island.compensated, angle, o.hatch_spacing, o.stripe_width)?;
@@ -51,6 +52,7 @@ pub fn slm_layer(
                 closed: false,
                 width: o.hatch_spacing,
                 points: vec![a, b],
+                travel: Vec::new(),
             })
             .collect();
         islands.push(vec![contours, hatch_paths]);
@@ -61,6 +63,7 @@ pub fn slm_layer(
             closed: false,
             width,
             points: line.clone(),
+            travel: Vec::new(),
         }]]);
     }
     Ok(LayerWork { islands, stats })

@@ -66,17 +66,35 @@ pub struct Toolpath {
     pub width: Real,
     /// The points, (u, v) in mm.
     pub points: Vec<Point2>,
+    /// Segments the machine travels without extruding, by the index of their first point
+    /// (segment i runs from point i to i + 1), ascending: the joins of sparse infill,
+    /// which stay inside the part and need no retraction. Empty for most paths.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub travel: Vec<usize>,
 }
 
 impl Toolpath {
-    /// Length of the path, the closing edge included for a loop.
+    /// Extruded length of the path: the closing edge included for a loop, the
+    /// [`Toolpath::travel`] segments left out.
     #[must_use]
     pub fn length(&self) -> Real {
-        if self.closed {
+        let all = if self.closed {
             ring_length(&self.points)
         } else {
             polyline_length(&self.points)
-        }
+        };
+        let travel: Real = self
+            .travel
+            .iter()
+            .filter_map(|&i| Some(distance(*self.points.get(i)?, *self.points.get(i + 1)?)))
+            .sum();
+        all - travel
+    }
+
+    /// Whether segment `i` (point i to i + 1) is travelled without extruding.
+    #[must_use]
+    pub fn is_travel(&self, i: usize) -> bool {
+        self.travel.binary_search(&i).is_ok()
     }
 
     /// Where the path starts.

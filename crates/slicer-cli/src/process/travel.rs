@@ -42,6 +42,9 @@ fn entered(mut path: Toolpath, i: usize, reversed: bool) -> Toolpath {
         path.points.rotate_left(i);
     } else if reversed {
         path.points.reverse();
+        // Segment k (k to k + 1) is now segment n − 2 − k.
+        let n = path.points.len();
+        path.travel = path.travel.iter().rev().map(|&k| n - 2 - k).collect();
     }
     path
 }
@@ -111,6 +114,7 @@ mod tests {
             closed: false,
             width: 0.4,
             points: vec![a, b],
+            travel: Vec::new(),
         }
     }
 
@@ -130,6 +134,7 @@ mod tests {
             closed: true,
             width: 0.4,
             points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            travel: Vec::new(),
         };
         let (paths, end) = order(vec![vec![vec![square]]], [1.2, 1.1]);
         assert_eq!(paths[0].points[0], [1.0, 1.0]);

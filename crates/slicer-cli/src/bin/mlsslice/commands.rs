@@ -263,7 +263,11 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let t = Instant::now();
     let surface = pool.install(|| build_surface(cloud, &surface_opts))?;
     let surface_seconds = t.elapsed().as_secs_f64();
-    let units_warning = units_warning(&surface, args.units);
+    // The process works in mm; the contours stay in input units and need no warning.
+    let units_warning = match process {
+        slicer_cli::Process::Contours => None,
+        _ => units_warning(&surface, args.units),
+    };
     if let Some(w) = &units_warning
         && !args.quiet
     {

@@ -1,0 +1,253 @@
+//! The process stage against exact geometry (issue 11): deposited volume at full infill
+//! against the exact volume of a sphere, a can, a torus and a hollow cup; the default
+//! density against perimeters + skins + density × rest; the outer perimeter half a line
+//! width inside the contour; layer heights within the process's limits; SLM hatches
+//! inside their compensated contours and covering them. The figures are
+//! `docs/process.md`'s (`cargo run --release -p mlsslice-experiments --bin process`).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stderr,
+    reason = "tests: a failed unwrap is a failed test; the measured figures go to stderr"
+)]
+
+use mls_core::Real;
+use mlsslice_experiments::{ProcessShape, deposited_volume, process_shapes, slice_shape};
+use slicer_cli::polygon::{FillRule, Point2, Region, distance};
+use slicer_cli::process::Section;
+use slicer_cli::{
+    FdmOptions, GcodeScripts, LayerFrame, MachineSettings, PathRole, Process, ProcessLimits,
+    ProcessOptions, SliceResult, SliceSettings, Toolpaths, toolpaths, write_fdm_gcode,
+};
+
+/// mm per shape unit: the unit shapes become 20 mm parts.
+const UNITS: Real = 10.0;
+/// Points per shape.
+const POINTS: usize = 20_000;
+
+fn fdm(opts: &slicer_cli::SliceOptions) -> FdmOptions {
+    match opts.process {
+        ProcessOptions::Fdm(o) => o,
+        other => panic!("not fdm: {other:?}"),
+    }
+}
+
+/// The shape sliced for FDM with the defaults, in mm through `UNITS`.
+fn fdm_slice(shape: &ProcessShape) -> (SliceResult, FdmOptions) {
+    let settings = SliceSettings::default()
+        .with_process(Process::Fdm)
+        .with_units(Some(UNITS));
+    let (result, opts) = slice_shape(&shape.shape, POINTS, &settings).unwrap();
+    (result, fdm(&opts))
+}
+
+fn volume_at(result: &SliceResult, o: &FdmOptions, infill: Real) -> (Real, Toolpaths) {
+    let mut o = *o;
+    o.infill = infill;
+    let t = toolpaths(result, &ProcessOptions::Fdm(o), UNITS).unwrap();
+    let mut gcode = Vec::new();
+    write_fdm_gcode(&mut gcode, &t, &o, &GcodeScripts::default()).unwrap();
+    (
+        deposited_volume(&String::from_utf8(gcode).unwrap(), o.filament),
+        t,
+    )
+}
+
+/// Distance from `p` to a closed polyline.
+fn distance_to_ring(p: Point2, ring: &[Point2]) -> Real {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if len2 > 0.0 {
+                (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            distance(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+        })
+        .fold(Real::INFINITY, Real::min)
+}
+
+#[test]
+fn fdm_volumes_perimeters_and_layer_heights_against_exact_shapes() {
+    for shape in process_shapes().unwrap() {
+        let (result, o) = fdm_slice(&shape);
+        let exact = shape.volume * UNITS.powi(3);
+
+        // Every layer within the process's limits.
+        let limits = ProcessLimits::fdm(o.nozzle);
+        for l in &result.layers {
+            assert!(
+                limits.admits(l.thickness * UNITS),
+                "{}: layer {} is {} mm",
+                shape.name,
+                l.index,
+                l.thickness * UNITS
+            );
+        }
+
+        // Full infill: the deposited volume is the part's.
+        let (full, _) = volume_at(&result, &o, 1.0);
+        let err = full / exact - 1.0;
+        eprintln!(
+            "{}: exact {exact:.0} mm³, deposited at --infill 1 {full:.0} mm³ ({:+.2}%)",
+            shape.name,
+            100.0 * err
+        );
+        assert!(err.abs() < 0.10, "{}: {:+.2}%", shape.name, 100.0 * err);
+
+        // The default density: perimeters + skins + density × the rest, i.e. linear in
+        // the density between no infill (perimeters and skins) and full.
+        let (hollow, _) = volume_at(&result, &o, 0.0);
+        let (default, t) = volume_at(&result, &o, MachineSettings::DEFAULT_INFILL);
+        let expected = hollow + MachineSettings::DEFAULT_INFILL * (full - hollow);
+        let rel = default / expected - 1.0;
+        eprintln!(
+            "{}: at --infill {} deposited {default:.0} mm³, perimeters + skins {hollow:.0} + {} × rest = {expected:.0} mm³ ({:+.2}%)",
+            shape.name,
+            MachineSettings::DEFAULT_INFILL,
+            MachineSettings::DEFAULT_INFILL,
+            100.0 * rel
+        );
+        assert!(rel.abs() < 0.05, "{}: {:+.2}%", shape.name, 100.0 * rel);
+
+        // The outer perimeter's centre line half a line width inside the contour.
+        let frame = LayerFrame::from_axis(result.axis);
+        let half = 0.5 * o.line_width;
+        let mut worst: Real = 0.0;
+        for (layer, lt) in result.layers.iter().zip(&t.layers) {
+            let section = Section::of_layer(layer, &frame, UNITS).unwrap();
+            let rings: Vec<&[Point2]> = section.region.rings().collect();
+            for path in lt.paths.iter().filter(|p| p.role == PathRole::WallOuter) {
+                for &p in &path.points {
+                    let d = rings
+                        .iter()
+                        .map(|r| distance_to_ring(p, r))
+                        .fold(Real::INFINITY, Real::min);
+                    worst = worst.max((d - half).abs());
+                }
+            }
+        }
+        eprintln!(
+            "{}: outer perimeter vertices {half} mm inside the contour ± {worst:.4} mm",
+            shape.name
+        );
+        assert!(worst <= 0.1 * o.line_width, "{}: {worst}", shape.name);
+    }
+}
+
+#[test]
+fn the_outer_perimeter_of_the_can_lies_half_a_width_inside_the_exact_wall() {
+    let shapes = process_shapes().unwrap();
+    let can = shapes.iter().find(|s| s.name == "can").unwrap();
+    let (result, o) = fdm_slice(can);
+    let t = toolpaths(&result, &ProcessOptions::Fdm(o), UNITS).unwrap();
+    let want = UNITS - 0.5 * o.line_width;
+    let mut checked = 0;
+    for (layer, lt) in result.layers.iter().zip(&t.layers) {
+        // The straight wall, between the rims' fillets (z 0.2 to 1.8).
+        if !(0.3..1.7).contains(&layer.slice_height) {
+            continue;
+        }
+        for path in lt.paths.iter().filter(|p| p.role == PathRole::WallOuter) {
+            for p in &path.points {
+                let r = p[0].hypot(p[1]);
+                assert!(
+                    (r - want).abs() <= 0.1 * o.line_width,
+                    "layer {}: r {r} mm, want {want} ± {}",
+                    layer.index,
+                    0.1 * o.line_width
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "{checked} vertices");
+}
+
+#[test]
+fn slm_hatches_lie_inside_their_contours_and_cover_them() {
+    let shapes = process_shapes().unwrap();
+    let units = 4.0;
+    for name in ["can", "cup"] {
+        let shape = shapes.iter().find(|s| s.name == name).unwrap();
+        let mut machine = MachineSettings::default();
+        machine.z_step = Some(0.01);
+        let settings = SliceSettings::default()
+            .with_process(Process::Slm)
+            .with_units(Some(units))
+            .with_machine(machine);
+        let (result, opts) = slice_shape(&shape.shape, POINTS, &settings).unwrap();
+        let ProcessOptions::Slm(o) = opts.process else {
+            panic!("not slm")
+        };
+        let limits = ProcessLimits::slm();
+        for l in &result.layers {
+            let mm = l.thickness * units;
+            assert!(limits.admits(mm), "{name}: layer {} is {mm} mm", l.index);
+            assert!(
+                ((mm / 0.01) - (mm / 0.01).round()).abs() < 1e-6,
+                "{mm} not whole steps"
+            );
+        }
+        let t = toolpaths(&result, &opts.process, units).unwrap();
+        let (mut area, mut covered, mut worst_layer): (Real, Real, Real) = (0.0, 0.0, 0.0);
+        let mut slivers = 0;
+        for layer in &t.layers {
+            let rings: Vec<Vec<Point2>> = layer
+                .paths
+                .iter()
+                .filter(|p| p.role == PathRole::Contour)
+                .map(|p| p.points.clone())
+                .collect();
+            let region = Region::from_rings(&rings, FillRule::EvenOdd).unwrap();
+            let segments: Vec<Vec<Point2>> = layer
+                .paths
+                .iter()
+                .filter(|p| p.role == PathRole::Hatch)
+                .map(|p| p.points.clone())
+                .collect();
+            let length: Real = segments.iter().map(|s| distance(s[0], s[1])).sum();
+            let inside: Real = region
+                .clip_polylines(&segments)
+                .unwrap()
+                .iter()
+                .map(|p| slicer_cli::polygon::polyline_length(p))
+                .sum();
+            assert!(
+                inside >= length * (1.0 - 1e-6) - 1e-9,
+                "{name} layer {}: {} of {length} mm of hatches inside",
+                layer.index,
+                inside
+            );
+            let a = region.area();
+            area += a;
+            covered += length * o.hatch_spacing;
+            // Per layer where the region is at least two hatch spacings wide on average
+            // (2 × area / perimeter): a sliver narrower than that (the top of a rim's
+            // fillet) is the contour scan's, and its few hatches say nothing of coverage.
+            let mean_width = 2.0 * a / region.perimeter().max(1e-12);
+            if mean_width >= 2.0 * o.hatch_spacing {
+                worst_layer = worst_layer.max((length * o.hatch_spacing / a - 1.0).abs());
+            } else {
+                slivers += 1;
+            }
+        }
+        let rel = covered / area - 1.0;
+        eprintln!(
+            "{name} (slm): {} layers, hatches × spacing / area {:+.3}% over all layers, worst layer {:.3}% ({slivers} sliver layers under 2 spacings wide left out)",
+            t.layers.len(),
+            100.0 * rel,
+            100.0 * worst_layer
+        );
+        assert!(rel.abs() < 0.03, "{name}: {:+.3}%", 100.0 * rel);
+        assert!(
+            worst_layer < 0.03,
+            "{name}: worst layer {:.3}%",
+            100.0 * worst_layer
+        );
+    }
+}
