@@ -38,6 +38,7 @@
 
 use i_overlay::core::fill_rule::FillRule as EngineFill;
 use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::core::solver::Solver;
 use i_overlay::float::clip::FloatClip as _;
 use i_overlay::float::simplify::SimplifyShape as _;
 use i_overlay::float::single::SingleFloatOverlay as _;
@@ -196,6 +197,15 @@ impl Region {
         Ok(Self::from_shapes(
             shapes.simplify_shape(EngineFill::NonZero),
         ))
+    }
+
+    /// The region of one polygon taken from a region (already normalised and disjoint),
+    /// without an engine pass.
+    #[must_use]
+    pub fn from_normalised(polygon: Polygon) -> Self {
+        Self {
+            polygons: vec![polygon],
+        }
     }
 
     fn from_shapes(shapes: Shapes) -> Self {
@@ -388,8 +398,10 @@ impl Region {
             boundary_included: false,
         };
         let lines: Vec<Vec<Point2>> = polylines.iter().filter(|l| l.len() >= 2).cloned().collect();
+        // The segment tree: many parallel lines against a ring make the engine's default
+        // (pairwise lists below 2000 segments) about four times slower.
         Ok(lines
-            .clip_by(&self.shapes(), EngineFill::NonZero, rule)
+            .clip_by_with_solver(&self.shapes(), EngineFill::NonZero, rule, Solver::TREE)
             .into_iter()
             .filter(|p| p.len() >= 2)
             .collect())

@@ -83,7 +83,7 @@ pub struct Compensated {
 pub fn compensate(region: &Region, inset: Real) -> Result<Compensated, PolygonError> {
     let mut out = Compensated::default();
     for polygon in region.polygons() {
-        let island = Region::from_polygons(std::slice::from_ref(polygon))?;
+        let island = Region::from_normalised(polygon.clone());
         let compensated = island.offset(-inset, JOIN)?;
         if compensated.is_empty() {
             out.dropped += 1;

@@ -38,46 +38,43 @@ pub fn perimeters(
     spacing: Real,
 ) -> Result<Perimeters, PolygonError> {
     let mut levels = Vec::with_capacity(count);
+    if compensated.is_empty() || count == 0 {
+        return Ok(Perimeters {
+            levels,
+            inside: compensated.offset(0.5 * spacing, JOIN)?,
+        });
+    }
+    // Level 0 is the compensated outline. Loop k ≥ 1 goes where the previous level
+    // eroded by 1.5 spacings is (its own strip and half the next one's), grown back by half
+    // a spacing: parts narrower than a spacing vanish, so two loops never overlap there.
+    // The eroded region is also the inside of loop k (to the closing of it), the infill's.
+    let loops = |level: &Region, role| -> Vec<Toolpath> {
+        level
+            .rings()
+            .map(|ring| Toolpath {
+                role,
+                closed: true,
+                width,
+                points: ring.to_vec(),
+                travel: Vec::new(),
+            })
+            .collect()
+    };
     let mut level = compensated.clone();
-    for k in 0..count {
-        if k > 0 {
-            // Loop k goes only where there is room for its own strip: the parts of the
-            // next level narrower than a spacing vanish in the opening (two loops there
-            // would overlap), and are left to the infill.
-            let next = level
-                .offset(-spacing, JOIN)?
-                .offset(-0.5 * spacing, JOIN)?
-                .offset(0.5 * spacing, JOIN)?;
-            if next.is_empty() {
-                break;
-            }
-            level = next;
-        }
-        if level.is_empty() {
+    levels.push(loops(&level, PathRole::WallOuter));
+    let mut inside = None;
+    for _ in 1..count {
+        let eroded = level.offset(-1.5 * spacing, JOIN)?;
+        if eroded.is_empty() {
             break;
         }
-        let role = if k == 0 {
-            PathRole::WallOuter
-        } else {
-            PathRole::WallInner
-        };
-        levels.push(
-            level
-                .rings()
-                .map(|ring| Toolpath {
-                    role,
-                    closed: true,
-                    width,
-                    points: ring.to_vec(),
-                    travel: Vec::new(),
-                })
-                .collect(),
-        );
+        level = eroded.offset(0.5 * spacing, JOIN)?;
+        levels.push(loops(&level, PathRole::WallInner));
+        inside = Some(eroded);
     }
-    let inside = if levels.is_empty() {
-        compensated.offset(0.5 * spacing, JOIN)?
-    } else {
-        level.offset(-0.5 * spacing, JOIN)?
+    let inside = match inside {
+        Some(inside) => inside,
+        None => level.offset(-0.5 * spacing, JOIN)?,
     };
     Ok(Perimeters { levels, inside })
 }
