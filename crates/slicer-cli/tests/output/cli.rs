@@ -28,6 +28,8 @@ struct Polyline {
 struct CliLayer {
     z: f64,
     polylines: Vec<Polyline>,
+    /// Per `$$HATCHES` command: its id and segments `[x1, y1, x2, y2]`.
+    hatches: Vec<(i64, Vec<[f64; 4]>)>,
 }
 
 #[derive(Debug)]
@@ -155,7 +157,29 @@ fn parse_ascii(text: &str) -> Result<CliFile, String> {
             layers.push(CliLayer {
                 z,
                 polylines: Vec::new(),
+                hatches: Vec::new(),
             });
+        } else if let Some(args) = line.strip_prefix("$$HATCHES/") {
+            let v = reals(args)?;
+            let (Some(&id), Some(&n)) = (v.first(), v.get(1)) else {
+                return Err(format!("HATCHES needs id,n: {line:?}"));
+            };
+            if id.fract() != 0.0 || n.fract() != 0.0 || n < 0.0 {
+                return Err(format!("HATCHES id/n must be integers: {line:?}"));
+            }
+            let n = n as usize;
+            if v.len() != 2 + 4 * n {
+                return Err(format!(
+                    "HATCHES says {n} segments, has {} numbers",
+                    v.len() - 2
+                ));
+            }
+            let segs = v[2..].chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+            layers
+                .last_mut()
+                .ok_or("HATCHES before any LAYER")?
+                .hatches
+                .push((id as i64, segs));
         } else if let Some(args) = line.strip_prefix("$$POLYLINE/") {
             let v = reals(args)?;
             let [id, dir, n] = [v.first(), v.get(1), v.get(2)].map(Option::<&f64>::copied);
@@ -234,7 +258,26 @@ fn parse_binary(bytes: &[u8]) -> Result<CliFile, String> {
             127 => layers.push(CliLayer {
                 z: f64::from(r.f32()?),
                 polylines: Vec::new(),
+                hatches: Vec::new(),
             }),
+            132 => {
+                let (id, n) = (r.i32()?, r.i32()?);
+                let n = usize::try_from(n).map_err(|_| "negative hatch count")?;
+                let mut segs = Vec::with_capacity(n);
+                for _ in 0..n {
+                    segs.push([
+                        f64::from(r.f32()?),
+                        f64::from(r.f32()?),
+                        f64::from(r.f32()?),
+                        f64::from(r.f32()?),
+                    ]);
+                }
+                layers
+                    .last_mut()
+                    .ok_or("hatches before any layer")?
+                    .hatches
+                    .push((id.into(), segs));
+            }
             130 => {
                 let (id, dir, n) = (r.i32()?, r.i32()?, r.i32()?);
                 let n = usize::try_from(n).map_err(|_| "negative point count")?;
@@ -428,4 +471,101 @@ fn the_strict_reader_rejects_broken_files() {
     let mut bin = Vec::new();
     write_cli_binary(&mut bin, &sample(), &CliOptions::DEFAULT).unwrap();
     assert!(parse_binary(&bin[..bin.len() - 2]).is_err());
+}
+
+/// SLM toolpaths of the sample (mm): compensated contours and hatches.
+fn slm_toolpaths() -> slicer_cli::Toolpaths {
+    let settings = slicer_cli::SliceSettings::default().with_process(slicer_cli::Process::Slm);
+    let mut opts = settings.resolve_for(0.75, 0.1).unwrap();
+    if let slicer_cli::ProcessOptions::Slm(o) = &mut opts.process {
+        o.hatch_spacing = 0.5;
+    }
+    slicer_cli::toolpaths(&sample(), &opts.process, 1.0).unwrap()
+}
+
+/// Checks a parsed file against toolpaths: one polyline per contour or open line, one
+/// hatch command per run of hatches, every number within `tol`.
+fn check_toolpaths_file(f: &CliFile, t: &slicer_cli::Toolpaths, tol: f64) {
+    use slicer_cli::PathRole;
+    assert_eq!(f.header.units, 1.0, "toolpaths are in mm");
+    assert_eq!(f.layers.len(), t.layers.len());
+    for (fl, l) in f.layers.iter().zip(&t.layers) {
+        assert!((fl.z - l.top).abs() <= tol, "z {} vs {}", fl.z, l.top);
+        let lines: Vec<_> = l
+            .paths
+            .iter()
+            .filter(|p| p.role != PathRole::Hatch)
+            .collect();
+        assert_eq!(fl.polylines.len(), lines.len());
+        for (pl, p) in fl.polylines.iter().zip(&lines) {
+            let mut want = p.points.clone();
+            if p.closed {
+                want.push(want[0]);
+                let area: f64 = want
+                    .windows(2)
+                    .map(|w| w[0][0] * w[1][1] - w[1][0] * w[0][1])
+                    .sum();
+                assert_eq!(pl.dir, i64::from(area > 0.0));
+            } else {
+                assert_eq!(pl.dir, 2);
+            }
+            assert_eq!(pl.pts.len(), want.len());
+            for (a, b) in pl.pts.iter().zip(&want) {
+                assert!((a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol);
+            }
+        }
+        let hatches: Vec<_> = l
+            .paths
+            .iter()
+            .filter(|p| p.role == PathRole::Hatch)
+            .collect();
+        let read: Vec<[f64; 4]> = fl
+            .hatches
+            .iter()
+            .flat_map(|(_, s)| s.iter().copied())
+            .collect();
+        assert_eq!(read.len(), hatches.len());
+        for (a, h) in read.iter().zip(&hatches) {
+            let want = [
+                h.points[0][0],
+                h.points[0][1],
+                h.points[1][0],
+                h.points[1][1],
+            ];
+            for k in 0..4 {
+                assert!((a[k] - want[k]).abs() <= tol, "{a:?} vs {want:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn slm_contours_and_hatches_read_back_in_both_forms() {
+    let t = slm_toolpaths();
+    assert!(t.stats.hatches > 50, "{:?}", t.stats);
+    let mut ascii = Vec::new();
+    slicer_cli::write_toolpaths_cli_ascii(&mut ascii, &t, &CliOptions::default()).unwrap();
+    let text = String::from_utf8(ascii).unwrap();
+    assert!(text.contains("$$HATCHES/1,"));
+    let f = parse_ascii(&text).unwrap();
+    check_toolpaths_file(&f, &t, 1e-6);
+    let mut binary = Vec::new();
+    slicer_cli::write_toolpaths_cli_binary(&mut binary, &t, &CliOptions::default()).unwrap();
+    let f = parse_binary(&binary).unwrap();
+    check_toolpaths_file(&f, &t, 1e-5);
+    // The hatches turn by the rotation from layer to layer.
+    let dir = |l: &slicer_cli::process::LayerToolpaths| {
+        let h = l
+            .paths
+            .iter()
+            .find(|p| p.role == slicer_cli::PathRole::Hatch)
+            .unwrap();
+        let (a, b) = (h.points[0], h.points[1]);
+        (b[1] - a[1])
+            .atan2(b[0] - a[0])
+            .to_degrees()
+            .rem_euclid(180.0)
+    };
+    let turn = (dir(&t.layers[1]) - dir(&t.layers[0])).rem_euclid(180.0);
+    assert!((turn - 67.0).abs() < 1e-6, "{turn}");
 }

@@ -17,6 +17,8 @@ mod fixture;
 mod atomic;
 /// CLI ASCII and binary, read back by a strict CLI v2.0 parser.
 mod cli;
+/// FDM G-code of toolpaths, checked line by line against Marlin's conventions.
+mod fdm_gcode;
 /// G-code, read back by a strict RepRap/Marlin parser that tracks extrusion.
 mod gcode;
 /// JSON, checked field by field against the DESIGN.md schema.
