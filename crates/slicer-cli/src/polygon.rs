@@ -104,6 +104,12 @@ pub struct Polygon {
 }
 
 impl Polygon {
+    /// Length of every ring (outer and holes).
+    #[must_use]
+    pub fn perimeter(&self) -> Real {
+        self.rings().map(ring_length).sum()
+    }
+
     /// Area: the outer ring's minus the holes'.
     #[must_use]
     pub fn area(&self) -> Real {
@@ -205,6 +211,15 @@ impl Region {
     pub fn from_normalised(polygon: Polygon) -> Self {
         Self {
             polygons: vec![polygon],
+        }
+    }
+
+    /// The region of the polygons `keep` accepts (a subset of disjoint polygons stays
+    /// normalised, without an engine pass).
+    #[must_use]
+    pub fn filtered(&self, keep: impl Fn(&Polygon) -> bool) -> Self {
+        Self {
+            polygons: self.polygons.iter().filter(|p| keep(p)).cloned().collect(),
         }
     }
 

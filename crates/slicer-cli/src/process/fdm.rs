@@ -76,7 +76,15 @@ pub fn fdm_layer(
     let mut islands = Vec::with_capacity(comp.islands.len() + section.open.len());
     for island in &comp.islands {
         let per = perimeters(&island.compensated, o.perimeters, width, s)?;
-        let (sparse, skin) = cover.split(&per.inside);
+        let (mut sparse, skin) = cover.split(&per.inside);
+        // Skin slivers narrower than a line on average (2 × area / perimeter: the bands a
+        // slope leaves between a layer and the ones above) take no solid lines; they stay
+        // in the sparse infill.
+        let kept = skin.filtered(|p| 2.0 * p.area() >= s * p.perimeter());
+        if kept.polygons().len() != skin.polygons().len() {
+            sparse = per.inside.difference(&kept);
+        }
+        let skin = kept;
         stats.skin_area += skin.area();
         stats.fill_area += sparse.area();
         let mut classes: IslandPaths = per.levels.into_iter().rev().collect();

@@ -61,7 +61,8 @@ impl ProcessLimits {
     pub fn fdm(nozzle: Real) -> Self {
         Self {
             layer_min: Self::FDM_LAYER_MIN,
-            layer_max: Self::FDM_LAYER_MAX_PER_NOZZLE * nozzle,
+            // Rounded to 10⁻⁹ mm, so 0.75 × 0.4 reads 0.3 in messages.
+            layer_max: (Self::FDM_LAYER_MAX_PER_NOZZLE * nozzle * 1e9).round() / 1e9,
         }
     }
 

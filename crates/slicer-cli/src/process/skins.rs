@@ -41,7 +41,16 @@ impl Cover {
         match self {
             Cover::Everything => (region.clone(), Region::empty()),
             Cover::Nothing => (Region::empty(), region.clone()),
-            Cover::Region(c) => (region.intersection(c), region.difference(c)),
+            Cover::Region(c) => {
+                // Most layers have no skin: then the covered part is all of it, and the
+                // intersection is not needed.
+                let skin = region.difference(c);
+                if skin.is_empty() {
+                    (region.clone(), skin)
+                } else {
+                    (region.intersection(c), skin)
+                }
+            }
         }
     }
 }

@@ -5,5 +5,6 @@ mod bad_inputs;
 mod errors;
 mod inspect;
 mod interrupted;
+mod process;
 mod slicing;
 mod util;
