@@ -29,6 +29,8 @@ pub struct Sliced {
     pub analysis: Analysis,
     /// The planning samples: position on the surface and what the planner saw there.
     pub samples: Vec<(mls_core::Vec3, SurfaceSample)>,
+    /// The process stage's toolpaths, when a process was chosen.
+    pub toolpaths: Option<slicer_cli::Toolpaths>,
 }
 
 /// A message from a job.
@@ -323,11 +325,16 @@ fn slice_job(
         return Err(SliceError::Cancelled);
     }
     let analysis = Analysis::new(&result, &plan, &samples, &opts);
+    let toolpaths = match opts.process {
+        slicer_cli::ProcessOptions::Contours => None,
+        process => Some(slicer_cli::toolpaths(&result, &process, opts.units_mm)?),
+    };
     Ok(Sliced {
         surface,
         result,
         plan,
         analysis,
         samples,
+        toolpaths,
     })
 }

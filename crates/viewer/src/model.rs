@@ -80,6 +80,18 @@ impl Model {
         layers.get(self.state.layer.min(layers.len().checked_sub(1)?))
     }
 
+    /// The toolpaths of the selected layer, when the last slice ran a process.
+    #[must_use]
+    pub fn layer_toolpaths(&self) -> Option<&slicer_cli::process::LayerToolpaths> {
+        let index = self.layer()?.index;
+        self.doc
+            .toolpaths
+            .as_ref()?
+            .layers
+            .iter()
+            .find(|l| l.index == index)
+    }
+
     /// Runs a command.
     pub fn apply(&mut self, cmd: Command) {
         match cmd {
@@ -232,6 +244,7 @@ impl Model {
                 self.doc.result = Some(s.result);
                 self.doc.analysis = Some(s.analysis);
                 self.doc.samples = s.samples;
+                self.doc.toolpaths = s.toolpaths;
                 self.doc.generation += 1;
                 self.state.layer = self.clamp_layer(self.state.layer);
                 self.set_status(&text, false);

@@ -147,6 +147,8 @@ pub struct Document {
     pub analysis: Option<Analysis>,
     /// The planning samples of the last slice.
     pub samples: Vec<(Vec3, SurfaceSample)>,
+    /// The toolpaths of the last slice, when a process was chosen.
+    pub toolpaths: Option<slicer_cli::Toolpaths>,
     /// Bumped whenever what the 3D view draws changes, so the GPU buffers are re-uploaded
     /// only then.
     pub generation: u64,

@@ -3,7 +3,7 @@
 use mls_core::MlsSurface;
 use mls_core::{Real, Vec3};
 use serde::{Deserialize, Serialize};
-use slicer_cli::{Containment, SliceError, SliceOptions, SliceSettings};
+use slicer_cli::{Containment, Process, SliceError, SliceOptions, SliceSettings};
 
 /// The build axis, one of the coordinate axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -71,6 +71,11 @@ pub struct SliceParams {
     pub mode: LayerMode,
     /// Thickness of uniform layers. Default: `None` = 2% of the height.
     pub uniform: Option<Real>,
+    /// What the layers are made into; with a process, the layer view shows the toolpaths
+    /// of the layer. Default: contours (none).
+    pub process: Process,
+    /// Size of one input unit in mm, for a process. Default: `None` = 1.
+    pub units: Option<Real>,
 }
 
 impl Default for SliceParams {
@@ -83,6 +88,8 @@ impl Default for SliceParams {
             containment: Containment::Mid,
             mode: LayerMode::Adaptive,
             uniform: None,
+            process: Process::Contours,
+            units: None,
         }
     }
 }
@@ -98,6 +105,8 @@ impl SliceParams {
             .with_containment(self.containment);
         s.cusp = self.cusp;
         s.chord = self.chord;
+        s.process = self.process;
+        s.units = self.units;
         if self.mode == LayerMode::Uniform {
             s.uniform = Some(
                 self.uniform

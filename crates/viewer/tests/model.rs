@@ -205,3 +205,35 @@ fn geometry_follows_the_display_options() {
         "convex points are red"
     );
 }
+
+#[test]
+fn with_a_process_the_layer_view_has_toolpaths() {
+    use slicer_cli::{PathRole, Process};
+    let mut state = ViewerState {
+        auto_slice: true,
+        ..ViewerState::default()
+    };
+    state.params.process = Process::Fdm;
+    state.params.units = Some(10.0);
+    let mut model = Model::new(state);
+    model.apply(Command::Open(Source::parse("synth:sphere:3000")));
+    model.wait_idle();
+    assert!(!model.status.error, "{:?}", model.status);
+    let n = model.doc.result.as_ref().unwrap().layers.len();
+    let toolpaths = model.doc.toolpaths.as_ref().unwrap();
+    assert_eq!(toolpaths.layers.len(), n);
+    model.apply(Command::SelectLayer(n / 2));
+    let layer = model.layer_toolpaths().unwrap();
+    assert!(layer.paths.iter().any(|p| p.role == PathRole::WallOuter));
+    assert!(layer.paths.iter().any(|p| p.role == PathRole::Fill));
+    assert!(
+        viewer::panels::layer::layer_summary(&model)
+            .unwrap()
+            .contains("toolpaths")
+    );
+    // Back to contours: no toolpaths after the next slice.
+    model.state.params.process = Process::Contours;
+    model.apply(Command::Slice);
+    model.wait_idle();
+    assert!(model.doc.toolpaths.is_none());
+}

@@ -1,10 +1,11 @@
 //! The layer view: one layer's contours and their points in the slice plane, with the
-//! input points near the plane fading with distance; open contours dashed, holes red.
+//! input points near the plane fading with distance; open contours dashed, holes red;
+//! with a process, the layer's toolpaths (walls, skins, infill, or contours and hatches).
 
 use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
 use mls_core::Real;
-use slicer_cli::LayerFrame;
+use slicer_cli::{LayerFrame, PathRole};
 
 use crate::command::Command;
 use crate::model::Model;
@@ -15,6 +16,34 @@ pub const OUTER: Color32 = Color32::from_rgb(80, 170, 255);
 pub const HOLE: Color32 = Color32::from_rgb(240, 90, 80);
 /// Colour of open contours.
 pub const OPEN: Color32 = Color32::from_rgb(250, 190, 60);
+
+/// The colour of a toolpath role in the layer view.
+#[must_use]
+pub fn toolpath_colour(role: PathRole) -> Color32 {
+    match role {
+        PathRole::WallOuter => Color32::from_rgb(230, 70, 70),
+        PathRole::WallInner => Color32::from_rgb(250, 150, 60),
+        PathRole::Skin => Color32::from_rgb(170, 120, 230),
+        PathRole::Fill => Color32::from_rgb(90, 200, 110),
+        PathRole::OpenLine => Color32::from_rgb(200, 160, 110),
+        PathRole::Contour => Color32::from_rgb(80, 170, 255),
+        PathRole::Hatch => Color32::from_rgb(60, 210, 220),
+    }
+}
+
+/// The legend name of a toolpath role.
+#[must_use]
+pub fn toolpath_name(role: PathRole) -> &'static str {
+    match role {
+        PathRole::WallOuter => "outer wall",
+        PathRole::WallInner => "inner wall",
+        PathRole::Skin => "skin",
+        PathRole::Fill => "infill",
+        PathRole::OpenLine => "open line",
+        PathRole::Contour => "beam contour",
+        PathRole::Hatch => "hatch",
+    }
+}
 
 /// The layer slider. Returns a command when it moved.
 pub fn layer_slider(ui: &mut egui::Ui, model: &Model) -> Option<Command> {
@@ -39,8 +68,12 @@ pub fn layer_summary(model: &Model) -> Option<String> {
     let open = layer.contours.iter().filter(|c| !c.closed).count();
     let holes = layer.contours.iter().filter(|c| c.closed && c.hole).count();
     let points: usize = layer.contours.iter().map(|c| c.points.len()).sum();
+    let paths = model
+        .layer_toolpaths()
+        .map(|t| format!(", {} toolpaths", t.paths.len()))
+        .unwrap_or_default();
     Some(format!(
-        "layer {} at {:.4}: d = {:.4}, {} contours ({holes} holes, {open} open), {points} points",
+        "layer {} at {:.4}: d = {:.4}, {} contours ({holes} holes, {open} open), {points} points{paths}",
         layer.index,
         layer.slice_height,
         layer.thickness,
@@ -82,6 +115,22 @@ pub fn layer_plot(ui: &mut egui::Ui, model: &Model) {
                         .radius(1.5)
                         .color(Color32::from_rgba_unmultiplied(170, 170, 170, alpha)),
                 );
+            }
+            // The toolpaths of a process, back in input units (they are in mm).
+            if let (Some(paths), Some(all)) = (model.layer_toolpaths(), &model.doc.toolpaths) {
+                let per_mm = 1.0 / all.units_mm;
+                for path in &paths.paths {
+                    let pts: Vec<[f64; 2]> = path
+                        .travelled()
+                        .iter()
+                        .map(|p| [p[0] * per_mm, p[1] * per_mm])
+                        .collect();
+                    plot.line(
+                        Line::new(toolpath_name(path.role), PlotPoints::from(pts))
+                            .color(toolpath_colour(path.role))
+                            .width(1.0),
+                    );
+                }
             }
             for contour in &layer.contours {
                 let mut pts: Vec<[f64; 2]> =

@@ -1,6 +1,6 @@
 //! The side panel: slicing parameters, progress, display options, export.
 
-use slicer_cli::{Containment, OutputFormat};
+use slicer_cli::{Containment, OutputFormat, Process};
 
 use crate::command::Command;
 use crate::jobs::JobProgress;
@@ -65,6 +65,42 @@ pub fn params_ui(ui: &mut egui::Ui, p: &mut SliceParams) -> bool {
     });
     if p.mode == LayerMode::Uniform {
         changed |= optional_length(ui, "thickness", &mut p.uniform, 0.05);
+    }
+    ui.horizontal(|ui| {
+        ui.label("process");
+        for (process, name) in [
+            (Process::Contours, "contours"),
+            (Process::Fdm, "fdm"),
+            (Process::Slm, "slm"),
+        ] {
+            changed |= ui
+                .radio_value(&mut p.process, process, name)
+                .on_hover_text(match process {
+                    Process::Fdm => "perimeters, skins and infill (Marlin G-code)",
+                    Process::Slm => "beam-compensated contours and hatches (CLI)",
+                    _ => "the contours as sliced",
+                })
+                .changed();
+        }
+    });
+    if p.process != Process::Contours {
+        ui.horizontal(|ui| {
+            ui.label("mm per unit");
+            let mut units = p.units.unwrap_or(1.0);
+            if ui
+                .add(
+                    egui::DragValue::new(&mut units)
+                        .speed(0.1)
+                        .range(1e-6..=1e6)
+                        .max_decimals(4),
+                )
+                .on_hover_text("size of one input unit in mm: 1000 for metres, 25.4 for inches")
+                .changed()
+            {
+                p.units = Some(units);
+                changed = true;
+            }
+        });
     }
     changed
 }
