@@ -445,8 +445,8 @@ pub fn slice(
 
 /// The process stage: the toolpaths of every layer of `result` for `process`, in mm
 /// (`units_mm` per input unit), heights above the lowest layer bottom. Sections and layers
-/// in parallel; the travel order layer after layer, each starting where the last ended.
-/// The result is the same for any number of threads.
+/// in parallel, each layer's travel order starting at the corner of the part's box. The
+/// result is the same for any number of threads.
 ///
 /// With [`ProcessOptions::Contours`] there is no stage: the result has no layers.
 ///
@@ -490,11 +490,16 @@ pub fn toolpaths(
         })
         .collect();
     let regions: Vec<_> = sections.iter().map(|s| s.region.clone()).collect();
-    let works = (0..sections.len())
+    // Every layer's travel starts at the corner of the part's box (so layers order in
+    // parallel, and seams start on the same side layer after layer).
+    let corner: Point2 =
+        crate::polygon::bounds_of(sections.iter().filter_map(|s| s.region.bounds()).flatten())
+            .map_or([0.0, 0.0], |[lo, _]| lo);
+    let layers = (0..sections.len())
         .into_par_iter()
         .map(|i| {
             let height = slabs[i].top - slabs[i].bottom;
-            match process {
+            let work = match process {
                 ProcessOptions::Fdm(o) => {
                     let c = if o.infill >= 1.0 {
                         // Solid everywhere: no skin needed.
@@ -506,13 +511,13 @@ pub fn toolpaths(
                 }
                 ProcessOptions::Slm(o) => slm_layer(&sections[i], i, o),
                 ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
-            }
+            }?;
+            let (paths, _) = order(work.islands, corner);
+            Ok::<_, SliceError>((work.stats, paths))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut pos: Point2 = [0.0, 0.0];
-    for ((work, slab), layer) in works.into_iter().zip(&slabs).zip(&result.layers) {
+    for (((w, paths), slab), layer) in layers.into_iter().zip(&slabs).zip(&result.layers) {
         let s = &mut out.stats;
-        let w = work.stats;
         s.islands += w.islands;
         s.dropped_features += w.dropped_features;
         s.dropped_area += w.dropped_area;
@@ -520,8 +525,6 @@ pub fn toolpaths(
         s.skin_area += w.skin_area;
         s.fill_area += w.fill_area;
         s.hatches += w.hatches;
-        let (paths, end) = order(work.islands, pos);
-        pos = end;
         s.path_length += paths
             .iter()
             .map(crate::process::Toolpath::length)

@@ -817,4 +817,105 @@ mod tests {
             Err(SliceError::FlatAlongAxis { .. })
         ));
     }
+
+    #[test]
+    fn processes_set_their_limits_in_mm_through_the_units() {
+        // FDM, input in metres: layers from 0.05 to 0.3 mm = 5e-5 to 3e-4 m, cusp a third.
+        let o = SliceSettings::default()
+            .with_process(Process::Fdm)
+            .with_units(Some(1000.0))
+            .resolve_for(0.15, 0.001)
+            .unwrap();
+        assert!((o.plan.layer_min - 5e-5).abs() < 1e-15);
+        assert!((o.plan.layer_max - 3e-4).abs() < 1e-15);
+        assert!((o.plan.cusp - 1e-4).abs() < 1e-15);
+        assert!((o.first_layer.unwrap() - 2e-4).abs() < 1e-15);
+        let ProcessOptions::Fdm(f) = o.process else {
+            panic!("not fdm")
+        };
+        assert!((f.line_width - 0.45).abs() < 1e-12);
+        assert_eq!(f.perimeters, 2);
+        // SLM: 0.02 to 0.06 mm.
+        let o = SliceSettings::default()
+            .with_process(Process::Slm)
+            .resolve_for(10.0, 0.1)
+            .unwrap();
+        assert_eq!((o.plan.layer_min, o.plan.layer_max), (0.02, 0.06));
+        assert!(matches!(o.process, ProcessOptions::Slm(_)));
+        assert_eq!(o.first_layer, None);
+        // Contours: unchanged by any machine setting.
+        let machine = MachineSettings {
+            nozzle: Some(0.8),
+            ..MachineSettings::default()
+        };
+        let plain = SliceSettings::default().resolve_for(10.0, 0.1).unwrap();
+        let with = SliceSettings::default()
+            .with_machine(machine)
+            .with_units(Some(25.4))
+            .resolve_for(10.0, 0.1)
+            .unwrap();
+        assert_eq!(plain.plan, with.plan);
+        assert_eq!(with.process, ProcessOptions::Contours);
+    }
+
+    #[test]
+    fn values_the_process_cannot_build_are_refused() {
+        let fdm = SliceSettings::default().with_process(Process::Fdm);
+        let e = SliceSettings {
+            layer_max: Some(3.0),
+            ..fdm
+        }
+        .resolve_for(10.0, 0.1)
+        .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SliceError::OutsideProcessLimits {
+                    field: Field::LayerMax,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("0.4 mm nozzle"), "{e}");
+        let mut machine = MachineSettings {
+            infill: Some(1.5),
+            ..MachineSettings::default()
+        };
+        assert_eq!(
+            fdm.with_machine(machine)
+                .resolve_for(10.0, 0.1)
+                .unwrap_err()
+                .field(),
+            Some(Field::Infill)
+        );
+        machine.infill = None;
+        machine.temperature = Some(451.0);
+        assert_eq!(
+            fdm.with_machine(machine).validate().unwrap_err().field(),
+            Some(Field::Temperature)
+        );
+        machine.temperature = None;
+        machine.z_step = Some(0.2);
+        let e = SliceSettings {
+            layer_max: Some(0.15),
+            ..fdm.with_machine(machine)
+        }
+        .resolve_for(10.0, 0.1)
+        .unwrap_err();
+        assert_eq!(e.field(), Some(Field::ZStep), "{e}");
+        assert_eq!(
+            fdm.with_units(Some(-1.0)).validate().unwrap_err().field(),
+            Some(Field::Units)
+        );
+    }
+
+    #[test]
+    fn units_are_suggested_for_implausible_sizes() {
+        let s = suggest_units(0.155).unwrap();
+        assert_eq!((s.units, s.name), (1000.0, "metres"));
+        assert!(suggest_units(50.0).is_none());
+        assert_eq!(suggest_units(150_000.0).unwrap().name, "micrometres");
+        assert_eq!(suggest_units(1.0).unwrap().units, 25.4);
+    }
 }

@@ -120,18 +120,12 @@ fn check(text: &str) -> Result<Checked, String> {
             "M82" => relative_e = Some(false),
             "M83" => relative_e = Some(true),
             "G28" => homed = true,
-            "M104" | "M109" => {
-                if p.get(&'S').is_some_and(|&s| s > 0.0) {
-                    nozzle_set = true;
-                    nozzle_waited |= cmd == "M109";
-                }
+            "M104" | "M109" if p.get(&'S').is_some_and(|&s| s > 0.0) => {
+                nozzle_set = true;
+                nozzle_waited |= cmd == "M109";
             }
             "M140" | "M190" => bed_set = true,
-            "G92" => {
-                if p.get(&'E') != Some(&0.0) {
-                    return Err(fail("only G92 E0"));
-                }
-            }
+            "G92" if p.get(&'E') != Some(&0.0) => return Err(fail("only G92 E0")),
             "G0" | "G1" => {
                 if !(mm && absolute) {
                     return Err(fail("move before G21/G90"));
