@@ -64,7 +64,9 @@ mod model;
 mod output;
 mod pipeline;
 mod plan;
+pub mod polygon;
 mod probe;
+pub mod process;
 mod settings;
 
 pub use contour::{
@@ -77,13 +79,15 @@ pub use model::{
     StageSeconds,
 };
 pub use output::{
-    CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
-    WriteError, check_result, write_cli_ascii, write_cli_binary, write_gcode, write_json,
-    write_output, write_svg, write_to,
+    BED_MARGIN, CliOptions, GcodeOptions, GcodeScripts, GcodeTemplate, OutputFormat, OutputOptions,
+    PLACEHOLDERS, SvgLayout, SvgOptions, TemplateError, UnknownFormat, WriteError, bed_placement,
+    check_result, check_toolpaths, role_colour, write_cli_ascii, write_cli_binary, write_fdm_gcode,
+    write_gcode, write_json, write_output, write_svg, write_to, write_toolpaths_cli_ascii,
+    write_toolpaths_cli_binary, write_toolpaths_svg, write_toolpaths_to,
 };
 pub use pipeline::{
     Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
-    surface_samples_and_field,
+    surface_samples_and_field, toolpaths,
 };
 pub use plan::{
     CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
@@ -91,4 +95,10 @@ pub use plan::{
     wall_deviation,
 };
 pub use probe::{ProbeReport, ProbeSample, probe};
-pub use settings::{MethodSetting, SliceSettings, part_height};
+pub use process::{
+    FdmOptions, PathRole, Process, ProcessLimits, ProcessOptions, SlmOptions, Toolpath, Toolpaths,
+};
+pub use settings::{
+    MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
+    suggest_units,
+};
