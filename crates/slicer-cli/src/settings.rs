@@ -392,10 +392,13 @@ impl SliceSettings {
         self
     }
 
-    /// With this process.
+    /// With this process, and its default data edge ([`Process::default_data_edge`]:
+    /// off for `fdm` and `slm`, whose outlines must close); set
+    /// [`data_edge`](Self::data_edge) after this to override.
     #[must_use]
     pub const fn with_process(mut self, process: Process) -> Self {
         self.process = process;
+        self.data_edge = process.default_data_edge();
         self
     }
 
@@ -865,6 +868,20 @@ mod tests {
             .unwrap();
         assert_eq!(plain.plan, with.plan);
         assert_eq!(with.process, ProcessOptions::Contours);
+    }
+
+    #[test]
+    fn machine_processes_close_sections_across_small_holes_by_default() {
+        assert!(SliceSettings::default().data_edge.is_some());
+        let fdm = SliceSettings::default().with_process(Process::Fdm);
+        assert_eq!(fdm.data_edge, None);
+        assert_eq!(
+            SliceSettings::default()
+                .with_process(Process::Slm)
+                .data_edge,
+            None
+        );
+        assert!(fdm.with_process(Process::Contours).data_edge.is_some());
     }
 
     #[test]

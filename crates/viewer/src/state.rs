@@ -106,6 +106,7 @@ impl SliceParams {
         s.cusp = self.cusp;
         s.chord = self.chord;
         s.process = self.process;
+        s.data_edge = self.process.default_data_edge();
         s.units = self.units;
         if self.mode == LayerMode::Uniform {
             s.uniform = Some(

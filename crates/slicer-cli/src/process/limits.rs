@@ -29,6 +29,21 @@ impl Process {
             Process::Slm => "slm",
         }
     }
+
+    /// Where open contours end by default for this process
+    /// ([`crate::SliceSettings::data_edge`]): at the data's edge for `contours` (a slice
+    /// that does not invent surface where the scan has none), but only where the weight
+    /// fades for `fdm` and `slm`: a machine cannot fill an open outline (an open contour
+    /// prints as a single line), so there the MLS surface's own extrapolation closes the
+    /// sections across a scan's small holes and sparse patches (the bunny's 6.6 mm hole at
+    /// 57 mm and its sparse patch between the ears stay closed).
+    #[must_use]
+    pub const fn default_data_edge(self) -> Option<mls_core::DataEdge> {
+        match self {
+            Process::Contours => Some(mls_core::DataEdge::DEFAULT),
+            Process::Fdm | Process::Slm => None,
+        }
+    }
 }
 
 impl std::fmt::Display for Process {

@@ -175,3 +175,53 @@ fn slm_writes_cli_with_hatches() {
     assert!(text.contains("$$HATCHES/1,"));
     assert!(stderr(&o).contains("hatches"), "{}", stderr(&o));
 }
+
+/// A scan's small hole: the contours process stops at the data's edge (open contours),
+/// the FDM process closes its sections across it by default (a machine cannot fill an
+/// open outline), and `--data-edge on` still stops there when asked.
+#[test]
+fn fdm_closes_sections_across_a_small_hole_by_default() {
+    let (dir, run) = setup();
+    let o = run(&["synth", "sphere", "-o", "sphere.xyz", "-n", "6000"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Cut a hole of radius 0.15 (about 3 spacings) out of the side at the equator.
+    let text = fs::read_to_string(dir.path().join("sphere.xyz")).unwrap();
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .take(3)
+                .map(|w| w.parse().unwrap())
+                .collect();
+            v.len() < 3 || v[1].hypot(v[2]) > 0.15 || v[0] < 0.0
+        })
+        .collect();
+    assert!(kept.len() < text.lines().count(), "nothing was cut");
+    fs::write(dir.path().join("holed.xyz"), kept.join("\n")).unwrap();
+    let open_count = |o: &std::process::Output| -> usize {
+        let err = stderr(o);
+        let line = err
+            .lines()
+            .find(|l| l.trim_start().starts_with("contours "))
+            .unwrap_or_else(|| panic!("no contours line: {err}"));
+        // "contours          N (C closed, O open)"
+        let open = line.split('(').nth(1).unwrap().split(',').nth(1).unwrap();
+        open.trim().split(' ').next().unwrap().parse().unwrap()
+    };
+    let base = ["slice", "holed.xyz", "--units", "10", "--layer-min", "0.01"];
+    let mut contours = base.to_vec();
+    contours.extend(["-o", "holed.cli"]);
+    let o = run(&contours);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(open_count(&o) > 0, "the data edge found no hole: {}", stderr(&o));
+    let mut fdm = base.to_vec();
+    fdm.extend(["-o", "holed.gcode"]);
+    let o = run(&fdm);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(open_count(&o), 0, "{}", stderr(&o));
+    fdm.extend(["--data-edge", "on"]);
+    let o = run(&fdm);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(open_count(&o) > 0, "{}", stderr(&o));
+}

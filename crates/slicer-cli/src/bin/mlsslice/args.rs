@@ -326,8 +326,10 @@ pub struct SliceArgs {
     /// surface, or none is within a spacing for longer than a gap of the sampling), so no
     /// contour runs past a scan's edge or across a hole; `off`: only where the weight
     /// fades (--hole-weight), which follows the surface's extrapolation for about h.
-    #[arg(long, value_enum, default_value = "on")]
-    pub data_edge: Switch,
+    /// Default: `on` with `--process contours`, `off` with `fdm`/`slm` (a machine cannot
+    /// fill an open outline; the surface's extrapolation closes small holes).
+    #[arg(long, value_enum)]
+    pub data_edge: Option<Switch>,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,

@@ -263,8 +263,9 @@ pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSetting
     settings.close_gaps = args.close_gaps;
     settings.hole_weight_ratio = args.hole_weight;
     settings.data_edge = match args.data_edge {
-        crate::args::Switch::On => Some(mls_core::DataEdge::DEFAULT),
-        crate::args::Switch::Off => None,
+        Some(crate::args::Switch::On) => Some(mls_core::DataEdge::DEFAULT),
+        Some(crate::args::Switch::Off) => None,
+        None => process.default_data_edge(),
     };
     settings.r_max = args.r_max;
     settings.method = match args.method {
