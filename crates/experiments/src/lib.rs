@@ -85,8 +85,8 @@ pub use crate::mesh::{
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{optimum_for_samples, optimum_layers};
 pub use crate::process::{
-    ProcessShape, deposited_volume, hollow_cup, process_shapes, revolved_volume, slice_shape,
-    torus_shape,
+    ProcessShape, deposited_at, deposited_volume, distance_to_ring, hollow_cup,
+    outer_wall_offset_error, process_shapes, revolved_volume, slice_shape, torus_shape,
 };
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;

@@ -5,7 +5,12 @@ use std::f64::consts::PI;
 
 use mls_core::synth::{ProfilePoint, ProfileSegment, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
-use slicer_cli::{Silent, SliceOptions, SliceResult, SliceSettings, slice};
+use slicer_cli::polygon::{Point2, distance};
+use slicer_cli::process::Section;
+use slicer_cli::{
+    FdmOptions, GcodeScripts, LayerFrame, PathRole, ProcessOptions, Silent, SliceOptions,
+    SliceResult, SliceSettings, Toolpaths, slice, toolpaths, write_fdm_gcode,
+};
 
 use crate::nominal::sphere_shape;
 
@@ -165,6 +170,75 @@ pub fn deposited_volume(gcode: &str, filament_diameter: Real) -> Real {
         }
     }
     e * PI * 0.25 * filament_diameter * filament_diameter
+}
+
+/// The FDM toolpaths of `result` at this infill density (`units` mm per input unit), and
+/// the filament volume (mm³) their G-code deposits ([`deposited_volume`] of the written
+/// file, so the writer's E is what is measured).
+///
+/// # Errors
+/// The process stage's or the G-code writer's.
+pub fn deposited_at(
+    result: &SliceResult,
+    fdm: &FdmOptions,
+    infill: Real,
+    units: Real,
+) -> anyhow::Result<(Real, Toolpaths)> {
+    let mut o = *fdm;
+    o.infill = infill;
+    let t = toolpaths(result, &ProcessOptions::Fdm(o), units)?;
+    let mut gcode = Vec::new();
+    write_fdm_gcode(&mut gcode, &t, &o, &GcodeScripts::default())?;
+    Ok((deposited_volume(&String::from_utf8(gcode)?, o.filament), t))
+}
+
+/// Distance from `p` to a closed polyline.
+#[must_use]
+pub fn distance_to_ring(p: Point2, ring: &[Point2]) -> Real {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if len2 > 0.0 {
+                (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            distance(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+        })
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// The largest deviation, mm, of an outer wall's vertex from half a line width inside its
+/// layer's contour (the distance to the nearest ring of the layer's section minus w/2),
+/// over every layer of `paths` (the toolpaths of `result` at `units` mm per unit).
+///
+/// # Errors
+/// A layer whose section cannot be built.
+pub fn outer_wall_offset_error(
+    result: &SliceResult,
+    paths: &Toolpaths,
+    line_width: Real,
+    units: Real,
+) -> anyhow::Result<Real> {
+    let frame = LayerFrame::from_axis(result.axis);
+    let mut worst: Real = 0.0;
+    for (layer, lt) in result.layers.iter().zip(&paths.layers) {
+        let section = Section::of_layer(layer, &frame, units)?;
+        let rings: Vec<&[Point2]> = section.region.rings().collect();
+        for path in lt.paths.iter().filter(|p| p.role == PathRole::WallOuter) {
+            for &p in &path.points {
+                let d = rings
+                    .iter()
+                    .map(|r| distance_to_ring(p, r))
+                    .fold(Real::INFINITY, Real::min);
+                worst = worst.max((d - 0.5 * line_width).abs());
+            }
+        }
+    }
+    Ok(worst)
 }
 
 #[cfg(test)]

@@ -11,12 +11,14 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3, read_cloud};
-use mlsslice_experiments::{bunny_path, deposited_volume, process_shapes, slice_shape};
+use mlsslice_experiments::{
+    bunny_path, deposited_at, deposited_volume, outer_wall_offset_error, process_shapes,
+    slice_shape,
+};
 use slicer_cli::polygon::{FillRule, Point2, Region, distance};
-use slicer_cli::process::Section;
 use slicer_cli::{
-    GcodeScripts, LayerFrame, MachineSettings, PathRole, Process, ProcessOptions, Silent,
-    SliceSettings, SvgLayout, SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
+    GcodeScripts, MachineSettings, PathRole, Process, ProcessOptions, Silent, SliceSettings,
+    SvgLayout, SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
 };
 
 /// mm per unit of the unit-sized shapes.
@@ -25,23 +27,6 @@ const UNITS: Real = 10.0;
 fn median(mut v: Vec<Real>) -> Real {
     v.sort_by(Real::total_cmp);
     v[v.len() / 2]
-}
-
-fn distance_to_ring(p: Point2, ring: &[Point2]) -> Real {
-    let n = ring.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            let ab = [b[0] - a[0], b[1] - a[1]];
-            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-            let t = if len2 > 0.0 {
-                (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            distance(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
-        })
-        .fold(Real::INFINITY, Real::min)
 }
 
 #[allow(clippy::too_many_lines)]
@@ -102,34 +87,13 @@ fn main() -> anyhow::Result<()> {
         let ProcessOptions::Fdm(o) = opts.process else {
             anyhow::bail!("not fdm");
         };
-        let volume = |infill: Real| -> anyhow::Result<(Real, slicer_cli::Toolpaths)> {
-            let mut o = o;
-            o.infill = infill;
-            let t = toolpaths(&result, &ProcessOptions::Fdm(o), UNITS)?;
-            let mut g = Vec::new();
-            write_fdm_gcode(&mut g, &t, &o, &GcodeScripts::default())?;
-            Ok((deposited_volume(&String::from_utf8(g)?, o.filament), t))
-        };
+        let volume = |infill: Real| deposited_at(&result, &o, infill, UNITS);
         let exact = shape.volume * UNITS.powi(3);
         let (full, _) = volume(1.0)?;
         let (hollow, _) = volume(0.0)?;
         let (default, t) = volume(MachineSettings::DEFAULT_INFILL)?;
         let linear = hollow + MachineSettings::DEFAULT_INFILL * (full - hollow);
-        let frame = LayerFrame::from_axis(result.axis);
-        let mut worst: Real = 0.0;
-        for (layer, lt) in result.layers.iter().zip(&t.layers) {
-            let section = Section::of_layer(layer, &frame, UNITS)?;
-            let rings: Vec<&[Point2]> = section.region.rings().collect();
-            for path in lt.paths.iter().filter(|p| p.role == PathRole::WallOuter) {
-                for &p in &path.points {
-                    let d = rings
-                        .iter()
-                        .map(|r| distance_to_ring(p, r))
-                        .fold(Real::INFINITY, Real::min);
-                    worst = worst.max((d - 0.5 * o.line_width).abs());
-                }
-            }
-        }
+        let worst = outer_wall_offset_error(&result, &t, o.line_width, UNITS)?;
         writeln!(
             md,
             "| {} | {} | {exact:.0} | {full:.0} | {:+.2}% | {default:.0} | {linear:.0} | {:+.2}% | ± {worst:.4} mm |",

@@ -12,12 +12,13 @@
 )]
 
 use mls_core::Real;
-use mlsslice_experiments::{ProcessShape, deposited_volume, process_shapes, slice_shape};
+use mlsslice_experiments::{
+    ProcessShape, deposited_at, outer_wall_offset_error, process_shapes, slice_shape,
+};
 use slicer_cli::polygon::{FillRule, Point2, Region, distance};
-use slicer_cli::process::Section;
 use slicer_cli::{
-    FdmOptions, GcodeScripts, LayerFrame, MachineSettings, PathRole, Process, ProcessLimits,
-    ProcessOptions, SliceResult, SliceSettings, Toolpaths, toolpaths, write_fdm_gcode,
+    FdmOptions, MachineSettings, PathRole, Process, ProcessLimits, ProcessOptions, SliceResult,
+    SliceSettings, Toolpaths, toolpaths,
 };
 
 /// mm per shape unit: the unit shapes become 20 mm parts.
@@ -42,33 +43,7 @@ fn fdm_slice(shape: &ProcessShape) -> (SliceResult, FdmOptions) {
 }
 
 fn volume_at(result: &SliceResult, o: &FdmOptions, infill: Real) -> (Real, Toolpaths) {
-    let mut o = *o;
-    o.infill = infill;
-    let t = toolpaths(result, &ProcessOptions::Fdm(o), UNITS).unwrap();
-    let mut gcode = Vec::new();
-    write_fdm_gcode(&mut gcode, &t, &o, &GcodeScripts::default()).unwrap();
-    (
-        deposited_volume(&String::from_utf8(gcode).unwrap(), o.filament),
-        t,
-    )
-}
-
-/// Distance from `p` to a closed polyline.
-fn distance_to_ring(p: Point2, ring: &[Point2]) -> Real {
-    let n = ring.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            let ab = [b[0] - a[0], b[1] - a[1]];
-            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-            let t = if len2 > 0.0 {
-                (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            distance(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
-        })
-        .fold(Real::INFINITY, Real::min)
+    deposited_at(result, o, infill, UNITS).unwrap()
 }
 
 #[test]
@@ -115,22 +90,8 @@ fn fdm_volumes_perimeters_and_layer_heights_against_exact_shapes() {
         assert!(rel.abs() < 0.05, "{}: {:+.2}%", shape.name, 100.0 * rel);
 
         // The outer perimeter's centre line half a line width inside the contour.
-        let frame = LayerFrame::from_axis(result.axis);
         let half = 0.5 * o.line_width;
-        let mut worst: Real = 0.0;
-        for (layer, lt) in result.layers.iter().zip(&t.layers) {
-            let section = Section::of_layer(layer, &frame, UNITS).unwrap();
-            let rings: Vec<&[Point2]> = section.region.rings().collect();
-            for path in lt.paths.iter().filter(|p| p.role == PathRole::WallOuter) {
-                for &p in &path.points {
-                    let d = rings
-                        .iter()
-                        .map(|r| distance_to_ring(p, r))
-                        .fold(Real::INFINITY, Real::min);
-                    worst = worst.max((d - half).abs());
-                }
-            }
-        }
+        let worst = outer_wall_offset_error(&result, &t, o.line_width, UNITS).unwrap();
         eprintln!(
             "{}: outer perimeter vertices {half} mm inside the contour ± {worst:.4} mm",
             shape.name

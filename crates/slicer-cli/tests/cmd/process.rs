@@ -214,7 +214,11 @@ fn fdm_closes_sections_across_a_small_hole_by_default() {
     contours.extend(["-o", "holed.cli"]);
     let o = run(&contours);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(open_count(&o) > 0, "the data edge found no hole: {}", stderr(&o));
+    assert!(
+        open_count(&o) > 0,
+        "the data edge found no hole: {}",
+        stderr(&o)
+    );
     let mut fdm = base.to_vec();
     fdm.extend(["-o", "holed.gcode"]);
     let o = run(&fdm);
