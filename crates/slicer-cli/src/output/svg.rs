@@ -169,32 +169,14 @@ pub fn write_svg<W: Write>(mut w: W, r: &SliceResult, o: &SvgOptions) -> io::Res
     let px = |x: Real| Fixed(x, PX);
     let d = o.decimals;
 
-    writeln!(
-        w,
-        r#"<?xml version="1.0" encoding="UTF-8" standalone="no"?>"#
-    )?;
-    writeln!(
-        w,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{}" height="{}" viewBox="0 0 {} {}">"#,
-        px(width),
-        px(height),
-        px(width),
-        px(height)
-    )?;
-    writeln!(
-        w,
-        "<title>mlsslice: {n} of {} layers</title>",
-        r.layers.len()
-    )?;
-    writeln!(
-        w,
-        "<desc>Contours in layer (u, v) coordinates, +v up. Blue: outer loops; red: holes; dashed orange: open contours.</desc>"
-    )?;
-    writeln!(
-        w,
-        r#"<rect x="0" y="0" width="{}" height="{}" fill="white"/>"#,
-        px(width),
-        px(height)
+    write_prologue(
+        &mut w,
+        width,
+        height,
+        &format!("mlsslice: {n} of {} layers", r.layers.len()),
+        Some(
+            "Contours in layer (u, v) coordinates, +v up. Blue: outer loops; red: holes; dashed orange: open contours.",
+        ),
     )?;
     let stroke = Fixed(o.stroke_px / s, d.max(6));
     let dash = (
@@ -256,6 +238,40 @@ pub fn write_svg<W: Write>(mut w: W, r: &SliceResult, o: &SvgOptions) -> io::Res
     }
     writeln!(w, "</svg>")?;
     w.flush()
+}
+
+/// The SVG prologue: the XML declaration, the `<svg>` element of this size (px, three
+/// decimals), its title, a description if any, and a white background.
+pub(crate) fn write_prologue<W: Write>(
+    w: &mut W,
+    width: Real,
+    height: Real,
+    title: &str,
+    desc: Option<&str>,
+) -> io::Result<()> {
+    let px = |x: Real| Fixed(x, PX);
+    writeln!(
+        w,
+        r#"<?xml version="1.0" encoding="UTF-8" standalone="no"?>"#
+    )?;
+    writeln!(
+        w,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{}" height="{}" viewBox="0 0 {} {}">"#,
+        px(width),
+        px(height),
+        px(width),
+        px(height)
+    )?;
+    writeln!(w, "<title>{title}</title>")?;
+    if let Some(desc) = desc {
+        writeln!(w, "<desc>{desc}</desc>")?;
+    }
+    writeln!(
+        w,
+        r#"<rect x="0" y="0" width="{}" height="{}" fill="white"/>"#,
+        px(width),
+        px(height)
+    )
 }
 
 fn ceil_sqrt(n: usize) -> usize {

@@ -72,29 +72,16 @@ pub fn write_toolpaths_svg<W: Write>(mut w: W, t: &Toolpaths, o: &SvgOptions) ->
     );
     let px = |x: Real| Fixed(x, 3);
     let d = o.decimals;
-    writeln!(
-        w,
-        r#"<?xml version="1.0" encoding="UTF-8" standalone="no"?>"#
-    )?;
-    writeln!(
-        w,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{}" height="{}" viewBox="0 0 {} {}">"#,
-        px(width),
-        px(height),
-        px(width),
-        px(height)
-    )?;
-    writeln!(
-        w,
-        "<title>mlsslice toolpaths ({}): {n} of {} layers</title>",
-        t.process,
-        t.layers.len()
-    )?;
-    writeln!(
-        w,
-        r#"<rect x="0" y="0" width="{}" height="{}" fill="white"/>"#,
-        px(width),
-        px(height)
+    super::svg::write_prologue(
+        &mut w,
+        width,
+        height,
+        &format!(
+            "mlsslice toolpaths ({}): {n} of {} layers",
+            t.process,
+            t.layers.len()
+        ),
+        None,
     )?;
     // Legend.
     let mut x = o.margin_px;
