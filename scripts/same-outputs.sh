@@ -39,10 +39,13 @@ bunny="$(dirname "$0")/../../shared/data/real/stanford_bunny/reconstruction/bun_
 run() { # name input extra-args...
   local name=$1 input=$2; shift 2
   for ext in json cli clib svg gcode; do
+    # A refused run (e.g. G-code of the bunny in metres: its layers round to the same Z)
+    # leaves its message in NAME.EXT.err, compared like any other file.
     if [ "$ext" = gcode ]; then
-      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "${process[@]}" "$@"
+      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "${process[@]}" "$@" \
+        2> "$out/$name.$ext.err" || true
     else
-      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "$@"
+      "$bin" slice "$input" -o "$out/$name.$ext" --quiet "$@" 2> "$out/$name.$ext.err" || true
     fi
   done
 }
@@ -56,3 +59,6 @@ run can synth:can:5000
 run can-deficient synth:can:5000 --containment deficient --curvature closed
 run wine-glass synth:wine-glass:30000
 run wine-glass-uniform synth:wine-glass:30000 --uniform 0.05
+# The issue-13 target case, JSON only (its run takes seconds).
+"$bin" slice synth:wine-glass:150000 -o "$out/wine-glass-150k.json" --quiet \
+  2> "$out/wine-glass-150k.json.err" || true

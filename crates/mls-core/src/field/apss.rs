@@ -46,62 +46,8 @@ pub(crate) struct Jet {
     h: Mat3,
 }
 
-impl Jet {
-    const fn constant(v: Real) -> Self {
-        Self {
-            v,
-            g: Vec3::ZERO,
-            h: Mat3::ZERO,
-        }
-    }
-
-    fn add(self, o: Self) -> Self {
-        Self {
-            v: self.v + o.v,
-            g: self.g + o.g,
-            h: self.h + o.h,
-        }
-    }
-
-    fn sub(self, o: Self) -> Self {
-        Self {
-            v: self.v - o.v,
-            g: self.g - o.g,
-            h: self.h - o.h,
-        }
-    }
-
-    fn scale(self, s: Real) -> Self {
-        Self {
-            v: self.v * s,
-            g: self.g * s,
-            h: self.h * s,
-        }
-    }
-
-    /// Product rule: (ab)'' = a b'' + b a'' + a' b'ᵀ + b' a'ᵀ.
-    fn mul(self, o: Self) -> Self {
-        Self {
-            v: self.v * o.v,
-            g: o.g * self.v + self.g * o.v,
-            h: o.h * self.v + self.h * o.v + outer(self.g, o.g) + outer(o.g, self.g),
-        }
-    }
-
-    /// 1/a: (1/a)' = −a'/a², (1/a)'' = 2a'a'ᵀ/a³ − a''/a².
-    fn recip(self) -> Self {
-        let inv = 1.0 / self.v;
-        let inv2 = inv * inv;
-        Self {
-            v: inv,
-            g: self.g * -inv2,
-            h: outer(self.g, self.g) * (2.0 * inv2 * inv) - self.h * inv2,
-        }
-    }
-}
-
 /// Jets of three components.
-fn dot(a: &[Jet; 3], b: &[Jet; 3]) -> Jet {
+fn dot<J: JetOps>(a: &[J; 3], b: &[J; 3]) -> J {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
@@ -250,8 +196,8 @@ pub(crate) struct ApssJet {
 }
 
 /// The jets of the nine weighted sums Σ θ aₖ (aₖ the [`quantities`] of each neighbour):
-/// value and gradient, and with `HESSIAN` the Hessian too (zero otherwise).
-fn sum_jets<const HESSIAN: bool>(near: &[Near]) -> [Jet; QUANTITIES] {
+/// value, gradient and Hessian.
+fn sum_jets(near: &[Near]) -> [Jet; QUANTITIES] {
     let mut val = [0.0; QUANTITIES];
     let mut grad = [Vec3::ZERO; QUANTITIES];
     let mut iso = [0.0; QUANTITIES];
@@ -273,12 +219,10 @@ fn sum_jets<const HESSIAN: bool>(near: &[Near]) -> [Jet; QUANTITIES] {
             val[k] += n.theta * a[k];
             let ck = c1 * a[k];
             grad[k] += p * ck;
-            if HESSIAN {
-                iso[k] += ck;
-                let qk = c2 * a[k];
-                for (q, e) in quad[k].iter_mut().zip(pp) {
-                    *q += qk * e;
-                }
+            iso[k] += ck;
+            let qk = c2 * a[k];
+            for (q, e) in quad[k].iter_mut().zip(pp) {
+                *q += qk * e;
             }
         }
     }
@@ -297,11 +241,164 @@ fn sum_jets<const HESSIAN: bool>(near: &[Near]) -> [Jet; QUANTITIES] {
     })
 }
 
+/// The first-order jets of the nine weighted sums (value and gradient), as [`sum_jets`]
+/// computes them to the bit: every accumulator sees the same products in the same
+/// neighbour order. The accumulators are one flat array (values, then the x, y and z
+/// parts of the gradients) that the compiler keeps in vector registers, instead of the
+/// nine `Vec3`s of [`sum_jets`] (which also pays for the Hessian's sums).
+fn sum_jets_first(near: &[Near]) -> [Jet1; QUANTITIES] {
+    const Q: usize = QUANTITIES;
+    let mut acc = [0.0; 4 * Q];
+    for n in near {
+        let (p, a) = quantities(n);
+        let t = n.theta;
+        let c1 = 2.0 * n.alpha * t;
+        let ck: [Real; Q] = std::array::from_fn(|k| c1 * a[k]);
+        let (val, rest) = acc.split_at_mut(Q);
+        let (gx, rest) = rest.split_at_mut(Q);
+        let (gy, gz) = rest.split_at_mut(Q);
+        for k in 0..Q {
+            val[k] += t * a[k];
+            gx[k] += p.x * ck[k];
+            gy[k] += p.y * ck[k];
+            gz[k] += p.z * ck[k];
+        }
+    }
+    std::array::from_fn(|k| Jet1 {
+        v: acc[k],
+        g: Vec3::new(acc[Q + k], acc[2 * Q + k], acc[3 * Q + k]),
+    })
+}
+
+/// A scalar with its gradient (first-order forward mode): [`Jet`] without the Hessian,
+/// the same formulas for the value and the gradient.
+#[derive(Debug, Clone, Copy)]
+struct Jet1 {
+    v: Real,
+    g: Vec3,
+}
+
+/// The arithmetic [`sphere_jets`] needs, for [`Jet`] and [`Jet1`] alike.
+trait JetOps: Copy {
+    fn value(self) -> Real;
+    fn gradient(self) -> Vec3;
+    fn constant(v: Real) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn scale(self, s: Real) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn recip(self) -> Self;
+}
+
+impl JetOps for Jet {
+    fn value(self) -> Real {
+        self.v
+    }
+    fn gradient(self) -> Vec3 {
+        self.g
+    }
+    fn constant(v: Real) -> Self {
+        Self {
+            v,
+            g: Vec3::ZERO,
+            h: Mat3::ZERO,
+        }
+    }
+
+    fn add(self, o: Self) -> Self {
+        Self {
+            v: self.v + o.v,
+            g: self.g + o.g,
+            h: self.h + o.h,
+        }
+    }
+
+    fn sub(self, o: Self) -> Self {
+        Self {
+            v: self.v - o.v,
+            g: self.g - o.g,
+            h: self.h - o.h,
+        }
+    }
+
+    fn scale(self, s: Real) -> Self {
+        Self {
+            v: self.v * s,
+            g: self.g * s,
+            h: self.h * s,
+        }
+    }
+
+    /// Product rule: (ab)'' = a b'' + b a'' + a' b'ᵀ + b' a'ᵀ.
+    fn mul(self, o: Self) -> Self {
+        Self {
+            v: self.v * o.v,
+            g: o.g * self.v + self.g * o.v,
+            h: o.h * self.v + self.h * o.v + outer(self.g, o.g) + outer(o.g, self.g),
+        }
+    }
+
+    /// 1/a: (1/a)' = −a'/a², (1/a)'' = 2a'a'ᵀ/a³ − a''/a².
+    fn recip(self) -> Self {
+        let inv = 1.0 / self.v;
+        let inv2 = inv * inv;
+        Self {
+            v: inv,
+            g: self.g * -inv2,
+            h: outer(self.g, self.g) * (2.0 * inv2 * inv) - self.h * inv2,
+        }
+    }
+}
+
+impl JetOps for Jet1 {
+    fn value(self) -> Real {
+        self.v
+    }
+    fn gradient(self) -> Vec3 {
+        self.g
+    }
+    fn constant(v: Real) -> Self {
+        Self { v, g: Vec3::ZERO }
+    }
+    fn add(self, o: Self) -> Self {
+        Self {
+            v: self.v + o.v,
+            g: self.g + o.g,
+        }
+    }
+    fn sub(self, o: Self) -> Self {
+        Self {
+            v: self.v - o.v,
+            g: self.g - o.g,
+        }
+    }
+    fn scale(self, s: Real) -> Self {
+        Self {
+            v: self.v * s,
+            g: self.g * s,
+        }
+    }
+    fn mul(self, o: Self) -> Self {
+        Self {
+            v: self.v * o.v,
+            g: o.g * self.v + self.g * o.v,
+        }
+    }
+    fn recip(self) -> Self {
+        let inv = 1.0 / self.v;
+        let inv2 = inv * inv;
+        Self {
+            v: inv,
+            g: self.g * -inv2,
+        }
+    }
+}
+
 /// The fitted sphere's coefficients as jets of the query point (origin held at it).
-struct SphereJets {
-    uc: Jet,
-    ul: [Jet; 3],
-    uq: Jet,
+struct SphereJets<J> {
+    uc: J,
+    ul: [J; 3],
+    uq: J,
     /// n(x), unit.
     normal: Vec3,
     /// Σθ.
@@ -311,19 +408,19 @@ struct SphereJets {
 /// The fit's closed form (module docs) on the jets of the sums. `None` where the fit is
 /// undefined (the same checks as the value-only [`fit`], so that every evaluation agrees
 /// on where the field is defined).
-fn sphere_jets(jets: [Jet; QUANTITIES]) -> Option<SphereJets> {
+fn sphere_jets<J: JetOps>(jets: [J; QUANTITIES]) -> Option<SphereJets<J>> {
     let [w, px, py, pz, nx, ny, nz, a, b] = jets;
-    let n_value = Vec3::new(nx.v, ny.v, nz.v);
+    let n_value = Vec3::new(nx.value(), ny.value(), nz.value());
     let n_len = n_value.length();
     if !(n_len > 0.0) {
         return None;
     }
     fit(&Sums {
-        w: w.v,
-        p: Vec3::new(px.v, py.v, pz.v),
+        w: w.value(),
+        p: Vec3::new(px.value(), py.value(), pz.value()),
         n: n_value,
-        a: a.v,
-        b: b.v,
+        a: a.value(),
+        b: b.value(),
     })?;
     let p = [px, py, pz];
     let nn = [nx, ny, nz];
@@ -331,30 +428,30 @@ fn sphere_jets(jets: [Jet; QUANTITIES]) -> Option<SphereJets> {
     let num = a.sub(dot(&p, &nn).mul(inv_w));
     let den = b.sub(dot(&p, &p).mul(inv_w));
     let uq = num.mul(den.recip()).scale(0.5);
-    let ul: [Jet; 3] = std::array::from_fn(|k| nn[k].sub(p[k].mul(uq).scale(2.0)).mul(inv_w));
+    let ul: [J; 3] = std::array::from_fn(|k| nn[k].sub(p[k].mul(uq).scale(2.0)).mul(inv_w));
     let uc = dot(&ul, &p)
         .add(uq.mul(b))
         .mul(inv_w)
-        .mul(Jet::constant(-1.0));
+        .mul(J::constant(-1.0));
     Some(SphereJets {
         uc,
         ul,
         uq,
         normal: n_value / n_len,
-        weight_sum: w.v,
+        weight_sum: w.value(),
     })
 }
 
-impl SphereJets {
+impl<J: JetOps> SphereJets<J> {
     /// ∇g = ∇u_c + u_l at the query.
     fn gradient(&self) -> Vec3 {
-        self.uc.g + Vec3::new(self.ul[0].v, self.ul[1].v, self.ul[2].v)
+        self.uc.gradient() + Vec3::new(self.ul[0].value(), self.ul[1].value(), self.ul[2].value())
     }
 }
 
 /// g, ∇g and H g, exactly (see the module docs). `None` where the fit is undefined.
 pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
-    let s = sphere_jets(sum_jets::<true>(near))?;
+    let s = sphere_jets(sum_jets(near))?;
     // J: row a is ∇u_l,a; Mat3 is column major, so build Jᵀ from columns and transpose.
     let jt = Mat3::from_cols(s.ul[0].g, s.ul[1].g, s.ul[2].g);
     let hessian = s.uc.h + jt + jt.transpose() + Mat3::from_diagonal(Vec3::splat(2.0 * s.uq.v));
@@ -368,9 +465,9 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
     })
 }
 
-/// g and ∇g only (first derivatives of the sums; the Hessians stay zero, unread).
+/// g and ∇g only (first-order jets of the sums).
 pub(crate) fn value_gradient(near: &[Near]) -> Option<FieldGradient> {
-    let s = sphere_jets(sum_jets::<false>(near))?;
+    let s = sphere_jets(sum_jets_first(near))?;
     let gradient = s.gradient();
     (s.uc.v.is_finite() && gradient.is_finite()).then_some(FieldGradient {
         g: s.uc.v,

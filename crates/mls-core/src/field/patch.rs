@@ -86,17 +86,16 @@ impl Patch<'_> {
         c.y.clear();
         c.z.clear();
         c.points.clear();
-        for n in &self.found {
-            let q = s.positions[n.index];
-            c.x.push(q.x);
-            c.y.push(q.y);
-            c.z.push(q.z);
-            c.points.push(Candidate {
-                q,
-                v: s.normals[n.index],
-                alpha: s.alphas[n.index],
-            });
-        }
+        // Loops of known length (no capacity check per push).
+        let found = &self.found;
+        c.points.extend(found.iter().map(|n| Candidate {
+            q: s.positions[n.index],
+            v: s.normals[n.index],
+            alpha: s.alphas[n.index],
+        }));
+        c.x.extend(c.points.iter().map(|p| p.q.x));
+        c.y.extend(c.points.iter().map(|p| p.q.y));
+        c.z.extend(c.points.iter().map(|p| p.q.z));
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
