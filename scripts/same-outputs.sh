@@ -23,6 +23,9 @@ def strip(path):
 sys.exit(0 if strip(sys.argv[1]) == strip(sys.argv[2]) else 1)
 PY
         then echo "DIFFERENT $name"; status=1; else echo "same      $name"; fi ;;
+      *.err) # the messages name the output directory
+        if [ "$(sed "s#$before#DIR#g" "$f")" = "$(sed "s#$after#DIR#g" "$after/$name")" ]; then
+          echo "same      $name"; else echo "DIFFERENT $name"; status=1; fi ;;
       *) if cmp -s "$f" "$after/$name"; then echo "same      $name"; else echo "DIFFERENT $name"; status=1; fi ;;
     esac
   done

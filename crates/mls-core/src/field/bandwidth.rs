@@ -49,7 +49,10 @@ impl MlsSurface {
             use rayon::prelude::*;
             indices
                 .par_iter()
-                .map(|&j| self.left_out_distance(j, alpha, radius))
+                .map_init(
+                    || (Vec::new(), Vec::new()),
+                    |(found, near), &j| self.left_out_distance(j, alpha, radius, found, near),
+                )
                 .collect()
         };
         let mut sum = 0.0;
@@ -76,13 +79,22 @@ impl MlsSurface {
         }
     }
 
-    /// |g₋ⱼ(qⱼ)| / |∇g₋ⱼ(qⱼ)| at scale α = 1/h², `None` where undefined.
-    fn left_out_distance(&self, j: usize, alpha: Real, radius: Real) -> Option<Real> {
+    /// |g₋ⱼ(qⱼ)| / |∇g₋ⱼ(qⱼ)| at scale α = 1/h², `None` where undefined (`found` and
+    /// `near` are scratch buffers, reused across the points of one thread).
+    fn left_out_distance(
+        &self,
+        j: usize,
+        alpha: Real,
+        radius: Real,
+        found: &mut Vec<crate::spatial::Neighbor>,
+        near: &mut Vec<Near>,
+    ) -> Option<Real> {
         let x = *self.positions.get(j)?;
-        let mut found = Vec::new();
-        self.index.within_radius(x, radius, &mut found);
-        let near = self.others(j, x, &found, alpha, radius);
-        let f = self.gradient_near(near.as_deref()?, x).ok()?;
+        self.index.within_radius(x, radius, found);
+        if !self.others_into(j, x, found, alpha, radius, near) {
+            return None;
+        }
+        let f = self.gradient_near(near, x).ok()?;
         let len = f.gradient.length();
         (len > 0.0 && f.g.is_finite()).then(|| f.g.abs() / len)
     }
@@ -98,17 +110,34 @@ impl MlsSurface {
         alpha: Real,
         radius: Real,
     ) -> Option<Vec<Near>> {
-        let near: Vec<Near> = found
-            .iter()
-            .filter(|nb| nb.index != j && nb.dist2 > 0.0 && nb.dist2 <= radius * radius)
-            .map(|nb| Near {
-                r: x - self.positions[nb.index],
-                theta: (-alpha * nb.dist2).exp(),
-                v: self.normals[nb.index],
-                alpha,
-            })
-            .collect();
-        (near.len() >= 6).then_some(near)
+        let mut near = Vec::new();
+        self.others_into(j, x, found, alpha, radius, &mut near)
+            .then_some(near)
+    }
+
+    /// [`MlsSurface::others`] into `near` (cleared first); whether there are six or more.
+    fn others_into(
+        &self,
+        j: usize,
+        x: Vec3,
+        found: &[crate::spatial::Neighbor],
+        alpha: Real,
+        radius: Real,
+        near: &mut Vec<Near>,
+    ) -> bool {
+        near.clear();
+        near.extend(
+            found
+                .iter()
+                .filter(|nb| nb.index != j && nb.dist2 > 0.0 && nb.dist2 <= radius * radius)
+                .map(|nb| Near {
+                    r: x - self.positions[nb.index],
+                    theta: (-alpha * nb.dist2).exp(),
+                    v: self.normals[nb.index],
+                    alpha,
+                }),
+        );
+        near.len() >= 6
     }
 }
 

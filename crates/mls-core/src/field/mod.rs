@@ -325,6 +325,29 @@ impl MlsSurface {
         })
     }
 
+    /// Runs `f` on every point within `radius` of `x` with rᵢ, vᵢ and αᵢ filled in and no
+    /// weight (θᵢ = 0): for callers that weigh the points themselves (the quadric fit),
+    /// which then pay for no exp per point.
+    fn with_points_within<T>(&self, x: Vec3, radius: Real, f: impl FnOnce(&[Near]) -> T) -> T {
+        SCRATCH.with(|cell| {
+            let mut fresh = (Vec::new(), Vec::new());
+            let mut guard = cell.try_borrow_mut();
+            let (found, near) = match guard.as_deref_mut() {
+                Ok(bufs) => (&mut bufs.0, &mut bufs.1),
+                Err(_) => (&mut fresh.0, &mut fresh.1),
+            };
+            self.index.within_radius(x, radius, found);
+            near.clear();
+            near.extend(found.iter().map(|nb| Near {
+                r: x - self.positions[nb.index],
+                theta: 0.0,
+                v: self.normals[nb.index],
+                alpha: self.alphas[nb.index],
+            }));
+            f(near)
+        })
+    }
+
     /// The Gaussian scale `h` (the median hᵢ for an adaptive scale).
     #[must_use]
     pub fn h(&self) -> Real {

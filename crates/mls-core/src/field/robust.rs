@@ -244,7 +244,8 @@ impl MlsSurface {
         let degenerate = || undefined("the quadric fit is degenerate (too few points)");
         let width = scale * self.h;
         // One neighbour query for both fits: the narrower one uses a subset.
-        self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
+        // The fit weighs the points itself (θ of the Near list is not read).
+        self.with_points_within(base.point, FIT_RADIUS * width, |near| {
             let first = quadric_fit(near, base, width, normal_weight)?;
             let c = first.principal();
             let kappa = c.k1.abs().max(c.k2.abs());
