@@ -196,20 +196,16 @@ pub(crate) struct ApssJet {
 }
 
 /// The jets of the nine weighted sums Σ θ aₖ (aₖ the [`quantities`] of each neighbour):
-/// value, gradient and Hessian. Flat accumulators, one row of nine per component (as
-/// [`sum_jets_first`]), each seeing the same products in the same neighbour order as a
-/// per-quantity loop would.
+/// value, gradient and Hessian.
 fn sum_jets(near: &[Near]) -> [Jet; QUANTITIES] {
-    const Q: usize = QUANTITIES;
-    let mut val = [0.0; Q];
-    let mut grad = [[0.0; Q]; 3];
-    let mut iso = [0.0; Q];
-    // Σ 4α²θ aₖ p pᵀ, the six entries xx, xy, xz, yy, yz, zz, one row each.
-    let mut quad = [[0.0; Q]; 6];
+    let mut val = [0.0; QUANTITIES];
+    let mut grad = [Vec3::ZERO; QUANTITIES];
+    let mut iso = [0.0; QUANTITIES];
+    // Σ 4α²θ aₖ p pᵀ, stored as the six entries xx, xy, xz, yy, yz, zz.
+    let mut quad = [[0.0; 6]; QUANTITIES];
     for n in near {
         let (p, a) = quantities(n);
-        let t = n.theta;
-        let c1 = 2.0 * n.alpha * t;
+        let c1 = 2.0 * n.alpha * n.theta;
         let c2 = 2.0 * n.alpha * c1;
         let pp = [
             p.x * p.x,
@@ -219,25 +215,19 @@ fn sum_jets(near: &[Near]) -> [Jet; QUANTITIES] {
             p.y * p.z,
             p.z * p.z,
         ];
-        let ck: [Real; Q] = std::array::from_fn(|k| c1 * a[k]);
-        let qk: [Real; Q] = std::array::from_fn(|k| c2 * a[k]);
-        for k in 0..Q {
-            val[k] += t * a[k];
-            grad[0][k] += p.x * ck[k];
-            grad[1][k] += p.y * ck[k];
-            grad[2][k] += p.z * ck[k];
-            iso[k] += ck[k];
-        }
-        for (row, e) in quad.iter_mut().zip(pp) {
-            for k in 0..Q {
-                row[k] += qk[k] * e;
+        for k in 0..QUANTITIES {
+            val[k] += n.theta * a[k];
+            let ck = c1 * a[k];
+            grad[k] += p * ck;
+            iso[k] += ck;
+            let qk = c2 * a[k];
+            for (q, e) in quad[k].iter_mut().zip(pp) {
+                *q += qk * e;
             }
         }
     }
     std::array::from_fn(|k| {
-        let [xx, xy, xz, yy, yz, zz] = [
-            quad[0][k], quad[1][k], quad[2][k], quad[3][k], quad[4][k], quad[5][k],
-        ];
+        let [xx, xy, xz, yy, yz, zz] = quad[k];
         let h = Mat3::from_cols(
             Vec3::new(xx, xy, xz),
             Vec3::new(xy, yy, yz),
@@ -245,7 +235,7 @@ fn sum_jets(near: &[Near]) -> [Jet; QUANTITIES] {
         ) - Mat3::from_diagonal(Vec3::splat(iso[k]));
         Jet {
             v: val[k],
-            g: Vec3::new(grad[0][k], grad[1][k], grad[2][k]),
+            g: grad[k],
             h,
         }
     })
