@@ -185,6 +185,9 @@ struct Station {
     data: DataSide,
     /// The local point spacing there ([`mls_core::DataCoverage::spacing`]).
     spacing: Real,
+    /// |∇g projected into the plane|: the slope of g along `normal`, which starts the root
+    /// search of the next step.
+    slope: Real,
 }
 
 /// Where a station lies against the input points.
@@ -237,6 +240,7 @@ impl<'a> Tracer<'a> {
         let axis = self.frame.axis;
         let tangent = s.section_tangent(axis)?;
         let normal = tangent.cross(axis);
+        let slope = (s.gradient - axis * s.gradient.dot(axis)).length();
         // A fit can be degenerate where the data thins out (a scan's edge): the closed form
         // then still sizes the step, which the chord check verifies anyway.
         let estimate = match self.field {
@@ -255,6 +259,7 @@ impl<'a> Tracer<'a> {
             curvature,
             data,
             spacing,
+            slope,
         })
     }
 
@@ -291,6 +296,44 @@ impl<'a> Tracer<'a> {
         let g0 = self.g(c)?;
         if g0 == 0.0 {
             return Some(c);
+        }
+        self.bracket_root(c, dir, width, g0)
+    }
+
+    /// The root of g on the line `c + t dir` near `c` within |t| ≤ `width`, where
+    /// `slope` ≈ dg/dt near `c` (known from the previous station or the seed's gradient).
+    ///
+    /// Secant steps from a Newton start (−g(c)/slope): near a simple root of a smooth g,
+    /// 3–4 evaluations reach the tolerance where a bracket search and regula falsi take
+    /// about ten. The steps must stay within `width` of `c`; where they leave it or do not
+    /// converge, the bracket search decides.
+    fn root_near(&mut self, c: Vec3, dir: Vec3, width: Real, slope: Real) -> Option<Vec3> {
+        /// Secant steps before the bracket search takes over.
+        const MAX_SECANT: usize = 8;
+        let g0 = self.g(c)?;
+        if g0 == 0.0 {
+            return Some(c);
+        }
+        let (mut t_prev, mut g_prev) = (0.0, g0);
+        let mut t = -g0 / slope;
+        for _ in 0..MAX_SECANT {
+            if !(t.is_finite() && t.abs() <= width) {
+                break;
+            }
+            let Some(gt) = self.g(c + dir * t) else {
+                break;
+            };
+            if gt == 0.0 {
+                return Some(self.on_plane(c + dir * t));
+            }
+            let next = t - gt * (t - t_prev) / (gt - g_prev);
+            if !(next.is_finite() && next.abs() <= width) {
+                break;
+            }
+            if (next - t).abs() <= self.tol {
+                return Some(self.on_plane(c + dir * next));
+            }
+            (t_prev, g_prev, t) = (t, gt, next);
         }
         self.bracket_root(c, dir, width, g0)
     }
@@ -401,7 +444,7 @@ impl<'a> Tracer<'a> {
             return None;
         }
         let search = (2.0 * t0.abs()).max(self.surface.spacing()).min(width);
-        let root = self.root_on_line(self.on_plane(c + dir * t0), dir, search)?;
+        let root = self.root_near(self.on_plane(c + dir * t0), dir, search, slope)?;
         self.station(root).filter(|s| s.data == DataSide::Inside)
     }
 
@@ -447,7 +490,7 @@ impl<'a> Tracer<'a> {
             self.patch
                 .ensure_ball(mid, 0.5 * from.point.distance(guess) + width);
             let next = self
-                .root_on_line(self.on_plane(guess), from.normal, width)
+                .root_near(self.on_plane(guess), from.normal, width, from.slope)
                 .and_then(|p| self.station(p));
             if let Some(next) = next {
                 // Same sheet: the normal turned by less than 60°, and we moved forward.
