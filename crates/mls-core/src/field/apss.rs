@@ -82,6 +82,12 @@ struct Sums {
 }
 
 fn sums(near: &[Near]) -> Sums {
+    sums_of(near.iter().copied())
+}
+
+/// [`sums`] of neighbours made on the fly (the same arithmetic in the same order).
+#[inline]
+fn sums_of(near: impl Iterator<Item = Near>) -> Sums {
     let mut s = Sums {
         w: 0.0,
         p: Vec3::ZERO,
@@ -90,6 +96,7 @@ fn sums(near: &[Near]) -> Sums {
         b: 0.0,
     };
     for n in near {
+        let n = &n;
         let p = -n.r;
         let t = n.theta;
         s.w += t;
@@ -122,7 +129,13 @@ fn fit(s: &Sums) -> Option<(Real, Vec3, Real)> {
 
 /// g(x) and the weight sum.
 pub(crate) fn value(near: &[Near]) -> Option<FieldValue> {
-    let s = sums(near);
+    value_of(near.iter().copied())
+}
+
+/// [`value`] of neighbours made on the fly ([`super::Patch`] builds no list for it).
+#[inline]
+pub(crate) fn value_of(near: impl Iterator<Item = Near>) -> Option<FieldValue> {
+    let s = sums_of(near);
     if !(s.n.length() > 0.0) {
         return None;
     }
@@ -246,11 +259,12 @@ fn sum_jets(near: &[Near]) -> [Jet; QUANTITIES] {
 /// neighbour order. The accumulators are one flat array (values, then the x, y and z
 /// parts of the gradients) that the compiler keeps in vector registers, instead of the
 /// nine `Vec3`s of [`sum_jets`] (which also pays for the Hessian's sums).
-fn sum_jets_first(near: &[Near]) -> [Jet1; QUANTITIES] {
+#[inline]
+fn sum_jets_first(near: impl Iterator<Item = Near>) -> [Jet1; QUANTITIES] {
     const Q: usize = QUANTITIES;
     let mut acc = [0.0; 4 * Q];
     for n in near {
-        let (p, a) = quantities(n);
+        let (p, a) = quantities(&n);
         let t = n.theta;
         let c1 = 2.0 * n.alpha * t;
         let ck: [Real; Q] = std::array::from_fn(|k| c1 * a[k]);
@@ -467,6 +481,12 @@ pub(crate) fn jet(near: &[Near]) -> Option<ApssJet> {
 
 /// g and ∇g only (first-order jets of the sums).
 pub(crate) fn value_gradient(near: &[Near]) -> Option<FieldGradient> {
+    value_gradient_of(near.iter().copied())
+}
+
+/// [`value_gradient`] of neighbours made on the fly ([`super::Patch`] builds no list).
+#[inline]
+pub(crate) fn value_gradient_of(near: impl Iterator<Item = Near>) -> Option<FieldGradient> {
     let s = sphere_jets(sum_jets_first(near))?;
     let gradient = s.gradient();
     (s.uc.v.is_finite() && gradient.is_finite()).then_some(FieldGradient {

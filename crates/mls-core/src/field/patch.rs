@@ -7,8 +7,8 @@
 //! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
 
 use super::kernel::Near;
-use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
-use crate::error::Result;
+use super::{FieldGradient, FieldSample, FieldValue, MlsSurface, SurfaceKind, apss};
+use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3, exp_weight};
 use crate::spatial::Neighbor;
 
@@ -29,6 +29,8 @@ pub struct Patch<'a> {
     /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff, then
     /// their weights θᵢ.
     exponents: Vec<Real>,
+    /// Scratch: the indices of the candidates within the cutoff ([`Patch::select`]).
+    selected: Vec<u32>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
 }
@@ -64,6 +66,7 @@ impl MlsSurface {
             candidates: Candidates::default(),
             dist2: Vec::new(),
             exponents: Vec::new(),
+            selected: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
         };
@@ -124,6 +127,54 @@ impl Patch<'_> {
         self.recenter(center);
     }
 
+    /// The cutoff filter and the weights of the neighbours of `x`, without building the
+    /// neighbour list: the selected candidates' indices in `selected`, their weights in
+    /// `exponents` (both in candidate order, as [`Patch::gather`] would list them).
+    fn select(&mut self, x: Vec3) {
+        self.ensure(x);
+        let s = self.surface;
+        let cut2 = s.cutoff_radius * s.cutoff_radius;
+        let c2 = s.options.cutoff * s.options.cutoff;
+        let c = &self.candidates;
+        let n = c.points.len();
+        let (xs, ys, zs) = (&c.x[..n], &c.y[..n], &c.z[..n]);
+        self.dist2.resize(n, 0.0);
+        let dist2 = &mut self.dist2[..n];
+        for i in 0..n {
+            let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
+            dist2[i] = dx * dx + dy * dy + dz * dz;
+        }
+        self.selected.clear();
+        self.exponents.clear();
+        for (i, (&r2, cand)) in self.dist2.iter().zip(&c.points).enumerate() {
+            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
+                self.selected.push(i as u32);
+                self.exponents.push(-cand.alpha * r2);
+            }
+        }
+        for e in &mut self.exponents {
+            *e = exp_weight(*e);
+        }
+    }
+
+    /// The neighbours [`Patch::select`] chose, made on the fly: exactly the entries
+    /// [`Patch::gather`] would list.
+    fn selected_near(&self, x: Vec3) -> impl Iterator<Item = Near> + '_ {
+        let points = &self.candidates.points;
+        self.selected
+            .iter()
+            .zip(&self.exponents)
+            .map(move |(&i, &theta)| {
+                let cand = &points[i as usize];
+                Near {
+                    r: x - cand.q,
+                    theta,
+                    v: cand.v,
+                    alpha: cand.alpha,
+                }
+            })
+    }
+
     fn gather(&mut self, x: Vec3) {
         self.ensure(x);
         let s = self.surface;
@@ -168,6 +219,16 @@ impl Patch<'_> {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
+        if self.surface.options.kind == SurfaceKind::Apss {
+            // APSS sums the neighbours once: no list is built for it.
+            self.select(x);
+            return apss::value_of(self.selected_near(x)).ok_or_else(|| {
+                MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: self.exponents.iter().sum(),
+                }
+            });
+        }
         self.gather(x);
         self.surface.value_near(&self.near, x)
     }
@@ -177,6 +238,15 @@ impl Patch<'_> {
     /// # Errors
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
+        if self.surface.options.kind == SurfaceKind::Apss {
+            self.select(x);
+            return apss::value_gradient_of(self.selected_near(x)).ok_or(
+                MlsError::NoSurfaceNearby {
+                    point: x,
+                    weight_sum: 0.0,
+                },
+            );
+        }
         self.gather(x);
         self.surface.gradient_near(&self.near, x)
     }
