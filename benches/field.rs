@@ -1,6 +1,7 @@
 //! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature, the patch
-//! evaluations of the march, the Gaussian-weight exp, the quadric fit at a known normal and
-//! the curvature field build.
+//! evaluations of the march (APSS: summed from the selected candidates on the fly), the
+//! Gaussian-weight exp, the quadric fit at a known normal, the curvature field build and
+//! the noise estimate behind the default h.
 //!
 //! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
 //! per evaluation is printed once per cloud (it sets the cost).
@@ -262,5 +263,23 @@ fn quadric(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tree_build, field, curvature, patch, exp, quadric);
+/// The noise estimate that sets the default h (`Scale::FromNoise`): the leave-one-out
+/// distance at 2 spacings over 4 000 points of the random 20 000-point sphere (one neighbour
+/// query and one APSS value + gradient per point, in per-thread scratch buffers).
+fn bandwidth(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::Random(7));
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.05)).expect("valid sphere");
+    let mut group = c.benchmark_group("bandwidth");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(4000));
+    group.bench_function("noise_estimate", |b| {
+        b.iter(|| black_box(&surface).noise_estimate());
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches, tree_build, field, curvature, patch, exp, quadric, bandwidth
+);
 criterion_main!(benches);
