@@ -295,4 +295,34 @@ mod tests {
             );
         }
     }
+
+    /// APSS through the patch (g and g + ∇g summed from the selected candidates on the fly,
+    /// no neighbour list) agrees with fresh queries, to the rounding of another sum order.
+    #[test]
+    fn apss_patch_agrees_with_fresh_queries() {
+        let cloud = synth::sphere(5000, 1.0, Sampling::Random(5));
+        let opts = SurfaceOptions::default()
+            .with_h(0.12)
+            .with_kind(SurfaceKind::Apss);
+        let s = MlsSurface::new(cloud, &opts).unwrap();
+        let mut patch = s.patch(Vec3::new(0.0, 0.6, 0.8), 0.06);
+        for k in 0..50 {
+            let t = f64::from(k) * 0.01;
+            let x = Vec3::new(0.3 * t, 0.6 - 0.2 * t, 0.8 + 0.05 * t);
+            let a = s.implicit(x).unwrap();
+            let b = patch.implicit(x).unwrap();
+            assert!(
+                (a.g - b.g).abs() <= 1e-12
+                    && (a.weight_sum - b.weight_sum).abs() <= 1e-12 * a.weight_sum
+            );
+            let a = s.gradient(x).unwrap();
+            let b = patch.gradient(x).unwrap();
+            assert!((a.g - b.g).abs() <= 1e-12);
+            assert!((a.gradient - b.gradient).length() <= 1e-10 * a.gradient.length());
+            assert!((a.normal - b.normal).length() <= 1e-12);
+            // The full jet (through the neighbour list) agrees with the on-the-fly sums.
+            let c = patch.sample(x).unwrap();
+            assert!((c.g - b.g).abs() <= 1e-12 && (c.gradient - b.gradient).length() <= 1e-10);
+        }
+    }
 }
