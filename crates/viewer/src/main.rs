@@ -47,6 +47,13 @@ struct Args {
     /// The layer to show first (default: the middle one in screenshots).
     #[arg(long)]
     layer: Option<usize>,
+    /// What the layers are made into: `contours` (default), `fdm` or `slm` (the layer view
+    /// shows the toolpaths).
+    #[arg(long, value_parser = ["contours", "fdm", "slm"], default_value = "contours")]
+    process: String,
+    /// Size of one input unit in mm, for a process (1000 for metres).
+    #[arg(long)]
+    units: Option<f64>,
 }
 
 fn parse_size(text: &str) -> Option<[f32; 2]> {
@@ -74,6 +81,12 @@ fn main() -> ExitCode {
         _ => Axis::Z,
     };
     state.params.cusp = args.cusp;
+    state.params.process = match args.process.as_str() {
+        "fdm" => slicer_cli::Process::Fdm,
+        "slm" => slicer_cli::Process::Slm,
+        _ => slicer_cli::Process::Contours,
+    };
+    state.params.units = args.units;
     state.params.h = args.h;
     state.view.normals = args.normals;
     state.view.planes = args.planes;

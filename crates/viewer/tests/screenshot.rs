@@ -146,6 +146,61 @@ fn screenshot_of_a_sliced_shape_under_xvfb() {
     assert!(clear > 10_000, "{clear} pixels of the 3D view's background");
 }
 
+/// With `--process fdm` the layer view (the right half) draws the layer's toolpaths: the
+/// infill's green and the inner wall's orange, which nothing else there draws.
+#[test]
+fn screenshot_of_fdm_toolpaths_under_xvfb() {
+    let Some(x) = start_xvfb() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("fdm.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_mlsslice-view"))
+        .args([
+            "synth:can:20000",
+            "--units",
+            "10",
+            "--process",
+            "fdm",
+            "--size",
+            "1200x800",
+            "--screenshot",
+        ])
+        .arg(&png)
+        .env("DISPLAY", &x.display)
+        .env("LIBGL_ALWAYS_SOFTWARE", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "status {:?}\nstderr:\n{stderr}",
+        out.status
+    );
+    std::fs::copy(
+        &png,
+        std::env::temp_dir().join("mlsslice-view-test-fdm.png"),
+    )
+    .ok();
+    let (w, h, rgba) = read_png(&png);
+    let near = |x: u32, y: u32, c: [u8; 3]| {
+        let i = 4 * (y * w + x) as usize;
+        (0..3).all(|k| rgba[i + k].abs_diff(c[k]) <= 25)
+    };
+    // The layer view: right of the 3D view, above the analysis plots.
+    let count = |c: [u8; 3]| {
+        (h / 8..h * 2 / 3)
+            .flat_map(|y| (w * 5 / 8..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| near(x, y, c))
+            .count()
+    };
+    // A legend dot is about 50 pixels; a one-pixel loop around the can's section several
+    // hundred (about 250 within the colour tolerance), the infill's lines more.
+    let fill = count([90, 200, 110]);
+    let inner = count([250, 150, 60]);
+    assert!(fill > 100, "{fill} infill pixels in the layer view");
+    assert!(inner > 100, "{inner} inner-wall pixels in the layer view");
+}
+
 #[test]
 fn bench_mode_reports_frame_times_under_xvfb() {
     let Some(x) = start_xvfb() else { return };
