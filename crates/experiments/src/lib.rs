@@ -71,6 +71,8 @@ mod quantile;
 mod residual;
 /// One horizontal section of an MLS surface.
 mod section;
+/// Exact test shapes: torus, bottle, thin-walled cup, two overlapping tori.
+mod shapes;
 
 pub use crate::chord::chord_error_independent;
 pub use crate::data::{
@@ -79,7 +81,8 @@ pub use crate::data::{
 pub use crate::like_cli::{CliRun, slice_as_cli};
 pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
-pub use crate::optimum::{optimum_for_samples, optimum_layers};
+pub use crate::optimum::{exact_greedy_layers, optimum_for_samples, optimum_layers};
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z};
+pub use crate::shapes::{CUP_WALL, bottle, cup, torus_shape, two_tori};

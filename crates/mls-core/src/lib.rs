@@ -72,6 +72,7 @@ mod math;
 mod normals;
 mod options;
 mod outliers;
+mod shape;
 mod spatial;
 #[cfg(any(test, feature = "synth"))]
 pub mod synth;
@@ -95,6 +96,7 @@ pub use crate::normals::{
 };
 pub use crate::options::{CurvatureEstimator, Scale, SurfaceOptions};
 pub use crate::outliers::{OutlierFilter, OutlierReport, remove_outliers};
+pub use crate::shape::{CloudShape, SCATTERED_VARIATION};
 pub use crate::spatial::{
     Neighbor, SpatialIndex, density_spacing, grid_cell, point_spacing, thin_on_grid,
 };

@@ -59,6 +59,7 @@
 #![forbid(unsafe_code)]
 
 mod contour;
+mod deviation;
 mod error;
 mod model;
 mod output;
@@ -66,15 +67,18 @@ mod pipeline;
 mod plan;
 mod probe;
 mod settings;
+mod verify;
+mod warnings;
 
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,
 };
+pub use deviation::{LayerWalls, MeasuredDeviation, measure_layer};
 pub use error::{Field, SliceError};
 pub use model::{
     Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
-    StageSeconds,
+    SliceWarning, StageSeconds, WarningKind,
 };
 pub use output::{
     CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
@@ -86,9 +90,11 @@ pub use pipeline::{
     surface_samples_and_field,
 };
 pub use plan::{
-    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
-    WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
+    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
+    SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
     wall_deviation,
 };
 pub use probe::{ProbeReport, ProbeSample, probe};
 pub use settings::{MethodSetting, SliceSettings, part_height};
+pub use verify::MEASURE_TOLERANCE;
+pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};

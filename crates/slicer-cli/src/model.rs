@@ -3,6 +3,8 @@
 use mls_core::{Real, Vec3};
 use serde::{Deserialize, Serialize};
 
+use crate::deviation::MeasuredDeviation;
+
 /// How the layered part relates to the nominal part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -96,6 +98,11 @@ pub struct Layer {
     pub thickness: Real,
     /// Height of the plane the contours were cut at.
     pub slice_height: Real,
+    /// The layer's walls measured against the MLS surface (its cusp, and how far it lies
+    /// outside and inside the surface); `None` where not measured (the projection method,
+    /// results written before it existed). A format-1 addition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured: Option<MeasuredDeviation>,
     /// The contours, outer loops before the holes they contain.
     pub contours: Vec<Contour>,
 }
@@ -109,6 +116,10 @@ pub struct StageSeconds {
     /// Tracing the contours.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contours: Option<Real>,
+    /// Measuring the layers against the surface and splitting those over the cusp bound
+    /// (tracing the split layers' contours included). A format-1 addition.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measure: Option<Real>,
     /// Planning the layers.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plan: Option<Real>,
@@ -132,13 +143,14 @@ pub struct StageSeconds {
 impl StageSeconds {
     /// Every stage by its JSON name, in the order a run goes through them.
     #[must_use]
-    pub fn stages(&self) -> [(&'static str, Option<Real>); 7] {
+    pub fn stages(&self) -> [(&'static str, Option<Real>); 8] {
         [
             ("read", self.read),
             ("surface", self.surface),
             ("samples", self.samples),
             ("plan", self.plan),
             ("contours", self.contours),
+            ("measure", self.measure),
             ("write", self.write),
             ("total", self.total),
         ]
@@ -187,8 +199,10 @@ pub struct ResultParams {
     pub uniform: Option<Real>,
 }
 
-/// Summary figures of a run.
+/// Summary figures of a run. The fields after `max_cusp` are format-1 additions: a result
+/// written before them reads back with their defaults.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SliceStats {
     /// Points read.
     pub points_in: usize,
@@ -202,10 +216,72 @@ pub struct SliceStats {
     pub contour_points: usize,
     /// Largest chord error measured against the MLS surface.
     pub max_chord_error: Real,
-    /// Largest cusp height measured from the surface samples.
+    /// Largest cusp height of the planner's model: each surface sample's osculating circle,
+    /// with its estimated curvature (what chose the layers; not a measurement).
     pub max_cusp: Real,
+    /// The walls of every layer measured against the MLS surface ([`Layer::measured`]),
+    /// maxima over the layers; `None` where not measured (the projection method).
+    pub measured: Option<MeasuredDeviation>,
+    /// Layers whose measured cusp is over the bound (by more than its tolerance, 10⁻³ of
+    /// it): they could not be split further (`layer_min`) or are uniform.
+    pub cusp_violations: usize,
+    /// Layers whose walls lie on the side the containment forbids (inside the surface for
+    /// excess, outside for deficient) by more than 10⁻³ of the cusp; 0 for mid.
+    pub containment_violations: usize,
+    /// The deepest such deviation (0 when contained).
+    pub max_wrong_side: Real,
+    /// Layers with an open contour (a scan's hole): they bound no area, so their containment
+    /// cannot be guaranteed whatever the figures above say.
+    pub open_layers: usize,
+    /// Layers split because their measured cusp was over the bound.
+    pub splits: usize,
+    /// Planning samples: input points thinned on a grid and moved onto the surface.
+    pub samples: usize,
+    /// Thinned points that did not reach the surface (no valid root near them) and were left
+    /// out of the plan.
+    pub samples_dropped: usize,
+    /// What may make this result unfit for use, each also printed as a `warning:` line.
+    pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.
     pub seconds: StageSeconds,
+}
+
+/// Something about a run that may make its result unfit for use ([`SliceStats::warnings`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SliceWarning {
+    /// What kind of problem.
+    pub kind: WarningKind,
+    /// The problem with its figures, in words (one line).
+    pub message: String,
+}
+
+impl std::fmt::Display for SliceWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// The kinds of [`SliceWarning`], named in the JSON in snake case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// No layer has a closed contour: nothing bounds an area, there is no part to build.
+    NoClosedContour,
+    /// The cloud does not look like a surface: its PCA surface variation is high nearly
+    /// everywhere (a blob of points, or noise far above the point spacing).
+    NotASurface,
+    /// All points lie on one plane: a sheet with no inside.
+    FlatPatch,
+    /// Planning samples did not reach the surface and were left out of the plan.
+    DroppedSamples,
+    /// Layers whose measured cusp is over the bound.
+    CuspOverBound,
+    /// Layers whose walls lie on the side the containment forbids.
+    ContainmentViolated,
+    /// A kind this version does not know (from a newer writer).
+    #[serde(other)]
+    Other,
 }
 
 /// Everything a run produces; the JSON output is this, serialised (format version 1).

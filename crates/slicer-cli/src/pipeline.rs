@@ -10,13 +10,18 @@ use mls_core::{CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 
 use crate::contour::{
-    ContourOptions, projection_contours, seeds_near, surface_seeds, trace_slice_with,
+    ContourOptions, Seed, projection_contours, seeds_near, surface_seeds, trace_slice_with,
 };
+use crate::deviation::MeasuredDeviation;
 use crate::error::{Field, SliceError};
 use crate::model::{
-    Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
+    Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
 };
-use crate::plan::{LayerPlan, PlanOptions, SurfaceSample, plan_layers, positive_length};
+use crate::plan::{
+    LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample,
+    positive_length,
+};
+use crate::{verify, warnings};
 
 /// How contours are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +131,12 @@ pub enum Stage {
         /// Number of layers.
         total: usize,
     },
+    /// Measuring the `total` layers against the surface, then splitting (and tracing again)
+    /// those over the cusp bound; [`Progress::layer_done`] counts the measured layers.
+    Measure {
+        /// Number of layers to measure (before splits).
+        total: usize,
+    },
 }
 
 /// Receives progress: a stage starting, and layers finished during [`Stage::Contours`].
@@ -171,16 +182,18 @@ pub fn surface_samples_and_field(
     axis: Vec3,
     cell: Real,
 ) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>) {
-    surface_samples_reporting(surface, axis, cell, &Silent)
+    let (samples, field, _) = surface_samples_reporting(surface, axis, cell, &Silent);
+    (samples, field)
 }
 
-/// [`surface_samples_and_field`], telling `progress` how many samples are done.
+/// [`surface_samples_and_field`], telling `progress` how many samples are done; also the
+/// number of thinned points tried (those that did not become samples were dropped).
 fn surface_samples_reporting(
     surface: &MlsSurface,
     axis: Vec3,
     cell: Real,
     progress: &dyn Progress,
-) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>) {
+) -> (Vec<(Vec3, SurfaceSample)>, Option<CurvatureField>, usize) {
     /// Samples between two progress reports.
     const REPORT_EVERY: usize = 4096;
     let positions = surface.positions();
@@ -260,7 +273,7 @@ fn surface_samples_reporting(
             }
         });
     }
-    (samples, field)
+    (samples, field, total)
 }
 
 /// Slices the surface. `points_in` is reported in the stats.
@@ -281,11 +294,12 @@ pub fn slice(
 
     progress.stage(Stage::Samples);
     let t = Instant::now();
-    let (samples, field) =
+    let (samples, field, thinned) =
         surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     if samples.is_empty() {
         return Err(SliceError::NoSurfaceSamples);
     }
+    let sample_counts = (samples.len(), thinned - samples.len());
     seconds.samples = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -298,11 +312,13 @@ pub fn slice(
         (lo.min(h), hi.max(h))
     });
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
-    // The samples are not needed past here, nor their copy past the plan: free them
-    // before the seeds are made (10 M points: about 240 + 150 MB).
+    // The samples are not needed past here, nor their copy once the planner has prepared
+    // its own: free them before the seeds are made (10 M points: about 240 + 150 MB). The
+    // planner's prepared samples stay, to re-plan the layers the measurement splits.
     drop(samples);
-    let plan = plan_layers(&plan_samples, axis, range, &opts.plan)?;
+    let planner = Planner::new(&plan_samples, axis, range, &opts.plan)?;
     drop(plan_samples);
+    let plan = planner.plan()?;
     seconds.plan = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -313,48 +329,35 @@ pub fn slice(
     });
     let t = Instant::now();
     let copts = &opts.contour;
-    let seed_band = copts.seed_band_for(surface);
     let seeds = surface_seeds(surface, axis);
     // Only the projection baseline uses the bare points (10 M points: 240 MB).
     let sorted_points: Vec<Vec3> = match opts.method {
         Method::Projection { .. } => seeds.iter().map(|s| s.point).collect(),
         Method::Mls => Vec::new(),
     };
-    let traced: Vec<(Layer, Real)> = plan
+    let tracer = LayerTracer {
+        surface,
+        frame,
+        seeds: &seeds,
+        seed_band: copts.seed_band_for(surface),
+        contour: copts,
+        field: field.as_ref(),
+        method: opts.method,
+        sorted_points: &sorted_points,
+    };
+    let traced: Vec<Built> = plan
         .layers
         .par_iter()
-        .enumerate()
-        .map(|(index, planned)| {
-            let height = planned.slice_height;
-            let (contours, chord_error) = match opts.method {
-                // Cancelled: skip the work; the result is dropped below.
-                _ if progress.cancelled() => (Vec::new(), 0.0),
-                Method::Mls => {
-                    let near = seeds_near(&seeds, height, seed_band);
-                    let out =
-                        trace_slice_with(surface, frame, height, &near, copts, field.as_ref());
-                    (out.contours, out.max_chord_error)
-                }
-                Method::Projection { band } => {
-                    let link = 3.0 * surface.spacing().max(band);
-                    (
-                        projection_contours(&sorted_points, frame, height, band, link),
-                        0.0,
-                    )
-                }
+        .zip(&plan.diagnostics)
+        .map(|(planned, diag)| {
+            // Cancelled: skip the work; the result is dropped below.
+            let built = if progress.cancelled() {
+                Built::new(*planned, *diag, Vec::new(), 0.0)
+            } else {
+                tracer.build(*planned, *diag)
             };
             progress.layer_done();
-            (
-                Layer {
-                    index,
-                    bottom: planned.bottom,
-                    top: planned.top,
-                    thickness: planned.top - planned.bottom,
-                    slice_height: height,
-                    contours,
-                },
-                chord_error,
-            )
+            built
         })
         .collect();
     seconds.contours = Some(t.elapsed().as_secs_f64());
@@ -362,8 +365,44 @@ pub fn slice(
         return Err(SliceError::Cancelled);
     }
 
-    let max_chord_error = traced.iter().map(|(_, e)| *e).fold(0.0, Real::max);
-    let layers: Vec<Layer> = traced.into_iter().map(|(l, _)| l).collect();
+    progress.stage(Stage::Measure {
+        total: traced.len(),
+    });
+    let t = Instant::now();
+    let verified = verify::measure_and_split(&tracer, &planner, traced, progress);
+    seconds.measure = Some(t.elapsed().as_secs_f64());
+    if progress.cancelled() {
+        return Err(SliceError::Cancelled);
+    }
+    let plan = planner.finish(
+        verified
+            .layers
+            .iter()
+            .map(|b| (b.planned, b.diagnostics))
+            .collect(),
+        plan.greedy_layers,
+        plan.splits,
+    );
+
+    let max_chord_error = verified
+        .layers
+        .iter()
+        .map(|b| b.chord_error)
+        .fold(0.0, Real::max);
+    let layers: Vec<Layer> = verified
+        .layers
+        .into_iter()
+        .enumerate()
+        .map(|(index, b)| Layer {
+            index,
+            bottom: b.planned.bottom,
+            top: b.planned.top,
+            thickness: b.planned.top - b.planned.bottom,
+            slice_height: b.planned.slice_height,
+            measured: b.measured,
+            contours: b.contours,
+        })
+        .collect();
     let contours = layers.iter().map(|l| l.contours.len()).sum();
     let open_contours = layers
         .iter()
@@ -390,23 +429,98 @@ pub fn slice(
         },
         uniform: opts.plan.uniform,
     };
+    let mut stats = SliceStats {
+        points_in: surface.positions().len(),
+        layers: layers.len(),
+        contours,
+        open_contours,
+        contour_points,
+        max_chord_error,
+        max_cusp: plan.max_cusp,
+        splits: verified.splits,
+        samples: sample_counts.0,
+        samples_dropped: sample_counts.1,
+        seconds,
+        ..SliceStats::default()
+    };
+    verify::summarise(&mut stats, &layers, &opts.plan);
+    stats.warnings = warnings::collect(surface, &stats, &params);
     let result = SliceResult {
         version: 1,
         axis,
         params,
-        stats: SliceStats {
-            points_in: surface.positions().len(),
-            layers: layers.len(),
-            contours,
-            open_contours,
-            contour_points,
-            max_chord_error,
-            max_cusp: plan.max_cusp,
-            seconds,
-        },
+        stats,
         layers,
     };
     Ok((result, plan))
+}
+
+/// What one layer needs to trace its contours, shared by all layers.
+pub(crate) struct LayerTracer<'a> {
+    pub surface: &'a MlsSurface,
+    pub frame: LayerFrame,
+    seeds: &'a [Seed],
+    seed_band: Real,
+    contour: &'a ContourOptions,
+    field: Option<&'a CurvatureField>,
+    pub method: Method,
+    sorted_points: &'a [Vec3],
+}
+
+/// One layer as built: its plan, its contours and, once measured, its deviation.
+#[derive(Debug, Clone)]
+pub(crate) struct Built {
+    pub planned: PlannedLayer,
+    pub diagnostics: LayerDiagnostics,
+    pub contours: Vec<Contour>,
+    pub chord_error: Real,
+    pub measured: Option<MeasuredDeviation>,
+}
+
+impl Built {
+    fn new(
+        planned: PlannedLayer,
+        diagnostics: LayerDiagnostics,
+        contours: Vec<Contour>,
+        chord_error: Real,
+    ) -> Self {
+        Self {
+            planned,
+            diagnostics,
+            contours,
+            chord_error,
+            measured: None,
+        }
+    }
+}
+
+impl LayerTracer<'_> {
+    /// The contours of one planned layer (not measured yet).
+    pub fn build(&self, planned: PlannedLayer, diagnostics: LayerDiagnostics) -> Built {
+        let height = planned.slice_height;
+        let (contours, chord_error) = match self.method {
+            Method::Mls => {
+                let near = seeds_near(self.seeds, height, self.seed_band);
+                let out = trace_slice_with(
+                    self.surface,
+                    self.frame,
+                    height,
+                    &near,
+                    self.contour,
+                    self.field,
+                );
+                (out.contours, out.max_chord_error)
+            }
+            Method::Projection { band } => {
+                let link = 3.0 * self.surface.spacing().max(band);
+                (
+                    projection_contours(self.sorted_points, self.frame, height, band, link),
+                    0.0,
+                )
+            }
+        };
+        Built::new(planned, diagnostics, contours, chord_error)
+    }
 }
 
 #[cfg(test)]

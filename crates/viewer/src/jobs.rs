@@ -59,17 +59,20 @@ pub enum Phase {
     Plan,
     /// Tracing contours.
     Contours,
+    /// Measuring the layers against the surface (and splitting those over the cusp).
+    Measure,
     /// Comparing with uniform slicing.
     Analysis,
 }
 
 impl Phase {
-    const ALL: [Phase; 6] = [
+    const ALL: [Phase; 7] = [
         Phase::Loading,
         Phase::Surface,
         Phase::Samples,
         Phase::Plan,
         Phase::Contours,
+        Phase::Measure,
         Phase::Analysis,
     ];
 
@@ -82,6 +85,7 @@ impl Phase {
             Phase::Samples => "sampling the surface",
             Phase::Plan => "planning layers",
             Phase::Contours => "tracing contours",
+            Phase::Measure => "measuring the layers against the surface",
             Phase::Analysis => "comparing with uniform layers",
         }
     }
@@ -153,6 +157,11 @@ impl slicer_cli::Progress for JobProgress {
                 self.done.store(0, Ordering::Relaxed);
                 self.total.store(total, Ordering::Relaxed);
                 self.set_phase(Phase::Contours);
+            }
+            Stage::Measure { total } => {
+                self.done.store(0, Ordering::Relaxed);
+                self.total.store(total, Ordering::Relaxed);
+                self.set_phase(Phase::Measure);
             }
         }
     }

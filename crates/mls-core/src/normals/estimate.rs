@@ -101,7 +101,7 @@ fn morton_order(positions: &[Vec3]) -> Vec<u32> {
 /// The PCA normal of one neighbourhood and its surface variation λ₀/(λ₀+λ₁+λ₂) (0 on a
 /// plane, 1/3 for isotropic scatter), or `None` if the neighbours span no plane (all
 /// coincide, or lie on a line).
-fn pca_normal(
+pub(crate) fn pca_normal(
     p: Vec3,
     neighbors: &[Neighbor],
     positions: &[Vec3],

@@ -20,6 +20,7 @@ mod estimate;
 mod orient;
 
 pub use estimate::estimate_unoriented;
+pub(crate) use estimate::pca_normal;
 pub use orient::Orientation;
 
 /// Oriented normals and what the orientation found.

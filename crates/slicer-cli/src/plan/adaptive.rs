@@ -22,13 +22,15 @@
 //! The per-sample `d_s` covers the sample at the bottom, middle and top of a layer of that
 //! thickness, against its own circle: safe but pessimistic. [`plan`] therefore builds the
 //! stack one layer at a time with the exact test instead: a layer `[b, t]` is admitted when
-//! no sample inside it forbids `t − b` even at the cut (each sample's closed-form bound,
-//! so a bump between slices still limits its layer) and [`super::layer_deviation`] of every
-//! sample inside it, at its true position relative to the layer's slice height, is within
-//! the cusp. From each bottom the top is searched by bisection from the per-sample greedy's
-//! top — stretched when that was pessimistic, shrunk when it violates — and moved down to
-//! the nearest sample height. The greedy argument above holds for this admissibility too
-//! (it is monotone under shrinking a layer, as the bisection assumes). Only `layer_min` can
+//! [`super::layer_deviation`] of every sample inside it, at its true position relative to
+//! the layer's slice height, is within the cusp. A sample whose circle does not reach the
+//! cut height (a bump or a dome top between two slices) counts with the vertical extent of
+//! its surface inside the layer, so features between slices still limit their layer. From
+//! each bottom the top is searched by bisection from the per-sample greedy's top —
+//! stretched when that was pessimistic, shrunk when it violates — and kept where the
+//! bisection ends (not moved to a sample height: that only made layers thinner). The
+//! greedy argument above holds for this admissibility too (it is monotone under shrinking
+//! a layer, as the bisection assumes). Only `layer_min` can
 //! stop a shrink; such layers are reported as violations.
 
 use mls_core::Real;
@@ -180,23 +182,12 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
     )?;
     let greedy_layers = stack.len();
     let (lo, hi) = problem.range;
-    // A layer is admitted when no sample inside it forbids its thickness even at the cut
-    // (features between slices are never skipped), and the exact measure of every sample at
-    // its true position is within the bound.
-    let admits = |bottom: Real, top: Real| {
-        let thinnest = problem
-            .samples_in(bottom, top)
-            .iter()
-            .map(|s| s.at_cut)
-            .fold(Real::INFINITY, Real::min);
-        if top - bottom > thinnest * (1.0 + 1e-12) {
-            return false;
-        }
-        // The search may go right up to the bound: no rounding allowance here. Containment
-        // is not a criterion: one cut per layer cannot always keep it (module docs of
-        // `plan`), so thinning a layer would not help; its violations are reported.
-        problem.measure_best(bottom, top).cusp() <= opts.cusp
-    };
+    // A layer is admitted when the exact measure of every sample inside it, at its true
+    // position relative to the layer's cut, is within the bound. The search may go right up
+    // to the bound: no rounding allowance here. Containment is not a criterion: one cut per
+    // layer cannot always keep it (module docs of `plan`), so thinning a layer would not
+    // help; its violations are reported.
+    let admits = |bottom: Real, top: Real| problem.measure_best(bottom, top).cusp() <= opts.cusp;
     let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(stack.len());
     let mut shrunk = 0;
     let mut bottom = lo;
@@ -204,26 +195,18 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
         let first_guess = greedy_top(&heights, &limits, bottom, opts.layer_max).min(hi);
         let ceiling = (bottom + opts.layer_max).min(hi);
         let floor = (bottom + opts.layer_min).min(hi);
-        // A searched top is moved down to the nearest sample height above the floor: layer
-        // boundaries then sit on the surface samples (as the per-sample greedy's do), not at
-        // heights between samples where the plan knows nothing.
-        let on_sample = |t: Real| {
-            let k = heights.partition_point(|h| *h <= t);
-            match k.checked_sub(1).and_then(|i| heights.get(i)) {
-                Some(&h) if h >= floor && h > bottom => h,
-                _ => t,
-            }
-        };
+        // The top is where the bisection ends, not moved to a sample height: a layer ends
+        // where the bound ends (the samples on either side of it are measured anyway).
         let mut top = if admits(bottom, first_guess) {
             if admits(bottom, ceiling) {
                 ceiling
             } else {
-                on_sample(bisect_top(first_guess, ceiling, |t| admits(bottom, t))).max(first_guess)
+                bisect_top(first_guess, ceiling, |t| admits(bottom, t))
             }
         } else {
             shrunk += 1;
             if admits(bottom, floor) {
-                on_sample(bisect_top(floor, first_guess, |t| admits(bottom, t)))
+                bisect_top(floor, first_guess, |t| admits(bottom, t))
             } else {
                 floor // only layer_min stops it; counted as a violation by `finish`
             }

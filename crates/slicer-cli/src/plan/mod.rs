@@ -353,10 +353,6 @@ pub(crate) struct Prepared {
     /// Admissible thickness wherever the sample sits in its layer (clamped to the layer
     /// limits): the per-sample greedy's bound.
     pub admissible: Real,
-    /// Admissible thickness with the sample at the cut ([`max_thickness`], clamped): no
-    /// layer holding the sample may be thicker, whatever the exact measure says, so a bump
-    /// between two slices always limits its layer.
-    pub at_cut: Real,
     /// Index in the caller's slice.
     pub index: usize,
 }
@@ -385,10 +381,134 @@ pub fn plan_layers(
     range: (Real, Real),
     opts: &PlanOptions,
 ) -> Result<LayerPlan, PlanError> {
-    let problem = Problem::new(samples, axis, range, opts)?;
-    match opts.uniform {
-        Some(thickness) => uniform::plan(&problem, thickness),
-        None => adaptive::plan(&problem),
+    Planner::new(samples, axis, range, opts)?.plan()
+}
+
+/// The samples of a plan, validated and prepared once: it plans ([`Planner::plan`], what
+/// [`plan_layers`] does) and re-plans single layers afterwards ([`Planner::split`]), as the
+/// pipeline does for a layer whose cusp measured against the surface exceeds the bound.
+#[derive(Debug)]
+pub struct Planner {
+    problem: Problem,
+}
+
+impl Planner {
+    /// Validates the options, axis, range and samples, and prepares the samples (sorted by
+    /// height, each with its admissible thickness).
+    ///
+    /// # Errors
+    /// As [`plan_layers`].
+    pub fn new(
+        samples: &[SurfaceSample],
+        axis: Vec3,
+        range: (Real, Real),
+        opts: &PlanOptions,
+    ) -> Result<Self, PlanError> {
+        Ok(Self {
+            problem: Problem::new(samples, axis, range, opts)?,
+        })
+    }
+
+    /// The options planned for.
+    #[must_use]
+    pub fn options(&self) -> &PlanOptions {
+        &self.problem.opts
+    }
+
+    /// The plan: adaptive, or uniform with `opts.uniform` (see the module docs).
+    ///
+    /// # Errors
+    /// [`PlanError::TooManyLayers`] or [`PlanError::Precision`].
+    pub fn plan(&self) -> Result<LayerPlan, PlanError> {
+        match self.problem.opts.uniform {
+            Some(thickness) => uniform::plan(&self.problem, thickness),
+            None => adaptive::plan(&self.problem),
+        }
+    }
+
+    /// The layer `[bottom, top]` split at its middle into two, each cut where the planner
+    /// cuts (the middle for mid, the better end for excess and deficient) and measured
+    /// against its samples. `None` for a uniform plan (its layers are never split) or when
+    /// a half would be thinner than `layer_min`.
+    #[must_use]
+    pub fn split(&self, layer: &PlannedLayer) -> Option<[(PlannedLayer, LayerDiagnostics); 2]> {
+        let opts = &self.problem.opts;
+        let (bottom, top) = (layer.bottom, layer.top);
+        let middle = 0.5 * (bottom + top);
+        if opts.uniform.is_some() || !(middle - bottom >= opts.layer_min && middle < top) {
+            return None;
+        }
+        let half = |b: Real, t: Real| {
+            let diag = self.problem.measure_best(b, t);
+            (
+                PlannedLayer {
+                    bottom: b,
+                    top: t,
+                    slice_height: diag.cut.height(b, t),
+                },
+                diag,
+            )
+        };
+        Some([half(bottom, middle), half(middle, top)])
+    }
+
+    /// Assembles a plan from measured layers (bottom-up, each starting where the previous
+    /// one ends), as [`Planner::plan`] does: after [`Planner::split`], the plan of the
+    /// layers that were finally built. `greedy_layers` and `splits` are reported as given.
+    #[must_use]
+    pub fn finish(
+        &self,
+        layers: Vec<(PlannedLayer, LayerDiagnostics)>,
+        greedy_layers: usize,
+        splits: usize,
+    ) -> LayerPlan {
+        self.problem.finish(layers, greedy_layers, splits)
+    }
+
+    /// The heights whose sections bound the surface over the layer `[bottom, top]`: the
+    /// bottom, the top, and the extrema in between, where the surface turns from facing up
+    /// to facing down or back (its normal horizontal), as the samples inside the layer
+    /// predict them (each sample's osculating circle: the normal's axis component
+    /// `n_z − κ (z' − z)` vanishes at `z' = z + n_z/κ`), merged within an eighth of the
+    /// layer's thickness; only samples curved enough for their section to bulge past the
+    /// ends' by more than a hundredth of the cusp count. Bottom-up, without duplicates.
+    ///
+    /// These are the sections whose union (excess) or intersection (deficient) is the
+    /// outline that contains the part over the whole layer (DESIGN.md, "Containment"); the
+    /// pipeline measures containment but does not build that outline yet.
+    #[must_use]
+    pub fn section_heights(&self, layer: &PlannedLayer) -> Vec<Real> {
+        let (bottom, top) = (layer.bottom, layer.top);
+        let thickness = top - bottom;
+        let mut inside: Vec<Real> = self
+            .problem
+            .samples_in(bottom, top)
+            .iter()
+            // A section bulges past the ends' only where the surface is curved enough to
+            // matter over the layer: by more than a hundredth of the cusp.
+            .filter(|s| 0.5 * s.kappa.abs() * thickness * thickness > 0.01 * self.problem.opts.cusp)
+            .map(|s| s.height + s.normal_z / s.kappa)
+            .filter(|z| *z > bottom + 1e-9 * thickness && *z < top - 1e-9 * thickness)
+            .collect();
+        inside.sort_by(Real::total_cmp);
+        let mut heights = vec![bottom];
+        let mut cluster: Vec<Real> = Vec::new();
+        let flush = |cluster: &mut Vec<Real>, heights: &mut Vec<Real>| {
+            if !cluster.is_empty() {
+                #[allow(clippy::cast_precision_loss)] // a count of samples
+                heights.push(cluster.iter().sum::<Real>() / cluster.len() as Real);
+                cluster.clear();
+            }
+        };
+        for z in inside {
+            if cluster.last().is_some_and(|last| z - last > thickness / 8.0) {
+                flush(&mut cluster, &mut heights);
+            }
+            cluster.push(z);
+        }
+        flush(&mut cluster, &mut heights);
+        heights.push(top);
+        heights
     }
 }
 
@@ -582,7 +702,6 @@ impl Problem {
                 normal_z,
                 kappa,
                 admissible: admissible_thickness(normal_z, kappa, opts),
-                at_cut: thickness_at_cut(normal_z, kappa, opts),
                 index,
             });
         }

@@ -313,19 +313,32 @@ fn a_bump_between_slices_limits_its_layer() {
         vertical_curvature: -100.0,
     });
     let bumped = plan_layers(&samples, Vec3::Z, (0.0, 1.0), &o).unwrap();
-    let bound = max_thickness(0.7, -100.0, 0.01, Containment::Mid, CutAt::Middle);
-    let layer = bumped
+    // The bump's circle spans z ∈ [0.533, 0.553]; no layer holding part of it may deviate
+    // from it by more than the cusp, wherever its slice is (the bump's vertical extent in a
+    // layer whose slice misses it counts in full), and the bump changes the plan.
+    let holding: Vec<_> = bumped
         .layers
         .iter()
         .zip(&bumped.diagnostics)
-        .find(|(l, _)| l.bottom <= 0.55 && 0.55 < l.top)
-        .unwrap();
-    assert!(
-        layer.0.thickness() <= bound + 1e-12,
-        "{layer:?} bound {bound}"
-    );
-    assert_eq!(layer.1.limiting_sample, Some(1001));
-    assert!(bumped.layers.len() > flat.layers.len());
+        .filter(|(l, _)| l.bottom <= 0.55 && 0.55 <= l.top)
+        .collect();
+    assert!(!holding.is_empty());
+    for (layer, diag) in &holding {
+        let dev = layer_deviation(
+            0.7,
+            -100.0,
+            layer.bottom - 0.55,
+            layer.top - 0.55,
+            layer.slice_height - 0.55,
+        );
+        assert!(dev.cusp() <= 0.01 * (1.0 + 1e-9), "{layer:?} {dev:?}");
+        assert!(diag.cusp() <= 0.01 * (1.0 + 1e-9), "{diag:?}");
+    }
+    // The flat plan's layer around 0.55 would be 0.4..0.6 (slice 0.5): the bump, 0.05 above
+    // its slice, would be missed entirely there.
+    let missed = layer_deviation(0.7, -100.0, 0.4 - 0.55, 0.6 - 0.55, 0.5 - 0.55);
+    assert!(missed.cusp() > 0.01, "{missed:?}");
+    assert_ne!(bumped.layers, flat.layers);
     assert_eq!(bumped.cusp_violations, 0);
 }
 
@@ -434,7 +447,14 @@ fn other_axes_and_unnormalised_input() {
         &PlanOptions::default(),
     )
     .unwrap();
-    assert_eq!(along_x.layers, along_z.layers);
+    // The same plan, up to rounding in the bisection's last bits (the normals' components
+    // are rounded differently).
+    assert_eq!(along_x.layers.len(), along_z.layers.len());
+    for (a, b) in along_x.layers.iter().zip(&along_z.layers) {
+        for (x, z) in [(a.bottom, b.bottom), (a.top, b.top), (a.slice_height, b.slice_height)] {
+            assert!((x - z).abs() <= 1e-12, "{a:?} vs {b:?}");
+        }
+    }
 }
 
 #[test]

@@ -45,6 +45,7 @@ pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
                 top: bottom + THICKNESS,
                 thickness: THICKNESS,
                 slice_height,
+                measured: None,
                 contours: contours
                     .into_iter()
                     .map(|(closed, hole, pts)| Contour {
@@ -94,6 +95,7 @@ pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
             max_chord_error: 0.004,
             max_cusp: 0.03,
             seconds,
+            ..SliceStats::default()
         },
         layers,
     }

@@ -300,7 +300,7 @@ pub struct SliceArgs {
     /// G-code: retraction length in mm.
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.8)]
     pub retract: f64,
-    /// No progress bar and no summary on stderr.
+    /// No progress bar and no summary on stderr (`warning:` lines are still printed).
     #[arg(short, long)]
     pub quiet: bool,
     #[command(flatten)]

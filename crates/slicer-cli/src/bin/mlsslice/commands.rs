@@ -9,7 +9,8 @@ use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
 use slicer_cli::{
-    CliOptions, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, SliceResult, slice,
+    CliOptions, Containment, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, SliceResult,
+    slice,
 };
 
 use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs, SliceArgs};
@@ -298,6 +299,10 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
     result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
 
+    #[allow(clippy::print_stderr)] // warnings are for the person at the terminal
+    for w in &result.stats.warnings {
+        eprintln!("warning: {w}");
+    }
     if !args.quiet {
         let mut summary = summary(&result, &plan, &surface, format, &args.output);
         if let Some(r) = outliers {
@@ -373,10 +378,46 @@ fn summary(
         "  chord error       {:.4e} max (bound {:.4e})",
         r.stats.max_chord_error, r.params.chord
     );
+    match r.stats.measured {
+        Some(m) => {
+            let _ = writeln!(
+                s,
+                "  cusp              {:.4e} max measured on the surface (bound {:.4e}; {} layer(s) over it, {} split; planner's model {:.4e})",
+                m.cusp, plan.cusp, r.stats.cusp_violations, r.stats.splits, r.stats.max_cusp
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "  cusp              not measured (projection method); planner's model {:.4e} (bound {:.4e})",
+                r.stats.max_cusp, plan.cusp
+            );
+        }
+    }
+    let containment = match r.params.containment {
+        Containment::Mid => None,
+        Containment::Excess => Some(("excess", "inside")),
+        Containment::Deficient => Some(("deficient", "outside")),
+    };
+    if let (Some((mode, side)), Some(_)) = (containment, r.stats.measured) {
+        let verdict = if r.stats.containment_violations == 0 {
+            "every layer contained".to_string()
+        } else {
+            format!(
+                "{} layer(s) not contained, up to {:.4e} {side} the surface",
+                r.stats.containment_violations, r.stats.max_wrong_side
+            )
+        };
+        let _ = writeln!(
+            s,
+            "  containment       {mode}: {verdict}; {} layer(s) with open contours bound no area",
+            r.stats.open_layers
+        );
+    }
     let _ = writeln!(
         s,
-        "  cusp              {:.4e} max over the surface samples (bound {:.4e}; {} layer(s) over it at the minimum thickness)",
-        r.stats.max_cusp, plan.cusp, plan.cusp_violations
+        "  planning samples  {} ({} dropped)",
+        r.stats.samples, r.stats.samples_dropped
     );
     let times: Vec<String> = r
         .stats

@@ -73,6 +73,9 @@ impl Progress for Bar {
             Stage::Samples => self.message("sampling the surface"),
             Stage::Plan => self.message("planning layers"),
             Stage::Contours { total } => self.counted("tracing contours (layers)", total),
+            Stage::Measure { total } => {
+                self.counted("measuring layers against the surface (layers)", total);
+            }
         }
     }
 

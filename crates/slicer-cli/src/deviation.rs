@@ -1,0 +1,356 @@
+//! The cusp and the containment of a layer measured against the MLS surface itself,
+//! independently of the planner's model: [`measure_layer`] → [`MeasuredDeviation`].
+//!
+//! A built layer is its slice contour extruded over `[bottom, top]`: through every contour
+//! point a vertical wall runs from the slice height down to the bottom and up to the top.
+//! The cusp is the largest distance of a wall point from the surface, outside it (*excess*:
+//! the layered part sticks out) or inside (*deficit*: material is missing). The planner
+//! predicts it from each sample's osculating circle (`plan::layer_deviation`) with the
+//! estimated curvature that also chose the layer; here it is measured on the zero set of g,
+//! with no curvature anywhere:
+//!
+//! - **Where.** Every point of every contour of the layer. On each half-wall (from the
+//!   contour point down to the bottom, and up to the top) of length ℓ, the wall points at ℓ/2
+//!   and ℓ. The signed distance f along a half-wall starts at 0 (the contour point is on the
+//!   surface); where the parabola through (0, 0), (ℓ/2, f(ℓ/2)) and (ℓ, f(ℓ)) has its vertex
+//!   inside the half-wall with a larger |f| than both (the wall turns back towards the
+//!   surface: a convex surface with the wall running inward, the "turn" case of
+//!   `docs/cusp.md`), the vertex is measured too. For a circular profile this finds the
+//!   exact maximum; `deviation_tests.rs` compares it with 64 points per half-wall.
+//! - **How far, near the surface.** From a wall point w, along the ray down the gradient
+//!   of g at w to the nearest root of g (bracketed by steps of the first-order distance
+//!   |g|/|∇g|, then regula falsi to 10⁻⁴ δ); the distance is the ray's length, signed by
+//!   g(w) (positive outside). Newton steps instead would overshoot: g flattens away from
+//!   the surface (at 0.34 h from a sphere |∇g| is a third of its value on it) and the second
+//!   step lands on the spurious zero between sheets. Near the surface ∇g is along the
+//!   normal of the nearest surface point to first order in the distance d, so the ray's
+//!   length is the distance to a relative O((dκ)²), and never below it.
+//! - **How far, farther out.** g describes the surface only near it: it stops growing
+//!   along the normal at about h/√3 and changes sign again beyond about h. Where the
+//!   first-order distance exceeds h/4, g grows against the normal field, or the data does
+//!   not support the field at w, the nearest input point is moved onto the surface (Newton
+//!   steps) and slid along it (steps of at most h/4, each moved back onto the surface)
+//!   until w lies on its normal; the distance is |w − s|, signed by that normal. Where that
+//!   runs off the data (a scan's hole, its edge) the point counts as unmeasured.
+//!
+//! A face of the layer (its top or bottom where the contours above or below differ) is
+//! measured at its edges only, through the walls' end points; a feature with no contour in
+//! the layer at all (a dome wholly between two slice heights) is not seen here: the planner's
+//! samples guard against it.
+//!
+//! Cost: one gradient and about five values of g per wall point, two (or three) wall points
+//! per half-wall, one half-wall per contour point for a bottom or top cut and two for a
+//! middle one; the evaluations share the neighbour queries of one [`mls_core::Patch`].
+
+use mls_core::{MlsSurface, Patch, Real, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Containment, Contour, LayerFrame};
+
+/// The deviation of one layer (or of a whole part) from the MLS surface, measured at the
+/// walls of its contour points ([`measure_layer`]). In input units.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MeasuredDeviation {
+    /// The larger of `excess` and `deficit`: the measured cusp.
+    pub cusp: Real,
+    /// Largest distance of a wall point outside the surface (material in excess).
+    pub excess: Real,
+    /// Largest distance of a wall point inside the surface (material missing).
+    pub deficit: Real,
+    /// Wall points measured.
+    pub points: usize,
+    /// Wall points where the surface could not be reached (no data within the cutoff, a
+    /// vanishing gradient, no convergence): not in the figures above.
+    pub unmeasured: usize,
+}
+
+impl MeasuredDeviation {
+    /// Side-wise maximum, counts added.
+    #[must_use]
+    pub fn max(self, other: Self) -> Self {
+        let excess = self.excess.max(other.excess);
+        let deficit = self.deficit.max(other.deficit);
+        Self {
+            cusp: excess.max(deficit),
+            excess,
+            deficit,
+            points: self.points + other.points,
+            unmeasured: self.unmeasured + other.unmeasured,
+        }
+    }
+
+    /// The deviation on the side `containment` forbids: the deficit for excess (the part
+    /// must contain the surface), the excess for deficient, 0 for mid.
+    #[must_use]
+    pub fn wrong_side(&self, containment: Containment) -> Real {
+        match containment {
+            Containment::Excess => self.deficit,
+            Containment::Deficient => self.excess,
+            Containment::Mid => 0.0,
+        }
+    }
+
+    fn record(&mut self, signed: Option<Real>) {
+        match signed {
+            Some(d) => {
+                self.points += 1;
+                if d > 0.0 {
+                    self.excess = self.excess.max(d);
+                } else {
+                    self.deficit = self.deficit.max(-d);
+                }
+                self.cusp = self.excess.max(self.deficit);
+            }
+            None => self.unmeasured += 1,
+        }
+    }
+}
+
+/// The wall of one layer: its slab and where its contours were cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerWalls {
+    /// Bottom of the slab along the axis.
+    pub bottom: Real,
+    /// Top of the slab.
+    pub top: Real,
+    /// Height of the slice plane the contours lie on.
+    pub slice_height: Real,
+}
+
+/// Measures the deviation of the layer `walls` with contours `contours` (on its slice
+/// plane) from the MLS surface; see the module docs. `cusp` is the bound the layer was
+/// planned for (it sets the distance tolerance, 10⁻⁴ of it).
+#[must_use]
+pub fn measure_layer(
+    surface: &MlsSurface,
+    frame: LayerFrame,
+    walls: LayerWalls,
+    contours: &[Contour],
+    cusp: Real,
+) -> MeasuredDeviation {
+    let mut out = MeasuredDeviation::default();
+    let Some(first) = contours.iter().find_map(|c| c.points.first()) else {
+        return out;
+    };
+    let mut probe = WallProbe::new(surface, *first, cusp);
+    let halves = [
+        walls.slice_height - walls.bottom, // down
+        walls.top - walls.slice_height,    // up
+    ];
+    for c in contours {
+        for &p in &c.points {
+            for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
+                if length > 0.0 {
+                    probe.half_wall(p, frame.axis * sign, length, &mut out);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The distance evaluations of one layer, sharing neighbour queries.
+struct WallProbe<'a> {
+    surface: &'a MlsSurface,
+    patch: Patch<'a>,
+    /// Weight sum below which the data does not support the field.
+    min_weight: Real,
+    /// The distance's tolerance.
+    tolerance: Real,
+    /// Longest bracketing step (h/4).
+    max_step: Real,
+    /// Farthest a surface point is looked for (the cutoff radius).
+    max_distance: Real,
+}
+
+impl<'a> WallProbe<'a> {
+    fn new(surface: &'a MlsSurface, near: Vec3, cusp: Real) -> Self {
+        Self {
+            surface,
+            patch: surface.patch(near, 0.5 * surface.h()),
+            min_weight: surface.min_weight(),
+            tolerance: 1e-4 * cusp,
+            max_step: 0.25 * surface.h(),
+            max_distance: surface.cutoff_radius(),
+        }
+    }
+
+    /// Measures the half-wall from `p` (on the surface) along unit `dir` for `length`.
+    fn half_wall(&mut self, p: Vec3, dir: Vec3, length: Real, out: &mut MeasuredDeviation) {
+        let f1 = self.signed_distance(p + dir * (0.5 * length));
+        let f2 = self.signed_distance(p + dir * length);
+        out.record(f1);
+        out.record(f2);
+        let (Some(f1), Some(f2)) = (f1, f2) else {
+            return;
+        };
+        // The parabola f(s) = a s + b s² through (0, 0), (ℓ/2, f1), (ℓ, f2).
+        let a = (4.0 * f1 - f2) / length;
+        let b = 2.0 * (f2 - 2.0 * f1) / (length * length);
+        if b == 0.0 {
+            return;
+        }
+        let vertex = -a / (2.0 * b);
+        let peak = -a * a / (4.0 * b);
+        if vertex > 0.0 && vertex < length && peak.abs() > f1.abs().max(f2.abs()) {
+            out.record(self.signed_distance(p + dir * vertex));
+        }
+    }
+
+    /// The signed distance from `w` to the surface (positive outside): along the ray down
+    /// the gradient where `w` is within the field's reach of the surface, else from the
+    /// nearest surface point ([`Self::far_distance`]); `None` where neither reaches a valid
+    /// surface point.
+    fn signed_distance(&mut self, w: Vec3) -> Option<Real> {
+        let Some(f) = self
+            .patch
+            .gradient(w)
+            .ok()
+            .filter(|f| f.weight_sum >= self.min_weight && f.g.is_finite())
+        else {
+            // Too far from the data for g (more than about 1.5 h): from the nearest point.
+            return self.far_distance(w);
+        };
+        if f.g == 0.0 {
+            return Some(0.0);
+        }
+        let slope = f.gradient.length();
+        // Only near the surface does g describe it: where g grows along the normal field
+        // and its first-order distance |g|/|∇g| is below h/4 (a third of the way to where g
+        // stops growing, h/√3; beyond about h it even changes sign again).
+        if !(slope > 0.0
+            && slope.is_finite()
+            && f.gradient.dot(f.normal) > 0.0
+            && f.g.abs() <= self.max_step * slope)
+        {
+            return self.far_distance(w);
+        }
+        let side = f.g.signum();
+        let dir = f.gradient * (-side / slope);
+        // Bracket the nearest root: steps of the first-order distance |g|/|∇g| (at most h/4;
+        // g flattens away from the surface, so the first step usually overshoots and
+        // brackets).
+        let step = f.g.abs() / slope;
+        self.ray_root(w, dir, f.g, step)
+            .map(|t| side * t)
+            .or_else(|| self.far_distance(w))
+    }
+
+    /// The nearest root of g on the ray `w + t dir` (t ≥ 0, g(w) = `g0`), bracketed by
+    /// steps of `step` up to the cutoff radius; `None` where the data thins out first.
+    fn ray_root(&mut self, w: Vec3, dir: Vec3, g0: Real, step: Real) -> Option<Real> {
+        let (mut a, mut ga) = (0.0, g0);
+        let mut b = step;
+        let gb = loop {
+            let gb = self.g(w + dir * b)?;
+            if gb.signum() != g0.signum() || gb == 0.0 {
+                break gb;
+            }
+            (a, ga) = (b, gb);
+            b += step;
+            if b > self.max_distance {
+                return None;
+            }
+        };
+        self.illinois(w, dir, a, ga, b, gb)
+    }
+
+    /// The signed distance from `w` to the nearest surface point found from the nearest
+    /// input point: that point moved onto the surface, then slid along the tangent plane
+    /// towards the foot of `w` (each time moved back onto the surface) until `w − s` is
+    /// normal to the surface at `s`; signed by the normal there. For wall points farther
+    /// from the surface than g describes it (about h/√3); costlier than the ray.
+    fn far_distance(&mut self, w: Vec3) -> Option<Real> {
+        let nearest = self.surface.index().nearest(w);
+        let start = *self.surface.positions().get(nearest.index)?;
+        let (mut s, mut normal) = self.onto_surface(start)?;
+        for _ in 0..8 {
+            let d = w - s;
+            let tangential = d - normal * d.dot(normal);
+            let length = tangential.length();
+            if length <= self.tolerance {
+                break;
+            }
+            let slide = tangential * (self.max_step.min(length) / length);
+            (s, normal) = self.onto_surface(s + slide)?;
+        }
+        let d = w - s;
+        Some(d.length().copysign(d.dot(normal)))
+    }
+
+    /// `x` moved onto the surface by Newton steps along ∇g (x within the field's reach of
+    /// it), with the unit normal there; `None` where it does not converge to a valid root.
+    fn onto_surface(&mut self, mut x: Vec3) -> Option<(Vec3, Vec3)> {
+        for _ in 0..12 {
+            let f = self.patch.gradient(x).ok()?;
+            let len2 = f.gradient.length_squared();
+            if !(f.weight_sum >= self.min_weight && len2 > 0.0 && len2.is_finite()) {
+                return None;
+            }
+            let step = f.gradient * (f.g / len2);
+            x -= step;
+            if step.length() <= self.tolerance {
+                let normal = f.gradient / len2.sqrt();
+                return (f.gradient.dot(f.normal) > 0.0).then_some((x, normal));
+            }
+        }
+        None
+    }
+
+    /// g at `x` where the data supports it.
+    fn g(&mut self, x: Vec3) -> Option<Real> {
+        let v = self.patch.implicit(x).ok()?;
+        (v.weight_sum >= self.min_weight && v.g.is_finite()).then_some(v.g)
+    }
+
+    /// The root of g on `w + t dir` in the bracket `[a, b]` (signs of `ga`, `gb` differ):
+    /// regula falsi with the Illinois modification, to the tolerance.
+    fn illinois(
+        &mut self,
+        w: Vec3,
+        dir: Vec3,
+        mut a: Real,
+        mut ga: Real,
+        mut b: Real,
+        mut gb: Real,
+    ) -> Option<Real> {
+        let mut last = 0i8;
+        for _ in 0..60 {
+            if (b - a).abs() <= self.tolerance || gb == 0.0 {
+                break;
+            }
+            let t = (a * gb - b * ga) / (gb - ga);
+            let t = if t.is_finite() && t > a.min(b) && t < a.max(b) {
+                t
+            } else {
+                0.5 * (a + b)
+            };
+            let gt = self.g(w + dir * t)?;
+            if gt.signum() == gb.signum() {
+                (b, gb) = (t, gt);
+                if last == -1 {
+                    ga *= 0.5;
+                }
+                last = -1;
+            } else {
+                (a, ga) = (t, gt);
+                if last == 1 {
+                    gb *= 0.5;
+                }
+                last = 1;
+            }
+        }
+        // The bracket's end nearer the root by the linear interpolation.
+        let t = if (ga - gb).abs() > 0.0 {
+            (a * gb - b * ga) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        t.is_finite().then(|| t.clamp(a.min(b), a.max(b)))
+    }
+}
+
+#[cfg(test)]
+#[path = "deviation_tests.rs"]
+mod deviation_tests;
