@@ -81,7 +81,9 @@ pub use crate::data::{
 pub use crate::like_cli::{CliRun, slice_as_cli};
 pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
-pub use crate::optimum::{exact_greedy_layers, optimum_for_samples, optimum_layers};
+pub use crate::optimum::{
+    exact_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
+};
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z};

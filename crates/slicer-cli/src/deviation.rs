@@ -9,38 +9,48 @@
 //! estimated curvature that also chose the layer; here it is measured on the zero set of g,
 //! with no curvature anywhere:
 //!
-//! - **Where.** Every point of every contour of the layer. On each half-wall (from the
-//!   contour point down to the bottom, and up to the top) of length ℓ, the wall points at ℓ/2
-//!   and ℓ. The signed distance f along a half-wall starts at 0 (the contour point is on the
-//!   surface); where the parabola through (0, 0), (ℓ/2, f(ℓ/2)) and (ℓ, f(ℓ)) has its vertex
-//!   inside the half-wall with a larger |f| than both (the wall turns back towards the
-//!   surface: a convex surface with the wall running inward, the "turn" case of
-//!   `docs/cusp.md`), the vertex is measured too. For a circular profile this finds the
-//!   exact maximum; `deviation_tests.rs` compares it with 64 points per half-wall.
+//! - **Where.** Every point of every contour of the layer, on each half-wall (from the
+//!   contour point down to the bottom, and up to the top) of length ℓ: at its end, and
+//!   where it turns back. The signed distance f along a half-wall starts at 0 (the contour
+//!   point is on the surface), ends at f(ℓ), and its slope there is n·e (n the normal at
+//!   the end's foot, e the wall's direction); the parabola with these three values has its
+//!   vertex inside the half-wall where the wall turns back towards the surface (a convex
+//!   surface with the wall running inward, the "turn" case of `docs/cusp.md`), and there
+//!   the distance is measured too. For a circular profile the parabola is exact to second
+//!   order and the measured vertex is the maximum; `deviation_tests.rs` compares the result
+//!   with 64 points per half-wall.
 //! - **How far, near the surface.** From a wall point w, along the ray down the gradient
-//!   of g at w to the nearest root of g (bracketed by steps of the first-order distance
-//!   |g|/|∇g|, then regula falsi to 10⁻⁴ δ); the distance is the ray's length, signed by
-//!   g(w) (positive outside). Newton steps instead would overshoot: g flattens away from
-//!   the surface (at 0.34 h from a sphere |∇g| is a third of its value on it) and the second
-//!   step lands on the spurious zero between sheets. Near the surface ∇g is along the
-//!   normal of the nearest surface point to first order in the distance d, so the ray's
-//!   length is the distance to a relative O((dκ)²), and never below it.
+//!   of g at w to its root. φ(t) = |g| along the ray is known at 0 with its slope |∇g|; one
+//!   more value at the first-order distance |g|/|∇g| fixes a quadratic, whose root is
+//!   corrected by a Newton step on one more value of g. The error left after a correction
+//!   e is about e²/h (Newton converges quadratically, at a rate φ''/φ' ~ 1/h); it must be
+//!   below 10⁻⁴ δ (and the first-order distance below h/4), else the root is bracketed by steps
+//!   of the first-order distance, at most h/4 (the next zero past the surface, the spurious
+//!   one between sheets, is about h beyond it), and found by regula falsi to that
+//!   tolerance. The distance is the ray's length, signed by g(w) (positive outside). Plain
+//!   Newton steps would overshoot: g flattens away from the surface (at 0.34 h from a
+//!   sphere |∇g| is a third of its value on it) and the second step lands on the spurious
+//!   zero. Near the surface ∇g is along the normal of the nearest surface point to first
+//!   order in the distance d, so the ray's length is the distance to a relative O((dκ)²),
+//!   and never below it.
 //! - **How far, farther out.** g describes the surface only near it: it stops growing
-//!   along the normal at about h/√3 and changes sign again beyond about h. Where the
-//!   first-order distance exceeds h/4, g grows against the normal field, or the data does
-//!   not support the field at w, the nearest input point is moved onto the surface (Newton
-//!   steps) and slid along it (steps of at most h/4, each moved back onto the surface)
-//!   until w lies on its normal; the distance is |w − s|, signed by that normal. Where that
-//!   runs off the data (a scan's hole, its edge) the point counts as unmeasured.
+//!   along the normal at about h/√3, changes sign again beyond about h and then grows along
+//!   the normal again. Where g grows against the normal field at w, the weight sum there is
+//!   below 0.6 of the surface's typical one (about 0.7 h away), or the ray finds no root,
+//!   the nearest input point is moved onto the surface (Newton steps) and slid along it
+//!   (steps of at most h/4, each moved back onto the surface) until w lies on its normal;
+//!   the distance is |w − s|, signed by that normal. Where that runs off the data (a scan's
+//!   hole, its edge) the point counts as unmeasured.
 //!
 //! A face of the layer (its top or bottom where the contours above or below differ) is
 //! measured at its edges only, through the walls' end points; a feature with no contour in
 //! the layer at all (a dome wholly between two slice heights) is not seen here: the planner's
 //! samples guard against it.
 //!
-//! Cost: one gradient and about five values of g per wall point, two (or three) wall points
-//! per half-wall, one half-wall per contour point for a bottom or top cut and two for a
-//! middle one; the evaluations share the neighbour queries of one [`mls_core::Patch`].
+//! Cost: one gradient and two values of g per wall point near the surface; one wall point
+//! per half-wall, two where it turns; one half-wall per contour point for a bottom or top
+//! cut, two for a middle one. The evaluations share the neighbour queries of one
+//! [`mls_core::Patch`]. `docs/accuracy.md` gives the time against the contours'.
 
 use mls_core::{MlsSurface, Patch, Real, Vec3};
 use serde::{Deserialize, Serialize};
@@ -133,13 +143,17 @@ pub fn measure_layer(
     let Some(first) = contours.iter().find_map(|c| c.points.first()) else {
         return out;
     };
-    let mut probe = WallProbe::new(surface, *first, cusp);
     let halves = [
         walls.slice_height - walls.bottom, // down
         walls.top - walls.slice_height,    // up
     ];
+    // One neighbour query per contour point covers its whole wall and the rays from it to
+    // the surface (the first-order ray is at most h/4 long near the surface).
+    let reach = halves[0].max(halves[1]) + 0.35 * surface.h();
+    let mut probe = WallProbe::new(surface, *first, reach, cusp);
     for c in contours {
         for &p in &c.points {
+            probe.patch.recenter(p);
             for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
                 if length > 0.0 {
                     probe.half_wall(p, frame.axis * sign, length, &mut out);
@@ -158,51 +172,61 @@ struct WallProbe<'a> {
     min_weight: Real,
     /// The distance's tolerance.
     tolerance: Real,
+    /// The surface's Gaussian scale.
+    h: Real,
     /// Longest bracketing step (h/4).
     max_step: Real,
+    /// Weight sum below which a point is too far from the surface for the ray: 0.6 of the
+    /// surface's typical weight (at about 0.7 h from it).
+    near_weight: Real,
     /// Farthest a surface point is looked for (the cutoff radius).
     max_distance: Real,
 }
 
 impl<'a> WallProbe<'a> {
-    fn new(surface: &'a MlsSurface, near: Vec3, cusp: Real) -> Self {
+    fn new(surface: &'a MlsSurface, near: Vec3, reach: Real, cusp: Real) -> Self {
         Self {
             surface,
-            patch: surface.patch(near, 0.5 * surface.h()),
+            patch: surface.patch(near, reach),
             min_weight: surface.min_weight(),
             tolerance: 1e-4 * cusp,
+            h: surface.h(),
             max_step: 0.25 * surface.h(),
+            near_weight: 0.6 * surface.typical_weight(),
             max_distance: surface.cutoff_radius(),
         }
     }
 
-    /// Measures the half-wall from `p` (on the surface) along unit `dir` for `length`.
+    /// Measures the half-wall from `p` (on the surface) along unit `dir` for `length`: at
+    /// its end, and where the wall turns back towards the surface inside it.
     fn half_wall(&mut self, p: Vec3, dir: Vec3, length: Real, out: &mut MeasuredDeviation) {
-        let f1 = self.signed_distance(p + dir * (0.5 * length));
-        let f2 = self.signed_distance(p + dir * length);
-        out.record(f1);
-        out.record(f2);
-        let (Some(f1), Some(f2)) = (f1, f2) else {
+        let Some((end, normal)) = self.signed_distance(p + dir * length) else {
+            out.record(None);
             return;
         };
-        // The parabola f(s) = a s + b s² through (0, 0), (ℓ/2, f1), (ℓ, f2).
-        let a = (4.0 * f1 - f2) / length;
-        let b = 2.0 * (f2 - 2.0 * f1) / (length * length);
-        if b == 0.0 {
+        out.record(Some(end));
+        // The parabola f(t) = a t + b t² with f(0) = 0 (p is on the surface), f(ℓ) = end
+        // and f'(ℓ) = n·dir (the signed distance grows along the normal at the foot): its
+        // vertex inside the half-wall is where the wall turns back (or crosses the
+        // surface and back); measure there.
+        let slope = normal.dot(dir);
+        let b = (slope * length - end) / (length * length);
+        let a = slope - 2.0 * b * length;
+        if b == 0.0 || !b.is_finite() {
             return;
         }
         let vertex = -a / (2.0 * b);
-        let peak = -a * a / (4.0 * b);
-        if vertex > 0.0 && vertex < length && peak.abs() > f1.abs().max(f2.abs()) {
-            out.record(self.signed_distance(p + dir * vertex));
+        let peak = a * vertex + b * vertex * vertex;
+        if vertex > 0.0 && vertex < length && peak.abs() > self.tolerance {
+            out.record(self.signed_distance(p + dir * vertex).map(|(d, _)| d));
         }
     }
 
-    /// The signed distance from `w` to the surface (positive outside): along the ray down
-    /// the gradient where `w` is within the field's reach of the surface, else from the
-    /// nearest surface point ([`Self::far_distance`]); `None` where neither reaches a valid
-    /// surface point.
-    fn signed_distance(&mut self, w: Vec3) -> Option<Real> {
+    /// The signed distance from `w` to the surface (positive outside) and the unit normal
+    /// there (to first order in the distance): along the ray down the gradient where `w` is
+    /// within the field's reach of the surface, else from the nearest surface point
+    /// ([`Self::far_distance`]); `None` where neither reaches a valid surface point.
+    fn signed_distance(&mut self, w: Vec3) -> Option<(Real, Vec3)> {
         let Some(f) = self
             .patch
             .gradient(w)
@@ -212,33 +236,75 @@ impl<'a> WallProbe<'a> {
             // Too far from the data for g (more than about 1.5 h): from the nearest point.
             return self.far_distance(w);
         };
-        if f.g == 0.0 {
-            return Some(0.0);
-        }
         let slope = f.gradient.length();
         // Only near the surface does g describe it: where g grows along the normal field
-        // and its first-order distance |g|/|∇g| is below h/4 (a third of the way to where g
-        // stops growing, h/√3; beyond about h it even changes sign again).
+        // (less than about h/√3 from the surface; beyond about h g even changes sign, and
+        // grows along the normal again) and the weight is not much below the surface's
+        // (it falls as e^(−d²/h²)).
         if !(slope > 0.0
             && slope.is_finite()
             && f.gradient.dot(f.normal) > 0.0
-            && f.g.abs() <= self.max_step * slope)
+            && f.weight_sum >= self.near_weight)
         {
             return self.far_distance(w);
         }
+        let normal = f.gradient / slope;
+        if f.g == 0.0 {
+            return Some((0.0, normal));
+        }
         let side = f.g.signum();
-        let dir = f.gradient * (-side / slope);
-        // Bracket the nearest root: steps of the first-order distance |g|/|∇g| (at most h/4;
-        // g flattens away from the surface, so the first step usually overshoots and
-        // brackets).
-        let step = f.g.abs() / slope;
-        self.ray_root(w, dir, f.g, step)
-            .map(|t| side * t)
+        let dir = normal * -side;
+        let first = f.g.abs() / slope;
+        let quadratic = if first <= self.max_step {
+            self.ray_quadratic(w, dir, f.g, slope, first)
+        } else {
+            None
+        };
+        quadratic
+            .or_else(|| self.ray_root(w, dir, f.g, first.min(self.max_step)))
+            .map(|t| (side * t, normal))
             .or_else(|| self.far_distance(w))
     }
 
+    /// The root of g on the ray `w + t dir` from two values: φ(t) = |g| along the ray has
+    /// φ(0) = |g(w)| = `slope` × `first` and φ'(0) = −`slope`; with φ(`first`) it fixes a
+    /// quadratic, whose root t₂ is corrected by one Newton step on φ(t₂) (the quadratic's
+    /// slope there). `None` (so the caller brackets) when the correction e leaves an error
+    /// e²/h above the tolerance, or the quadratic has no root: far from the surface, or a
+    /// kink in g.
+    fn ray_quadratic(
+        &mut self,
+        w: Vec3,
+        dir: Vec3,
+        g0: Real,
+        slope: Real,
+        first: Real,
+    ) -> Option<Real> {
+        let side = g0.signum();
+        let phi1 = side * self.g(w + dir * first)?;
+        // φ(t) = φ₀ − slope t + c t², through (first, φ₁); φ₀ − slope·first = 0.
+        let c = phi1 / (first * first);
+        let disc = 1.0 - 4.0 * phi1 / (slope * first);
+        if !(disc >= 0.0) {
+            return None;
+        }
+        let t2 = 2.0 * first / (1.0 + disc.sqrt());
+        let phi2 = side * self.g(w + dir * t2)?;
+        let d2 = -slope + 2.0 * c * t2;
+        if !(d2 < 0.0) {
+            return None;
+        }
+        let t3 = t2 - phi2 / d2;
+        // Newton converges quadratically, at a rate set by φ''/φ' ~ 1/h: after a step of
+        // e the error is about e²/h.
+        let e = t3 - t2;
+        (e * e <= self.tolerance * self.h && t3 >= 0.0).then_some(t3)
+    }
+
     /// The nearest root of g on the ray `w + t dir` (t ≥ 0, g(w) = `g0`), bracketed by
-    /// steps of `step` up to the cutoff radius; `None` where the data thins out first.
+    /// steps of `step` (at most h/4: the next zero beyond the surface, the spurious one
+    /// between sheets, is about h past it) up to the cutoff radius; `None` where the data
+    /// thins out first.
     fn ray_root(&mut self, w: Vec3, dir: Vec3, g0: Real, step: Real) -> Option<Real> {
         let (mut a, mut ga) = (0.0, g0);
         let mut b = step;
@@ -261,7 +327,7 @@ impl<'a> WallProbe<'a> {
     /// towards the foot of `w` (each time moved back onto the surface) until `w − s` is
     /// normal to the surface at `s`; signed by the normal there. For wall points farther
     /// from the surface than g describes it (about h/√3); costlier than the ray.
-    fn far_distance(&mut self, w: Vec3) -> Option<Real> {
+    fn far_distance(&mut self, w: Vec3) -> Option<(Real, Vec3)> {
         let nearest = self.surface.index().nearest(w);
         let start = *self.surface.positions().get(nearest.index)?;
         let (mut s, mut normal) = self.onto_surface(start)?;
@@ -276,7 +342,7 @@ impl<'a> WallProbe<'a> {
             (s, normal) = self.onto_surface(s + slide)?;
         }
         let d = w - s;
-        Some(d.length().copysign(d.dot(normal)))
+        Some((d.length().copysign(d.dot(normal)), normal))
     }
 
     /// `x` moved onto the surface by Newton steps along ∇g (x within the field's reach of

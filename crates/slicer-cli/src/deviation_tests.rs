@@ -21,7 +21,7 @@ fn contours_at(surface: &MlsSurface, height: Real) -> Vec<Contour> {
 
 /// The same walls with 64 points on each half-wall.
 fn dense(surface: &MlsSurface, walls: LayerWalls, contours: &[Contour], cusp: Real) -> MeasuredDeviation {
-    let mut probe = WallProbe::new(surface, Vec3::ZERO, cusp);
+    let mut probe = WallProbe::new(surface, Vec3::ZERO, 0.5 * surface.h(), cusp);
     let mut out = MeasuredDeviation::default();
     for c in contours {
         for &p in &c.points {
@@ -32,7 +32,7 @@ fn dense(surface: &MlsSurface, walls: LayerWalls, contours: &[Contour], cusp: Re
                 for k in 1..=64 {
                     let s = length * Real::from(k) / 64.0;
                     if s > 0.0 {
-                        out.record(probe.signed_distance(p + Vec3::Z * (sign * s)));
+                        out.record(probe.signed_distance(p + Vec3::Z * (sign * s)).map(|(d, _)| d));
                     }
                 }
             }
@@ -56,7 +56,7 @@ const LAYERS: [(Real, Real, Real); 9] = [
 ];
 
 #[test]
-fn three_points_per_half_wall_find_the_dense_maximum() {
+fn the_end_and_the_turn_find_the_dense_maximum() {
     let surface = sphere();
     let frame = LayerFrame::from_axis(Vec3::Z);
     let cusp = 0.01;
@@ -163,15 +163,26 @@ fn containment_is_measured_on_both_sides() {
 #[test]
 fn near_and_far_distances_agree() {
     let surface = sphere();
-    let mut probe = WallProbe::new(&surface, Vec3::ZERO, 0.01);
+    let mut probe = WallProbe::new(&surface, Vec3::ZERO, 0.5 * surface.h(), 0.01);
     // The MLS sphere's radius at this direction.
     let dir = Vec3::new(0.3, 0.5, -0.7).normalize();
     let on = probe.onto_surface(dir).unwrap().0;
     let radius = on.length();
     for offset in [-0.3, -0.15, -0.02, -0.005, 0.005, 0.02, 0.15, 0.3] {
         let w = dir * (radius + offset);
-        let far = probe.far_distance(w).unwrap();
-        let any = probe.signed_distance(w).unwrap();
+        let far = probe.far_distance(w).unwrap().0;
+        let any = probe.signed_distance(w).unwrap().0;
+        // The bracketed root along the ray agrees too, where the ray applies.
+        let Ok(f) = probe.patch.gradient(w) else {
+            continue; // no data within the cutoff: only the far method answers
+        };
+        let slope = f.gradient.length();
+        let near = f.weight_sum >= surface.min_weight() && f.gradient.dot(f.normal) > 0.0;
+        if near && f.g.abs() <= 0.25 * surface.h() * slope {
+            let dir = f.gradient * (-f.g.signum() / slope);
+            let t = probe.ray_root(w, dir, f.g, f.g.abs() / slope).unwrap();
+            assert!((t.copysign(f.g) - offset).abs() < 2e-5, "{offset}: bracketed {t}");
+        }
         assert!((far - offset).abs() < 2e-5, "{offset}: far {far}");
         assert!((any - offset).abs() < 2e-5, "{offset}: {any}");
     }

@@ -86,7 +86,7 @@ pub use output::{
     write_output, write_svg, write_to,
 };
 pub use pipeline::{
-    Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
+    Method, PLAN_MARGIN, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
     surface_samples_and_field,
 };
 pub use plan::{
@@ -94,7 +94,7 @@ pub use plan::{
     SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
     wall_deviation,
 };
-pub use probe::{ProbeReport, ProbeSample, probe};
+pub use probe::{ProbeCurvature, ProbeReport, ProbeSample, probe, probe_with};
 pub use settings::{MethodSetting, SliceSettings, part_height};
 pub use verify::MEASURE_TOLERANCE;
 pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};

@@ -23,6 +23,12 @@ use crate::plan::{
 };
 use crate::{verify, warnings};
 
+/// How far below the cusp bound the pipeline's plan aims, as a fraction of it: the layers
+/// are then measured against the surface, and those over the bound split. On exact shapes
+/// the planner's model (each sample's osculating circle, with the estimated curvature)
+/// and the measurement agree to about 0.5% (`docs/accuracy.md`).
+pub const PLAN_MARGIN: Real = 0.01;
+
 /// How contours are made.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
@@ -316,7 +322,11 @@ pub fn slice(
     // its own: free them before the seeds are made (10 M points: about 240 + 150 MB). The
     // planner's prepared samples stay, to re-plan the layers the measurement splits.
     drop(samples);
-    let planner = Planner::new(&plan_samples, axis, range, &opts.plan)?;
+    // The plan aims a little below the bound: the measurement against the surface then
+    // seldom finds its model (osculating circles) short and splits a layer.
+    let margin: Real = std::env::var("MARGIN").ok().and_then(|m| m.parse().ok()).unwrap_or(PLAN_MARGIN);
+    let aim = opts.plan.with_cusp(opts.plan.cusp * (1.0 - margin));
+    let planner = Planner::new(&plan_samples, axis, range, &aim)?;
     drop(plan_samples);
     let plan = planner.plan()?;
     seconds.plan = Some(t.elapsed().as_secs_f64());
@@ -369,7 +379,8 @@ pub fn slice(
         total: traced.len(),
     });
     let t = Instant::now();
-    let verified = verify::measure_and_split(&tracer, &planner, traced, progress);
+    let verified =
+        verify::measure_and_split(&tracer, &planner, traced, opts.plan.cusp, progress);
     seconds.measure = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);

@@ -85,6 +85,120 @@ fn probe_reports_the_contract_fields() {
     assert!(lines[1]["g"].as_f64().unwrap() < 0.0);
 }
 
+/// Query points on the unit sphere with |z| ≤ 0.6, on a Fibonacci spiral.
+fn band_queries(n: usize) -> Vec<String> {
+    let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
+    (0..n)
+        .map(|i| {
+            #[allow(clippy::cast_precision_loss)]
+            let (i, n) = (i as f64, n as f64);
+            let z = 0.6 * (1.0 - 2.0 * (i + 0.5) / n);
+            let r = (1.0 - z * z).sqrt();
+            let (sin, cos) = (golden * i).sin_cos();
+            format!("{},{},{z}", r * cos, r * sin)
+        })
+        .collect()
+}
+
+/// Runs `probe CLOUD --h 0.1 --json` at `queries` with `extra` flags; one object a query.
+fn probe_all(
+    run: &impl Fn(&[&str]) -> std::process::Output,
+    cloud: &str,
+    queries: &[String],
+    extra: &[&str],
+) -> Vec<serde_json::Value> {
+    let mut args = vec!["probe", cloud, "--h", "0.1", "--json"];
+    for q in queries {
+        args.extend(["--at", q.as_str()]);
+    }
+    args.extend(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Relative errors of the section curvature against the unit sphere's, −1/√(1 − z²) at
+/// the projected point's height: (max, rms).
+fn section_errors(reports: &[serde_json::Value], key: &dyn Fn(&serde_json::Value) -> f64) -> (f64, f64) {
+    let errors: Vec<f64> = reports
+        .iter()
+        .map(|v| {
+            let z = v["projected"][2].as_f64().unwrap();
+            let exact = -1.0 / (1.0 - z * z).sqrt();
+            (key(v) - exact).abs() / exact.abs()
+        })
+        .collect();
+    #[allow(clippy::cast_precision_loss)]
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    (errors.iter().copied().fold(0.0, f64::max), rms)
+}
+
+#[test]
+fn probe_meets_the_random_sphere_target_with_defaults() {
+    // Issue 12: a random 20 000-point unit sphere with its normals, h = 0.1, |z| ≤ 0.6:
+    // section curvature within 5% at most and 2% rms, through `mlsslice probe` with the
+    // default estimator (the slicer's), which the report names.
+    let (_dir, run) = setup();
+    let o = run(&["synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let queries = band_queries(300);
+    let reports = probe_all(&run, "s.ply", &queries, &[]);
+    assert_eq!(reports.len(), queries.len());
+    let estimator = mls_core::CurvatureEstimator::DEFAULT.name();
+    for v in &reports {
+        assert_eq!(v["curvature_estimator"], estimator.as_str(), "{v}");
+    }
+    let (max, rms) = section_errors(&reports, &|v| v["section_curvature"].as_f64().unwrap());
+    println!("default estimator: max {max:.4}, rms {rms:.4}");
+    assert!(max <= 0.05, "max section-curvature error {max}");
+    assert!(rms <= 0.02, "rms section-curvature error {rms}");
+    // The closed formula, reported beside, misses the target on this cloud: the estimator
+    // is what makes the difference.
+    let (closed_max, _) = section_errors(&reports, &|v| {
+        v["closed_form"]["section_curvature"].as_f64().unwrap()
+    });
+    println!("closed form: max {closed_max:.4}");
+    assert!(closed_max > 0.05, "{closed_max}");
+}
+
+#[test]
+fn probe_reports_the_estimator_it_is_given() {
+    let (_dir, run) = setup();
+    let o = run(&["synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let queries = band_queries(40);
+    let closed = probe_all(&run, "s.ply", &queries, &["--curvature", "closed"]);
+    let quadric = probe_all(&run, "s.ply", &queries, &["--curvature", "quadric"]);
+    let smoothed = probe_all(&run, "s.ply", &queries, &["--curvature", "smoothed"]);
+    for (reports, name) in [
+        (&closed, mls_core::CurvatureEstimator::ClosedForm.name()),
+        (&quadric, mls_core::CurvatureEstimator::DEFAULT.name()),
+        (&smoothed, mls_core::CurvatureEstimator::DEFAULT_SMOOTHED.name()),
+    ] {
+        for v in reports {
+            assert_eq!(v["curvature_estimator"], name.as_str(), "{v}");
+        }
+    }
+    let mut differ = 0;
+    for ((c, q), s) in closed.iter().zip(&quadric).zip(&smoothed) {
+        // The closed form is the same field in every run, and is what `closed` reports.
+        assert_eq!(c["closed_form"], q["closed_form"]);
+        assert_eq!(c["closed_form"], s["closed_form"]);
+        assert_eq!(c["section_curvature"], c["closed_form"]["section_curvature"]);
+        if q["section_curvature"] != c["section_curvature"]
+            && s["section_curvature"] != c["section_curvature"]
+        {
+            differ += 1;
+        }
+    }
+    // The estimators answer differently from the closed form (on a random cloud they
+    // agree nowhere to the last bit).
+    assert_eq!(differ, queries.len());
+}
+
 #[test]
 fn probe_far_from_the_data_fails_clearly() {
     let (_dir, run) = setup();

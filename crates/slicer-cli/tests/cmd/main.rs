@@ -7,3 +7,5 @@ mod inspect;
 mod interrupted;
 mod slicing;
 mod util;
+/// The warnings of `slice`: stderr lines and the JSON list.
+mod warnings;

@@ -383,14 +383,14 @@ fn summary(
             let _ = writeln!(
                 s,
                 "  cusp              {:.4e} max measured on the surface (bound {:.4e}; {} layer(s) over it, {} split; planner's model {:.4e})",
-                m.cusp, plan.cusp, r.stats.cusp_violations, r.stats.splits, r.stats.max_cusp
+                m.cusp, r.params.cusp, r.stats.cusp_violations, r.stats.splits, r.stats.max_cusp
             );
         }
         None => {
             let _ = writeln!(
                 s,
                 "  cusp              not measured (projection method); planner's model {:.4e} (bound {:.4e})",
-                r.stats.max_cusp, plan.cusp
+                r.stats.max_cusp, r.params.cusp
             );
         }
     }
