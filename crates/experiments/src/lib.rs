@@ -65,6 +65,8 @@ mod mesh;
 mod nominal;
 /// The fewest layers under the planner's cusp model.
 mod optimum;
+/// The process stage against exact geometry: volumes, shapes, deposited filament.
+mod process;
 /// Order statistics.
 mod quantile;
 /// Distances of points from the MLS projection's fixed points.
@@ -79,12 +81,18 @@ pub use crate::data::{
     BUNNY_DATA, BUNNY_HOLE_BANDS, bunny_conf_path, bunny_path, write_conjugated_conf,
 };
 pub use crate::like_cli::{CliRun, slice_as_cli};
-pub use crate::mesh::{Mesh, point_triangle_distance, read_ascii_triangles};
+pub use crate::mesh::{
+    Mesh, closest_point_on_triangle, point_triangle_distance, read_ascii_triangles,
+};
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{
     exact_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
 };
+pub use crate::process::{
+    ProcessShape, deposited_volume, hollow_cup, process_shapes, revolved_volume, slice_shape,
+    torus_shape,
+};
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
-pub use crate::section::{cloud_seeds, slice_z};
-pub use crate::shapes::{CUP_WALL, bottle, cup, torus_shape, two_tori};
+pub use crate::section::{cloud_seeds, slice_z, slice_z_with};
+pub use crate::shapes::{CUP_WALL, bottle, cup, two_tori};

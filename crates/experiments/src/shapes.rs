@@ -1,4 +1,4 @@
-//! Exact revolved test shapes beyond mls-core's built-in ones: a torus, a bottle with a
+//! Exact revolved test shapes beyond mls-core's built-in ones: a bottle with a
 //! shoulder and a neck, a thin-walled cup, and two overlapping tori (their union), each a
 //! [`RevolvedShape`] so that [`crate::Nominal`] knows its exact distance and sections.
 
@@ -7,24 +7,6 @@ use std::f64::consts::PI;
 use mls_core::Real;
 use mls_core::glam::DVec2;
 use mls_core::synth::{ProfileSegment, RevolvedShape};
-
-/// The torus around z with major radius `big_r` and tube radius `small_r` (the profile is
-/// one full circle, centre `(big_r, 0)`), as [`mls_core::synth::Torus`] samples it.
-///
-/// # Errors
-/// [`mls_core::MlsError`] for radii that do not make a valid profile (`small_r ≥ big_r`
-/// crosses the axis).
-pub fn torus_shape(big_r: Real, small_r: Real) -> mls_core::Result<RevolvedShape> {
-    RevolvedShape::from_segments(
-        vec![ProfileSegment::Arc {
-            centre: DVec2::new(big_r, 0.0),
-            radius: small_r,
-            start_angle: -PI,
-            sweep: 2.0 * PI,
-        }],
-        true,
-    )
-}
 
 /// A solid bottle 3 high (z ∈ [0, 3]): a body of radius 1 (bottom rim filleted, radius
 /// 0.15), a shoulder that narrows along a cone (fillets of radius 0.5 and 0.3) to a neck of
@@ -111,6 +93,7 @@ pub fn two_tori() -> mls_core::Result<RevolvedShape> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::torus_shape;
 
     #[test]
     fn the_shapes_are_valid_and_have_their_sizes() {

@@ -65,7 +65,9 @@ mod model;
 mod output;
 mod pipeline;
 mod plan;
+pub mod polygon;
 mod probe;
+pub mod process;
 mod settings;
 mod verify;
 mod warnings;
@@ -81,13 +83,15 @@ pub use model::{
     SliceWarning, StageSeconds, WarningKind,
 };
 pub use output::{
-    CliOptions, GcodeOptions, OutputFormat, OutputOptions, SvgLayout, SvgOptions, UnknownFormat,
-    WriteError, check_result, write_cli_ascii, write_cli_binary, write_gcode, write_json,
-    write_output, write_svg, write_to,
+    BED_MARGIN, CliOptions, GcodeOptions, GcodeScripts, GcodeTemplate, OutputFormat, OutputOptions,
+    PLACEHOLDERS, SvgLayout, SvgOptions, TemplateError, UnknownFormat, WriteError, bed_placement,
+    check_result, check_toolpaths, role_colour, write_cli_ascii, write_cli_binary, write_fdm_gcode,
+    write_gcode, write_json, write_output, write_svg, write_to, write_toolpaths_cli_ascii,
+    write_toolpaths_cli_binary, write_toolpaths_svg, write_toolpaths_to,
 };
 pub use pipeline::{
     Method, PLAN_MARGIN, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
-    surface_samples_and_field,
+    surface_samples_and_field, toolpaths,
 };
 pub use plan::{
     CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
@@ -95,6 +99,12 @@ pub use plan::{
     wall_deviation,
 };
 pub use probe::{ProbeCurvature, ProbeReport, ProbeSample, probe, probe_with};
-pub use settings::{MethodSetting, SliceSettings, part_height};
+pub use process::{
+    FdmOptions, PathRole, Process, ProcessLimits, ProcessOptions, SlmOptions, Toolpath, Toolpaths,
+};
+pub use settings::{
+    MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
+    suggest_units,
+};
 pub use verify::MEASURE_TOLERANCE;
 pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};

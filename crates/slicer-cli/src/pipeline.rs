@@ -1,12 +1,13 @@
 //! The slicing pipeline: surface samples → layer plan → contours (in parallel) → result.
 //!
-//! This is the one place rayon runs. Each layer's contours are computed by a pure,
-//! sequential function of the surface and the plane, so the result is the same for any
-//! number of threads, byte for byte.
+//! This is where rayon runs (besides the plan's per-sample thickness bounds, a pure map
+//! collected in sample order). Each layer's contours are computed by a pure, sequential
+//! function of the surface and the plane, and the planning samples in blocks collected in
+//! sample order, so the result is the same for any number of threads, byte for byte.
 
 use std::time::Instant;
 
-use mls_core::{CurvatureField, MlsSurface, Real, Vec3};
+use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 
 use crate::contour::{
@@ -18,8 +19,13 @@ use crate::model::{
     Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
 };
 use crate::plan::{
-    LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample,
+    LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample, adjust,
     positive_length,
+};
+use crate::polygon::Point2;
+use crate::process::{
+    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
+    fdm_layer, order, slm_layer,
 };
 use crate::{verify, warnings};
 
@@ -58,6 +64,17 @@ pub struct SliceOptions {
     /// Planning samples are the input points thinned to one per cube of this edge (in units
     /// of h). Default: [`SliceOptions::DEFAULT_SAMPLE_CELL`].
     pub sample_cell: Real,
+    /// The process stage after the contours ([`toolpaths`]). Default:
+    /// [`ProcessOptions::Contours`] (none).
+    pub process: ProcessOptions,
+    /// Size of one input unit in mm, for the process stage. Default: 1.
+    pub units_mm: Real,
+    /// The first layer is made this thick (input units; adhesion on an FDM bed), the
+    /// planned layers above it adjusted within the layer limits. Default: `None`.
+    pub first_layer: Option<Real>,
+    /// Layer boundaries are rounded to whole multiples of this motor step (input units),
+    /// within the layer limits. Default: `None`.
+    pub z_step: Option<Real>,
 }
 
 impl SliceOptions {
@@ -73,15 +90,20 @@ impl SliceOptions {
             contour: ContourOptions::new(chord),
             method: Method::Mls,
             sample_cell: Self::DEFAULT_SAMPLE_CELL,
+            process: ProcessOptions::Contours,
+            units_mm: 1.0,
+            first_layer: None,
+            z_step: None,
         }
     }
 
     /// Checks every option: a non-zero finite axis, the plan ([`PlanOptions::validate`]),
     /// a positive chord, gap length ≥ 0, hole threshold in [0, 1), positive `r_max`, band
-    /// and sample cell.
+    /// and sample cell, the data-edge test ([`mls_core::DataEdge::validate`]).
     ///
     /// # Errors
-    /// [`SliceError::InvalidValue`] naming the field, or [`SliceError::Plan`].
+    /// [`SliceError::InvalidValue`] naming the field, [`SliceError::Plan`], or
+    /// [`SliceError::Surface`] for the data-edge test.
     pub fn validate(&self) -> Result<(), SliceError> {
         if !(self.axis.is_finite() && self.axis.length() > 1e-12) {
             return Err(SliceError::InvalidValue {
@@ -99,6 +121,16 @@ impl SliceOptions {
             positive_length(Field::Band, band)?;
         }
         positive_length(Field::SampleCell, self.sample_cell)?;
+        positive_length(Field::Units, self.units_mm)?;
+        if let Some(h) = self.first_layer {
+            positive_length(Field::FirstLayerHeight, h)?;
+        }
+        if let Some(step) = self.z_step {
+            positive_length(Field::ZStep, step)?;
+        }
+        if let Some(edge) = &self.contour.data_edge {
+            edge.validate()?;
+        }
         check_contour_fractions(self.contour.close_gaps, self.contour.hole_weight_ratio)
     }
 }
@@ -192,6 +224,12 @@ pub fn surface_samples_and_field(
     (samples, field)
 }
 
+/// Edge of the blocks of planning samples that share one neighbour query, in units of h.
+const SAMPLE_BLOCK: Real = 2.0;
+
+/// A cell of a cubic grid ([`mls_core::grid_cell`]).
+type Cell = (i64, i64, i64);
+
 /// [`surface_samples_and_field`], telling `progress` how many samples are done; also the
 /// number of thinned points tried (those that did not become samples were dropped).
 fn surface_samples_reporting(
@@ -217,67 +255,125 @@ fn surface_samples_reporting(
     indices.dedup();
     let total = indices.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    // First the points on the surface, with the closed-form curvature.
-    let mut samples: Vec<(Vec3, SurfaceSample)> = indices
-        .par_iter()
-        .filter_map(|&i| {
-            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if n.is_multiple_of(REPORT_EVERY) {
-                progress.samples_done(n, total);
-            }
-            let mut x = positions[i];
-            // One neighbour query for the three evaluations.
-            let mut patch = surface.patch(x, 0.5 * surface.h());
-            for _ in 0..2 {
-                let mls_core::FieldGradient {
-                    g, gradient: grad, ..
-                } = patch.gradient(x).ok()?;
-                let len2 = grad.length_squared();
-                if !(len2 > 0.0) {
-                    return None;
-                }
-                x -= grad * (g / len2);
-            }
-            // A sample that ran far from its point (near a scan's edge the field's slope
-            // fades) is not a surface sample of this point.
-            if x.distance(positions[i]) > 0.5 * surface.h() {
+    // A robust estimator gives the curvature below; the first pass then needs only g and
+    // ∇g at the sample (its normal and validity), not the Hessian.
+    let robust = matches!(
+        surface.curvature_estimator(),
+        CurvatureEstimator::Quadric { .. } | CurvatureEstimator::Smoothed { .. }
+    );
+    // Samples are evaluated in blocks of nearby samples sharing one neighbour query (a
+    // patch around the block: every evaluation within reach sees exactly the neighbours a
+    // fresh query would), in the order of `indices` whatever the threads.
+    let block = SAMPLE_BLOCK * surface.h();
+    let mut by_block: Vec<(Cell, usize)> = indices
+        .iter()
+        .map(|&i| (mls_core::grid_cell(positions[i], block), i))
+        .collect();
+    by_block.sort_unstable();
+    let groups: Vec<&[(Cell, usize)]> = by_block.chunk_by(|a, b| a.0 == b.0).collect();
+    // The block's centre is within half a diagonal of its points, which move by at most h/2.
+    let reach = (0.5 * 3.0f64.sqrt() * block) + 0.5 * surface.h();
+    let one_sample = |patch: &mut mls_core::Patch<'_>, i: usize| -> Option<(Vec3, SurfaceSample)> {
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if n.is_multiple_of(REPORT_EVERY) {
+            progress.samples_done(n, total);
+        }
+        let mut x = positions[i];
+        for _ in 0..2 {
+            let mls_core::FieldGradient {
+                g, gradient: grad, ..
+            } = patch.gradient(x).ok()?;
+            let len2 = grad.length_squared();
+            if !(len2 > 0.0) {
                 return None;
             }
+            x -= grad * (g / len2);
+        }
+        // A sample that ran far from its point (near a scan's edge the field's slope
+        // fades) is not a surface sample of this point.
+        if x.distance(positions[i]) > 0.5 * surface.h() {
+            return None;
+        }
+        let (normal, kappa) = if robust {
+            let s = patch.gradient(x).ok()?;
+            if !surface.is_valid_gradient_root(&s)
+                || s.g.abs() > 1e-3 * surface.h() * s.gradient.length()
+            {
+                return None;
+            }
+            let len = s.gradient.length();
+            if !(len > 0.0 && len.is_finite()) {
+                return None;
+            }
+            (s.gradient / len, Real::NAN)
+        } else {
             let s = patch.sample(x).ok()?;
             if !surface.is_valid_root(&s) || s.g.abs() > 1e-3 * surface.h() * s.gradient.length() {
                 return None;
             }
-            let normal = s.surface_normal()?;
             let kappa = s.vertical_curvature(axis)?;
-            kappa.is_finite().then_some((
-                x,
-                SurfaceSample {
-                    height: x.dot(axis),
-                    normal,
-                    vertical_curvature: kappa,
-                },
-            ))
+            if !kappa.is_finite() {
+                return None;
+            }
+            (s.surface_normal()?, kappa)
+        };
+        Some((
+            x,
+            SurfaceSample {
+                height: x.dot(axis),
+                normal,
+                vertical_curvature: kappa,
+            },
+        ))
+    };
+    // First the points on the surface, with the closed-form curvature (NaN for now with a
+    // robust estimator).
+    let mut numbered: Vec<(usize, (Vec3, SurfaceSample))> = groups
+        .par_iter()
+        .flat_map_iter(|group| {
+            let (cell, _) = group[0];
+            let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
+            let mut patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
+            group
+                .iter()
+                .filter_map(|&(_, i)| one_sample(&mut patch, i).map(|s| (i, s)))
+                .collect::<Vec<_>>()
         })
         .collect();
-    // Then, for a robust estimator, its curvature: sampled once on a coarser grid and
-    // transported to each sample (evaluated at the sample itself where the field cannot
-    // answer; the closed form where the fit is degenerate).
-    let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
-    let field = CurvatureField::for_surface(surface, &points);
+    drop(groups);
+    drop(by_block);
+    numbered.sort_unstable_by_key(|(i, _)| *i);
+    let mut samples: Vec<(Vec3, SurfaceSample)> = numbered.into_iter().map(|(_, s)| s).collect();
+    // Then, for a robust estimator, its curvature: sampled once on a coarser grid (at the
+    // samples, whose normals are known) and transported to each sample (evaluated at the
+    // sample itself where the field cannot answer; the closed form where the fit is
+    // degenerate).
+    let field = if robust {
+        let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
+        let normals: Vec<Vec3> = samples.iter().map(|(_, s)| s.normal).collect();
+        CurvatureField::for_surface_with_normals(surface, &points, &normals)
+    } else {
+        None
+    };
     if let Some(field) = &field {
         samples.par_iter_mut().for_each(|(x, sample)| {
             let kappa = match field.at(*x, sample.normal) {
                 Some(c) => c.vertical_curvature(axis),
-                None => surface
-                    .sample(*x)
-                    .ok()
-                    .and_then(|s| field.curvature(surface, &s))
-                    .and_then(|c| c.vertical_curvature(axis)),
+                None => surface.sample(*x).ok().and_then(|s| {
+                    field
+                        .curvature(surface, &s)
+                        .and_then(|c| c.vertical_curvature(axis))
+                        .filter(|k| k.is_finite())
+                        .or_else(|| s.vertical_curvature(axis))
+                }),
             };
             if let Some(kappa) = kappa.filter(|k| k.is_finite()) {
                 sample.vertical_curvature = kappa;
             }
         });
+        // A sample with no finite curvature at all (pathological) is dropped, as the first
+        // pass drops it for the closed form.
+        samples.retain(|(_, s)| s.vertical_curvature.is_finite());
     }
     (samples, field, total)
 }
@@ -324,11 +420,17 @@ pub fn slice(
     drop(samples);
     // The plan aims a little below the bound: the measurement against the surface then
     // seldom finds its model (osculating circles) short and splits a layer.
-    let margin: Real = std::env::var("MARGIN").ok().and_then(|m| m.parse().ok()).unwrap_or(PLAN_MARGIN);
-    let aim = opts.plan.with_cusp(opts.plan.cusp * (1.0 - margin));
+    let aim = opts.plan.with_cusp(opts.plan.cusp * (1.0 - PLAN_MARGIN));
     let planner = Planner::new(&plan_samples, axis, range, &aim)?;
     drop(plan_samples);
-    let plan = planner.plan()?;
+    let mut plan = planner.plan()?;
+    let (layer_min, layer_max) = (opts.plan.layer_min, opts.plan.layer_max);
+    if let Some(h) = opts.first_layer {
+        adjust::with_first_layer(&mut plan, h, layer_min, layer_max);
+    }
+    if let Some(step) = opts.z_step {
+        adjust::snap_to_steps(&mut plan, step, layer_min, layer_max);
+    }
     seconds.plan = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -379,8 +481,15 @@ pub fn slice(
         total: traced.len(),
     });
     let t = Instant::now();
+    let rule = if opts.z_step.is_some() {
+        verify::SplitRule::None
+    } else if opts.first_layer.is_some() {
+        verify::SplitRule::AllButFirst
+    } else {
+        verify::SplitRule::Any
+    };
     let verified =
-        verify::measure_and_split(&tracer, &planner, traced, opts.plan.cusp, progress);
+        verify::measure_and_split(&tracer, &planner, traced, opts.plan.cusp, rule, progress);
     seconds.measure = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -532,6 +641,106 @@ impl LayerTracer<'_> {
         };
         Built::new(planned, diagnostics, contours, chord_error)
     }
+}
+
+/// The process stage: the toolpaths of every layer of `result` for `process`, in mm
+/// (`units_mm` per input unit), heights above the lowest layer bottom. Sections and layers
+/// in parallel, each layer's travel order starting at the corner of the part's box. The
+/// result is the same for any number of threads.
+///
+/// With [`ProcessOptions::Contours`] there is no stage: the result has no layers.
+///
+/// # Errors
+/// [`SliceError::Polygon`] for a non-finite contour point; [`SliceError::InvalidValue`]
+/// for a non-positive `units_mm`.
+pub fn toolpaths(
+    result: &SliceResult,
+    process: &ProcessOptions,
+    units_mm: Real,
+) -> Result<Toolpaths, SliceError> {
+    positive_length(Field::Units, units_mm)?;
+    let frame = LayerFrame::from_axis(result.axis);
+    let base = result
+        .layers
+        .iter()
+        .map(|l| l.bottom)
+        .reduce(Real::min)
+        .unwrap_or(0.0);
+    let mut out = Toolpaths {
+        process: process.process(),
+        units_mm,
+        base,
+        layers: Vec::new(),
+        stats: ProcessStats::default(),
+    };
+    if matches!(process, ProcessOptions::Contours) {
+        return Ok(out);
+    }
+    let sections: Vec<Section> = result
+        .layers
+        .par_iter()
+        .map(|l| Section::of_layer(l, &frame, units_mm))
+        .collect::<Result<_, _>>()?;
+    let slabs: Vec<Slab> = result
+        .layers
+        .iter()
+        .map(|l| Slab {
+            bottom: (l.bottom - base) * units_mm,
+            top: (l.top - base) * units_mm,
+        })
+        .collect();
+    let regions: Vec<_> = sections.iter().map(|s| s.region.clone()).collect();
+    // Every layer's travel starts at the corner of the part's box (so layers order in
+    // parallel, and seams start on the same side layer after layer).
+    let corner: Point2 =
+        crate::polygon::bounds_of(sections.iter().filter_map(|s| s.region.bounds()).flatten())
+            .map_or([0.0, 0.0], |[lo, _]| lo);
+    let layers = (0..sections.len())
+        .into_par_iter()
+        .map(|i| {
+            let height = slabs[i].top - slabs[i].bottom;
+            let work = match process {
+                ProcessOptions::Fdm(o) => {
+                    let c = if o.infill >= 1.0 {
+                        // Solid everywhere: no skin needed.
+                        Cover::Everything
+                    } else {
+                        cover(&regions, &slabs, i, o.top_thickness, o.bottom_thickness)
+                    };
+                    fdm_layer(&sections[i], &c, height, i, o)
+                }
+                ProcessOptions::Slm(o) => slm_layer(&sections[i], i, o),
+                ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
+            }?;
+            let (paths, _) = order(work.islands, corner);
+            Ok::<_, SliceError>((work.stats, paths))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    for (((w, paths), slab), layer) in layers.into_iter().zip(&slabs).zip(&result.layers) {
+        let s = &mut out.stats;
+        s.islands += w.islands;
+        s.dropped_features += w.dropped_features;
+        s.dropped_area += w.dropped_area;
+        s.open_lines += w.open_lines;
+        s.skin_area += w.skin_area;
+        s.fill_area += w.fill_area;
+        s.hatches += w.hatches;
+        s.path_length += paths
+            .iter()
+            .map(crate::process::Toolpath::length)
+            .sum::<Real>();
+        if paths.is_empty() {
+            s.empty_layers += 1;
+        }
+        out.layers.push(LayerToolpaths {
+            index: layer.index,
+            bottom: slab.bottom,
+            top: slab.top,
+            height: slab.top - slab.bottom,
+            paths,
+        });
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -47,13 +47,27 @@ pub(crate) struct Verified {
     pub splits: usize,
 }
 
-/// Measures every layer; splits those over the cusp bound `cusp` (see the module docs).
-/// The projection method's layers are not measured (their points are not on the surface).
+/// Which layers the measurement may split: a machine's adjustments fix some boundaries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum SplitRule {
+    /// Any layer over the bound.
+    Any,
+    /// Any but the first (its height was asked for: `--first-layer-height`).
+    AllButFirst,
+    /// None (every boundary is on a motor step: `--z-step`); the layers over the bound are
+    /// reported.
+    None,
+}
+
+/// Measures every layer; splits those over the cusp bound `cusp` that `rule` allows (see
+/// the module docs). The projection method's layers are not measured (their points are not
+/// on the surface).
 pub(crate) fn measure_and_split(
     tracer: &LayerTracer<'_>,
     planner: &Planner,
     layers: Vec<Built>,
     cusp: Real,
+    rule: SplitRule,
     progress: &dyn Progress,
 ) -> Verified {
     let measure = |mut b: Built| {
@@ -86,7 +100,7 @@ pub(crate) fn measure_and_split(
             .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
     };
     let mut splits = 0;
-    let rounds = if std::env::var_os("NO_SPLIT").is_some() { 0 } else { MAX_ROUNDS };
+    let rounds = if rule == SplitRule::None { 0 } else { MAX_ROUNDS };
     for _ in 0..rounds {
         if progress.cancelled() {
             break;
@@ -94,7 +108,7 @@ pub(crate) fn measure_and_split(
         let halves: Vec<(usize, [Built; 2])> = layers
             .iter()
             .enumerate()
-            .filter(|(_, b)| over(b))
+            .filter(|(i, b)| over(b) && !(rule == SplitRule::AllButFirst && *i == 0))
             .filter_map(|(i, b)| planner.split(&b.planned).map(|h| (i, h)))
             .collect::<Vec<_>>()
             .into_par_iter()

@@ -29,6 +29,8 @@ pub struct Sliced {
     pub analysis: Analysis,
     /// The planning samples: position on the surface and what the planner saw there.
     pub samples: Vec<(mls_core::Vec3, SurfaceSample)>,
+    /// The process stage's toolpaths, when a process was chosen.
+    pub toolpaths: Option<slicer_cli::Toolpaths>,
 }
 
 /// A message from a job.
@@ -316,7 +318,8 @@ fn slice_job(
         Some(s) => s,
         None => {
             progress.set_phase(Phase::Surface);
-            let scale = h.map_or(Scale::Auto { factor: 2.5 }, Scale::Fixed);
+            // The command line's automatic h (read from the cloud's noise) unless given.
+            let scale = h.map_or(SurfaceOptions::DEFAULT_SCALE, Scale::Fixed);
             let opts = SurfaceOptions::default().with_scale(scale);
             Arc::new(MlsSurface::new(cloud.clone(), &opts)?)
         }
@@ -332,11 +335,16 @@ fn slice_job(
         return Err(SliceError::Cancelled);
     }
     let analysis = Analysis::new(&result, &plan, &samples, &opts);
+    let toolpaths = match opts.process {
+        slicer_cli::ProcessOptions::Contours => None,
+        process => Some(slicer_cli::toolpaths(&result, &process, opts.units_mm)?),
+    };
     Ok(Sliced {
         surface,
         result,
         plan,
         analysis,
         samples,
+        toolpaths,
     })
 }

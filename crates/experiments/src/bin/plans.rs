@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use mls_core::synth::{RevolvedShape, Sampling};
-use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions};
+use mls_core::{MlsSurface, PointCloud, SurfaceOptions};
 use mlsslice_experiments::{
     Nominal, bottle, cup, exact_greedy_layers, mls_greedy_layers, optimum_layers, sphere_shape, torus_shape, two_tori,
 };

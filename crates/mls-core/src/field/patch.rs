@@ -6,10 +6,10 @@
 //! neighbour set a fresh query would, and the results are identical to
 //! [`MlsSurface::implicit`], [`MlsSurface::gradient`] and [`MlsSurface::sample`].
 
-use super::kernel::{self, Near};
+use super::kernel::Near;
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface};
-use crate::error::{MlsError, Result};
-use crate::math::{Real, Vec3};
+use crate::error::Result;
+use crate::math::{Real, Vec3, exp_weight};
 use crate::spatial::Neighbor;
 
 /// The field near a centre point; see the module docs.
@@ -18,9 +18,38 @@ pub struct Patch<'a> {
     surface: &'a MlsSurface,
     center: Vec3,
     reach: Real,
-    candidates: Vec<(Vec3, Vec3, Real)>,
+    /// The reach asked for at creation: [`Patch::ensure_ball`] never goes below it.
+    min_reach: Real,
+    /// The candidates (points within `cutoff + reach` of the centre), structure of arrays:
+    /// the cutoff test of every evaluation reads only the positions, in a loop the
+    /// compiler vectorises.
+    candidates: Candidates,
+    /// Scratch: |x − qᵢ|² of every candidate for the current evaluation.
+    dist2: Vec<Real>,
+    /// Scratch: the exponents −αᵢ|x − qᵢ|² of the neighbours within the cutoff, then
+    /// their weights θᵢ.
+    exponents: Vec<Real>,
     near: Vec<Near>,
     found: Vec<Neighbor>,
+}
+
+/// The candidates of a [`Patch`]: the positions one array per coordinate (for the
+/// vectorised distance pass), and each point with its normal and scale (copied once per
+/// query, so evaluations read them in order instead of across the whole cloud).
+#[derive(Debug, Default)]
+struct Candidates {
+    x: Vec<Real>,
+    y: Vec<Real>,
+    z: Vec<Real>,
+    points: Vec<Candidate>,
+}
+
+/// One candidate of a [`Patch`].
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    q: Vec3,
+    v: Vec3,
+    alpha: Real,
 }
 
 impl MlsSurface {
@@ -31,7 +60,10 @@ impl MlsSurface {
             surface: self,
             center,
             reach: reach.max(0.0),
-            candidates: Vec::new(),
+            min_reach: reach.max(0.0),
+            candidates: Candidates::default(),
+            dist2: Vec::new(),
+            exponents: Vec::new(),
             near: Vec::new(),
             found: Vec::new(),
         };
@@ -49,12 +81,22 @@ impl Patch<'_> {
             .within_radius(center, s.cutoff_radius + self.reach, &mut self.found);
         // The sums run in the tree's order from this centre, so a result may differ in the
         // last bits from a fresh query's; a fixed sequence of calls is still deterministic.
-        self.candidates.clear();
-        self.candidates.extend(
-            self.found
-                .iter()
-                .map(|n| (s.positions[n.index], s.normals[n.index], s.alphas[n.index])),
-        );
+        let c = &mut self.candidates;
+        c.x.clear();
+        c.y.clear();
+        c.z.clear();
+        c.points.clear();
+        for n in &self.found {
+            let q = s.positions[n.index];
+            c.x.push(q.x);
+            c.y.push(q.y);
+            c.z.push(q.z);
+            c.points.push(Candidate {
+                q,
+                v: s.normals[n.index],
+                alpha: s.alphas[n.index],
+            });
+        }
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -70,23 +112,55 @@ impl Patch<'_> {
         }
     }
 
+    /// Makes the patch cover the whole ball of `radius` around `center` (every evaluation
+    /// there then uses the one neighbour query): nothing if it already does, else one query
+    /// centred on `center` with a reach of at least `radius` (and never less than the reach
+    /// the patch was made with).
+    pub fn ensure_ball(&mut self, center: Vec3, radius: Real) {
+        let radius = radius.max(0.0);
+        if center.distance(self.center) + radius <= self.reach {
+            return;
+        }
+        self.reach = radius.max(self.min_reach);
+        self.recenter(center);
+    }
+
     fn gather(&mut self, x: Vec3) {
         self.ensure(x);
         let s = self.surface;
         let cut2 = s.cutoff_radius * s.cutoff_radius;
         let c2 = s.options.cutoff * s.options.cutoff;
+        let c = &self.candidates;
+        // |x − q|² of every candidate, as `(x − q).length_squared()` computes it: a plain
+        // indexed loop over slices of one length, which the compiler vectorises.
+        let n = c.points.len();
+        let (xs, ys, zs) = (&c.x[..n], &c.y[..n], &c.z[..n]);
+        self.dist2.resize(n, 0.0);
+        let dist2 = &mut self.dist2[..n];
+        for i in 0..n {
+            let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
+            dist2[i] = dx * dx + dy * dy + dz * dz;
+        }
+        // The candidates within the cutoff, in candidate order.
         self.near.clear();
-        for &(q, v, alpha) in &self.candidates {
-            let r = x - q;
-            let r2 = r.length_squared();
-            if r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2) {
+        self.exponents.clear();
+        for (&r2, cand) in self.dist2.iter().zip(&c.points) {
+            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
                 self.near.push(Near {
-                    r,
-                    theta: (-alpha * r2).exp(),
-                    v,
-                    alpha,
+                    r: x - cand.q,
+                    theta: 0.0,
+                    v: cand.v,
+                    alpha: cand.alpha,
                 });
+                self.exponents.push(-cand.alpha * r2);
             }
+        }
+        // The weights in one pass of a vectorisable exp.
+        for e in &mut self.exponents {
+            *e = exp_weight(*e);
+        }
+        for (p, &theta) in self.near.iter_mut().zip(&self.exponents) {
+            p.theta = theta;
         }
     }
 
@@ -96,18 +170,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         self.gather(x);
-        let sum = kernel::normal_sum(&self.near);
-        let len = sum.m.length();
-        if !(len > 0.0) {
-            return Err(MlsError::NoSurfaceNearby {
-                point: x,
-                weight_sum: sum.weight_sum,
-            });
-        }
-        Ok(FieldValue {
-            g: kernel::implicit_value(&self.near, sum.m / len),
-            weight_sum: sum.weight_sum,
-        })
+        self.surface.value_near(&self.near, x)
     }
 
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
@@ -116,10 +179,7 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         self.gather(x);
-        kernel::value_gradient(&self.near).ok_or(MlsError::NoSurfaceNearby {
-            point: x,
-            weight_sum: 0.0,
-        })
+        self.surface.gradient_near(&self.near, x)
     }
 
     /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
@@ -128,19 +188,22 @@ impl Patch<'_> {
     /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
-        super::field_sample(&self.near, x)
+        self.surface.sample_near(&self.near, x)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use crate::synth::{self, Sampling};
-    use crate::{MlsSurface, SurfaceOptions, Vec3};
+    use crate::{MlsSurface, SurfaceKind, SurfaceOptions, Vec3};
 
     #[test]
     fn patch_agrees_with_fresh_queries() {
         let cloud = synth::sphere(5000, 1.0, Sampling::Random(3));
-        let s = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.12)).unwrap();
+        let opts = SurfaceOptions::default()
+            .with_h(0.12)
+            .with_kind(SurfaceKind::AmentaKil);
+        let s = MlsSurface::new(cloud, &opts).unwrap();
         let mut patch = s.patch(Vec3::new(0.0, 0.6, 0.8), 0.06);
         for k in 0..50 {
             let t = f64::from(k) * 0.01;

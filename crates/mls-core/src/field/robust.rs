@@ -23,11 +23,12 @@
 //! - `Quadric`: a height field fitted to the input points and normals in the tangent frame
 //!   of the MLS surface; S is its second fundamental form at the foot of the query.
 
+use std::cell::RefCell;
 use std::f64::consts::TAU;
 
 use super::{FieldSample, MlsSurface, Near};
 use crate::error::{MlsError, Result};
-use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, outer};
+use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer};
 use crate::options::CurvatureEstimator;
 
 use super::curvature::Curvature;
@@ -181,37 +182,79 @@ impl MlsSurface {
             CurvatureEstimator::Quadric {
                 scale,
                 normal_weight,
-            } => {
-                if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
-                    return Err(MlsError::invalid(
-                        "scale",
-                        scale,
-                        "in units of h, in (0, 5]; 1 is usual",
-                    ));
-                }
-                if !(normal_weight.is_finite() && normal_weight >= 0.0) {
-                    return Err(MlsError::invalid(
-                        "normal_weight",
-                        normal_weight,
-                        "must be ≥ 0; 1 is usual",
-                    ));
-                }
-                let degenerate = || undefined("the quadric fit is degenerate (too few points)");
-                let width = scale * self.h;
-                // One neighbour query for both fits: the narrower one uses a subset.
-                self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
-                    let first = quadric_fit(near, &base, width, normal_weight)?;
-                    let c = first.principal();
-                    let kappa = c.k1.abs().max(c.k2.abs());
-                    if kappa * width <= FEATURE_FRACTION {
-                        return Some(first);
-                    }
-                    let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
-                    quadric_fit(near, &base, narrow, normal_weight)
-                })
-                .ok_or_else(degenerate)
-            }
+            } => self.quadric(&base, scale, normal_weight),
         }
+    }
+
+    /// As [`MlsSurface::curvature_at`] at a surface point `x` whose unit outward normal is
+    /// already known (e.g. from a [`crate::FieldGradient`] taken there): the quadric fit
+    /// needs only the tangent frame, so it then costs one neighbour query and no exact
+    /// sample. Other estimators evaluate the sample at `x` as [`MlsSurface::curvature_at`].
+    ///
+    /// # Errors
+    /// As [`MlsSurface::curvature_at`].
+    pub fn curvature_with_normal(
+        &self,
+        x: Vec3,
+        normal: Vec3,
+        estimator: CurvatureEstimator,
+    ) -> Result<LocalCurvature> {
+        match estimator.resolve(self.normals_computed()) {
+            CurvatureEstimator::Quadric {
+                scale,
+                normal_weight,
+            } if normal.is_finite() && normal.length_squared() > 0.0 => {
+                let base = LocalCurvature {
+                    point: x,
+                    normal: normal.normalize(),
+                    shape: Mat3::ZERO,
+                };
+                self.quadric(&base, scale, normal_weight)
+            }
+            _ => self.curvature_at(x, estimator),
+        }
+    }
+
+    /// The quadric estimate at `base.point` in the tangent frame of `base.normal` (the
+    /// closed-form shape of `base` is not used).
+    fn quadric(
+        &self,
+        base: &LocalCurvature,
+        scale: Real,
+        normal_weight: Real,
+    ) -> Result<LocalCurvature> {
+        let undefined = |reason: &str| MlsError::CurvatureUndefined {
+            point: base.point,
+            reason: reason.to_string(),
+        };
+        if !(scale.is_finite() && scale > 0.0 && scale <= 5.0) {
+            return Err(MlsError::invalid(
+                "scale",
+                scale,
+                "in units of h, in (0, 5]; 1 is usual",
+            ));
+        }
+        if !(normal_weight.is_finite() && normal_weight >= 0.0) {
+            return Err(MlsError::invalid(
+                "normal_weight",
+                normal_weight,
+                "must be ≥ 0; 1 is usual",
+            ));
+        }
+        let degenerate = || undefined("the quadric fit is degenerate (too few points)");
+        let width = scale * self.h;
+        // One neighbour query for both fits: the narrower one uses a subset.
+        self.with_neighbors_radius(base.point, FIT_RADIUS * width, false, |near| {
+            let first = quadric_fit(near, base, width, normal_weight)?;
+            let c = first.principal();
+            let kappa = c.k1.abs().max(c.k2.abs());
+            if kappa * width <= FEATURE_FRACTION {
+                return Some(first);
+            }
+            let narrow = (FEATURE_FRACTION / kappa).max(0.5 * self.h).min(width);
+            quadric_fit(near, base, narrow, normal_weight)
+        })
+        .ok_or_else(degenerate)
     }
 
     /// The closed-form tensor averaged over a disc of radius `radius` (see the module docs).
@@ -304,20 +347,98 @@ const FIT_RADIUS: Real = 2.5;
 /// Weighted moments Σ w uᵃ vᵇ (a + b ≤ 2·[`DEGREE`]), indexed `[a][b]`.
 type Moments = [[Real; 2 * DEGREE + 1]; 2 * DEGREE + 1];
 
-/// Adds `weight × uᵃ vᵇ` to `m[a][b]` for a + b ≤ `D`, given the powers of u and v. `D` is
-/// a constant (at most 2·[`DEGREE`]), so the loops unroll without bounds checks.
+/// Σ aᵢ bᵢ with four partial sums, so the loop vectorises (a fixed order: the result does
+/// not depend on threads).
 #[inline]
-fn add_moments<const D: usize>(m: &mut Moments, weight: Real, up: &Powers, vp: &Powers) {
-    for a in 0..D + 1 {
-        let t = weight * up[a];
-        for b in 0..D + 1 - a {
-            m[a][b] += t * vp[b];
+fn dot(a: &[Real], b: &[Real]) -> Real {
+    let mut acc = [0.0; 4];
+    let (a4, a_rest) = a.as_chunks::<4>();
+    let (b4, b_rest) = b.as_chunks::<4>();
+    for (x, y) in a4.iter().zip(b4) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in a_rest.iter().zip(b_rest) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// Σ aᵢ with four partial sums (as [`dot`]).
+#[inline]
+fn sum(a: &[Real]) -> Real {
+    let mut acc = [0.0; 4];
+    let (a4, rest) = a.as_chunks::<4>();
+    for x in a4 {
+        for k in 0..4 {
+            acc[k] += x[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest.iter().sum::<Real>()
+}
+
+/// The points of one fit as columns (structure of arrays), kept per thread so that fits
+/// allocate nothing: every moment Σ weight uᵃ vᵇ is then one vectorised [`dot`] of a row
+/// weight × uᵃ ([`FitScratch::weighted`]) and a row vᵇ ([`FitScratch::v_powers`]).
+#[derive(Debug, Default)]
+struct FitScratch {
+    u: Vec<Real>,
+    v: Vec<Real>,
+    w: Vec<Real>,
+    theta: Vec<Real>,
+    /// The slope equations' weight θₙ / θ (0 where the normal is too oblique) and the
+    /// slopes times it.
+    slope_w: Vec<Real>,
+    slope_wu: Vec<Real>,
+    slope_wv: Vec<Real>,
+    /// Row b − 1 is vᵇ, b = 1 … 2·[`DEGREE`].
+    v_powers: Vec<Real>,
+    /// Row a is weight × uᵃ.
+    weighted: Vec<Real>,
+    weights: Vec<Real>,
+}
+
+thread_local! {
+    static FIT: RefCell<FitScratch> = RefCell::new(FitScratch::default());
+}
+
+/// Rows 0 … rows − 1 of `out` (row-major, `first.len()` columns): `first` × uᵃ.
+fn fill_powers(out: &mut Vec<Real>, first: &[Real], u: &[Real], rows: usize) {
+    let len = first.len();
+    out.clear();
+    out.extend_from_slice(first);
+    for a in 1..rows {
+        out.extend_from_within((a - 1) * len..a * len);
+        for (x, ui) in out[a * len..].iter_mut().zip(u) {
+            *x *= ui;
         }
     }
 }
 
-/// Powers 0 to 2·[`DEGREE`] of one coordinate.
-type Powers = [Real; 2 * DEGREE + 1];
+impl FitScratch {
+    /// Moments Σ wᵢ uᵢᵃ vᵢᵇ for a + b ≤ `degree` with weights `weights`.
+    fn moments(&mut self, degree: usize) -> Moments {
+        let len = self.u.len();
+        fill_powers(&mut self.weighted, &self.weights, &self.u, degree + 1);
+        let mut m = [[0.0; 2 * DEGREE + 1]; 2 * DEGREE + 1];
+        for (a, row) in m.iter_mut().enumerate().take(degree + 1) {
+            let wa = &self.weighted[a * len..(a + 1) * len];
+            row[0] = sum(wa);
+            for (b, entry) in row.iter_mut().enumerate().take(degree + 1 - a).skip(1) {
+                *entry = dot(wa, &self.v_powers[(b - 1) * len..b * len]);
+            }
+        }
+        m
+    }
+}
+
+/// `out` = `a` × `b`, element by element.
+fn product(out: &mut Vec<Real>, a: &[Real], b: &[Real]) {
+    out.clear();
+    out.extend(a.iter().zip(b).map(|(x, y)| x * y));
+}
 
 /// The quadric height-field fit of width `width` to the points `near` (see the module
 /// docs). `None` where the normal equations are singular.
@@ -325,28 +446,46 @@ type Powers = [Real; 2 * DEGREE + 1];
 /// Every entry of the least-squares normal equations is a weighted moment of the scaled
 /// tangent coordinates (u, v): the position equations give Σθ uᵃvᵇ (degree ≤ 8) and
 /// Σθ w uᵃvᵇ, the slope equations Σθₙ uᵃvᵇ (degree ≤ 6) and Σθₙ s uᵃvᵇ. Accumulating the
-/// 45 + 15 (+ 28 + 20) moments per point instead of the 15 × 15 outer products of its rows
-/// does the same sums in a third of the work.
+/// 45 + 15 (+ 28 + 20) moments instead of the 15 × 15 outer products of the rows does the
+/// same sums in a third of the work; computing them as dot products of power columns
+/// ([`FitScratch`]) lets them vectorise.
 fn quadric_fit(
     near: &[Near],
     base: &LocalCurvature,
     width: Real,
     normal_weight: Real,
 ) -> Option<LocalCurvature> {
-    const M: usize = 2 * DEGREE + 1;
+    FIT.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut scratch) => quadric_fit_in(&mut scratch, near, base, width, normal_weight),
+        Err(_) => quadric_fit_in(&mut FitScratch::default(), near, base, width, normal_weight),
+    })
+}
+
+/// [`quadric_fit`] with its scratch columns.
+fn quadric_fit_in(
+    f: &mut FitScratch,
+    near: &[Near],
+    base: &LocalCurvature,
+    width: Real,
+    normal_weight: Real,
+) -> Option<LocalCurvature> {
     let n = base.normal;
     let e1 = any_perpendicular(n);
     let e2 = n.cross(e1);
     let inv_w = 1.0 / width;
-    let mut pos = [[0.0; M]; M]; // Σ θ uᵃvᵇ
-    let mut pos_w = [[0.0; M]; M]; // Σ θ w uᵃvᵇ
-    let mut slope = [[0.0; M]; M]; // Σ θₙ uᵃvᵇ
-    let mut slope_u = [[0.0; M]; M]; // Σ θₙ s_u uᵃvᵇ
-    let mut slope_v = [[0.0; M]; M]; // Σ θₙ s_v uᵃvᵇ
-    let mut up: Powers = [1.0; M];
-    let mut vp: Powers = [1.0; M];
-    let mut count = 0usize;
     let reach2 = FIT_RADIUS * FIT_RADIUS;
+    let use_slopes = normal_weight > 0.0;
+    for col in [
+        &mut f.u,
+        &mut f.v,
+        &mut f.w,
+        &mut f.theta,
+        &mut f.slope_w,
+        &mut f.slope_wu,
+        &mut f.slope_wv,
+    ] {
+        col.clear();
+    }
     for p in near {
         // Scaled local coordinates of the point qᵢ = x − rᵢ.
         let d = -p.r;
@@ -361,26 +500,44 @@ fn quadric_fit(
         if !(vn > 0.0) {
             continue;
         }
-        let theta = (-r2).exp();
-        count += 1;
-        for k in 1..M {
-            up[k] = up[k - 1] * u;
-            vp[k] = vp[k - 1] * v;
-        }
-        add_moments::<{ 2 * DEGREE }>(&mut pos, theta, &up, &vp);
-        add_moments::<DEGREE>(&mut pos_w, theta * w, &up, &vp);
-        if normal_weight > 0.0 && vn > 0.2 {
+        f.u.push(u);
+        f.v.push(v);
+        f.w.push(w);
+        f.theta.push(-r2);
+        if use_slopes {
             // The graph's normal is ∝ (−w_u, −w_v, 1): its slopes.
-            let su = -p.v.dot(e1) / vn;
-            let sv = -p.v.dot(e2) / vn;
-            let wn = theta * normal_weight;
-            add_moments::<{ 2 * DEGREE - 2 }>(&mut slope, wn, &up, &vp);
-            add_moments::<{ DEGREE - 1 }>(&mut slope_u, wn * su, &up, &vp);
-            add_moments::<{ DEGREE - 1 }>(&mut slope_v, wn * sv, &up, &vp);
+            let (wn, su, sv) = if vn > 0.2 {
+                (normal_weight, -p.v.dot(e1) / vn, -p.v.dot(e2) / vn)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            f.slope_w.push(wn);
+            f.slope_wu.push(wn * su);
+            f.slope_wv.push(wn * sv);
         }
     }
+    let count = f.u.len();
     if count < TERMS {
         return None;
+    }
+    for t in &mut f.theta {
+        *t = exp_weight(*t);
+    }
+    fill_powers(&mut f.v_powers, &f.v, &f.v, 2 * DEGREE);
+    f.weights.clear();
+    f.weights.extend_from_slice(&f.theta);
+    let pos = f.moments(2 * DEGREE); // Σ θ uᵃvᵇ
+    product(&mut f.weights, &f.theta, &f.w);
+    let pos_w = f.moments(DEGREE); // Σ θ w uᵃvᵇ
+    let mut slope = [[0.0; 2 * DEGREE + 1]; 2 * DEGREE + 1];
+    let (mut slope_u, mut slope_v) = (slope, slope);
+    if use_slopes {
+        product(&mut f.weights, &f.theta, &f.slope_w);
+        slope = f.moments(2 * DEGREE - 2); // Σ θₙ uᵃvᵇ
+        product(&mut f.weights, &f.theta, &f.slope_wu);
+        slope_u = f.moments(DEGREE - 1); // Σ θₙ s_u uᵃvᵇ
+        product(&mut f.weights, &f.theta, &f.slope_wv);
+        slope_v = f.moments(DEGREE - 1); // Σ θₙ s_v uᵃvᵇ
     }
     let mut ata = [[0.0; TERMS]; TERMS];
     let mut atb = [0.0; TERMS];

@@ -5,6 +5,7 @@ mod bad_inputs;
 mod errors;
 mod inspect;
 mod interrupted;
+mod process;
 mod slicing;
 mod util;
 /// The warnings of `slice`: stderr lines and the JSON list.
