@@ -128,8 +128,9 @@ pub struct LayerWalls {
     pub slice_height: Real,
 }
 
-/// Measures the deviation of the layer `walls` with contours `contours` (on its slice
-/// plane) from the MLS surface; see the module docs. `cusp` is the bound the layer was
+/// Measures the deviation of the layer `walls` with contours `contours` from the MLS
+/// surface: each contour point's wall runs from its own height (the slice plane for a slice
+/// contour) down to the bottom and up to the top; see the module docs. `cusp` is the bound the layer was
 /// planned for (it sets the distance tolerance, 10⁻⁴ of it).
 #[must_use]
 pub fn measure_layer(
@@ -143,16 +144,19 @@ pub fn measure_layer(
     let Some(first) = contours.iter().find_map(|c| c.points.first()) else {
         return out;
     };
-    let halves = [
-        walls.slice_height - walls.bottom, // down
-        walls.top - walls.slice_height,    // up
-    ];
     // One neighbour query per contour point covers its whole wall and the rays from it to
     // the surface (the first-order ray is at most h/4 long near the surface).
-    let reach = halves[0].max(halves[1]) + 0.35 * surface.h();
+    let reach = (walls.top - walls.bottom) + 0.35 * surface.h();
     let mut probe = WallProbe::new(surface, *first, reach, cusp);
     for c in contours {
         for &p in &c.points {
+            // Each point's wall runs from its own height (the slice plane's for a slice
+            // contour; a containment outline's points lie on the sections they came from).
+            let height = frame.height(p).clamp(walls.bottom, walls.top);
+            let halves = [
+                height - walls.bottom, // down
+                walls.top - height,    // up
+            ];
             probe.patch.recenter(p);
             for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
                 if length > 0.0 {

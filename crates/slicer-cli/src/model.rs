@@ -240,6 +240,10 @@ pub struct SliceStats {
     /// Thinned points that did not reach the surface (no valid root near them) and were left
     /// out of the plan.
     pub samples_dropped: usize,
+    /// Open contours of layers under excess or deficient containment that the containment
+    /// outline could not take in (a scan's holes and edges bound no area): those layers'
+    /// containment is not guaranteed there. 0 for mid.
+    pub uncontained_contours: usize,
     /// What may make this result unfit for use, each also printed as a `warning:` line.
     pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.

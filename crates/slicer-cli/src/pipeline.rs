@@ -13,10 +13,11 @@ use rayon::prelude::*;
 use crate::contour::{
     ContourOptions, Seed, projection_contours, seeds_near, surface_seeds, trace_slice_with,
 };
+use crate::containment::contain;
 use crate::deviation::MeasuredDeviation;
 use crate::error::{Field, SliceError};
 use crate::model::{
-    Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
+    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
 };
 use crate::plan::{
     LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample, adjust,
@@ -456,6 +457,8 @@ pub fn slice(
         field: field.as_ref(),
         method: opts.method,
         sorted_points: &sorted_points,
+        containment: opts.plan.containment,
+        planner: &planner,
     };
     let traced: Vec<Built> = plan
         .layers
@@ -504,6 +507,7 @@ pub fn slice(
         plan.splits,
     );
 
+    let uncontained_contours = verified.layers.iter().map(|b| b.uncontained).sum();
     let max_chord_error = verified
         .layers
         .iter()
@@ -560,6 +564,7 @@ pub fn slice(
         splits: verified.splits,
         samples: sample_counts.0,
         samples_dropped: sample_counts.1,
+        uncontained_contours,
         seconds,
         ..SliceStats::default()
     };
@@ -585,6 +590,9 @@ pub(crate) struct LayerTracer<'a> {
     field: Option<&'a CurvatureField>,
     pub method: Method,
     sorted_points: &'a [Vec3],
+    /// The containment asked for, and the planner that gives each layer's section heights.
+    containment: Containment,
+    planner: &'a Planner,
 }
 
 /// One layer as built: its plan, its contours and, once measured, its deviation.
@@ -595,6 +603,11 @@ pub(crate) struct Built {
     pub contours: Vec<Contour>,
     pub chord_error: Real,
     pub measured: Option<MeasuredDeviation>,
+    /// A containment outline's contours lifted onto their sections (what its walls are
+    /// measured from); `None` for a plain slice contour.
+    pub lifted: Option<Vec<Contour>>,
+    /// Open contours the containment outline could not take in.
+    pub uncontained: usize,
 }
 
 impl Built {
@@ -610,6 +623,8 @@ impl Built {
             contours,
             chord_error,
             measured: None,
+            lifted: None,
+            uncontained: 0,
         }
     }
 }
@@ -619,18 +634,10 @@ impl LayerTracer<'_> {
     pub fn build(&self, planned: PlannedLayer, diagnostics: LayerDiagnostics) -> Built {
         let height = planned.slice_height;
         let (contours, chord_error) = match self.method {
-            Method::Mls => {
-                let near = seeds_near(self.seeds, height, self.seed_band);
-                let out = trace_slice_with(
-                    self.surface,
-                    self.frame,
-                    height,
-                    &near,
-                    self.contour,
-                    self.field,
-                );
-                (out.contours, out.max_chord_error)
+            Method::Mls if self.containment != Containment::Mid => {
+                return self.build_contained(planned, diagnostics);
             }
+            Method::Mls => self.trace(height),
             Method::Projection { band } => {
                 let link = 3.0 * self.surface.spacing().max(band);
                 (
@@ -640,6 +647,52 @@ impl LayerTracer<'_> {
             }
         };
         Built::new(planned, diagnostics, contours, chord_error)
+    }
+
+    /// The MLS section at `height`: its contours and largest chord error.
+    fn trace(&self, height: Real) -> (Vec<Contour>, Real) {
+        let near = seeds_near(self.seeds, height, self.seed_band);
+        let out = trace_slice_with(
+            self.surface,
+            self.frame,
+            height,
+            &near,
+            self.contour,
+            self.field,
+        );
+        (out.contours, out.max_chord_error)
+    }
+
+    /// A layer under excess or deficient containment: the union or intersection of its
+    /// sections at the planner's section heights (the cut's reused), see
+    /// [`crate::containment`]; the cut contour alone where the booleans refuse it.
+    fn build_contained(&self, planned: PlannedLayer, diagnostics: LayerDiagnostics) -> Built {
+        let cut = planned.slice_height;
+        let (cut_contours, mut chord_error) = self.trace(cut);
+        let same = |h: Real| (h - cut).abs() <= 1e-12 * (1.0 + cut.abs());
+        let mut sections = vec![(cut, cut_contours)];
+        for h in self.planner.section_heights(&planned) {
+            if !same(h) {
+                let (contours, chord) = self.trace(h);
+                chord_error = chord_error.max(chord);
+                sections.push((h, contours));
+            }
+        }
+        match contain(self.surface, self.frame, self.containment, cut, &sections) {
+            Some(c) => {
+                let mut b = Built::new(planned, diagnostics, c.contours, chord_error);
+                b.lifted = Some(c.lifted);
+                b.uncontained = c.uncontained;
+                b
+            }
+            None => {
+                let contours = sections.swap_remove(0).1;
+                let uncontained = contours.len();
+                let mut b = Built::new(planned, diagnostics, contours, chord_error);
+                b.uncontained = uncontained;
+                b
+            }
+        }
     }
 }
 

@@ -81,7 +81,7 @@ pub(crate) fn measure_and_split(
                 tracer.surface,
                 tracer.frame,
                 walls,
-                &b.contours,
+                b.lifted.as_deref().unwrap_or(&b.contours),
                 cusp,
             ));
         }

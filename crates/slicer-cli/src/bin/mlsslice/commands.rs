@@ -9,7 +9,7 @@ use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
 use slicer_cli::{
-    CliOptions, Containment, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, ProcessOptions, SliceResult,
+    CliOptions, Containment, GcodeOptions, OutputFormat, OutputOptions, ProcessOptions, SliceResult,
     slice,
 };
 
@@ -280,7 +280,7 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let opts = settings
         .resolve(&surface)
         .map_err(|e| slice_error(e, &args.axis))?;
-    let (mut result, plan) = pool
+    let (mut result, _plan) = pool
         .install(|| slice(&surface, &opts, &bar))
         .map_err(|e| slice_error(e, &args.axis))?;
     if let Some(bar) = &bar.bar {

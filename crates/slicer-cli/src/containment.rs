@@ -1,0 +1,180 @@
+//! The containment outline of a layer: for `excess` the union, for `deficient` the
+//! intersection of the surface's sections over the layer ([`contain`]).
+//!
+//! One slice contour contains the part over its layer only where the part widens (excess)
+//! or narrows (deficient) monotonically towards the cut. Where a layer holds a bulge, a
+//! neck, an overhang or a thin wall leaning out, the section at another height reaches
+//! further. The outline here is built from the sections at the heights
+//! [`crate::plan::Planner::section_heights`] gives: the layer's bottom, its top, and every
+//! extremum of the surface inside it (where its normal turns horizontal, predicted from the
+//! planning samples). Between those heights every section's boundary moves monotonically, so
+//! the union of these sections holds every section of the layer (excess) and their
+//! intersection lies inside every one (deficient), up to the chord tolerance and the
+//! extrema's prediction. The booleans are [`crate::polygon::Region`]'s (i_overlay).
+//!
+//! Open contours (a scan's holes or edges) bound no area and take no part in the booleans:
+//! the cut section's open contours are kept as they are, and counted as uncontained
+//! ([`crate::SliceStats::uncontained_contours`]).
+//!
+//! The sections are polygons, within the chord tolerance of the surface: a narrower
+//! section's vertex can poke out between a wider one's vertices, and the crossings the
+//! booleans add lie on chords. Each outline vertex is therefore moved onto the smooth
+//! section that bounds the layer there (the one it lies deepest inside for excess, farthest
+//! outside for deficient), so that, vertex by vertex, the outline is on the right side of
+//! every section. The measurement ([`crate::measure_layer`]) then measures the outline's
+//! walls from each vertex at that section's height ([`Contained::lifted`]), where it is on
+//! the surface as a plain slice contour's points are.
+
+use mls_core::{MlsSurface, Real, Vec3};
+
+use crate::model::{Containment, Contour, LayerFrame};
+use crate::polygon::{FillRule, Point2, Region};
+
+/// A layer's containment outline.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Contained {
+    /// The outline on the slice plane: closed contours (outer counter-clockwise, holes
+    /// clockwise), then the cut section's open contours unchanged.
+    pub contours: Vec<Contour>,
+    /// The same contours with each point at the height of the section it lies on (on the
+    /// surface): what the measurement starts its walls from.
+    pub lifted: Vec<Contour>,
+    /// Open contours that could not be contained: the most of any one section.
+    pub uncontained: usize,
+}
+
+/// The union (`excess`) or intersection (`deficient`) of the closed contours of `sections`
+/// (each a height and the section's contours there), placed on the plane at
+/// `slice_height`; the open contours of the section at `slice_height` (the cut) are added
+/// as they are. `None` for `mid` or when a section's coordinates are refused by the
+/// polygon library (non-finite; the caller keeps the cut contour).
+pub(crate) fn contain(
+    surface: &MlsSurface,
+    frame: LayerFrame,
+    containment: Containment,
+    slice_height: Real,
+    sections: &[(Real, Vec<Contour>)],
+) -> Option<Contained> {
+    if containment == Containment::Mid || sections.is_empty() {
+        return None;
+    }
+    let mut regions = Vec::with_capacity(sections.len());
+    let mut uncontained = 0;
+    for (_, contours) in sections {
+        let rings: Vec<Vec<Point2>> = contours
+            .iter()
+            .filter(|c| c.closed)
+            .map(|c| c.points.iter().map(|&p| frame.to_layer(p)).collect())
+            .collect();
+        uncontained = uncontained.max(contours.iter().filter(|c| !c.closed).count());
+        regions.push(Region::from_rings(&rings, FillRule::EvenOdd).ok()?);
+    }
+    let outline = match containment {
+        Containment::Excess => Region::union_all(&regions),
+        Containment::Deficient => Region::intersection_all(&regions).unwrap_or_default(),
+        Containment::Mid => return None,
+    };
+    let heights: Vec<Real> = sections.iter().map(|(h, _)| *h).collect();
+    let mut out = Contained {
+        uncontained,
+        ..Contained::default()
+    };
+    for polygon in outline.polygons() {
+        for (k, ring) in polygon.rings().enumerate() {
+            let (flat, lifted): (Vec<Vec3>, Vec<Vec3>) = ring
+                .iter()
+                .map(|&uv| {
+                    let (uv, h) = onto_bounding_section(surface, frame, containment, uv, &heights);
+                    (frame.to_world(uv, slice_height), frame.to_world(uv, h))
+                })
+                .unzip();
+            out.contours.push(Contour {
+                closed: true,
+                hole: k > 0,
+                points: flat,
+            });
+            out.lifted.push(Contour {
+                closed: true,
+                hole: k > 0,
+                points: lifted,
+            });
+        }
+    }
+    // The cut section's open contours, as traced (on the slice plane already).
+    let cut = sections
+        .iter()
+        .min_by(|a, b| (a.0 - slice_height).abs().total_cmp(&(b.0 - slice_height).abs()));
+    if let Some((_, contours)) = cut {
+        for c in contours.iter().filter(|c| !c.closed) {
+            out.contours.push(c.clone());
+            out.lifted.push(c.clone());
+        }
+    }
+    Some(out)
+}
+
+/// The outline vertex `uv` moved in the plane onto the section that bounds the layer
+/// there, and that section's height: of `heights`, the one where `uv` lies deepest inside
+/// the surface (excess) or farthest outside (deficient), by the first-order distance
+/// |g|/|∇g| signed by g. A vertex of the outermost (innermost) section stays where it is;
+/// one of another section, which the polygons' chords let through, and a crossing the
+/// boolean added (on a chord of two sections, inside or outside both by up to the chord
+/// tolerance) move onto it, by Newton steps on g along its in-plane gradient. Where the
+/// surface is nearly horizontal (in-plane gradient under a tenth of the whole) or the field
+/// cannot be evaluated, the vertex stays, at the height of its nearest section.
+fn onto_bounding_section(
+    surface: &MlsSurface,
+    frame: LayerFrame,
+    containment: Containment,
+    uv: Point2,
+    heights: &[Real],
+) -> (Point2, Real) {
+    /// Newton steps onto the section.
+    const STEPS: usize = 3;
+    let sign = if containment == Containment::Deficient { -1.0 } else { 1.0 };
+    // (signed distance × sign, |signed distance|, height): the bounding section has the
+    // smallest first; the vertex's own (nearest) section the smallest second.
+    let mut bounding: Option<(Real, Real)> = None;
+    let mut nearest: Option<(Real, Real)> = None;
+    for &h in heights {
+        let Ok(f) = surface.gradient(frame.to_world(uv, h)) else {
+            continue;
+        };
+        let slope = f.gradient.length();
+        if !(slope > 0.0 && slope.is_finite()) {
+            continue;
+        }
+        let d = f.g / slope;
+        if bounding.is_none_or(|(b, _)| sign * d < b) {
+            bounding = Some((sign * d, h));
+        }
+        if nearest.is_none_or(|(n, _)| d.abs() < n) {
+            nearest = Some((d.abs(), h));
+        }
+    }
+    let (Some((depth, h)), Some((_, own))) = (bounding, nearest) else {
+        return (uv, heights.first().copied().unwrap_or(0.0));
+    };
+    if depth >= 0.0 {
+        // On the right side of every section: the vertex bounds them all where it is.
+        return (uv, own);
+    }
+    let mut moved = uv;
+    for _ in 0..STEPS {
+        let Ok(f) = surface.gradient(frame.to_world(moved, h)) else {
+            return (uv, own);
+        };
+        let [gu, gv] = frame.to_layer(f.gradient);
+        let in_plane = gu.hypot(gv);
+        if !(in_plane > 0.1 * f.gradient.length()) {
+            return (uv, own);
+        }
+        let step = f.g / (in_plane * in_plane);
+        moved = [moved[0] - step * gu, moved[1] - step * gv];
+    }
+    (moved, h)
+}
+
+#[cfg(test)]
+#[path = "containment_tests.rs"]
+mod containment_tests;

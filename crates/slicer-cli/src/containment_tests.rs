@@ -1,0 +1,63 @@
+//! The containment outline on a sphere: every layer's walls on the side asked for, the
+//! equator's layer included (one cut cannot contain it).
+
+use mls_core::{MlsSurface, SurfaceOptions, Vec3, synth};
+
+use crate::model::Containment;
+use crate::pipeline::{Silent, SliceOptions, slice};
+use crate::plan::PlanOptions;
+use crate::verify::MEASURE_TOLERANCE;
+
+fn sphere() -> MlsSurface {
+    let cloud = synth::sphere(6000, 1.0, synth::Sampling::QuasiUniform);
+    MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.12)).unwrap()
+}
+
+fn sliced(surface: &MlsSurface, containment: Containment) -> crate::SliceResult {
+    let plan = PlanOptions::default()
+        .with_cusp(0.01)
+        .with_layer_limits(0.02, 0.3)
+        .with_containment(containment);
+    slice(surface, &SliceOptions::new(Vec3::Z, plan, 0.005), &Silent)
+        .unwrap()
+        .0
+}
+
+#[test]
+fn excess_and_deficient_outlines_stay_on_their_side_at_the_equator() {
+    let surface = sphere();
+    let cusp = 0.01;
+    let tolerance = MEASURE_TOLERANCE * cusp;
+    for (containment, wrong) in [
+        (Containment::Excess, "deficit"),
+        (Containment::Deficient, "excess"),
+    ] {
+        let r = sliced(&surface, containment);
+        assert_eq!(r.stats.containment_violations, 0, "{containment:?}");
+        assert_eq!(r.stats.uncontained_contours, 0);
+        let equator = r
+            .layers
+            .iter()
+            .find(|l| l.bottom < 0.0 && l.top > 0.0)
+            .expect("a layer holds the equator");
+        let m = equator.measured.unwrap();
+        let side = if wrong == "deficit" { m.deficit } else { m.excess };
+        assert!(side <= tolerance, "{containment:?}: {wrong} {side}");
+        // The outline is not the cut's: at the equator it reaches the widest section
+        // (excess) or stays within the narrowest (deficient).
+        let radius = equator.contours[0]
+            .points
+            .iter()
+            .map(|p| p.truncate().length())
+            .fold(0.0, f64::max);
+        let cut = 1.0 - equator.slice_height * equator.slice_height;
+        match containment {
+            Containment::Excess => assert!(radius > cut.sqrt() + 1e-4, "{radius}"),
+            _ => assert!(radius < cut.sqrt() + 1e-3, "{radius}"),
+        }
+    }
+    // Mid: the equator's layer lies on both sides (nothing to contain).
+    let r = sliced(&surface, Containment::Mid);
+    assert_eq!(r.stats.uncontained_contours, 0);
+    assert_eq!(r.stats.containment_violations, 0);
+}
