@@ -8,7 +8,7 @@
 //! | [`WarningKind::FlatPatch`] | every point is within [`FLAT_DEVIATION`] spacings of one plane |
 //! | [`WarningKind::DroppedSamples`] | a planning sample did not reach the surface |
 //! | [`WarningKind::CuspOverBound`] | a layer's measured cusp is over the bound after splitting |
-//! | [`WarningKind::ContainmentViolated`] | a layer lies on the side the containment forbids |
+//! | [`WarningKind::ContainmentViolated`] | a layer lies on the side the containment forbids, or an open contour cannot be contained |
 
 use mls_core::{MlsSurface, Real, SCATTERED_VARIATION};
 
@@ -89,7 +89,8 @@ pub(crate) fn collect(
                 if params.uniform.is_some() {
                     "uniform layers are not split"
                 } else {
-                    "they are at the thinnest layer allowed (--layer-min)"
+                    "they are at the thinnest layer allowed (--layer-min), or on motor steps \
+                     (--z-step) or the first layer (--first-layer-height), which are not split"
                 }
             ),
         );
@@ -103,11 +104,67 @@ pub(crate) fn collect(
         warn(
             WarningKind::ContainmentViolated,
             format!(
-                "{} layer(s) not contained: their walls lie up to {:.4e} {side}; one slice per \
-                 layer cannot contain a layer that holds both up- and down-facing surface",
+                "{} layer(s) not contained: their walls lie up to {:.4e} {side} (the \
+                 outline is built from the sections at the layer's bottom, top and predicted \
+                 extrema; an extremum the samples missed, or a layer at --layer-min, can \
+                 leave it short)",
                 stats.containment_violations, stats.max_wrong_side
             ),
         );
     }
+    if stats.uncontained_contours > 0 && params.containment != Containment::Mid {
+        warn(
+            WarningKind::ContainmentViolated,
+            format!(
+                "{} open contour(s) cannot be contained: they bound no area (holes or edges \
+                 of the scan), so the outline there is the slice's line as traced",
+                stats.uncontained_contours
+            ),
+        );
+    }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use mls_core::{MlsSurface, SurfaceOptions, synth};
+
+    use super::*;
+
+    fn params(containment: Containment) -> ResultParams {
+        ResultParams {
+            containment,
+            cusp: 0.01,
+            ..ResultParams::default()
+        }
+    }
+
+    #[test]
+    fn layers_on_the_wrong_side_warn_with_their_depth() {
+        let cloud = synth::sphere(2000, 1.0, synth::Sampling::QuasiUniform);
+        let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.2)).unwrap();
+        let stats = SliceStats {
+            layers: 10,
+            contours: 10,
+            containment_violations: 2,
+            max_wrong_side: 3.5e-3,
+            ..SliceStats::default()
+        };
+        let w = collect(&surface, &stats, &params(Containment::Excess));
+        let found: Vec<_> = w
+            .iter()
+            .filter(|w| w.kind == WarningKind::ContainmentViolated)
+            .collect();
+        assert_eq!(found.len(), 1, "{w:?}");
+        assert!(found[0].message.contains("2 layer(s) not contained"), "{}", found[0].message);
+        assert!(found[0].message.contains("3.5000e-3 inside"), "{}", found[0].message);
+        // Contained: no such warning.
+        let clean = SliceStats {
+            containment_violations: 0,
+            max_wrong_side: 0.0,
+            ..stats
+        };
+        let w = collect(&surface, &clean, &params(Containment::Excess));
+        assert!(w.iter().all(|w| w.kind != WarningKind::ContainmentViolated), "{w:?}");
+    }
 }

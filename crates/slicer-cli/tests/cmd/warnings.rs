@@ -173,30 +173,90 @@ fn uniform_layers_over_the_bound_warn() {
 }
 
 #[test]
-fn an_uncontained_equator_warns() {
-    // Excess on a sphere: the layer that holds the equator holds up- and down-facing
-    // surface; one slice cannot contain both.
+fn containment_in_all_three_modes_on_a_sphere() {
+    // Excess and deficient: the outline is the union / intersection of the sections over
+    // each layer, so even the layer holding the equator (up- and down-facing surface) is
+    // contained, as measured on the surface; mid lies on both sides, and says nothing.
     let (dir, run) = setup();
+    let cusp = 0.01;
+    for (mode, wrong) in [("excess", "deficit"), ("deficient", "excess")] {
+        let (v, err) = slice_json(
+            dir.path(),
+            &run,
+            "synth:sphere:20000",
+            &["--cusp", "0.01", "--containment", mode],
+        );
+        assert_eq!(v["params"]["containment"], mode);
+        assert_eq!(v["stats"]["containment_violations"], 0, "{mode}: {err}");
+        assert_eq!(v["stats"]["uncontained_contours"], 0);
+        assert!(!kinds(&v).contains(&"containment_violated".to_owned()), "{err}");
+        for l in v["layers"].as_array().unwrap() {
+            let side = l["measured"][wrong].as_f64().unwrap();
+            assert!(side <= 1e-3 * cusp, "{mode}: layer {} {wrong} {side}", l["index"]);
+        }
+        // The equator's layer is not cut at the equator, yet its outline reaches it
+        // (excess) or stays inside the narrowest section (deficient).
+        let equator = v["layers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["bottom"].as_f64().unwrap() < 0.0 && l["top"].as_f64().unwrap() > 0.0)
+            .unwrap();
+        let radius = equator["contours"][0]["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p[0].as_f64().unwrap().hypot(p[1].as_f64().unwrap()))
+            .fold(0.0, f64::max);
+        let cut = equator["slice_height"].as_f64().unwrap();
+        let cut_radius = (1.0 - cut * cut).sqrt();
+        if mode == "excess" {
+            assert!(radius > cut_radius, "{radius} vs {cut_radius}");
+        } else {
+            assert!(radius <= cut_radius + 1e-3, "{radius} vs {cut_radius}");
+        }
+    }
+    let (v, _) = slice_json(dir.path(), &run, "synth:sphere:20000", &["--cusp", "0.01"]);
+    assert_eq!(v["params"]["containment"], "mid");
+    assert_eq!(v["stats"]["containment_violations"], 0);
+    assert_eq!(v["stats"]["uncontained_contours"], 0);
+    // Mid's equator layer lies on both sides of the surface.
+    let m = &v["stats"]["measured"];
+    assert!(m["excess"].as_f64().unwrap() > 1e-3 * cusp);
+    assert!(m["deficit"].as_f64().unwrap() > 1e-3 * cusp);
+}
+
+#[test]
+fn open_contours_cannot_be_contained_and_warn() {
+    // The upper half of a sphere: its sections are open arcs, which bound no area; excess
+    // counts them as uncontained and warns, mid does not.
+    let (dir, run) = setup();
+    let o = run(&["synth", "sphere", "-n", "20000", "-o", "s.xyz"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = fs::read_to_string(dir.path().join("s.xyz")).unwrap();
+    let upper: String = text
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .nth(2)
+                .and_then(|z| z.parse::<f64>().ok())
+                .is_some_and(|z| z > 0.0 && l.split_whitespace().nth(1).is_some_and(|y| y.parse::<f64>().is_ok_and(|y| y > 0.0)))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    fs::write(dir.path().join("quarter.xyz"), upper).unwrap();
     let (v, err) = slice_json(
         dir.path(),
         &run,
-        "synth:sphere:20000",
+        "quarter.xyz",
         &["--cusp", "0.01", "--containment", "excess"],
     );
+    let open = v["stats"]["open_contours"].as_u64().unwrap();
+    assert!(open > 0);
+    let uncontained = v["stats"]["uncontained_contours"].as_u64().unwrap();
+    assert!(uncontained > 0 && uncontained <= open, "{uncontained} of {open}");
     assert_warns(&v, &err, "containment_violated");
-    let n = v["stats"]["containment_violations"].as_u64().unwrap();
-    assert!(n >= 1);
-    let depth = v["stats"]["max_wrong_side"].as_f64().unwrap();
-    assert!(depth > 1e-5, "{depth}");
-    // The violating layers are those whose walls dip inside the surface.
-    let inside = v["layers"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|l| l["measured"]["deficit"].as_f64().unwrap() > 1e-3 * 0.01)
-        .count() as u64;
-    assert_eq!(inside, n);
-    // Mid containment never warns about it.
-    let (v, _) = slice_json(dir.path(), &run, "synth:sphere:20000", &["--cusp", "0.01"]);
+    let (v, _) = slice_json(dir.path(), &run, "quarter.xyz", &["--cusp", "0.01"]);
+    assert_eq!(v["stats"]["uncontained_contours"], 0);
     assert!(!kinds(&v).contains(&"containment_violated".to_owned()));
 }

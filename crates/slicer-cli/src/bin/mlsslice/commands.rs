@@ -547,8 +547,8 @@ fn summary(
         };
         let _ = writeln!(
             s,
-            "  containment       {mode}: {verdict}; {} layer(s) with open contours bound no area",
-            r.stats.open_layers
+            "  containment       {mode} (union/intersection of the sections over each layer): {verdict}; {} open contour(s) in {} layer(s) bound no area and are not contained",
+            r.stats.uncontained_contours, r.stats.open_layers
         );
     }
     let _ = writeln!(
