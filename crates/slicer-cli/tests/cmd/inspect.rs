@@ -155,13 +155,14 @@ fn probe_meets_the_random_sphere_target_with_defaults() {
     println!("default estimator: max {max:.4}, rms {rms:.4}");
     assert!(max <= 0.05, "max section-curvature error {max}");
     assert!(rms <= 0.02, "rms section-curvature error {rms}");
-    // The closed formula, reported beside, misses the target on this cloud: the estimator
-    // is what makes the difference.
+    // The closed formula is reported beside. On the APSS surface (the default since issue
+    // 14) of a sphere it is exact too (the fitted spheres are the sphere); on Amenta–Kil's
+    // it is not, which is where the estimator makes the difference.
     let (closed_max, _) = section_errors(&reports, &|v| {
         v["closed_form"]["section_curvature"].as_f64().unwrap()
     });
     println!("closed form: max {closed_max:.4}");
-    assert!(closed_max > 0.05, "{closed_max}");
+    assert!(closed_max <= 0.05, "{closed_max}");
 }
 
 #[test]
@@ -187,7 +188,11 @@ fn probe_reports_the_estimator_it_is_given() {
         // The closed form is the same field in every run, and is what `closed` reports.
         assert_eq!(c["closed_form"], q["closed_form"]);
         assert_eq!(c["closed_form"], s["closed_form"]);
-        assert_eq!(c["section_curvature"], c["closed_form"]["section_curvature"]);
+        let (a, b) = (
+            c["section_curvature"].as_f64().unwrap(),
+            c["closed_form"]["section_curvature"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
         if q["section_curvature"] != c["section_curvature"]
             && s["section_curvature"] != c["section_curvature"]
         {

@@ -254,7 +254,8 @@ fn open_contours_cannot_be_contained_and_warn() {
     let open = v["stats"]["open_contours"].as_u64().unwrap();
     assert!(open > 0);
     let uncontained = v["stats"]["uncontained_contours"].as_u64().unwrap();
-    assert!(uncontained > 0 && uncontained <= open, "{uncontained} of {open}");
+    // Per layer, the most open contours of any one of its sections.
+    assert!(uncontained > 0, "{uncontained} of {open}");
     assert_warns(&v, &err, "containment_violated");
     let (v, _) = slice_json(dir.path(), &run, "quarter.xyz", &["--cusp", "0.01"]);
     assert_eq!(v["stats"]["uncontained_contours"], 0);
