@@ -9,6 +9,8 @@ mod bunny;
 mod can;
 /// The chord error measured independently of the marcher.
 mod chord;
+/// Excess and deficient containment on exact revolved shapes (issue 12).
+mod containment;
 /// The bunny's raw range scans: the `.conf` reader's convention, slicing the merged cloud.
 mod scans;
 /// The sphere's adaptive stack against the exact optimum and the nominal sphere.
