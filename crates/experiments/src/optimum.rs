@@ -84,7 +84,11 @@ type LayerMeasure<'a> = dyn Fn(Real, Real, Real) -> (Real, Real) + 'a;
 
 /// The greedy stack of [`exact_greedy_layers`] and [`mls_greedy_layers`] over `range`, for
 /// a measure of the layer `[b, t]` cut at `c`.
-fn greedy_under(measure: &LayerMeasure<'_>, range: (Real, Real), opts: &PlanOptions) -> Vec<slicer_cli::PlannedLayer> {
+fn greedy_under(
+    measure: &LayerMeasure<'_>,
+    range: (Real, Real),
+    opts: &PlanOptions,
+) -> Vec<slicer_cli::PlannedLayer> {
     let (lo, hi) = range;
     let tolerance = slicer_cli::MEASURE_TOLERANCE * opts.cusp;
     // The cut the planner would take (the middle for mid; for excess and deficient the end
@@ -95,14 +99,23 @@ fn greedy_under(measure: &LayerMeasure<'_>, range: (Real, Real), opts: &PlanOpti
             Containment::Excess | Containment::Deficient => vec![b, t],
         };
         let key = |&(_, cusp, wrong): &(Real, Real, Real)| {
-            (wrong > tolerance, cusp > opts.cusp * (1.0 + 1e-9), wrong, cusp)
+            (
+                wrong > tolerance,
+                cusp > opts.cusp * (1.0 + 1e-9),
+                wrong,
+                cusp,
+            )
         };
         cuts.into_iter()
             .map(|c| {
                 let (cusp, wrong) = measure(b, t, c);
                 (c, cusp, wrong)
             })
-            .min_by(|x, y| key(x).partial_cmp(&key(y)).unwrap_or(std::cmp::Ordering::Equal))
+            .min_by(|x, y| {
+                key(x)
+                    .partial_cmp(&key(y))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
             .filter(|&(_, cusp, _)| cusp <= opts.cusp * (1.0 + 1e-9))
             .map(|(c, _, _)| c)
     };
@@ -129,10 +142,18 @@ fn greedy_under(measure: &LayerMeasure<'_>, range: (Real, Real), opts: &PlanOpti
         };
         // No sliver thinner than layer_min at the top.
         if hi - top < opts.layer_min && top < hi {
-            top = if admissible(bottom, hi).is_some() { hi } else { (hi - opts.layer_min).max(floor) };
+            top = if admissible(bottom, hi).is_some() {
+                hi
+            } else {
+                (hi - opts.layer_min).max(floor)
+            };
         }
         let slice_height = admissible(bottom, top).unwrap_or(0.5 * (bottom + top));
-        layers.push(slicer_cli::PlannedLayer { bottom, top, slice_height });
+        layers.push(slicer_cli::PlannedLayer {
+            bottom,
+            top,
+            slice_height,
+        });
         bottom = top;
     }
     layers
@@ -210,7 +231,13 @@ pub fn mls_greedy_layers(
             top: t,
             slice_height: c,
         };
-        let m = measure_layer(surface, frame, walls, std::slice::from_ref(&contour), opts.cusp);
+        let m = measure_layer(
+            surface,
+            frame,
+            walls,
+            std::slice::from_ref(&contour),
+            opts.cusp,
+        );
         (m.cusp, m.wrong_side(opts.containment))
     };
     greedy_under(&measure, range, opts)

@@ -105,12 +105,19 @@ mod tests {
         ] {
             let (r, z0, z1) = shape.extent();
             assert!((r - rho).abs() < 2e-3, "{r} vs {rho}");
-            assert!((z0 - lo).abs() < 1e-3 && (z1 - hi).abs() < 1e-3, "{z0} {z1}");
+            assert!(
+                (z0 - lo).abs() < 1e-3 && (z1 - hi).abs() < 1e-3,
+                "{z0} {z1}"
+            );
         }
         // The cup's wall is CUP_WALL thick: a point on the outer wall's middle is that far
         // from the inner wall's surface through the material.
         let cup = cup().unwrap();
         let p = mls_core::Vec3::new(0.825 - CUP_WALL * 0.5, 0.0, 0.8);
-        assert!((cup.distance(p) - 0.5 * CUP_WALL).abs() < 2e-3, "{}", cup.distance(p));
+        assert!(
+            (cup.distance(p) - 0.5 * CUP_WALL).abs() < 2e-3,
+            "{}",
+            cup.distance(p)
+        );
     }
 }

@@ -62,7 +62,10 @@ impl MlsSurface {
         let scattered_fraction = if sampled == 0 {
             Real::NAN
         } else {
-            variations.iter().filter(|v| **v > SCATTERED_VARIATION).count() as Real
+            variations
+                .iter()
+                .filter(|v| **v > SCATTERED_VARIATION)
+                .count() as Real
                 / sampled as Real
         };
         CloudShape {

@@ -101,9 +101,11 @@ pub(crate) fn contain(
         }
     }
     // The cut section's open contours, as traced (on the slice plane already).
-    let cut = sections
-        .iter()
-        .min_by(|a, b| (a.0 - slice_height).abs().total_cmp(&(b.0 - slice_height).abs()));
+    let cut = sections.iter().min_by(|a, b| {
+        (a.0 - slice_height)
+            .abs()
+            .total_cmp(&(b.0 - slice_height).abs())
+    });
     if let Some((_, contours)) = cut {
         for c in contours.iter().filter(|c| !c.closed) {
             out.contours.push(c.clone());
@@ -131,7 +133,11 @@ fn onto_bounding_section(
 ) -> (Point2, Real) {
     /// Newton steps onto the section.
     const STEPS: usize = 3;
-    let sign = if containment == Containment::Deficient { -1.0 } else { 1.0 };
+    let sign = if containment == Containment::Deficient {
+        -1.0
+    } else {
+        1.0
+    };
     // (signed distance × sign, |signed distance|, height): the bounding section has the
     // smallest first; the vertex's own (nearest) section the smallest second.
     let mut bounding: Option<(Real, Real)> = None;

@@ -41,7 +41,11 @@ fn excess_and_deficient_outlines_stay_on_their_side_at_the_equator() {
             .find(|l| l.bottom < 0.0 && l.top > 0.0)
             .expect("a layer holds the equator");
         let m = equator.measured.unwrap();
-        let side = if wrong == "deficit" { m.deficit } else { m.excess };
+        let side = if wrong == "deficit" {
+            m.deficit
+        } else {
+            m.excess
+        };
         assert!(side <= tolerance, "{containment:?}: {wrong} {side}");
         // The outline is not the cut's: at the equator it reaches the widest section
         // (excess) or stays within the narrowest (deficient).

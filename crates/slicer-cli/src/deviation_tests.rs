@@ -20,7 +20,12 @@ fn contours_at(surface: &MlsSurface, height: Real) -> Vec<Contour> {
 }
 
 /// The same walls with 64 points on each half-wall.
-fn dense(surface: &MlsSurface, walls: LayerWalls, contours: &[Contour], cusp: Real) -> MeasuredDeviation {
+fn dense(
+    surface: &MlsSurface,
+    walls: LayerWalls,
+    contours: &[Contour],
+    cusp: Real,
+) -> MeasuredDeviation {
     let mut probe = WallProbe::new(surface, Vec3::ZERO, 0.5 * surface.h(), cusp);
     let mut out = MeasuredDeviation::default();
     for c in contours {
@@ -32,7 +37,11 @@ fn dense(surface: &MlsSurface, walls: LayerWalls, contours: &[Contour], cusp: Re
                 for k in 1..=64 {
                     let s = length * Real::from(k) / 64.0;
                     if s > 0.0 {
-                        out.record(probe.signed_distance(p + Vec3::Z * (sign * s)).map(|(d, _)| d));
+                        out.record(
+                            probe
+                                .signed_distance(p + Vec3::Z * (sign * s))
+                                .map(|(d, _)| d),
+                        );
                     }
                 }
             }
@@ -44,15 +53,15 @@ fn dense(surface: &MlsSurface, walls: LayerWalls, contours: &[Contour], cusp: Re
 /// Layers on the unit sphere: (bottom, top, slice height), with bottom, top and middle cuts
 /// up-facing, down-facing and across the equator, thin and thick.
 const LAYERS: [(Real, Real, Real); 9] = [
-    (0.30, 0.40, 0.30),  // up-facing, bottom cut: wall outward (no turn)
-    (0.30, 0.40, 0.40),  // up-facing, top cut: wall inward (turn)
-    (0.30, 0.40, 0.35),  // middle
+    (0.30, 0.40, 0.30),   // up-facing, bottom cut: wall outward (no turn)
+    (0.30, 0.40, 0.40),   // up-facing, top cut: wall inward (turn)
+    (0.30, 0.40, 0.35),   // middle
     (-0.62, -0.5, -0.62), // down-facing, bottom cut: inward (turn)
-    (-0.62, -0.5, -0.5), // down-facing, top cut
-    (-0.1, 0.12, 0.0),   // across the equator
+    (-0.62, -0.5, -0.5),  // down-facing, top cut
+    (-0.1, 0.12, 0.0),    // across the equator
     (-0.1, 0.12, -0.1),
-    (0.85, 0.95, 0.9),   // near the pole
-    (0.6, 0.85, 0.6),    // a thick layer: the wall re-crosses the surface
+    (0.85, 0.95, 0.9), // near the pole
+    (0.6, 0.85, 0.6),  // a thick layer: the wall re-crosses the surface
 ];
 
 #[test]
@@ -77,7 +86,10 @@ fn the_end_and_the_turn_find_the_dense_maximum() {
         ] {
             // Not above the dense maximum (the vertex point may fall between the dense
             // points, by 10⁻³ at most), and within 1% of it (or 10⁻⁵ where it is ~0).
-            assert!(a <= b * (1.0 + 1e-3) + 1e-12, "{walls:?} {side}: {a} > dense {b}");
+            assert!(
+                a <= b * (1.0 + 1e-3) + 1e-12,
+                "{walls:?} {side}: {a} > dense {b}"
+            );
             assert!(
                 a >= 0.99 * b - 1e-5,
                 "{walls:?} {side}: {a} vs dense {b} ({fast:?} {slow:?})"
@@ -159,7 +171,6 @@ fn containment_is_measured_on_both_sides() {
     assert_eq!(none, MeasuredDeviation::default());
 }
 
-
 #[test]
 fn near_and_far_distances_agree() {
     let surface = sphere();
@@ -181,7 +192,10 @@ fn near_and_far_distances_agree() {
         if near && f.g.abs() <= 0.25 * surface.h() * slope {
             let dir = f.gradient * (-f.g.signum() / slope);
             let t = probe.ray_root(w, dir, f.g, f.g.abs() / slope).unwrap();
-            assert!((t.copysign(f.g) - offset).abs() < 2e-5, "{offset}: bracketed {t}");
+            assert!(
+                (t.copysign(f.g) - offset).abs() < 2e-5,
+                "{offset}: bracketed {t}"
+            );
         }
         assert!((far - offset).abs() < 2e-5, "{offset}: far {far}");
         assert!((any - offset).abs() < 2e-5, "{offset}: {any}");

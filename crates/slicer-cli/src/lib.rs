@@ -96,8 +96,8 @@ pub use pipeline::{
 };
 pub use plan::{
     CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
-    SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
-    wall_deviation,
+    SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness,
+    plan_layers, wall_deviation,
 };
 pub use probe::{ProbeCurvature, ProbeReport, ProbeSample, probe, probe_with};
 pub use process::{

@@ -10,14 +10,15 @@ use std::time::Instant;
 use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 
+use crate::containment::contain;
 use crate::contour::{
     ContourOptions, Seed, projection_contours, seeds_near, surface_seeds, trace_slice_with,
 };
-use crate::containment::contain;
 use crate::deviation::MeasuredDeviation;
 use crate::error::{Field, SliceError};
 use crate::model::{
-    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats, StageSeconds,
+    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
+    StageSeconds,
 };
 use crate::plan::{
     LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample, adjust,

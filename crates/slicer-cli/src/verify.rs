@@ -100,7 +100,11 @@ pub(crate) fn measure_and_split(
             .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
     };
     let mut splits = 0;
-    let rounds = if rule == SplitRule::None { 0 } else { MAX_ROUNDS };
+    let rounds = if rule == SplitRule::None {
+        0
+    } else {
+        MAX_ROUNDS
+    };
     for _ in 0..rounds {
         if progress.cancelled() {
             break;

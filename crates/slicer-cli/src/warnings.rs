@@ -156,8 +156,16 @@ mod tests {
             .filter(|w| w.kind == WarningKind::ContainmentViolated)
             .collect();
         assert_eq!(found.len(), 1, "{w:?}");
-        assert!(found[0].message.contains("2 layer(s) not contained"), "{}", found[0].message);
-        assert!(found[0].message.contains("3.5000e-3 inside"), "{}", found[0].message);
+        assert!(
+            found[0].message.contains("2 layer(s) not contained"),
+            "{}",
+            found[0].message
+        );
+        assert!(
+            found[0].message.contains("3.5000e-3 inside"),
+            "{}",
+            found[0].message
+        );
         // Contained: no such warning.
         let clean = SliceStats {
             containment_violations: 0,
@@ -165,6 +173,9 @@ mod tests {
             ..stats
         };
         let w = collect(&surface, &clean, &params(Containment::Excess));
-        assert!(w.iter().all(|w| w.kind != WarningKind::ContainmentViolated), "{w:?}");
+        assert!(
+            w.iter().all(|w| w.kind != WarningKind::ContainmentViolated),
+            "{w:?}"
+        );
     }
 }

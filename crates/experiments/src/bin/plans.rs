@@ -23,12 +23,36 @@ struct Case {
 fn main() -> anyhow::Result<()> {
     let start = Instant::now();
     let cases = [
-        Case { name: "sphere", shape: sphere_shape(1.0)?, points: 20_000 },
-        Case { name: "can", shape: RevolvedShape::can(), points: 30_000 },
-        Case { name: "torus", shape: torus_shape(1.0, 0.35)?, points: 30_000 },
-        Case { name: "bottle", shape: bottle()?, points: 60_000 },
-        Case { name: "two tori", shape: two_tori()?, points: 60_000 },
-        Case { name: "cup", shape: cup()?, points: 100_000 },
+        Case {
+            name: "sphere",
+            shape: sphere_shape(1.0)?,
+            points: 20_000,
+        },
+        Case {
+            name: "can",
+            shape: RevolvedShape::can(),
+            points: 30_000,
+        },
+        Case {
+            name: "torus",
+            shape: torus_shape(1.0, 0.35)?,
+            points: 30_000,
+        },
+        Case {
+            name: "bottle",
+            shape: bottle()?,
+            points: 60_000,
+        },
+        Case {
+            name: "two tori",
+            shape: two_tori()?,
+            points: 60_000,
+        },
+        Case {
+            name: "cup",
+            shape: cup()?,
+            points: 100_000,
+        },
     ];
     println!("# Tight plans\n");
     println!(
@@ -55,7 +79,11 @@ fn main() -> anyhow::Result<()> {
         let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
         let (_, lo, hi) = case.shape.extent();
         let cusp = 0.003 * (hi - lo);
-        for containment in [Containment::Mid, Containment::Excess, Containment::Deficient] {
+        for containment in [
+            Containment::Mid,
+            Containment::Excess,
+            Containment::Deficient,
+        ] {
             let opts = SliceSettings::default()
                 .with_cusp(cusp)
                 .with_containment(containment)
@@ -86,6 +114,9 @@ fn main() -> anyhow::Result<()> {
             );
         }
     }
-    println!("\n_Total run time: {:.1} s._", start.elapsed().as_secs_f64());
+    println!(
+        "\n_Total run time: {:.1} s._",
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }

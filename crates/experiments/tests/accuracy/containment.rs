@@ -16,9 +16,11 @@ use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
 /// deviation + cusp/10), and the run's own counts.
 fn wrong_side(shape: &RevolvedShape, points: usize, containment: Containment) -> (Real, Real) {
     let nominal = Nominal::new(shape.clone());
-    let surface =
-        MlsSurface::new(shape.sample(points, Sampling::QuasiUniform), &SurfaceOptions::default())
-            .unwrap();
+    let surface = MlsSurface::new(
+        shape.sample(points, Sampling::QuasiUniform),
+        &SurfaceOptions::default(),
+    )
+    .unwrap();
     let (_, lo, hi) = shape.extent();
     let cusp = 0.003 * (hi - lo);
     let opts = SliceSettings::default()
@@ -29,7 +31,9 @@ fn wrong_side(shape: &RevolvedShape, points: usize, containment: Containment) ->
     let (result, _) = slice(&surface, &opts, &Silent).unwrap();
     // Open contours (tangent sections at a torus's top, say) are counted, not hidden; the
     // walls below are measured at every contour point, theirs included.
-    assert!(result.stats.uncontained_contours <= result.stats.open_contours.max(result.layers.len()));
+    assert!(
+        result.stats.uncontained_contours <= result.stats.open_contours.max(result.layers.len())
+    );
     let (dev, own, _) = nominal.stack_at_contours(&result);
     let depth = match containment {
         Containment::Excess => dev.deficit,
@@ -71,7 +75,10 @@ fn a_thin_walled_cup_is_contained() {
 #[test]
 fn two_overlapping_tori_are_contained_with_excess() {
     let (depth, allowance) = wrong_side(&two_tori().unwrap(), 60_000, Containment::Excess);
-    assert!(depth <= allowance, "{depth:.3e} on the wrong side > {allowance:.3e}");
+    assert!(
+        depth <= allowance,
+        "{depth:.3e} on the wrong side > {allowance:.3e}"
+    );
 }
 
 /// Misses: measured 6.8e-3 outside the nominal part against an allowance of 4.3e-3 (1.6×),
@@ -83,7 +90,10 @@ fn two_overlapping_tori_are_contained_with_excess() {
 #[ignore = "misses by 1.6x at the tori's crease (MLS rounding); see the doc comment"]
 fn two_overlapping_tori_are_contained_with_deficient() {
     let (depth, allowance) = wrong_side(&two_tori().unwrap(), 60_000, Containment::Deficient);
-    assert!(depth <= allowance, "{depth:.3e} on the wrong side > {allowance:.3e}");
+    assert!(
+        depth <= allowance,
+        "{depth:.3e} on the wrong side > {allowance:.3e}"
+    );
 }
 
 #[test]

@@ -503,7 +503,10 @@ impl Planner {
             }
         };
         for z in inside {
-            if cluster.last().is_some_and(|last| z - last > thickness / 8.0) {
+            if cluster
+                .last()
+                .is_some_and(|last| z - last > thickness / 8.0)
+            {
                 flush(&mut cluster, &mut heights);
             }
             cluster.push(z);

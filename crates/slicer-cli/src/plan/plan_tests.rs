@@ -451,7 +451,11 @@ fn other_axes_and_unnormalised_input() {
     // are rounded differently).
     assert_eq!(along_x.layers.len(), along_z.layers.len());
     for (a, b) in along_x.layers.iter().zip(&along_z.layers) {
-        for (x, z) in [(a.bottom, b.bottom), (a.top, b.top), (a.slice_height, b.slice_height)] {
+        for (x, z) in [
+            (a.bottom, b.bottom),
+            (a.top, b.top),
+            (a.slice_height, b.slice_height),
+        ] {
             assert!((x - z).abs() <= 1e-12, "{a:?} vs {b:?}");
         }
     }

@@ -122,7 +122,10 @@ fn probe_all(
 
 /// Relative errors of the section curvature against the unit sphere's, −1/√(1 − z²) at
 /// the projected point's height: (max, rms).
-fn section_errors(reports: &[serde_json::Value], key: &dyn Fn(&serde_json::Value) -> f64) -> (f64, f64) {
+fn section_errors(
+    reports: &[serde_json::Value],
+    key: &dyn Fn(&serde_json::Value) -> f64,
+) -> (f64, f64) {
     let errors: Vec<f64> = reports
         .iter()
         .map(|v| {
@@ -142,7 +145,9 @@ fn probe_meets_the_random_sphere_target_with_defaults() {
     // section curvature within 5% at most and 2% rms, through `mlsslice probe` with the
     // default estimator (the slicer's), which the report names.
     let (_dir, run) = setup();
-    let o = run(&["synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply"]);
+    let o = run(&[
+        "synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let queries = band_queries(300);
     let reports = probe_all(&run, "s.ply", &queries, &[]);
@@ -168,7 +173,9 @@ fn probe_meets_the_random_sphere_target_with_defaults() {
 #[test]
 fn probe_reports_the_estimator_it_is_given() {
     let (_dir, run) = setup();
-    let o = run(&["synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply"]);
+    let o = run(&[
+        "synth", "sphere", "-n", "20000", "--random", "7", "-o", "s.ply",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let queries = band_queries(40);
     let closed = probe_all(&run, "s.ply", &queries, &["--curvature", "closed"]);
@@ -177,7 +184,10 @@ fn probe_reports_the_estimator_it_is_given() {
     for (reports, name) in [
         (&closed, mls_core::CurvatureEstimator::ClosedForm.name()),
         (&quadric, mls_core::CurvatureEstimator::DEFAULT.name()),
-        (&smoothed, mls_core::CurvatureEstimator::DEFAULT_SMOOTHED.name()),
+        (
+            &smoothed,
+            mls_core::CurvatureEstimator::DEFAULT_SMOOTHED.name(),
+        ),
     ] {
         for v in reports {
             assert_eq!(v["curvature_estimator"], name.as_str(), "{v}");

@@ -189,10 +189,17 @@ fn containment_in_all_three_modes_on_a_sphere() {
         assert_eq!(v["params"]["containment"], mode);
         assert_eq!(v["stats"]["containment_violations"], 0, "{mode}: {err}");
         assert_eq!(v["stats"]["uncontained_contours"], 0);
-        assert!(!kinds(&v).contains(&"containment_violated".to_owned()), "{err}");
+        assert!(
+            !kinds(&v).contains(&"containment_violated".to_owned()),
+            "{err}"
+        );
         for l in v["layers"].as_array().unwrap() {
             let side = l["measured"][wrong].as_f64().unwrap();
-            assert!(side <= 1e-3 * cusp, "{mode}: layer {} {wrong} {side}", l["index"]);
+            assert!(
+                side <= 1e-3 * cusp,
+                "{mode}: layer {} {wrong} {side}",
+                l["index"]
+            );
         }
         // The equator's layer is not cut at the equator, yet its outline reaches it
         // (excess) or stays inside the narrowest section (deficient).
@@ -240,7 +247,12 @@ fn open_contours_cannot_be_contained_and_warn() {
             l.split_whitespace()
                 .nth(2)
                 .and_then(|z| z.parse::<f64>().ok())
-                .is_some_and(|z| z > 0.0 && l.split_whitespace().nth(1).is_some_and(|y| y.parse::<f64>().is_ok_and(|y| y > 0.0)))
+                .is_some_and(|z| {
+                    z > 0.0
+                        && l.split_whitespace()
+                            .nth(1)
+                            .is_some_and(|y| y.parse::<f64>().is_ok_and(|y| y > 0.0))
+                })
         })
         .map(|l| format!("{l}\n"))
         .collect();

@@ -102,8 +102,9 @@ pub struct SurfaceArgs {
     /// Curvature estimator for layer thickness and contour steps: `auto` (a quadric height
     /// field fitted to the points, and to their normals when the input has them; the most
     /// accurate), `closed` (the seed's closed formula; fastest, noisy on irregular samples),
-    /// `quadric` (always with the normals), `smoothed`. The bounds are verified against the
-    /// surface either way.
+    /// `quadric` (always with the normals), `smoothed`. Either way every chord is verified
+    /// against the surface and every layer's cusp measured on it (layers over the bound are
+    /// split down to --layer-min). `probe` reports this estimator's curvatures.
     #[arg(long, value_enum, default_value = "auto")]
     pub curvature: CurvatureArg,
 }
@@ -296,7 +297,10 @@ pub struct SliceArgs {
     /// Uniform layers of this thickness instead of adaptive ones.
     #[arg(long, allow_negative_numbers = true)]
     pub uniform: Option<f64>,
-    /// Containment of the layered part.
+    /// Containment of the layered part: `mid` (cut at mid-height, on both sides), `excess`
+    /// (each layer's outline the union of the surface's sections over it: the layer lies
+    /// outside the surface) or `deficient` (their intersection: inside). Open contours
+    /// cannot be contained; they are counted and warned about.
     #[arg(long, value_enum, default_value = "mid")]
     pub containment: ContainmentArg,
     /// Build axis x,y,z (the layers are stacked along it).

@@ -9,8 +9,8 @@ use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
 use slicer_cli::{
-    CliOptions, Containment, GcodeOptions, OutputFormat, OutputOptions, ProcessOptions, SliceResult,
-    slice,
+    CliOptions, Containment, GcodeOptions, OutputFormat, OutputOptions, ProcessOptions,
+    SliceResult, slice,
 };
 
 use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs, SliceArgs};
