@@ -130,7 +130,6 @@ mod tests {
             .collect();
         let blob = MlsSurface::new(PointCloud::new(blob), &SurfaceOptions::default()).unwrap();
         let b = blob.cloud_shape();
-        println!("blob: {b:?}");
         assert!(b.median_variation > 0.15, "{b:?}");
         assert!(b.scattered_fraction > 0.9, "{b:?}");
 

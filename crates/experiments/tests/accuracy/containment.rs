@@ -14,6 +14,7 @@ use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
 /// Slices `shape` (sampled with `points` points) with the cusp 0.3% of its height, in
 /// `containment`; the wrong-side depth against the nominal shape, the allowance (MLS
 /// deviation + cusp/10), and the run's own counts.
+#[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
 fn wrong_side(shape: &RevolvedShape, points: usize, containment: Containment) -> (Real, Real) {
     let nominal = Nominal::new(shape.clone());
     let surface = MlsSurface::new(
