@@ -167,7 +167,7 @@ impl Patch<'_> {
     /// g(x) and the weight sum, as [`MlsSurface::implicit`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         self.gather(x);
         self.surface.value_near(&self.near, x)
@@ -176,7 +176,7 @@ impl Patch<'_> {
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         self.gather(x);
         self.surface.gradient_near(&self.near, x)
@@ -185,7 +185,7 @@ impl Patch<'_> {
     /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
         self.surface.sample_near(&self.near, x)
