@@ -63,16 +63,19 @@ fn main() -> anyhow::Result<()> {
          nominal surface (walls through the nominal section at the planner's cut, bisected \
          to 10⁻⁶ δ; greedy is optimal for this monotone bound); *fewest (MLS)* the same on the \
          MLS surface itself, with the bound the slicer checks (`measure_layer`, in the \
-         half-plane y = 0). The issue's target is *layers ≤ 1.03 × fewest* with the bound \
+         half-plane y = 0). *Under 0.9 δ* counts the layers whose measured cusp is below 0.9 δ \
+         (slack the planner's model left). The issue's target is *layers ≤ 1.03 × fewest* with the bound \
          met: *measured cusp* is the slicer's own measurement on the MLS surface (over δ by \
          at most 10⁻³ δ counts as met), *over* the layers over it, *nominal* the walls' \
          largest deviation from the nominal shape at the contour points (which adds the MLS \
          surface's own deviation from it).\n"
     );
     println!(
-        "| shape | containment | h | layers | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | splits | nominal cusp / δ | wrong side / δ |"
+        "| shape | containment | h | layers | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // Per row: shape, containment, layers over the nominal fewest, bound met.
+    let mut verdicts: Vec<(&str, Containment, Real, bool)> = Vec::new();
     for case in &cases {
         let nominal = Nominal::new(case.shape.clone());
         let cloud: PointCloud = case.shape.sample(case.points, Sampling::QuasiUniform);
@@ -98,7 +101,7 @@ fn main() -> anyhow::Result<()> {
             #[allow(clippy::cast_precision_loss)] // layer counts
             let ratio = |n: usize| result.layers.len() as Real / n as Real;
             println!(
-                "| {} | {containment:?} | {:.4} | {} | {} | {:.3} | {} | {:.3} | {:.4} | {} | {} | {:.3} | {:.4} |",
+                "| {} | {containment:?} | {:.4} | {} | {} | {:.3} | {} | {:.3} | {:.4} | {} | {} | {} | {:.3} | {:.4} |",
                 case.name,
                 surface.h(),
                 result.layers.len(),
@@ -108,12 +111,48 @@ fn main() -> anyhow::Result<()> {
                 ratio(mls.len()),
                 result.stats.measured.map_or(Real::NAN, |m| m.cusp) / cusp,
                 result.stats.cusp_violations,
+                result
+                    .layers
+                    .iter()
+                    .filter(|l| l.measured.is_some_and(|m| m.cusp < 0.9 * cusp))
+                    .count(),
                 result.stats.splits,
                 dev.cusp() / cusp,
                 result.stats.max_wrong_side / cusp,
             );
+            verdicts.push((
+                case.name,
+                containment,
+                ratio(exact.len()),
+                result.stats.cusp_violations == 0,
+            ));
         }
     }
+    println!("\n## Against the target\n");
+    println!(
+        "Target: layers ≤ 1.03 × fewest (nominal), the bound met (no layer over it as \
+         measured). The issue asks it of the sphere, the can, the torus and the bottle.\n"
+    );
+    for (name, containment, ratio, met) in &verdicts {
+        let verdict = if *ratio <= 1.03 && *met {
+            "met"
+        } else {
+            "**missed**"
+        };
+        println!(
+            "- {name}, {containment:?}: {ratio:.3} × fewest, bound {}: {verdict}",
+            if *met { "met" } else { "not met" }
+        );
+    }
+    println!(
+        "\nThe planner stacks layers under its model (each sample's osculating circle, with \
+         the estimated curvature), aiming 1% below δ; the measurement on the surface splits \
+         the layers over the bound but never merges or stretches those under it. Where the \
+         profile's curvature jumps (the can's rounded rims, the bottle's shoulder and neck: \
+         an arc meeting a line) the osculating circle of a sample overstates the wall's \
+         deviation, the layers there come out thinner than needed (column *under 0.9 δ*), \
+         and the count misses the target."
+    );
     println!(
         "\n_Total run time: {:.1} s._",
         start.elapsed().as_secs_f64()

@@ -470,21 +470,26 @@ impl Planner {
     /// The heights whose sections bound the surface over the layer `[bottom, top]`: the
     /// bottom, the top, and the extrema in between, where the surface turns from facing up
     /// to facing down or back (its normal horizontal), as the samples inside the layer
-    /// predict them (each sample's osculating circle: the normal's axis component
+    /// predict them, those within `layer_max` of the layer included (each sample's
+    /// osculating circle: the normal's axis component
     /// `n_z − κ (z' − z)` vanishes at `z' = z + n_z/κ`), merged within an eighth of the
     /// layer's thickness; only samples curved enough for their section to bulge past the
     /// ends' by more than a hundredth of the cusp count. Bottom-up, without duplicates.
     ///
     /// These are the sections whose union (excess) or intersection (deficient) is the
-    /// outline that contains the part over the whole layer (DESIGN.md, "Containment"); the
-    /// pipeline measures containment but does not build that outline yet.
+    /// outline that contains the part over the whole layer (DESIGN.md, "Containment"),
+    /// built by the pipeline (`containment.rs`).
     #[must_use]
     pub fn section_heights(&self, layer: &PlannedLayer) -> Vec<Real> {
         let (bottom, top) = (layer.bottom, layer.top);
         let thickness = top - bottom;
+        // Samples a little beyond the layer predict extrema inside it too: a layer thinner
+        // than the samples' spacing may hold none of its own (an extra section is never
+        // wrong, only work).
+        let margin = self.problem.opts.layer_max;
         let mut inside: Vec<Real> = self
             .problem
-            .samples_in(bottom, top)
+            .samples_in(bottom - margin, top + margin)
             .iter()
             // A section bulges past the ends' only where the surface is curved enough to
             // matter over the layer: by more than a hundredth of the cusp.
