@@ -151,7 +151,11 @@ fn main() -> anyhow::Result<()> {
          profile's curvature jumps (the can's rounded rims, the bottle's shoulder and neck: \
          an arc meeting a line) the osculating circle of a sample overstates the wall's \
          deviation, the layers there come out thinner than needed (column *under 0.9 δ*), \
-         and the count misses the target."
+         and the count misses the target. With excess and deficient the outline is the \
+         union or intersection of the sections over the layer (the extrema's included), \
+         whose walls deviate more than the one cut the planner models: where a layer holds \
+         an extremum (the tori's equators) the measurement finds it over the bound and \
+         splits it (column *splits*)."
     );
     println!(
         "\n_Total run time: {:.1} s._",
