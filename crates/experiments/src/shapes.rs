@@ -99,7 +99,9 @@ mod tests {
     fn the_shapes_are_valid_and_have_their_sizes() {
         for (shape, rho, lo, hi) in [
             (bottle().unwrap(), 1.0, 0.0, 3.0),
-            (cup().unwrap(), 0.95, 0.0, 1.6),
+            // The rim's corner (0.95, 1.6) is filleted (radius 0.03): the widest point is
+            // on the fillet, 0.945 from the axis.
+            (cup().unwrap(), 0.945, 0.0, 1.6),
             (two_tori().unwrap(), 1.35, -0.55, 0.55),
             (torus_shape(1.0, 0.35).unwrap(), 1.35, -0.35, 0.35),
         ] {
