@@ -73,6 +73,8 @@ mod quantile;
 mod residual;
 /// One horizontal section of an MLS surface.
 mod section;
+/// Exact test shapes: torus, bottle, thin-walled cup, two overlapping tori.
+mod shapes;
 
 pub use crate::chord::chord_error_independent;
 pub use crate::data::{
@@ -83,7 +85,9 @@ pub use crate::mesh::{
     Mesh, closest_point_on_triangle, point_triangle_distance, read_ascii_triangles,
 };
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
-pub use crate::optimum::{optimum_for_samples, optimum_layers};
+pub use crate::optimum::{
+    exact_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
+};
 pub use crate::process::{
     ProcessShape, deposited_at, deposited_volume, distance_to_ring, hollow_cup,
     outer_wall_offset_error, process_shapes, revolved_volume, slice_shape, torus_shape,
@@ -91,3 +95,4 @@ pub use crate::process::{
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z, slice_z_with};
+pub use crate::shapes::{CUP_WALL, bottle, cup, two_tori};

@@ -58,7 +58,9 @@
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod containment;
 mod contour;
+mod deviation;
 mod error;
 mod model;
 mod output;
@@ -68,15 +70,18 @@ pub mod polygon;
 mod probe;
 pub mod process;
 mod settings;
+mod verify;
+mod warnings;
 
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,
 };
+pub use deviation::{LayerWalls, MeasuredDeviation, measure_layer};
 pub use error::{Field, SliceError};
 pub use model::{
     Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
-    StageSeconds,
+    SliceWarning, StageSeconds, WarningKind,
 };
 pub use output::{
     BED_MARGIN, CliOptions, GcodeOptions, GcodeScripts, GcodeTemplate, OutputFormat, OutputOptions,
@@ -86,15 +91,15 @@ pub use output::{
     write_toolpaths_cli_binary, write_toolpaths_svg, write_toolpaths_to,
 };
 pub use pipeline::{
-    Method, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
+    Method, PLAN_MARGIN, Progress, Silent, SliceOptions, Stage, slice, surface_samples,
     surface_samples_and_field, toolpaths,
 };
 pub use plan::{
-    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, SurfaceSample,
-    WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness, plan_layers,
-    wall_deviation,
+    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
+    SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness,
+    plan_layers, wall_deviation,
 };
-pub use probe::{ProbeReport, ProbeSample, probe};
+pub use probe::{ProbeCurvature, ProbeReport, ProbeSample, probe, probe_with};
 pub use process::{
     FdmOptions, PathRole, Process, ProcessLimits, ProcessOptions, SlmOptions, Toolpath, Toolpaths,
 };
@@ -102,3 +107,5 @@ pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units,
 };
+pub use verify::MEASURE_TOLERANCE;
+pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};

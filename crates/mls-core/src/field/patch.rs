@@ -217,7 +217,7 @@ impl Patch<'_> {
     /// g(x) and the weight sum, as [`MlsSurface::implicit`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn implicit(&mut self, x: Vec3) -> Result<FieldValue> {
         if self.surface.options.kind == SurfaceKind::Apss {
             // APSS sums the neighbours once: no list is built for it.
@@ -236,7 +236,7 @@ impl Patch<'_> {
     /// g, ∇g, n(x) and the weight sum, as [`MlsSurface::gradient`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn gradient(&mut self, x: Vec3) -> Result<FieldGradient> {
         if self.surface.options.kind == SurfaceKind::Apss {
             self.select(x);
@@ -254,7 +254,7 @@ impl Patch<'_> {
     /// g with its exact gradient and Hessian, as [`MlsSurface::sample`].
     ///
     /// # Errors
-    /// [`MlsError::NoSurfaceNearby`] where n(x) is undefined.
+    /// [`crate::MlsError::NoSurfaceNearby`] where n(x) is undefined.
     pub fn sample(&mut self, x: Vec3) -> Result<FieldSample> {
         self.gather(x);
         self.surface.sample_near(&self.near, x)

@@ -8,3 +8,5 @@ mod interrupted;
 mod process;
 mod slicing;
 mod util;
+/// The warnings of `slice`: stderr lines and the JSON list.
+mod warnings;

@@ -9,8 +9,8 @@ use mls_core::{
     MlsSurface, PlyEncoding, PointCloud, SpatialIndex, Vec3, density_spacing, point_spacing,
 };
 use slicer_cli::{
-    CliOptions, GcodeOptions, LayerPlan, OutputFormat, OutputOptions, ProcessOptions, SliceResult,
-    slice,
+    CliOptions, Containment, GcodeOptions, OutputFormat, OutputOptions, ProcessOptions,
+    SliceResult, slice,
 };
 
 use crate::args::{Cli, Command, InfoArgs, NormalsArgs, ProbeArgs, SliceArgs};
@@ -280,7 +280,7 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let opts = settings
         .resolve(&surface)
         .map_err(|e| slice_error(e, &args.axis))?;
-    let (mut result, plan) = pool
+    let (mut result, _plan) = pool
         .install(|| slice(&surface, &opts, &bar))
         .map_err(|e| slice_error(e, &args.axis))?;
     if let Some(bar) = &bar.bar {
@@ -357,8 +357,12 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
     result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
 
+    #[allow(clippy::print_stderr)] // warnings are for the person at the terminal
+    for w in &result.stats.warnings {
+        eprintln!("warning: {w}");
+    }
     if !args.quiet {
-        let mut summary = summary(&result, &plan, &surface, format, &args.output);
+        let mut summary = summary(&result, &surface, format, &args.output);
         use std::fmt::Write as _;
         if let Some(tp) = &toolpaths {
             process_summary(&mut summary, tp, &result, toolpath_seconds);
@@ -477,7 +481,6 @@ fn write_output(
 #[must_use]
 fn summary(
     r: &SliceResult,
-    plan: &LayerPlan,
     surface: &MlsSurface,
     format: OutputFormat,
     path: &std::path::Path,
@@ -512,10 +515,46 @@ fn summary(
         "  chord error       {:.4e} max (bound {:.4e})",
         r.stats.max_chord_error, r.params.chord
     );
+    match r.stats.measured {
+        Some(m) => {
+            let _ = writeln!(
+                s,
+                "  cusp              {:.4e} max measured on the surface (bound {:.4e}; {} layer(s) over it, {} split; planner's model {:.4e})",
+                m.cusp, r.params.cusp, r.stats.cusp_violations, r.stats.splits, r.stats.max_cusp
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "  cusp              not measured (projection method); planner's model {:.4e} (bound {:.4e})",
+                r.stats.max_cusp, r.params.cusp
+            );
+        }
+    }
+    let containment = match r.params.containment {
+        Containment::Mid => None,
+        Containment::Excess => Some(("excess", "inside")),
+        Containment::Deficient => Some(("deficient", "outside")),
+    };
+    if let (Some((mode, side)), Some(_)) = (containment, r.stats.measured) {
+        let verdict = if r.stats.containment_violations == 0 {
+            "every layer contained".to_string()
+        } else {
+            format!(
+                "{} layer(s) not contained, up to {:.4e} {side} the surface",
+                r.stats.containment_violations, r.stats.max_wrong_side
+            )
+        };
+        let _ = writeln!(
+            s,
+            "  containment       {mode} (union/intersection of the sections over each layer): {verdict}; {} open contour(s) in {} layer(s) bound no area and are not contained",
+            r.stats.uncontained_contours, r.stats.open_layers
+        );
+    }
     let _ = writeln!(
         s,
-        "  cusp              {:.4e} max over the surface samples (bound {:.4e}; {} layer(s) over it at the minimum thickness)",
-        r.stats.max_cusp, plan.cusp, plan.cusp_violations
+        "  planning samples  {} ({} dropped)",
+        r.stats.samples, r.stats.samples_dropped
     );
     let times: Vec<String> = r
         .stats

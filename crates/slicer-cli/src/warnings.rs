@@ -1,0 +1,181 @@
+//! The warnings of a run ([`SliceWarning`]): what may make its result unfit for use,
+//! found from the cloud's shape ([`mls_core::CloudShape`]) and the run's figures.
+//!
+//! | kind | when |
+//! |---|---|
+//! | [`WarningKind::NoClosedContour`] | no layer has a closed contour |
+//! | [`WarningKind::NotASurface`] | ≥ [`NOT_A_SURFACE_FRACTION`] of the neighbourhoods have a PCA surface variation above [`mls_core::SCATTERED_VARIATION`] |
+//! | [`WarningKind::FlatPatch`] | every point is within [`FLAT_DEVIATION`] spacings of one plane |
+//! | [`WarningKind::DroppedSamples`] | a planning sample did not reach the surface |
+//! | [`WarningKind::CuspOverBound`] | a layer's measured cusp is over the bound after splitting |
+//! | [`WarningKind::ContainmentViolated`] | a layer lies on the side the containment forbids, or an open contour cannot be contained |
+
+use mls_core::{MlsSurface, Real, SCATTERED_VARIATION};
+
+use crate::model::{Containment, ResultParams, SliceStats, SliceWarning, WarningKind};
+
+/// Fraction of scattered neighbourhoods from which a cloud is said not to look like a
+/// surface ("nearly everywhere").
+pub const NOT_A_SURFACE_FRACTION: Real = 0.8;
+
+/// Largest distance from the best-fit plane, in point spacings, of a cloud said to be flat.
+pub const FLAT_DEVIATION: Real = 0.01;
+
+/// The warnings of a run on `surface` with these figures, in the order of the table above.
+#[must_use]
+pub(crate) fn collect(
+    surface: &MlsSurface,
+    stats: &SliceStats,
+    params: &ResultParams,
+) -> Vec<SliceWarning> {
+    let mut out = Vec::new();
+    let mut warn = |kind, message: String| out.push(SliceWarning { kind, message });
+    if stats.contours == stats.open_contours {
+        warn(
+            WarningKind::NoClosedContour,
+            format!(
+                "no closed contour in {} layer(s) ({} open): nothing bounds an area, this is \
+                 not a part that can be built",
+                stats.layers, stats.open_contours
+            ),
+        );
+    }
+    let shape = surface.cloud_shape();
+    if shape.scattered_fraction >= NOT_A_SURFACE_FRACTION {
+        warn(
+            WarningKind::NotASurface,
+            format!(
+                "the cloud does not look like a surface: the PCA surface variation of {:.0}% \
+                 of its neighbourhoods is above {SCATTERED_VARIATION} (median {:.3}; a \
+                 scanned surface has about 0.003, a noisy one up to 0.03)",
+                100.0 * shape.scattered_fraction,
+                shape.median_variation
+            ),
+        );
+    }
+    if shape.plane_deviation <= FLAT_DEVIATION {
+        warn(
+            WarningKind::FlatPatch,
+            format!(
+                "the cloud is flat: every point lies within {:.1e} point spacings of one \
+                 plane, a sheet with no inside; its slices are open lines",
+                shape.plane_deviation
+            ),
+        );
+    }
+    if stats.samples_dropped > 0 {
+        #[allow(clippy::cast_precision_loss)] // counts
+        let percent =
+            100.0 * stats.samples_dropped as Real / (stats.samples + stats.samples_dropped) as Real;
+        warn(
+            WarningKind::DroppedSamples,
+            format!(
+                "{} of {} planning samples ({percent:.2}%) found no surface near their point \
+                 and were left out of the plan (isolated points, or the edge of the data)",
+                stats.samples_dropped,
+                stats.samples + stats.samples_dropped
+            ),
+        );
+    }
+    if stats.cusp_violations > 0 {
+        warn(
+            WarningKind::CuspOverBound,
+            format!(
+                "{} layer(s) over the cusp bound {:.4e} as measured on the surface (largest \
+                 {:.4e}): {}",
+                stats.cusp_violations,
+                params.cusp,
+                stats.measured.map_or(0.0, |m| m.cusp),
+                if params.uniform.is_some() {
+                    "uniform layers are not split"
+                } else {
+                    "they are at the thinnest layer allowed (--layer-min), or on motor steps \
+                     (--z-step) or the first layer (--first-layer-height), which are not split"
+                }
+            ),
+        );
+    }
+    if stats.containment_violations > 0 {
+        let side = match params.containment {
+            Containment::Excess => "inside the surface (excess asked)",
+            Containment::Deficient => "outside the surface (deficient asked)",
+            Containment::Mid => "on the wrong side",
+        };
+        warn(
+            WarningKind::ContainmentViolated,
+            format!(
+                "{} layer(s) not contained: their walls lie up to {:.4e} {side} (the \
+                 outline is built from the sections at the layer's bottom, top and predicted \
+                 extrema; an extremum the samples missed, or a layer at --layer-min, can \
+                 leave it short)",
+                stats.containment_violations, stats.max_wrong_side
+            ),
+        );
+    }
+    if stats.uncontained_contours > 0 && params.containment != Containment::Mid {
+        warn(
+            WarningKind::ContainmentViolated,
+            format!(
+                "{} open contour(s) cannot be contained: they bound no area (holes or edges \
+                 of the scan), so the outline there is the slice's line as traced",
+                stats.uncontained_contours
+            ),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use mls_core::{MlsSurface, SurfaceOptions, synth};
+
+    use super::*;
+
+    fn params(containment: Containment) -> ResultParams {
+        ResultParams {
+            containment,
+            cusp: 0.01,
+            ..ResultParams::default()
+        }
+    }
+
+    #[test]
+    fn layers_on_the_wrong_side_warn_with_their_depth() {
+        let cloud = synth::sphere(2000, 1.0, synth::Sampling::QuasiUniform);
+        let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.2)).unwrap();
+        let stats = SliceStats {
+            layers: 10,
+            contours: 10,
+            containment_violations: 2,
+            max_wrong_side: 3.5e-3,
+            ..SliceStats::default()
+        };
+        let w = collect(&surface, &stats, &params(Containment::Excess));
+        let found: Vec<_> = w
+            .iter()
+            .filter(|w| w.kind == WarningKind::ContainmentViolated)
+            .collect();
+        assert_eq!(found.len(), 1, "{w:?}");
+        assert!(
+            found[0].message.contains("2 layer(s) not contained"),
+            "{}",
+            found[0].message
+        );
+        assert!(
+            found[0].message.contains("3.5000e-3 inside"),
+            "{}",
+            found[0].message
+        );
+        // Contained: no such warning.
+        let clean = SliceStats {
+            containment_violations: 0,
+            max_wrong_side: 0.0,
+            ..stats
+        };
+        let w = collect(&surface, &clean, &params(Containment::Excess));
+        assert!(
+            w.iter().all(|w| w.kind != WarningKind::ContainmentViolated),
+            "{w:?}"
+        );
+    }
+}
