@@ -68,6 +68,7 @@ fn bunny_contours_away_from_the_holes_are_closed() {
 /// The bunny sliced with the defaults, every contour point's distance to the mesh: all,
 /// and away from the holes (layers farther than 3.2 mm, the classic h, from the hole
 /// bands), each sorted.
+#[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
 fn bunny_mesh_distances() -> Option<(Vec<Real>, Vec<Real>)> {
     let Some(path) = bunny_path() else {
         eprintln!("skipped: the bunny data ({BUNNY_DATA}) is absent");
