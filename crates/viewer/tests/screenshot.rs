@@ -85,19 +85,14 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, buf)
 }
 
-#[test]
-fn screenshot_of_a_sliced_shape_under_xvfb() {
-    let Some(x) = start_xvfb() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let png = dir.path().join("shot.png");
+/// Runs the viewer on the display with `args` and `--screenshot png`; panics with its
+/// stderr unless it succeeds.
+#[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
+fn screenshot(x: &Xvfb, args: &[&str], png: &Path) {
     let out = Command::new(env!("CARGO_BIN_EXE_mlsslice-view"))
-        .args([
-            "synth:wine-glass:20000",
-            "--size",
-            "1000x700",
-            "--screenshot",
-        ])
-        .arg(&png)
+        .args(args)
+        .arg("--screenshot")
+        .arg(png)
         .env("DISPLAY", &x.display)
         .env("LIBGL_ALWAYS_SOFTWARE", "1")
         .env_remove("WAYLAND_DISPLAY")
@@ -109,6 +104,14 @@ fn screenshot_of_a_sliced_shape_under_xvfb() {
         "status {:?}\nstderr:\n{stderr}",
         out.status
     );
+}
+
+#[test]
+fn screenshot_of_a_sliced_shape_under_xvfb() {
+    let Some(x) = start_xvfb() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("shot.png");
+    screenshot(&x, &["synth:wine-glass:20000", "--size", "1000x700"], &png);
     let (w, h, rgba) = read_png(&png);
     assert_eq!((w, h), (1000, 700));
 
@@ -153,8 +156,9 @@ fn screenshot_of_fdm_toolpaths_under_xvfb() {
     let Some(x) = start_xvfb() else { return };
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("fdm.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_mlsslice-view"))
-        .args([
+    screenshot(
+        &x,
+        &[
             "synth:can:20000",
             "--units",
             "10",
@@ -162,19 +166,8 @@ fn screenshot_of_fdm_toolpaths_under_xvfb() {
             "fdm",
             "--size",
             "1200x800",
-            "--screenshot",
-        ])
-        .arg(&png)
-        .env("DISPLAY", &x.display)
-        .env("LIBGL_ALWAYS_SOFTWARE", "1")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "status {:?}\nstderr:\n{stderr}",
-        out.status
+        ],
+        &png,
     );
     std::fs::copy(
         &png,
