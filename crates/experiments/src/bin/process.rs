@@ -351,8 +351,10 @@ fn main() -> anyhow::Result<()> {
            single-line thin-wall or gap fill).\n\
          - Open contours (scan holes) are single lines: a layer whose outline is open (the bunny's \
            base) gets no perimeters, skin or infill there; `--close-gaps` bridges gaps first.\n\
-         - Containment outlines (union/intersection of a layer's sections) are not built yet; the \
-           process uses the sliced contour.\n\
+         - The process offsets the layer's outline as sliced: with `--containment excess` or \
+           `deficient` that is the union or intersection of the sections over the layer, so the \
+           compensated part stays outside or inside the scan up to the MLS deviation; open \
+           contours are not contained.\n\
          - No supports, bridges, ironing, seam alignment or acceleration-aware speeds."
     )?;
     print!("{md}");
