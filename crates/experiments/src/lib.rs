@@ -41,7 +41,11 @@
 //! let opts = SliceSettings::default().with_cusp(cusp).resolve_for(2.0, surface.spacing())?;
 //! let (result, _) = slice(&surface, &opts, &Silent)?;
 //! let optimum = optimum_layers(&nominal, &opts.plan, 10_000)?;
-//! assert!(result.layers.len() >= optimum);
+//! // Within 10 % of the fewest layers under the exact geometry (computed with a fixed-cut
+//! // model of the cusp, not the surface measurement the planner meets: a reference, not a
+//! // strict lower bound; here 15 layers against 16).
+//! let ratio = result.layers.len() as f64 / optimum as f64;
+//! assert!((0.9..=1.1).contains(&ratio), "{} layers, optimum {optimum}", result.layers.len());
 //! // Every contour point lies near the exact sphere.
 //! let (_, worst, _) = nominal.stack_at_contours(&result);
 //! assert!(worst < 0.01, "{worst}");
