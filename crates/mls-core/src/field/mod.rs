@@ -597,13 +597,11 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
     let size = bbox.diagonal();
     let h = match scale {
         Scale::Auto { factor } | Scale::Adaptive { factor } => {
-            if !(factor.is_finite() && factor > 0.0) {
-                return Err(MlsError::invalid(
-                    "factor",
-                    factor,
-                    "the automatic h is factor × spacing; the factor must be positive (4 is usual)",
-                ));
-            }
+            positive(
+                "factor",
+                factor,
+                "the automatic h is factor × spacing; the factor must be positive (4 is usual)",
+            )?;
             if !(spacing > 0.0) {
                 return Err(MlsError::DegenerateCloud {
                     reason: "every point has duplicates at the same place; cannot estimate spacing"
@@ -618,13 +616,11 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             min_factor,
             max_factor,
         } => {
-            if !(reference.is_finite() && reference > 0.0) {
-                return Err(MlsError::invalid(
-                    "reference",
-                    reference,
-                    "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
-                ));
-            }
+            positive(
+                "reference",
+                reference,
+                "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
+            )?;
             data_scale_start(min_factor, max_factor, spacing, "2.5 and 4")?
         }
         Scale::FromData {
@@ -632,23 +628,15 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
             max_factor,
             confidence,
         } => {
-            if !(confidence.is_finite() && confidence > 0.0) {
-                return Err(MlsError::invalid(
-                    "confidence",
-                    confidence,
-                    "the half-width of the confidence intervals, in noise widths; 1 is usual",
-                ));
-            }
+            positive(
+                "confidence",
+                confidence,
+                "the half-width of the confidence intervals, in noise widths; 1 is usual",
+            )?;
             data_scale_start(min_factor, max_factor, spacing, "2 and 6")?
         }
     };
-    if !(h.is_finite() && h > 0.0) {
-        return Err(MlsError::invalid(
-            "h",
-            h,
-            "h must be a positive length in input units",
-        ));
-    }
+    positive("h", h, "h must be a positive length in input units")?;
     if h > 0.5 * size {
         return Err(MlsError::invalid(
             "h",
@@ -661,6 +649,15 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         ));
     }
     Ok(h)
+}
+
+/// `value` if it is finite and positive, else [`MlsError::InvalidParameter`] naming it.
+fn positive(name: &'static str, value: Real, hint: &'static str) -> Result<Real> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(MlsError::invalid(name, value, hint))
+    }
 }
 
 /// The h the data-driven scales start from (for the normals and the noise estimate): the

@@ -175,43 +175,14 @@ impl Patch<'_> {
             })
     }
 
+    /// The neighbour list of `x` ([`Patch::select`]'s choice, built once into `near`).
     fn gather(&mut self, x: Vec3) {
-        self.ensure(x);
-        let s = self.surface;
-        let cut2 = s.cutoff_radius * s.cutoff_radius;
-        let c2 = s.options.cutoff * s.options.cutoff;
-        let c = &self.candidates;
-        // |x − q|² of every candidate, as `(x − q).length_squared()` computes it: a plain
-        // indexed loop over slices of one length, which the compiler vectorises.
-        let n = c.points.len();
-        let (xs, ys, zs) = (&c.x[..n], &c.y[..n], &c.z[..n]);
-        self.dist2.resize(n, 0.0);
-        let dist2 = &mut self.dist2[..n];
-        for i in 0..n {
-            let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
-            dist2[i] = dx * dx + dy * dy + dz * dz;
-        }
-        // The candidates within the cutoff, in candidate order.
-        self.near.clear();
-        self.exponents.clear();
-        for (&r2, cand) in self.dist2.iter().zip(&c.points) {
-            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
-                self.near.push(Near {
-                    r: x - cand.q,
-                    theta: 0.0,
-                    v: cand.v,
-                    alpha: cand.alpha,
-                });
-                self.exponents.push(-cand.alpha * r2);
-            }
-        }
-        // The weights in one pass of a vectorisable exp.
-        for e in &mut self.exponents {
-            *e = exp_weight(*e);
-        }
-        for (p, &theta) in self.near.iter_mut().zip(&self.exponents) {
-            p.theta = theta;
-        }
+        self.select(x);
+        // The list's buffer is reused: taken out while the iterator borrows the patch.
+        let mut near = std::mem::take(&mut self.near);
+        near.clear();
+        near.extend(self.selected_near(x));
+        self.near = near;
     }
 
     /// g(x) and the weight sum, as [`MlsSurface::implicit`].
