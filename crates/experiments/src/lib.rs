@@ -93,8 +93,8 @@ pub use crate::optimum::{
     exact_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
 };
 pub use crate::process::{
-    ProcessShape, deposited_at, deposited_volume, distance_to_ring, hollow_cup,
-    outer_wall_offset_error, process_shapes, revolved_volume, slice_shape, torus_shape,
+    HatchLayer, ProcessShape, deposited_at, deposited_volume, distance_to_ring, hatch_layer,
+    hollow_cup, outer_wall_offset_error, process_shapes, revolved_volume, slice_shape, torus_shape,
 };
 pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;

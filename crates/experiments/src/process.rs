@@ -5,7 +5,8 @@ use std::f64::consts::PI;
 
 use mls_core::synth::{ProfilePoint, ProfileSegment, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
-use slicer_cli::polygon::{Point2, distance};
+use slicer_cli::polygon::{FillRule, Point2, Region, distance, polyline_length};
+use slicer_cli::process::LayerToolpaths;
 use slicer_cli::process::Section;
 use slicer_cli::{
     FdmOptions, GcodeScripts, LayerFrame, PathRole, ProcessOptions, Silent, SliceOptions,
@@ -239,6 +240,49 @@ pub fn outer_wall_offset_error(
         }
     }
     Ok(worst)
+}
+
+/// One SLM layer's hatches against its compensated contours.
+#[derive(Debug, Clone, Copy)]
+pub struct HatchLayer {
+    /// Total hatch length, mm.
+    pub length: Real,
+    /// Of it, the length inside the contours (i_overlay clip), mm.
+    pub inside: Real,
+    /// The contours' area, mm².
+    pub area: Real,
+    /// The contours' perimeter, mm.
+    pub perimeter: Real,
+}
+
+/// The hatch measurement of one layer of SLM toolpaths: its contours as an even-odd region,
+/// its hatch segments' length, and how much of it the region clips back.
+///
+/// # Errors
+/// A contour or hatch with a non-finite point.
+pub fn hatch_layer(layer: &LayerToolpaths) -> anyhow::Result<HatchLayer> {
+    let of = |role: PathRole| -> Vec<Vec<Point2>> {
+        layer
+            .paths
+            .iter()
+            .filter(|p| p.role == role)
+            .map(|p| p.points.clone())
+            .collect()
+    };
+    let region = Region::from_rings(&of(PathRole::Contour), FillRule::EvenOdd)?;
+    let segments = of(PathRole::Hatch);
+    let length = segments.iter().map(|s| distance(s[0], s[1])).sum();
+    let inside = region
+        .clip_polylines(&segments)?
+        .iter()
+        .map(|p| polyline_length(p))
+        .sum();
+    Ok(HatchLayer {
+        length,
+        inside,
+        area: region.area(),
+        perimeter: region.perimeter(),
+    })
 }
 
 #[cfg(test)]

@@ -12,13 +12,12 @@ use std::time::Instant;
 use anyhow::Context as _;
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3, read_cloud};
 use mlsslice_experiments::{
-    bunny_path, deposited_at, deposited_volume, outer_wall_offset_error, process_shapes,
-    slice_shape,
+    HatchLayer, bunny_path, deposited_at, deposited_volume, hatch_layer, outer_wall_offset_error,
+    process_shapes, slice_shape,
 };
-use slicer_cli::polygon::{FillRule, Point2, Region, distance};
 use slicer_cli::{
-    GcodeScripts, MachineSettings, PathRole, Process, ProcessOptions, Silent, SliceSettings,
-    SvgLayout, SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
+    GcodeScripts, MachineSettings, Process, ProcessOptions, Silent, SliceSettings, SvgLayout,
+    SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
 };
 
 /// mm per unit of the unit-sized shapes.
@@ -175,32 +174,18 @@ fn main() -> anyhow::Result<()> {
             usize,
         ) = (0.0, 0.0, 0.0, 1.0, 0);
         for layer in &t.layers {
-            let rings: Vec<Vec<Point2>> = layer
-                .paths
-                .iter()
-                .filter(|p| p.role == PathRole::Contour)
-                .map(|p| p.points.clone())
-                .collect();
-            let region = Region::from_rings(&rings, FillRule::EvenOdd)?;
-            let segs: Vec<Vec<Point2>> = layer
-                .paths
-                .iter()
-                .filter(|p| p.role == PathRole::Hatch)
-                .map(|p| p.points.clone())
-                .collect();
-            let length: Real = segs.iter().map(|s| distance(s[0], s[1])).sum();
-            let inside: Real = region
-                .clip_polylines(&segs)?
-                .iter()
-                .map(|p| slicer_cli::polygon::polyline_length(p))
-                .sum();
+            let HatchLayer {
+                length,
+                inside,
+                area: a,
+                perimeter,
+            } = hatch_layer(layer)?;
             if length > 0.0 {
                 inside_min = inside_min.min(inside / length);
             }
-            let a = region.area();
             area += a;
             covered += length * o.hatch_spacing;
-            if 2.0 * a >= 2.0 * o.hatch_spacing * region.perimeter() {
+            if 2.0 * a >= 2.0 * o.hatch_spacing * perimeter {
                 worst = worst.max((length * o.hatch_spacing / a - 1.0).abs());
             } else {
                 slivers += 1;

@@ -13,9 +13,9 @@
 
 use mls_core::Real;
 use mlsslice_experiments::{
-    ProcessShape, deposited_at, outer_wall_offset_error, process_shapes, slice_shape,
+    HatchLayer, ProcessShape, deposited_at, hatch_layer, outer_wall_offset_error, process_shapes,
+    slice_shape,
 };
-use slicer_cli::polygon::{FillRule, Point2, Region, distance};
 use slicer_cli::{
     FdmOptions, MachineSettings, PathRole, Process, ProcessLimits, ProcessOptions, SliceResult,
     SliceSettings, Toolpaths, toolpaths,
@@ -158,39 +158,24 @@ fn slm_hatches_lie_inside_their_contours_and_cover_them() {
         let (mut area, mut covered, mut worst_layer): (Real, Real, Real) = (0.0, 0.0, 0.0);
         let mut slivers = 0;
         for layer in &t.layers {
-            let rings: Vec<Vec<Point2>> = layer
-                .paths
-                .iter()
-                .filter(|p| p.role == PathRole::Contour)
-                .map(|p| p.points.clone())
-                .collect();
-            let region = Region::from_rings(&rings, FillRule::EvenOdd).unwrap();
-            let segments: Vec<Vec<Point2>> = layer
-                .paths
-                .iter()
-                .filter(|p| p.role == PathRole::Hatch)
-                .map(|p| p.points.clone())
-                .collect();
-            let length: Real = segments.iter().map(|s| distance(s[0], s[1])).sum();
-            let inside: Real = region
-                .clip_polylines(&segments)
-                .unwrap()
-                .iter()
-                .map(|p| slicer_cli::polygon::polyline_length(p))
-                .sum();
+            let HatchLayer {
+                length,
+                inside,
+                area: a,
+                perimeter,
+            } = hatch_layer(layer).unwrap();
             assert!(
                 inside >= length * (1.0 - 1e-6) - 1e-9,
                 "{name} layer {}: {} of {length} mm of hatches inside",
                 layer.index,
                 inside
             );
-            let a = region.area();
             area += a;
             covered += length * o.hatch_spacing;
             // Per layer where the region is at least two hatch spacings wide on average
             // (2 × area / perimeter): a sliver narrower than that (the top of a rim's
             // fillet) is the contour scan's, and its few hatches say nothing of coverage.
-            let mean_width = 2.0 * a / region.perimeter().max(1e-12);
+            let mean_width = 2.0 * a / perimeter.max(1e-12);
             if mean_width >= 2.0 * o.hatch_spacing {
                 worst_layer = worst_layer.max((length * o.hatch_spacing / a - 1.0).abs());
             } else {
