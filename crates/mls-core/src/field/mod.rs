@@ -299,15 +299,7 @@ impl MlsSurface {
         cutoff: bool,
         f: impl FnOnce(&[Near]) -> T,
     ) -> T {
-        SCRATCH.with(|cell| {
-            // A re-entrant call (f querying the surface again) would find the cell
-            // borrowed; fall back to fresh buffers then.
-            let mut fresh = (Vec::new(), Vec::new());
-            let mut guard = cell.try_borrow_mut();
-            let (found, near) = match guard.as_deref_mut() {
-                Ok(bufs) => (&mut bufs.0, &mut bufs.1),
-                Err(_) => (&mut fresh.0, &mut fresh.1),
-            };
+        with_scratch(|found, near| {
             self.index.within_radius(x, radius, found);
             near.clear();
             let c2 = self.options.cutoff * self.options.cutoff;
@@ -329,13 +321,7 @@ impl MlsSurface {
     /// weight (θᵢ = 0): for callers that weigh the points themselves (the quadric fit),
     /// which then pay for no exp per point.
     fn with_points_within<T>(&self, x: Vec3, radius: Real, f: impl FnOnce(&[Near]) -> T) -> T {
-        SCRATCH.with(|cell| {
-            let mut fresh = (Vec::new(), Vec::new());
-            let mut guard = cell.try_borrow_mut();
-            let (found, near) = match guard.as_deref_mut() {
-                Ok(bufs) => (&mut bufs.0, &mut bufs.1),
-                Err(_) => (&mut fresh.0, &mut fresh.1),
-            };
+        with_scratch(|found, near| {
             self.index.within_radius(x, radius, found);
             near.clear();
             near.extend(found.iter().map(|nb| Near {
@@ -591,6 +577,20 @@ fn field_sample(near: &[Near], x: Vec3) -> Result<FieldSample> {
             point: x,
             weight_sum: 0.0,
         })
+}
+
+/// Runs `f` on this thread's neighbour buffers. A re-entrant call (f querying the surface
+/// again) would find them borrowed; it gets fresh buffers then.
+fn with_scratch<T>(f: impl FnOnce(&mut Vec<Neighbor>, &mut Vec<Near>) -> T) -> T {
+    SCRATCH.with(|cell| {
+        let mut fresh = (Vec::new(), Vec::new());
+        let mut guard = cell.try_borrow_mut();
+        let (found, near) = match guard.as_deref_mut() {
+            Ok(bufs) => (&mut bufs.0, &mut bufs.1),
+            Err(_) => (&mut fresh.0, &mut fresh.1),
+        };
+        f(found, near)
+    })
 }
 
 fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
