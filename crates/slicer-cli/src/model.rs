@@ -235,6 +235,10 @@ pub struct SliceStats {
     pub open_layers: usize,
     /// Layers split because their measured cusp was over the bound.
     pub splits: usize,
+    /// Runs of layers stacked again with the planner's model corrected by the measurement,
+    /// where it found the layers well under the bound or over it (and the new stack was
+    /// smaller).
+    pub restacked: usize,
     /// Planning samples: input points thinned on a grid and moved onto the surface.
     pub samples: usize,
     /// Thinned points that did not reach the surface (no valid root near them) and were left

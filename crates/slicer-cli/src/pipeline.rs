@@ -77,6 +77,10 @@ pub struct SliceOptions {
     /// Layer boundaries are rounded to whole multiples of this motor step (input units),
     /// within the layer limits. Default: `None`.
     pub z_step: Option<Real>,
+    /// Runs of layers the planner's model left well under the cusp bound are stacked again
+    /// by measuring on the surface (`verify.rs`: fewer layers where an arc meets a line,
+    /// at the cost of the layers built to find them). Default: `true`.
+    pub restack: bool,
 }
 
 impl SliceOptions {
@@ -96,6 +100,7 @@ impl SliceOptions {
             units_mm: 1.0,
             first_layer: None,
             z_step: None,
+            restack: true,
         }
     }
 
@@ -492,8 +497,15 @@ pub fn slice(
     } else {
         verify::SplitRule::Any
     };
-    let verified =
-        verify::measure_and_split(&tracer, &planner, traced, opts.plan.cusp, rule, progress);
+    let verified = verify::measure_and_split(
+        &tracer,
+        &planner,
+        traced,
+        opts.plan.cusp,
+        rule,
+        opts.restack,
+        progress,
+    );
     seconds.measure = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(SliceError::Cancelled);
@@ -563,6 +575,7 @@ pub fn slice(
         max_chord_error,
         max_cusp: plan.max_cusp,
         splits: verified.splits,
+        restacked: verified.restacked,
         samples: sample_counts.0,
         samples_dropped: sample_counts.1,
         uncontained_contours,
@@ -612,7 +625,7 @@ pub(crate) struct Built {
 }
 
 impl Built {
-    fn new(
+    pub(crate) fn new(
         planned: PlannedLayer,
         diagnostics: LayerDiagnostics,
         contours: Vec<Contour>,

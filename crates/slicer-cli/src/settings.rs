@@ -542,6 +542,7 @@ impl SliceSettings {
             units_mm: units,
             first_layer,
             z_step,
+            restack: true,
         };
         opts.validate()?;
         Ok(opts)

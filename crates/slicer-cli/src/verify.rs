@@ -1,13 +1,30 @@
-//! The built layers measured against the MLS surface, and split where their cusp exceeds
-//! the bound: [`measure_and_split`]; the run's figures from them: [`summarise`].
+//! The built layers measured against the MLS surface, restacked where the planner's model
+//! was wrong, and split where their cusp still exceeds the bound: [`measure_and_split`];
+//! the run's figures from them: [`summarise`].
 //!
 //! Every layer's walls are measured ([`crate::measure_layer`], independent of the
-//! planner's curvature). A layer whose measured cusp is over the bound (by more than
-//! [`MEASURE_TOLERANCE`] of it) is split at its middle by the planner
-//! ([`crate::plan::Planner::split`], each half cut where the containment asks), the halves
-//! are traced and measured, and so on until every layer is within the bound or a half
-//! would be thinner than `layer_min` (uniform plans are never split). Those that remain
-//! over it are counted ([`SliceStats::cusp_violations`]) and warned about.
+//! planner's curvature). Then:
+//!
+//! 1. **Restack.** Where the model put a layer at the bound and the measurement finds it
+//!    well under (`SLACK`: an arc meeting a line, where a sample's osculating circle
+//!    overstates the wall's deviation — a can's rim, a bottle's shoulder), the run of such
+//!    layers is stacked again by measuring: from its bottom, each layer the thickest
+//!    whose measured cusp is within the bound (and, for excess and deficient, on the
+//!    side asked), found in a few layers built and measured (a power law through the last
+//!    measurements, bracketed). Past the run the new stack ends on an old layer's top as
+//!    soon as that saves a layer, and gives up where it cannot (no higher than the old
+//!    stack with as many layers, or after `PAST_TRIALS` layers built); it replaces the
+//!    old layers only if it is smaller and has no more open contours (a scan's gaps fall
+//!    elsewhere at other heights). Runs are taken bottom-up (one run's stack may
+//!    take in the next), and only those whose slack could save a layer at all: each
+//!    layer built costs a trace and a measurement. With `--z-step` no boundary moves; with
+//!    `--first-layer-height` the first layer stays.
+//! 2. **Split.** A layer whose measured cusp is over the bound (by more than
+//!    [`MEASURE_TOLERANCE`] of it) is split at its middle by the planner
+//!    ([`crate::plan::Planner::split`], each half cut where the containment asks), the
+//!    halves are traced and measured, and so on until every layer is within the bound or
+//!    a half would be thinner than `layer_min` (uniform plans are never split). Those that
+//!    remain over it are counted ([`SliceStats::cusp_violations`]) and warned about.
 //!
 //! # Where the containment outline will go
 //!
@@ -27,9 +44,10 @@ use mls_core::Real;
 use rayon::prelude::*;
 
 use crate::deviation::{LayerWalls, MeasuredDeviation, measure_layer};
-use crate::model::{Layer, SliceStats};
+use crate::model::{Containment, Layer, SliceStats};
+use crate::pipeline::PLAN_MARGIN;
 use crate::pipeline::{Built, LayerTracer, Method, Progress};
-use crate::plan::{PlanOptions, Planner};
+use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
 
 /// Relative allowance on the measured cusp and on the containment: a layer is over the
 /// bound when its measured cusp exceeds `δ (1 + MEASURE_TOLERANCE)`, on the wrong side when
@@ -41,10 +59,12 @@ pub const MEASURE_TOLERANCE: Real = 1e-3;
 /// down to 1/4096 of its thickness.
 const MAX_ROUNDS: usize = 12;
 
-/// The layers after measuring and splitting, and how many splits were made.
+/// The layers after measuring, restacking and splitting, and how many runs were restacked
+/// and layers split.
 pub(crate) struct Verified {
     pub layers: Vec<Built>,
     pub splits: usize,
+    pub restacked: usize,
 }
 
 /// Which layers the measurement may split: a machine's adjustments fix some boundaries.
@@ -59,15 +79,17 @@ pub(crate) enum SplitRule {
     None,
 }
 
-/// Measures every layer; splits those over the cusp bound `cusp` that `rule` allows (see
-/// the module docs). The projection method's layers are not measured (their points are not
-/// on the surface).
+/// Measures every layer; restacks (with `restack`) the runs of layers the measurement
+/// finds well under the bound, then splits those still over the cusp bound `cusp` that
+/// `rule` allows (see the module docs). The projection method's layers are not measured
+/// (their points are not on the surface).
 pub(crate) fn measure_and_split(
     tracer: &LayerTracer<'_>,
     planner: &Planner,
     layers: Vec<Built>,
     cusp: Real,
     rule: SplitRule,
+    restack: bool,
     progress: &dyn Progress,
 ) -> Verified {
     let measure = |mut b: Built| {
@@ -95,10 +117,53 @@ pub(crate) fn measure_and_split(
             b
         })
         .collect();
-    let over = |b: &Built| {
-        b.measured
-            .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
-    };
+    // The runs the planner's model got wrong, stacked again by measuring (regions apart
+    // from each other, in parallel; within one, bottom-up).
+    let mut restacked = 0;
+    if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
+        let off = off_layers(&layers, planner.options(), cusp, rule);
+        let runs = runs_of(&off);
+        let build = |planned, diag| measure(tracer.build(planned, diag));
+        // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
+        // is the first not taken in yet; `added`/`removed` map them to the current ones.
+        let (mut covered, mut added, mut removed) = (0, 0, 0);
+        for run in runs {
+            if progress.cancelled() {
+                break;
+            }
+            if run.start < covered || !worth_restacking(&layers, &run, planner.options(), cusp) {
+                continue;
+            }
+            let start = run.start + added - removed;
+            let Some(rest) = layers.get(start..) else {
+                break;
+            };
+            let stacked = stack_measured(
+                planner,
+                rest,
+                off.get(run.start..).unwrap_or_default(),
+                run.len(),
+                cusp,
+                &build,
+            );
+            let Some((new, replaces)) = stacked else {
+                continue;
+            };
+            let Some(old) = rest.get(..replaces) else {
+                continue;
+            };
+            // Kept if smaller, and no more open (the data's gaps fall elsewhere at other
+            // heights: a machine cannot build an open contour).
+            if cost(&new, cusp) < cost(old, cusp) && open_contours(&new) <= open_contours(old) {
+                covered = run.start + replaces;
+                added += new.len();
+                removed += replaces;
+                restacked += 1;
+                layers.splice(start..start + replaces, new);
+            }
+        }
+    }
+    let over = |b: &Built| is_over(b, cusp);
     let mut splits = 0;
     let rounds = if rule == SplitRule::None {
         0
@@ -138,7 +203,289 @@ pub(crate) fn measure_and_split(
         }
         layers = next;
     }
-    Verified { layers, splits }
+    Verified {
+        layers,
+        splits,
+        restacked,
+    }
+}
+
+/// A layer whose measured cusp is below `(1 − SLACK) δ`, where the planner's model put it
+/// at the bound, has room to grow.
+const SLACK: Real = 0.05;
+
+/// Most layers built and measured to find one layer of a measured stack.
+const TRIALS: usize = 5;
+
+/// Most layers built and measured past the run before the stack meets the old one.
+const PAST_TRIALS: usize = 16;
+
+/// Whether the layer's measured cusp is over the bound.
+fn is_over(b: &Built, cusp: Real) -> bool {
+    b.measured
+        .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
+}
+
+/// Whether the layer is measured (all but one wall point in a hundred at least), within
+/// the bound, and on the side `containment` asks (to [`MEASURE_TOLERANCE`] of the bound).
+fn measured_within(b: &Built, cusp: Real, containment: Containment) -> bool {
+    b.measured.is_some_and(|m| {
+        m.points > 0
+            && m.unmeasured * 100 <= m.points
+            && m.cusp <= cusp * (1.0 + MEASURE_TOLERANCE)
+            && m.wrong_side(containment) <= MEASURE_TOLERANCE * cusp
+    })
+}
+
+/// What a run of layers will cost once built: its layers, and one more for each over the
+/// bound (it will be split).
+fn cost(layers: &[Built], cusp: Real) -> usize {
+    layers.len() + layers.iter().filter(|b| is_over(b, cusp)).count()
+}
+
+/// Which layers are worth stacking again by measuring: those where the planner's model
+/// was wrong — it put the layer near the bound (at least half of it) and
+/// the measurement finds it under `(1 − SLACK) δ` (and thinner than `layer_max`), or the
+/// measurement finds it over δ (and thicker than `layer_min`); the last layer only when
+/// over. The first layer stays when `rule` keeps it.
+fn off_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule) -> Vec<bool> {
+    let off = |i: usize, b: &Built| {
+        if rule == SplitRule::AllButFirst && i == 0 {
+            return false;
+        }
+        let Some(m) = b.measured else {
+            return false;
+        };
+        if m.points == 0 || m.unmeasured * 100 > m.points {
+            return false;
+        }
+        let thickness = b.planned.thickness();
+        // (The last layer is what is left below the top: its slack is no one's to take.)
+        let slack = m.cusp < (1.0 - SLACK) * cusp
+            && b.diagnostics.cusp() >= 0.5 * cusp
+            && thickness < opts.layer_max * (1.0 - 1e-9)
+            && i + 1 < layers.len();
+        slack || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
+    };
+    layers.iter().enumerate().map(|(i, b)| off(i, b)).collect()
+}
+
+/// Open contours over `layers`.
+fn open_contours(layers: &[Built]) -> usize {
+    layers
+        .iter()
+        .map(|b| b.contours.iter().filter(|c| !c.closed).count())
+        .sum()
+}
+
+/// Whether the run `run` of the old layers (not restacked yet: old indices) has slack
+/// enough to save a layer: the thickness its layers would gain at the bound, each by the
+/// factor `(δ/cusp)^½` its measured cusp asks (a curved wall's law; up to `layer_max`),
+/// is at least half the thickness of the layer above it. Layers over the bound give
+/// nothing (a run of those alone is split, as it would be without the restack: a
+/// stack of thinner layers falls behind the old one and seldom catches up).
+fn worth_restacking(
+    layers: &[Built],
+    run: &std::ops::Range<usize>,
+    opts: &PlanOptions,
+    cusp: Real,
+) -> bool {
+    let Some(run_layers) = layers.get(run.clone()) else {
+        return false;
+    };
+    let gain: Real = run_layers
+        .iter()
+        .filter(|b| !is_over(b, cusp))
+        .filter_map(|b| {
+            let m = b.measured?.cusp;
+            let t = b.planned.thickness();
+            let grown = if m > 0.0 {
+                t * (cusp / m).sqrt()
+            } else {
+                opts.layer_max
+            };
+            Some(grown.min(opts.layer_max) - t)
+        })
+        .sum();
+    let next = layers
+        .get(run.end)
+        .map_or(opts.layer_max, |b| b.planned.thickness());
+    gain >= 0.5 * next
+}
+
+/// The runs of consecutive `true` in `off`, ascending.
+fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, _) in off.iter().enumerate().filter(|(_, o)| **o) {
+        match runs.last_mut() {
+            Some(last) if last.end == i => last.end = i + 1,
+            _ => runs.push(i..i + 1),
+        }
+    }
+    runs
+}
+
+/// The run `old[..run]` stacked again by measuring, and the layers above it as far as
+/// needed to meet the old stack again: from each bottom, the thickest layer whose cusp
+/// measured on the surface is within the bound, found in at most [`TRIALS`] layers built
+/// and measured (`build`): the first where the planner's model puts it, the next where a
+/// power law through the last measurements (cusp ∝ thicknessᵖ, p in [1, 3], 2 from one)
+/// puts the aim (1 % under δ), kept inside the bracket of the thickest layer within the
+/// bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
+/// within the bound is built where the model put it if only its containment failed (a
+/// thinner one would not mend that, `plan` module docs), else at `layer_min`. Once past
+/// the run, a layer that can reach one of the old tops ends there, and the stack with it,
+/// when that saves layers.
+/// Past the run, the stack gives up where it is no higher than the old one with as many
+/// layers (it cannot save any). Returns the new layers and how many old ones they
+/// replace; `None` when it gave up (or the plan is uniform).
+fn stack_measured(
+    planner: &Planner,
+    old: &[Built],
+    off: &[bool],
+    run: usize,
+    cusp: Real,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+) -> Option<(Vec<Built>, usize)> {
+    let opts = planner.options();
+    let containment = opts.containment;
+    let within_bound = |b: &Built| measured_within(b, cusp, containment);
+    let lo = old.first()?.planned.bottom;
+    let hi = old.last()?.planned.top;
+    let run_top = old.get(run.checked_sub(1)?)?.planned.top;
+    let aim = (1.0 - PLAN_MARGIN) * cusp;
+    let trials = std::cell::Cell::new(0_usize);
+    let trial = |bottom: Real, top: Real| {
+        let (planned, diag) = planner.layer(bottom, top);
+        trials.set(trials.get() + 1);
+        build(planned, diag)
+    };
+    // Trials made once past the run, when the stack passed it.
+    let mut past: Option<usize> = None;
+    let mut out = Vec::new();
+    let mut bottom = lo;
+    while bottom < hi - 1e-12 * (hi - lo) {
+        let floor = (bottom + opts.layer_min).min(hi);
+        let ceiling = (bottom + opts.layer_max).min(hi);
+        let (guess, _) = planner.next_layer(bottom, hi)?;
+        let mut top = guess.top.clamp(floor, ceiling);
+        let mut within: Option<Built> = None; // the thickest within the bound so far
+        let mut over = Real::INFINITY; // the thinnest top over it so far
+        let mut last: Option<(Real, Real)> = None; // (thickness, cusp) of the last trial
+        let mut first: Option<Built> = None; // the model's layer, if only its containment failed
+        for k in 0..TRIALS {
+            let built = trial(bottom, top);
+            let measured = built.measured.map_or(Real::NAN, |m| m.cusp);
+            let thickness = top - bottom;
+            if k == 0 && !within_bound(&built) && !is_over(&built, cusp) {
+                first = Some(built.clone());
+            }
+            if within_bound(&built) {
+                if within.as_ref().is_none_or(|w| w.planned.top < top) {
+                    within = Some(built);
+                }
+            } else {
+                over = over.min(top);
+            }
+            let low = within.as_ref().map_or(bottom, |w| w.planned.top);
+            let high = over.min(ceiling);
+            if low >= ceiling
+                || (within.is_none() && over <= floor)
+                || high - low <= 0.005 * (high - bottom)
+            {
+                break;
+            }
+            let power = match last {
+                Some((t0, m0))
+                    if m0 > 0.0 && measured > 0.0 && (thickness / t0 - 1.0).abs() > 1e-3 =>
+                {
+                    ((measured / m0).ln() / (thickness / t0).ln()).clamp(1.0, 3.0)
+                }
+                _ => 2.0,
+            };
+            let predicted = if measured > 0.0 && measured.is_finite() {
+                bottom + thickness * (aim / measured).powf(1.0 / power)
+            } else {
+                high
+            };
+            last = Some((thickness, measured));
+            let next = if predicted > low && predicted < high {
+                predicted
+            } else {
+                0.5 * (low.max(floor) + high)
+            };
+            top = next.clamp(floor, ceiling);
+        }
+        let mut layer = match (within, first) {
+            (Some(w), _) => w,
+            (None, Some(f)) => f,
+            (None, None) => trial(bottom, floor),
+        };
+        let top = layer.planned.top;
+        // Past the run: end on an old top, if that saves a layer (else go on: the old stack
+        // is ahead there): the first above this layer's top if it is still under the
+        // thinnest top found over the bound, else the highest below it. Not onto a layer
+        // the model got wrong: its slack is still to be taken.
+        if top >= run_top * (1.0 - 1e-12) {
+            let up = old.iter().position(|b| b.planned.top > top);
+            let down = old
+                .iter()
+                .rposition(|b| b.planned.top <= top && b.planned.top > bottom);
+            let ends = |k: &usize| {
+                old.get(*k).is_some_and(|b| b.planned.top >= run_top)
+                    && !off.get(k + 1).copied().unwrap_or(false)
+                    && out.len() + 1 < k + 1
+            };
+            let up = up.filter(|k| {
+                old.get(*k)
+                    .is_some_and(|b| b.planned.top < over.min(ceiling * (1.0 + 1e-12)))
+            });
+            for k in [up, down].into_iter().flatten().filter(ends) {
+                let end = old.get(k)?.planned.top;
+                if end == top {
+                    out.push(layer);
+                    return Some((out, k + 1));
+                }
+                let snapped = trial(bottom, end);
+                if within_bound(&snapped) {
+                    out.push(snapped);
+                    return Some((out, k + 1));
+                }
+            }
+        }
+        // No sliver thinner than layer_min below the top.
+        if hi - top < opts.layer_min && top < hi {
+            let whole = trial(bottom, hi);
+            layer = if within_bound(&whole) || hi - bottom < 2.0 * opts.layer_min {
+                whole
+            } else {
+                trial(bottom, (hi - opts.layer_min).max(floor))
+            };
+        }
+        if !(layer.planned.top > bottom) {
+            return None;
+        }
+        bottom = layer.planned.top;
+        out.push(layer);
+        // Past the run, a stack no higher than the old one with as many layers can save
+        // none, and one that has not met the old one in PAST_TRIALS is not worth more:
+        // give up.
+        if bottom >= run_top {
+            let since = *past.get_or_insert(trials.get());
+            if trials.get() - since > PAST_TRIALS {
+                return None;
+            }
+        }
+        if bottom >= run_top
+            && old
+                .get(out.len() - 1)
+                .is_some_and(|b| bottom <= b.planned.top * (1.0 + 1e-12))
+        {
+            return None;
+        }
+    }
+    // Reached the top of `old`.
+    Some((out, old.len()))
 }
 
 /// Fills the measured figures of `stats` from the final layers: the overall deviation,
@@ -165,3 +512,7 @@ pub(crate) fn summarise(stats: &mut SliceStats, layers: &[Layer], plan: &PlanOpt
     }
     stats.measured = overall;
 }
+
+#[cfg(test)]
+#[path = "verify_tests.rs"]
+mod verify_tests;

@@ -71,12 +71,19 @@ fn main() -> anyhow::Result<()> {
          surface's own deviation from it).\n"
     );
     println!(
-        "| shape | containment | h | layers | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ |"
+        "| shape | containment | h | layers, not restacked | layers (runs restacked) | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    // Per row: shape, containment, layers over the nominal fewest, bound met.
-    let mut verdicts: Vec<(&str, Containment, Real, bool)> = Vec::new();
-    for case in &cases {
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // Per row: shape, containment, layers over the nominal and the MLS fewest, bound met.
+    let mut verdicts: Vec<(&str, Containment, Real, Real, bool)> = Vec::new();
+    // `PLANS_ONLY=can,bottle` runs some of the shapes (for trying a change; the document
+    // is made from all of them).
+    let only = std::env::var("PLANS_ONLY").ok();
+    let wanted = |name: &str| {
+        only.as_deref()
+            .is_none_or(|list| list.split(',').any(|n| n.trim() == name))
+    };
+    for case in cases.iter().filter(|c| wanted(c.name)) {
         let nominal = Nominal::new(case.shape.clone());
         let cloud: PointCloud = case.shape.sample(case.points, Sampling::QuasiUniform);
         let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
@@ -92,6 +99,9 @@ fn main() -> anyhow::Result<()> {
                 .with_containment(containment)
                 .resolve(&surface)?;
             let (result, _) = slice(&surface, &opts, &Silent)?;
+            let mut unrestacked = opts;
+            unrestacked.restack = false;
+            let (before, _) = slice(&surface, &unrestacked, &Silent)?;
             let exact = exact_greedy_layers(&nominal, &opts.plan);
             let (Some(first), Some(last)) = (result.layers.first(), result.layers.last()) else {
                 anyhow::bail!("{}: no layers", case.name);
@@ -101,10 +111,12 @@ fn main() -> anyhow::Result<()> {
             #[allow(clippy::cast_precision_loss)] // layer counts
             let ratio = |n: usize| result.layers.len() as Real / n as Real;
             println!(
-                "| {} | {containment:?} | {:.4} | {} | {} | {:.3} | {} | {:.3} | {:.4} | {} | {} | {} | {:.3} | {:.4} |",
+                "| {} | {containment:?} | {:.4} | {} | {} ({}) | {} | {:.3} | {} | {:.3} | {:.4} | {} | {} | {} | {:.3} | {:.4} |",
                 case.name,
                 surface.h(),
+                before.layers.len(),
                 result.layers.len(),
+                result.stats.restacked,
                 exact.len(),
                 ratio(exact.len()),
                 mls.len(),
@@ -124,38 +136,51 @@ fn main() -> anyhow::Result<()> {
                 case.name,
                 containment,
                 ratio(exact.len()),
+                ratio(mls.len()),
                 result.stats.cusp_violations == 0,
             ));
         }
     }
     println!("\n## Against the target\n");
     println!(
-        "Target: layers ≤ 1.03 × fewest (nominal), the bound met (no layer over it as \
-         measured). The issue asks it of the sphere, the can, the torus and the bottle.\n"
+        "Target: layers ≤ 1.03 × the fewest meeting the same bound, the bound met (no layer \
+         over it as measured). The issue asks it of the sphere, the can, the torus and the \
+         bottle. The bound the slicer meets is measured on the MLS surface, whose own \
+         stack can need more layers than the nominal shape's (the bottle: 45 against 43 at \
+         mid-height): each row is judged against both.\n"
     );
-    for (name, containment, ratio, met) in &verdicts {
-        let verdict = if *ratio <= 1.03 && *met {
-            "met"
-        } else {
-            "**missed**"
+    for (name, containment, nominal, mls, met) in &verdicts {
+        let verdict = match (*met, *nominal <= 1.03, *mls <= 1.03) {
+            (true, true, _) => "met",
+            (true, false, true) => {
+                "met against the MLS surface's fewest, **missed** against the nominal's"
+            }
+            _ => "**missed**",
         };
         println!(
-            "- {name}, {containment:?}: {ratio:.3} × fewest, bound {}: {verdict}",
+            "- {name}, {containment:?}: {nominal:.3} × fewest (nominal), {mls:.3} × fewest (MLS), bound {}: {verdict}",
             if *met { "met" } else { "not met" }
         );
     }
     println!(
         "\nThe planner stacks layers under its model (each sample's osculating circle, with \
-         the estimated curvature), aiming 1% below δ; the measurement on the surface splits \
-         the layers over the bound but never merges or stretches those under it. Where the \
-         profile's curvature jumps (the can's rounded rims, the bottle's shoulder and neck: \
-         an arc meeting a line) the osculating circle of a sample overstates the wall's \
-         deviation, the layers there come out thinner than needed (column *under 0.9 δ*), \
-         and the count misses the target. With excess and deficient the outline is the \
-         union or intersection of the sections over the layer (the extrema's included), \
+         the estimated curvature), aiming 1% below δ. Where the profile's curvature jumps \
+         (the can's rounded rims, the bottle's shoulder and neck, the cup's rim: an arc \
+         meeting a line) the osculating circle of a sample overstates the wall's deviation \
+         and the layers there come out thinner than needed (*layers, not restacked*). The \
+         measurement on the surface then restacks those runs: from each bottom the \
+         thickest layer whose measured cusp is within the bound (and on the side the \
+         containment asks), until the new stack meets the old one with fewer layers \
+         (`verify.rs`); *runs restacked* counts the runs it kept. What is left: layers \
+         measured between 0.95 δ and δ are not restacked (the slack is too small to save a \
+         layer for the layers it costs to find); with excess and deficient the outline is \
+         the union or intersection of the sections over the layer (the extrema's included), \
          whose walls deviate more than the one cut the planner models: where a layer holds \
          an extremum (the tori's equators) the measurement finds it over the bound and \
-         splits it (column *splits*)."
+         splits it (column *splits*), and a restack of layers over the bound seldom saves \
+         one, so they are split as before; layers whose measured cusp does not fall with \
+         their thickness (the bottle's lip under deficient, where each trial's outline \
+         changes) defeat the search, and the stack gives up."
     );
     println!(
         "\n_Total run time: {:.1} s._",

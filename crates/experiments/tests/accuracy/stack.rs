@@ -4,7 +4,7 @@ use mls_core::synth::{Sampling, sphere};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
 use slicer_cli::{Containment, Silent, SliceSettings, slice};
 
-use mlsslice_experiments::{Nominal, optimum_layers, sphere_shape};
+use mlsslice_experiments::{Nominal, exact_greedy_layers, optimum_layers, sphere_shape};
 
 #[test]
 fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
@@ -45,4 +45,50 @@ fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
         dev.cusp()
     );
     assert!(result.stats.max_chord_error <= 0.5 * cusp * (1.0 + 1e-6));
+}
+
+/// The can's rims (an arc meeting the wall and the caps) are where a sample's osculating
+/// circle overstates the cusp; the measurement's restack (issue 12) takes the slack: the
+/// stack is within 3% of the fewest layers under the exact cusp of the nominal can, with
+/// fewer layers than without the restack, and every layer measured within the bound.
+#[test]
+fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
+    let shape = mls_core::synth::RevolvedShape::can();
+    let nominal = Nominal::new(shape.clone());
+    let surface = MlsSurface::new(
+        shape.sample(30_000, Sampling::QuasiUniform),
+        &SurfaceOptions::default(),
+    )
+    .unwrap();
+    let (_, lo, hi) = shape.extent();
+    let cusp = 0.003 * (hi - lo);
+    for containment in [Containment::Mid, Containment::Excess] {
+        let opts = SliceSettings::default()
+            .with_cusp(cusp)
+            .with_containment(containment)
+            .resolve(&surface)
+            .unwrap();
+        let (result, _) = slice(&surface, &opts, &Silent).unwrap();
+        let mut plain = opts;
+        plain.restack = false;
+        let (before, _) = slice(&surface, &plain, &Silent).unwrap();
+        let fewest = exact_greedy_layers(&nominal, &opts.plan).len();
+        let ratio = result.layers.len() as Real / fewest as Real;
+        println!(
+            "{containment:?}: {} layers ({} restacked runs), {} without, fewest {fewest}: {ratio:.3}",
+            result.layers.len(),
+            result.stats.restacked,
+            before.layers.len()
+        );
+        assert!(ratio <= 1.03, "{containment:?}: {ratio:.3}");
+        assert!(result.layers.len() < before.layers.len());
+        assert!(result.stats.restacked > 0);
+        assert_eq!(result.stats.cusp_violations, 0);
+        assert_eq!(result.stats.containment_violations, 0);
+        let measured = result.stats.measured.unwrap().cusp;
+        assert!(
+            measured <= cusp * (1.0 + slicer_cli::MEASURE_TOLERANCE),
+            "{measured}"
+        );
+    }
 }

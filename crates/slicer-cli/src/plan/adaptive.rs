@@ -35,7 +35,7 @@
 
 use mls_core::Real;
 
-use super::{LayerDiagnostics, LayerPlan, PlanError, PlannedLayer, Problem};
+use super::{LayerDiagnostics, LayerPlan, PlanError, PlannedLayer, Prepared, Problem};
 
 /// Stack layers bottom-up over `range` from samples sorted by `heights` with admissible
 /// thicknesses `limits` (already clamped to `[layer_min, layer_max]`).
@@ -181,59 +181,26 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
         opts.max_layers,
     )?;
     let greedy_layers = stack.len();
-    let (lo, hi) = problem.range;
-    // A layer is admitted when the exact measure of every sample inside it, at its true
-    // position relative to the layer's cut, is within the bound. The search may go right up
-    // to the bound: no rounding allowance here. Containment is not a criterion: one cut per
-    // layer cannot always keep it (module docs of `plan`), so thinning a layer would not
-    // help; its violations are reported.
-    let admits = |bottom: Real, top: Real| problem.measure_best(bottom, top).cusp() <= opts.cusp;
-    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(stack.len());
+    let (measured, shrunk) = stack_exact(problem, problem.range)?;
+    Ok(problem.finish(measured, greedy_layers, shrunk))
+}
+
+/// The exact bottom-up search of [`plan`] over `range` (inside the problem's): the layers
+/// with their diagnostics, and how many were shrunk below the per-sample greedy's top.
+pub(super) fn stack_exact(
+    problem: &Problem,
+    range: (Real, Real),
+) -> Result<(Vec<(PlannedLayer, LayerDiagnostics)>, usize), PlanError> {
+    let opts = &problem.opts;
+    let (lo, hi) = range;
+    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::new();
     let mut shrunk = 0;
     let mut bottom = lo;
     while bottom < hi - 1e-12 * (hi - lo) {
-        let first_guess = greedy_top(&heights, &limits, bottom, opts.layer_max).min(hi);
-        let ceiling = (bottom + opts.layer_max).min(hi);
-        let floor = (bottom + opts.layer_min).min(hi);
-        // The top is where the bisection ends, not moved to a sample height: a layer ends
-        // where the bound ends (the samples on either side of it are measured anyway).
-        let mut top = if admits(bottom, first_guess) {
-            if admits(bottom, ceiling) {
-                ceiling
-            } else {
-                bisect_top(first_guess, ceiling, |t| admits(bottom, t))
-            }
-        } else {
-            shrunk += 1;
-            if admits(bottom, floor) {
-                bisect_top(floor, first_guess, |t| admits(bottom, t))
-            } else {
-                floor // only layer_min stops it; counted as a violation by `finish`
-            }
-        };
-        // No sliver thinner than layer_min at the top.
-        if hi - top < opts.layer_min && top < hi {
-            top = if admits(bottom, hi) || hi - bottom < 2.0 * opts.layer_min {
-                hi
-            } else {
-                (hi - opts.layer_min).max(floor)
-            };
-        }
-        if !(top > bottom) {
-            return Err(PlanError::Precision {
-                height: bottom,
-                thickness: top - bottom,
-            });
-        }
-        let diag = problem.measure_best(bottom, top);
-        measured.push((
-            PlannedLayer {
-                bottom,
-                top,
-                slice_height: diag.cut.height(bottom, top),
-            },
-            diag,
-        ));
+        let (layer, was_shrunk) = next_layer(problem, bottom, hi)?;
+        shrunk += usize::from(was_shrunk);
+        bottom = layer.0.top;
+        measured.push(layer);
         if measured.len() > opts.max_layers {
             return Err(PlanError::TooManyLayers {
                 limit: opts.max_layers,
@@ -241,23 +208,73 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
                 reason: "cusp too small for this model height",
             });
         }
-        bottom = top;
     }
-    Ok(problem.finish(measured, greedy_layers, shrunk))
+    Ok((measured, shrunk))
+}
+
+/// One step of [`stack_exact`]: the thickest layer from `bottom` (below `hi`) that the
+/// model admits, and whether it is thinner than the per-sample greedy's.
+pub(super) fn next_layer(
+    problem: &Problem,
+    bottom: Real,
+    hi: Real,
+) -> Result<((PlannedLayer, LayerDiagnostics), bool), PlanError> {
+    let opts = &problem.opts;
+    // A layer is admitted when the exact measure of every sample inside it, at its true
+    // position relative to the layer's cut, is within the bound. The search may go right up
+    // to the bound: no rounding allowance here. Containment is not a criterion: one cut per
+    // layer cannot always keep it (module docs of `plan`), so thinning a layer would not
+    // help; its violations are reported.
+    let admits = |bottom: Real, top: Real| problem.measure_best(bottom, top).cusp() <= opts.cusp;
+    let first_guess = greedy_top(&problem.samples, bottom, opts.layer_max).min(hi);
+    let ceiling = (bottom + opts.layer_max).min(hi);
+    let floor = (bottom + opts.layer_min).min(hi);
+    let mut shrunk = false;
+    // The top is where the bisection ends, not moved to a sample height: a layer ends
+    // where the bound ends (the samples on either side of it are measured anyway).
+    let mut top = if admits(bottom, first_guess) {
+        if admits(bottom, ceiling) {
+            ceiling
+        } else {
+            bisect_top(first_guess, ceiling, |t| admits(bottom, t))
+        }
+    } else {
+        shrunk = true;
+        if admits(bottom, floor) {
+            bisect_top(floor, first_guess, |t| admits(bottom, t))
+        } else {
+            floor // only layer_min stops it; counted as a violation by `finish`
+        }
+    };
+    // No sliver thinner than layer_min at the top.
+    if hi - top < opts.layer_min && top < hi {
+        top = if admits(bottom, hi) || hi - bottom < 2.0 * opts.layer_min {
+            hi
+        } else {
+            (hi - opts.layer_min).max(floor)
+        };
+    }
+    if !(top > bottom) {
+        return Err(PlanError::Precision {
+            height: bottom,
+            thickness: top - bottom,
+        });
+    }
+    Ok((problem.layer(bottom, top), shrunk))
 }
 
 /// One step of the per-sample greedy stack: the top of the thickest layer from `bottom`
 /// that no sample inside it forbids (samples sorted by height).
-fn greedy_top(heights: &[Real], limits: &[Real], bottom: Real, layer_max: Real) -> Real {
-    let first = heights.partition_point(|h| *h < bottom);
+fn greedy_top(samples: &[Prepared], bottom: Real, layer_max: Real) -> Real {
+    let first = samples.partition_point(|s| s.height < bottom);
     let mut limit = layer_max;
-    for (h, d) in heights.iter().zip(limits).skip(first) {
-        if *h >= bottom + limit {
+    for s in samples.iter().skip(first) {
+        if s.height >= bottom + limit {
             break;
         }
-        limit = limit.min(*d);
-        if *h >= bottom + limit {
-            return *h;
+        limit = limit.min(s.admissible);
+        if s.height >= bottom + limit {
+            return s.height;
         }
     }
     bottom + limit

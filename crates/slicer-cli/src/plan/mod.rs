@@ -440,18 +440,29 @@ impl Planner {
         if opts.uniform.is_some() || !(middle - bottom >= opts.layer_min && middle < top) {
             return None;
         }
-        let half = |b: Real, t: Real| {
-            let diag = self.problem.measure_best(b, t);
-            (
-                PlannedLayer {
-                    bottom: b,
-                    top: t,
-                    slice_height: diag.cut.height(b, t),
-                },
-                diag,
-            )
-        };
+        let half = |b: Real, t: Real| self.problem.layer(b, t);
         Some([half(bottom, middle), half(middle, top)])
+    }
+
+    /// The layer `[bottom, top]`, cut where the planner cuts it (the middle for mid, the
+    /// better end for excess and deficient) and measured against its samples.
+    #[must_use]
+    pub fn layer(&self, bottom: Real, top: Real) -> (PlannedLayer, LayerDiagnostics) {
+        self.problem.layer(bottom, top)
+    }
+
+    /// The layer the planner puts at `bottom` when the stack must end at `hi`: the thickest
+    /// its model admits (no thicker than `layer_max`, no thinner than `layer_min`, no
+    /// sliver left below `hi`). `None` for a uniform plan or when the layer cannot advance
+    /// in floating point.
+    #[must_use]
+    pub fn next_layer(&self, bottom: Real, hi: Real) -> Option<(PlannedLayer, LayerDiagnostics)> {
+        if self.problem.opts.uniform.is_some() || !(bottom < hi) {
+            return None;
+        }
+        adaptive::next_layer(&self.problem, bottom, hi)
+            .ok()
+            .map(|(layer, _)| layer)
     }
 
     /// Assembles a plan from measured layers (bottom-up, each starting where the previous
@@ -781,6 +792,19 @@ impl Problem {
     ///
     /// Mid: the middle. Excess / deficient: the bottom or the top, whichever keeps the cusp
     /// within the bound (if either does) and then deviates least on the forbidden side.
+    /// The layer `[bottom, top]` cut where the planner cuts it, with its diagnostics.
+    fn layer(&self, bottom: Real, top: Real) -> (PlannedLayer, LayerDiagnostics) {
+        let diag = self.measure_best(bottom, top);
+        (
+            PlannedLayer {
+                bottom,
+                top,
+                slice_height: diag.cut.height(bottom, top),
+            },
+            diag,
+        )
+    }
+
     fn measure_best(&self, bottom: Real, top: Real) -> LayerDiagnostics {
         match self.opts.containment {
             Containment::Mid => self.measure(bottom, top, CutAt::Middle),

@@ -103,8 +103,9 @@ pub struct SurfaceArgs {
     /// field fitted to the points, and to their normals when the input has them; the most
     /// accurate), `closed` (the seed's closed formula; fastest, noisy on irregular samples),
     /// `quadric` (always with the normals), `smoothed`. Either way every chord is verified
-    /// against the surface and every layer's cusp measured on it (layers over the bound are
-    /// split down to --layer-min). `probe` reports this estimator's curvatures.
+    /// against the surface and every layer's cusp measured on it (runs of layers the model
+    /// left well under the bound are stacked again by measuring; layers over it are split
+    /// down to --layer-min). `probe` reports this estimator's curvatures.
     #[arg(long, value_enum, default_value = "auto")]
     pub curvature: CurvatureArg,
 }

@@ -519,8 +519,13 @@ fn summary(
         Some(m) => {
             let _ = writeln!(
                 s,
-                "  cusp              {:.4e} max measured on the surface (bound {:.4e}; {} layer(s) over it, {} split; planner's model {:.4e})",
-                m.cusp, r.params.cusp, r.stats.cusp_violations, r.stats.splits, r.stats.max_cusp
+                "  cusp              {:.4e} max measured on the surface (bound {:.4e}; {} layer(s) over it, {} split, {} run(s) restacked; planner's model {:.4e})",
+                m.cusp,
+                r.params.cusp,
+                r.stats.cusp_violations,
+                r.stats.splits,
+                r.stats.restacked,
+                r.stats.max_cusp
             );
         }
         None => {

@@ -1,0 +1,182 @@
+//! The measured restack on a planner whose model is wrong by a known factor: the
+//! measurement is faked as the model's cusp times that factor, so the thickest layers the
+//! measurement admits are known.
+
+use mls_core::Vec3;
+
+use super::*;
+use crate::model::Containment;
+use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner, SurfaceSample};
+
+const CUSP: Real = 0.01;
+
+/// A unit sphere's meridian, sampled uniformly in latitude: z = sin φ, κ = −1.
+fn sphere_planner() -> Planner {
+    let n = 2000;
+    let samples: Vec<SurfaceSample> = (0..n)
+        .map(|i| {
+            let phi = -std::f64::consts::FRAC_PI_2
+                + std::f64::consts::PI * (f64::from(i) + 0.5) / f64::from(n);
+            let azimuth = f64::from(i) * 2.399_963;
+            SurfaceSample {
+                height: phi.sin(),
+                normal: Vec3::new(
+                    phi.cos() * azimuth.cos(),
+                    phi.cos() * azimuth.sin(),
+                    phi.sin(),
+                ),
+                vertical_curvature: -1.0,
+            }
+        })
+        .collect();
+    let opts = PlanOptions::default()
+        .with_cusp(CUSP * (1.0 - PLAN_MARGIN))
+        .with_containment(Containment::Mid)
+        .with_layer_limits(0.001, 0.3);
+    Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid sphere samples")
+}
+
+/// A layer "measured" as its model's cusp times `factor(bottom, top)`.
+fn fake(planned: PlannedLayer, diag: LayerDiagnostics, factor: Real) -> Built {
+    let mut b = Built::new(planned, diag, Vec::new(), 0.0);
+    let cusp = diag.cusp() * factor;
+    b.measured = Some(MeasuredDeviation {
+        cusp,
+        excess: cusp,
+        deficit: 0.0,
+        points: 100,
+        unmeasured: 0,
+    });
+    b
+}
+
+fn plan_with(planner: &Planner, factor: &(dyn Fn(Real, Real) -> Real + Sync)) -> Vec<Built> {
+    let plan = planner.plan().expect("the sphere plans");
+    plan.layers
+        .iter()
+        .zip(&plan.diagnostics)
+        .map(|(p, d)| fake(*p, *d, factor(p.bottom, p.top)))
+        .collect()
+}
+
+#[test]
+fn a_pessimistic_model_is_restacked_to_layers_at_the_bound() {
+    let planner = sphere_planner();
+    // The model overstates every cusp twice.
+    let factor = |_: Real, _: Real| 0.5;
+    let old = plan_with(&planner, &factor);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    assert!(
+        off.iter().filter(|o| **o).count() > old.len() / 2,
+        "{off:?}"
+    );
+    let runs = runs_of(&off);
+    let run = runs.first().expect("a run");
+    let rest = &old[run.start..];
+    let build = |p, d| fake(p, d, 0.5);
+    let (new, replaces) =
+        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
+            .expect("a stack");
+    assert!(replaces <= rest.len());
+    assert!(new.len() < replaces, "{} new for {replaces} old", new.len());
+    for (i, b) in new.iter().enumerate() {
+        let m = b.measured.expect("measured").cusp;
+        assert!(m <= CUSP * (1.0 + MEASURE_TOLERANCE), "layer {i}: {m}");
+        // Tight, but for the last two (what is left below the top) and those at layer_max.
+        let at_max = b.planned.thickness() >= 0.3 * (1.0 - 1e-9);
+        if i + 2 < new.len() && !at_max {
+            assert!(
+                m >= 0.95 * CUSP,
+                "layer {i} at {:.4}: {m}",
+                b.planned.bottom
+            );
+        }
+    }
+    for w in new.windows(2) {
+        assert_eq!(w[0].planned.top, w[1].planned.bottom);
+    }
+    assert_eq!(
+        new.first().map(|b| b.planned.bottom),
+        Some(rest[0].planned.bottom)
+    );
+    assert_eq!(
+        new.last().map(|b| b.planned.top),
+        Some(rest[replaces - 1].planned.top)
+    );
+}
+
+#[test]
+fn layers_over_the_bound_are_restacked_thinner_rather_than_split() {
+    let planner = sphere_planner();
+    // The model understates every cusp by a third.
+    let factor = |_: Real, _: Real| 1.5;
+    let old = plan_with(&planner, &factor);
+    assert!(
+        old.iter()
+            .all(|b| is_over(b, CUSP) || b.planned.thickness() >= 0.3 - 1e-9)
+    );
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let runs = runs_of(&off);
+    let run = runs.first().expect("a run");
+    let build = |p, d| fake(p, d, 1.5);
+    let rest = &old[run.start..];
+    let (new, replaces) =
+        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
+            .expect("a stack");
+    assert!(new.iter().all(|b| !is_over(b, CUSP)));
+    // Splitting would have cost two layers for each over the bound.
+    assert!(cost(&new, CUSP) < cost(&rest[..replaces], CUSP));
+}
+
+#[test]
+fn a_restacked_run_ends_on_an_old_top_and_leaves_the_rest() {
+    let planner = sphere_planner();
+    // The model is right but for heights in [0.2, 0.5], where it overstates twice.
+    let factor = |b: Real, t: Real| if b >= 0.2 && t <= 0.5 { 0.5 } else { 1.0 };
+    let old = plan_with(&planner, &factor);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let runs = runs_of(&off);
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let run = runs[0].clone();
+    assert!(old[run.start].planned.bottom >= 0.2 && old[run.end - 1].planned.top <= 0.5);
+    let rest = &old[run.start..];
+    let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
+    let (new, replaces) =
+        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
+            .expect("a stack");
+    assert!(replaces < rest.len(), "the stack went to the top");
+    assert!(new.len() < replaces);
+    assert_eq!(
+        new.last().map(|b| b.planned.top),
+        Some(rest[replaces - 1].planned.top),
+        "it ends on an old top"
+    );
+    assert!(new.iter().all(|b| !is_over(b, CUSP)));
+}
+
+#[test]
+fn an_accurate_model_leaves_nothing_to_restack() {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &|_, _| 1.0);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    assert!(runs_of(&off).is_empty(), "{off:?}");
+}
+
+#[test]
+fn the_first_layer_stays_when_its_height_was_asked_for() {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &|_, _| 0.5);
+    let any = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let kept = off_layers(&old, planner.options(), CUSP, SplitRule::AllButFirst);
+    assert!(any[0] && !kept[0]);
+    assert_eq!(any[1..], kept[1..]);
+}
+
+#[test]
+fn runs_are_the_consecutive_marked_layers() {
+    assert_eq!(
+        runs_of(&[false, true, true, false, true, false, false, true]),
+        vec![1..3, 4..5, 7..8]
+    );
+    assert!(runs_of(&[false, false]).is_empty());
+}
