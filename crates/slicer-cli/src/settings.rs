@@ -56,6 +56,9 @@ pub struct SliceSettings {
     /// ([`ContourOptions::data_edge`]), or (`None`) only where the weight fades. Default:
     /// `Some(DataEdge::DEFAULT)`.
     pub data_edge: Option<DataEdge>,
+    /// Runs of layers the planner's model left well under the cusp bound are stacked again
+    /// by measuring ([`SliceOptions::restack`]). Default: `true`.
+    pub restack: bool,
     /// Largest osculating radius for the step length. Default: `None` = the model's
     /// diagonal.
     pub r_max: Option<Real>,
@@ -341,6 +344,7 @@ impl Default for SliceSettings {
             close_gaps: 0.0,
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
             data_edge: Some(DataEdge::DEFAULT),
+            restack: true,
             r_max: None,
             method: MethodSetting::Mls,
             process: Process::Contours,
@@ -542,7 +546,7 @@ impl SliceSettings {
             units_mm: units,
             first_layer,
             z_step,
-            restack: true,
+            restack: self.restack,
         };
         opts.validate()?;
         Ok(opts)

@@ -381,8 +381,13 @@ fn stack_measured(
                 first = Some(built.clone());
             }
             if within_bound(&built) {
+                // At the aim already (to 1 %): no thicker layer is worth a trial.
+                let tight = measured >= 0.99 * aim;
                 if within.as_ref().is_none_or(|w| w.planned.top < top) {
                     within = Some(built);
+                }
+                if tight {
+                    break;
                 }
             } else {
                 over = over.min(top);

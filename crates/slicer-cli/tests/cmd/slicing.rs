@@ -225,3 +225,54 @@ fn data_edge_off_is_the_earlier_behaviour_and_bad_values_are_refused() {
         &["--data-edge", "sometimes"],
     );
 }
+
+#[test]
+fn restack_takes_the_cans_slack_and_is_the_same_on_any_thread_count() {
+    let (dir, run) = setup();
+    let slice = |name: &str, extra: &[&str]| {
+        let mut args = vec!["slice", "synth:can:30000", "-o", name];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_slice(&fs::read(dir.path().join(name)).unwrap()).unwrap();
+        (v, stderr(&o))
+    };
+    let (on, summary) = slice("on.json", &["--threads", "2"]);
+    let (on1, _) = slice("on1.json", &["--threads", "1"]);
+    let (off, off_summary) = slice("off.json", &["--restack", "off"]);
+    let restacked = on["stats"]["restacked"].as_u64().unwrap();
+    assert!(restacked >= 1, "{summary}");
+    assert!(
+        summary.contains(&format!("{restacked} run(s) restacked")),
+        "{summary}"
+    );
+    assert_eq!(off["stats"]["restacked"].as_u64(), Some(0));
+    assert!(off_summary.contains("0 run(s) restacked"), "{off_summary}");
+    // Fewer layers, every one still measured within the bound.
+    assert!(layers(&on).len() < layers(&off).len());
+    let cusp = on["params"]["cusp"].as_f64().unwrap();
+    for l in layers(&on) {
+        let m = l["measured"]["cusp"].as_f64().unwrap();
+        assert!(
+            m <= cusp * (1.0 + 1e-3),
+            "layer at {}: {m} > {cusp}",
+            l["bottom"]
+        );
+    }
+    assert_eq!(
+        on["layers"], on1["layers"],
+        "thread count changed the restack"
+    );
+    assert_fails_with(
+        &run(&[
+            "slice",
+            "synth:can:3000",
+            "--restack",
+            "maybe",
+            "-o",
+            "x.json",
+        ]),
+        &["--restack", "maybe"],
+    );
+}

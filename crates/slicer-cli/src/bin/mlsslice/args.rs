@@ -335,6 +335,12 @@ pub struct SliceArgs {
     /// fill an open outline; the surface's extrapolation closes small holes).
     #[arg(long, value_enum)]
     pub data_edge: Option<Switch>,
+    /// `on`: where the measurement finds a run of layers well under the cusp bound that the
+    /// planner's model put at it (an arc meeting a line: a rim, a shoulder), the run is
+    /// stacked again by measuring and kept if it has fewer layers; `off`: faster, the
+    /// planner's layers (still split where over the bound).
+    #[arg(long, value_enum, default_value = "on")]
+    pub restack: Switch,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,

@@ -267,6 +267,7 @@ pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSetting
         Some(crate::args::Switch::Off) => None,
         None => process.default_data_edge(),
     };
+    settings.restack = args.restack == crate::args::Switch::On;
     settings.r_max = args.r_max;
     settings.method = match args.method {
         MethodArg::Mls => MethodSetting::Mls,
