@@ -217,6 +217,13 @@ const SLACK: Real = 0.05;
 /// Most layers built and measured to find one layer of a measured stack.
 const TRIALS: usize = 5;
 
+/// The least share of a layer a run's slack must be expected to save (by the square-root
+/// law of [`worth_restacking`], which underestimates it where the measured cusp hardly
+/// grows with the thickness) for the run to be restacked: below it, the layers built to
+/// find the new stack cost more than the layers it may save (on the bunny, runs of a few
+/// layers at 0.94 δ expect under a fifth of a layer, and save none).
+const WORTH: Real = 0.25;
+
 /// Most layers built and measured past the run before the stack meets the old one.
 const PAST_TRIALS: usize = 16;
 
@@ -281,7 +288,7 @@ fn open_contours(layers: &[Built]) -> usize {
 /// Whether the run `run` of the old layers (not restacked yet: old indices) has slack
 /// enough to save a layer: the thickness its layers would gain at the bound, each by the
 /// factor `(δ/cusp)^½` its measured cusp asks (a curved wall's law; up to `layer_max`),
-/// is at least half the thickness of the layer above it. Layers over the bound give
+/// is at least [`WORTH`] of the thickness of the layer above it. Layers over the bound give
 /// nothing (a run of those alone is split, as it would be without the restack: a
 /// stack of thinner layers falls behind the old one and seldom catches up).
 fn worth_restacking(
@@ -310,7 +317,7 @@ fn worth_restacking(
     let next = layers
         .get(run.end)
         .map_or(opts.layer_max, |b| b.planned.thickness());
-    gain >= 0.5 * next
+    gain >= WORTH * next
 }
 
 /// The runs of consecutive `true` in `off`, ascending.
