@@ -127,12 +127,21 @@ pub(crate) fn measure_and_split(
         // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
         // is the first not taken in yet; `added`/`removed` map them to the current ones.
         let (mut covered, mut added, mut removed) = (0, 0, 0);
-        for run in runs {
+        for (r, run) in runs.iter().enumerate() {
             if progress.cancelled() {
                 break;
             }
-            if run.start < covered || !worth_restacking(&layers, &run, planner.options(), cusp) {
+            if run.start < covered || !worth_restacking(&layers, run, planner.options(), cusp) {
                 continue;
+            }
+            // The stack takes in the runs that follow within RUN_GAP layers (their slack
+            // is the next layer saved), whether or not they are worth it alone.
+            let mut end = run.end;
+            for next in runs.iter().skip(r + 1) {
+                if next.start > end + RUN_GAP {
+                    break;
+                }
+                end = next.end;
             }
             let start = run.start + added - removed;
             let Some(rest) = layers.get(start..) else {
@@ -142,7 +151,7 @@ pub(crate) fn measure_and_split(
                 planner,
                 rest,
                 off.get(run.start..).unwrap_or_default(),
-                run.len(),
+                end - run.start,
                 cusp,
                 &build,
             );
@@ -223,6 +232,9 @@ const TRIALS: usize = 5;
 /// find the new stack cost more than the layers it may save (on the bunny, runs of a few
 /// layers at 0.94 δ expect under a fifth of a layer, and save none).
 const WORTH: Real = 0.25;
+
+/// A run's stack takes in the runs that start within this many layers of its end.
+const RUN_GAP: usize = 3;
 
 /// Most layers built and measured past the run before the stack meets the old one.
 const PAST_TRIALS: usize = 16;
