@@ -372,6 +372,8 @@ fn stack_measured(
     let lo = old.first()?.planned.bottom;
     let hi = old.last()?.planned.top;
     let run_top = old.get(run.checked_sub(1)?)?.planned.top;
+    // Height comparisons allow for rounding, absolutely (heights may be of either sign).
+    let eps = 1e-12 * (hi - lo).abs().max(Real::MIN_POSITIVE);
     let aim = (1.0 - PLAN_MARGIN) * cusp;
     let trials = std::cell::Cell::new(0_usize);
     let trial = |bottom: Real, top: Real| {
@@ -383,7 +385,7 @@ fn stack_measured(
     let mut past: Option<usize> = None;
     let mut out = Vec::new();
     let mut bottom = lo;
-    while bottom < hi - 1e-12 * (hi - lo) {
+    while bottom < hi - eps {
         let floor = (bottom + opts.layer_min).min(hi);
         let ceiling = (bottom + opts.layer_max).min(hi);
         let (guess, _) = planner.next_layer(bottom, hi)?;
@@ -450,7 +452,7 @@ fn stack_measured(
         // is ahead there): the first above this layer's top if it is still under the
         // thinnest top found over the bound, else the highest below it. Not onto a layer
         // the model got wrong: its slack is still to be taken.
-        if top >= run_top * (1.0 - 1e-12) {
+        if top >= run_top - eps {
             let up = old.iter().position(|b| b.planned.top > top);
             let down = old
                 .iter()
@@ -462,7 +464,7 @@ fn stack_measured(
             };
             let up = up.filter(|k| {
                 old.get(*k)
-                    .is_some_and(|b| b.planned.top < over.min(ceiling * (1.0 + 1e-12)))
+                    .is_some_and(|b| b.planned.top < over.min(ceiling + eps))
             });
             for k in [up, down].into_iter().flatten().filter(ends) {
                 let end = old.get(k)?.planned.top;
@@ -503,7 +505,7 @@ fn stack_measured(
         if bottom >= run_top
             && old
                 .get(out.len() - 1)
-                .is_some_and(|b| bottom <= b.planned.top * (1.0 + 1e-12))
+                .is_some_and(|b| bottom <= b.planned.top + eps)
         {
             return None;
         }

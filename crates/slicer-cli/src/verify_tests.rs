@@ -130,28 +130,35 @@ fn layers_over_the_bound_are_restacked_thinner_rather_than_split() {
 
 #[test]
 fn a_restacked_run_ends_on_an_old_top_and_leaves_the_rest() {
-    let planner = sphere_planner();
-    // The model is right but for heights in [0.2, 0.5], where it overstates twice.
-    let factor = |b: Real, t: Real| if b >= 0.2 && t <= 0.5 { 0.5 } else { 1.0 };
-    let old = plan_with(&planner, &factor);
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let runs = runs_of(&off);
-    assert_eq!(runs.len(), 1, "{runs:?}");
-    let run = runs[0].clone();
-    assert!(old[run.start].planned.bottom >= 0.2 && old[run.end - 1].planned.top <= 0.5);
-    let rest = &old[run.start..];
-    let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
-    let (new, replaces) =
-        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
-            .expect("a stack");
-    assert!(replaces < rest.len(), "the stack went to the top");
-    assert!(new.len() < replaces);
-    assert_eq!(
-        new.last().map(|b| b.planned.top),
-        Some(rest[replaces - 1].planned.top),
-        "it ends on an old top"
-    );
-    assert!(new.iter().all(|b| !is_over(b, CUSP)));
+    // The model is right but for one band of heights, where it overstates twice: above
+    // the origin and below it (heights of either sign).
+    for (lo, hi) in [(0.2, 0.5), (-0.5, -0.2)] {
+        let planner = sphere_planner();
+        let factor = move |b: Real, t: Real| if b >= lo && t <= hi { 0.5 } else { 1.0 };
+        let old = plan_with(&planner, &factor);
+        let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+        let runs = runs_of(&off);
+        assert_eq!(runs.len(), 1, "{runs:?}");
+        let run = runs[0].clone();
+        assert!(old[run.start].planned.bottom >= lo && old[run.end - 1].planned.top <= hi);
+        let rest = &old[run.start..];
+        let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
+        let (new, replaces) =
+            stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
+                .expect("a stack");
+        assert!(replaces < rest.len(), "the stack went to the top");
+        assert!(
+            new.len() < replaces,
+            "{lo}..{hi}: {} for {replaces}",
+            new.len()
+        );
+        assert_eq!(
+            new.last().map(|b| b.planned.top),
+            Some(rest[replaces - 1].planned.top),
+            "it ends on an old top"
+        );
+        assert!(new.iter().all(|b| !is_over(b, CUSP)));
+    }
 }
 
 #[test]
