@@ -352,12 +352,14 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// puts the aim (1 % under δ), kept inside the bracket of the thickest layer within the
 /// bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
 /// within the bound is built where the model put it if only its containment failed (a
-/// thinner one would not mend that, `plan` module docs), else at `layer_min`. Once past
-/// the run, a layer that can reach one of the old tops ends there, and the stack with it,
-/// when that saves layers.
-/// Past the run, the stack gives up where it is no higher than the old one with as many
-/// layers (it cannot save any). Returns the new layers and how many old ones they
-/// replace; `None` when it gave up (or the plan is uniform).
+/// thinner one would not mend that, `plan` module docs), else at `layer_min`.
+///
+/// Once past the run, a layer that can reach one of the old tops ends there, and the
+/// stack with it, when that saves layers — but not on a top below a layer `off` marks
+/// (the model got it wrong too: its slack is still to be taken). The stack gives up where
+/// it is no higher than the old one with as many layers (it cannot save any) or after
+/// [`PAST_TRIALS`] layers built past the run. Returns the new layers and how many old
+/// ones they replace; `None` when it gave up (or the plan is uniform).
 fn stack_measured(
     planner: &Planner,
     old: &[Built],
