@@ -172,7 +172,6 @@ pub(crate) fn measure_and_split(
             }
         }
     }
-    let over = |b: &Built| is_over(b, cusp);
     let mut splits = 0;
     let rounds = if rule == SplitRule::None {
         0
@@ -186,7 +185,7 @@ pub(crate) fn measure_and_split(
         let halves: Vec<(usize, [Built; 2])> = layers
             .iter()
             .enumerate()
-            .filter(|(i, b)| over(b) && !(rule == SplitRule::AllButFirst && *i == 0))
+            .filter(|(i, b)| is_over(b, cusp) && !(rule == SplitRule::AllButFirst && *i == 0))
             .filter_map(|(i, b)| planner.split(&b.planned).map(|h| (i, h)))
             .collect::<Vec<_>>()
             .into_par_iter()
@@ -245,12 +244,16 @@ fn is_over(b: &Built, cusp: Real) -> bool {
         .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
 }
 
-/// Whether the layer is measured (all but one wall point in a hundred at least), within
-/// the bound, and on the side `containment` asks (to [`MEASURE_TOLERANCE`] of the bound).
+/// Whether all but one wall point in a hundred at least were measured.
+fn well_measured(m: &MeasuredDeviation) -> bool {
+    m.points > 0 && m.unmeasured * 100 <= m.points
+}
+
+/// Whether the layer is well measured, within the bound, and on the side `containment`
+/// asks (to [`MEASURE_TOLERANCE`] of the bound).
 fn measured_within(b: &Built, cusp: Real, containment: Containment) -> bool {
     b.measured.is_some_and(|m| {
-        m.points > 0
-            && m.unmeasured * 100 <= m.points
+        well_measured(&m)
             && m.cusp <= cusp * (1.0 + MEASURE_TOLERANCE)
             && m.wrong_side(containment) <= MEASURE_TOLERANCE * cusp
     })
@@ -272,12 +275,9 @@ fn off_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule)
         if rule == SplitRule::AllButFirst && i == 0 {
             return false;
         }
-        let Some(m) = b.measured else {
+        let Some(m) = b.measured.filter(well_measured) else {
             return false;
         };
-        if m.points == 0 || m.unmeasured * 100 > m.points {
-            return false;
-        }
         let thickness = b.planned.thickness();
         // (The last layer is what is left below the top: its slack is no one's to take.)
         let slack = m.cusp < (1.0 - SLACK) * cusp

@@ -5,9 +5,9 @@
 //! cup (walls leaning out), two overlapping tori and a torus (bulges, overhangs), a bottle
 //! (shoulder and neck).
 
-use mls_core::synth::{RevolvedShape, Sampling};
-use mls_core::{MlsSurface, Real, SurfaceOptions};
-use slicer_cli::{Containment, Silent, SliceSettings, slice};
+use mls_core::synth::RevolvedShape;
+use mls_core::Real;
+use slicer_cli::{Containment, Silent, slice};
 
 use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
 
@@ -17,18 +17,8 @@ use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
 #[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
 fn wrong_side(shape: &RevolvedShape, points: usize, containment: Containment) -> (Real, Real) {
     let nominal = Nominal::new(shape.clone());
-    let surface = MlsSurface::new(
-        shape.sample(points, Sampling::QuasiUniform),
-        &SurfaceOptions::default(),
-    )
-    .unwrap();
-    let (_, lo, hi) = shape.extent();
-    let cusp = 0.003 * (hi - lo);
-    let opts = SliceSettings::default()
-        .with_cusp(cusp)
-        .with_containment(containment)
-        .resolve(&surface)
-        .unwrap();
+    let (surface, cusp) = crate::revolved_surface(shape, points);
+    let opts = crate::settings(&surface, cusp, containment);
     let (result, _) = slice(&surface, &opts, &Silent).unwrap();
     // Open contours (tangent sections at a torus's top, say) are counted, not hidden; the
     // walls below are measured at every contour point, theirs included.

@@ -15,3 +15,33 @@ mod containment;
 mod scans;
 /// The sphere's adaptive stack against the exact optimum and the nominal sphere.
 mod stack;
+
+/// `shape` sampled quasi-uniformly with `points` points and its exact normals, its MLS
+/// surface with the defaults, and the cusp these tests slice it with: 0.3% of its height.
+#[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
+fn revolved_surface(
+    shape: &mls_core::synth::RevolvedShape,
+    points: usize,
+) -> (mls_core::MlsSurface, mls_core::Real) {
+    let surface = mls_core::MlsSurface::new(
+        shape.sample(points, mls_core::synth::Sampling::QuasiUniform),
+        &mls_core::SurfaceOptions::default(),
+    )
+    .unwrap();
+    let (_, lo, hi) = shape.extent();
+    (surface, 0.003 * (hi - lo))
+}
+
+/// The defaults with `cusp` and `containment`, resolved for `surface`.
+#[allow(clippy::unwrap_used)] // a test helper: a failure fails the test
+fn settings(
+    surface: &mls_core::MlsSurface,
+    cusp: mls_core::Real,
+    containment: slicer_cli::Containment,
+) -> slicer_cli::SliceOptions {
+    slicer_cli::SliceSettings::default()
+        .with_cusp(cusp)
+        .with_containment(containment)
+        .resolve(surface)
+        .unwrap()
+}

@@ -55,19 +55,9 @@ fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
 fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
     let shape = mls_core::synth::RevolvedShape::can();
     let nominal = Nominal::new(shape.clone());
-    let surface = MlsSurface::new(
-        shape.sample(30_000, Sampling::QuasiUniform),
-        &SurfaceOptions::default(),
-    )
-    .unwrap();
-    let (_, lo, hi) = shape.extent();
-    let cusp = 0.003 * (hi - lo);
+    let (surface, cusp) = crate::revolved_surface(&shape, 30_000);
     for containment in [Containment::Mid, Containment::Excess] {
-        let opts = SliceSettings::default()
-            .with_cusp(cusp)
-            .with_containment(containment)
-            .resolve(&surface)
-            .unwrap();
+        let opts = crate::settings(&surface, cusp, containment);
         let (result, _) = slice(&surface, &opts, &Silent).unwrap();
         let mut plain = opts;
         plain.restack = false;

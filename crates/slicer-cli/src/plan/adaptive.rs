@@ -181,19 +181,8 @@ pub(super) fn plan(problem: &Problem) -> Result<LayerPlan, PlanError> {
         opts.max_layers,
     )?;
     let greedy_layers = stack.len();
-    let (measured, shrunk) = stack_exact(problem, problem.range)?;
-    Ok(problem.finish(measured, greedy_layers, shrunk))
-}
-
-/// The exact bottom-up search of [`plan`] over `range` (inside the problem's): the layers
-/// with their diagnostics, and how many were shrunk below the per-sample greedy's top.
-pub(super) fn stack_exact(
-    problem: &Problem,
-    range: (Real, Real),
-) -> Result<(Vec<(PlannedLayer, LayerDiagnostics)>, usize), PlanError> {
-    let opts = &problem.opts;
-    let (lo, hi) = range;
-    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::new();
+    let (lo, hi) = problem.range;
+    let mut measured: Vec<(PlannedLayer, LayerDiagnostics)> = Vec::with_capacity(stack.len());
     let mut shrunk = 0;
     let mut bottom = lo;
     while bottom < hi - 1e-12 * (hi - lo) {
@@ -209,10 +198,10 @@ pub(super) fn stack_exact(
             });
         }
     }
-    Ok((measured, shrunk))
+    Ok(problem.finish(measured, greedy_layers, shrunk))
 }
 
-/// One step of [`stack_exact`]: the thickest layer from `bottom` (below `hi`) that the
+/// One step of [`plan`]'s exact search: the thickest layer from `bottom` (below `hi`) that the
 /// model admits, and whether it is thinner than the per-sample greedy's.
 pub(super) fn next_layer(
     problem: &Problem,
