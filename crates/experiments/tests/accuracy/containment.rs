@@ -5,8 +5,8 @@
 //! cup (walls leaning out), two overlapping tori and a torus (bulges, overhangs), a bottle
 //! (shoulder and neck).
 
-use mls_core::synth::RevolvedShape;
 use mls_core::Real;
+use mls_core::synth::RevolvedShape;
 use slicer_cli::{Containment, Silent, slice};
 
 use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
