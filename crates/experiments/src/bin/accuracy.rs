@@ -578,9 +578,12 @@ fn bunny_table() -> anyhow::Result<()> {
          surface runs past the data: without the data edge the march follows it until the \
          weight fades, up to 2.5 spacings from the last point and 3.5 mm from the mesh; with \
          it the open contours end within one (local) spacing of the data, which also bounds \
-         their distance to the mesh. The few points off the data left are where a contour \
-         crosses a gap of the sampling (no input point within a spacing, but none farther \
-         than two, over less than three spacings of contour). Open contours *elsewhere* would \
+         their distance to the mesh. A contour crosses a gap of the sampling (no input point \
+         within a spacing, but none farther than two, over less than three spacings of \
+         contour) with one chord, checked against the chord bound, between the places where \
+         the curve leaves and meets the data: no vertex is placed where nothing was measured \
+         (before, the vertices left in such gaps were the few points off the data, up to 1.5 \
+         spacings, and the farthest from the mesh, 1.35 mm). Open contours *elsewhere* would \
          be failures of the march (the thin ears, where both sides of an ear lie within the \
          kernel). The projection baseline's points are input points projected on the plane, \
          so their distance to the mesh is the projection error (large band) and they leave \

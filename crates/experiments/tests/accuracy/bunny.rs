@@ -123,12 +123,10 @@ fn bunny_contours_lie_near_the_mesh() {
 }
 
 /// Issue 14's target everywhere: every contour point within 1.3 mm (one spacing) of the
-/// mesh. **Missed** since the layers follow the cusp measured on the surface (issue 12):
-/// at the new slice heights a contour ending at the data's edge by the base's holes lies
-/// 1.348 mm from the mesh (1.26 mm at the earlier heights; 2.89 mm with the earlier
-/// default). Ignored so that CI stays meaningful; run with `--ignored` to see the figure.
+/// mesh, the layers by the base's holes included. Measured: 1.268 mm, where a contour ends
+/// at the data's edge by a hole (1.348 mm when the march placed vertices in the sampling's
+/// gaps, where the surface bulges off the scan; 2.89 mm with the earlier default).
 #[test]
-#[ignore = "issue 14's 1.3 mm target is missed at the hole edges: 1.348 mm"]
 fn bunny_contours_lie_within_a_spacing_of_the_mesh_everywhere() {
     let Some((all, _)) = bunny_mesh_distances() else {
         return;
@@ -137,10 +135,10 @@ fn bunny_contours_lie_within_a_spacing_of_the_mesh_everywhere() {
     assert!(max <= 1.3e-3, "max distance to the mesh {max}");
 }
 
-/// Contours stop where the scan does: every contour point lies within a spacing of an
-/// input point but where a contour crosses a gap of the sampling (no point farther than
-/// two spacings). Measured: 4 of 4574 points beyond one spacing; without the data edge
-/// (`--data-edge off`), 163 of 4730, up to 2.6 spacings (across the base's holes).
+/// Contours stop where the scan does, and cross the sampling's gaps with one chord:
+/// every contour point lies within a spacing of an input point. Measured: 0.99 spacings at
+/// most (before the gaps were bridged, 8 of 4 674 points beyond, up to 1.50; without the
+/// data edge, `--data-edge off`, 163 of 4 730, up to 2.6 spacings, across the base's holes).
 #[test]
 fn bunny_contours_stay_on_the_data() {
     let Some(path) = bunny_path() else {
@@ -158,12 +156,9 @@ fn bunny_contours_stay_on_the_data() {
     let beyond = d.iter().filter(|x| **x > 1.0).count();
     let farthest = d.iter().copied().fold(0.0, Real::max);
     assert!(
-        beyond * 500 <= d.len(),
-        "{beyond} of {} contour points farther than a spacing from the data",
+        beyond == 0,
+        "{beyond} of {} contour points farther than a spacing from the data (the farthest \
+         {farthest:.2} spacings)",
         d.len()
-    );
-    assert!(
-        farthest <= 2.0,
-        "a contour point {farthest:.2} spacings from the data"
     );
 }

@@ -62,16 +62,12 @@ fn a_slice_across_a_window_ends_at_its_exact_edges() {
                     "{sampling:?} z {height}: end {off:.2} spacings from the edge"
                 );
             }
-            // On the even sampling every point is within a spacing of the data (measured:
-            // 0.92 at most); a random one has gaps the contour crosses (1.32).
+            // Every point within a spacing of the data (measured: 0.92 at most on the even
+            // sampling, 0.996 on the random one, whose gaps the contour crosses with one
+            // chord; 1.32 when a vertex was placed in them).
             let far = farthest_from_data(&surface, c);
-            let limit = if sampling == Sampling::QuasiUniform {
-                1.0
-            } else {
-                2.0
-            };
             assert!(
-                far <= limit,
+                far <= 1.0,
                 "{sampling:?} z {height}: a point {far:.2} spacings off"
             );
         }
@@ -135,4 +131,39 @@ fn a_small_round_hole_is_not_bridged() {
         );
     }
     assert!(farthest_from_data(&surface, c) <= 1.0);
+}
+
+#[test]
+fn narrow_gaps_of_the_sampling_are_crossed_with_no_vertex_in_them() {
+    // Eight vertical slots 2.4 spacings wide cut out of the can's wall: the points
+    // surround their middle, none within a spacing. The slice crosses them (one closed
+    // loop) and places no vertex in them: every point within a spacing of the data
+    // (measured: 0.98 at most; 1.30 when the march left its vertices in the slots, as
+    // it did before the gaps were bridged by one chord).
+    let base = RevolvedShape::can().sample(40_000, Sampling::QuasiUniform);
+    let spacing = MlsSurface::new(base.clone(), &SurfaceOptions::default())
+        .unwrap()
+        .spacing();
+    let half_width = 1.2 * spacing;
+    let cloud = synth::cut_out(&base, |p| {
+        let phi = p.y.atan2(p.x);
+        (0..8).any(|k| {
+            let centre = -3.0 + 0.75 * Real::from(k);
+            (phi - centre).abs() < half_width && p.z > 0.5 && p.z < 1.5
+        })
+    });
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    for height in [0.8, 0.9, 1.0, 1.1, 1.2] {
+        let contours = slice(&cloud, &surface, height, &ContourOptions::new(1e-3));
+        assert!(
+            contours.len() == 1 && contours[0].closed,
+            "z {height}: the slots broke the loop ({} contours)",
+            contours.len()
+        );
+        let far = farthest_from_data(&surface, &contours[0]);
+        assert!(
+            far <= 1.0,
+            "z {height}: a vertex {far:.2} spacings off the data"
+        );
+    }
 }

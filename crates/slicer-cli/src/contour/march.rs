@@ -40,6 +40,9 @@ pub struct ContourOptions {
     /// within [`DataEdge::max_distance`], though the points surround it) at most this
     /// long, in point spacings, and nowhere farther than [`ContourOptions::gap_depth`]
     /// from an input point. Longer or deeper, it is a hole: the contour ends at its edge.
+    /// A gap crossed is spanned by one chord (within [`ContourOptions::chord`]) from where
+    /// the curve leaves the data to where it meets it again, so that no contour point lies
+    /// in it; where the surface bends too much for that, its vertices stay.
     /// Default: [`ContourOptions::DEFAULT_GAP_LENGTH`].
     pub gap_length: Real,
     /// See [`ContourOptions::gap_length`], in point spacings. Default:
@@ -451,10 +454,16 @@ impl<'a> Tracer<'a> {
     /// The largest in-plane distance from the chord `a`–`b` to the section curve, sampled at
     /// a quarter, half and three quarters (first-order distance |g| / |∇g in the plane|).
     fn chord_error(&mut self, a: Vec3, b: Vec3) -> Option<Real> {
+        self.chord_error_in(a, b, 4)
+    }
+
+    /// [`Tracer::chord_error`] sampled at the `parts − 1` inner points that cut the chord
+    /// into `parts` equal parts.
+    fn chord_error_in(&mut self, a: Vec3, b: Vec3, parts: usize) -> Option<Real> {
         let axis = self.frame.axis;
         let mut worst: Real = 0.0;
-        for f in [0.25, 0.5, 0.75] {
-            let p = a.lerp(b, f);
+        for k in 1..parts {
+            let p = a.lerp(b, k as Real / parts as Real);
             let mls_core::FieldGradient {
                 g, gradient: grad, ..
             } = self.patch.gradient(p).ok()?;
@@ -465,6 +474,78 @@ impl<'a> Tracer<'a> {
             worst = worst.max(g.abs() / in_plane);
         }
         Some(worst)
+    }
+
+    /// Where the march comes back onto the data after crossing a gap of the sampling (the
+    /// vertices after `points[off.last_inside]` lie in it, `back` is the station within
+    /// the data again): the gap's vertices are replaced by one chord across the gap, if the
+    /// chords stay within the bound (checked every quarter spacing along them). The MLS
+    /// surface only interpolates there, with no input point within a spacing, and a vertex
+    /// would place the part's outline where nothing was measured; the chord joins places
+    /// that were. The chord runs from the last vertex within the data to `back`, or where
+    /// that bends too much, from the last point of the curve within the data before the
+    /// gap ([`OffData::edge`]) to the first after it, both vertices then. Where neither
+    /// fits the bound, the vertices stay.
+    fn bridge_gap(&mut self, points: &mut Vec<Vec3>, off: &OffData, back: &Station) {
+        let from = off.last_inside;
+        let Some(&last) = points.get(from + 1..).and_then(<[Vec3]>::last) else {
+            return;
+        };
+        let a = points[from];
+        let b = back.point;
+        let spacing = back.spacing;
+        if let Some(err) = self.bridge_error(a, b, spacing)
+            && err <= self.opts.chord
+        {
+            self.max_chord_error = self.max_chord_error.max(err);
+            points.truncate(from + 1);
+            return;
+        }
+        // The vertices around the gap: where the curve leaves the data and where it comes
+        // back (walked from the last vertex in the gap towards `back`).
+        let enter = off.edge;
+        let leave = self.first_within_data(last, back);
+        let mut path: Vec<Vec3> = vec![a];
+        path.extend(enter);
+        path.extend(leave);
+        path.push(b);
+        let mut worst: Real = 0.0;
+        for w in path.windows(2) {
+            match self.bridge_error(w[0], w[1], spacing) {
+                Some(err) if err <= self.opts.chord => worst = worst.max(err),
+                _ => return,
+            }
+        }
+        self.max_chord_error = self.max_chord_error.max(worst);
+        points.truncate(from + 1);
+        points.extend(&path[1..path.len() - 1]);
+    }
+
+    /// The first point of the curve within the data on the way from `from` (off it) to the
+    /// station `to`, in sub-steps of a quarter spacing (`to` itself when none before it).
+    fn first_within_data(&mut self, from: Vec3, to: &Station) -> Option<Vec3> {
+        let length = from.distance(to.point);
+        let steps = ((length / (0.25 * to.spacing)).ceil() as usize).clamp(1, 64);
+        (1..steps).find_map(|k| {
+            let s = self.curve_point(from, to.point, k as Real / steps as Real)?;
+            (s.data == DataSide::Inside).then_some(s.point)
+        })
+    }
+
+    /// The station on the curve near the point a fraction `t` along the chord `a`–`b`
+    /// (found on the line across the chord through it).
+    fn curve_point(&mut self, a: Vec3, b: Vec3, t: Real) -> Option<Station> {
+        let dir = (b - a).cross(self.frame.axis).try_normalize()?;
+        let length = a.distance(b);
+        let p = self.root_on_line(self.on_plane(a.lerp(b, t)), dir, 0.25 * length)?;
+        self.station(p)
+    }
+
+    /// The chord error of `a`–`b` checked every quarter `spacing` (at least at the
+    /// quarters).
+    fn bridge_error(&mut self, a: Vec3, b: Vec3, spacing: Real) -> Option<Real> {
+        let parts = ((a.distance(b) / (0.25 * spacing)).ceil() as usize).clamp(4, 64);
+        self.chord_error_in(a, b, parts)
     }
 
     /// Eq. 10: Δp = 2√(2rδs − δs²), r = clamp(1/|k|, δs, r_max), capped at `max_step`.
@@ -541,6 +622,7 @@ impl<'a> Tracer<'a> {
                     && err <= self.opts.chord
                 {
                     self.max_chord_error = self.max_chord_error.max(err);
+                    self.bridge_gap(&mut points, &off, start);
                     return (points, End::Closed);
                 }
                 let Some(next) = self.step(&current, sign, 0.5 * dist) else {
@@ -548,6 +630,9 @@ impl<'a> Tracer<'a> {
                     return (points, End::Lost);
                 };
                 travelled += (next.point - current.point).length();
+                if next.data == DataSide::Inside {
+                    self.bridge_gap(&mut points, &off, &next);
+                }
                 self.note_data(&mut off, &current, &next, points.len());
                 points.push(next.point);
                 current = next;
@@ -558,6 +643,9 @@ impl<'a> Tracer<'a> {
                 return (points, End::Lost);
             };
             travelled += (next.point - current.point).length();
+            if next.data == DataSide::Inside {
+                self.bridge_gap(&mut points, &off, &next);
+            }
             self.note_data(&mut off, &current, &next, points.len());
             points.push(next.point);
             current = next;
@@ -581,17 +669,13 @@ impl<'a> Tracer<'a> {
         let length = a.distance(b);
         let sub = 0.25 * next.spacing;
         let steps = ((length / sub).ceil() as usize).clamp(1, 64);
-        let dir = (b - a).cross(self.frame.axis).try_normalize();
         let mut last = a;
         for k in 1..=steps {
             let t = k as Real / steps as Real;
             let (point, side) = if k == steps {
                 (b, next.data)
             } else {
-                let on_curve = dir
-                    .and_then(|d| self.root_on_line(self.on_plane(a.lerp(b, t)), d, 0.25 * length))
-                    .and_then(|p| self.station(p));
-                match on_curve {
+                match self.curve_point(a, b, t) {
                     Some(s) => (s.point, s.data),
                     None => (a.lerp(b, t), DataSide::Outside),
                 }
