@@ -222,8 +222,14 @@ pub(crate) fn measure_and_split(
 /// at the bound, has room to grow.
 const SLACK: Real = 0.05;
 
-/// Most layers built and measured to find one layer of a measured stack.
-const TRIALS: usize = 5;
+/// Most layers built and measured to find one layer of a measured stack (the bottle of
+/// docs/plans.md: 5 trials and a stop at 1 % of the aim gave 47 / 83 / 89 layers in its
+/// three containments; 8 and 0.3 %, 46 / 80 / 83; 12 and 0.1 % no fewer).
+const TRIALS: usize = 8;
+
+/// A trial layer within the bound whose measured cusp is this close to the aim (as a
+/// share of it) ends the search: no thicker layer is worth a trial.
+const TIGHT: Real = 0.997;
 
 /// The least share of a layer a run's slack must be expected to save (by the square-root
 /// law of [`worth_restacking`], which underestimates it where the measured cusp hardly
@@ -349,7 +355,7 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// measured on the surface is within the bound, found in at most [`TRIALS`] layers built
 /// and measured (`build`): the first where the planner's model puts it, the next where a
 /// power law through the last measurements (cusp ∝ thicknessᵖ, p in [1, 3], 2 from one)
-/// puts the aim (1 % under δ), kept inside the bracket of the thickest layer within the
+/// puts the aim (1 % under δ; to [`TIGHT`] of it), kept inside the bracket of the thickest layer within the
 /// bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
 /// within the bound is built where the model put it if only its containment failed (a
 /// thinner one would not mend that, `plan` module docs), else at `layer_min`.
@@ -404,8 +410,8 @@ fn stack_measured(
                 first = Some(built.clone());
             }
             if within_bound(&built) {
-                // At the aim already (to 1 %): no thicker layer is worth a trial.
-                let tight = measured >= 0.99 * aim;
+                // At the aim already: no thicker layer is worth a trial.
+                let tight = measured >= TIGHT * aim;
                 if within.as_ref().is_none_or(|w| w.planned.top < top) {
                     within = Some(built);
                 }
