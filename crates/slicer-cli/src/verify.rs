@@ -501,6 +501,18 @@ fn stack_measured(
         }
         bottom = layer.planned.top;
         out.push(layer);
+        // More open contours than the old layers of the run, or those it overlaps and the
+        // next RUN_GAP, have: the new heights find the data's gaps, and the stack will be
+        // refused — give up now rather than build the rest (the merged range scans: three
+        // of four stacks refused so, 374 layers built for them, 2.8× the run's time).
+        let overlapped = old
+            .iter()
+            .position(|b| b.planned.bottom >= bottom - eps)
+            .unwrap_or(old.len());
+        let reach = (overlapped + RUN_GAP).max(run).min(old.len());
+        if open_contours(&out) > open_contours(old.get(..reach).unwrap_or(old)) {
+            return None;
+        }
         // Past the run, a stack no higher than the old one with as many layers can save
         // none, and one that has not met the old one in PAST_TRIALS is not worth more:
         // give up.

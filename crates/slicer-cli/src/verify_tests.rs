@@ -5,7 +5,7 @@
 use mls_core::Vec3;
 
 use super::*;
-use crate::model::Containment;
+use crate::model::{Containment, Contour};
 use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner, SurfaceSample};
 
 const CUSP: Real = 0.01;
@@ -186,4 +186,45 @@ fn runs_are_the_consecutive_marked_layers() {
         vec![1..3, 4..5, 7..8]
     );
     assert!(runs_of(&[false, false]).is_empty());
+}
+
+#[test]
+fn a_stack_that_finds_more_open_contours_gives_up_early() {
+    // The model overstates the cusp twice, so the run is worth restacking; but every new
+    // layer meets a gap of the data (an open contour) where the old layers have none: the
+    // stack would be refused, and gives up after its first layer instead of building the
+    // whole run.
+    let planner = sphere_planner();
+    let factor = |_: Real, _: Real| 0.5;
+    let old = plan_with(&planner, &factor);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let run = runs_of(&off).into_iter().next().expect("a run");
+    assert!(run.len() > 4, "{run:?}");
+    let rest = &old[run.start..];
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let open = Contour {
+        closed: false,
+        hole: false,
+        points: vec![Vec3::ZERO, Vec3::X],
+    };
+    let build = |p, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut b = fake(p, d, 0.5);
+        b.contours = vec![open.clone()];
+        b
+    };
+    let stacked = stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build);
+    assert!(
+        stacked.is_none(),
+        "a stack with more open contours was returned"
+    );
+    // One layer's trials (at most TRIALS, and the sliver check's), not the run's.
+    let built = built.into_inner();
+    assert!(
+        built <= TRIALS + 2,
+        "{built} layers built for a stack refused after its first"
+    );
+    // With closed contours the same run is restacked (the control).
+    let closed = |p, d| fake(p, d, 0.5);
+    assert!(stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &closed).is_some());
 }

@@ -343,9 +343,13 @@ fn stack_table() -> anyhow::Result<()> {
          containment (as the planner does), clamped to the same layer limits; heights are \
          binned on 40 000 steps (minimum per bin) and `fewest_layers` stacks greedily, which \
          is optimal for a bound of the form \"no layer thicker than any point inside it \
-         allows\". That is the planner's model of the cusp, so the ratio measures the \
-         planner's overhead, not how far the model is from the true minimum of the real \
-         cusp. The last column applies the same optimum to the planner's own samples (MLS \
+         allows\". That is the planner's model of the cusp, not the cusp itself: since the \
+         layers follow the cusp measured on the MLS surface (restacked where the model \
+         overstates it, split where it understates it), the ratio is no longer the \
+         planner's overhead: below 1 where the model overstates the cusp and runs were \
+         restacked, above where it understates it and layers were split (the wine glass \
+         under excess: 10 layers split, measured over δ). The count \
+         against the fewest layers under the exact cusp is docs/plans.md. The last column applies the same optimum to the planner's own samples (MLS \
          normals and vertical curvatures): where it lies between the nominal optimum and \
          the planner's count, the gap to the nominal optimum is the MLS surface's geometry \
          (h smooths the fillets over a wider band of heights and its curvature there is \
