@@ -778,7 +778,10 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
          the median and farther at the maximum. *Seconds*, where slower: the scans' noise \
          (σ̂ ≈ 0.38 spacings) makes the rule choose h ≈ 3.8 spacings, and the cost of an \
          evaluation grows with the neighbours within 3h; the data-edge test adds a \
-         neighbour query per contour station.\n"
+         neighbour query per contour station; and the restack (issue 12) builds and \
+         measures trial layers where the planner's model, on noisy data, overstates the \
+         cusp (here one run restacked, 86 layers against 88; `--restack off` runs the \
+         default in about 10 s: docs/performance.md).\n"
     );
     Ok(())
 }
