@@ -554,7 +554,9 @@ fn edges_table() -> anyhow::Result<()> {
          within 4 local spacings, or their weighted centroid's offset) or it is deep in a \
          hole (no point within 2 local spacings); it is in a *gap* when only the distance \
          test (no point within 1 spacing) fails. A march ends at the data's edge once \
-         outside, or after a gap longer than the crossing limit. **Window**: the can \
+         outside, or after a gap longer than the crossing limit; a gap crossed is spanned by \
+         one chord (within the chord bound) from where the curve leaves the data to where it \
+         meets it again, so no vertex lies in it. **Window**: the can \
          (40 000 points) with |φ| < 0.5, 0.6 < z < 1.4 cut out, planes z = 0.8, 1, 1.2: \
          the contour's ends against the exact edge, in spacings (positive: short of it, on \
          the data's side; negative: past it, into the window), and the farthest contour \
