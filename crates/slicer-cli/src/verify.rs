@@ -123,12 +123,20 @@ pub(crate) fn measure_and_split(
     if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
         let off = off_layers(&layers, planner.options(), cusp, rule);
         let runs = runs_of(&off);
-        let build = |planned, diag| measure(tracer.build(planned, diag));
+        // Every trial layer costs a trace and a measurement: the restack builds at most
+        // as many as the plan has layers, and TRIAL_ALLOWANCE more.
+        let budget = layers.len() + TRIAL_ALLOWANCE;
+        let built = std::sync::atomic::AtomicUsize::new(0);
+        let build = |planned, diag| {
+            built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            measure(tracer.build(planned, diag))
+        };
         // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
         // is the first not taken in yet; `added`/`removed` map them to the current ones.
         let (mut covered, mut added, mut removed) = (0, 0, 0);
         for (r, run) in runs.iter().enumerate() {
-            if progress.cancelled() {
+            let spent = built.load(std::sync::atomic::Ordering::Relaxed);
+            if progress.cancelled() || spent >= budget {
                 break;
             }
             if run.start < covered || !worth_restacking(&layers, run, planner.options(), cusp) {
@@ -153,6 +161,7 @@ pub(crate) fn measure_and_split(
                 off.get(run.start..).unwrap_or_default(),
                 end - run.start,
                 cusp,
+                budget - spent,
                 &build,
             );
             let Some((new, replaces)) = stacked else {
@@ -230,6 +239,13 @@ const TRIALS: usize = 8;
 /// A trial layer within the bound whose measured cusp is this close to the aim (as a
 /// share of it) ends the search: no thicker layer is worth a trial.
 const TIGHT: Real = 0.997;
+
+/// Trial layers the restack may build beyond one per layer of the plan (its whole cost is
+/// then at most about twice the trace and measure stages): the restack's gains on the
+/// exact shapes of docs/plans.md take at most 0.7 trial layers per layer, while on noisy
+/// data, where the measurement finds the noise, a stack can build 4 per layer and save
+/// none (the seed's noisy can: 109 for 24).
+const TRIAL_ALLOWANCE: usize = 16;
 
 /// The least share of a layer a run's slack must be expected to save (by the square-root
 /// law of [`worth_restacking`], which underestimates it where the measured cusp hardly
@@ -364,7 +380,9 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// stack with it, when that saves layers — but not on a top below a layer `off` marks
 /// (the model got it wrong too: its slack is still to be taken). The stack gives up where
 /// it is no higher than the old one with as many layers (it cannot save any) or after
-/// [`PAST_TRIALS`] layers built past the run. Returns the new layers and how many old
+/// [`PAST_TRIALS`] layers built past the run, or when it is more than a layer behind the
+/// old stack's cost at its height, holds more open contours than the old layers of the run,
+/// or has built more than `max_trials` layers. Returns the new layers and how many old
 /// ones they replace; `None` when it gave up (or the plan is uniform).
 fn stack_measured(
     planner: &Planner,
@@ -372,6 +390,7 @@ fn stack_measured(
     off: &[bool],
     run: usize,
     cusp: Real,
+    max_trials: usize,
     build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
 ) -> Option<(Vec<Built>, usize)> {
     let opts = planner.options();
@@ -511,6 +530,17 @@ fn stack_measured(
             .unwrap_or(old.len());
         let reach = (overlapped + RUN_GAP).max(run).min(old.len());
         if open_contours(&out) > open_contours(old.get(..reach).unwrap_or(old)) {
+            return None;
+        }
+        // More than a layer behind what the old stack costs up to here (its layers that start
+        // below this height, each over the bound counted twice): the
+        // measured cusp does not let the layers grow as the model's slack promised (noisy
+        // data, where the measurement finds the noise), and the stack cannot win — give
+        // up (the seed's noisy can: 61 layers built up to where the old stack had 23, 667
+        // trial layers, 30× the run's time).
+        if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1
+            || trials.get() > max_trials
+        {
             return None;
         }
         // Past the run, a stack no higher than the old one with as many layers can save

@@ -74,9 +74,16 @@ fn a_pessimistic_model_is_restacked_to_layers_at_the_bound() {
     let run = runs.first().expect("a run");
     let rest = &old[run.start..];
     let build = |p, d| fake(p, d, 0.5);
-    let (new, replaces) =
-        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
-            .expect("a stack");
+    let (new, replaces) = stack_measured(
+        &planner,
+        rest,
+        &off[run.start..],
+        run.len(),
+        CUSP,
+        usize::MAX,
+        &build,
+    )
+    .expect("a stack");
     assert!(replaces <= rest.len());
     assert!(new.len() < replaces, "{} new for {replaces} old", new.len());
     for (i, b) in new.iter().enumerate() {
@@ -120,9 +127,16 @@ fn layers_over_the_bound_are_restacked_thinner_rather_than_split() {
     let run = runs.first().expect("a run");
     let build = |p, d| fake(p, d, 1.5);
     let rest = &old[run.start..];
-    let (new, replaces) =
-        stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
-            .expect("a stack");
+    let (new, replaces) = stack_measured(
+        &planner,
+        rest,
+        &off[run.start..],
+        run.len(),
+        CUSP,
+        usize::MAX,
+        &build,
+    )
+    .expect("a stack");
     assert!(new.iter().all(|b| !is_over(b, CUSP)));
     // Splitting would have cost two layers for each over the bound.
     assert!(cost(&new, CUSP) < cost(&rest[..replaces], CUSP));
@@ -143,9 +157,16 @@ fn a_restacked_run_ends_on_an_old_top_and_leaves_the_rest() {
         assert!(old[run.start].planned.bottom >= lo && old[run.end - 1].planned.top <= hi);
         let rest = &old[run.start..];
         let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
-        let (new, replaces) =
-            stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build)
-                .expect("a stack");
+        let (new, replaces) = stack_measured(
+            &planner,
+            rest,
+            &off[run.start..],
+            run.len(),
+            CUSP,
+            usize::MAX,
+            &build,
+        )
+        .expect("a stack");
         assert!(replaces < rest.len(), "the stack went to the top");
         assert!(
             new.len() < replaces,
@@ -213,7 +234,15 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
         b.contours = vec![open.clone()];
         b
     };
-    let stacked = stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &build);
+    let stacked = stack_measured(
+        &planner,
+        rest,
+        &off[run.start..],
+        run.len(),
+        CUSP,
+        usize::MAX,
+        &build,
+    );
     assert!(
         stacked.is_none(),
         "a stack with more open contours was returned"
@@ -226,5 +255,63 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
     );
     // With closed contours the same run is restacked (the control).
     let closed = |p, d| fake(p, d, 0.5);
-    assert!(stack_measured(&planner, rest, &off[run.start..], run.len(), CUSP, &closed).is_some());
+    assert!(
+        stack_measured(
+            &planner,
+            rest,
+            &off[run.start..],
+            run.len(),
+            CUSP,
+            usize::MAX,
+            &closed
+        )
+        .is_some()
+    );
+}
+
+#[test]
+fn a_stack_that_falls_behind_or_spends_its_budget_gives_up() {
+    // The old plan's layers measure at half their model's cusp (a run worth restacking),
+    // but every layer built measures at three times it (noise the measurement finds): the
+    // new layers come out thinner than the old ones, the stack falls behind and gives up
+    // within a few layers rather than building the whole run.
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &|_: Real, _: Real| 0.5);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let run = runs_of(&off).into_iter().next().expect("a run");
+    assert!(run.len() > 10, "{run:?}");
+    let rest = &old[run.start..];
+    let count = |factor: Real, max_trials: usize| {
+        let built = std::sync::atomic::AtomicUsize::new(0);
+        let build = |p, d| {
+            built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            fake(p, d, factor)
+        };
+        let stacked = stack_measured(
+            &planner,
+            rest,
+            &off[run.start..],
+            run.len(),
+            CUSP,
+            max_trials,
+            &build,
+        );
+        (stacked.is_some(), built.into_inner())
+    };
+    let (kept, built) = count(3.0, usize::MAX);
+    assert!(!kept, "a stack behind the old one was returned");
+    assert!(
+        built <= 4 * (TRIALS + 2),
+        "{built} layers built by a stack that fell behind"
+    );
+    // A stack that would succeed (control), and the same with a budget of 3 trials.
+    let (kept, unbounded) = count(0.5, usize::MAX);
+    assert!(kept);
+    assert!(unbounded > TRIALS + 5, "{unbounded}");
+    let (kept, built) = count(0.5, 3);
+    assert!(!kept, "a stack past its budget was returned");
+    assert!(
+        built <= 3 + TRIALS + 2,
+        "{built} layers built on a budget of 3"
+    );
 }

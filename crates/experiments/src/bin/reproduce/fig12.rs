@@ -20,7 +20,7 @@ pub(crate) fn run(page: &mut Page, run: &CaseRun, case: &Case) -> anyhow::Result
         "Wine glass: `RevolvedShape::wine_glass()` (1.5 × 1.5 × 2.0, walls 0.05, stem radius \
          0.06), {}, automatic h = {:.4}, cusp δ = {} (the seed's), excess containment, \
          δs = δ/2, layer limits [δ/4, min(25δ, H/8)]: **{} layers** (the seed: 87), achieved \
-         cusp {} on the planner's samples, {} of {} contours open, {:.1} s. For each layer: \
+         cusp {} (measured on the MLS surface), {} of {} contours open, {:.1} s. For each layer: \
          its thickness d, and the angle θ between the surface normal and the horizontal \
          plane and the vertical curvature k of the sample that limits it (the one with the \
          smallest admissible thickness, `LayerDiagnostics::limiting_sample`), from the MLS \
@@ -29,7 +29,7 @@ pub(crate) fn run(page: &mut Page, run: &CaseRun, case: &Case) -> anyhow::Result
         run.surface.h(),
         case.cusp,
         run.result.layers.len(),
-        fmt(run.plan.max_cusp),
+        fmt(super::table3::measured_cusp(run)),
         run.result.stats.open_contours,
         run.result.stats.contours,
         run.seconds

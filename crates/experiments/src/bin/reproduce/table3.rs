@@ -95,7 +95,10 @@ fn run_case(case: &Case) -> anyhow::Result<CaseRun> {
         .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), s| {
             (a.min(s.height), b.max(s.height))
         });
-    let target = lp.max_cusp;
+    // The adaptive stack's worst cusp in the planner's model, as the uniform stacks are
+    // judged; capped at δ, since a layer restacked by measuring (issue 12) may be thicker
+    // than the model admits where the model overstates the cusp.
+    let target = lp.max_cusp.min(sopts.plan.cusp);
     let uniform_cusp = |n: usize| {
         let t = (range.1 - range.0) / n as Real;
         plan_layers(
@@ -283,14 +286,15 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
         "Each row: `slice` with containment **excess** (the seed's), cusp δ, chord δs = δ/2, \
          layer limits [δ/4, min(25δ, H/8)] (the CLI's defaults), the given h. *Uniform for \
          the same cusp*: bisection on the number N of uniform layers (thickness H/N, cut as \
-         the planner's uniform mode cuts) until the planner's measured worst cusp \
+         the planner's uniform mode cuts) until the planner's model's worst cusp \
          (`LayerPlan::max_cusp`, over the same surface samples) is no larger than the \
-         adaptive stack's; the cusp is not strictly monotone in N, so this is the \
+         adaptive stack's in the same model, or than δ where a layer restacked by measuring \
+         is thicker than the model admits; the cusp is not strictly monotone in N, so this is the \
          bisection's answer, not a proven minimum. *Seconds*: building the MLS surface \
          (normals included) and slicing it, wall clock on 2 cores.",
     );
     let mut rows = vec![
-        "| shape | input | cusp δ | h | adaptive layers | achieved cusp | open contours | uniform layers, same cusp | ratio | seconds | seed: δ / h | seed: layers |".to_string(),
+        "| shape | input | cusp δ | h | adaptive layers | achieved cusp (measured) | open contours | uniform layers, same cusp | ratio | seconds | seed: δ / h | seed: layers |".to_string(),
         "|---|---|---|---|---|---|---|---|---|---|---|---|".to_string(),
     ];
     for (i, run) in &runs {
@@ -303,7 +307,7 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
             fmt(run.surface.h()),
             if c.h.is_none() { " (auto)" } else { "" },
             run.result.layers.len(),
-            fmt(run.plan.max_cusp),
+            fmt(measured_cusp(run)),
             run.result.stats.open_contours,
             run.result.stats.contours,
             run.uniform,
@@ -372,8 +376,9 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
          planner (its four printed thickness formulas, two of which do not follow from the \
          geometry: [cusp.md](cusp.md)), layer limits it does not state, and its own data \
          (noisy random samples; the rabbit a 67 038-point Cyberware scan, ours Stanford's \
-         35 947-point `bun_zipper`). Ours bound the cusp measured on the MLS samples of every \
-         layer (the achieved-cusp column is at most δ) and cap a layer at min(25δ, H/8). \
+         35 947-point `bun_zipper`). Ours bound the cusp measured on the MLS surface for every \
+         layer (the achieved-cusp column, the walls' largest distance from the surface, is \
+         at most δ up to its tolerance of 10⁻³ δ) and cap a layer at min(25δ, H/8). \
          That cap matters for the can: its straight wall has no cusp at all, so the 1.6 of \
          wall between the fillets takes layers of H/8 = 0.25, and the layers go to the \
          fillets and caps; the seed's 61 layers for a 2-inch can (0.033 on average) mean a \
@@ -470,4 +475,10 @@ pub(crate) fn front_view(
         }
     }
     Ok(())
+}
+
+/// The largest cusp of the run's layers measured on the MLS surface (the slicer's own
+/// measurement, [`slicer_cli::SliceStats::measured`]); NaN where none was measured.
+pub(crate) fn measured_cusp(run: &CaseRun) -> Real {
+    run.result.stats.measured.map_or(Real::NAN, |m| m.cusp)
 }
