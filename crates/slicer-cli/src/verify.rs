@@ -13,7 +13,10 @@
 //!    side asked), found in a few layers built and measured (a power law through the last
 //!    measurements, bracketed). Past the run the new stack ends on an old layer's top as
 //!    soon as that saves a layer, and gives up where it cannot (no higher than the old
-//!    stack with as many layers, or after `PAST_TRIALS` layers built); it replaces the
+//!    stack with as many layers, or after `PAST_TRIALS` layers built), where it falls more
+//!    than a layer behind, or finds more open contours than the old layers (the data's
+//!    gaps); all runs together build at most one trial layer per layer of the plan and
+//!    `TRIAL_ALLOWANCE` more; it replaces the
 //!    old layers only if it is smaller and has no more open contours (a scan's gaps fall
 //!    elsewhere at other heights). Runs are taken bottom-up (one run's stack may
 //!    take in the next), and only those whose slack could save a layer at all: each
