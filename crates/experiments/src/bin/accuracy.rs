@@ -780,8 +780,8 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
          evaluation grows with the neighbours within 3h; the data-edge test adds a \
          neighbour query per contour station; and the restack (issue 12) builds and \
          measures trial layers where the planner's model, on noisy data, overstates the \
-         cusp (here one run restacked, 86 layers against 88; `--restack off` runs the \
-         default in about 10 s: docs/performance.md).\n"
+         cusp (at most one per layer of the plan and 16 more; here none is kept: \
+         docs/performance.md).\n"
     );
     Ok(())
 }
