@@ -522,7 +522,8 @@ impl<'a> Tracer<'a> {
     }
 
     /// The first point of the curve within the data on the way from `from` (off it) to the
-    /// station `to`, in sub-steps of a quarter spacing (`to` itself when none before it).
+    /// station `to`, in sub-steps of a quarter spacing; `None` when there is none before
+    /// `to` (a bridge then runs straight to `to`).
     fn first_within_data(&mut self, from: Vec3, to: &Station) -> Option<Vec3> {
         let length = from.distance(to.point);
         let steps = ((length / (0.25 * to.spacing)).ceil() as usize).clamp(1, 64);
