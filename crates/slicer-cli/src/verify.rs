@@ -16,11 +16,10 @@
 //!    stack with as many layers, or after `PAST_TRIALS` layers built), where it falls more
 //!    than a layer behind, or finds more open contours than the old layers (the data's
 //!    gaps); all runs together build at most one trial layer per layer of the plan and
-//!    `TRIAL_ALLOWANCE` more; it replaces the
-//!    old layers only if it is smaller and has no more open contours (a scan's gaps fall
-//!    elsewhere at other heights). Runs are taken bottom-up (one run's stack may
-//!    take in the next), and only those whose slack could save a layer at all: each
-//!    layer built costs a trace and a measurement. With `--z-step` no boundary moves; with
+//!    `TRIAL_ALLOWANCE` more. A stack replaces the old layers only if it is smaller and
+//!    has no more open contours (a scan's gaps fall elsewhere at other heights). Runs are
+//!    taken bottom-up (one run's stack may take in the next), and only those whose slack
+//!    could save a layer at all: each layer built costs a trace and a measurement. With `--z-step` no boundary moves; with
 //!    `--first-layer-height` the first layer stays.
 //! 2. **Split.** A layer whose measured cusp is over the bound (by more than
 //!    [`MEASURE_TOLERANCE`] of it) is split at its middle by the planner
@@ -244,10 +243,11 @@ const TRIALS: usize = 8;
 const TIGHT: Real = 0.997;
 
 /// Trial layers the restack may build beyond one per layer of the plan (its whole cost is
-/// then at most about twice the trace and measure stages): the restack's gains on the
-/// exact shapes of docs/plans.md take at most 0.7 trial layers per layer, while on noisy
-/// data, where the measurement finds the noise, a stack can build 4 per layer and save
-/// none (the seed's noisy can: 109 for 24).
+/// then at most about twice the trace and measure stages). The exact shapes of
+/// docs/plans.md stay within it with their gains (the most: the cup at mid-height, 45 trial
+/// layers of the 54 its 38 layers allow), while on noisy data, where the measurement finds
+/// the noise, the stacks can build 4 per layer and save none (the seed's noisy can: 109
+/// for 24, even with a stack giving up once it falls behind).
 const TRIAL_ALLOWANCE: usize = 16;
 
 /// The least share of a layer a run's slack must be expected to save (by the square-root
@@ -374,8 +374,8 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// measured on the surface is within the bound, found in at most [`TRIALS`] layers built
 /// and measured (`build`): the first where the planner's model puts it, the next where a
 /// power law through the last measurements (cusp ∝ thicknessᵖ, p in [1, 3], 2 from one)
-/// puts the aim (1 % under δ; to [`TIGHT`] of it), kept inside the bracket of the thickest layer within the
-/// bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
+/// puts the aim (1 % under δ; to [`TIGHT`] of it), kept inside the bracket of the thickest
+/// layer within the bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
 /// within the bound is built where the model put it if only its containment failed (a
 /// thinner one would not mend that, `plan` module docs), else at `layer_min`.
 ///
@@ -535,12 +535,12 @@ fn stack_measured(
         if open_contours(&out) > open_contours(old.get(..reach).unwrap_or(old)) {
             return None;
         }
-        // More than a layer behind what the old stack costs up to here (its layers that start
-        // below this height, each over the bound counted twice): the
-        // measured cusp does not let the layers grow as the model's slack promised (noisy
-        // data, where the measurement finds the noise), and the stack cannot win — give
-        // up (the seed's noisy can: 61 layers built up to where the old stack had 23, 667
-        // trial layers, 30× the run's time).
+        // More than a layer behind what the old stack costs up to here (its layers that
+        // start below this height, each over the bound counted twice): the measured cusp
+        // does not let the layers grow as the model's slack promised (noisy data, where
+        // the measurement finds the noise), and the stack cannot win — give up (the seed's
+        // noisy can: 61 layers built up to where the old stack had 23, 667 trial layers,
+        // 30× the run's time). Or the restack's budget is spent.
         if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1
             || trials.get() > max_trials
         {
