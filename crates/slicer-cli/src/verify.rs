@@ -125,20 +125,15 @@ pub(crate) fn measure_and_split(
     if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
         let off = off_layers(&layers, planner.options(), cusp, rule);
         let runs = runs_of(&off);
+        let build = |planned, diag| measure(tracer.build(planned, diag));
         // Every trial layer costs a trace and a measurement: the restack builds at most
         // as many as the plan has layers, and TRIAL_ALLOWANCE more.
-        let budget = layers.len() + TRIAL_ALLOWANCE;
-        let built = std::sync::atomic::AtomicUsize::new(0);
-        let build = |planned, diag| {
-            built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            measure(tracer.build(planned, diag))
-        };
+        let trials = Trials::new(layers.len() + TRIAL_ALLOWANCE);
         // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
         // is the first not taken in yet; `added`/`removed` map them to the current ones.
         let (mut covered, mut added, mut removed) = (0, 0, 0);
         for (r, run) in runs.iter().enumerate() {
-            let spent = built.load(std::sync::atomic::Ordering::Relaxed);
-            if progress.cancelled() || spent >= budget {
+            if progress.cancelled() || trials.exhausted() {
                 break;
             }
             if run.start < covered || !worth_restacking(&layers, run, planner.options(), cusp) {
@@ -163,7 +158,7 @@ pub(crate) fn measure_and_split(
                 off.get(run.start..).unwrap_or_default(),
                 end - run.start,
                 cusp,
-                budget - spent,
+                &trials,
                 &build,
             );
             let Some((new, replaces)) = stacked else {
@@ -249,6 +244,40 @@ const TIGHT: Real = 0.997;
 /// the noise, the stacks can build 4 per layer and save none (the seed's noisy can: 109
 /// for 24, even with a stack giving up once it falls behind).
 const TRIAL_ALLOWANCE: usize = 16;
+
+/// The trial layers the restack has built, against its budget (shared by its runs).
+struct Trials {
+    spent: std::cell::Cell<usize>,
+    budget: usize,
+}
+
+impl Trials {
+    fn new(budget: usize) -> Self {
+        Self {
+            spent: std::cell::Cell::new(0),
+            budget,
+        }
+    }
+
+    /// One more layer built.
+    fn spend(&self) {
+        self.spent.set(self.spent.get() + 1);
+    }
+
+    fn spent(&self) -> usize {
+        self.spent.get()
+    }
+
+    /// No trial left: no further run is started.
+    fn exhausted(&self) -> bool {
+        self.spent() >= self.budget
+    }
+
+    /// More built than the budget: the stack building gives up.
+    fn overspent(&self) -> bool {
+        self.spent() > self.budget
+    }
+}
 
 /// The least share of a layer a run's slack must be expected to save (by the square-root
 /// law of [`worth_restacking`], which underestimates it where the measured cusp hardly
@@ -385,7 +414,7 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// it is no higher than the old one with as many layers (it cannot save any) or after
 /// [`PAST_TRIALS`] layers built past the run, or when it is more than a layer behind the
 /// old stack's cost at its height, holds more open contours than the old layers of the run,
-/// or has built more than `max_trials` layers. Returns the new layers and how many old
+/// or the restack has built more trial layers than `trials` allows. Returns the new layers and how many old
 /// ones they replace; `None` when it gave up (or the plan is uniform).
 fn stack_measured(
     planner: &Planner,
@@ -393,7 +422,7 @@ fn stack_measured(
     off: &[bool],
     run: usize,
     cusp: Real,
-    max_trials: usize,
+    trials: &Trials,
     build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
 ) -> Option<(Vec<Built>, usize)> {
     let opts = planner.options();
@@ -405,10 +434,9 @@ fn stack_measured(
     // Height comparisons allow for rounding, absolutely (heights may be of either sign).
     let eps = 1e-12 * (hi - lo).abs().max(Real::MIN_POSITIVE);
     let aim = (1.0 - PLAN_MARGIN) * cusp;
-    let trials = std::cell::Cell::new(0_usize);
     let trial = |bottom: Real, top: Real| {
         let (planned, diag) = planner.layer(bottom, top);
-        trials.set(trials.get() + 1);
+        trials.spend();
         build(planned, diag)
     };
     // Trials made once past the run, when the stack passed it.
@@ -541,17 +569,15 @@ fn stack_measured(
         // the measurement finds the noise), and the stack cannot win — give up (the seed's
         // noisy can: 61 layers built up to where the old stack had 23, 667 trial layers,
         // 30× the run's time). Or the restack's budget is spent.
-        if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1
-            || trials.get() > max_trials
-        {
+        if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1 || trials.overspent() {
             return None;
         }
         // Past the run, a stack no higher than the old one with as many layers can save
         // none, and one that has not met the old one in PAST_TRIALS is not worth more:
         // give up.
         if bottom >= run_top {
-            let since = *past.get_or_insert(trials.get());
-            if trials.get() - since > PAST_TRIALS {
+            let since = *past.get_or_insert(trials.spent());
+            if trials.spent() - since > PAST_TRIALS {
                 return None;
             }
         }

@@ -59,31 +59,65 @@ fn plan_with(planner: &Planner, factor: &(dyn Fn(Real, Real) -> Real + Sync)) ->
         .collect()
 }
 
+/// The sphere's plan with its layers measured at `factor(bottom, top)` × their model's
+/// cusp, which layers the restack marks, and their first run.
+struct FirstRun {
+    planner: Planner,
+    old: Vec<Built>,
+    off: Vec<bool>,
+    run: std::ops::Range<usize>,
+}
+
+impl FirstRun {
+    fn new(factor: &(dyn Fn(Real, Real) -> Real + Sync)) -> Self {
+        let planner = sphere_planner();
+        let old = plan_with(&planner, factor);
+        let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+        let run = runs_of(&off).into_iter().next().expect("a run");
+        Self {
+            planner,
+            old,
+            off,
+            run,
+        }
+    }
+
+    /// The old layers from the run's start.
+    fn rest(&self) -> &[Built] {
+        &self.old[self.run.start..]
+    }
+
+    /// The run stacked again by [`stack_measured`], its layers built by `build`.
+    fn stack(
+        &self,
+        max_trials: usize,
+        build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    ) -> Option<(Vec<Built>, usize)> {
+        stack_measured(
+            &self.planner,
+            self.rest(),
+            &self.off[self.run.start..],
+            self.run.len(),
+            CUSP,
+            &Trials::new(max_trials),
+            build,
+        )
+    }
+}
+
 #[test]
 fn a_pessimistic_model_is_restacked_to_layers_at_the_bound() {
-    let planner = sphere_planner();
     // The model overstates every cusp twice.
-    let factor = |_: Real, _: Real| 0.5;
-    let old = plan_with(&planner, &factor);
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let case = FirstRun::new(&|_, _| 0.5);
+    let off = &case.off;
     assert!(
-        off.iter().filter(|o| **o).count() > old.len() / 2,
+        off.iter().filter(|o| **o).count() > case.old.len() / 2,
         "{off:?}"
     );
-    let runs = runs_of(&off);
-    let run = runs.first().expect("a run");
-    let rest = &old[run.start..];
-    let build = |p, d| fake(p, d, 0.5);
-    let (new, replaces) = stack_measured(
-        &planner,
-        rest,
-        &off[run.start..],
-        run.len(),
-        CUSP,
-        usize::MAX,
-        &build,
-    )
-    .expect("a stack");
+    let rest = case.rest();
+    let (new, replaces) = case
+        .stack(usize::MAX, &|p, d| fake(p, d, 0.5))
+        .expect("a stack");
     assert!(replaces <= rest.len());
     assert!(new.len() < replaces, "{} new for {replaces} old", new.len());
     for (i, b) in new.iter().enumerate() {
@@ -114,29 +148,17 @@ fn a_pessimistic_model_is_restacked_to_layers_at_the_bound() {
 
 #[test]
 fn layers_over_the_bound_are_restacked_thinner_rather_than_split() {
-    let planner = sphere_planner();
     // The model understates every cusp by a third.
-    let factor = |_: Real, _: Real| 1.5;
-    let old = plan_with(&planner, &factor);
+    let case = FirstRun::new(&|_, _| 1.5);
     assert!(
-        old.iter()
+        case.old
+            .iter()
             .all(|b| is_over(b, CUSP) || b.planned.thickness() >= 0.3 - 1e-9)
     );
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let runs = runs_of(&off);
-    let run = runs.first().expect("a run");
-    let build = |p, d| fake(p, d, 1.5);
-    let rest = &old[run.start..];
-    let (new, replaces) = stack_measured(
-        &planner,
-        rest,
-        &off[run.start..],
-        run.len(),
-        CUSP,
-        usize::MAX,
-        &build,
-    )
-    .expect("a stack");
+    let rest = case.rest();
+    let (new, replaces) = case
+        .stack(usize::MAX, &|p, d| fake(p, d, 1.5))
+        .expect("a stack");
     assert!(new.iter().all(|b| !is_over(b, CUSP)));
     // Splitting would have cost two layers for each over the bound.
     assert!(cost(&new, CUSP) < cost(&rest[..replaces], CUSP));
@@ -147,26 +169,15 @@ fn a_restacked_run_ends_on_an_old_top_and_leaves_the_rest() {
     // The model is right but for one band of heights, where it overstates twice: above
     // the origin and below it (heights of either sign).
     for (lo, hi) in [(0.2, 0.5), (-0.5, -0.2)] {
-        let planner = sphere_planner();
         let factor = move |b: Real, t: Real| if b >= lo && t <= hi { 0.5 } else { 1.0 };
-        let old = plan_with(&planner, &factor);
-        let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-        let runs = runs_of(&off);
+        let case = FirstRun::new(&factor);
+        let runs = runs_of(&case.off);
         assert_eq!(runs.len(), 1, "{runs:?}");
-        let run = runs[0].clone();
+        let (old, run) = (&case.old, &case.run);
         assert!(old[run.start].planned.bottom >= lo && old[run.end - 1].planned.top <= hi);
-        let rest = &old[run.start..];
+        let rest = case.rest();
         let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
-        let (new, replaces) = stack_measured(
-            &planner,
-            rest,
-            &off[run.start..],
-            run.len(),
-            CUSP,
-            usize::MAX,
-            &build,
-        )
-        .expect("a stack");
+        let (new, replaces) = case.stack(usize::MAX, &build).expect("a stack");
         assert!(replaces < rest.len(), "the stack went to the top");
         assert!(
             new.len() < replaces,
@@ -215,13 +226,8 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
     // layer meets a gap of the data (an open contour) where the old layers have none: the
     // stack would be refused, and gives up after its first layer instead of building the
     // whole run.
-    let planner = sphere_planner();
-    let factor = |_: Real, _: Real| 0.5;
-    let old = plan_with(&planner, &factor);
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let run = runs_of(&off).into_iter().next().expect("a run");
-    assert!(run.len() > 4, "{run:?}");
-    let rest = &old[run.start..];
+    let case = FirstRun::new(&|_, _| 0.5);
+    assert!(case.run.len() > 4, "{:?}", case.run);
     let built = std::sync::atomic::AtomicUsize::new(0);
     let open = Contour {
         closed: false,
@@ -234,15 +240,7 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
         b.contours = vec![open.clone()];
         b
     };
-    let stacked = stack_measured(
-        &planner,
-        rest,
-        &off[run.start..],
-        run.len(),
-        CUSP,
-        usize::MAX,
-        &build,
-    );
+    let stacked = case.stack(usize::MAX, &build);
     assert!(
         stacked.is_none(),
         "a stack with more open contours was returned"
@@ -254,19 +252,7 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
         "{built} layers built for a stack refused after its first"
     );
     // With closed contours the same run is restacked (the control).
-    let closed = |p, d| fake(p, d, 0.5);
-    assert!(
-        stack_measured(
-            &planner,
-            rest,
-            &off[run.start..],
-            run.len(),
-            CUSP,
-            usize::MAX,
-            &closed
-        )
-        .is_some()
-    );
+    assert!(case.stack(usize::MAX, &|p, d| fake(p, d, 0.5)).is_some());
 }
 
 #[test]
@@ -275,27 +261,15 @@ fn a_stack_that_falls_behind_or_spends_its_budget_gives_up() {
     // but every layer built measures at three times it (noise the measurement finds): the
     // new layers come out thinner than the old ones, the stack falls behind and gives up
     // within a few layers rather than building the whole run.
-    let planner = sphere_planner();
-    let old = plan_with(&planner, &|_: Real, _: Real| 0.5);
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let run = runs_of(&off).into_iter().next().expect("a run");
-    assert!(run.len() > 10, "{run:?}");
-    let rest = &old[run.start..];
+    let case = FirstRun::new(&|_, _| 0.5);
+    assert!(case.run.len() > 10, "{:?}", case.run);
     let count = |factor: Real, max_trials: usize| {
         let built = std::sync::atomic::AtomicUsize::new(0);
         let build = |p, d| {
             built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             fake(p, d, factor)
         };
-        let stacked = stack_measured(
-            &planner,
-            rest,
-            &off[run.start..],
-            run.len(),
-            CUSP,
-            max_trials,
-            &build,
-        );
+        let stacked = case.stack(max_trials, &build);
         (stacked.is_some(), built.into_inner())
     };
     let (kept, built) = count(3.0, usize::MAX);

@@ -104,20 +104,27 @@ fn without_the_data_edge_the_contour_runs_past_it() {
     );
 }
 
+/// The can (40 000 quasi-uniform points) with the points where `cut(p, spacing)` holds
+/// removed, `spacing` being the whole can's; the cut cloud, its surface and that spacing.
+fn can_cut_by(cut: impl Fn(Vec3, Real) -> bool) -> (PointCloud, MlsSurface, Real) {
+    let base = RevolvedShape::can().sample(40_000, Sampling::QuasiUniform);
+    let spacing = MlsSurface::new(base.clone(), &SurfaceOptions::default())
+        .unwrap()
+        .spacing();
+    let cloud = synth::cut_out(&base, |p| cut(p, spacing));
+    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
+    (cloud, surface, spacing)
+}
+
 #[test]
 fn a_small_round_hole_is_not_bridged() {
     // A hole of radius 3 spacings on the wall: its rim surrounds its middle (the angular
     // test alone would miss it); the slice through its middle ends at the rim, ±3 spacings
     // from the centre along the wall (measured: ends 0.56 and 0.70 spacings inside the
     // rim, every point within 0.96 spacings of the data).
-    let base = RevolvedShape::can().sample(40_000, Sampling::QuasiUniform);
-    let spacing = MlsSurface::new(base.clone(), &SurfaceOptions::default())
-        .unwrap()
-        .spacing();
     let centre = Vec3::new(2.0_f64.cos(), 2.0_f64.sin(), 1.0);
+    let (cloud, surface, spacing) = can_cut_by(|p, spacing| p.distance(centre) < 3.0 * spacing);
     let radius = 3.0 * spacing;
-    let cloud = synth::cut_out(&base, |p| p.distance(centre) < radius);
-    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
     let contours = slice(&cloud, &surface, 1.0, &ContourOptions::new(1e-3));
     assert_eq!(contours.len(), 1);
     let c = &contours[0];
@@ -140,19 +147,13 @@ fn narrow_gaps_of_the_sampling_are_crossed_with_no_vertex_in_them() {
     // loop) and places no vertex in them: every point within a spacing of the data
     // (measured: 0.98 at most; 1.30 when the march left its vertices in the slots, as
     // it did before the gaps were bridged by one chord).
-    let base = RevolvedShape::can().sample(40_000, Sampling::QuasiUniform);
-    let spacing = MlsSurface::new(base.clone(), &SurfaceOptions::default())
-        .unwrap()
-        .spacing();
-    let half_width = 1.2 * spacing;
-    let cloud = synth::cut_out(&base, |p| {
+    let (cloud, surface, _) = can_cut_by(|p, spacing| {
         let phi = p.y.atan2(p.x);
         (0..8).any(|k| {
             let centre = -3.0 + 0.75 * Real::from(k);
-            (phi - centre).abs() < half_width && p.z > 0.5 && p.z < 1.5
+            (phi - centre).abs() < 1.2 * spacing && p.z > 0.5 && p.z < 1.5
         })
     });
-    let surface = MlsSurface::new(cloud.clone(), &SurfaceOptions::default()).unwrap();
     for height in [0.8, 0.9, 1.0, 1.1, 1.2] {
         let contours = slice(&cloud, &surface, height, &ContourOptions::new(1e-3));
         assert!(

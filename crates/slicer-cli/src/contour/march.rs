@@ -491,34 +491,42 @@ impl<'a> Tracer<'a> {
         let Some(&last) = points.get(from + 1..).and_then(<[Vec3]>::last) else {
             return;
         };
-        let a = points[from];
-        let b = back.point;
-        let spacing = back.spacing;
-        if let Some(err) = self.bridge_error(a, b, spacing)
-            && err <= self.opts.chord
-        {
-            self.max_chord_error = self.max_chord_error.max(err);
-            points.truncate(from + 1);
+        let (a, b) = (points[from], back.point);
+        if self.bridge_with(points, from, &[a, b], back.spacing) {
             return;
         }
         // The vertices around the gap: where the curve leaves the data and where it comes
         // back (walked from the last vertex in the gap towards `back`).
-        let enter = off.edge;
         let leave = self.first_within_data(last, back);
-        let mut path: Vec<Vec3> = vec![a];
-        path.extend(enter);
-        path.extend(leave);
-        path.push(b);
+        let path: Vec<Vec3> = std::iter::once(a)
+            .chain(off.edge)
+            .chain(leave)
+            .chain(std::iter::once(b))
+            .collect();
+        self.bridge_with(points, from, &path, back.spacing);
+    }
+
+    /// Replaces the vertices after `points[from]` by the inner vertices of `path` (which
+    /// runs from `points[from]` to the station back on the data) if each of its chords is
+    /// within the bound ([`Tracer::bridge_error`]); whether it did.
+    fn bridge_with(
+        &mut self,
+        points: &mut Vec<Vec3>,
+        from: usize,
+        path: &[Vec3],
+        spacing: Real,
+    ) -> bool {
         let mut worst: Real = 0.0;
         for w in path.windows(2) {
             match self.bridge_error(w[0], w[1], spacing) {
                 Some(err) if err <= self.opts.chord => worst = worst.max(err),
-                _ => return,
+                _ => return false,
             }
         }
         self.max_chord_error = self.max_chord_error.max(worst);
         points.truncate(from + 1);
-        points.extend(&path[1..path.len() - 1]);
+        points.extend(path.iter().skip(1).take(path.len().saturating_sub(2)));
+        true
     }
 
     /// The first point of the curve within the data on the way from `from` (off it) to the
