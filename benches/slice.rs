@@ -27,8 +27,8 @@ use criterion::{
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, PointCloud, SurfaceOptions, Vec3, read_cloud};
 use mlsslice::slicer::{
-    ContourOptions, LayerFrame, OutputFormat, OutputOptions, Silent, SliceOptions, SliceSettings,
-    seeds_near, slice, surface_samples, trace_slice, write_to,
+    ContourOptions, LayerFrame, LayerWalls, OutputFormat, OutputOptions, Silent, SliceOptions,
+    SliceSettings, measure_layer, seeds_near, slice, surface_samples, trace_slice, write_to,
 };
 
 const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
@@ -216,6 +216,29 @@ fn one_layer(c: &mut Criterion) {
                     .len()
             });
         });
+        // The same layer's walls measured on the surface (a layer of the cusp bound's
+        // thickness around the plane), on 1 and 2 threads: a restack's or a split's single
+        // layer is measured in tasks of contour points.
+        let cusp = 0.005 * model_height;
+        let walls = LayerWalls {
+            bottom: height - 0.5 * (8.0 * cusp).sqrt(),
+            top: height + 0.5 * (8.0 * cusp).sqrt(),
+            slice_height: height,
+        };
+        for threads in [1, 2] {
+            let pool = pool(threads);
+            group.bench_function(
+                BenchmarkId::new(format!("measure_layer_{name}"), threads),
+                |b| {
+                    b.iter(|| {
+                        pool.install(|| {
+                            measure_layer(black_box(&surface), frame, walls, &out.contours, cusp)
+                                .points
+                        })
+                    });
+                },
+            );
+        }
     }
     group.finish();
 }

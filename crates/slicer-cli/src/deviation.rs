@@ -53,6 +53,7 @@
 //! [`mls_core::Patch`]. `docs/accuracy.md` gives the time against the contours'.
 
 use mls_core::{MlsSurface, Patch, Real, Vec3};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Containment, Contour, LayerFrame};
@@ -140,33 +141,48 @@ pub fn measure_layer(
     contours: &[Contour],
     cusp: Real,
 ) -> MeasuredDeviation {
-    let mut out = MeasuredDeviation::default();
-    let Some(first) = contours.iter().find_map(|c| c.points.first()) else {
-        return out;
-    };
     // One neighbour query per contour point covers its whole wall and the rays from it to
     // the surface (the first-order ray is at most h/4 long near the surface).
     let reach = (walls.top - walls.bottom) + 0.35 * surface.h();
-    let mut probe = WallProbe::new(surface, *first, reach, cusp);
-    for c in contours {
-        for &p in &c.points {
-            // Each point's wall runs from its own height (the slice plane's for a slice
-            // contour; a containment outline's points lie on the sections they came from).
-            let height = frame.height(p).clamp(walls.bottom, walls.top);
-            let halves = [
-                height - walls.bottom, // down
-                walls.top - height,    // up
-            ];
-            probe.patch.recenter(p);
-            for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
-                if length > 0.0 {
-                    probe.half_wall(p, frame.axis * sign, length, &mut out);
+    let points: Vec<Vec3> = contours
+        .iter()
+        .flat_map(|c| c.points.iter().copied())
+        .collect();
+    // In tasks of a fixed number of points, so that a restack's or a split's single layer
+    // uses every thread too. Each point's walls are measured from its own neighbour query
+    // (`Patch::recenter`), and the figures combine by maxima and counts: the result is the
+    // same bits whatever the tasks and the threads.
+    points
+        .par_chunks(POINTS_PER_TASK)
+        .map(|chunk| {
+            let mut out = MeasuredDeviation::default();
+            let Some(first) = chunk.first() else {
+                return out;
+            };
+            let mut probe = WallProbe::new(surface, *first, reach, cusp);
+            for &p in chunk {
+                // Each point's wall runs from its own height (the slice plane's for a slice
+                // contour; a containment outline's points lie on the sections they came
+                // from).
+                let height = frame.height(p).clamp(walls.bottom, walls.top);
+                let halves = [
+                    height - walls.bottom, // down
+                    walls.top - height,    // up
+                ];
+                probe.patch.recenter(p);
+                for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
+                    if length > 0.0 {
+                        probe.half_wall(p, frame.axis * sign, length, &mut out);
+                    }
                 }
             }
-        }
-    }
-    out
+            out
+        })
+        .reduce(MeasuredDeviation::default, MeasuredDeviation::max)
 }
+
+/// Contour points per task of [`measure_layer`].
+const POINTS_PER_TASK: usize = 8;
 
 /// The distance evaluations of one layer, sharing neighbour queries.
 struct WallProbe<'a> {

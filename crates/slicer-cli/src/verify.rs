@@ -16,11 +16,15 @@
 //!    stack with as many layers, or after `PAST_TRIALS` layers built), where it falls more
 //!    than a layer behind, or finds more open contours than the old layers (the data's
 //!    gaps); all runs together build at most one trial layer per layer of the plan and
-//!    `TRIAL_ALLOWANCE` more. A stack replaces the old layers only if it is smaller and
-//!    has no more open contours (a scan's gaps fall elsewhere at other heights). Runs are
-//!    taken bottom-up (one run's stack may take in the next), and only those whose slack
-//!    could save a layer at all: each layer built costs a trace and a measurement. With `--z-step` no boundary moves; with
-//!    `--first-layer-height` the first layer stays.
+//!    `TRIAL_ALLOWANCE` more, and a stack that runs out of them while ahead of the old
+//!    one ends on the top of the old layer its own top is in, keeping what it saved. A
+//!    stack replaces the old layers only if it is smaller and has no more open contours (a
+//!    scan's gaps fall elsewhere at other heights). Runs are taken bottom-up (one run's
+//!    stack may take in the next), and only those whose slack, on their own layers, could
+//!    save a layer at all: each layer built costs a trace and a measurement. A run that
+//!    starts among the old layers a stack passed before it gave up or was refused is not
+//!    stacked again. With `--z-step` no boundary moves; with `--first-layer-height` the
+//!    first layer stays.
 //! 2. **Split.** A layer whose measured cusp is over the bound (by more than
 //!    [`MEASURE_TOLERANCE`] of it) is split at its middle by the planner
 //!    ([`crate::plan::Planner::split`], each half cut where the containment asks), the
@@ -119,64 +123,13 @@ pub(crate) fn measure_and_split(
             b
         })
         .collect();
-    // The runs the planner's model got wrong, stacked again by measuring (regions apart
-    // from each other, in parallel; within one, bottom-up).
+    // The runs the planner's model got wrong, stacked again by measuring.
     let mut restacked = 0;
     if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
-        let off = off_layers(&layers, planner.options(), cusp, rule);
-        let runs = runs_of(&off);
         let build = |planned, diag| measure(tracer.build(planned, diag));
-        // Every trial layer costs a trace and a measurement: the restack builds at most
-        // as many as the plan has layers, and TRIAL_ALLOWANCE more.
-        let trials = Trials::new(layers.len() + TRIAL_ALLOWANCE);
-        // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
-        // is the first not taken in yet; `added`/`removed` map them to the current ones.
-        let (mut covered, mut added, mut removed) = (0, 0, 0);
-        for (r, run) in runs.iter().enumerate() {
-            if progress.cancelled() || trials.exhausted() {
-                break;
-            }
-            if run.start < covered || !worth_restacking(&layers, run, planner.options(), cusp) {
-                continue;
-            }
-            // The stack takes in the runs that follow within RUN_GAP layers (their slack
-            // is the next layer saved), whether or not they are worth it alone.
-            let mut end = run.end;
-            for next in runs.iter().skip(r + 1) {
-                if next.start > end + RUN_GAP {
-                    break;
-                }
-                end = next.end;
-            }
-            let start = run.start + added - removed;
-            let Some(rest) = layers.get(start..) else {
-                break;
-            };
-            let stacked = stack_measured(
-                planner,
-                rest,
-                off.get(run.start..).unwrap_or_default(),
-                end - run.start,
-                cusp,
-                &trials,
-                &build,
-            );
-            let Some((new, replaces)) = stacked else {
-                continue;
-            };
-            let Some(old) = rest.get(..replaces) else {
-                continue;
-            };
-            // Kept if smaller, and no more open (the data's gaps fall elsewhere at other
-            // heights: a machine cannot build an open contour).
-            if cost(&new, cusp) < cost(old, cusp) && open_contours(&new) <= open_contours(old) {
-                covered = run.start + replaces;
-                added += new.len();
-                removed += replaces;
-                restacked += 1;
-                layers.splice(start..start + replaces, new);
-            }
-        }
+        (layers, restacked) = restack_runs(planner, layers, cusp, rule, &build, &|| {
+            progress.cancelled()
+        });
     }
     let mut splits = 0;
     let rounds = if rule == SplitRule::None {
@@ -224,6 +177,87 @@ pub(crate) fn measure_and_split(
     }
 }
 
+/// The runs of `layers` the planner's model got wrong ([`off_layers`]), stacked again by
+/// measuring ([`stack_measured`], each layer built by `build`), bottom-up: the layers, and
+/// how many runs were restacked. `cancelled` stops it between runs.
+fn restack_runs(
+    planner: &Planner,
+    mut layers: Vec<Built>,
+    cusp: Real,
+    rule: SplitRule,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    cancelled: &dyn Fn() -> bool,
+) -> (Vec<Built>, usize) {
+    let mut restacked = 0;
+    let off = off_layers(&layers, planner.options(), cusp, rule);
+    let runs = runs_of(&off);
+    // Every trial layer costs a trace and a measurement: the restack builds at most
+    // as many as the plan has layers, and TRIAL_ALLOWANCE more (and the last layer's
+    // trials: the budget is checked between layers).
+    let trials = Trials::new(layers.len() + TRIAL_ALLOWANCE);
+    // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
+    // is the first not taken in yet; `added`/`removed` map them to the current ones.
+    let (mut covered, mut added, mut removed) = (0, 0, 0);
+    for (r, run) in runs.iter().enumerate() {
+        if cancelled() || trials.exhausted() {
+            break;
+        }
+        if run.start < covered {
+            continue;
+        }
+        // Where the run's layers are now (earlier stacks replaced layers below it).
+        let start = run.start + added - removed;
+        let now = start..start + run.len();
+        if !worth_restacking(&layers, &now, planner.options(), cusp) {
+            continue;
+        }
+        // The stack takes in the runs that follow within RUN_GAP layers (their slack
+        // is the next layer saved), whether or not they are worth it alone.
+        let mut end = run.end;
+        for next in runs.iter().skip(r + 1) {
+            if next.start > end + RUN_GAP {
+                break;
+            }
+            end = next.end;
+        }
+        let Some(rest) = layers.get(start..) else {
+            break;
+        };
+        trials.reached.set(0);
+        let stacked = stack_measured(
+            planner,
+            rest,
+            off.get(run.start..).unwrap_or_default(),
+            end - run.start,
+            cusp,
+            &trials,
+            build,
+        );
+        let kept = stacked.and_then(|(new, replaces)| {
+            let old = rest.get(..replaces)?;
+            // Kept if smaller, and no more open (the data's gaps fall elsewhere at
+            // other heights: a machine cannot build an open contour).
+            (cost(&new, cusp) < cost(old, cusp) && open_contours(&new) <= open_contours(old))
+                .then_some((new, replaces))
+        });
+        match kept {
+            Some((new, replaces)) => {
+                covered = run.start + replaces;
+                added += new.len();
+                removed += replaces;
+                restacked += 1;
+                layers.splice(start..start + replaces, new);
+            }
+            // A stack that gave up or was refused has measured the old layers it
+            // passed: a run starting among them is not stacked again (the merged
+            // range scans: three stacks from runs inside one region, each refused
+            // for an open contour, spent the whole budget).
+            None => covered = covered.max(run.start + trials.reached.get()),
+        }
+    }
+    (layers, restacked)
+}
+
 /// A layer whose measured cusp is below `(1 − SLACK) δ`, where the planner's model put it
 /// at the bound, has room to grow.
 const SLACK: Real = 0.05;
@@ -249,6 +283,8 @@ const TRIAL_ALLOWANCE: usize = 16;
 struct Trials {
     spent: std::cell::Cell<usize>,
     budget: usize,
+    /// The old layers the stack being built has passed (wholly below its top).
+    reached: std::cell::Cell<usize>,
 }
 
 impl Trials {
@@ -256,6 +292,7 @@ impl Trials {
         Self {
             spent: std::cell::Cell::new(0),
             budget,
+            reached: std::cell::Cell::new(0),
         }
     }
 
@@ -414,8 +451,11 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// it is no higher than the old one with as many layers (it cannot save any) or after
 /// [`PAST_TRIALS`] layers built past the run, or when it is more than a layer behind the
 /// old stack's cost at its height, holds more open contours than the old layers of the run,
-/// or the restack has built more trial layers than `trials` allows. Returns the new layers and how many old
-/// ones they replace; `None` when it gave up (or the plan is uniform).
+/// or the restack has built more trial layers than `trials` allows — then, if it is ahead
+/// of the old stack, it ends on the top of the old layer its top is in (one more layer,
+/// when that still saves one). It records in `trials` how many old layers it has passed.
+/// Returns the new layers and how many old ones they replace; `None` when it gave up (or
+/// the plan is uniform).
 fn stack_measured(
     planner: &Planner,
     old: &[Built],
@@ -559,6 +599,7 @@ fn stack_measured(
             .iter()
             .position(|b| b.planned.bottom >= bottom - eps)
             .unwrap_or(old.len());
+        trials.reached.set(overlapped);
         let reach = (overlapped + RUN_GAP).max(run).min(old.len());
         if open_contours(&out) > open_contours(old.get(..reach).unwrap_or(old)) {
             return None;
@@ -568,9 +609,30 @@ fn stack_measured(
         // does not let the layers grow as the model's slack promised (noisy data, where
         // the measurement finds the noise), and the stack cannot win — give up (the seed's
         // noisy can: 61 layers built up to where the old stack had 23, 667 trial layers,
-        // 30× the run's time). Or the restack's budget is spent.
-        if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1 || trials.overspent() {
+        // 30× the run's time).
+        if out.len() > cost(old.get(..overlapped).unwrap_or(old), cusp) + 1 {
             return None;
+        }
+        // The restack's budget is spent: keep what the stack has gained so far where it is
+        // ahead of the old one, ending it on the top of the old layer its top is in (one
+        // more layer, thinner than that old one) when that saves a layer; else give up
+        // (the merged range scans: a stack three layers ahead after 20 was given up).
+        if trials.overspent() {
+            let k = old.iter().position(|b| b.planned.top > bottom + eps)?;
+            let straddled = old.get(k)?.planned;
+            if straddled.bottom >= bottom - eps {
+                return (out.len() < k).then_some((out, k));
+            }
+            // (The closing layer and those before it replace k + 1 old ones.)
+            if out.len() >= k || straddled.top - bottom < opts.layer_min {
+                return None;
+            }
+            let closing = trial(bottom, straddled.top);
+            if !within_bound(&closing) {
+                return None;
+            }
+            out.push(closing);
+            return Some((out, k + 1));
         }
         // Past the run, a stack no higher than the old one with as many layers can save
         // none, and one that has not met the old one in PAST_TRIALS is not worth more:

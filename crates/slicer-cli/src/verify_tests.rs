@@ -289,3 +289,123 @@ fn a_stack_that_falls_behind_or_spends_its_budget_gives_up() {
         "{built} layers built on a budget of 3"
     );
 }
+
+/// `restack_runs` over the sphere's plan with its layers measured at `factor` × their
+/// model's cusp (the trial layers too, through `open` for their contours): the layers,
+/// the runs restacked, and the trial layers built.
+fn restack_with(
+    factor: &(dyn Fn(Real, Real) -> Real + Sync),
+    open: &(dyn Fn(Real, Real) -> bool + Sync),
+) -> (Vec<Built>, usize, usize) {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, factor);
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let line = Contour {
+        closed: false,
+        hole: false,
+        points: vec![Vec3::ZERO, Vec3::X],
+    };
+    let build = |p: PlannedLayer, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut b = fake(p, d, factor(p.bottom, p.top));
+        if open(p.bottom, p.top) {
+            b.contours = vec![line.clone()];
+        }
+        b
+    };
+    let (layers, restacked) = restack_runs(&planner, old, CUSP, SplitRule::Any, &build, &|| false);
+    (layers, restacked, built.into_inner())
+}
+
+/// 0.5 where a layer's middle lies in one of `bands`, else 1 (the model right).
+fn slack_in(bands: &[(Real, Real)]) -> impl Fn(Real, Real) -> Real + Sync + '_ {
+    move |bottom, top| {
+        let mid = 0.5 * (bottom + top);
+        if bands.iter().any(|&(lo, hi)| mid > lo && mid < hi) {
+            0.5
+        } else {
+            1.0
+        }
+    }
+}
+
+#[test]
+fn each_run_is_judged_by_its_own_layers_after_a_stack_below_it() {
+    // Two bands where the model overstates the cusp twice: the lower one's stack saves
+    // layers, which moves the upper run's layers down in the list. The upper run is
+    // judged (worth restacking?) on its own layers, and restacked too.
+    let bands = [(-0.75, -0.05), (0.55, 0.7)];
+    let factor = slack_in(&bands);
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &factor);
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let runs = runs_of(&off);
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    let (layers, restacked, _) = restack_with(&factor, &|_, _| false);
+    assert_eq!(restacked, 2, "both runs restacked");
+    assert!(
+        layers.len() + 3 <= old.len(),
+        "{} → {}",
+        old.len(),
+        layers.len()
+    );
+}
+
+#[test]
+fn a_run_inside_a_stack_that_gave_up_is_not_stacked_again() {
+    // Two runs close enough to be one stack; above the lower run's top every new layer
+    // meets a gap of the data (an open contour) that the old layers do not: the stack
+    // gives up past the upper run's start, and the upper run, whose stack would meet the
+    // same gap, is not tried.
+    let bands = [(-0.75, -0.35), (-0.25, 0.2)];
+    let factor = slack_in(&bands);
+    let gap = |_: Real, top: Real| top > 0.0;
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &factor);
+    let runs = runs_of(&off_layers(&old, planner.options(), CUSP, SplitRule::Any));
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    let (layers, restacked, built) = restack_with(&factor, &gap);
+    assert_eq!(restacked, 0);
+    assert_eq!(layers.len(), old.len());
+    // The stack from the upper run alone, for comparison: what a second try would cost.
+    let upper = slack_in(&bands[1..]);
+    let (_, _, second) = restack_with(&upper, &gap);
+    let (_, _, first_only) = restack_with(&slack_in(&bands[..1]), &|_, _| false);
+    assert!(second > 0 && first_only > 0);
+    assert!(
+        built < first_only + second,
+        "{built} trial layers: the upper run was stacked again ({first_only} + {second})"
+    );
+}
+
+#[test]
+fn a_stack_out_of_budget_keeps_what_it_has_saved() {
+    // Two wide bands where the model overstates the cusp twice, close enough to be one
+    // stack, which needs more trial layers than the budget (one per layer of the plan
+    // and TRIAL_ALLOWANCE more). Where the budget runs out the stack is well ahead of the
+    // old one: it ends on an old top there and is kept, at a cost within the budget.
+    let bands = [(-0.9, -0.2), (0.2, 0.9)];
+    let factor = slack_in(&bands);
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &factor);
+    let (layers, restacked, built) = restack_with(&factor, &|_, _| false);
+    assert_eq!(restacked, 1);
+    assert!(
+        layers.len() + 10 <= old.len(),
+        "{} → {}",
+        old.len(),
+        layers.len()
+    );
+    // (The budget is checked after each layer: the last may take its TRIALS, the sliver
+    // check's and the closing layer's.)
+    assert!(
+        built <= old.len() + TRIAL_ALLOWANCE + TRIALS + 3,
+        "{built} trial layers for {} layers",
+        old.len()
+    );
+    // The layers still tile the part and are within the bound as measured.
+    for pair in layers.windows(2) {
+        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
+    }
+    assert!(layers.iter().all(|b| !is_over(b, CUSP)));
+}
