@@ -780,8 +780,8 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
          evaluation grows with the neighbours within 3h; the data-edge test adds a \
          neighbour query per contour station; and the restack (issue 12) builds and \
          measures trial layers where the planner's model, on noisy data, overstates the \
-         cusp (at most one per layer of the plan and 16 more; here none is kept: \
-         docs/performance.md).\n"
+         cusp (at most one per layer of the plan and 16 more; here the budget runs out in \
+         a stack that is ahead, which ends there and saves 2 layers: docs/performance.md).\n"
     );
     Ok(())
 }
