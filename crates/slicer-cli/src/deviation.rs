@@ -141,9 +141,14 @@ pub fn measure_layer(
     contours: &[Contour],
     cusp: Real,
 ) -> MeasuredDeviation {
-    // One neighbour query per contour point covers its whole wall and the rays from it to
-    // the surface (the first-order ray is at most h/4 long near the surface).
-    let reach = (walls.top - walls.bottom) + 0.35 * surface.h();
+    // One neighbour query per contour point covers its wall, up to WALL_REACH × h, and the
+    // rays from it to the surface (the first-order ray is at most h/4 long near the
+    // surface). Longer walls (thick layers on a dense cloud) are not covered from the
+    // contour point: a query reaching that far would return ever more candidates for each
+    // evaluation to filter (the 10 M-point sphere: layers of 14 h); there the patch
+    // recentres on the wall's far points (`Patch::select` recentres out of its reach).
+    let h = surface.h();
+    let reach = (walls.top - walls.bottom).min(WALL_REACH * h) + 0.35 * h;
     let points: Vec<Vec3> = contours
         .iter()
         .flat_map(|c| c.points.iter().copied())
@@ -180,6 +185,9 @@ pub fn measure_layer(
         })
         .reduce(MeasuredDeviation::default, MeasuredDeviation::max)
 }
+
+/// The longest wall, in units of h, one neighbour query of [`measure_layer`] covers.
+const WALL_REACH: Real = 2.0;
 
 /// Contour points per task of [`measure_layer`].
 const POINTS_PER_TASK: usize = 8;

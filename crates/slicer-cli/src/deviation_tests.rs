@@ -52,7 +52,7 @@ fn dense(
 
 /// Layers on the unit sphere: (bottom, top, slice height), with bottom, top and middle cuts
 /// up-facing, down-facing and across the equator, thin and thick.
-const LAYERS: [(Real, Real, Real); 9] = [
+const LAYERS: [(Real, Real, Real); 10] = [
     (0.30, 0.40, 0.30),   // up-facing, bottom cut: wall outward (no turn)
     (0.30, 0.40, 0.40),   // up-facing, top cut: wall inward (turn)
     (0.30, 0.40, 0.35),   // middle
@@ -62,6 +62,7 @@ const LAYERS: [(Real, Real, Real); 9] = [
     (-0.1, 0.12, -0.1),
     (0.85, 0.95, 0.9), // near the pole
     (0.6, 0.85, 0.6),  // a thick layer: the wall re-crosses the surface
+    (0.1, 0.6, 0.35),  // 5 h thick: the walls reach past one neighbour query (WALL_REACH)
 ];
 
 #[test]
