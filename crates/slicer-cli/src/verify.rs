@@ -196,7 +196,8 @@ fn restack_runs(
     // trials: the budget is checked between layers).
     let trials = Trials::new(layers.len() + TRIAL_ALLOWANCE);
     // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
-    // is the first not taken in yet; `added`/`removed` map them to the current ones.
+    // is the first neither taken in nor passed by a stack that gave up; `added` and
+    // `removed` map them to the current ones.
     let (mut covered, mut added, mut removed) = (0, 0, 0);
     for (r, run) in runs.iter().enumerate() {
         if cancelled() || trials.exhausted() {
