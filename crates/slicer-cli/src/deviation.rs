@@ -164,8 +164,9 @@ pub fn measure_layer(
             let Some(first) = chunk.first() else {
                 return out;
             };
+            // (The probe's patch starts centred on the first point.)
             let mut probe = WallProbe::new(surface, *first, reach, cusp);
-            for &p in chunk {
+            for (i, &p) in chunk.iter().enumerate() {
                 // Each point's wall runs from its own height (the slice plane's for a slice
                 // contour; a containment outline's points lie on the sections they came
                 // from).
@@ -174,7 +175,9 @@ pub fn measure_layer(
                     height - walls.bottom, // down
                     walls.top - height,    // up
                 ];
-                probe.patch.recenter(p);
+                if i > 0 {
+                    probe.patch.recenter(p);
+                }
                 for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
                     if length > 0.0 {
                         probe.half_wall(p, frame.axis * sign, length, &mut out);

@@ -618,22 +618,22 @@ fn stack_measured(
         // ahead of the old one, ending it on the top of the old layer its top is in (one
         // more layer, thinner than that old one) when that saves a layer; else give up
         // (the merged range scans: a stack three layers ahead after 20 was given up).
+        // The old layers that start below this height are `old[..overlapped]`; the last
+        // of them ends here or holds this height.
         if trials.overspent() {
-            let k = old.iter().position(|b| b.planned.top > bottom + eps)?;
-            let straddled = old.get(k)?.planned;
-            if straddled.bottom >= bottom - eps {
-                return (out.len() < k).then_some((out, k));
+            let last = old.get(overlapped.checked_sub(1)?)?.planned;
+            if last.top <= bottom + eps {
+                return (out.len() < overlapped).then_some((out, overlapped));
             }
-            // (The closing layer and those before it replace k + 1 old ones.)
-            if out.len() >= k || straddled.top - bottom < opts.layer_min {
+            if out.len() + 1 >= overlapped || last.top - bottom < opts.layer_min {
                 return None;
             }
-            let closing = trial(bottom, straddled.top);
+            let closing = trial(bottom, last.top);
             if !within_bound(&closing) {
                 return None;
             }
             out.push(closing);
-            return Some((out, k + 1));
+            return Some((out, overlapped));
         }
         // Past the run, a stack no higher than the old one with as many layers can save
         // none, and one that has not met the old one in PAST_TRIALS is not worth more:

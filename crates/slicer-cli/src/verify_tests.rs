@@ -229,15 +229,10 @@ fn a_stack_that_finds_more_open_contours_gives_up_early() {
     let case = FirstRun::new(&|_, _| 0.5);
     assert!(case.run.len() > 4, "{:?}", case.run);
     let built = std::sync::atomic::AtomicUsize::new(0);
-    let open = Contour {
-        closed: false,
-        hole: false,
-        points: vec![Vec3::ZERO, Vec3::X],
-    };
     let build = |p, d| {
         built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut b = fake(p, d, 0.5);
-        b.contours = vec![open.clone()];
+        b.contours = vec![open_line()];
         b
     };
     let stacked = case.stack(usize::MAX, &build);
@@ -300,21 +295,36 @@ fn restack_with(
     let planner = sphere_planner();
     let old = plan_with(&planner, factor);
     let built = std::sync::atomic::AtomicUsize::new(0);
-    let line = Contour {
-        closed: false,
-        hole: false,
-        points: vec![Vec3::ZERO, Vec3::X],
-    };
     let build = |p: PlannedLayer, d| {
         built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut b = fake(p, d, factor(p.bottom, p.top));
         if open(p.bottom, p.top) {
-            b.contours = vec![line.clone()];
+            b.contours = vec![open_line()];
         }
         b
     };
     let (layers, restacked) = restack_runs(&planner, old, CUSP, SplitRule::Any, &build, &|| false);
     (layers, restacked, built.into_inner())
+}
+
+/// An open contour: a gap of the data met by the layer.
+fn open_line() -> Contour {
+    Contour {
+        closed: false,
+        hole: false,
+        points: vec![Vec3::ZERO, Vec3::X],
+    }
+}
+
+/// The sphere's plan measured at `factor` × its model's cusp, and the runs the restack
+/// marks in it.
+fn old_and_runs(
+    factor: &(dyn Fn(Real, Real) -> Real + Sync),
+) -> (Vec<Built>, Vec<std::ops::Range<usize>>) {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, factor);
+    let runs = runs_of(&off_layers(&old, planner.options(), CUSP, SplitRule::Any));
+    (old, runs)
 }
 
 /// 0.5 where a layer's middle lies in one of `bands`, else 1 (the model right).
@@ -336,10 +346,7 @@ fn each_run_is_judged_by_its_own_layers_after_a_stack_below_it() {
     // judged (worth restacking?) on its own layers, and restacked too.
     let bands = [(-0.75, -0.05), (0.55, 0.7)];
     let factor = slack_in(&bands);
-    let planner = sphere_planner();
-    let old = plan_with(&planner, &factor);
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let runs = runs_of(&off);
+    let (old, runs) = old_and_runs(&factor);
     assert_eq!(runs.len(), 2, "{runs:?}");
     let (layers, restacked, _) = restack_with(&factor, &|_, _| false);
     assert_eq!(restacked, 2, "both runs restacked");
@@ -360,9 +367,7 @@ fn a_run_inside_a_stack_that_gave_up_is_not_stacked_again() {
     let bands = [(-0.75, -0.35), (-0.25, 0.2)];
     let factor = slack_in(&bands);
     let gap = |_: Real, top: Real| top > 0.0;
-    let planner = sphere_planner();
-    let old = plan_with(&planner, &factor);
-    let runs = runs_of(&off_layers(&old, planner.options(), CUSP, SplitRule::Any));
+    let (old, runs) = old_and_runs(&factor);
     assert_eq!(runs.len(), 2, "{runs:?}");
     let (layers, restacked, built) = restack_with(&factor, &gap);
     assert_eq!(restacked, 0);
@@ -386,8 +391,7 @@ fn a_stack_out_of_budget_keeps_what_it_has_saved() {
     // old one: it ends on an old top there and is kept, at a cost within the budget.
     let bands = [(-0.9, -0.2), (0.2, 0.9)];
     let factor = slack_in(&bands);
-    let planner = sphere_planner();
-    let old = plan_with(&planner, &factor);
+    let (old, _) = old_and_runs(&factor);
     let (layers, restacked, built) = restack_with(&factor, &|_, _| false);
     assert_eq!(restacked, 1);
     assert!(
