@@ -77,9 +77,10 @@ pub struct SliceOptions {
     /// Layer boundaries are rounded to whole multiples of this motor step (input units),
     /// within the layer limits. Default: `None`.
     pub z_step: Option<Real>,
-    /// Runs of layers the planner's model left well under the cusp bound are stacked again
-    /// by measuring on the surface (`verify.rs`: fewer layers where an arc meets a line,
-    /// at the cost of the layers built to find them). Default: `true`.
+    /// Runs of layers the planner's model left well under the cusp bound, or put over it,
+    /// are stacked again by measuring on the surface (`verify.rs`: fewer layers where an
+    /// arc meets a line, or than splitting would leave, at the cost of the layers built to
+    /// find them). Default: `true`.
     pub restack: bool,
 }
 

@@ -56,8 +56,8 @@ pub struct SliceSettings {
     /// ([`ContourOptions::data_edge`]), or (`None`) only where the weight fades. Default:
     /// `Some(DataEdge::DEFAULT)`.
     pub data_edge: Option<DataEdge>,
-    /// Runs of layers the planner's model left well under the cusp bound are stacked again
-    /// by measuring ([`SliceOptions::restack`]). Default: `true`.
+    /// Runs of layers the planner's model left well under the cusp bound, or put over it,
+    /// are stacked again by measuring ([`SliceOptions::restack`]). Default: `true`.
     pub restack: bool,
     /// Largest osculating radius for the step length. Default: `None` = the model's
     /// diagonal.

@@ -7,24 +7,27 @@
 //!
 //! 1. **Restack.** Where the model put a layer at the bound and the measurement finds it
 //!    well under (`SLACK`: an arc meeting a line, where a sample's osculating circle
-//!    overstates the wall's deviation — a can's rim, a bottle's shoulder), the run of such
-//!    layers is stacked again by measuring: from its bottom, each layer the thickest
-//!    whose measured cusp is within the bound (and, for excess and deficient, on the
-//!    side asked), found in a few layers built and measured (a power law through the last
-//!    measurements, bracketed). Past the run the new stack ends on an old layer's top as
-//!    soon as that saves a layer, and gives up where it cannot (no higher than the old
-//!    stack with as many layers, or after `PAST_TRIALS` layers built), where it falls more
-//!    than a layer behind, or finds more open contours than the old layers (the data's
-//!    gaps); all runs together build at most one trial layer per layer of the plan and
-//!    `TRIAL_ALLOWANCE` more, and a stack that runs out of them while ahead of the old
-//!    one ends on the top of the old layer its own top is in, keeping what it saved. A
-//!    stack replaces the old layers only if it is smaller and has no more open contours (a
-//!    scan's gaps fall elsewhere at other heights). Runs are taken bottom-up (one run's
-//!    stack may take in the next), and only those whose slack, on their own layers, could
-//!    save a layer at all: each layer built costs a trace and a measurement. A run that
-//!    starts among the old layers a stack passed before it gave up or was refused is not
-//!    stacked again. With `--z-step` no boundary moves; with `--first-layer-height` the
-//!    first layer stays.
+//!    overstates the wall's deviation — a can's rim, a bottle's shoulder), or finds it over
+//!    the bound (a layer that would be split: the outline of a containment over a crease,
+//!    whose walls deviate more than the one cut the model knows), the run of such layers is
+//!    stacked again by measuring: from its bottom, each layer the thickest whose measured
+//!    cusp is within the bound (and, for excess and deficient, on the side asked), found in
+//!    a few layers built and measured (a power law through the last measurements,
+//!    bracketed). Stacks are compared by *cost*: their layers, each over the bound counted
+//!    twice (it will be split). Past the run the new stack ends on an old layer's top as
+//!    soon as that saves a layer, and gives up where it cannot (no higher than the old stack
+//!    at the same cost, or after `PAST_TRIALS` layers built), where it falls more than a
+//!    layer behind, or finds more open contours than the old layers (the data's gaps); all
+//!    runs together build at most one trial layer per layer of the plan and
+//!    `TRIAL_ALLOWANCE` more, and a stack that runs out of them while ahead of the old one
+//!    ends on the top of the old layer its own top is in (or the next, where less than
+//!    `layer_min` is left of it), keeping what it saved. A stack replaces the old layers
+//!    only if it costs less and has no more open contours (a scan's gaps fall elsewhere at
+//!    other heights). Runs are taken bottom-up (one run's stack may take in the next), and
+//!    only those whose slack, or whose layers over the bound, could save a layer at all:
+//!    each layer built costs a trace and a measurement. A run that starts among the old
+//!    layers a stack passed before it gave up or was refused is not stacked again. With
+//!    `--z-step` no boundary moves; with `--first-layer-height` the first layer stays.
 //! 2. **Split.** A layer whose measured cusp is over the bound (by more than
 //!    [`MEASURE_TOLERANCE`] of it) is split at its middle by the planner
 //!    ([`crate::plan::Planner::split`], each half cut where the containment asks), the
@@ -32,19 +35,11 @@
 //!    a half would be thinner than `layer_min` (uniform plans are never split). Those that
 //!    remain over it are counted ([`SliceStats::cusp_violations`]) and warned about.
 //!
-//! # Where the containment outline will go
-//!
-//! For excess and deficient, a layer's outline should be the union (excess) or the
-//! intersection (deficient) of the surface's sections over the layer, at the heights
-//! [`crate::plan::Planner::section_heights`] gives (bottom, top, extrema). That step belongs
-//! in [`LayerTracer::build`](crate::pipeline): trace the sections at those heights (the
-//! slice contour is already the bottom or the top one; a neighbour's slice at the shared
-//! boundary can be reused), combine them with the polygon library of the toolpath stage, and
-//! return the combined outline as the layer's contours. The measurement here then measures
-//! that outline's walls unchanged, and [`SliceStats::containment_violations`] shows what it
-//! achieved. Until then the outline is the single slice contour, and where one cut cannot
-//! contain the part (a layer holding both up- and down-facing surface) the violation is
-//! measured, counted and warned about.
+//! For excess and deficient, the layers measured are their containment outlines (the
+//! union or intersection of the sections over the layer, [`crate::containment`], built by
+//! [`LayerTracer::build`](crate::pipeline)), so what is restacked and split is what the
+//! machine builds; [`SliceStats::containment_violations`] shows what remains on the
+//! wrong side (open contours take no part in the booleans).
 
 use mls_core::Real;
 use rayon::prelude::*;
@@ -130,6 +125,15 @@ pub(crate) fn measure_and_split(
         (layers, restacked) = restack_runs(planner, layers, cusp, rule, &build, &|| {
             progress.cancelled()
         });
+    }
+    // Pairs of layers the measurement admits as one (slivers at a top, a flat end).
+    if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
+        let build = |planned, diag| measure(tracer.build(planned, diag));
+        let merged;
+        (layers, merged) = merge_pairs(planner, layers, cusp, rule, &build, &|| {
+            progress.cancelled()
+        });
+        restacked += merged;
     }
     let mut splits = 0;
     let rounds = if rule == SplitRule::None {
@@ -259,6 +263,68 @@ fn restack_runs(
     (layers, restacked)
 }
 
+/// Most trial layers [`merge_pairs`] builds.
+const MERGE_TRIALS: usize = 16;
+
+/// Adjacent layers merged where the measurement admits their union as one layer: bottom-up,
+/// each pair of layers within the bound whose union is no thicker than `layer_max` and
+/// predicted within `(1 − SLACK) δ` by the square law of a curved wall from one of the two
+/// (its measured cusp times the square of the thickness ratio; the thicker layer's
+/// prediction is the nearer where the thin one is a sliver at a flat end) is built as one
+/// layer and measured; it replaces the
+/// pair if within the bound (and on the side asked) with no more open contours, and is then
+/// tried with the next. This takes what the restack leaves: layers the planner's model put
+/// well under the bound itself (a bottle's lip, two slivers of 0.3 δ below the top where
+/// one of 0.9 δ does), and the last layer. At most [`MERGE_TRIALS`] layers are built. The
+/// first layer stays when `rule` keeps it. Returns the layers and how many pairs merged.
+fn merge_pairs(
+    planner: &Planner,
+    mut layers: Vec<Built>,
+    cusp: Real,
+    rule: SplitRule,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    cancelled: &dyn Fn() -> bool,
+) -> (Vec<Built>, usize) {
+    let opts = planner.options();
+    let containment = opts.containment;
+    let predicted = |b: &Built, thickness: Real| {
+        let t = b.planned.thickness();
+        b.measured
+            .filter(well_measured)
+            .filter(|_| t > 0.0)
+            .map(|m| m.cusp * (thickness / t).powi(2))
+    };
+    let mut i = usize::from(rule == SplitRule::AllButFirst);
+    let (mut built, mut merged) = (0, 0);
+    while i + 1 < layers.len() && built < MERGE_TRIALS && !cancelled() {
+        let (a, b) = (&layers[i], &layers[i + 1]);
+        let thickness = b.planned.top - a.planned.bottom;
+        let admissible = measured_within(a, cusp, containment)
+            && measured_within(b, cusp, containment)
+            && thickness <= opts.layer_max * (1.0 + 1e-9)
+            && predicted(a, thickness)
+                .zip(predicted(b, thickness))
+                .is_some_and(|(pa, pb)| pa.min(pb) <= (1.0 - SLACK) * cusp);
+        if !admissible {
+            i += 1;
+            continue;
+        }
+        let (planned, diag) = planner.layer(a.planned.bottom, b.planned.top);
+        let union = build(planned, diag);
+        built += 1;
+        let open = open_contours(layers.get(i..i + 2).unwrap_or_default());
+        if measured_within(&union, cusp, containment)
+            && open_contours(std::slice::from_ref(&union)) <= open
+        {
+            layers.splice(i..i + 2, [union]);
+            merged += 1;
+        } else {
+            i += 1;
+        }
+    }
+    (layers, merged)
+}
+
 /// A layer whose measured cusp is below `(1 − SLACK) δ`, where the planner's model put it
 /// at the bound, has room to grow.
 const SLACK: Real = 0.05;
@@ -357,6 +423,22 @@ fn cost(layers: &[Built], cusp: Real) -> usize {
     layers.len() + layers.iter().filter(|b| is_over(b, cusp)).count()
 }
 
+/// The top of the old stack where it has cost `n` layers ([`cost`]: each over the bound
+/// counted twice): of `old[j − 1]` for the largest `j` with `cost(old[..j]) ≤ n`; `None`
+/// for `n = 0`.
+fn top_at_cost(old: &[Built], n: usize, cusp: Real) -> Option<Real> {
+    let mut spent = 0;
+    let mut top = None;
+    for b in old {
+        spent += if is_over(b, cusp) { 2 } else { 1 };
+        if spent > n {
+            break;
+        }
+        top = Some(b.planned.top);
+    }
+    top
+}
+
 /// Which layers are worth stacking again by measuring: those where the planner's model
 /// was wrong — it put the layer near the bound (at least half of it) and
 /// the measurement finds it under `(1 − SLACK) δ` (and thinner than `layer_max`), or the
@@ -392,9 +474,11 @@ fn open_contours(layers: &[Built]) -> usize {
 /// Whether the run `run` of the old layers (not restacked yet: old indices) has slack
 /// enough to save a layer: the thickness its layers would gain at the bound, each by the
 /// factor `(δ/cusp)^½` its measured cusp asks (a curved wall's law; up to `layer_max`),
-/// is at least [`WORTH`] of the thickness of the layer above it. Layers over the bound give
-/// nothing (a run of those alone is split, as it would be without the restack: a
-/// stack of thinner layers falls behind the old one and seldom catches up).
+/// is at least [`WORTH`] of the thickness of the layer above it. A layer over the bound
+/// (measured `m > δ`) would be split into two; layers of its thickness times `(δ/m)^½`
+/// take it in `(m/δ)^½` of them, so it gives the difference as thickness,
+/// `t (2 (δ/m)^½ − 1)` (none from `m ≥ 4δ`; the two tori of docs/plans.md under excess:
+/// 23 layers split in the band of their creases, restacked in 16 fewer).
 fn worth_restacking(
     layers: &[Built],
     run: &std::ops::Range<usize>,
@@ -406,10 +490,14 @@ fn worth_restacking(
     };
     let gain: Real = run_layers
         .iter()
-        .filter(|b| !is_over(b, cusp))
         .filter_map(|b| {
             let m = b.measured?.cusp;
             let t = b.planned.thickness();
+            if is_over(b, cusp) {
+                // Split, it will be two layers; stacked again, layers of t (δ/m)^½ take
+                // its thickness in (m/δ)^½ of them: the difference, as thickness.
+                return Some((t * (2.0 * (cusp / m).sqrt() - 1.0)).max(0.0));
+            }
             let grown = if m > 0.0 {
                 t * (cusp / m).sqrt()
             } else {
@@ -447,14 +535,17 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// thinner one would not mend that, `plan` module docs), else at `layer_min`.
 ///
 /// Once past the run, a layer that can reach one of the old tops ends there, and the
-/// stack with it, when that saves layers — but not on a top below a layer `off` marks
-/// (the model got it wrong too: its slack is still to be taken). The stack gives up where
-/// it is no higher than the old one with as many layers (it cannot save any) or after
+/// stack with it, when that saves layers (against the old layers' [`cost`]) — but not on a
+/// top below a layer `off` marks (the model got it wrong too: its slack is still to be
+/// taken). The stack gives up where it is no higher than the old one at the same cost
+/// ([`top_at_cost`]: it cannot save any) or after
 /// [`PAST_TRIALS`] layers built past the run, or when it is more than a layer behind the
 /// old stack's cost at its height, holds more open contours than the old layers of the run,
 /// or the restack has built more trial layers than `trials` allows — then, if it is ahead
-/// of the old stack, it ends on the top of the old layer its top is in (one more layer,
-/// when that still saves one). It records in `trials` how many old layers it has passed.
+/// of the old stack, it ends on the top of the old layer its top is in, or the next where
+/// less than `layer_min` of it is left (one more layer, when that still saves one; over
+/// the bound, to be split, when that still saves one with it split). It records in
+/// `trials` how many old layers it has passed.
 /// Returns the new layers and how many old ones they replace; `None` when it gave up (or
 /// the plan is uniform).
 fn stack_measured(
@@ -559,7 +650,7 @@ fn stack_measured(
             let ends = |k: &usize| {
                 old.get(*k).is_some_and(|b| b.planned.top >= run_top)
                     && !off.get(k + 1).copied().unwrap_or(false)
-                    && out.len() + 1 < k + 1
+                    && out.len() + 1 < cost(old.get(..=*k).unwrap_or(old), cusp)
             };
             let up = up.filter(|k| {
                 old.get(*k)
@@ -615,27 +706,44 @@ fn stack_measured(
             return None;
         }
         // The restack's budget is spent: keep what the stack has gained so far where it is
-        // ahead of the old one, ending it on the top of the old layer its top is in (one
-        // more layer, thinner than that old one) when that saves a layer; else give up
-        // (the merged range scans: a stack three layers ahead after 20 was given up).
-        // The old layers that start below this height are `old[..overlapped]`; the last
-        // of them ends here or holds this height.
+        // ahead of the old one (by cost: each old layer over the bound counts twice),
+        // ending it on the top of the old layer its top is in (one more layer, thinner than
+        // that old one; or, where less than `layer_min` of it is left, on the next old
+        // top) when that saves a layer; else give up (the merged range scans: a stack three
+        // layers ahead after 20 was given up). The old layers that start below this height
+        // are `old[..overlapped]`; the last of them ends here or holds this height. A
+        // closing layer over the bound, on the side asked, will be split: it is kept when
+        // the stack still saves a layer with it split (the two tori under excess: 33
+        // layers for 28 old ones that, split, would cost 47).
         if trials.overspent() {
             let last = old.get(overlapped.checked_sub(1)?)?.planned;
             if last.top <= bottom + eps {
-                return (out.len() < overlapped).then_some((out, overlapped));
+                let old_cost = cost(old.get(..overlapped)?, cusp);
+                return (out.len() < old_cost).then_some((out, overlapped));
             }
-            if out.len() + 1 >= overlapped || last.top - bottom < opts.layer_min {
+            let ends = if last.top - bottom < opts.layer_min {
+                overlapped + 1
+            } else {
+                overlapped
+            };
+            let end = old.get(ends - 1)?.planned.top;
+            let old_cost = cost(old.get(..ends)?, cusp);
+            if out.len() + 1 >= old_cost {
                 return None;
             }
-            let closing = trial(bottom, last.top);
-            if !within_bound(&closing) {
+            let closing = trial(bottom, end);
+            let split_later = is_over(&closing, cusp)
+                && closing.measured.is_some_and(|m| {
+                    well_measured(&m) && m.wrong_side(containment) <= MEASURE_TOLERANCE * cusp
+                })
+                && out.len() + 2 < old_cost;
+            if !(within_bound(&closing) || split_later) {
                 return None;
             }
             out.push(closing);
-            return Some((out, overlapped));
+            return Some((out, ends));
         }
-        // Past the run, a stack no higher than the old one with as many layers can save
+        // Past the run, a stack no higher than the old one at the same cost can save
         // none, and one that has not met the old one in PAST_TRIALS is not worth more:
         // give up.
         if bottom >= run_top {
@@ -645,9 +753,7 @@ fn stack_measured(
             }
         }
         if bottom >= run_top
-            && old
-                .get(out.len() - 1)
-                .is_some_and(|b| bottom <= b.planned.top + eps)
+            && top_at_cost(old, out.len(), cusp).is_some_and(|top| bottom <= top + eps)
         {
             return None;
         }

@@ -277,12 +277,26 @@ fn a_stack_that_falls_behind_or_spends_its_budget_gives_up() {
     let (kept, unbounded) = count(0.5, usize::MAX);
     assert!(kept);
     assert!(unbounded > TRIALS + 5, "{unbounded}");
-    let (kept, built) = count(0.5, 3);
-    assert!(!kept, "a stack past its budget was returned");
+    // On a budget of 3 trials it stops after its first layer: kept only as far as it is
+    // ahead of the old stack (its first layer ends a hair below two old ones; the closing
+    // layer takes the third), with every layer within the bound.
+    let (_, built) = count(0.5, 3);
     assert!(
         built <= 3 + TRIALS + 2,
         "{built} layers built on a budget of 3"
     );
+    if let Some((new, replaces)) = case.stack(3, &|p, d| fake(p, d, 0.5)) {
+        assert!(new.len() < replaces, "{} for {replaces}", new.len());
+        assert!(new.len() <= 2, "{} layers built past the budget", new.len());
+        assert!(
+            new.iter()
+                .all(|b| measured_within(b, CUSP, Containment::Mid))
+        );
+        assert_eq!(
+            new.last().map(|b| b.planned.top),
+            Some(case.rest()[replaces - 1].planned.top)
+        );
+    }
 }
 
 /// `restack_runs` over the sphere's plan with its layers measured at `factor` × their
@@ -412,4 +426,146 @@ fn a_stack_out_of_budget_keeps_what_it_has_saved() {
         assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
     }
     assert!(layers.iter().all(|b| !is_over(b, CUSP)));
+}
+
+/// 1.5 where a layer's middle lies in `band`, else 1: the model understates the cusp
+/// there, and its layers are over the bound.
+fn over_in(band: (Real, Real)) -> impl Fn(Real, Real) -> Real + Sync {
+    move |bottom, top| {
+        let mid = 0.5 * (bottom + top);
+        if mid > band.0 && mid < band.1 {
+            1.5
+        } else {
+            1.0
+        }
+    }
+}
+
+#[test]
+fn a_run_over_the_bound_is_restacked_where_splitting_costs_more() {
+    // A band where the model understates the cusp by a third: its layers are over the
+    // bound, and splitting each costs a layer. Layers (2/3)^½ as thick take the band in
+    // fewer: the run is worth restacking, and is.
+    let factor = over_in((0.3, 0.6));
+    let (old, runs) = old_and_runs(&factor);
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let over = old.iter().filter(|b| is_over(b, CUSP)).count();
+    assert!(over >= 3, "{over} layers over the bound");
+    assert!(worth_restacking(
+        &old,
+        &runs[0],
+        sphere_planner().options(),
+        CUSP
+    ));
+    let (layers, restacked, _) = restack_with(&factor, &|_, _| false);
+    assert_eq!(restacked, 1);
+    assert!(layers.iter().all(|b| !is_over(b, CUSP)));
+    assert!(
+        cost(&layers, CUSP) < cost(&old, CUSP),
+        "{} → {}",
+        cost(&old, CUSP),
+        cost(&layers, CUSP)
+    );
+}
+
+#[test]
+fn a_stack_out_of_budget_counts_the_old_layers_it_would_split() {
+    // A wide band of layers over the bound: the new stack has more layers than the old
+    // one where the budget runs out, but fewer than the old one will have once its layers
+    // are split. It is kept, and what it replaced cost more.
+    let factor = over_in((-0.95, 0.95));
+    let (old, _) = old_and_runs(&factor);
+    let (layers, restacked, built) = restack_with(&factor, &|_, _| false);
+    assert!(
+        built > old.len() + TRIAL_ALLOWANCE,
+        "{built} trials: the budget did not run out"
+    );
+    assert_eq!(restacked, 1);
+    assert!(
+        cost(&layers, CUSP) + 5 <= cost(&old, CUSP),
+        "{} → {}",
+        cost(&old, CUSP),
+        cost(&layers, CUSP)
+    );
+    for pair in layers.windows(2) {
+        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
+    }
+}
+
+/// `merge_pairs` over the sphere's plan measured at `factor` × its model's cusp (its trial
+/// layers too, open where `open` says): the old layers, the new ones, the pairs merged and
+/// the trial layers built.
+fn merge_with(
+    factor: &(dyn Fn(Real, Real) -> Real + Sync),
+    open: &(dyn Fn(Real, Real) -> bool + Sync),
+    rule: SplitRule,
+) -> (Vec<Built>, Vec<Built>, usize, usize) {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, factor);
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let build = |p: PlannedLayer, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut b = fake(p, d, factor(p.bottom, p.top));
+        if open(p.bottom, p.top) {
+            b.contours = vec![open_line()];
+        }
+        b
+    };
+    let (layers, merged) = merge_pairs(&planner, old.clone(), CUSP, rule, &build, &|| false);
+    (old, layers, merged, built.into_inner())
+}
+
+/// A fifth where a layer's middle lies above `z`, else 1.
+fn slack_above(z: Real) -> impl Fn(Real, Real) -> Real + Sync {
+    move |bottom, top| if 0.5 * (bottom + top) > z { 0.2 } else { 1.0 }
+}
+
+#[test]
+fn pairs_of_layers_far_under_the_bound_are_merged() {
+    // Above z = 0.5 the model overstates the cusp five times: two layers there are
+    // measured at about 0.8 δ as one, and are merged; below, each layer is at the bound
+    // and no pair is even tried.
+    let (old, layers, merged, built) = merge_with(&slack_above(0.5), &|_, _| false, SplitRule::Any);
+    assert!(merged >= 3, "{merged} pairs merged");
+    assert_eq!(layers.len() + merged, old.len());
+    assert!(built <= MERGE_TRIALS, "{built} trial layers");
+    assert!(
+        layers
+            .iter()
+            .all(|b| measured_within(b, CUSP, Containment::Mid))
+    );
+    assert_eq!(layers[0].planned.bottom, old[0].planned.bottom);
+    assert_eq!(
+        layers.last().map(|b| b.planned.top),
+        old.last().map(|b| b.planned.top)
+    );
+    for pair in layers.windows(2) {
+        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
+    }
+    // Only layers above z = 0.5 were merged: the ones below are the old ones.
+    for (new, old) in layers.iter().zip(&old) {
+        if new.planned.top > 0.5 {
+            break;
+        }
+        assert_eq!(new.planned.top, old.planned.top);
+    }
+}
+
+#[test]
+fn a_merge_that_opens_a_contour_or_a_model_at_the_bound_merges_nothing() {
+    let (_, _, merged, built) = merge_with(&|_, _| 1.0, &|_, _| false, SplitRule::Any);
+    assert_eq!((merged, built), (0, 0), "the model right: nothing to try");
+    let (old, layers, merged, built) = merge_with(&slack_above(0.5), &|_, _| true, SplitRule::Any);
+    assert_eq!(merged, 0);
+    assert!(built > 0, "the pairs were tried");
+    assert_eq!(layers.len(), old.len());
+}
+
+#[test]
+fn the_first_layer_is_not_merged_when_its_height_was_asked_for() {
+    let (old, layers, merged, _) = merge_with(&|_, _| 0.2, &|_, _| false, SplitRule::AllButFirst);
+    assert!(merged >= 1);
+    assert_eq!(layers[0].planned.top, old[0].planned.top);
+    let (_, layers, _, _) = merge_with(&|_, _| 0.2, &|_, _| false, SplitRule::Any);
+    assert!(layers[0].planned.top > old[0].planned.top);
 }

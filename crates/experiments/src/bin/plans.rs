@@ -171,14 +171,26 @@ fn main() -> anyhow::Result<()> {
          measurement on the surface then restacks those runs: from each bottom the \
          thickest layer whose measured cusp is within the bound (and on the side the \
          containment asks), until the new stack meets the old one with fewer layers \
-         (`verify.rs`); *runs restacked* counts the runs it kept. What is left: layers \
+         (`verify.rs`). Then two adjacent layers measured so far under the bound that, by \
+         the square law of a curved wall, their union should be within 0.95 δ are built \
+         as one layer and merged where it is measured within the bound (the slivers under \
+         the bottle's top at mid-height); *runs restacked* counts the runs kept and the \
+         pairs merged. What is left: layers \
          measured between 0.95 δ and δ are not restacked (the slack is too small to save a \
          layer for the layers it costs to find); with excess and deficient the outline is \
          the union or intersection of the sections over the layer (the extrema's included), \
-         whose walls deviate more than the one cut the planner models: where a layer holds \
-         an extremum (the tori's equators) the measurement finds it over the bound and \
-         splits it (column *splits*), and a restack of layers over the bound seldom saves \
-         one, so they are split as before; layers whose measured cusp does not fall with \
+         whose walls deviate more than the one cut the planner models: where layers cross \
+         the two tori's creases the measurement finds them over the bound; a run of those \
+         is stacked again by measuring when that costs less than splitting each (stacks \
+         are compared with each layer over the bound counted twice), and those left over \
+         are split (column *splits*). The restack's budget (one trial layer per layer of \
+         the plan and 16 more) runs out in the two tori's band under excess about half-way up it (at \
+         z ≈ 0.08; the band of thin layers runs from −0.23 to 0.16), where the stack ends and keeps what \
+         it saved: 33 layers for 28 old ones that, split, would cost 47. \
+         The *fewest (MLS)* stack measures its walls at one angle (the half-plane y = 0), \
+         the slicer at every contour point: where the MLS surface is not quite round (the \
+         creases' band, steep and sharply curved) the slicer's layers come out thinner \
+         than the one-angle greedy's. Layers whose measured cusp does not fall with \
          their thickness (the bottle's lip under deficient, where each trial's outline \
          changes) defeat the search, and the stack gives up."
     );

@@ -336,9 +336,11 @@ pub struct SliceArgs {
     #[arg(long, value_enum)]
     pub data_edge: Option<Switch>,
     /// `on`: where the measurement finds a run of layers well under the cusp bound that the
-    /// planner's model put at it (an arc meeting a line: a rim, a shoulder), the run is
-    /// stacked again by measuring and kept if it has fewer layers; `off`: faster, the
-    /// planner's layers (still split where over the bound).
+    /// planner's model put at it (an arc meeting a line: a rim, a shoulder), or over it (a
+    /// crease, a containment outline), the run is stacked again by measuring and kept if it
+    /// costs fewer layers than splitting would leave, and adjacent layers far under it are
+    /// merged where their union is measured within it; `off`: faster, the planner's layers
+    /// (still split where over the bound).
     #[arg(long, value_enum, default_value = "on")]
     pub restack: Switch,
     /// Contour method.
