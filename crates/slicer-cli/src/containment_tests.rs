@@ -14,8 +14,12 @@ fn sphere() -> MlsSurface {
 }
 
 fn sliced(surface: &MlsSurface, containment: Containment) -> crate::SliceResult {
+    sliced_with(surface, containment, 0.01)
+}
+
+fn sliced_with(surface: &MlsSurface, containment: Containment, cusp: f64) -> crate::SliceResult {
     let plan = PlanOptions::default()
-        .with_cusp(0.01)
+        .with_cusp(cusp)
         .with_layer_limits(0.02, 0.3)
         .with_containment(containment);
     slice(surface, &SliceOptions::new(Vec3::Z, plan, 0.005), &Silent)
@@ -64,4 +68,43 @@ fn excess_and_deficient_outlines_stay_on_their_side_at_the_equator() {
     let r = sliced(&surface, Containment::Mid);
     assert_eq!(r.stats.uncontained_contours, 0);
     assert_eq!(r.stats.containment_violations, 0);
+}
+
+#[test]
+fn a_deficient_layer_at_a_flat_cap_is_not_left_empty() {
+    // The can's caps are flat: the section at the first layer's bottom (the last's top)
+    // is the cap itself, empty. Under deficient the layers there still hold the part
+    // between the fillets (radius 0.8 at the cap, about that on the MLS surface, reaching 1
+    // at z = 0.2), inside the
+    // nominal can but for the wall below the section's height, out by at most the share
+    // of the cusp it was traced at.
+    let cloud = synth::RevolvedShape::can().sample(12_000, synth::Sampling::QuasiUniform);
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+    let cusp = 0.01;
+    let tolerance = MEASURE_TOLERANCE * cusp;
+    let r = sliced_with(&surface, Containment::Deficient, cusp);
+    let last = r.layers.len() - 1;
+    for (i, layer) in r.layers.iter().enumerate() {
+        let m = layer.measured.expect("measured");
+        assert!(m.points > 0, "layer {i} measured on no point");
+        let closed: Vec<_> = layer.contours.iter().filter(|c| c.closed).collect();
+        assert_eq!(
+            closed.len(),
+            1,
+            "layer {i}: {} contours",
+            layer.contours.len()
+        );
+        if i == 0 || i == last {
+            let radius = closed[0]
+                .points
+                .iter()
+                .map(|p| p.truncate().length())
+                .fold(0.0, f64::max);
+            assert!(radius > 0.75 && radius < 1.0, "layer {i}: radius {radius}");
+            let most = crate::pipeline::END_FACE_SHARES[2] * cusp + tolerance;
+            assert!(m.excess <= most, "layer {i}: excess {}", m.excess);
+        } else {
+            assert!(m.excess <= tolerance, "layer {i}: excess {}", m.excess);
+        }
+    }
 }

@@ -235,6 +235,14 @@ pub fn surface_samples_and_field(
 /// Edge of the blocks of planning samples that share one neighbour query, in units of h.
 const SAMPLE_BLOCK: Real = 2.0;
 
+/// Where a deficient layer's end section is the part's flat bottom or top face, the
+/// shares of the cusp inside the layer's end (at most half its thickness) at which the
+/// section is traced again (`LayerTracer::retrace_end_faces`). The nearer the face the
+/// better: where the face meets a rounded edge, the wall below the section's height
+/// stands outside the part by about that height; the MLS face is plane only to its own
+/// error, so farther shares follow.
+pub(crate) const END_FACE_SHARES: [Real; 3] = [1e-3, 1e-2, 1e-1];
+
 /// A cell of a cubic grid ([`mls_core::grid_cell`]).
 type Cell = (i64, i64, i64);
 
@@ -678,6 +686,71 @@ impl LayerTracer<'_> {
         (out.contours, out.max_chord_error)
     }
 
+    /// A layer holding the part's flat bottom or top face: the section at its end plane
+    /// (the face itself) is empty, or specks where the MLS face is not quite plane, but the
+    /// part over the layer is bounded by the section just inside it (the sections over the
+    /// open layer meet there). Under deficient the empty one would leave the layer empty
+    /// (the bottle of docs/plans.md lost its first and last layers so). Such an end
+    /// section of `sections` is traced again at [`END_FACE_SHARES`] of the cusp inside the
+    /// layer: the first with as many closed contours as the nearest other section that has
+    /// any (the face's edge, not its specks), else the first with any. Where the face meets
+    /// a rounded edge the wall below that height stands outside the part by about that
+    /// height, which the measurement finds and reports.
+    fn retrace_end_faces(
+        &self,
+        planned: &PlannedLayer,
+        sections: &mut [(Real, Vec<Contour>)],
+        chord_error: &mut Real,
+    ) {
+        let closed = |contours: &[Contour]| contours.iter().filter(|c| c.closed).count();
+        let same_height = |a: Real, b: Real| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        let cusp = self.planner.options().cusp;
+        for k in 0..sections.len() {
+            let height = sections[k].0;
+            let inwards = if same_height(height, planned.bottom) {
+                1.0
+            } else if same_height(height, planned.top) {
+                -1.0
+            } else {
+                continue;
+            };
+            // The nearest other section with closed contours: how many the face's edge has.
+            let Some(expected) = sections
+                .iter()
+                .filter(|(h, c)| !same_height(*h, height) && closed(c) > 0)
+                .min_by(|a, b| (a.0 - height).abs().total_cmp(&(b.0 - height).abs()))
+                .map(|(_, c)| closed(c))
+            else {
+                return;
+            };
+            if closed(&sections[k].1) == expected {
+                continue;
+            }
+            let mut fallback = None;
+            for share in END_FACE_SHARES {
+                let step = (share * cusp).min(0.5 * planned.thickness());
+                let inside = height + inwards * step;
+                let (retraced, chord) = self.trace(inside);
+                let n = closed(&retraced);
+                if n == expected {
+                    *chord_error = chord_error.max(chord);
+                    sections[k] = (inside, retraced);
+                    fallback = None;
+                    break;
+                }
+                if n > 0 && fallback.is_none() {
+                    fallback = Some((inside, retraced, chord));
+                }
+            }
+            if let Some((inside, retraced, chord)) = fallback {
+                if closed(&sections[k].1) == 0 {
+                    *chord_error = chord_error.max(chord);
+                    sections[k] = (inside, retraced);
+                }
+            }
+        }
+    }
+
     /// A layer under excess or deficient containment: the union or intersection of its
     /// sections at the planner's section heights (the cut's reused), see
     /// [`crate::containment`]; the cut contour alone where the booleans refuse it.
@@ -692,6 +765,14 @@ impl LayerTracer<'_> {
                 chord_error = chord_error.max(chord);
                 sections.push((h, contours));
             }
+        }
+        // A layer holding the part's flat bottom or top face: the section at its end plane
+        // (the face itself) is empty, but the part over the layer is bounded by the section
+        // just inside it (the sections over the open layer meet there). Under deficient the
+        // empty one would leave the layer empty (the bottle of docs/plans.md lost its first
+        // and last layers so).
+        if self.containment == Containment::Deficient {
+            self.retrace_end_faces(&planned, &mut sections, &mut chord_error);
         }
         match contain(self.surface, self.frame, self.containment, cut, &sections) {
             Some(c) => {
