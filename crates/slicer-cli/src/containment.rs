@@ -46,14 +46,19 @@ pub(crate) struct Contained {
 /// The union (`excess`) or intersection (`deficient`) of the closed contours of `sections`
 /// (each a height and the section's contours there), placed on the plane at
 /// `slice_height`; the open contours of the section at `slice_height` (the cut) are added
-/// as they are. `None` for `mid` or when a section's coordinates are refused by the
-/// polygon library (non-finite; the caller keeps the cut contour).
+/// as they are. Under deficient, pieces of the intersection smaller than a disc of radius
+/// `chord` (the chord tolerance the sections are traced to) are dropped: crumbs where thin
+/// sections at different heights barely overlap (a rounded rim's top layer), below what
+/// the contours resolve, and inside the part either way. `None` for `mid` or when a
+/// section's coordinates are refused by the polygon library (non-finite; the caller keeps
+/// the cut contour).
 pub(crate) fn contain(
     surface: &MlsSurface,
     frame: LayerFrame,
     containment: Containment,
     slice_height: Real,
     sections: &[(Real, Vec<Contour>)],
+    chord: Real,
 ) -> Option<Contained> {
     if containment == Containment::Mid || sections.is_empty() {
         return None;
@@ -79,7 +84,11 @@ pub(crate) fn contain(
         uncontained,
         ..Contained::default()
     };
+    let crumb = std::f64::consts::PI * chord * chord;
     for polygon in outline.polygons() {
+        if containment == Containment::Deficient && polygon.area().abs() < crumb {
+            continue;
+        }
         for (k, ring) in polygon.rings().enumerate() {
             let (flat, lifted): (Vec<Vec3>, Vec<Vec3>) = ring
                 .iter()

@@ -108,3 +108,74 @@ fn a_deficient_layer_at_a_flat_cap_is_not_left_empty() {
         }
     }
 }
+
+/// A closed square contour, corner `(x, y)`, side `side`, at height `z`.
+fn square(x: f64, y: f64, side: f64, z: f64) -> crate::model::Contour {
+    crate::model::Contour {
+        closed: true,
+        hole: false,
+        points: vec![
+            Vec3::new(x, y, z),
+            Vec3::new(x + side, y, z),
+            Vec3::new(x + side, y + side, z),
+            Vec3::new(x, y + side, z),
+        ],
+    }
+}
+
+#[test]
+fn a_deficient_outline_drops_crumbs_below_the_chord_and_excess_keeps_them() {
+    // Two sections far from the surface's data (the vertices stay where they are): the
+    // second has a speck inside the first, so their intersection is half the square and
+    // the speck. Under deficient the speck, smaller than a disc of the chord tolerance,
+    // is dropped; a union keeps its specks (dropping one could leave the part uncovered).
+    let surface = sphere();
+    let frame = crate::model::LayerFrame::from_axis(Vec3::Z);
+    let z = 10.0;
+    let sections = vec![
+        (z, vec![square(0.0, 0.0, 1.0, z)]),
+        (
+            z + 0.01,
+            vec![
+                square(0.5, 0.0, 1.0, z + 0.01),
+                square(0.1, 0.1, 1e-3, z + 0.01),
+            ],
+        ),
+    ];
+    let chord = 0.01;
+    let closed = |sections: &[(f64, Vec<crate::model::Contour>)], containment| {
+        super::contain(&surface, frame, containment, z, sections, chord)
+            .expect("finite sections")
+            .contours
+            .iter()
+            .filter(|c| c.closed)
+            .count()
+    };
+    assert_eq!(closed(&sections, Containment::Deficient), 1);
+    // The union keeps a speck of its own, outside the other section.
+    let apart = vec![
+        sections[0].clone(),
+        (
+            z + 0.01,
+            vec![
+                square(0.5, 0.0, 1.0, z + 0.01),
+                square(3.0, 3.0, 1e-3, z + 0.01),
+            ],
+        ),
+    ];
+    assert_eq!(closed(&apart, Containment::Excess), 2);
+    // A piece larger than the disc stays.
+    let sections = vec![
+        (z, vec![square(0.0, 0.0, 1.0, z)]),
+        (
+            z + 0.01,
+            vec![
+                square(0.5, 0.0, 1.0, z + 0.01),
+                square(0.1, 0.1, 0.05, z + 0.01),
+            ],
+        ),
+    ];
+    let kept = super::contain(&surface, frame, Containment::Deficient, z, &sections, chord)
+        .expect("finite sections");
+    assert_eq!(kept.contours.iter().filter(|c| c.closed).count(), 2);
+}

@@ -235,13 +235,50 @@ pub fn surface_samples_and_field(
 /// Edge of the blocks of planning samples that share one neighbour query, in units of h.
 const SAMPLE_BLOCK: Real = 2.0;
 
+/// The most share of the nearest section's area a deficient layer's end section may hold
+/// and still be taken for the face itself (empty, or specks where the MLS face is not
+/// quite plane): only then is it traced again (`LayerTracer::retrace_end_faces`). A layer
+/// near a pole has its bottom section's area about half its top's.
+const FACE_SPECKS: Real = 0.01;
+
+/// The least share of the nearest section's area an end section of a deficient layer must
+/// hold (`LayerTracer::retrace_end_faces`): a flat face's edge holds nearly all of it
+/// (the can's cap, 0.8 of the radius 0.88 one layer up: 0.82), a pole's section a
+/// vanishing share.
+const FLAT_FACE_AREA: Real = 0.5;
+
+/// The deepest a deficient layer's end section is traced again inside the layer, as a
+/// share of its thickness (`LayerTracer::retrace_end_faces`): a rounded end's section
+/// grows like the height from it (a pole) or its square root (a torus's bottom), so there
+/// it holds at most a twentieth (a fifth) of the area one layer up, never
+/// [`FLAT_FACE_AREA`] of it.
+const END_FACE_DEPTH: Real = 0.05;
+
 /// Where a deficient layer's end section is the part's flat bottom or top face, the
-/// shares of the cusp inside the layer's end (at most half its thickness) at which the
+/// shares of the cusp inside the layer's end (at most [`END_FACE_DEPTH`]) at which the
 /// section is traced again (`LayerTracer::retrace_end_faces`). The nearer the face the
 /// better: where the face meets a rounded edge, the wall below the section's height
 /// stands outside the part by about that height; the MLS face is plane only to its own
 /// error, so farther shares follow.
 pub(crate) const END_FACE_SHARES: [Real; 3] = [1e-3, 1e-2, 1e-1];
+
+/// The area the closed contours enclose on the layer plane, holes taken away.
+fn closed_area(frame: LayerFrame, contours: &[Contour]) -> Real {
+    contours
+        .iter()
+        .filter(|c| c.closed)
+        .map(|c| {
+            let ring: Vec<[Real; 2]> = c.points.iter().map(|&p| frame.to_layer(p)).collect();
+            let twice: Real = ring
+                .iter()
+                .zip(ring.iter().cycle().skip(1))
+                .map(|(a, b)| a[0] * b[1] - b[0] * a[1])
+                .sum();
+            let area = 0.5 * twice.abs();
+            if c.hole { -area } else { area }
+        })
+        .sum()
+}
 
 /// A cell of a cubic grid ([`mls_core::grid_cell`]).
 type Cell = (i64, i64, i64);
@@ -690,19 +727,21 @@ impl LayerTracer<'_> {
     /// (the face itself) is empty, or specks where the MLS face is not quite plane, but the
     /// part over the layer is bounded by the section just inside it (the sections over the
     /// open layer meet there). Under deficient the empty one would leave the layer empty
-    /// (the bottle of docs/plans.md lost its first and last layers so). Such an end
-    /// section of `sections` is traced again at [`END_FACE_SHARES`] of the cusp inside the
-    /// layer: the first with as many closed contours as the nearest other section that has
-    /// any (the face's edge, not its specks), else the first with any. Where the face meets
-    /// a rounded edge the wall below that height stands outside the part by about that
-    /// height, which the measurement finds and reports.
+    /// (the bottle of docs/plans.md lost its first and last layers so). Such an end section
+    /// of `sections`, holding less than [`FACE_SPECKS`] of the area of the nearest other
+    /// section, is traced again at [`END_FACE_SHARES`] of the cusp inside the layer, and
+    /// the first that holds [`FLAT_FACE_AREA`] of that area replaces it. A rounded end (a pole, a torus's
+    /// bottom) has sections that shrink to nothing towards it and keeps its own (see
+    /// [`END_FACE_DEPTH`]). Where the
+    /// face meets a rounded edge the wall below the new height stands outside the part by
+    /// about that height, which the measurement finds and reports.
     fn retrace_end_faces(
         &self,
         planned: &PlannedLayer,
         sections: &mut [(Real, Vec<Contour>)],
         chord_error: &mut Real,
     ) {
-        let closed = |contours: &[Contour]| contours.iter().filter(|c| c.closed).count();
+        let area = |contours: &[Contour]| closed_area(self.frame, contours);
         let same_height = |a: Real, b: Real| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
         let cusp = self.planner.options().cusp;
         for k in 0..sections.len() {
@@ -714,38 +753,26 @@ impl LayerTracer<'_> {
             } else {
                 continue;
             };
-            // The nearest other section with closed contours: how many the face's edge has.
+            // The nearest other section with an area: what the face's edge should hold.
             let Some(expected) = sections
                 .iter()
-                .filter(|(h, c)| !same_height(*h, height) && closed(c) > 0)
+                .filter(|(h, c)| !same_height(*h, height) && area(c) > 0.0)
                 .min_by(|a, b| (a.0 - height).abs().total_cmp(&(b.0 - height).abs()))
-                .map(|(_, c)| closed(c))
+                .map(|(_, c)| area(c))
             else {
                 return;
             };
-            if closed(&sections[k].1) == expected {
+            if area(&sections[k].1) >= FACE_SPECKS * expected {
                 continue;
             }
-            let mut fallback = None;
             for share in END_FACE_SHARES {
-                let step = (share * cusp).min(0.5 * planned.thickness());
+                let step = (share * cusp).min(END_FACE_DEPTH * planned.thickness());
                 let inside = height + inwards * step;
                 let (retraced, chord) = self.trace(inside);
-                let n = closed(&retraced);
-                if n == expected {
+                if area(&retraced) >= FLAT_FACE_AREA * expected {
                     *chord_error = chord_error.max(chord);
                     sections[k] = (inside, retraced);
-                    fallback = None;
                     break;
-                }
-                if n > 0 && fallback.is_none() {
-                    fallback = Some((inside, retraced, chord));
-                }
-            }
-            if let Some((inside, retraced, chord)) = fallback {
-                if closed(&sections[k].1) == 0 {
-                    *chord_error = chord_error.max(chord);
-                    sections[k] = (inside, retraced);
                 }
             }
         }
@@ -774,7 +801,14 @@ impl LayerTracer<'_> {
         if self.containment == Containment::Deficient {
             self.retrace_end_faces(&planned, &mut sections, &mut chord_error);
         }
-        match contain(self.surface, self.frame, self.containment, cut, &sections) {
+        match contain(
+            self.surface,
+            self.frame,
+            self.containment,
+            cut,
+            &sections,
+            self.contour.chord,
+        ) {
             Some(c) => {
                 let mut b = Built::new(planned, diagnostics, c.contours, chord_error);
                 b.lifted = Some(c.lifted);
