@@ -12,6 +12,14 @@
 //! intersection lies inside every one (deficient), up to the chord tolerance and the
 //! extrema's prediction. The booleans are [`crate::polygon::Region`]'s (i_overlay).
 //!
+//! Two cases the sections alone get wrong under deficient. A layer holding the part's flat
+//! bottom or top face has the face itself as its end section (empty, or specks): the
+//! pipeline traces that section again just inside the layer, where the part's section is
+//! (`LayerTracer::retrace_end_faces`; a rounded end keeps its own, which shrinks to nothing
+//! as the part does). And where thin sections at different heights barely overlap (a
+//! rounded rim's top layer), the intersection leaves crumbs below the chord tolerance,
+//! which [`contain`] drops.
+//!
 //! Open contours (a scan's holes or edges) bound no area and take no part in the booleans:
 //! the cut section's open contours are kept as they are, and counted as uncontained
 //! ([`crate::SliceStats::uncontained_contours`]).
