@@ -68,7 +68,12 @@ fn main() -> anyhow::Result<()> {
          met: *measured cusp* is the slicer's own measurement on the MLS surface (over δ by \
          at most 10⁻³ δ counts as met), *over* the layers over it, *nominal* the walls' \
          largest deviation from the nominal shape at the contour points (which adds the MLS \
-         surface's own deviation from it).\n"
+         surface's own deviation from it). *Wrong side* is the most any layer's walls lie on \
+         the side the containment forbids, as measured: under deficient, a layer at a flat \
+         end (the can's caps, the cup's and the bottle's flat ends) takes the section just \
+         inside it, not the end's plane, whose section is empty (README), and where the \
+         flat end meets a rounded edge the wall stands out by that depth (the MLS cap is dished near the \
+         edge, so the depth is a few hundredths of δ).\n"
     );
     println!(
         "| shape | containment | h | layers, not restacked | layers (runs restacked) | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ |"
