@@ -12,6 +12,13 @@
 //! intersection lies inside every one (deficient), up to the chord tolerance and the
 //! extrema's prediction. The booleans are [`crate::polygon::Region`]'s (i_overlay).
 //!
+//! Where the surface bulges between those heights without the samples predicting it (a
+//! scan's ripples, noise), the measurement finds the layer's walls on the wrong side; the
+//! layer then takes the section at the height of the farthest wall point too, up to three
+//! more (`verify::REFINE_ROUNDS`, `LayerTracer::refine_contained`): the bunny under excess
+//! goes from 84 layers out by up to 1.8 % of δ to 17 out by up to 0.7 % among those with
+//! only closed contours.
+//!
 //! Two cases the sections alone get wrong under deficient. A layer holding the part's flat
 //! bottom or top face has the face itself as its end section (empty, or specks): the
 //! pipeline traces that section again just inside the layer, where the part's section is

@@ -74,20 +74,55 @@ pub struct MeasuredDeviation {
     /// Wall points where the surface could not be reached (no data within the cutoff, a
     /// vanishing gradient, no convergence): not in the figures above.
     pub unmeasured: usize,
+    /// Height along the axis of the wall point farthest outside (the lowest of equals);
+    /// not written to the JSON.
+    #[serde(skip)]
+    pub excess_at: Real,
+    /// Height along the axis of the wall point farthest inside (the lowest of equals); not
+    /// written to the JSON.
+    #[serde(skip)]
+    pub deficit_at: Real,
 }
 
 impl MeasuredDeviation {
     /// Side-wise maximum, counts added.
     #[must_use]
     pub fn max(self, other: Self) -> Self {
-        let excess = self.excess.max(other.excess);
-        let deficit = self.deficit.max(other.deficit);
+        // The larger, and of equals the lower: the same whichever way the tasks combine.
+        let larger = |a: (Real, Real), b: (Real, Real)| {
+            if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                b
+            } else {
+                a
+            }
+        };
+        let (excess, excess_at) = larger(
+            (self.excess, self.excess_at),
+            (other.excess, other.excess_at),
+        );
+        let (deficit, deficit_at) = larger(
+            (self.deficit, self.deficit_at),
+            (other.deficit, other.deficit_at),
+        );
         Self {
             cusp: excess.max(deficit),
             excess,
             deficit,
             points: self.points + other.points,
             unmeasured: self.unmeasured + other.unmeasured,
+            excess_at,
+            deficit_at,
+        }
+    }
+
+    /// The height of the wall point farthest on the side `containment` forbids (see
+    /// [`Self::wrong_side`]); `None` for mid or where no point lies on that side.
+    #[must_use]
+    pub fn wrong_side_at(&self, containment: Containment) -> Option<Real> {
+        match containment {
+            Containment::Excess if self.deficit > 0.0 => Some(self.deficit_at),
+            Containment::Deficient if self.excess > 0.0 => Some(self.excess_at),
+            _ => None,
         }
     }
 
@@ -102,19 +137,28 @@ impl MeasuredDeviation {
         }
     }
 
-    fn record(&mut self, signed: Option<Real>) {
-        match signed {
-            Some(d) => {
-                self.points += 1;
-                if d > 0.0 {
-                    self.excess = self.excess.max(d);
-                } else {
-                    self.deficit = self.deficit.max(-d);
-                }
-                self.cusp = self.excess.max(self.deficit);
-            }
-            None => self.unmeasured += 1,
-        }
+    /// One wall point, at `height` along the axis, `signed` its distance (positive
+    /// outside; `None`: unmeasured).
+    fn record(&mut self, signed: Option<Real>, height: Real) {
+        let one = match signed {
+            Some(d) if d > 0.0 => Self {
+                excess: d,
+                excess_at: height,
+                points: 1,
+                ..Self::default()
+            },
+            Some(d) => Self {
+                deficit: -d,
+                deficit_at: height,
+                points: 1,
+                ..Self::default()
+            },
+            None => Self {
+                unmeasured: 1,
+                ..Self::default()
+            },
+        };
+        *self = self.max(one);
     }
 }
 
@@ -180,13 +224,29 @@ pub fn measure_layer(
                 }
                 for (sign, length) in [(-1.0, halves[0]), (1.0, halves[1])] {
                     if length > 0.0 {
-                        probe.half_wall(p, frame.axis * sign, length, &mut out);
+                        let wall = HalfWall {
+                            from: p,
+                            height,
+                            sign,
+                            length,
+                        };
+                        probe.half_wall(wall, frame.axis, &mut out);
                     }
                 }
             }
             out
         })
         .reduce(MeasuredDeviation::default, MeasuredDeviation::max)
+}
+
+/// One half of a contour point's wall: from the point `from` (on the surface, at `height`
+/// along the axis) down (`sign` −1) or up (+1) for `length`.
+#[derive(Debug, Clone, Copy)]
+struct HalfWall {
+    from: Vec3,
+    height: Real,
+    sign: Real,
+    length: Real,
 }
 
 /// The longest wall, in units of h, one neighbour query of [`measure_layer`] covers.
@@ -228,14 +288,21 @@ impl<'a> WallProbe<'a> {
         }
     }
 
-    /// Measures the half-wall from `p` (on the surface) along unit `dir` for `length`: at
-    /// its end, and where the wall turns back towards the surface inside it.
-    fn half_wall(&mut self, p: Vec3, dir: Vec3, length: Real, out: &mut MeasuredDeviation) {
+    /// Measures the half-wall `wall` (`axis` the unit axis): at its end, and where the wall
+    /// turns back towards the surface inside it.
+    fn half_wall(&mut self, wall: HalfWall, axis: Vec3, out: &mut MeasuredDeviation) {
+        let HalfWall {
+            from: p,
+            height,
+            sign,
+            length,
+        } = wall;
+        let dir = axis * sign;
         let Some((end, normal)) = self.signed_distance(p + dir * length) else {
-            out.record(None);
+            out.record(None, height + sign * length);
             return;
         };
-        out.record(Some(end));
+        out.record(Some(end), height + sign * length);
         // The parabola f(t) = a t + b t² with f(0) = 0 (p is on the surface), f(ℓ) = end
         // and f'(ℓ) = n·dir (the signed distance grows along the normal at the foot): its
         // vertex inside the half-wall is where the wall turns back (or crosses the
@@ -249,7 +316,10 @@ impl<'a> WallProbe<'a> {
         let vertex = -a / (2.0 * b);
         let peak = a * vertex + b * vertex * vertex;
         if vertex > 0.0 && vertex < length && peak.abs() > self.tolerance {
-            out.record(self.signed_distance(p + dir * vertex).map(|(d, _)| d));
+            out.record(
+                self.signed_distance(p + dir * vertex).map(|(d, _)| d),
+                height + sign * vertex,
+            );
         }
     }
 

@@ -41,6 +41,7 @@ fn dense(
                             probe
                                 .signed_distance(p + Vec3::Z * (sign * s))
                                 .map(|(d, _)| d),
+                            p.z + sign * s,
                         );
                     }
                 }
@@ -204,4 +205,33 @@ fn near_and_far_distances_agree() {
     // Beyond the data: no surface point to slide to is not an issue here (the sphere is
     // closed); far from any data g is undefined but the nearest point still answers.
     assert!(probe.signed_distance(dir * 3.0).is_some());
+}
+
+#[test]
+fn the_farthest_points_height_is_kept_and_of_equals_the_lowest() {
+    let at = |excess, excess_at, deficit, deficit_at| MeasuredDeviation {
+        cusp: Real::max(excess, deficit),
+        excess,
+        deficit,
+        points: 1,
+        unmeasured: 0,
+        excess_at,
+        deficit_at,
+    };
+    let a = at(2.0, 0.5, 1.0, 0.1);
+    let b = at(1.0, 0.9, 3.0, 0.7);
+    for m in [a.max(b), b.max(a)] {
+        assert_eq!((m.excess, m.excess_at), (2.0, 0.5));
+        assert_eq!((m.deficit, m.deficit_at), (3.0, 0.7));
+        assert_eq!(m.points, 2);
+        assert_eq!(m.wrong_side_at(Containment::Deficient), Some(0.5));
+        assert_eq!(m.wrong_side_at(Containment::Excess), Some(0.7));
+        assert_eq!(m.wrong_side_at(Containment::Mid), None);
+    }
+    // Equal distances: the lower height, whichever way they combine.
+    let c = at(2.0, 0.2, 0.0, 0.0);
+    assert_eq!(a.max(c).excess_at, 0.2);
+    assert_eq!(c.max(a).excess_at, 0.2);
+    // Nothing on a side: no height for it.
+    assert_eq!(c.wrong_side_at(Containment::Excess), None);
 }

@@ -668,6 +668,9 @@ pub(crate) struct Built {
     pub lifted: Option<Vec<Contour>>,
     /// Open contours the containment outline could not take in.
     pub uncontained: usize,
+    /// A containment outline's sections (height, contours), kept so that one more can be
+    /// added ([`LayerTracer::refine_contained`]); empty for a plain slice contour.
+    pub sections: Vec<(Real, Vec<Contour>)>,
 }
 
 impl Built {
@@ -685,6 +688,7 @@ impl Built {
             measured: None,
             lifted: None,
             uncontained: 0,
+            sections: Vec::new(),
         }
     }
 }
@@ -801,6 +805,19 @@ impl LayerTracer<'_> {
         if self.containment == Containment::Deficient {
             self.retrace_end_faces(&planned, &mut sections, &mut chord_error);
         }
+        self.combine(planned, diagnostics, sections, chord_error)
+    }
+
+    /// The layer's outline from its `sections` (the cut's first), see
+    /// [`Self::build_contained`].
+    fn combine(
+        &self,
+        planned: PlannedLayer,
+        diagnostics: LayerDiagnostics,
+        sections: Vec<(Real, Vec<Contour>)>,
+        chord_error: Real,
+    ) -> Built {
+        let cut = planned.slice_height;
         match contain(
             self.surface,
             self.frame,
@@ -813,16 +830,39 @@ impl LayerTracer<'_> {
                 let mut b = Built::new(planned, diagnostics, c.contours, chord_error);
                 b.lifted = Some(c.lifted);
                 b.uncontained = c.uncontained;
+                b.sections = sections;
                 b
             }
             None => {
-                let contours = sections.swap_remove(0).1;
+                let contours = sections.first().map(|s| s.1.clone()).unwrap_or_default();
                 let uncontained = contours.len();
                 let mut b = Built::new(planned, diagnostics, contours, chord_error);
                 b.uncontained = uncontained;
                 b
             }
         }
+    }
+
+    /// The contained layer `b` with one more section, at `height` (inside the layer): where
+    /// the measurement found its walls on the wrong side, the surface bulges past the
+    /// sections it has (an extremum the planning samples did not predict: a scan's
+    /// ripples). `None` for mid, a layer without sections, or a height outside it or at
+    /// one of its sections already.
+    pub(crate) fn refine_contained(&self, b: &Built, height: Real) -> Option<Built> {
+        let (bottom, top) = (b.planned.bottom, b.planned.top);
+        let apart = 1e-9 * (top - bottom);
+        let inside = height > bottom + apart && height < top - apart;
+        if self.containment == Containment::Mid
+            || b.sections.is_empty()
+            || !inside
+            || b.sections.iter().any(|(h, _)| (h - height).abs() <= apart)
+        {
+            return None;
+        }
+        let (contours, chord) = self.trace(height);
+        let mut sections = b.sections.clone();
+        sections.push((height, contours));
+        Some(self.combine(b.planned, b.diagnostics, sections, b.chord_error.max(chord)))
     }
 }
 

@@ -60,6 +60,12 @@ pub const MEASURE_TOLERANCE: Real = 1e-3;
 /// down to 1/4096 of its thickness.
 const MAX_ROUNDS: usize = 12;
 
+/// Most sections a contained layer takes beyond the planner's where the measurement finds
+/// its walls on the wrong side, one at a time at the height of the farthest wall point
+/// (the bunny under excess: 84 of 215 layers out by up to 1.8 % of δ with the planner's
+/// sections alone).
+const REFINE_ROUNDS: usize = 3;
+
 /// The layers after measuring, restacking and splitting, and how many runs were restacked
 /// and layers split.
 pub(crate) struct Verified {
@@ -93,7 +99,7 @@ pub(crate) fn measure_and_split(
     restack: bool,
     progress: &dyn Progress,
 ) -> Verified {
-    let measure = |mut b: Built| {
+    let measure_only = |mut b: Built| {
         if tracer.method == Method::Mls && !progress.cancelled() {
             let walls = LayerWalls {
                 bottom: b.planned.bottom,
@@ -107,6 +113,32 @@ pub(crate) fn measure_and_split(
                 b.lifted.as_deref().unwrap_or(&b.contours),
                 cusp,
             ));
+        }
+        b
+    };
+    // A contained layer whose walls the measurement finds on the wrong side takes the
+    // section where it found them farthest (up to REFINE_ROUNDS more), kept where that
+    // brings them nearer.
+    let containment = planner.options().containment;
+    let wrong = |b: &Built| b.measured.map_or(0.0, |m| m.wrong_side(containment));
+    let measure = |b: Built| {
+        let mut b = measure_only(b);
+        for _ in 0..REFINE_ROUNDS {
+            if wrong(&b) <= MEASURE_TOLERANCE * cusp || progress.cancelled() {
+                break;
+            }
+            let Some(refined) = b
+                .measured
+                .and_then(|m| m.wrong_side_at(containment))
+                .and_then(|height| tracer.refine_contained(&b, height))
+            else {
+                break;
+            };
+            let refined = measure_only(refined);
+            if wrong(&refined) >= wrong(&b) {
+                break;
+            }
+            b = refined;
         }
         b
     };

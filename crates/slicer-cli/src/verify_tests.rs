@@ -46,6 +46,7 @@ fn fake(planned: PlannedLayer, diag: LayerDiagnostics, factor: Real) -> Built {
         deficit: 0.0,
         points: 100,
         unmeasured: 0,
+        ..MeasuredDeviation::default()
     });
     b
 }

@@ -273,3 +273,37 @@ fn open_contours_cannot_be_contained_and_warn() {
     assert_eq!(v["stats"]["uncontained_contours"], 0);
     assert!(!kinds(&v).contains(&"containment_violated".to_owned()));
 }
+
+#[test]
+fn a_noisy_sphere_is_contained_where_the_samples_miss_its_ripples() {
+    // Noise ripples the MLS surface: its sections bulge between the heights the planning
+    // samples predict. The measurement finds the walls inside the surface there, and the
+    // layer takes the section at that height: no layer's walls lie inside by more than 1 %
+    // of the cusp (the planner's sections alone: 3.2 %).
+    let (dir, run) = setup();
+    let o = run(&[
+        "synth",
+        "sphere",
+        "-o",
+        "noisy.ply",
+        "-n",
+        "20000",
+        "--noise",
+        "0.003",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cusp = 0.005;
+    let (v, err) = slice_json(
+        dir.path(),
+        &run,
+        "noisy.ply",
+        &["--cusp", "0.005", "--containment", "excess"],
+    );
+    let worst = v["layers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["measured"]["deficit"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(worst <= 0.01 * cusp, "deficit {worst} ({err})");
+}
