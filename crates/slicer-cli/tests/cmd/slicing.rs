@@ -69,6 +69,38 @@ fn output_is_identical_for_one_and_two_threads() {
     let b = fs::read(dir.path().join("b.cli")).unwrap();
     assert!(a.len() > 1000);
     assert!(a == b, "thread count changed the output");
+    // Containment refined by the measurement (a noisy sphere's ripples: sections added at
+    // the heights of the farthest wall points) is the same for any thread count too.
+    let o = run(&[
+        "synth",
+        "sphere",
+        "-o",
+        "noisy.ply",
+        "-n",
+        "20000",
+        "--noise",
+        "0.003",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (threads, name) in [("1", "c.cli"), ("2", "d.cli")] {
+        let o = run(&[
+            "slice",
+            "noisy.ply",
+            "--cusp",
+            "0.005",
+            "--containment",
+            "excess",
+            "--threads",
+            threads,
+            "-o",
+            name,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let c = fs::read(dir.path().join("c.cli")).unwrap();
+    let d = fs::read(dir.path().join("d.cli")).unwrap();
+    assert!(c == d, "thread count changed the contained output");
 }
 
 #[test]
