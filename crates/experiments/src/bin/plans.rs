@@ -189,9 +189,13 @@ fn main() -> anyhow::Result<()> {
          is stacked again by measuring when that costs less than splitting each (stacks \
          are compared with each layer over the bound counted twice), and those left over \
          are split (column *splits*). The restack's budget (one trial layer per layer of \
-         the plan and 16 more) runs out in the two tori's band under excess about half-way up it (at \
-         z ≈ 0.08; the band of thin layers runs from −0.23 to 0.16), where the stack ends and keeps what \
-         it saved: 33 layers for 28 old ones that, split, would cost 47. \
+         the plan and 16 more) can run out in the two tori's band of thin layers under \
+         excess (from z ≈ −0.23 to 0.16), where the stack ends and keeps what it saved. \
+         Where the measurement finds a contained layer's walls on the wrong side, the \
+         layer takes the section at the height of the farthest wall point too (up to three \
+         more): the two tori under excess are then contained (wrong side 0.0167 δ before), \
+         at the price of a wider outline whose other side deviates more, and more layers \
+         (147 before). \
          The *fewest (MLS)* stack measures its walls at one angle (the half-plane y = 0), \
          the slicer at every contour point: where the MLS surface is not quite round (the \
          creases' band, steep and sharply curved) the slicer's layers come out thinner \
