@@ -116,15 +116,17 @@ pub(crate) fn measure_and_split(
         }
         b
     };
-    // A contained layer whose walls the measurement finds on the wrong side takes the
-    // section where it found them farthest (up to REFINE_ROUNDS more), kept where that
-    // brings them nearer.
+    // A contained layer within the cusp bound whose walls the measurement finds on the
+    // wrong side takes the section where it found them farthest (up to REFINE_ROUNDS
+    // more), kept where that brings them nearer.
     let containment = planner.options().containment;
     let wrong = |b: &Built| b.measured.map_or(0.0, |m| m.wrong_side(containment));
     let measure = |b: Built| {
         let mut b = measure_only(b);
         for _ in 0..REFINE_ROUNDS {
-            if wrong(&b) <= MEASURE_TOLERANCE * cusp || progress.cancelled() {
+            // (A layer over the cusp bound is split or refused anyway: its halves or the
+            // layer taken instead are refined.)
+            if wrong(&b) <= MEASURE_TOLERANCE * cusp || is_over(&b, cusp) || progress.cancelled() {
                 break;
             }
             let Some(refined) = b
