@@ -59,8 +59,10 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Containment, Contour, LayerFrame};
 
 /// The deviation of one layer (or of a whole part) from the MLS surface, measured at the
-/// walls of its contour points ([`measure_layer`]). In input units.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+/// walls of its contour points ([`measure_layer`]). In input units. Equality compares what
+/// is written to the JSON (not the heights of the farthest points, working data of the
+/// slicer that a result read back does not have).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 #[serde(default)]
 pub struct MeasuredDeviation {
     /// The larger of `excess` and `deficit`: the measured cusp.
@@ -82,6 +84,16 @@ pub struct MeasuredDeviation {
     /// written to the JSON.
     #[serde(skip)]
     pub deficit_at: Real,
+}
+
+impl PartialEq for MeasuredDeviation {
+    fn eq(&self, other: &Self) -> bool {
+        self.cusp == other.cusp
+            && self.excess == other.excess
+            && self.deficit == other.deficit
+            && self.points == other.points
+            && self.unmeasured == other.unmeasured
+    }
 }
 
 impl MeasuredDeviation {
