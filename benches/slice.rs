@@ -1,7 +1,9 @@
 //! Slicing benchmarks: the whole pipeline on the Stanford bunny, its stages one by one,
-//! and one layer's contour tracing on a sphere and a torus.
+//! one layer's contour tracing on a sphere and a torus, and the slice stage of a can under
+//! excess and deficient containment.
 //!
-//! Run: `cargo bench --bench slice` (about two to three minutes on two cores). The bunny
+//! Run: `cargo bench --bench slice` (about three to four minutes on two cores;
+//! `cargo bench --bench slice -- contained` for the containment group alone). The bunny
 //! is read from `MLSSLICE_BUNNY` or
 //! `/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply`; when the file
 //! is absent the bunny groups run on a synthetic can instead (a message says so).
@@ -27,8 +29,9 @@ use criterion::{
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, PointCloud, SurfaceOptions, Vec3, read_cloud};
 use mlsslice::slicer::{
-    ContourOptions, LayerFrame, LayerWalls, OutputFormat, OutputOptions, Silent, SliceOptions,
-    SliceSettings, measure_layer, seeds_near, slice, surface_samples, trace_slice, write_to,
+    Containment, ContourOptions, LayerFrame, LayerWalls, OutputFormat, OutputOptions, Silent,
+    SliceOptions, SliceSettings, measure_layer, seeds_near, slice, surface_samples, trace_slice,
+    write_to,
 };
 
 const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
@@ -243,5 +246,45 @@ fn one_layer(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, whole_pipeline, stages, one_layer);
+/// The slice stage under excess and deficient containment (a synthetic can of 5 000
+/// points: its rims are where the outlines take extra sections, the restack stacks again
+/// and, under deficient, the flat caps' end sections are traced again): each trial layer
+/// traces its sections in parallel, shares their traces with its neighbours, and moves its
+/// outline's vertices onto the bounding section with one neighbour query per vertex.
+fn contained(c: &mut Criterion) {
+    let cloud = synth::RevolvedShape::can().sample(5_000, Sampling::QuasiUniform);
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
+    let mut group = c.benchmark_group("contained_can");
+    group.sampling_mode(SamplingMode::Flat);
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(5));
+    for (name, containment) in [
+        ("excess", Containment::Excess),
+        ("deficient", Containment::Deficient),
+    ] {
+        let opts = SliceSettings::default()
+            .with_axis(Vec3::Z)
+            .with_containment(containment)
+            .resolve(&surface)
+            .unwrap();
+        for threads in [1usize, 2] {
+            let pool = pool(threads);
+            group.bench_function(BenchmarkId::new(name, threads), |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        slice(black_box(&surface), &opts, &Silent)
+                            .unwrap()
+                            .0
+                            .layers
+                            .len()
+                    })
+                });
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, whole_pipeline, stages, one_layer, contained);
 criterion_main!(benches);

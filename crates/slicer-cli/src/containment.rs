@@ -40,7 +40,8 @@
 //! walls from each vertex at that section's height ([`Contained::lifted`]), where it is on
 //! the surface as a plain slice contour's points are.
 
-use mls_core::{MlsSurface, Real, Vec3};
+use mls_core::{MlsSurface, Patch, Real, Vec3};
+use rayon::prelude::*;
 
 use crate::model::{Containment, Contour, LayerFrame};
 use crate::polygon::{FillRule, Point2, Region};
@@ -100,18 +101,44 @@ pub(crate) fn contain(
         ..Contained::default()
     };
     let crumb = std::f64::consts::PI * chord * chord;
+    // Each vertex's evaluations (one per section, then the Newton steps) share one
+    // neighbour query, centred on the vertex at the middle of the sections' heights and
+    // reaching every section and a little beyond (the steps are short).
+    let (low, high) = heights
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), &z| {
+            (l.min(z), h.max(z))
+        });
+    let middle = 0.5 * (low + high);
+    let reach = 0.5 * (high - low) + 0.35 * surface.h();
     for polygon in outline.polygons() {
         if containment == Containment::Deficient && polygon.area().abs() < crumb {
             continue;
         }
         for (k, ring) in polygon.rings().enumerate() {
-            let (flat, lifted): (Vec<Vec3>, Vec<Vec3>) = ring
-                .iter()
-                .map(|&uv| {
-                    let (uv, h) = onto_bounding_section(surface, frame, containment, uv, &heights);
-                    (frame.to_world(uv, slice_height), frame.to_world(uv, h))
+            // In tasks of a fixed number of vertices (a restack's single trial layer uses
+            // every thread); each vertex's patch is centred on it, so the result does not
+            // depend on the tasks.
+            let moved: Vec<(Vec3, Vec3)> = ring
+                .par_chunks(VERTICES_PER_TASK)
+                .flat_map_iter(|chunk| {
+                    let heights = &heights;
+                    let mut patch: Option<Patch<'_>> = None;
+                    chunk.iter().map(move |&uv| {
+                        let center = frame.to_world(uv, middle);
+                        let patch = match patch.as_mut() {
+                            Some(p) => {
+                                p.recenter(center);
+                                p
+                            }
+                            None => patch.insert(surface.patch(center, reach)),
+                        };
+                        let (uv, h) = onto_bounding_section(patch, frame, containment, uv, heights);
+                        (frame.to_world(uv, slice_height), frame.to_world(uv, h))
+                    })
                 })
-                .unzip();
+                .collect();
+            let (flat, lifted): (Vec<Vec3>, Vec<Vec3>) = moved.into_iter().unzip();
             out.contours.push(Contour {
                 closed: true,
                 hole: k > 0,
@@ -139,6 +166,9 @@ pub(crate) fn contain(
     Some(out)
 }
 
+/// Outline vertices per task of [`contain`].
+const VERTICES_PER_TASK: usize = 16;
+
 /// The outline vertex `uv` moved in the plane onto the section that bounds the layer
 /// there, and that section's height: of `heights`, the one where `uv` lies deepest inside
 /// the surface (excess) or farthest outside (deficient), by the first-order distance
@@ -149,7 +179,7 @@ pub(crate) fn contain(
 /// surface is nearly horizontal (in-plane gradient under a tenth of the whole) or the field
 /// cannot be evaluated, the vertex stays, at the height of its nearest section.
 fn onto_bounding_section(
-    surface: &MlsSurface,
+    surface: &mut Patch<'_>,
     frame: LayerFrame,
     containment: Containment,
     uv: Point2,

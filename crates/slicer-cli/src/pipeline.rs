@@ -511,6 +511,7 @@ pub fn slice(
         sorted_points: &sorted_points,
         containment: opts.plan.containment,
         planner: &planner,
+        sections: SectionCache::default(),
     };
     let traced: Vec<Built> = plan
         .layers
@@ -653,6 +654,49 @@ pub(crate) struct LayerTracer<'a> {
     /// The containment asked for, and the planner that gives each layer's section heights.
     containment: Containment,
     planner: &'a Planner,
+    /// The sections a containment outline has traced, by height (see [`SectionCache`]).
+    sections: SectionCache,
+}
+
+/// Sections traced for containment outlines, by the bits of their height: adjacent layers
+/// share the section at their common boundary, and a restack's trial layers from one bottom
+/// share the bottom's (the bunny under excess traced most sections two to four times). A
+/// section is a pure function of its height, so what the cache returns is what a trace
+/// would, whichever thread filled it. At most [`SectionCache::CAPACITY`] sections are kept
+/// (later ones are traced every time).
+#[derive(Default)]
+struct SectionCache {
+    traced: std::sync::Mutex<std::collections::HashMap<u64, (Vec<Contour>, Real)>>,
+}
+
+impl SectionCache {
+    /// Most sections kept: a few per layer of a large plan (each a few kB of contours).
+    const CAPACITY: usize = 1 << 14;
+
+    /// The section at `height`, from the cache or from `trace` (and then kept).
+    fn get_or_trace(
+        &self,
+        height: Real,
+        trace: impl FnOnce() -> (Vec<Contour>, Real),
+    ) -> (Vec<Contour>, Real) {
+        let key = height.to_bits();
+        // (A poisoned lock only means another thread panicked while holding it; the map
+        // holds whole entries either way.)
+        let lock = || {
+            self.traced
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+        };
+        if let Some(hit) = lock().get(&key) {
+            return hit.clone();
+        }
+        let traced = trace();
+        let mut map = lock();
+        if map.len() < Self::CAPACITY {
+            map.entry(key).or_insert_with(|| traced.clone());
+        }
+        traced
+    }
 }
 
 /// One layer as built: its plan, its contours and, once measured, its deviation.
@@ -727,6 +771,12 @@ impl LayerTracer<'_> {
         (out.contours, out.max_chord_error)
     }
 
+    /// The MLS section at `height` for a containment outline, traced once
+    /// ([`SectionCache`]).
+    fn section(&self, height: Real) -> (Vec<Contour>, Real) {
+        self.sections.get_or_trace(height, || self.trace(height))
+    }
+
     /// A layer holding the part's flat bottom or top face: the section at its end plane
     /// (the face itself) is empty, or specks where the MLS face is not quite plane, but the
     /// part over the layer is bounded by the section just inside it (the sections over the
@@ -772,7 +822,7 @@ impl LayerTracer<'_> {
             for share in END_FACE_SHARES {
                 let step = (share * cusp).min(END_FACE_DEPTH * planned.thickness());
                 let inside = height + inwards * step;
-                let (retraced, chord) = self.trace(inside);
+                let (retraced, chord) = self.section(inside);
                 if area(&retraced) >= FLAT_FACE_AREA * expected {
                     *chord_error = chord_error.max(chord);
                     sections[k] = (inside, retraced);
@@ -787,15 +837,26 @@ impl LayerTracer<'_> {
     /// [`crate::containment`]; the cut contour alone where the booleans refuse it.
     fn build_contained(&self, planned: PlannedLayer, diagnostics: LayerDiagnostics) -> Built {
         let cut = planned.slice_height;
-        let (cut_contours, mut chord_error) = self.trace(cut);
         let same = |h: Real| (h - cut).abs() <= 1e-12 * (1.0 + cut.abs());
-        let mut sections = vec![(cut, cut_contours)];
-        for h in self.planner.section_heights(&planned) {
-            if !same(h) {
-                let (contours, chord) = self.trace(h);
-                chord_error = chord_error.max(chord);
-                sections.push((h, contours));
-            }
+        let mut heights = vec![cut];
+        heights.extend(
+            self.planner
+                .section_heights(&planned)
+                .into_iter()
+                .filter(|h| !same(*h)),
+        );
+        // The sections are independent traces: in parallel (a restack's trial layers are
+        // built one after another, so this is where their second core comes from), in
+        // order, so the outline does not depend on the threads.
+        let traced: Vec<(Real, (Vec<Contour>, Real))> = heights
+            .into_par_iter()
+            .map(|h| (h, self.section(h)))
+            .collect();
+        let mut chord_error: Real = 0.0;
+        let mut sections = Vec::with_capacity(traced.len());
+        for (h, (contours, chord)) in traced {
+            chord_error = chord_error.max(chord);
+            sections.push((h, contours));
         }
         // A layer holding the part's flat bottom or top face: the section at its end plane
         // (the face itself) is empty, but the part over the layer is bounded by the section
@@ -859,7 +920,7 @@ impl LayerTracer<'_> {
         {
             return None;
         }
-        let (contours, chord) = self.trace(height);
+        let (contours, chord) = self.section(height);
         let mut sections = b.sections.clone();
         sections.push((height, contours));
         Some(self.combine(b.planned, b.diagnostics, sections, b.chord_error.max(chord)))
@@ -996,6 +1057,29 @@ mod tests {
             .with_cusp(0.01)
             .with_layer_limits(0.02, 0.2);
         (surface, SliceOptions::new(Vec3::Z, plan, 0.005))
+    }
+
+    #[test]
+    fn the_section_cache_traces_each_height_once_and_returns_its_own() {
+        let cache = SectionCache::default();
+        let traces = AtomicUsize::new(0);
+        let trace = |h: Real| {
+            traces.fetch_add(1, Ordering::SeqCst);
+            let contour = Contour {
+                closed: true,
+                hole: false,
+                points: vec![Vec3::new(h, 0.0, h)],
+            };
+            (vec![contour], h)
+        };
+        let heights = [0.25, -0.5, 0.25, 0.25 + 1e-15, -0.5];
+        for h in heights {
+            let (contours, chord) = cache.get_or_trace(h, || trace(h));
+            assert_eq!(chord.to_bits(), h.to_bits(), "the section of {h} is its own");
+            assert_eq!(contours[0].points[0].x.to_bits(), h.to_bits());
+        }
+        // 0.25, −0.5 and 0.25 + 1e-15 (a different height, however near) once each.
+        assert_eq!(traces.load(Ordering::SeqCst), 3);
     }
 
     #[test]
