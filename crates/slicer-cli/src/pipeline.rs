@@ -1075,7 +1075,11 @@ mod tests {
         let heights = [0.25, -0.5, 0.25, 0.25 + 1e-15, -0.5];
         for h in heights {
             let (contours, chord) = cache.get_or_trace(h, || trace(h));
-            assert_eq!(chord.to_bits(), h.to_bits(), "the section of {h} is its own");
+            assert_eq!(
+                chord.to_bits(),
+                h.to_bits(),
+                "the section of {h} is its own"
+            );
             assert_eq!(contours[0].points[0].x.to_bits(), h.to_bits());
         }
         // 0.25, −0.5 and 0.25 + 1e-15 (a different height, however near) once each.
