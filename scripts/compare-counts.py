@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
 """Compares two directories of scripts/same-outputs.sh JSON files in what matters (issue 13):
 layers, contours, closed contours, contour points (±1 %), chord and cusp within their bounds.
+The cusp is the one measured on the MLS surface (stats.measured.cusp, within the bound to the
+slicer's MEASURE_TOLERANCE of 1e-3) where the run measured it, else the planner's model figure
+(stats.max_cusp): since issue 12's restack the model's figure of a layer stacked by measuring
+may exceed the bound while its measured cusp does not.
    python3 scripts/compare-counts.py DIR_BEFORE DIR_AFTER
 Exit status 1 if any case is outside the tolerance."""
 import glob, json, os, sys
@@ -11,7 +15,9 @@ def summary(path):
     closed = sum(c["closed"] for l in d["layers"] for c in l["contours"])
     return dict(layers=s["layers"], contours=s["contours"], closed=closed,
                 points=s["contour_points"], chord=s["max_chord_error"], chord_bound=p["chord"],
-                cusp=s["max_cusp"], cusp_bound=p["cusp"], uniform=p.get("uniform"))
+                cusp=(s.get("measured") or {}).get("cusp", s["max_cusp"]),
+                measured="measured" in s and s["measured"] is not None,
+                cusp_bound=p["cusp"], uniform=p.get("uniform"))
 
 before, after = sys.argv[1], sys.argv[2]
 bad = False
@@ -24,7 +30,8 @@ for f in sorted(glob.glob(os.path.join(before, "*.json"))):
     a, b = summary(f), summary(g)
     dp = 100.0 * (b["points"] - a["points"]) / max(a["points"], 1)
     chord_ok = b["chord"] <= b["chord_bound"] * (1 + 1e-9)
-    cusp_ok = b["uniform"] is not None or b["cusp"] <= b["cusp_bound"] * (1 + 1e-9)
+    tolerance = 1e-3 if b["measured"] else 1e-9
+    cusp_ok = b["uniform"] is not None or b["cusp"] <= b["cusp_bound"] * (1 + tolerance)
     ok = (a["layers"] == b["layers"] and a["contours"] == b["contours"]
           and abs(dp) <= 1.0 and chord_ok and cusp_ok)
     bad |= not ok
