@@ -368,6 +368,10 @@ const SLACK: Real = 0.05;
 /// three containments; 8 and 0.3 %, 46 / 80 / 83; 12 and 0.1 % no fewer).
 const TRIALS: usize = 8;
 
+/// Below this share of the aim, a trial layer whose measured cusp grew less than linearly
+/// with its thickness doubles it for the next trial ([`stack_measured`]).
+const NO_LAW: Real = 0.8;
+
 /// A trial layer within the bound whose measured cusp is this close to the aim (as a
 /// share of it) ends the search: no thicker layer is worth a trial.
 const TIGHT: Real = 0.997;
@@ -564,7 +568,10 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// and measured (`build`): the first where the planner's model puts it, the next where a
 /// power law through the last measurements (cusp ∝ thicknessᵖ, p in [1, 3], 2 from one)
 /// puts the aim (1 % under δ; to [`TIGHT`] of it), kept inside the bracket of the thickest
-/// layer within the bound and the thinnest over it (bisected otherwise). A layer none of whose trials is
+/// layer within the bound and the thinnest over it (bisected otherwise); before any trial
+/// is over the bound, the ceiling (`layer_max`, or the top) where the law puts the aim
+/// beyond it, and twice the thickness where the measured cusp, under [`NO_LAW`] of the
+/// aim, grew less than linearly. A layer none of whose trials is
 /// within the bound is built where the model put it if only its containment failed (a
 /// thinner one would not mend that, `plan` module docs), else at `layer_min`.
 ///
@@ -622,10 +629,11 @@ fn stack_measured(
             let built = trial(bottom, top);
             let measured = built.measured.map_or(Real::NAN, |m| m.cusp);
             let thickness = top - bottom;
-            if k == 0 && !within_bound(&built) && !is_over(&built, cusp) {
+            let this_within = within_bound(&built);
+            if k == 0 && !this_within && !is_over(&built, cusp) {
                 first = Some(built.clone());
             }
-            if within_bound(&built) {
+            if this_within {
                 // At the aim already: no thicker layer is worth a trial.
                 let tight = measured >= TIGHT * aim;
                 if within.as_ref().is_none_or(|w| w.planned.top < top) {
@@ -645,21 +653,39 @@ fn stack_measured(
             {
                 break;
             }
-            let power = match last {
+            // The power law through the last two trials (its exponent before clamping).
+            let fitted = match last {
                 Some((t0, m0))
                     if m0 > 0.0 && measured > 0.0 && (thickness / t0 - 1.0).abs() > 1e-3 =>
                 {
-                    ((measured / m0).ln() / (thickness / t0).ln()).clamp(1.0, 3.0)
+                    Some((measured / m0).ln() / (thickness / t0).ln())
                 }
-                _ => 2.0,
+                _ => None,
             };
+            let power = fitted.map_or(2.0, |p| p.clamp(1.0, 3.0));
             let predicted = if measured > 0.0 && measured.is_finite() {
                 bottom + thickness * (aim / measured).powf(1.0 / power)
             } else {
                 high
             };
             last = Some((thickness, measured));
-            let next = if predicted > low && predicted < high {
+            // With no trial over the bound yet: where the law puts the aim at or beyond the
+            // ceiling, the ceiling is tried (bisecting towards it spent the trials creeping
+            // up: the bottle's neck under deficient, 8 trials at a third of δ approaching
+            // `layer_max` by halves). Where this trial is within the bound, under
+            // `NO_LAW × aim`, and its measured cusp grew less than linearly from the last
+            // one's (a wall whose deviation is set by a feature the layer holds whatever its
+            // thickness, not by its curvature), the law's steps, a third at a time, would
+            // not reach the aim in the trials left: the thickness is doubled (the bottle's
+            // top under deficient: 82 → 81 layers). Near the aim the measurement's noise
+            // makes such growth common on scans, and doubling there cost layers (the
+            // bunny under deficient 225 → 227, the merged range scans 86 → 88).
+            let no_law = fitted.is_some_and(|p| p < 1.0) && this_within && measured < NO_LAW * aim;
+            let next = if over.is_infinite() && predicted >= high {
+                ceiling
+            } else if over.is_infinite() && no_law {
+                (bottom + 2.0 * thickness).max(predicted).min(ceiling)
+            } else if predicted > low && predicted < high {
                 predicted
             } else {
                 0.5 * (low.max(floor) + high)

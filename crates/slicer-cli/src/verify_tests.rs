@@ -570,3 +570,126 @@ fn the_first_layer_is_not_merged_when_its_height_was_asked_for() {
     let (_, layers, _, _) = merge_with(&|_, _| 0.2, &|_, _| false, SplitRule::Any);
     assert!(layers[0].planned.top > old[0].planned.top);
 }
+
+/// The sphere's planner with layers up to `layer_max` thick.
+fn sphere_planner_up_to(layer_max: Real) -> Planner {
+    let n = 2000;
+    let samples: Vec<SurfaceSample> = (0..n)
+        .map(|i| {
+            let phi = -std::f64::consts::FRAC_PI_2
+                + std::f64::consts::PI * (f64::from(i) + 0.5) / f64::from(n);
+            let azimuth = f64::from(i) * 2.399_963;
+            SurfaceSample {
+                height: phi.sin(),
+                normal: Vec3::new(
+                    phi.cos() * azimuth.cos(),
+                    phi.cos() * azimuth.sin(),
+                    phi.sin(),
+                ),
+                vertical_curvature: -1.0,
+            }
+        })
+        .collect();
+    let opts = PlanOptions::default()
+        .with_cusp(CUSP * (1.0 - PLAN_MARGIN))
+        .with_containment(Containment::Mid)
+        .with_layer_limits(0.001, layer_max);
+    Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid sphere samples")
+}
+
+/// A layer "measured" at 0.7 δ whatever its thickness up to `limit`, at 2 δ beyond: a wall
+/// whose deviation is set by a feature the layer holds, not by its curvature.
+fn flat_then_over(limit: Real) -> impl Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync {
+    move |p: PlannedLayer, d: LayerDiagnostics| {
+        let mut b = fake(p, d, 1.0);
+        let cusp = if p.thickness() <= limit {
+            0.7 * CUSP
+        } else {
+            2.0 * CUSP
+        };
+        if let Some(m) = b.measured.as_mut() {
+            m.cusp = cusp;
+            m.excess = cusp;
+        }
+        b
+    }
+}
+
+#[test]
+fn a_layer_whose_cusp_does_not_grow_with_its_thickness_still_reaches_its_limit() {
+    // The model puts the first layer (at the pole) at 0.02; the "measurement" admits any
+    // layer up to 20 times that at 0.7 δ. The power law through two equal measurements
+    // steps a third of the thickness at a time (1.19^…: under half the limit in 8 trials);
+    // doubling where the cusp grows less than linearly reaches it.
+    let planner = sphere_planner_up_to(1.0);
+    let plan = planner.plan().expect("the sphere plans");
+    let guess = plan.layers[0].thickness();
+    let limit = 20.0 * guess;
+    assert!(limit < 1.0, "the limit {limit} must be under layer_max");
+    let build = flat_then_over(limit);
+    let old: Vec<Built> = plan
+        .layers
+        .iter()
+        .zip(&plan.diagnostics)
+        .map(|(p, d)| build(*p, *d))
+        .collect();
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let run = runs_of(&off).into_iter().next().expect("a run");
+    assert_eq!(run.start, 0, "the first layer is off: {off:?}");
+    let (new, _) = stack_measured(
+        &planner,
+        &old,
+        &off,
+        run.len(),
+        CUSP,
+        &Trials::new(usize::MAX),
+        &build,
+    )
+    .expect("a stack");
+    let first = new[0].planned.thickness();
+    assert!(
+        first >= 0.9 * limit && first <= limit,
+        "first layer {first} against the limit {limit} (the model's {guess})"
+    );
+}
+
+#[test]
+fn a_layer_far_under_the_bound_at_layer_max_takes_the_ceiling_in_few_trials() {
+    // Every layer "measures" 0.36 δ up to the whole sphere, so each stacked layer is
+    // `layer_max` thick. Once the law puts the aim past the ceiling the ceiling is tried;
+    // bisecting towards it spent all 8 trials creeping up to it (the bottle's neck).
+    let layer_max = 0.3;
+    let planner = sphere_planner_up_to(layer_max);
+    let plan = planner.plan().expect("the sphere plans");
+    let slack = |p: PlannedLayer, d: LayerDiagnostics| {
+        let mut b = fake(p, d, 1.0);
+        if let Some(m) = b.measured.as_mut() {
+            m.cusp = 0.36 * CUSP;
+            m.excess = m.cusp;
+        }
+        b
+    };
+    let old: Vec<Built> = plan
+        .layers
+        .iter()
+        .zip(&plan.diagnostics)
+        .map(|(p, d)| slack(*p, *d))
+        .collect();
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let run = runs_of(&off).into_iter().next().expect("a run");
+    let trials = Trials::new(usize::MAX);
+    let (new, _) =
+        stack_measured(&planner, &old, &off, run.len(), CUSP, &trials, &slack).expect("a stack");
+    let first = new[0].planned.thickness();
+    assert!(
+        (first - layer_max).abs() <= 1e-9,
+        "first layer {first}, layer_max {layer_max}"
+    );
+    // A few trials a layer (the model's, the law's or twice it, the ceiling), not all 8.
+    assert!(
+        trials.spent() <= 4 * new.len(),
+        "{} trials for {} layers",
+        trials.spent(),
+        new.len()
+    );
+}

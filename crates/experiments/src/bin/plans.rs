@@ -201,7 +201,18 @@ fn main() -> anyhow::Result<()> {
          creases' band, steep and sharply curved) the slicer's layers come out thinner \
          than the one-angle greedy's. Layers whose measured cusp does not fall with \
          their thickness (the bottle's lip under deficient, where each trial's outline \
-         changes) defeat the search, and the stack gives up."
+         changes) defeat the search, and the stack gives up. Where the measured cusp \
+         grows less than linearly with the thickness, far under the bound (a feature \
+         the layer holds sets it, not the wall's curvature: the bottle's top under \
+         deficient), the search doubles the thickness instead of following the power law \
+         (82 → 81 layers there), and where the law puts the aim past `layer_max` it tries \
+         `layer_max` (the bottle's neck, where halving towards it spent all the trials). \
+         The bottle under deficient is still 4 % over the MLS surface's fewest. A layer \
+         from the shoulder's last boundary (z ≈ 2.347) measures 1.21 δ at every thickness \
+         from 0.06 to 0.14 and 0.86 δ at 0.058: the measured cusp jumps as the layer's top \
+         passes z ≈ 2.406, just below where the fillet meets the neck (2.418 on the \
+         nominal profile). The greedy stack's boundary there lies 0.0075 higher, and only a \
+         search over the boundaries below, not one layer at a time, would find it."
     );
     println!(
         "\n_Total run time: {:.1} s._",
