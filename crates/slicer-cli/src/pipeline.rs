@@ -24,7 +24,7 @@ use crate::plan::{
     LayerDiagnostics, LayerPlan, PlanOptions, PlannedLayer, Planner, SurfaceSample, adjust,
     positive_length,
 };
-use crate::polygon::Point2;
+use crate::polygon::{Point2, signed_area};
 use crate::process::{
     Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
     fdm_layer, order, slm_layer,
@@ -268,13 +268,8 @@ fn closed_area(frame: LayerFrame, contours: &[Contour]) -> Real {
         .iter()
         .filter(|c| c.closed)
         .map(|c| {
-            let ring: Vec<[Real; 2]> = c.points.iter().map(|&p| frame.to_layer(p)).collect();
-            let twice: Real = ring
-                .iter()
-                .zip(ring.iter().cycle().skip(1))
-                .map(|(a, b)| a[0] * b[1] - b[0] * a[1])
-                .sum();
-            let area = 0.5 * twice.abs();
+            let ring: Vec<Point2> = c.points.iter().map(|&p| frame.to_layer(p)).collect();
+            let area = signed_area(&ring).abs();
             if c.hole { -area } else { area }
         })
         .sum()
@@ -784,11 +779,11 @@ impl LayerTracer<'_> {
     /// (the bottle of docs/plans.md lost its first and last layers so). Such an end section
     /// of `sections`, holding less than [`FACE_SPECKS`] of the area of the nearest other
     /// section, is traced again at [`END_FACE_SHARES`] of the cusp inside the layer, and
-    /// the first that holds [`FLAT_FACE_AREA`] of that area replaces it. A rounded end (a pole, a torus's
-    /// bottom) has sections that shrink to nothing towards it and keeps its own (see
-    /// [`END_FACE_DEPTH`]). Where the
-    /// face meets a rounded edge the wall below the new height stands outside the part by
-    /// about that height, which the measurement finds and reports.
+    /// the first that holds [`FLAT_FACE_AREA`] of that area replaces it. A rounded end (a
+    /// pole, a torus's bottom) has sections that shrink to nothing towards it and keeps its
+    /// own (see [`END_FACE_DEPTH`]). Where the face meets a rounded edge the wall below the
+    /// new height stands outside the part by about that height, which the measurement finds
+    /// and reports.
     fn retrace_end_faces(
         &self,
         planned: &PlannedLayer,
@@ -798,6 +793,7 @@ impl LayerTracer<'_> {
         let area = |contours: &[Contour]| closed_area(self.frame, contours);
         let same_height = |a: Real, b: Real| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
         let cusp = self.planner.options().cusp;
+        let mut areas: Vec<Real> = sections.iter().map(|(_, c)| area(c)).collect();
         for k in 0..sections.len() {
             let height = sections[k].0;
             let inwards = if same_height(height, planned.bottom) {
@@ -810,22 +806,25 @@ impl LayerTracer<'_> {
             // The nearest other section with an area: what the face's edge should hold.
             let Some(expected) = sections
                 .iter()
-                .filter(|(h, c)| !same_height(*h, height) && area(c) > 0.0)
-                .min_by(|a, b| (a.0 - height).abs().total_cmp(&(b.0 - height).abs()))
-                .map(|(_, c)| area(c))
+                .zip(&areas)
+                .filter(|((h, _), a)| !same_height(*h, height) && **a > 0.0)
+                .min_by(|a, b| (a.0.0 - height).abs().total_cmp(&(b.0.0 - height).abs()))
+                .map(|(_, a)| *a)
             else {
                 return;
             };
-            if area(&sections[k].1) >= FACE_SPECKS * expected {
+            if areas[k] >= FACE_SPECKS * expected {
                 continue;
             }
             for share in END_FACE_SHARES {
                 let step = (share * cusp).min(END_FACE_DEPTH * planned.thickness());
                 let inside = height + inwards * step;
                 let (retraced, chord) = self.section(inside);
-                if area(&retraced) >= FLAT_FACE_AREA * expected {
+                let retraced_area = area(&retraced);
+                if retraced_area >= FLAT_FACE_AREA * expected {
                     *chord_error = chord_error.max(chord);
                     sections[k] = (inside, retraced);
+                    areas[k] = retraced_area;
                     break;
                 }
             }
@@ -858,11 +857,7 @@ impl LayerTracer<'_> {
             chord_error = chord_error.max(chord);
             sections.push((h, contours));
         }
-        // A layer holding the part's flat bottom or top face: the section at its end plane
-        // (the face itself) is empty, but the part over the layer is bounded by the section
-        // just inside it (the sections over the open layer meet there). Under deficient the
-        // empty one would leave the layer empty (the bottle of docs/plans.md lost its first
-        // and last layers so).
+        // A flat bottom or top face's empty end section would leave a deficient layer empty.
         if self.containment == Containment::Deficient {
             self.retrace_end_faces(&planned, &mut sections, &mut chord_error);
         }
@@ -895,7 +890,7 @@ impl LayerTracer<'_> {
                 b
             }
             None => {
-                let contours = sections.first().map(|s| s.1.clone()).unwrap_or_default();
+                let contours = sections.into_iter().next().map(|s| s.1).unwrap_or_default();
                 let uncontained = contours.len();
                 let mut b = Built::new(planned, diagnostics, contours, chord_error);
                 b.uncontained = uncontained;

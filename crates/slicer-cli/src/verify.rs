@@ -571,9 +571,9 @@ fn runs_of(off: &[bool]) -> Vec<std::ops::Range<usize>> {
 /// layer within the bound and the thinnest over it (bisected otherwise); before any trial
 /// is over the bound, the ceiling (`layer_max`, or the top) where the law puts the aim
 /// beyond it, and twice the thickness where the measured cusp, under [`NO_LAW`] of the
-/// aim, grew less than linearly. A layer none of whose trials is
-/// within the bound is built where the model put it if only its containment failed (a
-/// thinner one would not mend that, `plan` module docs), else at `layer_min`.
+/// aim, grew less than linearly. A layer none of whose trials is within the bound is built
+/// where the model put it if only its containment failed (a thinner one would not mend
+/// that, `plan` module docs), else at `layer_min`.
 ///
 /// Once past the run, a layer that can reach one of the old tops ends there, and the
 /// stack with it, when that saves layers (against the old layers' [`cost`]) — but not on a

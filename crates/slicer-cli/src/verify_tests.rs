@@ -10,8 +10,15 @@ use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner, SurfaceS
 
 const CUSP: Real = 0.01;
 
-/// A unit sphere's meridian, sampled uniformly in latitude: z = sin φ, κ = −1.
+/// A unit sphere's meridian, sampled uniformly in latitude: z = sin φ, κ = −1; layers up
+/// to 0.3.
 fn sphere_planner() -> Planner {
+    sphere_planner_up_to(0.3)
+}
+
+/// The unit sphere's planner (its meridian sampled uniformly in latitude: z = sin φ,
+/// κ = −1) with layers up to `layer_max` thick.
+fn sphere_planner_up_to(layer_max: Real) -> Planner {
     let n = 2000;
     let samples: Vec<SurfaceSample> = (0..n)
         .map(|i| {
@@ -32,14 +39,18 @@ fn sphere_planner() -> Planner {
     let opts = PlanOptions::default()
         .with_cusp(CUSP * (1.0 - PLAN_MARGIN))
         .with_containment(Containment::Mid)
-        .with_layer_limits(0.001, 0.3);
+        .with_layer_limits(0.001, layer_max);
     Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid sphere samples")
 }
 
-/// A layer "measured" as its model's cusp times `factor(bottom, top)`.
+/// A layer "measured" as its model's cusp times `factor`.
 fn fake(planned: PlannedLayer, diag: LayerDiagnostics, factor: Real) -> Built {
+    measured_at(planned, diag, diag.cusp() * factor)
+}
+
+/// A layer "measured" at `cusp`, in excess.
+fn measured_at(planned: PlannedLayer, diag: LayerDiagnostics, cusp: Real) -> Built {
     let mut b = Built::new(planned, diag, Vec::new(), 0.0);
-    let cusp = diag.cusp() * factor;
     b.measured = Some(MeasuredDeviation {
         cusp,
         excess: cusp,
@@ -571,48 +582,39 @@ fn the_first_layer_is_not_merged_when_its_height_was_asked_for() {
     assert!(layers[0].planned.top > old[0].planned.top);
 }
 
-/// The sphere's planner with layers up to `layer_max` thick.
-fn sphere_planner_up_to(layer_max: Real) -> Planner {
-    let n = 2000;
-    let samples: Vec<SurfaceSample> = (0..n)
-        .map(|i| {
-            let phi = -std::f64::consts::FRAC_PI_2
-                + std::f64::consts::PI * (f64::from(i) + 0.5) / f64::from(n);
-            let azimuth = f64::from(i) * 2.399_963;
-            SurfaceSample {
-                height: phi.sin(),
-                normal: Vec3::new(
-                    phi.cos() * azimuth.cos(),
-                    phi.cos() * azimuth.sin(),
-                    phi.sin(),
-                ),
-                vertical_curvature: -1.0,
-            }
-        })
-        .collect();
-    let opts = PlanOptions::default()
-        .with_cusp(CUSP * (1.0 - PLAN_MARGIN))
-        .with_containment(Containment::Mid)
-        .with_layer_limits(0.001, layer_max);
-    Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid sphere samples")
-}
-
 /// A layer "measured" at 0.7 δ whatever its thickness up to `limit`, at 2 δ beyond: a wall
 /// whose deviation is set by a feature the layer holds, not by its curvature.
 fn flat_then_over(limit: Real) -> impl Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync {
     move |p: PlannedLayer, d: LayerDiagnostics| {
-        let mut b = fake(p, d, 1.0);
         let cusp = if p.thickness() <= limit {
             0.7 * CUSP
         } else {
             2.0 * CUSP
         };
-        if let Some(m) = b.measured.as_mut() {
-            m.cusp = cusp;
-            m.excess = cusp;
-        }
-        b
+        measured_at(p, d, cusp)
     }
+}
+
+/// The plan of `planner` with every layer built by `build`, and its first run (which must
+/// start at the bottom) stacked again by [`stack_measured`] with `trials`: the new layers.
+fn restack_first_run(
+    planner: &Planner,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    trials: &Trials,
+) -> Vec<Built> {
+    let plan = planner.plan().expect("the sphere plans");
+    let old: Vec<Built> = plan
+        .layers
+        .iter()
+        .zip(&plan.diagnostics)
+        .map(|(p, d)| build(*p, *d))
+        .collect();
+    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
+    let run = runs_of(&off).into_iter().next().expect("a run");
+    assert_eq!(run.start, 0, "the first layer is off: {off:?}");
+    stack_measured(planner, &old, &off, run.len(), CUSP, trials, build)
+        .expect("a stack")
+        .0
 }
 
 #[test]
@@ -626,26 +628,7 @@ fn a_layer_whose_cusp_does_not_grow_with_its_thickness_still_reaches_its_limit()
     let guess = plan.layers[0].thickness();
     let limit = 20.0 * guess;
     assert!(limit < 1.0, "the limit {limit} must be under layer_max");
-    let build = flat_then_over(limit);
-    let old: Vec<Built> = plan
-        .layers
-        .iter()
-        .zip(&plan.diagnostics)
-        .map(|(p, d)| build(*p, *d))
-        .collect();
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let run = runs_of(&off).into_iter().next().expect("a run");
-    assert_eq!(run.start, 0, "the first layer is off: {off:?}");
-    let (new, _) = stack_measured(
-        &planner,
-        &old,
-        &off,
-        run.len(),
-        CUSP,
-        &Trials::new(usize::MAX),
-        &build,
-    )
-    .expect("a stack");
+    let new = restack_first_run(&planner, &flat_then_over(limit), &Trials::new(usize::MAX));
     let first = new[0].planned.thickness();
     assert!(
         first >= 0.9 * limit && first <= limit,
@@ -660,26 +643,9 @@ fn a_layer_far_under_the_bound_at_layer_max_takes_the_ceiling_in_few_trials() {
     // bisecting towards it spent all 8 trials creeping up to it (the bottle's neck).
     let layer_max = 0.3;
     let planner = sphere_planner_up_to(layer_max);
-    let plan = planner.plan().expect("the sphere plans");
-    let slack = |p: PlannedLayer, d: LayerDiagnostics| {
-        let mut b = fake(p, d, 1.0);
-        if let Some(m) = b.measured.as_mut() {
-            m.cusp = 0.36 * CUSP;
-            m.excess = m.cusp;
-        }
-        b
-    };
-    let old: Vec<Built> = plan
-        .layers
-        .iter()
-        .zip(&plan.diagnostics)
-        .map(|(p, d)| slack(*p, *d))
-        .collect();
-    let off = off_layers(&old, planner.options(), CUSP, SplitRule::Any);
-    let run = runs_of(&off).into_iter().next().expect("a run");
+    let slack = |p: PlannedLayer, d: LayerDiagnostics| measured_at(p, d, 0.36 * CUSP);
     let trials = Trials::new(usize::MAX);
-    let (new, _) =
-        stack_measured(&planner, &old, &off, run.len(), CUSP, &trials, &slack).expect("a stack");
+    let new = restack_first_run(&planner, &slack, &trials);
     let first = new[0].planned.thickness();
     assert!(
         (first - layer_max).abs() <= 1e-9,

@@ -53,53 +53,29 @@ fn sphere_slices_into_closed_circles_on_their_planes() {
 #[test]
 fn output_is_identical_for_one_and_two_threads() {
     let (dir, run) = setup();
-    for (threads, name) in [("1", "a.cli"), ("2", "b.cli")] {
-        let o = run(&[
-            "slice",
-            "synth:torus:20000",
-            "--threads",
-            threads,
-            "-o",
-            name,
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-    }
-    let a = fs::read(dir.path().join("a.cli")).unwrap();
-    let b = fs::read(dir.path().join("b.cli")).unwrap();
+    // The same slice at 1 and 2 threads, written to two files: their bytes.
+    let both = |args: &[&str], names: [&str; 2]| {
+        let outputs = [("1", names[0]), ("2", names[1])].map(|(threads, name)| {
+            let mut all = vec!["slice"];
+            all.extend_from_slice(args);
+            all.extend(["--threads", threads, "-o", name, "--quiet"]);
+            let o = run(&all);
+            assert!(o.status.success(), "{}", stderr(&o));
+            fs::read(dir.path().join(name)).unwrap()
+        });
+        let [a, b] = outputs;
+        (a, b)
+    };
+    let (a, b) = both(&["synth:torus:20000"], ["a.cli", "b.cli"]);
     assert!(a.len() > 1000);
     assert!(a == b, "thread count changed the output");
     // Containment refined by the measurement (a noisy sphere's ripples: sections added at
     // the heights of the farthest wall points) is the same for any thread count too.
-    let o = run(&[
-        "synth",
-        "sphere",
-        "-o",
-        "noisy.ply",
-        "-n",
-        "20000",
-        "--noise",
-        "0.003",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for (threads, name) in [("1", "c.cli"), ("2", "d.cli")] {
-        let o = run(&[
-            "slice",
-            "noisy.ply",
-            "--cusp",
-            "0.005",
-            "--containment",
-            "excess",
-            "--threads",
-            threads,
-            "-o",
-            name,
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-    }
-    let c = fs::read(dir.path().join("c.cli")).unwrap();
-    let d = fs::read(dir.path().join("d.cli")).unwrap();
+    write_noisy_sphere(&run);
+    let (c, d) = both(
+        &["noisy.ply", "--cusp", "0.005", "--containment", "excess"],
+        ["c.cli", "d.cli"],
+    );
     assert!(c == d, "thread count changed the contained output");
 }
 

@@ -28,6 +28,22 @@ pub fn setup() -> (tempfile::TempDir, impl Fn(&[&str]) -> Output) {
     (dir, run)
 }
 
+/// Writes `noisy.ply` with `run`: a 20 000-point unit sphere with noise 0.003, whose MLS
+/// surface ripples between the heights the planning samples predict.
+pub fn write_noisy_sphere(run: &impl Fn(&[&str]) -> Output) {
+    let o = run(&[
+        "synth",
+        "sphere",
+        "-o",
+        "noisy.ply",
+        "-n",
+        "20000",
+        "--noise",
+        "0.003",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 /// Stdout as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

@@ -281,17 +281,7 @@ fn a_noisy_sphere_is_contained_where_the_samples_miss_its_ripples() {
     // layer takes the section at that height: no layer's walls lie inside by more than 1 %
     // of the cusp (the planner's sections alone: 3.2 %).
     let (dir, run) = setup();
-    let o = run(&[
-        "synth",
-        "sphere",
-        "-o",
-        "noisy.ply",
-        "-n",
-        "20000",
-        "--noise",
-        "0.003",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    write_noisy_sphere(&run);
     let cusp = 0.005;
     let (v, err) = slice_json(
         dir.path(),
