@@ -90,7 +90,9 @@ pub use crate::mesh::{
 };
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{
-    exact_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
+    DENSE_PER_WALL, dense_wrong_side, exact_envelope_greedy_layers, exact_greedy_layers,
+    mls_envelope_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
+    result_wrong_side,
 };
 pub use crate::process::{
     HatchLayer, ProcessShape, deposited_at, deposited_volume, distance_to_ring, hatch_layer,

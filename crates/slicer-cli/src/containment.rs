@@ -110,6 +110,7 @@ pub(crate) fn contain(
             (l.min(z), h.max(z))
         });
     let middle = 0.5 * (low + high);
+    let on_section = ON_SECTION * surface.h();
     let reach = 0.5 * (high - low) + 0.35 * surface.h();
     for polygon in outline.polygons() {
         if containment == Containment::Deficient && polygon.area().abs() < crumb {
@@ -133,7 +134,14 @@ pub(crate) fn contain(
                             }
                             None => patch.insert(surface.patch(center, reach)),
                         };
-                        let (uv, h) = onto_bounding_section(patch, frame, containment, uv, heights);
+                        let (uv, h) = onto_bounding_section(
+                            patch,
+                            frame,
+                            containment,
+                            uv,
+                            heights,
+                            on_section,
+                        );
                         (frame.to_world(uv, slice_height), frame.to_world(uv, h))
                     })
                 })
@@ -166,16 +174,23 @@ pub(crate) fn contain(
     Some(out)
 }
 
+/// A vertex this close to its bounding section (in units of h) is on it: the sections'
+/// own vertices are traced onto the surface far more tightly.
+const ON_SECTION: Real = 1e-9;
+
 /// Outline vertices per task of [`contain`].
 const VERTICES_PER_TASK: usize = 16;
 
 /// The outline vertex `uv` moved in the plane onto the section that bounds the layer
 /// there, and that section's height: of `heights`, the one where `uv` lies deepest inside
 /// the surface (excess) or farthest outside (deficient), by the first-order distance
-/// |g|/|∇g| signed by g. A vertex of the outermost (innermost) section stays where it is;
-/// one of another section, which the polygons' chords let through, and a crossing the
-/// boolean added (on a chord of two sections, inside or outside both by up to the chord
-/// tolerance) move onto it, by Newton steps on g along its in-plane gradient. Where the
+/// |g|/|∇g| signed by g. A vertex of the outermost (innermost) section stays where it is
+/// (to [`ON_SECTION`]); one of another section, which the polygons' chords let through,
+/// and a crossing the boolean added (on a chord of two sections, inside both by up to the
+/// chord tolerance) move onto it, by Newton steps on g along its in-plane gradient —
+/// outward too under deficient, where a crossing inside every section is on the right
+/// side but deeper in the part than the sections ask (a deficient layer's walls stood
+/// up to a chord's sag too deep: the bottle of docs/plans.md, 81 layers before, 80 now). Where the
 /// surface is nearly horizontal (in-plane gradient under a tenth of the whole) or the field
 /// cannot be evaluated, the vertex stays, at the height of its nearest section.
 fn onto_bounding_section(
@@ -184,6 +199,7 @@ fn onto_bounding_section(
     containment: Containment,
     uv: Point2,
     heights: &[Real],
+    on_section: Real,
 ) -> (Point2, Real) {
     /// Newton steps onto the section.
     const STEPS: usize = 3;
@@ -215,8 +231,9 @@ fn onto_bounding_section(
     let (Some((depth, h)), Some((_, own))) = (bounding, nearest) else {
         return (uv, heights.first().copied().unwrap_or(0.0));
     };
-    if depth >= 0.0 {
-        // On the right side of every section: the vertex bounds them all where it is.
+    if depth.abs() <= on_section {
+        // On the bounding section already (a vertex of the outermost section under
+        // excess, of the innermost under deficient).
         return (uv, own);
     }
     let mut moved = uv;

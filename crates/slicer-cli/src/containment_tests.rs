@@ -179,3 +179,83 @@ fn a_deficient_outline_drops_crumbs_below_the_chord_and_excess_keeps_them() {
         .expect("finite sections");
     assert_eq!(kept.contours.iter().filter(|c| c.closed).count(), 2);
 }
+
+/// A regular polygon of `n` vertices on the MLS section of `surface` at height `z`, the
+/// first at angle `phase`: each vertex the root of g on its ray from the axis (bisection).
+fn section_polygon(surface: &MlsSurface, z: f64, n: usize, phase: f64) -> crate::model::Contour {
+    let points = (0..n)
+        .map(|k| {
+            #[allow(clippy::cast_precision_loss)] // small counts
+            let angle = phase + std::f64::consts::TAU * k as f64 / n as f64;
+            let dir = Vec3::new(angle.cos(), angle.sin(), 0.0);
+            let g = |r: f64| surface.implicit(dir * r + Vec3::Z * z).unwrap().g;
+            let (mut inside, mut outside) = (0.9, 1.1);
+            assert!(g(inside) < 0.0 && g(outside) > 0.0);
+            for _ in 0..60 {
+                let mid = 0.5 * (inside + outside);
+                if g(mid) < 0.0 {
+                    inside = mid;
+                } else {
+                    outside = mid;
+                }
+            }
+            dir * inside + Vec3::Z * z
+        })
+        .collect();
+    crate::model::Contour {
+        closed: true,
+        hole: false,
+        points,
+    }
+}
+
+#[test]
+fn every_outline_vertex_lies_on_its_bounding_section_in_both_containments() {
+    // Two sections of the same radius (a sphere at ±0.05) as 24-gons half a step apart:
+    // their booleans have a vertex at every crossing of two edges, on both chords, inside
+    // both sections by about 0.0064. Each must be moved onto the section that bounds the
+    // layer there; under deficient the crossings were left that deep inside (the walls a
+    // chord's sag deeper into the part than the sections ask: the bottle of docs/plans.md
+    // measured 1.21 δ where its sections allow 0.9 δ).
+    let surface = sphere();
+    let frame = crate::model::LayerFrame::from_axis(Vec3::Z);
+    let n = 24;
+    #[allow(clippy::cast_precision_loss)] // small counts
+    let half_step = std::f64::consts::PI / n as f64;
+    let sections = vec![
+        (-0.05, vec![section_polygon(&surface, -0.05, n, 0.0)]),
+        (0.05, vec![section_polygon(&surface, 0.05, n, half_step)]),
+    ];
+    for containment in [Containment::Excess, Containment::Deficient] {
+        let outline = super::contain(&surface, frame, containment, 0.0, &sections, 0.001)
+            .expect("finite sections");
+        let lifted: Vec<Vec3> = outline
+            .lifted
+            .iter()
+            .flat_map(|c| c.points.clone())
+            .collect();
+        // The intersection's vertices are the 2n crossings; the union has the 2n sections'
+        // vertices too.
+        let vertices = if containment == Containment::Excess {
+            4 * n
+        } else {
+            2 * n
+        };
+        assert_eq!(lifted.len(), vertices, "{containment:?}");
+        for p in lifted {
+            let f = surface.gradient(p).unwrap();
+            let distance = f.g / f.gradient.length();
+            assert!(
+                distance.abs() < 1e-6,
+                "{containment:?}: vertex {p} is {distance:.2e} off its section"
+            );
+            // And on the side asked of the other section.
+            let other = Vec3::new(p.x, p.y, -p.z);
+            let g = surface.implicit(other).unwrap().g;
+            match containment {
+                Containment::Excess => assert!(g > -1e-6, "{containment:?}: inside at {other}"),
+                _ => assert!(g < 1e-6, "{containment:?}: outside at {other}"),
+            }
+        }
+    }
+}

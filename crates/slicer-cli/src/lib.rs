@@ -107,5 +107,5 @@ pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units,
 };
-pub use verify::MEASURE_TOLERANCE;
+pub use verify::{GREEDY_PRECISION, MEASURE_TOLERANCE, Restack};
 pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};

@@ -29,6 +29,7 @@ use crate::process::{
     Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
     fdm_layer, order, slm_layer,
 };
+use crate::verify::Restack;
 use crate::{verify, warnings};
 
 /// How far below the cusp bound the pipeline's plan aims, as a fraction of it: the layers
@@ -77,11 +78,11 @@ pub struct SliceOptions {
     /// Layer boundaries are rounded to whole multiples of this motor step (input units),
     /// within the layer limits. Default: `None`.
     pub z_step: Option<Real>,
-    /// Runs of layers the planner's model left well under the cusp bound, or put over it,
-    /// are stacked again by measuring on the surface (`verify.rs`: fewer layers where an
-    /// arc meets a line, or than splitting would leave, at the cost of the layers built to
-    /// find them). Default: `true`.
-    pub restack: bool,
+    /// Which layers are stacked again by measuring on the surface ([`Restack`]): by
+    /// default the runs the planner's model got wrong (fewer layers where an arc meets a
+    /// line, or than splitting would leave, at the cost of the layers built to find
+    /// them). Default: [`Restack::Runs`].
+    pub restack: Restack,
 }
 
 impl SliceOptions {
@@ -101,7 +102,7 @@ impl SliceOptions {
             units_mm: 1.0,
             first_layer: None,
             z_step: None,
-            restack: true,
+            restack: Restack::Runs,
         }
     }
 

@@ -10,6 +10,7 @@ use crate::model::Containment;
 use crate::pipeline::{Method, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
 use crate::process::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
+use crate::verify::Restack;
 
 /// How the contours are made, as a user chooses it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -56,9 +57,9 @@ pub struct SliceSettings {
     /// ([`ContourOptions::data_edge`]), or (`None`) only where the weight fades. Default:
     /// `Some(DataEdge::DEFAULT)`.
     pub data_edge: Option<DataEdge>,
-    /// Runs of layers the planner's model left well under the cusp bound, or put over it,
-    /// are stacked again by measuring ([`SliceOptions::restack`]). Default: `true`.
-    pub restack: bool,
+    /// Which layers are stacked again by measuring ([`SliceOptions::restack`]). Default:
+    /// [`Restack::Runs`].
+    pub restack: Restack,
     /// Largest osculating radius for the step length. Default: `None` = the model's
     /// diagonal.
     pub r_max: Option<Real>,
@@ -344,7 +345,7 @@ impl Default for SliceSettings {
             close_gaps: 0.0,
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
             data_edge: Some(DataEdge::DEFAULT),
-            restack: true,
+            restack: Restack::Runs,
             r_max: None,
             method: MethodSetting::Mls,
             process: Process::Contours,

@@ -96,7 +96,7 @@ pub(crate) fn measure_and_split(
     layers: Vec<Built>,
     cusp: Real,
     rule: SplitRule,
-    restack: bool,
+    restack: Restack,
     progress: &dyn Progress,
 ) -> Verified {
     let measure_only = |mut b: Built| {
@@ -152,16 +152,32 @@ pub(crate) fn measure_and_split(
             b
         })
         .collect();
-    // The runs the planner's model got wrong, stacked again by measuring.
+    let may_restack = |kind: Restack| {
+        restack == kind
+            && rule != SplitRule::None
+            && tracer.method == Method::Mls
+            && !progress.cancelled()
+    };
     let mut restacked = 0;
-    if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
+    // Every layer found by measuring.
+    if may_restack(Restack::All) {
+        let build = |planned, diag| measure(tracer.build(planned, diag));
+        if let Some(stacked) = greedy_measured(planner, &layers, cusp, rule, &build, &|| {
+            progress.cancelled()
+        }) {
+            layers = stacked;
+            restacked = 1;
+        }
+    }
+    // The runs the planner's model got wrong, stacked again by measuring.
+    if may_restack(Restack::Runs) {
         let build = |planned, diag| measure(tracer.build(planned, diag));
         (layers, restacked) = restack_runs(planner, layers, cusp, rule, &build, &|| {
             progress.cancelled()
         });
     }
     // Pairs of layers the measurement admits as one (slivers at a top, a flat end).
-    if restack && rule != SplitRule::None && tracer.method == Method::Mls && !progress.cancelled() {
+    if may_restack(Restack::Runs) {
         let build = |planned, diag| measure(tracer.build(planned, diag));
         let merged;
         (layers, merged) = merge_pairs(planner, layers, cusp, rule, &build, &|| {
@@ -295,6 +311,173 @@ fn restack_runs(
         }
     }
     (layers, restacked)
+}
+
+/// Which layers are stacked again by measuring on the surface, after the planner has
+/// planned them and the measurement has measured them ([`crate::SliceOptions::restack`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Restack {
+    /// None: the planner's layers, split where the measurement finds them over the bound.
+    Off,
+    /// The runs of layers the planner's model got wrong (well under the bound where it put
+    /// them at it, or over it), kept where they cost fewer layers, and adjacent layers far
+    /// under the bound merged where their union is measured within it. The default.
+    #[default]
+    Runs,
+    /// Every layer, bottom-up: from each bottom the thickest layer whose measured cusp is
+    /// within the bound (and on the side the containment asks), bisected to
+    /// [`GREEDY_PRECISION`] of its thickness. The fewest layers the measured bound admits
+    /// (greedy stacking is optimal where a thinner layer from the same bottom is within the
+    /// bound when a thicker one is), at about ten trial layers per layer.
+    All,
+}
+
+/// A greedy layer's top is bisected until the bracket is this share of its thickness.
+pub const GREEDY_PRECISION: Real = 1e-3;
+
+/// Most layers built to find one layer of [`Restack::All`]'s stack (from a bracket of
+/// `layer_max`, shrinking by at least a tenth per trial: a step of 2⁻¹⁰ of it, and by
+/// the power law much faster).
+const GREEDY_TRIALS: usize = 24;
+
+/// [`Restack::All`]: the stack from the first layer's bottom to the last one's top found by
+/// measuring, each layer the thickest from its bottom whose measured cusp is within the
+/// bound and on the side asked, by a bracketed search on its top (a power law through the
+/// bracket's measurements, each step kept inside its middle four fifths; the ceiling
+/// first, then where the planner's model puts the layer). A layer none of whose trials is
+/// within is built where the model put it if only its containment failed (a thinner one
+/// would not mend that), else at `layer_min` (and split, or reported, later). The first
+/// layer stays when `rule` keeps it. `None` when cancelled, the plan is uniform or a layer
+/// cannot advance.
+fn greedy_measured(
+    planner: &Planner,
+    old: &[Built],
+    cusp: Real,
+    rule: SplitRule,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    cancelled: &dyn Fn() -> bool,
+) -> Option<Vec<Built>> {
+    let opts = planner.options();
+    let containment = opts.containment;
+    let hi = old.last()?.planned.top;
+    let mut out = Vec::with_capacity(old.len());
+    if rule == SplitRule::AllButFirst {
+        out.push(old.first()?.clone());
+    }
+    let lo = old.first()?.planned.bottom;
+    let eps = 1e-12 * (hi - lo).abs().max(Real::MIN_POSITIVE);
+    // A layer holding the part's end is judged by its cusp alone: under deficient its
+    // wall stands out by the depth its end face's section was traced at, whatever its
+    // thickness (`LayerTracer::retrace_end_faces`), and a thinner layer would not mend it.
+    let within_bound = |b: &Built| {
+        let at_end = containment == Containment::Deficient
+            && (b.planned.bottom <= lo + eps || b.planned.top >= hi - eps);
+        measured_within(b, cusp, containment)
+            || (at_end
+                && b.measured
+                    .is_some_and(|m| well_measured(&m) && !is_over(b, cusp)))
+    };
+    let trial = |bottom: Real, top: Real| {
+        let (planned, diag) = planner.layer(bottom, top);
+        build(planned, diag)
+    };
+    let mut bottom = out.last().map_or(lo, |b: &Built| b.planned.top);
+    while bottom < hi - eps {
+        if cancelled() {
+            return None;
+        }
+        let floor = (bottom + opts.layer_min).min(hi);
+        let ceiling = (bottom + opts.layer_max).min(hi);
+        let (guess, _) = planner.next_layer(bottom, hi)?;
+        // The thickest trial within the bound and its measured cusp; the thinnest top over
+        // it and its measured cusp.
+        let mut within: Option<(Built, Real)> = None;
+        let mut over: Option<(Real, Real)> = None;
+        let mut first: Option<Built> = None;
+        let mut at_floor: Option<Built> = None;
+        let mut top = ceiling;
+        for k in 0..GREEDY_TRIALS {
+            let built = trial(bottom, top);
+            let measured = built.measured.map_or(Real::NAN, |m| m.cusp);
+            if within_bound(&built) {
+                if within.as_ref().is_none_or(|(w, _)| w.planned.top < top) {
+                    within = Some((built, measured));
+                }
+            } else {
+                if over.is_none_or(|(t, _)| top < t) {
+                    over = Some((top, measured));
+                }
+                if top <= floor + eps {
+                    at_floor = Some(built);
+                } else if k == 1 && !is_over(&built, cusp) {
+                    first = Some(built);
+                }
+            }
+            let low = within.as_ref().map_or(bottom, |(w, _)| w.planned.top);
+            let Some((high, high_cusp)) = over else {
+                break; // the ceiling is within the bound
+            };
+            if within.is_none() && top <= floor + eps {
+                break;
+            }
+            if high - low <= GREEDY_PRECISION * (low - bottom).max(opts.layer_min) {
+                break;
+            }
+            // The second trial where the model puts the layer; then the power law through
+            // the bracket's measurements (cusp ∝ thicknessᵖ; from the bottom's zero where
+            // nothing is within yet), kept in the bracket's middle four fifths.
+            let lower = low.max(floor);
+            let predicted = if k == 0 {
+                guess.top
+            } else {
+                let (t0, m0) = within
+                    .as_ref()
+                    .map_or((0.0, 0.0), |(w, m)| (w.planned.thickness(), *m));
+                let (t1, m1) = (high - bottom, high_cusp);
+                let power = if t0 > 0.0 && m0 > 0.0 && m1 > m0 {
+                    ((m1 / m0).ln() / (t1 / t0).ln()).clamp(0.5, 4.0)
+                } else {
+                    2.0
+                };
+                if m1.is_finite() && m1 > 0.0 {
+                    bottom + t1 * (cusp / m1).powf(1.0 / power)
+                } else {
+                    0.5 * (lower + high)
+                }
+            };
+            let margin = 0.1 * (high - lower);
+            top = if high - lower > 0.0 {
+                predicted.clamp(lower + margin, high - margin)
+            } else {
+                lower
+            };
+            if within.is_none() && top < floor + eps {
+                top = floor;
+            }
+        }
+        let mut layer = match (within, first, at_floor) {
+            (Some((w, _)), _, _) => w,
+            (None, Some(f), _) => f,
+            (None, None, Some(f)) => f,
+            (None, None, None) => trial(bottom, floor),
+        };
+        let top = layer.planned.top;
+        // No sliver thinner than layer_min below the top.
+        if hi - top < opts.layer_min && top < hi {
+            let whole = trial(bottom, hi);
+            layer = if within_bound(&whole) || hi - bottom < 2.0 * opts.layer_min {
+                whole
+            } else {
+                trial(bottom, (hi - opts.layer_min).max(floor))
+            };
+        }
+        if !(layer.planned.top > bottom) {
+            return None;
+        }
+        bottom = layer.planned.top;
+        out.push(layer);
+    }
+    Some(out)
 }
 
 /// Most trial layers [`merge_pairs`] builds.

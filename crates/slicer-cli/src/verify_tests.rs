@@ -659,3 +659,130 @@ fn a_layer_far_under_the_bound_at_layer_max_takes_the_ceiling_in_few_trials() {
         new.len()
     );
 }
+
+/// [`greedy_measured`] on the sphere's plan, every layer measured at `factor` × its
+/// model's cusp; and the layers it built.
+fn greedy_with(factor: Real) -> (Planner, Vec<Built>, Vec<Built>, usize) {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &|_, _| factor);
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let build = |p: PlannedLayer, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        fake(p, d, factor)
+    };
+    let new = greedy_measured(&planner, &old, CUSP, SplitRule::Any, &build, &|| false)
+        .expect("the sphere stacks");
+    (planner, old, new, built.into_inner())
+}
+
+#[test]
+fn every_layer_found_by_measuring_is_the_thickest_within_the_bound() {
+    // The model overstates every cusp by 1/0.6: each layer can grow by about 30 %.
+    let factor = 0.6;
+    let (planner, old, new, built) = greedy_with(factor);
+    let opts = *planner.options();
+    assert_eq!(
+        new.first().map(|b| b.planned.bottom),
+        old.first().map(|b| b.planned.bottom)
+    );
+    assert_eq!(
+        new.last().map(|b| b.planned.top),
+        old.last().map(|b| b.planned.top)
+    );
+    for w in new.windows(2) {
+        assert_eq!(w[0].planned.top, w[1].planned.bottom);
+    }
+    let hi = new.last().expect("layers").planned.top;
+    for (i, b) in new.iter().enumerate() {
+        assert!(measured_within(b, CUSP, Containment::Mid), "layer {i}");
+        // The thickest: at layer_max, at the top, or over the bound a little thicker.
+        let t = b.planned.thickness();
+        let thicker = b.planned.top + 3.0 * GREEDY_PRECISION * t;
+        let at_limit = t >= opts.layer_max * (1.0 - 1e-9) || thicker >= hi || i + 2 >= new.len();
+        if !at_limit {
+            let (p, d) = planner.layer(b.planned.bottom, thicker);
+            assert!(
+                is_over(&fake(p, d, factor), CUSP),
+                "layer {i} at {:.4} could grow",
+                b.planned.bottom
+            );
+        }
+    }
+    // The fewest: the exact greedy stack (bisected to 10⁻¹² of the height) under the same
+    // measure, optimal for this monotone bound, is not beaten and is matched.
+    let (lo, _) = (old[0].planned.bottom, ());
+    let mut fewest = 0;
+    let mut bottom = lo;
+    while bottom < hi - 1e-12 {
+        let within = |top: Real| {
+            let (p, d) = planner.layer(bottom, top);
+            !is_over(&fake(p, d, factor), CUSP)
+        };
+        let ceiling = (bottom + opts.layer_max).min(hi);
+        let mut top = if within(ceiling) {
+            ceiling
+        } else {
+            let (mut ok, mut bad) = ((bottom + opts.layer_min).min(hi), ceiling);
+            while bad - ok > 1e-12 {
+                let mid = 0.5 * (ok + bad);
+                if within(mid) { ok = mid } else { bad = mid }
+            }
+            ok
+        };
+        if hi - top < opts.layer_min {
+            top = hi;
+        }
+        bottom = top;
+        fewest += 1;
+    }
+    assert!(
+        new.len() >= fewest,
+        "{} layers, fewer than the exact greedy's {fewest}",
+        new.len()
+    );
+    assert!(
+        new.len() <= fewest + 1,
+        "{} layers, the exact greedy {fewest}",
+        new.len()
+    );
+    // Fewer than the planner's, and than the runs' restack leaves.
+    let (runs, _, _) = restack_with(&|_, _| factor, &|_, _| false);
+    assert!(new.len() < old.len(), "{} of {}", new.len(), old.len());
+    assert!(
+        new.len() <= runs.len(),
+        "{} against the runs' {}",
+        new.len(),
+        runs.len()
+    );
+    // At most GREEDY_TRIALS and a sliver's two per layer.
+    assert!(built <= new.len() * (GREEDY_TRIALS + 2), "{built} built");
+}
+
+#[test]
+fn a_greedy_stack_keeps_the_first_layer_asked_for() {
+    let planner = sphere_planner();
+    let old = plan_with(&planner, &|_, _| 0.6);
+    let new = greedy_measured(
+        &planner,
+        &old,
+        CUSP,
+        SplitRule::AllButFirst,
+        &|p, d| fake(p, d, 0.6),
+        &|| false,
+    )
+    .expect("the sphere stacks");
+    assert_eq!(new[0].planned, old[0].planned);
+    assert_eq!(new[1].planned.bottom, old[0].planned.top);
+    // Cancelled, it gives nothing.
+    assert!(
+        greedy_measured(
+            &planner,
+            &old,
+            CUSP,
+            SplitRule::Any,
+            &|p, d| fake(p, d, 0.6),
+            &|| true
+        )
+        .is_none()
+    );
+}

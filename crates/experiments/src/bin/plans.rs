@@ -8,10 +8,10 @@ use std::time::Instant;
 use mls_core::synth::{RevolvedShape, Sampling};
 use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions};
 use mlsslice_experiments::{
-    Nominal, bottle, cup, exact_greedy_layers, mls_greedy_layers, sphere_shape, torus_shape,
-    two_tori,
+    Nominal, bottle, cup, exact_envelope_greedy_layers, mls_envelope_greedy_layers,
+    result_wrong_side, sphere_shape, torus_shape, two_tori,
 };
-use slicer_cli::{Containment, Silent, SliceSettings, slice};
+use slicer_cli::{Containment, Restack, Silent, SliceSettings, slice};
 
 /// One shape of the table.
 struct Case {
@@ -60,25 +60,39 @@ fn main() -> anyhow::Result<()> {
          Each shape is sampled quasi-uniformly with its exact normals and sliced with the \
          defaults (APSS surface, h from the noise) and the cusp δ = 0.3% of its height, in \
          each containment. *Fewest (nominal)* is the greedy stack under the exact cusp of the \
-         nominal surface (walls through the nominal section at the planner's cut, bisected \
-         to 10⁻⁶ δ; greedy is optimal for this monotone bound); *fewest (MLS)* the same on the \
-         MLS surface itself, with the bound the slicer checks (`measure_layer`, in the \
-         half-plane y = 0). *Under 0.9 δ* counts the layers whose measured cusp is below 0.9 δ \
-         (slack the planner's model left). The issue's target is *layers ≤ 1.03 × fewest* with the bound \
-         met: *measured cusp* is the slicer's own measurement on the MLS surface (over δ by \
-         at most 10⁻³ δ counts as met), *over* the layers over it, *nominal* the walls' \
-         largest deviation from the nominal shape at the contour points (which adds the MLS \
-         surface's own deviation from it). *Wrong side* is the most any layer's walls lie on \
-         the side the containment forbids, as measured: under deficient, a layer at a flat \
-         end (the can's caps, the cup's and the bottle's flat ends) takes the section just \
-         inside it, not the end's plane, whose section is empty (README), and where the \
-         flat end meets a rounded edge the wall stands out by that depth (the MLS cap is dished near the \
-         edge, so the depth is a few hundredths of δ).\n"
+         nominal surface, bisected to 10⁻⁶ δ (greedy is optimal for a monotone bound): for \
+         mid the walls through the nominal section at the layer's middle; for excess and \
+         deficient the walls where the profile reaches farthest out (excess) or least far \
+         (deficient) over the layer — its radius at the bottom, the top, or an extremum \
+         inside, as the slicer's union and intersection of sections do — so that they are \
+         on the side asked by construction. *Fewest (MLS)* is the same on the MLS surface \
+         itself, in the half-plane y = 0, each wall measured at 33 heights with the slicer's \
+         `measure_layer`. (Until this version the two took the walls through one cut, the \
+         bottom or the top, and let a layer stand that no cut contained: the bottle's MLS \
+         stacks of 77 and 78 layers under excess and deficient then had walls on the wrong \
+         side by up to 0.96 δ and 1.0 δ, measured so; under deficient the slicer also left \
+         the crossings of its sections' polygons a chord's sag inside, see below.) \
+         *`--restack all`* is the slicer's own greedy stack: every layer found by measuring, \
+         its ratio to *fewest (MLS)* in brackets. *Under 0.9 δ* counts the layers whose \
+         measured cusp is below 0.9 δ (slack the planner's model left). The issue's target \
+         is *layers ≤ 1.03 × fewest* with the bound met: *measured cusp* is the slicer's \
+         own measurement on the MLS surface (over δ by at most 10⁻³ δ counts as met), \
+         *over* the layers over it, *nominal* the walls' largest deviation from the nominal \
+         shape at the contour points (which adds the MLS surface's own deviation from it). \
+         *Wrong side* is the most any layer's walls lie on the side the containment forbids, \
+         as the slicer measures it (at the walls' ends and where they turn); *wrong side, \
+         dense* the same measured at 33 heights of the wall through every fourth contour \
+         point, which also sees a bulge of the surface between a wall's ends. Under \
+         deficient, a layer at a flat end (the can's caps, the cup's and the bottle's flat \
+         ends) takes the section just inside it, not the end's plane, whose section is \
+         empty (README), and where the flat end meets a rounded edge the wall stands out by \
+         that depth (the MLS cap is dished near the edge, so the depth is a few hundredths \
+         of δ).\n"
     );
     println!(
-        "| shape | containment | h | layers, not restacked | layers (runs restacked) | fewest (nominal) | ratio | fewest (MLS) | ratio | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ |"
+        "| shape | containment | h | layers, not restacked | layers (runs restacked) | fewest (nominal) | ratio | fewest (MLS) | ratio | `--restack all` (÷ fewest MLS) | measured cusp / δ | over | under 0.9 δ | splits | nominal cusp / δ | wrong side / δ | wrong side, dense / δ |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // Per row: shape, containment, layers over the nominal and the MLS fewest, bound met.
     let mut verdicts: Vec<(&str, Containment, Real, Real, bool)> = Vec::new();
     // `PLANS_ONLY=can,bottle` runs some of the shapes (for trying a change; the document
@@ -105,18 +119,24 @@ fn main() -> anyhow::Result<()> {
                 .resolve(&surface)?;
             let (result, _) = slice(&surface, &opts, &Silent)?;
             let mut unrestacked = opts;
-            unrestacked.restack = false;
+            unrestacked.restack = Restack::Off;
             let (before, _) = slice(&surface, &unrestacked, &Silent)?;
-            let exact = exact_greedy_layers(&nominal, &opts.plan);
+            let mut every = opts;
+            every.restack = Restack::All;
+            let (all, _) = slice(&surface, &every, &Silent)?;
+            let exact = exact_envelope_greedy_layers(&nominal, &opts.plan);
             let (Some(first), Some(last)) = (result.layers.first(), result.layers.last()) else {
                 anyhow::bail!("{}: no layers", case.name);
             };
-            let mls = mls_greedy_layers(&surface, (first.bottom, last.top), &opts.plan);
+            let mls = mls_envelope_greedy_layers(&surface, (first.bottom, last.top), &opts.plan);
+            let (_, dense_wrong) = result_wrong_side(&surface, &result, &opts.plan, 4);
             let (dev, _, _) = nominal.stack_at_contours(&result);
             #[allow(clippy::cast_precision_loss)] // layer counts
             let ratio = |n: usize| result.layers.len() as Real / n as Real;
+            #[allow(clippy::cast_precision_loss)] // layer counts
+            let all_ratio = all.layers.len() as Real / mls.len() as Real;
             println!(
-                "| {} | {containment:?} | {:.4} | {} | {} ({}) | {} | {:.3} | {} | {:.3} | {:.4} | {} | {} | {} | {:.3} | {:.4} |",
+                "| {} | {containment:?} | {:.4} | {} | {} ({}) | {} | {:.3} | {} | {:.3} | {} ({:.3}) | {:.4} | {} | {} | {} | {:.3} | {:.4} | {:.4} |",
                 case.name,
                 surface.h(),
                 before.layers.len(),
@@ -126,6 +146,8 @@ fn main() -> anyhow::Result<()> {
                 ratio(exact.len()),
                 mls.len(),
                 ratio(mls.len()),
+                all.layers.len(),
+                all_ratio,
                 result.stats.measured.map_or(Real::NAN, |m| m.cusp) / cusp,
                 result.stats.cusp_violations,
                 result
@@ -136,6 +158,7 @@ fn main() -> anyhow::Result<()> {
                 result.stats.splits,
                 dev.cusp() / cusp,
                 result.stats.max_wrong_side / cusp,
+                dense_wrong / cusp,
             );
             verdicts.push((
                 case.name,
@@ -176,43 +199,45 @@ fn main() -> anyhow::Result<()> {
          measurement on the surface then restacks those runs: from each bottom the \
          thickest layer whose measured cusp is within the bound (and on the side the \
          containment asks), until the new stack meets the old one with fewer layers \
-         (`verify.rs`). Then two adjacent layers measured so far under the bound that, by \
-         the square law of a curved wall, their union should be within 0.95 δ are built \
-         as one layer and merged where it is measured within the bound (the slivers under \
-         the bottle's top at mid-height); *runs restacked* counts the runs kept and the \
-         pairs merged. What is left: layers \
-         measured between 0.95 δ and δ are not restacked (the slack is too small to save a \
-         layer for the layers it costs to find); with excess and deficient the outline is \
-         the union or intersection of the sections over the layer (the extrema's included), \
-         whose walls deviate more than the one cut the planner models: where layers cross \
-         the two tori's creases the measurement finds them over the bound; a run of those \
-         is stacked again by measuring when that costs less than splitting each (stacks \
-         are compared with each layer over the bound counted twice), and those left over \
-         are split (column *splits*). The restack's budget (one trial layer per layer of \
-         the plan and 16 more) can run out in the two tori's band of thin layers under \
-         excess (from z ≈ −0.23 to 0.16), where the stack ends and keeps what it saved. \
-         Where the measurement finds a contained layer's walls on the wrong side, the \
-         layer takes the section at the height of the farthest wall point too (up to three \
-         more): the two tori under excess are then contained (wrong side 0.0167 δ before), \
-         at the price of a wider outline whose other side deviates more, and more layers \
-         (147 before). \
-         The *fewest (MLS)* stack measures its walls at one angle (the half-plane y = 0), \
-         the slicer at every contour point: where the MLS surface is not quite round (the \
-         creases' band, steep and sharply curved) the slicer's layers come out thinner \
-         than the one-angle greedy's. Layers whose measured cusp does not fall with \
-         their thickness (the bottle's lip under deficient, where each trial's outline \
-         changes) defeat the search, and the stack gives up. Where the measured cusp \
-         grows less than linearly with the thickness, far under the bound (a feature \
-         the layer holds sets it, not the wall's curvature: the bottle's top under \
-         deficient), the search doubles the thickness instead of following the power law \
-         (82 → 81 layers there), and where the law puts the aim past `layer_max` it tries \
-         `layer_max` (the bottle's neck, where halving towards it spent all the trials). \
-         The bottle under deficient is still 4 % over the MLS surface's fewest. A layer \
-         from the shoulder's last boundary (z ≈ 2.347) measures 1.21 δ at every thickness \
-         from 0.06 to 0.14 and 0.86 δ at 0.058: the measured cusp jumps as the layer's top \
-         passes z ≈ 2.406, just below where the fillet meets the neck (2.418 on the \
-         nominal profile). The greedy stack's boundary there lies 0.0075 higher, and only a \
-         search over the boundaries below, not one layer at a time, would find it."
+         (`verify.rs`); then two adjacent layers measured far under the bound whose union \
+         the square law of a curved wall puts within 0.95 δ are built as one and merged \
+         where it is measured within the bound; *runs restacked* counts the runs kept and \
+         the pairs merged. Layers measured between 0.95 δ and δ are left as they are: the \
+         slack is too small to save a layer for the trial layers it costs to find. \
+         `--restack all` takes every layer so, bisected to 0.1 % of its thickness: it is \
+         the slicer's own greedy stack on its own outlines, at about ten trial layers per \
+         layer (this table took 169 s before its column and the envelope stacks, 510 s \
+         with them). It saves one layer in 12 of the 18 rows, two on the can and the cup \
+         under deficient, four and five on the two tori under excess and deficient, none \
+         on the can at mid-height and the bottle under deficient, and costs one on the cup \
+         under excess (its rim, where the measured cusp is not monotone in the thickness \
+         and a greedy stack is not the fewest). With excess and deficient \
+         the outline is the union or intersection of the sections at the layer's bottom, \
+         top and the extrema inside (predicted from the planning samples); each outline \
+         vertex is moved onto the section that bounds the layer there. Until this version \
+         a vertex of a deficient intersection that lay inside every section was left where \
+         the booleans put it: the crossings of two sections' polygons, on their chords, a \
+         chord's sag inside the part (on the bottle's neck the walls measured 1.21 δ where \
+         its sections allow 0.90 δ); moved onto the innermost section, the bottle under \
+         deficient went from 81 to 80 layers, and the two tori from 149 and 145 layers \
+         to 141 and 141 under excess and deficient (their creases' concave chords had put \
+         the union's crossings outside every section). \
+         What is left. Against the nominal shape's fewest, the bottle (43 / 76 / 76) and \
+         the cup need more layers than the nominal profile because the MLS surface \
+         rounds their fillets over a band of about h, and the bound the slicer meets is \
+         on that surface (its own fewest is 45 / 78 / 78 for the bottle); against it every \
+         row of the four shapes the issue names is within 1.03. The cup under deficient \
+         is 1.061 × the MLS surface's fewest (70 layers against 66; `--restack all` 68), \
+         not analysed further. *Wrong side, dense* finds walls on the wrong side that the \
+         slicer's measurement does not see, by at most 0.026 δ (the can under excess) \
+         and 0.018 δ (the cup under excess): a bulge of the MLS surface between a wall's \
+         ends and away from every section height. Measuring every contained wall inside \
+         too, every h/2, removed the bottle's but made the contained runs 2.4 × slower \
+         and cost a layer under deficient; every h, the bulge moved to another layer of \
+         `--restack all` (0.074 δ): dropped. Those figures are a tenth or less of the MLS \
+         surface's own deviation from the nominal shape (the *nominal cusp* column's \
+         excess over 1). The deficient flat ends' 0.0495 δ and 0.0099 δ are the depth \
+         of the section traced just inside the face (README)."
     );
     println!(
         "\n_Total run time: {:.1} s._",

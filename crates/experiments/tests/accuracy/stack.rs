@@ -60,7 +60,7 @@ fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
         let opts = crate::settings(&surface, cusp, containment);
         let (result, _) = slice(&surface, &opts, &Silent).unwrap();
         let mut plain = opts;
-        plain.restack = false;
+        plain.restack = slicer_cli::Restack::Off;
         let (before, _) = slice(&surface, &plain, &Silent).unwrap();
         let fewest = exact_greedy_layers(&nominal, &opts.plan).len();
         let ratio = result.layers.len() as Real / fewest as Real;

@@ -272,6 +272,23 @@ fn restack_takes_the_cans_slack_and_is_the_same_on_any_thread_count() {
         on["layers"], on1["layers"],
         "thread count changed the restack"
     );
+    // Every layer found by measuring: no more layers, each within the bound, the same
+    // bits on one thread.
+    let (all, all_summary) = slice("all.json", &["--restack", "all", "--threads", "2"]);
+    let (all1, _) = slice("all1.json", &["--restack", "all", "--threads", "1"]);
+    assert!(layers(&all).len() <= layers(&on).len(), "{all_summary}");
+    for l in layers(&all) {
+        let m = l["measured"]["cusp"].as_f64().unwrap();
+        assert!(
+            m <= cusp * (1.0 + 1e-3),
+            "layer at {}: {m} > {cusp}",
+            l["bottom"]
+        );
+    }
+    assert_eq!(
+        all["layers"], all1["layers"],
+        "thread count changed the greedy"
+    );
     assert_fails_with(
         &run(&[
             "slice",

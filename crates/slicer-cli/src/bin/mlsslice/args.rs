@@ -119,6 +119,17 @@ pub enum Switch {
     Off,
 }
 
+/// `--restack`, as the CLI spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RestackArg {
+    /// The runs the planner's model got wrong (the default).
+    On,
+    /// None.
+    Off,
+    /// Every layer.
+    All,
+}
+
 /// MLS surfaces, as the CLI spells them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SurfaceArg {
@@ -340,9 +351,11 @@ pub struct SliceArgs {
     /// crease, a containment outline), the run is stacked again by measuring and kept if it
     /// costs fewer layers than splitting would leave, and adjacent layers far under it are
     /// merged where their union is measured within it; `off`: faster, the planner's layers
-    /// (still split where over the bound).
+    /// (still split where over the bound); `all`: every layer found by measuring, the
+    /// thickest from its bottom whose measured cusp is within the bound (the fewest layers
+    /// the bound admits; about ten trial layers per layer, several times slower).
     #[arg(long, value_enum, default_value = "on")]
-    pub restack: Switch,
+    pub restack: RestackArg,
     /// Contour method.
     #[arg(long, value_enum, default_value = "mls")]
     pub method: MethodArg,

@@ -267,7 +267,11 @@ pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSetting
         Some(crate::args::Switch::Off) => None,
         None => process.default_data_edge(),
     };
-    settings.restack = args.restack == crate::args::Switch::On;
+    settings.restack = match args.restack {
+        crate::args::RestackArg::On => slicer_cli::Restack::Runs,
+        crate::args::RestackArg::Off => slicer_cli::Restack::Off,
+        crate::args::RestackArg::All => slicer_cli::Restack::All,
+    };
     settings.r_max = args.r_max;
     settings.method = match args.method {
         MethodArg::Mls => MethodSetting::Mls,
