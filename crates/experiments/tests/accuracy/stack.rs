@@ -4,7 +4,10 @@ use mls_core::synth::{Sampling, sphere};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
 use slicer_cli::{Containment, Silent, SliceSettings, slice};
 
-use mlsslice_experiments::{Nominal, exact_greedy_layers, optimum_layers, sphere_shape};
+use mlsslice_experiments::{
+    Nominal, bottle, exact_envelope_greedy_layers, mls_envelope_greedy_layers, optimum_layers,
+    sphere_shape,
+};
 
 #[test]
 fn sphere_mid_stack_is_near_optimal_and_within_the_cusp() {
@@ -62,7 +65,9 @@ fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
         let mut plain = opts;
         plain.restack = slicer_cli::Restack::Off;
         let (before, _) = slice(&surface, &plain, &Silent).unwrap();
-        let fewest = exact_greedy_layers(&nominal, &opts.plan).len();
+        // Under excess, the fewest whose walls stand where the profile reaches farthest
+        // out over each layer (the outline the slicer builds).
+        let fewest = exact_envelope_greedy_layers(&nominal, &opts.plan).len();
         let ratio = result.layers.len() as Real / fewest as Real;
         println!(
             "{containment:?}: {} layers ({} restacked runs), {} without, fewest {fewest}: {ratio:.3}",
@@ -79,6 +84,38 @@ fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
         assert!(
             measured <= cusp * (1.0 + slicer_cli::MEASURE_TOLERANCE),
             "{measured}"
+        );
+    }
+}
+
+/// The bottle (a shoulder, a neck, a flared lip) under excess and deficient: within 3 % of
+/// the fewest layers meeting the slicer's bound on its own MLS surface, with the outline
+/// the containment needs (issue 12's target; 1.039 and 1.038 before the intersection's
+/// vertices were moved onto their sections and the fewest stacks were contained), every
+/// layer within the bound and on the side asked (but for the depth of a flat end's
+/// section under deficient).
+#[test]
+fn the_bottles_contained_stacks_are_within_three_percent_of_the_fewest() {
+    let shape = bottle().unwrap();
+    let (surface, cusp) = crate::revolved_surface(&shape, 60_000);
+    for containment in [Containment::Excess, Containment::Deficient] {
+        let opts = crate::settings(&surface, cusp, containment);
+        let (result, _) = slice(&surface, &opts, &Silent).unwrap();
+        let (first, last) = (result.layers[0].bottom, result.layers.last().unwrap().top);
+        let fewest = mls_envelope_greedy_layers(&surface, (first, last), &opts.plan).len();
+        let ratio = result.layers.len() as Real / fewest as Real;
+        println!(
+            "{containment:?}: {} layers, fewest {fewest}: {ratio:.3}",
+            result.layers.len()
+        );
+        assert!(ratio <= 1.03, "{containment:?}: {ratio:.3}");
+        assert_eq!(result.stats.cusp_violations, 0);
+        // (A flat end's section is traced at most a tenth of the cusp inside it: README.)
+        let end_face = 0.1 * cusp;
+        assert!(
+            result.stats.max_wrong_side <= end_face,
+            "{containment:?}: {}",
+            result.stats.max_wrong_side / cusp
         );
     }
 }
