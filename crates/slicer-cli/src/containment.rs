@@ -35,8 +35,9 @@
 //! section's vertex can poke out between a wider one's vertices, and the crossings the
 //! booleans add lie on chords. Each outline vertex is therefore moved onto the smooth
 //! section that bounds the layer there (the one it lies deepest inside for excess, farthest
-//! outside for deficient), so that, vertex by vertex, the outline is on the right side of
-//! every section. The measurement ([`crate::measure_layer`]) then measures the outline's
+//! outside for deficient), without crossing another, so that, vertex by vertex, the
+//! outline is on the right side of every section and no farther from the surface than
+//! they ask. The measurement ([`crate::measure_layer`]) then measures the outline's
 //! walls from each vertex at that section's height ([`Contained::lifted`]), where it is on
 //! the surface as a plain slice contour's points are.
 
@@ -187,10 +188,14 @@ const VERTICES_PER_TASK: usize = 16;
 /// |g|/|∇g| signed by g. A vertex of the outermost (innermost) section stays where it is
 /// (to [`ON_SECTION`]); one of another section, which the polygons' chords let through,
 /// and a crossing the boolean added (on a chord of two sections, inside both by up to the
-/// chord tolerance) move onto it, by Newton steps on g along its in-plane gradient —
-/// outward too under deficient, where a crossing inside every section is on the right
-/// side but deeper in the part than the sections ask (a deficient layer's walls stood
-/// up to a chord's sag too deep: the bottle of docs/plans.md, 81 layers before, 80 now). Where the
+/// chord tolerance) move onto it, by Newton steps on g along its in-plane gradient. A
+/// vertex on the wrong side of a section moves onto the one it is deepest on the wrong
+/// side of, then, where sections cross (a leaning wall's), onto the next it is still on
+/// the wrong side of, up to [`ROUNDS`]. A vertex on the right side of every section but
+/// off the bounding one moves onto it too (a deficient intersection's crossings: inside
+/// every section, but up to a chord's sag deeper in the part than the sections ask — the
+/// bottle of docs/plans.md, 81 layers before, 80 now), but no further than keeps it on the
+/// right side of every other ([`BACK_STEPS`]). Where the
 /// surface is nearly horizontal (in-plane gradient under a tenth of the whole) or the field
 /// cannot be evaluated, the vertex stays, at the height of its nearest section.
 fn onto_bounding_section(
@@ -208,26 +213,30 @@ fn onto_bounding_section(
     } else {
         1.0
     };
-    // (signed distance × sign, |signed distance|, height): the bounding section has the
-    // smallest first; the vertex's own (nearest) section the smallest second.
-    let mut bounding: Option<(Real, Real)> = None;
-    let mut nearest: Option<(Real, Real)> = None;
-    for &h in heights {
-        let Ok(f) = surface.gradient(frame.to_world(uv, h)) else {
-            continue;
-        };
-        let slope = f.gradient.length();
-        if !(slope > 0.0 && slope.is_finite()) {
-            continue;
+    // At a point: (signed distance × sign, height) of the bounding section, the smallest
+    // first, and (|signed distance|, height) of the nearest, the smallest first.
+    let assess = |surface: &mut Patch<'_>, at: Point2| {
+        let mut bounding: Option<(Real, Real)> = None;
+        let mut nearest: Option<(Real, Real)> = None;
+        for &h in heights {
+            let Ok(f) = surface.gradient(frame.to_world(at, h)) else {
+                continue;
+            };
+            let slope = f.gradient.length();
+            if !(slope > 0.0 && slope.is_finite()) {
+                continue;
+            }
+            let d = f.g / slope;
+            if bounding.is_none_or(|(b, _)| sign * d < b) {
+                bounding = Some((sign * d, h));
+            }
+            if nearest.is_none_or(|(n, _)| d.abs() < n) {
+                nearest = Some((d.abs(), h));
+            }
         }
-        let d = f.g / slope;
-        if bounding.is_none_or(|(b, _)| sign * d < b) {
-            bounding = Some((sign * d, h));
-        }
-        if nearest.is_none_or(|(n, _)| d.abs() < n) {
-            nearest = Some((d.abs(), h));
-        }
-    }
+        (bounding, nearest)
+    };
+    let (bounding, nearest) = assess(surface, uv);
     let (Some((depth, h)), Some((_, own))) = (bounding, nearest) else {
         return (uv, heights.first().copied().unwrap_or(0.0));
     };
@@ -236,21 +245,77 @@ fn onto_bounding_section(
         // excess, of the innermost under deficient).
         return (uv, own);
     }
-    let mut moved = uv;
-    for _ in 0..STEPS {
-        let Ok(f) = surface.gradient(frame.to_world(moved, h)) else {
-            return (uv, own);
-        };
-        let [gu, gv] = frame.to_layer(f.gradient);
-        let in_plane = gu.hypot(gv);
-        if !(in_plane > 0.1 * f.gradient.length()) {
-            return (uv, own);
+    // Newton steps on g at height `h` from `from`, along its in-plane gradient; `None`
+    // where the surface is nearly horizontal or the field cannot be evaluated.
+    let onto = |surface: &mut Patch<'_>, from: Point2, h: Real| {
+        let mut moved = from;
+        for _ in 0..STEPS {
+            let f = surface.gradient(frame.to_world(moved, h)).ok()?;
+            let [gu, gv] = frame.to_layer(f.gradient);
+            let in_plane = gu.hypot(gv);
+            if !(in_plane > 0.1 * f.gradient.length()) {
+                return None;
+            }
+            let step = f.g / (in_plane * in_plane);
+            moved = [moved[0] - step * gu, moved[1] - step * gv];
         }
-        let step = f.g / (in_plane * in_plane);
-        moved = [moved[0] - step * gu, moved[1] - step * gv];
+        Some(moved)
+    };
+    let right_side = |b: Option<(Real, Real)>| b.is_some_and(|(d, _)| d >= -on_section);
+    if depth < 0.0 {
+        // On the wrong side of a section: onto the one it is deepest on the wrong side of;
+        // where the sections cross, that can leave it on the wrong side of another, which
+        // it then moves onto in turn (further out under excess, further in under deficient).
+        let (mut at, mut h) = (uv, h);
+        for _ in 0..ROUNDS {
+            let Some(moved) = onto(surface, at, h) else {
+                return if at == uv { (uv, own) } else { (at, h) };
+            };
+            match assess(surface, moved).0 {
+                Some((d, next)) if d < -on_section => (at, h) = (moved, next),
+                _ => return (moved, h),
+            }
+        }
+        return (at, h);
     }
-    (moved, h)
+    // On the right side of every section but off the bounding one (a crossing of a
+    // deficient intersection, inside both sections by a chord's sag): onto it, but where
+    // the sections cross the move can leave another; then only as far as keeps the vertex
+    // on the right side of all, by bisection.
+    let Some(moved) = onto(surface, uv, h) else {
+        return (uv, own);
+    };
+    if right_side(assess(surface, moved).0) {
+        return (moved, h);
+    }
+    let along = |t: Real| {
+        [
+            uv[0] + t * (moved[0] - uv[0]),
+            uv[1] + t * (moved[1] - uv[1]),
+        ]
+    };
+    let (mut ok, mut bad) = (0.0, 1.0);
+    for _ in 0..BACK_STEPS {
+        let t = 0.5 * (ok + bad);
+        if right_side(assess(surface, along(t)).0) {
+            ok = t;
+        } else {
+            bad = t;
+        }
+    }
+    let at = along(ok);
+    let height = assess(surface, at).1.map_or(own, |(_, h)| h);
+    (at, height)
 }
+
+/// Sections a vertex on their wrong side is moved onto in turn, at most
+/// ([`onto_bounding_section`]).
+const ROUNDS: usize = 3;
+
+/// Bisection steps back towards a vertex's place when moving it onto its bounding section
+/// would put it on the wrong side of another ([`onto_bounding_section`]): to 1/256 of the
+/// move.
+const BACK_STEPS: usize = 8;
 
 #[cfg(test)]
 #[path = "containment_tests.rs"]

@@ -259,3 +259,91 @@ fn every_outline_vertex_lies_on_its_bounding_section_in_both_containments() {
         }
     }
 }
+
+#[test]
+fn outline_vertices_stay_on_the_right_side_of_sections_that_cross() {
+    // A cylinder of radius 1 leaning 0.3 rad from the axis: its sections at z = ±0.3 are
+    // ellipses shifted apart by 0.19, which cross. A crossing vertex of their intersection
+    // is inside both; moved straight onto one it can leave the other: it must stop where it
+    // still lies inside both (deficient), and outside both for the union (excess).
+    let (tilt, radius) = (0.3_f64, 1.0);
+    let axis = Vec3::new(tilt.sin(), 0.0, tilt.cos());
+    let (e1, e2) = (Vec3::new(tilt.cos(), 0.0, -tilt.sin()), Vec3::Y);
+    let (mut positions, mut normals) = (Vec::new(), Vec::new());
+    for i in 0..120 {
+        for j in 0..160 {
+            #[allow(clippy::cast_precision_loss)] // small counts
+            let (s, angle) = (
+                -1.5 + 3.0 * f64::from(i) / 119.0,
+                std::f64::consts::TAU * f64::from(j) / 160.0,
+            );
+            let n = e1 * angle.cos() + e2 * angle.sin();
+            positions.push(axis * s + n * radius);
+            normals.push(n);
+        }
+    }
+    let cloud = mls_core::PointCloud::with_normals(positions, normals).unwrap();
+    let surface = MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.1)).unwrap();
+    let frame = crate::model::LayerFrame::from_axis(Vec3::Z);
+    // Each section as a 40-gon of its own points (rays from the section's centre).
+    let section = |z: f64| {
+        let centre = axis * (z / tilt.cos());
+        let points = (0..40)
+            .map(|k| {
+                let angle = std::f64::consts::TAU * f64::from(k) / 40.0;
+                let dir = Vec3::new(angle.cos(), angle.sin(), 0.0);
+                let at = |r: f64| Vec3::new(centre.x, centre.y, z) + dir * r;
+                let g = |r: f64| surface.implicit(at(r)).unwrap().g;
+                let (mut inside, mut outside) = (0.95, 1.1);
+                assert!(g(inside) < 0.0 && g(outside) > 0.0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (inside + outside);
+                    if g(mid) < 0.0 {
+                        inside = mid;
+                    } else {
+                        outside = mid;
+                    }
+                }
+                at(inside)
+            })
+            .collect();
+        (
+            z,
+            vec![crate::model::Contour {
+                closed: true,
+                hole: false,
+                points,
+            }],
+        )
+    };
+    let sections = vec![section(-0.3), section(0.3)];
+    let distance = |p: Vec3, z: f64| {
+        let f = surface.gradient(Vec3::new(p.x, p.y, z)).unwrap();
+        f.g / f.gradient.length()
+    };
+    for containment in [Containment::Excess, Containment::Deficient] {
+        let outline = super::contain(&surface, frame, containment, 0.0, &sections, 0.001)
+            .expect("finite sections");
+        let mut on_one = 0;
+        for p in outline.lifted.iter().flat_map(|c| c.points.iter().copied()) {
+            let d = [distance(p, -0.3), distance(p, 0.3)];
+            for d in d {
+                match containment {
+                    Containment::Excess => {
+                        assert!(d > -1e-6, "{containment:?}: {p} inside by {d:.2e}")
+                    }
+                    _ => assert!(d < 1e-6, "{containment:?}: {p} outside by {d:.2e}"),
+                }
+            }
+            if d.iter().any(|d| d.abs() < 1e-4) {
+                on_one += 1;
+            }
+        }
+        // And each as near its bounding section as that allows: on it to 10⁻⁴.
+        let all = outline.lifted.iter().map(|c| c.points.len()).sum::<usize>();
+        assert!(
+            on_one * 10 >= all * 9,
+            "{containment:?}: {on_one} of {all} on a section"
+        );
+    }
+}

@@ -206,9 +206,10 @@ fn main() -> anyhow::Result<()> {
          slack is too small to save a layer for the trial layers it costs to find. \
          `--restack all` takes every layer so, bisected to 0.1 % of its thickness: it is \
          the slicer's own greedy stack on its own outlines, at about ten trial layers per \
-         layer (this table took 169 s before its column and the envelope stacks, 510 s \
-         with them). It saves one layer in 12 of the 18 rows, two on the can and the cup \
-         under deficient, four and five on the two tori under excess and deficient, none \
+         layer (this table took 169 s before its column and the envelope stacks, about 460 s \
+         with them). It saves one layer in 10 of the 18 rows, two on the bottle under \
+         excess and on the can and the cup under deficient, four and five on the two tori \
+         under excess and deficient, none \
          on the can at mid-height and the bottle under deficient, and costs one on the cup \
          under excess (its rim, where the measured cusp is not monotone in the thickness \
          and a greedy stack is not the fewest). With excess and deficient \
