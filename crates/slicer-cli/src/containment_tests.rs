@@ -330,7 +330,7 @@ fn outline_vertices_stay_on_the_right_side_of_sections_that_cross() {
             for d in d {
                 match containment {
                     Containment::Excess => {
-                        assert!(d > -1e-6, "{containment:?}: {p} inside by {d:.2e}")
+                        assert!(d > -1e-6, "{containment:?}: {p} inside by {d:.2e}");
                     }
                     _ => assert!(d < 1e-6, "{containment:?}: {p} outside by {d:.2e}"),
                 }
