@@ -327,8 +327,10 @@ pub enum Restack {
     /// Every layer, bottom-up: from each bottom the thickest layer whose measured cusp is
     /// within the bound (and on the side the containment asks), bisected to
     /// [`GREEDY_PRECISION`] of its thickness. The fewest layers the measured bound admits
-    /// (greedy stacking is optimal where a thinner layer from the same bottom is within the
-    /// bound when a thicker one is), at about ten trial layers per layer.
+    /// where greedy stacking is optimal (where a thinner layer from the same bottom is
+    /// within the bound when a thicker one is; at the cup's rim of docs/plans.md it is not,
+    /// and the stack costs a layer more than [`Restack::Runs`]), at about ten trial
+    /// layers per layer.
     All,
 }
 

@@ -353,7 +353,8 @@ pub struct SliceArgs {
     /// merged where their union is measured within it; `off`: faster, the planner's layers
     /// (still split where over the bound); `all`: every layer found by measuring, the
     /// thickest from its bottom whose measured cusp is within the bound (the fewest layers
-    /// the bound admits; about ten trial layers per layer, several times slower).
+    /// the bound admits where the measured cusp grows with the thickness; about ten trial
+    /// layers per layer, several times slower).
     #[arg(long, value_enum, default_value = "on")]
     pub restack: RestackArg,
     /// Contour method.
