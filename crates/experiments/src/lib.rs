@@ -90,7 +90,7 @@ pub use crate::mesh::{
 };
 pub use crate::nominal::{Deviation, Nominal, sphere_shape};
 pub use crate::optimum::{
-    DENSE_PER_WALL, dense_wrong_side, exact_envelope_greedy_layers, exact_greedy_layers,
+    DENSE_PER_WALL, dense_deviation, exact_envelope_greedy_layers, exact_greedy_layers,
     mls_envelope_greedy_layers, mls_greedy_layers, optimum_for_samples, optimum_layers,
     result_wrong_side,
 };

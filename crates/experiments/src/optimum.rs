@@ -238,7 +238,7 @@ pub fn exact_greedy_layers(nominal: &Nominal, opts: &PlanOptions) -> Vec<slicer_
 /// angle: the MLS surface of a sampled shape of revolution is round only to about 10⁻⁴ of
 /// its size, so the bound at other angles can differ slightly). Under excess and deficient
 /// a layer is admissible only where its walls are on the side asked along their whole
-/// height ([`dense_wrong_side`]): the wall ends alone miss where the MLS surface dips
+/// height ([`dense_deviation`]): the wall ends alone miss where the MLS surface dips
 /// between them (the bottle's neck and lip under deficient, its top under excess: without
 /// it, stacks of 78 and 77 layers whose walls cross the surface by up to a δ). `range` is
 /// the height range to stack (the slicer's: its samples' lowest and highest).
@@ -274,14 +274,11 @@ pub fn mls_greedy_layers(
             std::slice::from_ref(&contour),
             opts.cusp,
         );
-        let dense = dense_wrong_side(
-            surface,
-            walls,
-            &contour.points,
-            opts.containment,
-            opts.cusp,
-            DENSE_PER_WALL,
-        );
+        let dense = if opts.containment == Containment::Mid {
+            0.0
+        } else {
+            dense_deviation(surface, walls, &contour.points, opts.containment, opts.cusp).1
+        };
         (m.cusp, m.wrong_side(opts.containment).max(dense))
     };
     greedy_under(&measure, range, opts)
@@ -302,25 +299,25 @@ fn off_the_point(z: Real, from: Real, b: Real, t: Real) -> Real {
     }
 }
 
-/// Walls measured densely per wall in [`dense_wrong_side`] (the slicer's own measure
+/// Walls measured densely per wall in [`dense_deviation`] (the slicer's own measure
 /// looks at a wall's ends and where it turns back only).
 pub const DENSE_PER_WALL: usize = 32;
 
-/// How far the vertical walls through `points` over the layer `walls` lie on the side
-/// `containment` forbids (input units; 0 for mid): each measured at `per_wall + 1` evenly
-/// spaced heights from the bottom to the top by [`measure_layer`] (each height the end of
-/// a half-wall from the cut).
+/// The cusp and the wrong side (`containment`'s; 0 for mid) of the vertical walls through
+/// `points` (all at the cut, `walls.slice_height`) over the layer `walls`, in input
+/// units: each wall measured at [`DENSE_PER_WALL`]` + 1` evenly spaced heights from the
+/// bottom to the top by [`measure_layer`] (each height the end of a half-wall from the
+/// cut).
 #[must_use]
-pub fn dense_wrong_side(
+pub fn dense_deviation(
     surface: &MlsSurface,
     walls: LayerWalls,
     points: &[Vec3],
     containment: Containment,
     cusp: Real,
-    per_wall: usize,
-) -> Real {
-    if containment == Containment::Mid || per_wall == 0 || points.is_empty() {
-        return 0.0;
+) -> (Real, Real) {
+    if points.is_empty() {
+        return (0.0, 0.0);
     }
     let frame = LayerFrame::from_axis(Vec3::Z);
     let contour = Contour {
@@ -329,11 +326,11 @@ pub fn dense_wrong_side(
         points: points.to_vec(),
     };
     let c = walls.slice_height;
-    (0..=per_wall)
+    (0..=DENSE_PER_WALL)
         .map(|k| {
             #[allow(clippy::cast_precision_loss)] // small counts
             let z = off_the_point(
-                walls.bottom + (walls.top - walls.bottom) * k as Real / per_wall as Real,
+                walls.bottom + (walls.top - walls.bottom) * k as Real / DENSE_PER_WALL as Real,
                 c,
                 walls.bottom,
                 walls.top,
@@ -343,14 +340,16 @@ pub fn dense_wrong_side(
                 top: z.max(c),
                 slice_height: c,
             };
-            measure_layer(surface, frame, half, std::slice::from_ref(&contour), cusp)
-                .wrong_side(containment)
+            let m = measure_layer(surface, frame, half, std::slice::from_ref(&contour), cusp);
+            (m.cusp, m.wrong_side(containment))
         })
-        .fold(0.0, Real::max)
+        .fold((0.0, 0.0), |(a, b), (c, w)| {
+            (Real::max(a, c), Real::max(b, w))
+        })
 }
 
 /// How far the walls of the slicer's layers lie on the side the containment forbids,
-/// measured densely ([`dense_wrong_side`], [`DENSE_PER_WALL`]) through every `stride`-th
+/// measured densely ([`dense_deviation`], [`DENSE_PER_WALL`]) through every `stride`-th
 /// point of each contour: the layers out by more than [`slicer_cli::MEASURE_TOLERANCE`]
 /// of the cusp, and the most any is out (input units).
 #[must_use]
@@ -373,14 +372,11 @@ pub fn result_wrong_side(
             top: layer.top,
             slice_height: layer.slice_height,
         };
-        let worst = dense_wrong_side(
-            surface,
-            walls,
-            &points,
-            opts.containment,
-            opts.cusp,
-            DENSE_PER_WALL,
-        );
+        let worst = if opts.containment == Containment::Mid {
+            0.0
+        } else {
+            dense_deviation(surface, walls, &points, opts.containment, opts.cusp).1
+        };
         if worst > tolerance {
             out.0 += 1;
         }
@@ -468,7 +464,7 @@ pub fn exact_envelope_greedy_layers(
 /// radius at the bottom, the top, or an extremum of the root's radius inside (found on a
 /// grid of h/8 of the surface's meridian, refined by a parabola), as the slicer's union and
 /// intersection of sections do. Such walls are on the side asked by construction; the
-/// cusp is their deviation from the MLS surface measured densely ([`DENSE_PER_WALL`]).
+/// cusp is their deviation from the MLS surface measured densely ([`dense_deviation`]).
 /// Where the number of roots changes inside the layer (a torus's top, the cup's rim), the
 /// walls are those through one cut section, as in [`mls_greedy_layers`], and admissible
 /// only when on the side asked. This is the fewest layers meeting the slicer's bound with
@@ -543,10 +539,10 @@ pub fn mls_envelope_greedy_layers(
         heights.extend(extrema.iter().copied().filter(|&z| z > b && z < t));
         let sections: Vec<Vec<(Real, Real)>> = heights.iter().map(|&z| roots_at(z)).collect();
         let count = sections.first().map_or(0, Vec::len);
-        let walls = if count > 0 && sections.iter().all(|r| r.len() == count) {
+        let (points, cut) = if count > 0 && sections.iter().all(|r| r.len() == count) {
             // The envelope: each root's farthest (excess, outward normal +x) or nearest
             // radius over the layer, and the reverse for a wall facing the axis.
-            (0..count)
+            let walls = (0..count)
                 .map(|i| {
                     let side = sections[0][i].1;
                     let outward = (containment == Containment::Excess) == (side > 0.0);
@@ -558,56 +554,29 @@ pub fn mls_envelope_greedy_layers(
                     };
                     Vec3::new(x, 0.0, b)
                 })
-                .collect::<Vec<_>>()
+                .collect::<Vec<_>>();
+            (walls, b)
         } else {
             let at_cut = roots_at(c);
             if at_cut.is_empty() {
                 return (Real::INFINITY, Real::INFINITY);
             }
-            at_cut
+            let walls = at_cut
                 .into_iter()
                 .map(|(x, _)| Vec3::new(x, 0.0, c))
-                .collect()
+                .collect();
+            (walls, c)
         };
-        wall_deviation(surface, b, t, &walls, opts.cusp, containment)
+        let walls = LayerWalls {
+            bottom: b,
+            top: t,
+            slice_height: cut,
+        };
+        dense_deviation(surface, walls, &points, containment, opts.cusp)
     };
     // Envelope walls are the same for either cut; a changing root count takes the cut that
     // keeps the containment best.
     greedy_with_cuts(&measure, &|b, t| vec![b, t], range, opts)
-}
-
-/// The cusp and the wrong side of the vertical walls through `points` (each at its own
-/// height) over `[b, t]`, measured at [`DENSE_PER_WALL`]` + 1` evenly spaced heights.
-fn wall_deviation(
-    surface: &MlsSurface,
-    b: Real,
-    t: Real,
-    points: &[Vec3],
-    cusp: Real,
-    containment: Containment,
-) -> (Real, Real) {
-    let frame = LayerFrame::from_axis(Vec3::Z);
-    let mut worst = (0.0, 0.0);
-    for p in points {
-        let contour = Contour {
-            closed: false,
-            hole: false,
-            points: vec![*p],
-        };
-        for k in 0..=DENSE_PER_WALL {
-            #[allow(clippy::cast_precision_loss)] // small counts
-            let z = off_the_point(b + (t - b) * k as Real / DENSE_PER_WALL as Real, p.z, b, t);
-            let half = LayerWalls {
-                bottom: z.min(p.z),
-                top: z.max(p.z),
-                slice_height: p.z,
-            };
-            let m = measure_layer(surface, frame, half, std::slice::from_ref(&contour), cusp);
-            worst.0 = Real::max(worst.0, m.cusp);
-            worst.1 = Real::max(worst.1, m.wrong_side(containment));
-        }
-    }
-    worst
 }
 
 /// The valid roots of g on the segment from (0, 0, z) to (reach, 0, z): sign changes on a

@@ -180,16 +180,23 @@ fn a_deficient_outline_drops_crumbs_below_the_chord_and_excess_keeps_them() {
     assert_eq!(kept.contours.iter().filter(|c| c.closed).count(), 2);
 }
 
-/// A regular polygon of `n` vertices on the MLS section of `surface` at height `z`, the
-/// first at angle `phase`: each vertex the root of g on its ray from the axis (bisection).
-fn section_polygon(surface: &MlsSurface, z: f64, n: usize, phase: f64) -> crate::model::Contour {
+/// A polygon of `n` vertices on the MLS section of `surface` through `centre` (at its
+/// height), the first at angle `phase`: each vertex the root of g on its ray from the
+/// centre, bisected in `(inside, outside)` (distances along the ray).
+fn section_polygon(
+    surface: &MlsSurface,
+    centre: Vec3,
+    n: usize,
+    phase: f64,
+    (inside, outside): (f64, f64),
+) -> crate::model::Contour {
     let points = (0..n)
         .map(|k| {
             #[allow(clippy::cast_precision_loss)] // small counts
             let angle = phase + std::f64::consts::TAU * k as f64 / n as f64;
-            let dir = Vec3::new(angle.cos(), angle.sin(), 0.0);
-            let g = |r: f64| surface.implicit(dir * r + Vec3::Z * z).unwrap().g;
-            let (mut inside, mut outside) = (0.9, 1.1);
+            let at = |r: f64| centre + Vec3::new(angle.cos(), angle.sin(), 0.0) * r;
+            let g = |r: f64| surface.implicit(at(r)).unwrap().g;
+            let (mut inside, mut outside) = (inside, outside);
             assert!(g(inside) < 0.0 && g(outside) > 0.0);
             for _ in 0..60 {
                 let mid = 0.5 * (inside + outside);
@@ -199,7 +206,7 @@ fn section_polygon(surface: &MlsSurface, z: f64, n: usize, phase: f64) -> crate:
                     outside = mid;
                 }
             }
-            dir * inside + Vec3::Z * z
+            at(inside)
         })
         .collect();
     crate::model::Contour {
@@ -223,8 +230,26 @@ fn every_outline_vertex_lies_on_its_bounding_section_in_both_containments() {
     #[allow(clippy::cast_precision_loss)] // small counts
     let half_step = std::f64::consts::PI / n as f64;
     let sections = vec![
-        (-0.05, vec![section_polygon(&surface, -0.05, n, 0.0)]),
-        (0.05, vec![section_polygon(&surface, 0.05, n, half_step)]),
+        (
+            -0.05,
+            vec![section_polygon(
+                &surface,
+                Vec3::Z * -0.05,
+                n,
+                0.0,
+                (0.9, 1.1),
+            )],
+        ),
+        (
+            0.05,
+            vec![section_polygon(
+                &surface,
+                Vec3::Z * 0.05,
+                n,
+                half_step,
+                (0.9, 1.1),
+            )],
+        ),
     ];
     for containment in [Containment::Excess, Containment::Deficient] {
         let outline = super::contain(&surface, frame, containment, 0.0, &sections, 0.001)
@@ -288,32 +313,10 @@ fn outline_vertices_stay_on_the_right_side_of_sections_that_cross() {
     // Each section as a 40-gon of its own points (rays from the section's centre).
     let section = |z: f64| {
         let centre = axis * (z / tilt.cos());
-        let points = (0..40)
-            .map(|k| {
-                let angle = std::f64::consts::TAU * f64::from(k) / 40.0;
-                let dir = Vec3::new(angle.cos(), angle.sin(), 0.0);
-                let at = |r: f64| Vec3::new(centre.x, centre.y, z) + dir * r;
-                let g = |r: f64| surface.implicit(at(r)).unwrap().g;
-                let (mut inside, mut outside) = (0.95, 1.1);
-                assert!(g(inside) < 0.0 && g(outside) > 0.0);
-                for _ in 0..60 {
-                    let mid = 0.5 * (inside + outside);
-                    if g(mid) < 0.0 {
-                        inside = mid;
-                    } else {
-                        outside = mid;
-                    }
-                }
-                at(inside)
-            })
-            .collect();
+        let centre = Vec3::new(centre.x, centre.y, z);
         (
             z,
-            vec![crate::model::Contour {
-                closed: true,
-                hole: false,
-                points,
-            }],
+            vec![section_polygon(&surface, centre, 40, 0.0, (0.95, 1.1))],
         )
     };
     let sections = vec![section(-0.3), section(0.3)];

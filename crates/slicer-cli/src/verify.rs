@@ -457,22 +457,13 @@ fn greedy_measured(
                 top = floor;
             }
         }
-        let mut layer = match (within, first, at_floor) {
+        let layer = match (within, first, at_floor) {
             (Some((w, _)), _, _) => w,
             (None, Some(f), _) => f,
             (None, None, Some(f)) => f,
             (None, None, None) => trial(bottom, floor),
         };
-        let top = layer.planned.top;
-        // No sliver thinner than layer_min below the top.
-        if hi - top < opts.layer_min && top < hi {
-            let whole = trial(bottom, hi);
-            layer = if within_bound(&whole) || hi - bottom < 2.0 * opts.layer_min {
-                whole
-            } else {
-                trial(bottom, (hi - opts.layer_min).max(floor))
-            };
-        }
+        let layer = no_sliver_below(layer, (bottom, hi), opts, &trial, &within_bound);
         if !(layer.planned.top > bottom) {
             return None;
         }
@@ -480,6 +471,29 @@ fn greedy_measured(
         out.push(layer);
     }
     Some(out)
+}
+
+/// `layer` (from `bottom`), or, where it would leave a sliver thinner than `layer_min`
+/// below `hi`, the layer up to `hi` if that is within the bound (or the two would be
+/// thinner than two `layer_min`), else one ending `layer_min` below `hi`.
+fn no_sliver_below(
+    layer: Built,
+    (bottom, hi): (Real, Real),
+    opts: &PlanOptions,
+    trial: &dyn Fn(Real, Real) -> Built,
+    within_bound: &dyn Fn(&Built) -> bool,
+) -> Built {
+    let top = layer.planned.top;
+    if !(hi - top < opts.layer_min && top < hi) {
+        return layer;
+    }
+    let whole = trial(bottom, hi);
+    if within_bound(&whole) || hi - bottom < 2.0 * opts.layer_min {
+        whole
+    } else {
+        let floor = (bottom + opts.layer_min).min(hi);
+        trial(bottom, (hi - opts.layer_min).max(floor))
+    }
 }
 
 /// Most trial layers [`merge_pairs`] builds.
@@ -877,7 +891,7 @@ fn stack_measured(
             };
             top = next.clamp(floor, ceiling);
         }
-        let mut layer = match (within, first) {
+        let layer = match (within, first) {
             (Some(w), _) => w,
             (None, Some(f)) => f,
             (None, None) => trial(bottom, floor),
@@ -914,15 +928,7 @@ fn stack_measured(
                 }
             }
         }
-        // No sliver thinner than layer_min below the top.
-        if hi - top < opts.layer_min && top < hi {
-            let whole = trial(bottom, hi);
-            layer = if within_bound(&whole) || hi - bottom < 2.0 * opts.layer_min {
-                whole
-            } else {
-                trial(bottom, (hi - opts.layer_min).max(floor))
-            };
-        }
+        let layer = no_sliver_below(layer, (bottom, hi), opts, &trial, &within_bound);
         if !(layer.planned.top > bottom) {
             return None;
         }

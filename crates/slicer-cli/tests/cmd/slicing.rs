@@ -260,14 +260,17 @@ fn restack_takes_the_cans_slack_and_is_the_same_on_any_thread_count() {
     // Fewer layers, every one still measured within the bound.
     assert!(layers(&on).len() < layers(&off).len());
     let cusp = on["params"]["cusp"].as_f64().unwrap();
-    for l in layers(&on) {
-        let m = l["measured"]["cusp"].as_f64().unwrap();
-        assert!(
-            m <= cusp * (1.0 + 1e-3),
-            "layer at {}: {m} > {cusp}",
-            l["bottom"]
-        );
-    }
+    let within_the_bound = |v: &serde_json::Value| {
+        for l in layers(v) {
+            let m = l["measured"]["cusp"].as_f64().unwrap();
+            assert!(
+                m <= cusp * (1.0 + 1e-3),
+                "layer at {}: {m} > {cusp}",
+                l["bottom"]
+            );
+        }
+    };
+    within_the_bound(&on);
     assert_eq!(
         on["layers"], on1["layers"],
         "thread count changed the restack"
@@ -277,14 +280,7 @@ fn restack_takes_the_cans_slack_and_is_the_same_on_any_thread_count() {
     let (all, all_summary) = slice("all.json", &["--restack", "all", "--threads", "2"]);
     let (all1, _) = slice("all1.json", &["--restack", "all", "--threads", "1"]);
     assert!(layers(&all).len() <= layers(&on).len(), "{all_summary}");
-    for l in layers(&all) {
-        let m = l["measured"]["cusp"].as_f64().unwrap();
-        assert!(
-            m <= cusp * (1.0 + 1e-3),
-            "layer at {}: {m} > {cusp}",
-            l["bottom"]
-        );
-    }
+    within_the_bound(&all);
     assert_eq!(
         all["layers"], all1["layers"],
         "thread count changed the greedy"
