@@ -37,7 +37,7 @@ for line in open(sys.argv[1]):
     d = {k: float(v) for k, v in re.findall(r"(\w+) ([0-9.]+)", rest.split("seconds", 1)[1])}
     d["wall"] = float(wall)
     rows.setdefault((b, t), []).append(d)
-keys = ["surface", "samples", "plan", "contours", "total", "wall"]
+keys = ["surface", "samples", "plan", "contours", "measure", "total", "wall"]
 print("| binary | threads | " + " | ".join(keys) + " |")
 print("|" + "---|" * (len(keys) + 2))
 med = {}

@@ -14,8 +14,9 @@ use anyhow::Context as _;
 use mls_core::synth::{self, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3};
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, CliRun, Mesh, Nominal, bunny_conf_path, bunny_path, mls_residual,
-    optimum_for_samples, optimum_layers, quantile, slice_as_cli, slice_z, sphere_shape,
+    BUNNY_HOLE_BANDS, CliRun, Fig11Case, Mesh, Nominal, bunny_conf_path, bunny_path, fig11_cases,
+    mls_residual, optimum_for_samples, optimum_layers, quantile, slice_as_cli, slice_z,
+    sphere_shape,
 };
 use slicer_cli::{
     Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
@@ -96,61 +97,56 @@ fn can_table() -> anyhow::Result<CanFigures> {
     let mut worst_ratio: Real = 0.0;
     let mut worst_auto: Real = 0.0;
     for recompute in [false, true] {
-        for n in [2500, 5000] {
-            for sampling in [Sampling::QuasiUniform, Sampling::Random(11)] {
-                for sigma in [0.01, 0.02, 0.03] {
-                    for h in [Some(0.12), None] {
-                        let mut cloud = can.shape.sample(n, sampling);
-                        synth::add_normal_noise(&mut cloud, sigma, 7);
-                        let mut opts = SurfaceOptions::default().with_recompute_normals(recompute);
-                        if let Some(h) = h {
-                            opts = opts.with_h(h);
-                        }
-                        let surface = MlsSurface::new(cloud, &opts)?;
-                        let out = slice_z(&surface, HEIGHT, CHORD);
-                        let pts: Vec<Vec3> = out
-                            .contours
-                            .iter()
-                            .flat_map(|c| c.points.iter().copied())
-                            .collect();
-                        let d: Vec<Real> = pts.iter().map(|p| can.distance(*p)).collect();
-                        let max = d.iter().copied().fold(0.0, Real::max);
-                        let rms =
-                            (d.iter().map(|x| x * x).sum::<Real>() / d.len().max(1) as Real).sqrt();
-                        let plane = pts
-                            .iter()
-                            .map(|p| (p.z - HEIGHT).abs())
-                            .fold(0.0, Real::max);
-                        let (resid, failed) = mls_residual(&surface, &pts);
-                        assert_eq!(failed, 0, "a contour point of the can does not project");
-                        let resid = resid / surface.h();
-                        let closed = out.contours.iter().filter(|c| c.closed).count();
-                        let ok = !pts.is_empty() && max < sigma;
-                        rows += 1;
-                        holds += usize::from(ok);
-                        worst_ratio = worst_ratio.max(max / sigma);
-                        if h.is_none() {
-                            worst_auto = worst_auto.max(max / sigma);
-                        }
-                        println!(
-                            "| {n} | {} | {} | {sigma} | {} | {} | {} | {closed} | {} | {} | {} | {:.2} | {} | {} |",
-                            sampling_name(sampling),
-                            if recompute { "PCA" } else { "exact" },
-                            match h {
-                                Some(h) => format!("{h}"),
-                                None => format!("auto {:.3}", surface.h()),
-                            },
-                            pts.len(),
-                            out.contours.len(),
-                            fmt(max),
-                            fmt(rms),
-                            if ok { "yes" } else { "**no**" },
-                            max / sigma,
-                            fmt(plane),
-                            fmt(resid),
-                        );
-                    }
+        for case in fig11_cases() {
+            let Fig11Case { n, sampling, sigma } = case;
+            for h in [Some(0.12), None] {
+                let cloud = case.cloud(&can);
+                let mut opts = SurfaceOptions::default().with_recompute_normals(recompute);
+                if let Some(h) = h {
+                    opts = opts.with_h(h);
                 }
+                let surface = MlsSurface::new(cloud, &opts)?;
+                let out = slice_z(&surface, HEIGHT, CHORD);
+                let pts: Vec<Vec3> = out
+                    .contours
+                    .iter()
+                    .flat_map(|c| c.points.iter().copied())
+                    .collect();
+                let d: Vec<Real> = pts.iter().map(|p| can.distance(*p)).collect();
+                let max = d.iter().copied().fold(0.0, Real::max);
+                let rms = (d.iter().map(|x| x * x).sum::<Real>() / d.len().max(1) as Real).sqrt();
+                let plane = pts
+                    .iter()
+                    .map(|p| (p.z - HEIGHT).abs())
+                    .fold(0.0, Real::max);
+                let (resid, failed) = mls_residual(&surface, &pts);
+                assert_eq!(failed, 0, "a contour point of the can does not project");
+                let resid = resid / surface.h();
+                let closed = out.contours.iter().filter(|c| c.closed).count();
+                let ok = !pts.is_empty() && max < sigma;
+                rows += 1;
+                holds += usize::from(ok);
+                worst_ratio = worst_ratio.max(max / sigma);
+                if h.is_none() {
+                    worst_auto = worst_auto.max(max / sigma);
+                }
+                println!(
+                    "| {n} | {} | {} | {sigma} | {} | {} | {} | {closed} | {} | {} | {} | {:.2} | {} | {} |",
+                    sampling_name(sampling),
+                    if recompute { "PCA" } else { "exact" },
+                    match h {
+                        Some(h) => format!("{h}"),
+                        None => format!("auto {:.3}", surface.h()),
+                    },
+                    pts.len(),
+                    out.contours.len(),
+                    fmt(max),
+                    fmt(rms),
+                    if ok { "yes" } else { "**no**" },
+                    max / sigma,
+                    fmt(plane),
+                    fmt(resid),
+                );
             }
         }
     }

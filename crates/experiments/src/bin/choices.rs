@@ -4,7 +4,8 @@
 //! where the data ends.
 //!
 //! Run: `cargo run --release -p mlsslice-experiments --bin choices > docs/choices.md`
-//! (about 15 minutes on 2 cores). `--only can,bunny,scans,shapes,edges` runs a subset.
+//! (about 15 minutes on 2 cores). `--only can,bunny,scans,shapes,edges,normals` runs a
+//! subset.
 
 use std::time::Instant;
 
@@ -13,18 +14,18 @@ use clap::Parser;
 use mls_core::synth::{self, RevolvedShape, Sampling, Torus};
 use mls_core::{DataEdge, MlsSurface, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3};
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, CliRun, Mesh, Nominal, bunny_conf_path, bunny_path, quantile, slice_as_cli,
-    slice_z, slice_z_with,
+    BUNNY_HOLE_BANDS, CliRun, Fig11Case, Mesh, Nominal, bunny_conf_path, bunny_path, fig11_cases,
+    quantile, slice_as_cli, slice_z, slice_z_with,
 };
 use slicer_cli::{ContourOptions, Silent, SliceResult, SliceSettings};
 
 #[derive(Parser)]
 struct Args {
-    /// Benchmarks to run (comma separated): can, bunny, scans, shapes, edges.
+    /// Benchmarks to run (comma separated): can, bunny, scans, shapes, edges, normals.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "can,bunny,scans,shapes,edges"
+        default_value = "can,bunny,scans,shapes,edges,normals"
     )]
     only: Vec<String>,
     /// Surface kinds (ak, apss).
@@ -147,6 +148,9 @@ fn main() -> anyhow::Result<()> {
     if run("edges") {
         edges_table()?;
     }
+    if run("normals") {
+        normals_table()?;
+    }
     println!(
         "\n_Total run time: {:.0} s on 2 shared cores._",
         started.elapsed().as_secs_f64()
@@ -173,39 +177,35 @@ fn can_table(choices: &[Choice]) -> anyhow::Result<()> {
         let mut hs = Vec::new();
         let mut worst = (0.0, String::new());
         for recompute in [false, true] {
-            for n in [2500, 5000] {
-                for sampling in [Sampling::QuasiUniform, Sampling::Random(11)] {
-                    for sigma in [0.01, 0.02, 0.03] {
-                        let mut cloud = can.shape.sample(n, sampling);
-                        synth::add_normal_noise(&mut cloud, sigma, 7);
-                        let opts = choice.options().with_recompute_normals(recompute);
-                        let surface = MlsSurface::new(cloud, &opts)?;
-                        let out = slice_z(&surface, 1.2, 1e-3);
-                        let max = out
-                            .contours
-                            .iter()
-                            .flat_map(|c| c.points.iter())
-                            .map(|p| can.distance(*p))
-                            .fold(0.0, Real::max);
-                        let closed = out.contours.len() == 1 && out.contours[0].closed;
-                        let ratio = if closed { max / sigma } else { Real::INFINITY };
-                        if ratio > worst.0 {
-                            worst = (
-                                ratio,
-                                format!(
-                                    "{n} {} {} σ {sigma}",
-                                    match sampling {
-                                        Sampling::QuasiUniform => "quasi",
-                                        Sampling::Random(_) => "random",
-                                    },
-                                    if recompute { "PCA" } else { "exact" }
-                                ),
-                            );
-                        }
-                        ratios.push(ratio);
-                        hs.push(surface.h());
-                    }
+            for case in fig11_cases() {
+                let Fig11Case { n, sampling, sigma } = case;
+                let cloud = case.cloud(&can);
+                let opts = choice.options().with_recompute_normals(recompute);
+                let surface = MlsSurface::new(cloud, &opts)?;
+                let out = slice_z(&surface, 1.2, 1e-3);
+                let max = out
+                    .contours
+                    .iter()
+                    .flat_map(|c| c.points.iter())
+                    .map(|p| can.distance(*p))
+                    .fold(0.0, Real::max);
+                let closed = out.contours.len() == 1 && out.contours[0].closed;
+                let ratio = if closed { max / sigma } else { Real::INFINITY };
+                if ratio > worst.0 {
+                    worst = (
+                        ratio,
+                        format!(
+                            "{n} {} {} σ {sigma}",
+                            match sampling {
+                                Sampling::QuasiUniform => "quasi",
+                                Sampling::Random(_) => "random",
+                            },
+                            if recompute { "PCA" } else { "exact" }
+                        ),
+                    );
                 }
+                ratios.push(ratio);
+                hs.push(surface.h());
             }
         }
         let below = ratios.iter().filter(|r| **r < 1.0).count();
@@ -689,5 +689,83 @@ fn edges_table() -> anyhow::Result<()> {
         println!("{row}");
     }
     println!();
+    Ok(())
+}
+
+/// Fig. 11's rows with PCA normals (docs/accuracy.md (a)) against the normals' neighbours
+/// and smoothing passes: the seed's fixed h = 0.12 and the automatic h.
+fn normals_table() -> anyhow::Result<()> {
+    println!("\n## (f) Normals for the noisy can: neighbours and smoothing\n");
+    println!(
+        "The 12 rows of docs/accuracy.md (a) with PCA normals (`recompute_normals`), default \
+         surface (APSS), with the seed's h = 0.12 and with the automatic h, for each count \
+         of PCA neighbours `k` (`SurfaceOptions::normal_neighbors`) and number of \
+         smoothing passes (`normal_smoothing`; auto: 2 on noisy data, 0 on clean). max/σ as \
+         in (a). The three rows of docs/accuracy.md over σ are the seed's h = 0.12 with \
+         2 500 random points and PCA normals; exact normals give 0.55σ there, so the \
+         normals are what is left. More neighbours or passes bring those rows under σ and \
+         make the automatic h's rows worse (k = 48: over issue 14's 0.8σ). k = 32 meets both \
+         of issue 14's Fig. 11 targets here, and was tried as the default where the median \
+         PCA surface variation shows noise (above `NOISY_VARIATION`, the test that turns \
+         the smoothing on): Fig. 11 then 48 of 48 rows below σ, worst 0.96σ, automatic h \
+         0.67σ; but the merged range scans read as noisy too, and their largest distance \
+         to bun_zipper went 0.726 → 1.510 mm (issue 14's target 1.0 mm; 86 → 85 layers), \
+         so it was not kept.\n"
+    );
+    println!(
+        "| k | smoothing | worst max/σ, h = 0.12 | rows over σ, h = 0.12 | worst max/σ, automatic h |"
+    );
+    println!("|---|---|---|---|---|");
+    let can = Nominal::new(RevolvedShape::can());
+    let configs: [(usize, Option<usize>); 6] = [
+        (16, None),
+        (16, Some(4)),
+        (16, Some(6)),
+        (24, None),
+        (32, None),
+        (48, None),
+    ];
+    for (k, smoothing) in configs {
+        let (mut fixed, mut over, mut auto): (Real, usize, Real) = (0.0, 0, 0.0);
+        for case in fig11_cases() {
+            for h in [Some(0.12), None] {
+                let sigma = case.sigma;
+                let cloud = case.cloud(&can);
+                let mut opts = SurfaceOptions::default().with_recompute_normals(true);
+                opts.normal_neighbors = k;
+                opts.normal_smoothing = smoothing;
+                if let Some(h) = h {
+                    opts = opts.with_h(h);
+                }
+                let surface = MlsSurface::new(cloud, &opts)?;
+                let out = slice_z(&surface, 1.2, 1e-3);
+                let points: Vec<Vec3> = out
+                    .contours
+                    .iter()
+                    .flat_map(|c| c.points.iter().copied())
+                    .collect();
+                let max = points.iter().map(|p| can.distance(*p)).fold(0.0, Real::max);
+                let ratio = if points.is_empty() {
+                    Real::INFINITY
+                } else {
+                    max / sigma
+                };
+                if h.is_some() {
+                    fixed = fixed.max(ratio);
+                    over += usize::from(ratio >= 1.0);
+                } else {
+                    auto = auto.max(ratio);
+                }
+            }
+        }
+        let row = match smoothing {
+            None if k == SurfaceOptions::DEFAULT_NORMAL_NEIGHBORS => {
+                format!("| **{k} (default)** | **auto (2 where noisy)**")
+            }
+            None => format!("| {k} | auto (2 where noisy)"),
+            Some(passes) => format!("| {k} | {passes}"),
+        };
+        println!("{row} | {fixed:.2} | {over} of 12 | {auto:.2} |");
+    }
     Ok(())
 }
