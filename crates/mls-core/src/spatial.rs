@@ -7,6 +7,7 @@ use std::num::NonZeroUsize;
 
 use kiddo::SquaredEuclidean;
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
+use rayon::prelude::*;
 
 use crate::math::{Real, Vec3};
 
@@ -120,14 +121,18 @@ impl SpatialIndex {
 #[must_use]
 pub fn point_spacing(index: &SpatialIndex, positions: &[Vec3], max_samples: usize) -> Real {
     let stride = (positions.len() / max_samples.max(1)).max(1);
-    let mut buf = Vec::with_capacity(2);
+    // In parallel: the median of the same set, whatever the order collected.
     let mut dists: Vec<Real> = positions
-        .iter()
+        .par_iter()
         .step_by(stride)
-        .filter_map(|p| {
-            index.k_nearest(*p, 2, &mut buf);
-            buf.get(1).map(|n| n.dist2.sqrt())
-        })
+        .map_init(
+            || Vec::with_capacity(2),
+            |buf, p| {
+                index.k_nearest(*p, 2, buf);
+                buf.get(1).map(|n| n.dist2.sqrt())
+            },
+        )
+        .flatten()
         .collect();
     if dists.is_empty() {
         return 0.0;
@@ -152,17 +157,21 @@ pub fn density_spacing(
 ) -> Real {
     let k = k.clamp(2, index.len().max(2));
     let stride = (positions.len() / max_samples.max(1)).max(1);
-    let mut buf = Vec::with_capacity(k + 1);
+    // In parallel: the median of the same set, whatever the order collected.
     let mut spacings: Vec<Real> = positions
-        .iter()
+        .par_iter()
         .step_by(stride)
-        .filter_map(|p| {
-            // k + 1 because the point itself is its own nearest neighbour.
-            index.k_nearest(*p, k + 1, &mut buf);
-            let found = buf.len().checked_sub(1)?;
-            let last = buf.last()?;
-            (found > 0).then(|| (std::f64::consts::PI * last.dist2 / found as Real).sqrt())
-        })
+        .map_init(
+            || Vec::with_capacity(k + 1),
+            |buf, p| {
+                // k + 1 because the point itself is its own nearest neighbour.
+                index.k_nearest(*p, k + 1, buf);
+                let found = buf.len().checked_sub(1)?;
+                let last = buf.last()?;
+                (found > 0).then(|| (std::f64::consts::PI * last.dist2 / found as Real).sqrt())
+            },
+        )
+        .flatten()
         .collect();
     if spacings.is_empty() {
         return 0.0;

@@ -379,6 +379,8 @@ fn surface_samples_reporting(
     // robust estimator).
     let mut numbered: Vec<(usize, (Vec3, SurfaceSample))> = groups
         .par_iter()
+        // One task per block (their costs vary with the points they hold).
+        .with_max_len(1)
         .flat_map_iter(|group| {
             let (cell, _) = group[0];
             let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
@@ -513,6 +515,11 @@ pub fn slice(
         .layers
         .par_iter()
         .zip(&plan.diagnostics)
+        // One task per layer: traces are long and unequal, and rayon's default split into
+        // a few runs of layers per thread left one thread idle for the last third (bunny:
+        // 0.166 s of traces on one thread, 0.107 s on the other; one per layer: 0.14 and
+        // 0.13 s).
+        .with_max_len(1)
         .map(|(planned, diag)| {
             // Cancelled: skip the work; the result is dropped below.
             let built = if progress.cancelled() {
@@ -850,6 +857,7 @@ impl LayerTracer<'_> {
         // order, so the outline does not depend on the threads.
         let traced: Vec<(Real, (Vec<Contour>, Real))> = heights
             .into_par_iter()
+            .with_max_len(1) // each section its own task
             .map(|h| (h, self.section(h)))
             .collect();
         let mut chord_error: Real = 0.0;

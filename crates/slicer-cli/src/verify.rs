@@ -146,6 +146,7 @@ pub(crate) fn measure_and_split(
     };
     let mut layers: Vec<Built> = layers
         .into_par_iter()
+        .with_max_len(1) // one task per layer, as the traces (`crate::pipeline`)
         .map(|b| {
             let b = measure(b);
             progress.layer_done();
@@ -202,6 +203,7 @@ pub(crate) fn measure_and_split(
             .filter_map(|(i, b)| planner.split(&b.planned).map(|h| (i, h)))
             .collect::<Vec<_>>()
             .into_par_iter()
+            .with_max_len(1) // one task per split layer
             .map(|(i, [a, b])| {
                 let build = |(planned, diag)| measure(tracer.build(planned, diag));
                 (i, [build(a), build(b)])
