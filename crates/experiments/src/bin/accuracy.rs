@@ -63,11 +63,14 @@ fn sampling_name(s: Sampling) -> &'static str {
 // ---------------------------------------------------------------------------------------
 // (a) The can of the seed's Fig. 11 / Table 2.
 
-/// What (a) found: rows below σ, rows, the worst max/σ with the automatic h.
+/// What (a) found: rows below σ, rows, and the same and the worst max/σ of the rows with
+/// the automatic h.
 #[derive(Clone, Copy)]
 struct CanFigures {
     holds: usize,
     rows: usize,
+    holds_auto: usize,
+    rows_auto: usize,
     worst_auto: Real,
 }
 
@@ -94,6 +97,7 @@ fn can_table() -> anyhow::Result<CanFigures> {
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let can = Nominal::new(RevolvedShape::can());
     let (mut holds, mut rows) = (0, 0);
+    let (mut holds_auto, mut rows_auto) = (0, 0);
     let mut worst_ratio: Real = 0.0;
     let mut worst_auto: Real = 0.0;
     for recompute in [false, true] {
@@ -129,6 +133,8 @@ fn can_table() -> anyhow::Result<CanFigures> {
                 worst_ratio = worst_ratio.max(max / sigma);
                 if h.is_none() {
                     worst_auto = worst_auto.max(max / sigma);
+                    rows_auto += 1;
+                    holds_auto += usize::from(ok);
                 }
                 println!(
                     "| {n} | {} | {} | {sigma} | {} | {} | {} | {closed} | {} | {} | {} | {:.2} | {} | {} |",
@@ -152,7 +158,8 @@ fn can_table() -> anyhow::Result<CanFigures> {
     }
     println!(
         "\n**Summary:** max distance < σ in {holds} of {rows} rows; worst max/σ = \
-         {worst_ratio:.2}; with the automatic h, worst max/σ = {worst_auto:.2} (issue 14's \
+         {worst_ratio:.2}; with the automatic h (the defaults), {holds_auto} of {rows_auto} \
+         rows, worst max/σ = {worst_auto:.2} (issue 14's \
          target: every row below σ, the automatic h's worst at most 0.8σ; Amenta–Kil with \
          2.5 × spacing, the earlier default: 39 of 48 rows, worst 1.60σ; every choice \
          tried: docs/choices.md (a)).\n"
@@ -179,6 +186,8 @@ fn can_table() -> anyhow::Result<CanFigures> {
     Ok(CanFigures {
         holds,
         rows,
+        holds_auto,
+        rows_auto,
         worst_auto,
     })
 }
@@ -732,10 +741,16 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
         met(s_max <= 1.0e-3)
     );
     println!(
-        "| Fig. 11: every row below σ | 39 of 48 | {} of {} | {} |",
+        "| Fig. 11: every row below σ (the seed's h = 0.12 and the automatic h) | 39 of 48 | {} of {} | {} |",
         can.holds,
         can.rows,
         met(can.holds == can.rows)
+    );
+    println!(
+        "| Fig. 11 with the defaults (the automatic h): every row below σ | 20 of 24 (docs/choices.md (a)) | {} of {} | {} |",
+        can.holds_auto,
+        can.rows_auto,
+        met(can.holds_auto == can.rows_auto)
     );
     println!(
         "| Fig. 11: worst row with the automatic h ≤ 0.8σ | 1.60σ | {:.2}σ | {} |",
@@ -777,7 +792,15 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
          neighbour query per contour station; and the restack (issue 12) builds and \
          measures trial layers where the planner's model, on noisy data, overstates the \
          cusp (at most one per layer of the plan and 16 more; here the budget runs out in \
-         a stack that is ahead, which ends there and saves 2 layers: docs/performance.md).\n"
+         a stack that is ahead, which ends there and saves 2 layers: docs/performance.md); \
+         per layer built the scans are faster than with the earlier default, whose rougher \
+         surface needs 76 % more layers (151 against 86). *Fig. 11, every row:* the rows over σ are the \
+         seed's fixed h = 0.12 (not the default) with 2 500 random points and PCA normals \
+         (1.05–1.09σ); with the exact normals the same rows are at 0.53–0.55σ, so it is the \
+         normals from 2 500 noisy random points at that small h. More PCA neighbours or \
+         smoothing passes bring them under σ and cost elsewhere (docs/choices.md (f): 32 \
+         neighbours where the data reads as noisy also reads the merged scans as noisy, \
+         whose largest distance then doubles, 0.73 → 1.51 mm).\n"
     );
     Ok(())
 }
