@@ -905,9 +905,12 @@ fn stack_measured(
         // the model got wrong: its slack is still to be taken.
         if top >= run_top - eps {
             let up = old.iter().position(|b| b.planned.top > top);
+            // (Not closer to the bottom than `layer_min`: a layer to a top just above it is
+            // a sliver no machine builds, and it was how stacks "saved" layers: the bunny
+            // under excess had three of 0.2–0.5 `layer_min`.)
             let down = old
                 .iter()
-                .rposition(|b| b.planned.top <= top && b.planned.top > bottom);
+                .rposition(|b| b.planned.top <= top && b.planned.top >= floor - eps);
             let ends = |k: &usize| {
                 old.get(*k).is_some_and(|b| b.planned.top >= run_top)
                     && !off.get(k + 1).copied().unwrap_or(false)

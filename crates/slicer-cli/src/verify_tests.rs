@@ -19,6 +19,11 @@ fn sphere_planner() -> Planner {
 /// The unit sphere's planner (its meridian sampled uniformly in latitude: z = sin φ,
 /// κ = −1) with layers up to `layer_max` thick.
 fn sphere_planner_up_to(layer_max: Real) -> Planner {
+    sphere_planner_limits(0.001, layer_max)
+}
+
+/// The unit sphere's planner with layers from `layer_min` to `layer_max` thick.
+fn sphere_planner_limits(layer_min: Real, layer_max: Real) -> Planner {
     let n = 2000;
     let samples: Vec<SurfaceSample> = (0..n)
         .map(|i| {
@@ -39,7 +44,7 @@ fn sphere_planner_up_to(layer_max: Real) -> Planner {
     let opts = PlanOptions::default()
         .with_cusp(CUSP * (1.0 - PLAN_MARGIN))
         .with_containment(Containment::Mid)
-        .with_layer_limits(0.001, layer_max);
+        .with_layer_limits(layer_min, layer_max);
     Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid sphere samples")
 }
 
@@ -785,4 +790,38 @@ fn a_greedy_stack_keeps_the_first_layer_asked_for() {
         )
         .is_none()
     );
+}
+
+#[test]
+fn a_restacked_stack_leaves_no_layer_thinner_than_layer_min() {
+    // Runs where the model overstates the cusp, at many places and widths: wherever a new
+    // stack meets the old one, no layer is thinner than `layer_min` (a stack ending on an
+    // old top just above its last bottom left slivers: the bunny in mm with FDM limits,
+    // 0.0022 mm layers at a 0.05 mm minimum).
+    let mut checked = 0;
+    for layer_min in [0.01, 0.02, 0.04] {
+        let planner = sphere_planner_limits(layer_min, 0.3);
+        for k in 0..24 {
+            let lo = -0.9 + 0.061 * Real::from(k);
+            let bands = [
+                (lo, lo + 0.17 + 0.013 * Real::from(k % 5)),
+                (lo + 0.5, lo + 0.63),
+            ];
+            let factor = slack_in(&bands);
+            let old = plan_with(&planner, &factor);
+            let build = |p: PlannedLayer, d| fake(p, d, factor(p.bottom, p.top));
+            let (layers, restacked) =
+                restack_runs(&planner, old, CUSP, SplitRule::Any, &build, &|| false);
+            checked += restacked;
+            for b in &layers {
+                let t = b.planned.thickness();
+                assert!(
+                    t >= layer_min * (1.0 - 1e-9),
+                    "layer_min {layer_min}, bands {bands:?}: a layer of {t} at {}",
+                    b.planned.bottom
+                );
+            }
+        }
+    }
+    assert!(checked > 20, "only {checked} runs restacked");
 }
