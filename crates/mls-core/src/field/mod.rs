@@ -117,6 +117,8 @@ pub struct MlsSurface {
     bbox: Aabb,
     normals_computed: bool,
     components: usize,
+    /// Exact duplicate points merged before anything else ([`PointCloud::remove_duplicates`]).
+    duplicates: usize,
     options: SurfaceOptions,
 }
 
@@ -137,6 +139,12 @@ impl MlsSurface {
     /// whole model ([`MlsError::InvalidParameter`] with a hint naming the suggested `h`).
     pub fn new(mut cloud: PointCloud, options: &SurfaceOptions) -> Result<Self> {
         cloud.validate(MIN_POINTS)?;
+        // Exact copies first: they fool every nearest-neighbour estimate (the spacing, h,
+        // the normals); what is left must still be a surface.
+        let duplicates = cloud.remove_duplicates();
+        if duplicates > 0 {
+            cloud.validate(MIN_POINTS)?;
+        }
         if !(options.cutoff.is_finite() && options.cutoff >= 1.0 && options.cutoff <= 10.0) {
             return Err(MlsError::invalid(
                 "cutoff",
@@ -224,6 +232,7 @@ impl MlsSurface {
             bbox,
             normals_computed,
             components,
+            duplicates,
             options: *options,
         };
         surface.typical_weight = surface.measure_typical_weight();
@@ -399,6 +408,14 @@ impl MlsSurface {
     #[must_use]
     pub fn point_normals(&self) -> &[Vec3] {
         &self.normals
+    }
+
+    /// How many exact duplicate points were merged into their first copy before the
+    /// surface was built ([`PointCloud::remove_duplicates`]); [`MlsSurface::positions`]
+    /// holds the points kept.
+    #[must_use]
+    pub fn duplicates_removed(&self) -> usize {
+        self.duplicates
     }
 
     /// Whether the normals were computed here (rather than read from the input).

@@ -673,3 +673,27 @@ fn unit_sphere_point(rng: &mut ChaCha8Rng, zmax: Real) -> Vec3 {
     let rho = (1.0 - z * z).sqrt();
     Vec3::new(rho * phi.cos(), rho * phi.sin(), z)
 }
+
+#[test]
+fn a_cloud_written_three_times_over_is_the_same_surface() {
+    // Each point three times in a row: without merging them, the 16 nearest neighbours
+    // are about 5 distinct points, the spacing reads about half the true one and the
+    // automatic h falls below the spacing (open contours everywhere).
+    let once = synth::sphere(3000, 1.0, Sampling::Random(5));
+    let thrice = PointCloud::new(
+        once.positions
+            .iter()
+            .flat_map(|p| [*p, *p, *p])
+            .collect::<Vec<_>>(),
+    );
+    let opts = SurfaceOptions::default().with_recompute_normals(true);
+    let a = MlsSurface::new(PointCloud::new(once.positions.clone()), &opts).unwrap();
+    let b = MlsSurface::new(thrice, &opts).unwrap();
+    assert_eq!(a.duplicates_removed(), 0);
+    assert_eq!(b.duplicates_removed(), 6000);
+    assert_eq!(b.positions(), a.positions());
+    assert_eq!(b.h(), a.h());
+    for x in [Vec3::new(0.0, 0.0, 1.02), Vec3::new(0.6, -0.5, 0.62)] {
+        assert_eq!(b.implicit(x).unwrap().g, a.implicit(x).unwrap().g);
+    }
+}

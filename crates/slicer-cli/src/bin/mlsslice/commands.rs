@@ -367,6 +367,13 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         if let Some(tp) = &toolpaths {
             process_summary(&mut summary, tp, &result, toolpath_seconds);
         }
+        if surface.duplicates_removed() > 0 {
+            let _ = writeln!(
+                summary,
+                "  duplicates        {} exact copies of points merged into one each",
+                surface.duplicates_removed()
+            );
+        }
         if let Some(r) = outliers {
             let _ = writeln!(
                 summary,
