@@ -59,6 +59,25 @@ fn degenerate_clouds_are_typed_errors() {
 }
 
 #[test]
+fn a_cloud_too_sparse_for_the_automatic_h_says_so() {
+    // Ten points spread through a cube: the automatic h would span the model. The error
+    // names the sparsity, not an h to try (it used to suggest the very h it refused).
+    let points: Vec<Vec3> = (0..10)
+        .map(|i| {
+            let t = f64::from(i);
+            Vec3::new((t * 0.37).fract(), (t * 0.61).fract(), (t * 0.83).fract())
+        })
+        .collect();
+    match build(points, &SurfaceOptions::default()) {
+        Err(MlsError::DegenerateCloud { reason }) => {
+            assert!(reason.contains("too sparse"), "{reason}");
+            assert!(!reason.contains("try h"), "{reason}");
+        }
+        other => panic!("{:?}", other.map(|_| "a surface")),
+    }
+}
+
+#[test]
 fn bad_h_is_an_invalid_parameter_with_a_hint() {
     let points = sphere(2000, 1.0, Vec3::ZERO);
     for (h, needle) in [(1e-5, "too small"), (50.0, "blurs away")] {

@@ -654,6 +654,18 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
         }
     };
     positive("h", h, "h must be a positive length in input units")?;
+    if h > 0.5 * size && !matches!(scale, Scale::Fixed(_)) {
+        // No h was given: the points are too far apart for any (an h below the spacing
+        // sees no neighbours), and suggesting the automatic h again would say nothing.
+        return Err(MlsError::DegenerateCloud {
+            reason: format!(
+                "the points are too sparse to define a surface: at their spacing \
+                 ({spacing:.4e}) the automatic h ({h:.4e}) would span more than half the \
+                 model ({size:.4e}), and a smaller h sees no neighbours. A surface needs \
+                 many more points than this cloud has"
+            ),
+        });
+    }
     if h > 0.5 * size {
         return Err(MlsError::invalid(
             "h",
