@@ -25,6 +25,36 @@ fn info_json_on_a_synthetic_sphere() {
 }
 
 #[test]
+fn info_merges_exact_duplicates_for_the_spacing() {
+    // The same 2000 points written once and three times: the same spacing and h, and the
+    // copies counted (unmerged, the 16 nearest would be about 5 distinct points and the
+    // spacing about half).
+    let (dir, run) = setup();
+    let cloud = mls_core::synth::sphere(2000, 1.0, mls_core::synth::Sampling::Random(9));
+    let write = |name: &str, copies: usize| {
+        let text: String = cloud
+            .positions
+            .iter()
+            .flat_map(|p| std::iter::repeat_n(format!("{} {} {}\n", p.x, p.y, p.z), copies))
+            .collect();
+        std::fs::write(dir.path().join(name), text).unwrap();
+    };
+    write("once.xyz", 1);
+    write("thrice.xyz", 3);
+    let info = |name: &str| -> serde_json::Value {
+        let o = run(&["info", name, "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let (once, thrice) = (info("once.xyz"), info("thrice.xyz"));
+    assert_eq!(once["duplicates_removed"], 0);
+    assert_eq!(thrice["points"], 6000);
+    assert_eq!(thrice["duplicates_removed"], 4000);
+    assert_eq!(thrice["spacing"], once["spacing"]);
+    assert_eq!(thrice["suggested_h"], once["suggested_h"]);
+}
+
+#[test]
 fn info_on_the_real_bunny() {
     let Some(data) = real_data() else { return };
     let (_dir, run) = setup();

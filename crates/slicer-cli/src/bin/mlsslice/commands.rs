@@ -91,6 +91,10 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
         .validate(mls_core::MIN_POINTS)
         .map_err(core_error)
         .with_context(|| format!("{} is not a usable point cloud", args.input.input))?;
+    // The spacing and h of the points the surface would be built from (as `slice` does,
+    // exact copies merged: they would halve the spacing).
+    let points = cloud.len();
+    let duplicates = cloud.remove_duplicates();
     let bbox = cloud.bbox().context("empty cloud")?;
     let index = SpatialIndex::new(&cloud.positions).map_err(core_error)?;
     let spacing = density_spacing(&index, &cloud.positions, 16, 4096);
@@ -98,7 +102,8 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let suggested_h = args.h_factor * spacing;
     if args.json {
         let report = serde_json::json!({
-            "points": cloud.len(),
+            "points": points,
+            "duplicates_removed": duplicates,
             "bbox": {"min": bbox.min.to_array(), "max": bbox.max.to_array()},
             "size": bbox.size().to_array(),
             "spacing": spacing,
@@ -110,7 +115,13 @@ fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<ExitCode> {
         writeln!(out, "{report}")?;
     } else {
         let s = bbox.size();
-        writeln!(out, "points            {}", cloud.len())?;
+        writeln!(out, "points            {points}")?;
+        if duplicates > 0 {
+            writeln!(
+                out,
+                "duplicates        {duplicates} exact copies (merged for the spacing)"
+            )?;
+        }
         if let Some(r) = outliers {
             writeln!(
                 out,
