@@ -231,32 +231,29 @@ impl PointCloud {
         if removed == 0 {
             return 0;
         }
+        let kept = |i: usize| first_of.get(i).is_none_or(|&f| f as usize == i);
         if let Some(normals) = &mut self.normals {
+            // Each first copy sums its copies' normals (which stay as they were).
             let own = normals.clone();
-            let mut sums = own.clone();
             for (i, &f) in first_of.iter().enumerate() {
                 if f as usize != i {
-                    sums[f as usize] += own[i];
+                    normals[f as usize] += own[i];
                 }
             }
-            for (i, &f) in first_of.iter().enumerate() {
-                if f as usize == i {
-                    normals[i] = sums[i].try_normalize().unwrap_or(own[i]);
-                }
+            for (i, n) in normals.iter_mut().enumerate().filter(|(i, _)| kept(*i)) {
+                *n = n.try_normalize().unwrap_or(own[i]);
             }
+            let mut i = 0;
+            normals.retain(|_| {
+                i += 1;
+                kept(i - 1)
+            });
         }
-        let keep: Vec<bool> = first_of
-            .iter()
-            .enumerate()
-            .map(|(i, &f)| f as usize == i)
-            .collect();
-        let mut flags = keep.iter();
-        self.positions
-            .retain(|_| flags.next().copied().unwrap_or(true));
-        if let Some(normals) = &mut self.normals {
-            let mut flags = keep.iter();
-            normals.retain(|_| flags.next().copied().unwrap_or(true));
-        }
+        let mut i = 0;
+        self.positions.retain(|_| {
+            i += 1;
+            kept(i - 1)
+        });
         removed
     }
 
