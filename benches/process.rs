@@ -25,7 +25,7 @@ use std::time::{Duration, Instant};
 use criterion::{BenchmarkId, Criterion, SamplingMode, criterion_group, criterion_main};
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, PointCloud, SurfaceOptions, Vec3, read_cloud};
-use mlsslice::slicer::{Process, Silent, SliceSettings, slice, toolpaths};
+use mlsslice::slicer::{ProcessKind, Silent, SliceSettings, slice, toolpaths};
 
 const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
 
@@ -50,7 +50,7 @@ fn process_stage(c: &mut Criterion) {
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
     let opts = SliceSettings::default()
         .with_axis(axis)
-        .with_process(Process::Fdm)
+        .with_process(ProcessKind::Fdm)
         .with_units(Some(units))
         .resolve(&surface)
         .unwrap();

@@ -29,9 +29,8 @@ use criterion::{
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{MlsSurface, PointCloud, SurfaceOptions, Vec3, read_cloud};
 use mlsslice::slicer::{
-    Containment, ContourOptions, LayerFrame, LayerWalls, OutputFormat, OutputOptions, Silent,
-    SliceOptions, SliceSettings, measure_layer, seeds_near, slice, surface_samples, trace_slice,
-    write_to,
+    Containment, ContourOptions, Format, LayerFrame, LayerWalls, Silent, SliceOptions,
+    SliceSettings, measure_layer, seeds_near, slice, surface_samples, trace_slice,
 };
 
 const BUNNY: &str = "/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply";
@@ -78,20 +77,15 @@ fn cli_options(surface: &MlsSurface, axis: Vec3) -> SliceOptions {
         .unwrap()
 }
 
-/// read → surface → slice → JSON in memory; returns the JSON's length.
+/// read → surface → slice → JSON in memory, through the job as the binary runs it;
+/// returns the JSON's length.
 fn pipeline(input: &Input, axis: Vec3) -> usize {
-    let cloud = input.load();
-    let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
-    let opts = cli_options(&surface, axis);
-    let (result, _plan) = slice(&surface, &opts, &Silent).unwrap();
+    let sliced = mlsslice::Job::from_cloud(input.load())
+        .axis(axis.to_array())
+        .run()
+        .unwrap();
     let mut json = Vec::new();
-    write_to(
-        &mut json,
-        OutputFormat::Json,
-        &result,
-        &OutputOptions::default(),
-    )
-    .unwrap();
+    sliced.write_to(&mut json, Format::Json).unwrap();
     json.len()
 }
 

@@ -30,7 +30,7 @@ if [[ ! -f "$INPUT" ]]; then
 fi
 
 echo "building release binaries..." >&2
-cargo build --release -q -p slicer-cli --bin mlsslice
+cargo build --release -q -p mls-slicer --bin mlsslice
 cargo build --release -q -p mlsslice-experiments --bin upsample
 BIN=target/release/mlsslice
 UPSAMPLE=target/release/upsample

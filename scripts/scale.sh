@@ -15,7 +15,7 @@ if [[ ! -x /usr/bin/time ]]; then
     echo "scale.sh: /usr/bin/time (GNU time) is missing; install it with: apt-get install time" >&2
     exit 1
 fi
-cargo build --release -p slicer-cli --bin mlsslice >&2
+cargo build --release -p mls-slicer --bin mlsslice >&2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 log="$out/time.log"

@@ -4,8 +4,8 @@
 use mlsslice::core::synth::{self, Sampling, Torus};
 use mlsslice::core::{MlsSurface, SurfaceOptions, Vec3};
 use mlsslice::slicer::{
-    Containment, LayerFrame, OutputFormat, OutputOptions, PlanOptions, Silent, SliceOptions, slice,
-    write_to,
+    Containment, Format, LayerFrame, OutputOptions, Payload, PlanOptions, Silent, SliceOptions,
+    slice,
 };
 
 /// A torus sliced along z: every layer through the tube has an outer loop and a hole, all
@@ -51,13 +51,9 @@ fn torus_through_the_facade() {
     assert!(result.stats.max_chord_error <= 0.005);
     assert!(result.stats.max_cusp <= 0.01 * (1.0 + 1e-9));
     let mut json = Vec::new();
-    write_to(
-        &mut json,
-        OutputFormat::Json,
-        &result,
-        &OutputOptions::default(),
-    )
-    .unwrap();
+    Payload::Layers(&result)
+        .write(&mut json, Format::Json, &OutputOptions::default())
+        .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&json).unwrap();
     assert_eq!(v["layers"].as_array().unwrap().len(), result.layers.len());
 }

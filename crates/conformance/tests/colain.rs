@@ -14,9 +14,9 @@ use colain::clitype::LongCLI;
 use colain::{CLI, Point as _, Segment as _};
 use mls_core::synth::{RevolvedShape, Sampling};
 use mls_core::{MlsSurface, SurfaceOptions};
-use slicer_cli::{
-    CliOptions, PathRole, Process, Silent, SliceResult, SliceSettings, Toolpaths, slice, toolpaths,
-    write_cli_binary, write_toolpaths_cli_binary,
+use mls_slicer::{
+    CliOptions, PathRole, ProcessKind, Silent, SliceResult, SliceSettings, Toolpaths, slice,
+    toolpaths, write_cli_binary, write_toolpaths_cli_binary,
 };
 
 /// The seed's can sliced for SLM at 4 mm per unit (8 mm tall), and its toolpaths.
@@ -24,7 +24,7 @@ fn can_slm() -> (SliceResult, Toolpaths) {
     let cloud = RevolvedShape::can().sample(6000, Sampling::QuasiUniform);
     let surface = MlsSurface::new(cloud, &SurfaceOptions::default()).unwrap();
     let opts = SliceSettings::default()
-        .with_process(Process::Slm)
+        .with_process(ProcessKind::Slm)
         .with_units(Some(4.0))
         .resolve(&surface)
         .unwrap();

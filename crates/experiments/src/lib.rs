@@ -29,7 +29,7 @@
 //! use mls_core::synth::{Sampling, sphere};
 //! use mls_core::{MlsSurface, SurfaceOptions, Vec3};
 //! use mlsslice_experiments::{Nominal, optimum_layers, sphere_shape};
-//! use slicer_cli::{Silent, SliceSettings, slice};
+//! use mls_slicer::{Silent, SliceSettings, slice};
 //!
 //! let nominal = Nominal::new(sphere_shape(1.0)?);
 //! let surface = MlsSurface::new(

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use mls_core::{MlsSurface, OutlierFilter, Real, SurfaceOptions, Vec3};
-use slicer_cli::{Silent, SliceResult, SliceSettings};
+use mls_slicer::{Silent, SliceResult, SliceSettings};
 
 /// The flags of a run that differ from the defaults.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -51,12 +51,12 @@ pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<Sl
         settings.close_gaps = gap;
     }
     let opts = settings.resolve(&surface)?;
-    let (mut result, _) = slicer_cli::slice(&surface, &opts, &Silent)?;
+    let (mut result, _) = mls_slicer::slice(&surface, &opts, &Silent)?;
     result.stats.points_in = points_in;
     result.stats.seconds.read = Some(read);
     result.stats.seconds.surface = Some(surface_seconds);
     let t = Instant::now();
-    slicer_cli::write_json(std::io::sink(), &result)?;
+    mls_slicer::write_json(std::io::sink(), &result)?;
     result.stats.seconds.write = Some(t.elapsed().as_secs_f64());
     result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
     Ok(result)

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use mls_core::glam::DVec2;
 use mls_core::synth::{ProfileSegment, RevolvedShape};
 use mls_core::{Real, Vec3};
-use slicer_cli::{PlannedLayer, SliceResult};
+use mls_slicer::{PlannedLayer, SliceResult};
 
 /// The unit-free sphere of radius `r` around the origin, as a profile arc.
 ///

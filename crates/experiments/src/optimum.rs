@@ -3,7 +3,7 @@
 //! ([`optimum_for_samples`]).
 
 use mls_core::{MlsSurface, Real, Vec3};
-use slicer_cli::{
+use mls_slicer::{
     Containment, Contour, CutAt, LayerFrame, LayerWalls, PlanError, PlanOptions, SurfaceSample,
     fewest_layers, max_thickness, measure_layer,
 };
@@ -88,7 +88,7 @@ fn greedy_under(
     measure: &LayerMeasure<'_>,
     range: (Real, Real),
     opts: &PlanOptions,
-) -> Vec<slicer_cli::PlannedLayer> {
+) -> Vec<mls_slicer::PlannedLayer> {
     greedy_with_cuts(
         measure,
         &|b, t| planner_cuts(opts.containment, b, t),
@@ -112,9 +112,9 @@ fn greedy_with_cuts(
     cuts: &dyn Fn(Real, Real) -> Vec<Real>,
     range: (Real, Real),
     opts: &PlanOptions,
-) -> Vec<slicer_cli::PlannedLayer> {
+) -> Vec<mls_slicer::PlannedLayer> {
     let (lo, hi) = range;
-    let tolerance = slicer_cli::MEASURE_TOLERANCE * opts.cusp;
+    let tolerance = mls_slicer::MEASURE_TOLERANCE * opts.cusp;
     // The cut the planner would take (the middle for mid; for excess and deficient the end
     // that keeps the containment, then the cusp, then deviates least), if within the bound.
     // The first and the last layer hold the part's ends, where no wall can keep a
@@ -177,7 +177,7 @@ fn greedy_with_cuts(
             };
         }
         let slice_height = admissible(bottom, top).unwrap_or(0.5 * (bottom + top));
-        layers.push(slicer_cli::PlannedLayer {
+        layers.push(mls_slicer::PlannedLayer {
             bottom,
             top,
             slice_height,
@@ -192,7 +192,7 @@ fn greedy_with_cuts(
 /// its cut deviate from the nominal surface by at most the cusp ([`Nominal::wall`] at each
 /// crossing radius). The cut is the planner's: the middle for mid; for excess and deficient
 /// the bottom or the top, the one that keeps the containment (within
-/// [`slicer_cli::MEASURE_TOLERANCE`] of the cusp); a layer neither keeps is not admissible,
+/// [`mls_slicer::MEASURE_TOLERANCE`] of the cusp); a layer neither keeps is not admissible,
 /// but for the first and the last (the part's ends, where no wall can keep it: the cut
 /// that keeps it best is taken, as the slicer does). One cut cannot contain a layer over a
 /// bulge or a neck: [`exact_envelope_greedy_layers`] stacks under the outline the slicer
@@ -202,12 +202,12 @@ fn greedy_with_cuts(
 /// `layer_min` thick.
 ///
 /// As far as greedy stacking is optimal for this bound (it is for a monotone one, see
-/// `slicer_cli::fewest_layers`), this is the fewest layers meeting it on the exact geometry
+/// `mls_slicer::fewest_layers`), this is the fewest layers meeting it on the exact geometry
 /// itself, not on a model of it. Features between two cut heights are seen only through the
 /// walls (the shapes here have none: their only horizontal faces are at the ends); a cut
 /// with no section at all (on such a face) is never admissible.
 #[must_use]
-pub fn exact_greedy_layers(nominal: &Nominal, opts: &PlanOptions) -> Vec<slicer_cli::PlannedLayer> {
+pub fn exact_greedy_layers(nominal: &Nominal, opts: &PlanOptions) -> Vec<mls_slicer::PlannedLayer> {
     let (_, lo, hi) = nominal.shape.extent();
     let measure = |b: Real, t: Real, c: Real| {
         let crossings = nominal.crossings(c);
@@ -233,7 +233,7 @@ pub fn exact_greedy_layers(nominal: &Nominal, opts: &PlanOptions) -> Vec<slicer_
 /// [`exact_greedy_layers`] on the MLS surface of a revolved shape instead of the nominal
 /// one: the layer's walls are those through the MLS section at the cut, in the half-plane
 /// y = 0, x > 0 (every root of g on the line from the axis outward at the cut height), and
-/// their deviation is [`slicer_cli::measure_layer`]'s, against the MLS surface. This is the
+/// their deviation is [`mls_slicer::measure_layer`]'s, against the MLS surface. This is the
 /// fewest layers meeting the bound the slicer checks, on the surface it slices (at one
 /// angle: the MLS surface of a sampled shape of revolution is round only to about 10⁻⁴ of
 /// its size, so the bound at other angles can differ slightly). Under excess and deficient
@@ -247,7 +247,7 @@ pub fn mls_greedy_layers(
     surface: &MlsSurface,
     range: (Real, Real),
     opts: &PlanOptions,
-) -> Vec<slicer_cli::PlannedLayer> {
+) -> Vec<mls_slicer::PlannedLayer> {
     let frame = LayerFrame::from_axis(Vec3::Z);
     let reach = surface.bbox().max.x.max(-surface.bbox().min.x) + 2.0 * surface.h();
     let measure = |b: Real, t: Real, c: Real| {
@@ -350,16 +350,16 @@ pub fn dense_deviation(
 
 /// How far the walls of the slicer's layers lie on the side the containment forbids,
 /// measured densely ([`dense_deviation`], [`DENSE_PER_WALL`]) through every `stride`-th
-/// point of each contour: the layers out by more than [`slicer_cli::MEASURE_TOLERANCE`]
+/// point of each contour: the layers out by more than [`mls_slicer::MEASURE_TOLERANCE`]
 /// of the cusp, and the most any is out (input units).
 #[must_use]
 pub fn result_wrong_side(
     surface: &MlsSurface,
-    result: &slicer_cli::SliceResult,
+    result: &mls_slicer::SliceResult,
     opts: &PlanOptions,
     stride: usize,
 ) -> (usize, Real) {
-    let tolerance = slicer_cli::MEASURE_TOLERANCE * opts.cusp;
+    let tolerance = mls_slicer::MEASURE_TOLERANCE * opts.cusp;
     let mut out = (0, 0.0);
     for layer in &result.layers {
         let points: Vec<Vec3> = layer
@@ -398,7 +398,7 @@ pub fn result_wrong_side(
 pub fn exact_envelope_greedy_layers(
     nominal: &Nominal,
     opts: &PlanOptions,
-) -> Vec<slicer_cli::PlannedLayer> {
+) -> Vec<mls_slicer::PlannedLayer> {
     if opts.containment == Containment::Mid {
         return exact_greedy_layers(nominal, opts);
     }
@@ -474,7 +474,7 @@ pub fn mls_envelope_greedy_layers(
     surface: &MlsSurface,
     range: (Real, Real),
     opts: &PlanOptions,
-) -> Vec<slicer_cli::PlannedLayer> {
+) -> Vec<mls_slicer::PlannedLayer> {
     if opts.containment == Containment::Mid {
         return mls_greedy_layers(surface, range, opts);
     }

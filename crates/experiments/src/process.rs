@@ -5,10 +5,10 @@ use std::f64::consts::PI;
 
 use mls_core::synth::{ProfilePoint, ProfileSegment, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
-use slicer_cli::polygon::{FillRule, Point2, Region, distance, polyline_length};
-use slicer_cli::process::LayerToolpaths;
-use slicer_cli::process::Section;
-use slicer_cli::{
+use mls_slicer::polygon::{FillRule, Point2, Region, distance, polyline_length};
+use mls_slicer::process::LayerToolpaths;
+use mls_slicer::process::Section;
+use mls_slicer::{
     FdmOptions, GcodeScripts, LayerFrame, PathRole, ProcessOptions, Silent, SliceOptions,
     SliceResult, SliceSettings, Toolpaths, slice, toolpaths, write_fdm_gcode,
 };

@@ -1,13 +1,13 @@
 //! One horizontal section of an MLS surface, traced as the pipeline traces a layer.
 
 use mls_core::{MlsSurface, Real, Vec3};
-use slicer_cli::{ContourOptions, LayerFrame, Seed, SliceContours, seeds_near, trace_slice};
+use mls_slicer::{ContourOptions, LayerFrame, Seed, SliceContours, seeds_near, trace_slice};
 
 /// Seeds from a surface's input points, sorted by height along `axis` (as the pipeline
 /// makes them).
 #[must_use]
 pub fn cloud_seeds(surface: &MlsSurface, axis: Vec3) -> Vec<Seed> {
-    slicer_cli::surface_seeds(surface, axis)
+    mls_slicer::surface_seeds(surface, axis)
 }
 
 /// All contours of the horizontal plane `z = height`, traced with chord bound `chord`.

@@ -1,4 +1,4 @@
-//! The bad-input cases of `tests/bad_inputs/` (slicer-cli) at the library level:
+//! The bad-input cases of `tests/bad_inputs/` (mls-slicer) at the library level:
 //! [`MlsSurface::new`] returns a typed error for each, or builds a surface where the
 //! cloud is degenerate but valid (a plane, huge or tiny coordinates, far clusters).
 

@@ -1,172 +1,59 @@
-//! The slicer's typed errors: [`SliceError`] for a run, naming the option ([`Field`]) a
-//! bad value came from, so that an application can say it in its own words (the
-//! `mlsslice` binary names its flags).
+//! The library's one error type, [`Error`]: every failure of a [`crate::Job`], from reading
+//! the points to writing the machine file. A bad value is always [`Error::InvalidValue`]
+//! naming its setting ([`Field`]), however deep it was found, so an application can say
+//! it in its own words (the `mlsslice` binary names its flags, the Python binding its
+//! keyword arguments).
+
+use std::borrow::Cow;
+use std::path::PathBuf;
 
 use mls_core::{MlsError, Real, Vec3};
 
+use crate::field::Field;
+use crate::output::{Format, TemplateError};
 use crate::plan::PlanError;
+use crate::process::ProcessKind;
 
-/// An option of [`crate::SliceSettings`] / [`crate::SliceOptions`], by name: what a
-/// [`SliceError::InvalidValue`] is about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Field {
-    /// The cusp height bound δ.
-    Cusp,
-    /// The chord error bound δs.
-    Chord,
-    /// The thinnest layer.
-    LayerMin,
-    /// The thickest layer.
-    LayerMax,
-    /// The uniform layer thickness.
-    Uniform,
-    /// The build axis.
-    Axis,
-    /// The gap-bridging length.
-    CloseGaps,
-    /// The hole threshold, a fraction of the typical weight.
-    HoleWeightRatio,
-    /// The largest osculating radius of the step length.
-    RMax,
-    /// The projection baseline's band half-width.
-    Band,
-    /// The planning-sample grid, in units of h.
-    SampleCell,
-    /// The size of one input unit in mm.
-    Units,
-    /// The nozzle diameter.
-    Nozzle,
-    /// The FDM extrusion width.
-    LineWidth,
-    /// The number of perimeters.
-    Perimeters,
-    /// The sparse infill density.
-    Infill,
-    /// The infill angle.
-    InfillAngle,
-    /// The top skin thickness.
-    TopThickness,
-    /// The bottom skin thickness.
-    BottomThickness,
-    /// The first layer's height.
-    FirstLayerHeight,
-    /// The motor step layer heights are rounded to.
-    ZStep,
-    /// The filament diameter.
-    Filament,
-    /// The nozzle temperature.
-    Temperature,
-    /// The bed temperature.
-    BedTemperature,
-    /// The printing speed.
-    PrintSpeed,
-    /// The first layer's printing speed.
-    FirstLayerSpeed,
-    /// The travel speed.
-    TravelSpeed,
-    /// The retraction length.
-    Retract,
-    /// The retraction speed.
-    RetractSpeed,
-    /// The bed size.
-    BedSize,
-    /// The SLM beam offset.
-    BeamOffset,
-    /// The SLM hatch spacing.
-    HatchSpacing,
-    /// The SLM hatch angle of the first layer.
-    HatchAngle,
-    /// The SLM hatch rotation per layer.
-    HatchRotation,
-    /// The SLM stripe width.
-    HatchStripes,
-    /// The start G-code template.
-    StartGcode,
-    /// The end G-code template.
-    EndGcode,
-}
-
-impl Field {
-    /// The field's name in [`crate::SliceSettings`] (`cusp`, `layer_min`, …).
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            Field::Cusp => "cusp",
-            Field::Chord => "chord",
-            Field::LayerMin => "layer_min",
-            Field::LayerMax => "layer_max",
-            Field::Uniform => "uniform",
-            Field::Axis => "axis",
-            Field::CloseGaps => "close_gaps",
-            Field::HoleWeightRatio => "hole_weight_ratio",
-            Field::RMax => "r_max",
-            Field::Band => "band",
-            Field::SampleCell => "sample_cell",
-            Field::Units => "units",
-            Field::Nozzle => "nozzle",
-            Field::LineWidth => "line_width",
-            Field::Perimeters => "perimeters",
-            Field::Infill => "infill",
-            Field::InfillAngle => "infill_angle",
-            Field::TopThickness => "top_thickness",
-            Field::BottomThickness => "bottom_thickness",
-            Field::FirstLayerHeight => "first_layer_height",
-            Field::ZStep => "z_step",
-            Field::Filament => "filament",
-            Field::Temperature => "temperature",
-            Field::BedTemperature => "bed_temperature",
-            Field::PrintSpeed => "print_speed",
-            Field::FirstLayerSpeed => "first_layer_speed",
-            Field::TravelSpeed => "travel_speed",
-            Field::Retract => "retract",
-            Field::RetractSpeed => "retract_speed",
-            Field::BedSize => "bed_size",
-            Field::BeamOffset => "beam_offset",
-            Field::HatchSpacing => "hatch_spacing",
-            Field::HatchAngle => "hatch_angle",
-            Field::HatchRotation => "hatch_rotation",
-            Field::HatchStripes => "hatch_stripes",
-            Field::StartGcode => "start_gcode",
-            Field::EndGcode => "end_gcode",
-        }
-    }
-}
-
-impl std::fmt::Display for Field {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Why a slice could not be made. Bad values name their [`Field`]; the other variants say
-/// what to change.
+/// Why a job failed. Bad values name their [`Field`]; the other variants say what to
+/// change.
+///
+/// ```
+/// use mls_slicer::{Error, Field, Job};
+/// let points = [[0.0, 0.0, 0.0]; 3];
+/// let err = Job::from_points(&points, None).and_then(|job| job.cusp(-1.0).run());
+/// // Three copies of one point are no surface, and a negative cusp is no bound: the
+/// // settings are checked first, before any point is looked at.
+/// match err {
+///     Err(Error::InvalidValue { field: Field::Cusp, .. }) => {}
+///     other => panic!("{other:?}"),
+/// }
+/// ```
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum SliceError {
-    /// [`crate::Progress::cancelled`] asked the run to stop. Nothing was computed that the
-    /// caller could use.
+pub enum Error {
+    /// The run was cancelled ([`crate::CancelToken::cancel`], or
+    /// [`crate::Progress::cancelled`]). Nothing was computed that the caller could use.
     #[error("slicing was cancelled")]
     Cancelled,
 
-    /// An option has a value outside its range.
+    /// A setting has a value outside its range.
     ///
-    /// How to fix: give a value that meets `expected`, or leave the option automatic.
+    /// How to fix: give a value that meets `expected`, or leave the setting automatic.
     #[error("{field} = {value}: {expected}")]
     InvalidValue {
-        /// The option.
+        /// The setting.
         field: Field,
-        /// The value given.
+        /// The value given (NaN where it was not a number).
         value: Real,
         /// What the value must be.
-        expected: &'static str,
+        expected: Cow<'static, str>,
     },
 
     /// A layer option (`layer_min`, `layer_max`, `uniform`, `first_layer_height`) asks
     /// for a thickness the process cannot build.
     ///
     /// How to fix: give a thickness inside the process's range (the values are in input
-    /// units; the range is in mm through `units`), or leave the option to its default.
+    /// units; the range is in mm through `units_mm`), or leave the option to its default.
     #[error(
         "{field} = {value} ({value_mm} mm at {units} mm per unit): {process} {machine}builds layers from {min_mm} to {max_mm} mm"
     )]
@@ -180,7 +67,7 @@ pub enum SliceError {
         /// mm per input unit.
         units: Real,
         /// The process.
-        process: crate::process::Process,
+        process: ProcessKind,
         /// What sets the range (`"with a 0.4 mm nozzle "`), or empty.
         machine: String,
         /// Thinnest buildable layer, mm.
@@ -203,6 +90,53 @@ pub enum SliceError {
         /// Thickest layer, mm.
         max_mm: Real,
     },
+
+    /// The input could not be read or is not a usable point cloud: a malformed file (the
+    /// message names the line or byte and what was expected), NaN or infinite
+    /// coordinates, too few points, a degenerate cloud.
+    #[error("{0}")]
+    Input(MlsError),
+
+    /// The MLS surface refused the cloud or an evaluation (no neighbours within reach,
+    /// a projection that did not converge, …).
+    #[error("{0}")]
+    Surface(MlsError),
+
+    /// A file could not be read or written. `path` is empty for a stream.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+
+    /// A machine file could not be written: bad data or options for the format (the
+    /// message names them), or the file system's error.
+    #[error("writing {format} to {}: {source}", path.display())]
+    Write {
+        /// The file (empty for a stream).
+        path: PathBuf,
+        /// The format.
+        format: Format,
+        /// The cause: [`std::io::ErrorKind::InvalidData`] for a non-finite number,
+        /// [`std::io::ErrorKind::InvalidInput`] for bad options, or the file system's.
+        source: std::io::Error,
+    },
+
+    /// The output format cannot hold what the process makes (toolpaths as JSON, SLM as
+    /// G-code), or a file name's extension names no format.
+    ///
+    /// How to fix: as the message says: another extension, or another process.
+    #[error("{message}")]
+    Format {
+        /// What is wrong and what to do instead.
+        message: Cow<'static, str>,
+    },
+
+    /// A G-code template has an unknown placeholder or an unmatched brace.
+    #[error("{0}")]
+    Template(#[from] TemplateError),
 
     /// A polygon operation of the process stage refused its input (a non-finite contour
     /// point: a bug upstream, or a hand-made result).
@@ -229,26 +163,144 @@ pub enum SliceError {
     #[error("no input point could be moved onto the MLS surface; check h and the normals")]
     NoSurfaceSamples,
 
-    /// The layer plan could not be made.
+    /// The layer plan could not be made (contradictory layer limits, too many layers, …).
     #[error("cannot plan the layers: {0}")]
-    Plan(#[from] PlanError),
-
-    /// The MLS surface refused an evaluation or the options.
-    #[error("{0}")]
-    Surface(#[from] MlsError),
+    Plan(PlanError),
 }
 
-impl SliceError {
-    /// The option a bad value came from, when the error is about one.
+impl Error {
+    /// The setting a bad value came from, when the error is about one.
     #[must_use]
     pub fn field(&self) -> Option<Field> {
         match self {
-            SliceError::InvalidValue { field, .. } => Some(*field),
-            SliceError::FlatAlongAxis { .. } => Some(Field::Axis),
-            SliceError::OutsideProcessLimits { field, .. } => Some(*field),
-            SliceError::NoWholeSteps { .. } => Some(Field::ZStep),
-            SliceError::Plan(e) => e.field(),
+            Error::InvalidValue { field, .. } | Error::OutsideProcessLimits { field, .. } => {
+                Some(*field)
+            }
+            Error::FlatAlongAxis { .. } => Some(Field::Axis),
+            Error::NoWholeSteps { .. } => Some(Field::ZStep),
+            Error::Plan(e) => e.field(),
+            Error::Input(MlsError::InvalidParameter { name, .. })
+            | Error::Surface(MlsError::InvalidParameter { name, .. }) => {
+                Field::from_core_name(name)
+            }
             _ => None,
         }
+    }
+
+    /// An [`Error::InvalidValue`].
+    pub(crate) fn invalid(field: Field, value: Real, expected: &'static str) -> Self {
+        Error::InvalidValue {
+            field,
+            value,
+            expected: Cow::Borrowed(expected),
+        }
+    }
+
+    /// An [`Error::InvalidValue`] with a message made at run time.
+    pub(crate) fn invalid_owned(field: Field, value: Real, expected: String) -> Self {
+        Error::InvalidValue {
+            field,
+            value,
+            expected: Cow::Owned(expected),
+        }
+    }
+
+    /// The MLS surface's error, as an [`Error`]: an invalid option becomes
+    /// [`Error::InvalidValue`] when the option is a known [`Field`], file errors
+    /// [`Error::Io`], the rest [`Error::Surface`].
+    #[must_use]
+    pub fn from_surface(e: MlsError) -> Self {
+        Self::classify(e, Error::Surface)
+    }
+
+    /// A reader's error, as an [`Error`]: as [`Error::from_surface`], but the rest
+    /// [`Error::Input`].
+    #[must_use]
+    pub fn from_input(e: MlsError) -> Self {
+        Self::classify(e, Error::Input)
+    }
+
+    fn classify(e: MlsError, rest: fn(MlsError) -> Error) -> Self {
+        match e {
+            MlsError::InvalidParameter { name, value, hint } => match Field::from_core_name(name) {
+                Some(field) => Error::InvalidValue {
+                    field,
+                    value: value.parse().unwrap_or(Real::NAN),
+                    expected: Cow::Owned(hint),
+                },
+                None => rest(MlsError::InvalidParameter { name, value, hint }),
+            },
+            MlsError::Io { path, error } => Error::Io {
+                path,
+                source: error,
+            },
+            other => rest(other),
+        }
+    }
+}
+
+impl From<PlanError> for Error {
+    /// A bad value found by the planner is [`Error::InvalidValue`] like any other.
+    fn from(e: PlanError) -> Self {
+        match e {
+            PlanError::InvalidValue {
+                field,
+                value,
+                expected,
+            } => Error::invalid(field, value, expected),
+            other => Error::Plan(other),
+        }
+    }
+}
+
+impl From<MlsError> for Error {
+    /// The surface's and the readers' errors ([`Error::from_surface`]).
+    fn from(e: MlsError) -> Self {
+        Error::from_surface(e)
+    }
+}
+
+impl From<std::io::Error> for Error {
+    /// An I/O error without a file (a stream).
+    fn from(source: std::io::Error) -> Self {
+        Error::Io {
+            path: PathBuf::new(),
+            source,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bad_value_is_invalid_value_however_deep() {
+        let deep = Error::from(PlanError::InvalidValue {
+            field: Field::Cusp,
+            value: -1.0,
+            expected: "must be positive",
+        });
+        assert!(matches!(
+            deep,
+            Error::InvalidValue {
+                field: Field::Cusp,
+                ..
+            }
+        ));
+        let core = Error::from_surface(MlsError::InvalidParameter {
+            name: "normal_neighbors",
+            value: "2".into(),
+            hint: "at least 3".into(),
+        });
+        assert_eq!(core.field(), Some(Field::NormalNeighbors));
+        assert!(matches!(core, Error::InvalidValue { value, .. } if value == 2.0));
+        assert_eq!(core.to_string(), "normal_neighbors = 2: at least 3");
+        let io = Error::from_input(MlsError::Io {
+            path: "a.ply".into(),
+            error: std::io::Error::other("gone"),
+        });
+        assert!(matches!(io, Error::Io { .. }));
+        assert_eq!(io.to_string(), "a.ply: gone");
     }
 }

@@ -15,7 +15,8 @@ use crate::contour::{
     ContourOptions, Seed, projection_contours, seeds_near, surface_seeds, trace_slice_with,
 };
 use crate::deviation::MeasuredDeviation;
-use crate::error::{Field, SliceError};
+use crate::error::Error;
+use crate::field::Field;
 use crate::model::{
     Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
     StageSeconds,
@@ -111,14 +112,14 @@ impl SliceOptions {
     /// and sample cell, the data-edge test ([`mls_core::DataEdge::validate`]).
     ///
     /// # Errors
-    /// [`SliceError::InvalidValue`] naming the field, [`SliceError::Plan`], or
-    /// [`SliceError::Surface`] for the data-edge test.
-    pub fn validate(&self) -> Result<(), SliceError> {
+    /// [`Error::InvalidValue`] naming the field, [`Error::Plan`], or
+    /// [`Error::Surface`] for the data-edge test.
+    pub fn validate(&self) -> Result<(), Error> {
         if !(self.axis.is_finite() && self.axis.length() > 1e-12) {
-            return Err(SliceError::InvalidValue {
+            return Err(Error::InvalidValue {
                 field: Field::Axis,
                 value: self.axis.length(),
-                expected: "the build axis has zero length; give a direction such as 0,0,1",
+                expected: "the build axis has zero length; give a direction such as 0,0,1".into(),
             });
         }
         self.plan.validate()?;
@@ -148,27 +149,35 @@ impl SliceOptions {
 pub(crate) fn check_contour_fractions(
     close_gaps: Real,
     hole_weight_ratio: Real,
-) -> Result<(), SliceError> {
+) -> Result<(), Error> {
     if !(close_gaps.is_finite() && close_gaps >= 0.0) {
-        return Err(SliceError::InvalidValue {
+        return Err(Error::InvalidValue {
             field: Field::CloseGaps,
             value: close_gaps,
-            expected: "must be a length ≥ 0",
+            expected: "must be a length ≥ 0".into(),
         });
     }
     if !(hole_weight_ratio.is_finite() && (0.0..1.0).contains(&hole_weight_ratio)) {
-        return Err(SliceError::InvalidValue {
+        return Err(Error::InvalidValue {
             field: Field::HoleWeightRatio,
             value: hole_weight_ratio,
-            expected: "must be a fraction in [0, 1)",
+            expected: "must be a fraction in [0, 1)".into(),
         });
     }
     Ok(())
 }
 
-/// A pipeline stage, for progress reporting.
+/// A stage of a [`crate::Job`], for progress reporting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Stage {
+    /// Reading the input (or generating it).
+    Read,
+    /// Building the MLS surface: the k-d index, the normals when estimated, h.
+    Surface {
+        /// Whether normals are estimated (none given, or recomputed).
+        estimating_normals: bool,
+    },
     /// Evaluating the surface at the planning samples.
     Samples,
     /// Planning layers.
@@ -184,6 +193,25 @@ pub enum Stage {
         /// Number of layers to measure (before splits).
         total: usize,
     },
+    /// The process stage: toolpaths of every layer.
+    Process,
+}
+
+impl Stage {
+    /// A short name: `read`, `surface`, `samples`, `plan`, `contours`, `measure`,
+    /// `process`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Stage::Read => "read",
+            Stage::Surface { .. } => "surface",
+            Stage::Samples => "samples",
+            Stage::Plan => "plan",
+            Stage::Contours { .. } => "contours",
+            Stage::Measure { .. } => "measure",
+            Stage::Process => "process",
+        }
+    }
 }
 
 /// Receives progress: a stage starting, and layers finished during [`Stage::Contours`].
@@ -194,13 +222,16 @@ pub trait Progress: Sync {
     fn layer_done(&self) {}
     /// Whether the caller wants the run stopped. [`slice()`] asks between stages and before
     /// each layer; once it answers `true`, the remaining layers are skipped and [`slice()`]
-    /// returns [`SliceError::Cancelled`]. Default: never.
+    /// returns [`Error::Cancelled`]. Default: never.
     fn cancelled(&self) -> bool {
         false
     }
     /// During [`Stage::Samples`]: `done` of `total` planning samples evaluated (called
     /// every few thousand samples, from any worker thread, `done` not always increasing).
     fn samples_done(&self, _done: usize, _total: usize) {}
+    /// A warning for the person running the job, as soon as it is known (a part whose
+    /// size says the unit is wrong).
+    fn notice(&self, _message: &str) {}
 }
 
 /// No progress reporting.
@@ -433,13 +464,13 @@ fn surface_samples_reporting(
 ///
 /// # Errors
 /// Invalid options ([`SliceOptions::validate`]); planning errors (too many layers, …),
-/// with their explanation; [`SliceError::NoSurfaceSamples`] when no point reaches the
-/// surface; [`SliceError::Cancelled`] when `progress` asked to stop.
+/// with their explanation; [`Error::NoSurfaceSamples`] when no point reaches the
+/// surface; [`Error::Cancelled`] when `progress` asked to stop.
 pub fn slice(
     surface: &MlsSurface,
     opts: &SliceOptions,
     progress: &dyn Progress,
-) -> Result<(SliceResult, LayerPlan), SliceError> {
+) -> Result<(SliceResult, LayerPlan), Error> {
     opts.validate()?;
     let mut seconds = StageSeconds::default();
     let frame = LayerFrame::from_axis(opts.axis);
@@ -450,12 +481,12 @@ pub fn slice(
     let (samples, field, thinned) =
         surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     if samples.is_empty() {
-        return Err(SliceError::NoSurfaceSamples);
+        return Err(Error::NoSurfaceSamples);
     }
     let sample_counts = (samples.len(), thinned - samples.len());
     seconds.samples = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
 
     progress.stage(Stage::Plan);
@@ -484,7 +515,7 @@ pub fn slice(
     }
     seconds.plan = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
 
     progress.stage(Stage::Contours {
@@ -533,7 +564,7 @@ pub fn slice(
         .collect();
     seconds.contours = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
 
     progress.stage(Stage::Measure {
@@ -558,7 +589,7 @@ pub fn slice(
     );
     seconds.measure = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
     let plan = planner.finish(
         verified
@@ -939,13 +970,13 @@ impl LayerTracer<'_> {
 /// With [`ProcessOptions::Contours`] there is no stage: the result has no layers.
 ///
 /// # Errors
-/// [`SliceError::Polygon`] for a non-finite contour point; [`SliceError::InvalidValue`]
+/// [`Error::Polygon`] for a non-finite contour point; [`Error::InvalidValue`]
 /// for a non-positive `units_mm`.
 pub fn toolpaths(
     result: &SliceResult,
     process: &ProcessOptions,
     units_mm: Real,
-) -> Result<Toolpaths, SliceError> {
+) -> Result<Toolpaths, Error> {
     positive_length(Field::Units, units_mm)?;
     let frame = LayerFrame::from_axis(result.axis);
     let base = result
@@ -1001,7 +1032,7 @@ pub fn toolpaths(
                 ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
             }?;
             let (paths, _) = order(work.islands, corner);
-            Ok::<_, SliceError>((work.stats, paths))
+            Ok::<_, Error>((work.stats, paths))
         })
         .collect::<Result<Vec<_>, _>>()?;
     for (((w, paths), slab), layer) in layers.into_iter().zip(&slabs).zip(&result.layers) {
@@ -1098,7 +1129,7 @@ mod tests {
             done: AtomicUsize::new(0),
         };
         let err = slice(&surface, &opts, &progress).unwrap_err();
-        assert!(matches!(err, SliceError::Cancelled), "{err:#}");
+        assert!(matches!(err, Error::Cancelled), "{err:#}");
         assert_eq!(progress.done.load(Ordering::SeqCst), 0);
     }
 
@@ -1112,7 +1143,7 @@ mod tests {
             done: AtomicUsize::new(0),
         };
         let err = slice(&surface, &opts, &progress).unwrap_err();
-        assert!(matches!(err, SliceError::Cancelled), "{err:#}");
+        assert!(matches!(err, Error::Cancelled), "{err:#}");
         // Every layer still reports done (skipped ones quickly), but the run stopped.
         assert_eq!(progress.done.load(Ordering::SeqCst), full.layers.len());
     }

@@ -21,7 +21,7 @@
 //! grid and consistent between operations.
 //!
 //! ```
-//! use slicer_cli::polygon::{FillRule, Join, Region};
+//! use mls_slicer::polygon::{FillRule, Join, Region};
 //!
 //! let square = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
 //! let hole = vec![[4.0, 4.0], [4.0, 6.0], [6.0, 6.0], [6.0, 4.0]];

@@ -5,11 +5,12 @@
 use mls_core::{DataEdge, MlsSurface, Real, Vec3};
 
 use crate::contour::ContourOptions;
-use crate::error::{Field, SliceError};
+use crate::error::Error;
+use crate::field::Field;
 use crate::model::Containment;
 use crate::pipeline::{Method, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
-use crate::process::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
+use crate::process::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
 use crate::verify::Restack;
 
 /// How the contours are made, as a user chooses it.
@@ -53,10 +54,12 @@ pub struct SliceSettings {
     /// The hole threshold ([`ContourOptions::hole_weight_ratio`]). Default:
     /// [`ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO`].
     pub hole_weight_ratio: Real,
-    /// Where open contours end: at the data's edge by this test
-    /// ([`ContourOptions::data_edge`]), or (`None`) only where the weight fades. Default:
-    /// `Some(DataEdge::DEFAULT)`.
-    pub data_edge: Option<DataEdge>,
+    /// Where open contours end: `Some(Some(edge))` at the data's edge by this test
+    /// ([`ContourOptions::data_edge`]), `Some(None)` only where the weight fades. Default:
+    /// `None`, the process's own ([`ProcessKind::default_data_edge`]: at the data's edge for
+    /// contours, off for `fdm` and `slm`, whose outlines must close), resolved by
+    /// [`SliceSettings::resolve`] whichever way the process was set.
+    pub data_edge: Option<Option<DataEdge>>,
     /// Which layers are stacked again by measuring ([`SliceOptions::restack`]). Default:
     /// [`Restack::Runs`].
     pub restack: Restack,
@@ -65,9 +68,9 @@ pub struct SliceSettings {
     pub r_max: Option<Real>,
     /// Contour method. Default: [`MethodSetting::Mls`].
     pub method: MethodSetting,
-    /// What the layers are made into. Default: [`Process::Contours`] (no process stage;
+    /// What the layers are made into. Default: [`ProcessKind::Contours`] (no process stage;
     /// every other setting below is then only checked, not used).
-    pub process: Process,
+    pub process: ProcessKind,
     /// Size of one input unit in mm: the process works in mm. Default: `None` = 1 (input
     /// in mm); see [`suggest_units`] for a part whose size says otherwise.
     pub units: Option<Real>,
@@ -191,13 +194,13 @@ impl MachineSettings {
     /// in range, temperatures in [0, 450] °C, finite angles.
     ///
     /// # Errors
-    /// [`SliceError::InvalidValue`] naming the field.
-    pub fn validate(&self) -> Result<(), SliceError> {
+    /// [`Error::InvalidValue`] naming the field.
+    pub fn validate(&self) -> Result<(), Error> {
         let bad = |field, value, expected| {
-            Err(SliceError::InvalidValue {
+            Err(Error::InvalidValue {
                 field,
                 value,
-                expected,
+                expected: std::borrow::Cow::Borrowed(expected),
             })
         };
         for (field, value) in [
@@ -281,19 +284,27 @@ impl MachineSettings {
 
     /// The FDM options these settings give, with the defaults filled in (`layer_max` in mm
     /// for the line-width check).
-    fn fdm(&self, layer_max: Real) -> Result<FdmOptions, SliceError> {
+    fn fdm(&self, layer_max: Real) -> Result<FdmOptions, Error> {
+        let o = self.fdm_options();
+        if o.line_width < layer_max {
+            return Err(Error::invalid(
+                Field::LineWidth,
+                o.line_width,
+                "must be at least the thickest layer (a line is wider than it is high)",
+            ));
+        }
+        Ok(o)
+    }
+
+    /// The FDM options these settings give, with the defaults filled in and no check
+    /// against the layers: what a G-code of the plain contours is written with.
+    #[must_use]
+    pub fn fdm_options(&self) -> FdmOptions {
         let nozzle = self.nozzle.unwrap_or(Self::DEFAULT_NOZZLE);
         let line_width = self
             .line_width
             .unwrap_or(Self::DEFAULT_LINE_WIDTH_PER_NOZZLE * nozzle);
-        if line_width < layer_max {
-            return Err(SliceError::InvalidValue {
-                field: Field::LineWidth,
-                value: line_width,
-                expected: "must be at least the thickest layer (a line is wider than it is high)",
-            });
-        }
-        Ok(FdmOptions {
+        FdmOptions {
             nozzle,
             line_width,
             perimeters: self.perimeters.unwrap_or(Self::DEFAULT_PERIMETERS),
@@ -317,7 +328,7 @@ impl MachineSettings {
             retract_speed: self.retract_speed.unwrap_or(Self::DEFAULT_RETRACT_SPEED),
             retract_min_travel: Self::RETRACT_MIN_TRAVEL,
             bed: self.bed.unwrap_or(Self::DEFAULT_BED),
-        })
+        }
     }
 
     /// The SLM options these settings give, with the defaults filled in.
@@ -344,11 +355,11 @@ impl Default for SliceSettings {
             containment: Containment::Mid,
             close_gaps: 0.0,
             hole_weight_ratio: ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO,
-            data_edge: Some(DataEdge::DEFAULT),
+            data_edge: None,
             restack: Restack::Runs,
             r_max: None,
             method: MethodSetting::Mls,
-            process: Process::Contours,
+            process: ProcessKind::Contours,
             units: None,
             machine: MachineSettings::default(),
         }
@@ -397,14 +408,29 @@ impl SliceSettings {
         self
     }
 
-    /// With this process, and its default data edge ([`Process::default_data_edge`]:
-    /// off for `fdm` and `slm`, whose outlines must close); set
-    /// [`data_edge`](Self::data_edge) after this to override.
+    /// With this process (its default data edge, [`ProcessKind::default_data_edge`], holds
+    /// unless [`data_edge`](Self::data_edge) is set).
     #[must_use]
-    pub const fn with_process(mut self, process: Process) -> Self {
+    pub const fn with_process(mut self, process: ProcessKind) -> Self {
         self.process = process;
-        self.data_edge = process.default_data_edge();
         self
+    }
+
+    /// Where open contours end, whatever the process: at the data's edge (`Some`), or
+    /// only where the weight fades (`None`).
+    #[must_use]
+    pub const fn with_data_edge(mut self, edge: Option<DataEdge>) -> Self {
+        self.data_edge = Some(edge);
+        self
+    }
+
+    /// The data edge in force: the one set, else the process's default.
+    #[must_use]
+    pub const fn effective_data_edge(&self) -> Option<DataEdge> {
+        match self.data_edge {
+            Some(edge) => edge,
+            None => self.process.default_data_edge(),
+        }
     }
 
     /// With this size of one input unit in mm.
@@ -428,7 +454,7 @@ impl SliceSettings {
     ///
     /// # Errors
     /// As [`SliceOptions::validate`].
-    pub fn validate(&self) -> Result<(), SliceError> {
+    pub fn validate(&self) -> Result<(), Error> {
         unit_axis(self.axis)?;
         for (field, value) in [
             (Field::Cusp, self.cusp),
@@ -458,7 +484,7 @@ impl SliceSettings {
             }
             .into());
         }
-        if let Some(edge) = &self.data_edge {
+        if let Some(edge) = &self.effective_data_edge() {
             edge.validate()?;
         }
         check_contour_fractions(self.close_gaps, self.hole_weight_ratio)?;
@@ -467,15 +493,15 @@ impl SliceSettings {
     }
 
     /// The size of one input unit in mm, checked (`None` is 1).
-    fn units_mm(&self) -> Result<Real, SliceError> {
+    fn units_mm(&self) -> Result<Real, Error> {
         let units = self.units.unwrap_or(1.0);
         if units.is_finite() && units > 0.0 {
             Ok(units)
         } else {
-            Err(SliceError::InvalidValue {
+            Err(Error::InvalidValue {
                 field: Field::Units,
                 value: units,
-                expected: "the size of one input unit in mm must be positive (1000 for metres, 25.4 for inches)",
+                expected: "the size of one input unit in mm must be positive (1000 for metres, 25.4 for inches)".into(),
             })
         }
     }
@@ -484,10 +510,10 @@ impl SliceSettings {
     /// defaults, then every value is checked ([`SliceOptions::validate`]).
     ///
     /// # Errors
-    /// [`SliceError::InvalidValue`] naming the field for a value out of range (a zero
-    /// axis among them), [`SliceError::FlatAlongAxis`] for a part without height along
+    /// [`Error::InvalidValue`] naming the field for a value out of range (a zero
+    /// axis among them), [`Error::FlatAlongAxis`] for a part without height along
     /// the axis, and the checks of [`SliceOptions::validate`].
-    pub fn resolve(&self, surface: &MlsSurface) -> Result<SliceOptions, SliceError> {
+    pub fn resolve(&self, surface: &MlsSurface) -> Result<SliceOptions, Error> {
         let axis = unit_axis(self.axis)?;
         let positions = surface.positions();
         let height = part_height(surface, axis);
@@ -498,7 +524,7 @@ impl SliceSettings {
             .iter()
             .fold(0.0_f64, |m, p| m.max((*p - first).length()));
         if !(height > 1e-9 * extent) {
-            return Err(SliceError::FlatAlongAxis { height, axis });
+            return Err(Error::FlatAlongAxis { height, axis });
         }
         self.resolve_for(height, surface.spacing())
     }
@@ -508,16 +534,16 @@ impl SliceSettings {
     ///
     /// # Errors
     /// As [`SliceSettings::resolve`].
-    pub fn resolve_for(&self, height: Real, spacing: Real) -> Result<SliceOptions, SliceError> {
+    pub fn resolve_for(&self, height: Real, spacing: Real) -> Result<SliceOptions, Error> {
         let axis = unit_axis(self.axis)?;
         if !(height.is_finite() && height > 0.0) {
-            return Err(SliceError::FlatAlongAxis { height, axis });
+            return Err(Error::FlatAlongAxis { height, axis });
         }
         self.validate()?;
         let units = self.units_mm()?;
         let (cusp, layer_min, layer_max) = match self.process {
-            Process::Contours => self.contour_defaults(height),
-            Process::Fdm | Process::Slm => self.process_defaults(units)?,
+            ProcessKind::Contours => self.contour_defaults(height),
+            ProcessKind::Fdm | ProcessKind::Slm => self.process_defaults(units)?,
         };
         let chord = self.chord.unwrap_or(0.5 * cusp);
         let (process, first_layer, z_step) = self.process_options(units, layer_min, layer_max)?;
@@ -529,7 +555,7 @@ impl SliceSettings {
         let mut contour = ContourOptions::new(chord)
             .with_close_gaps(self.close_gaps)
             .with_hole_weight_ratio(self.hole_weight_ratio)
-            .with_data_edge(self.data_edge);
+            .with_data_edge(self.effective_data_edge());
         contour.r_max = self.r_max;
         let method = match self.method {
             MethodSetting::Mls => Method::Mls,
@@ -575,7 +601,7 @@ impl SliceSettings {
     /// What the process can build, and in what words an error says so.
     fn limits(&self) -> (ProcessLimits, String) {
         match self.process {
-            Process::Fdm => {
+            ProcessKind::Fdm => {
                 let nozzle = self
                     .machine
                     .nozzle
@@ -585,28 +611,26 @@ impl SliceSettings {
                     format!("with a {nozzle} mm nozzle "),
                 )
             }
-            Process::Slm | Process::Contours => (ProcessLimits::slm(), String::new()),
+            ProcessKind::Slm | ProcessKind::Contours => (ProcessLimits::slm(), String::new()),
         }
     }
 
     /// Cusp and layer limits (input units) of a process: the machine's range in mm,
     /// every layer option given checked against it.
-    fn process_defaults(&self, units: Real) -> Result<(Real, Real, Real), SliceError> {
+    fn process_defaults(&self, units: Real) -> Result<(Real, Real, Real), Error> {
         let (limits, machine) = self.limits();
-        let check = |field: Field, value: Option<Real>| -> Result<(), SliceError> {
+        let check = |field: Field, value: Option<Real>| -> Result<(), Error> {
             match value {
-                Some(value) if !limits.admits(value * units) => {
-                    Err(SliceError::OutsideProcessLimits {
-                        field,
-                        value,
-                        value_mm: value * units,
-                        units,
-                        process: self.process,
-                        machine: machine.clone(),
-                        min_mm: limits.layer_min,
-                        max_mm: limits.layer_max,
-                    })
-                }
+                Some(value) if !limits.admits(value * units) => Err(Error::OutsideProcessLimits {
+                    field,
+                    value,
+                    value_mm: value * units,
+                    units,
+                    process: self.process,
+                    machine: machine.clone(),
+                    min_mm: limits.layer_min,
+                    max_mm: limits.layer_max,
+                }),
                 _ => Ok(()),
             }
         };
@@ -620,7 +644,7 @@ impl SliceSettings {
         let layer_min = self.layer_min.unwrap_or(limits.layer_min / units);
         let layer_max = self.layer_max.unwrap_or(limits.layer_max / units);
         let per_max = match self.process {
-            Process::Slm => MachineSettings::SLM_CUSP_PER_LAYER_MAX,
+            ProcessKind::Slm => MachineSettings::SLM_CUSP_PER_LAYER_MAX,
             _ => MachineSettings::FDM_CUSP_PER_LAYER_MAX,
         };
         let cusp = self.cusp.unwrap_or(per_max * layer_max);
@@ -634,17 +658,17 @@ impl SliceSettings {
         units: Real,
         layer_min: Real,
         layer_max: Real,
-    ) -> Result<(ProcessOptions, Option<Real>, Option<Real>), SliceError> {
+    ) -> Result<(ProcessOptions, Option<Real>, Option<Real>), Error> {
         let m = &self.machine;
         let (min_mm, max_mm) = (layer_min * units, layer_max * units);
         let process = match self.process {
-            Process::Contours => return Ok((ProcessOptions::Contours, None, None)),
-            Process::Fdm => ProcessOptions::Fdm(m.fdm(max_mm)?),
-            Process::Slm => ProcessOptions::Slm(m.slm()),
+            ProcessKind::Contours => return Ok((ProcessOptions::Contours, None, None)),
+            ProcessKind::Fdm => ProcessOptions::Fdm(m.fdm(max_mm)?),
+            ProcessKind::Slm => ProcessOptions::Slm(m.slm()),
         };
         let first_layer_mm = match (self.process, m.first_layer_height) {
             (_, Some(mm)) => Some(mm),
-            (Process::Fdm, None) => Some(
+            (ProcessKind::Fdm, None) => Some(
                 (MachineSettings::DEFAULT_FIRST_LAYER_PER_NOZZLE
                     * m.nozzle.unwrap_or(MachineSettings::DEFAULT_NOZZLE))
                 .clamp(min_mm, max_mm),
@@ -654,7 +678,7 @@ impl SliceSettings {
         if let Some(step) = m.z_step {
             let tol = 1e-9;
             if (min_mm / step - tol).ceil() > (max_mm / step + tol).floor() {
-                return Err(SliceError::NoWholeSteps {
+                return Err(Error::NoWholeSteps {
                     step_mm: step,
                     min_mm,
                     max_mm,
@@ -726,15 +750,15 @@ pub fn part_height(surface: &MlsSurface, axis: Vec3) -> Real {
 }
 
 /// `axis` scaled to unit length (divided by its length, as the command line always has).
-fn unit_axis(axis: Vec3) -> Result<Vec3, SliceError> {
+fn unit_axis(axis: Vec3) -> Result<Vec3, Error> {
     let len = axis.length();
     if axis.is_finite() && len > 1e-12 {
         Ok(axis / len)
     } else {
-        Err(SliceError::InvalidValue {
+        Err(Error::InvalidValue {
             field: Field::Axis,
             value: len,
-            expected: "the build axis has zero length; give a direction such as 0,0,1",
+            expected: "the build axis has zero length; give a direction such as 0,0,1".into(),
         })
     }
 }
@@ -826,13 +850,13 @@ mod tests {
         assert!(
             matches!(
                 e,
-                SliceError::Plan(crate::PlanError::ContradictoryLayerLimits { .. })
+                Error::Plan(crate::PlanError::ContradictoryLayerLimits { .. })
             ),
             "{e}"
         );
         assert!(matches!(
             SliceSettings::default().resolve_for(0.0, 0.1),
-            Err(SliceError::FlatAlongAxis { .. })
+            Err(Error::FlatAlongAxis { .. })
         ));
     }
 
@@ -840,7 +864,7 @@ mod tests {
     fn processes_set_their_limits_in_mm_through_the_units() {
         // FDM, input in metres: layers from 0.05 to 0.3 mm = 5e-5 to 3e-4 m, cusp a third.
         let o = SliceSettings::default()
-            .with_process(Process::Fdm)
+            .with_process(ProcessKind::Fdm)
             .with_units(Some(1000.0))
             .resolve_for(0.15, 0.001)
             .unwrap();
@@ -855,7 +879,7 @@ mod tests {
         assert_eq!(f.perimeters, 2);
         // SLM: 0.02 to 0.06 mm.
         let o = SliceSettings::default()
-            .with_process(Process::Slm)
+            .with_process(ProcessKind::Slm)
             .resolve_for(10.0, 0.1)
             .unwrap();
         assert_eq!((o.plan.layer_min, o.plan.layer_max), (0.02, 0.06));
@@ -878,21 +902,35 @@ mod tests {
 
     #[test]
     fn machine_processes_close_sections_across_small_holes_by_default() {
-        assert!(SliceSettings::default().data_edge.is_some());
-        let fdm = SliceSettings::default().with_process(Process::Fdm);
-        assert_eq!(fdm.data_edge, None);
+        assert!(SliceSettings::default().effective_data_edge().is_some());
+        let fdm = SliceSettings::default().with_process(ProcessKind::Fdm);
+        assert_eq!(fdm.effective_data_edge(), None);
         assert_eq!(
             SliceSettings::default()
-                .with_process(Process::Slm)
-                .data_edge,
+                .with_process(ProcessKind::Slm)
+                .effective_data_edge(),
             None
         );
-        assert!(fdm.with_process(Process::Contours).data_edge.is_some());
+        assert!(
+            fdm.with_process(ProcessKind::Contours)
+                .effective_data_edge()
+                .is_some()
+        );
+        // Setting the field directly, not through `with_process`, gets the same default.
+        let mut direct = SliceSettings::default();
+        direct.process = ProcessKind::Fdm;
+        assert_eq!(direct.effective_data_edge(), None);
+        assert!(
+            direct
+                .with_data_edge(Some(DataEdge::DEFAULT))
+                .effective_data_edge()
+                .is_some()
+        );
     }
 
     #[test]
     fn values_the_process_cannot_build_are_refused() {
-        let fdm = SliceSettings::default().with_process(Process::Fdm);
+        let fdm = SliceSettings::default().with_process(ProcessKind::Fdm);
         let e = SliceSettings {
             layer_max: Some(3.0),
             ..fdm
@@ -902,7 +940,7 @@ mod tests {
         assert!(
             matches!(
                 e,
-                SliceError::OutsideProcessLimits {
+                Error::OutsideProcessLimits {
                     field: Field::LayerMax,
                     ..
                 }

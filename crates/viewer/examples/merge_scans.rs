@@ -3,7 +3,7 @@
 //! measurement on 360 000 points:
 //!
 //! ```sh
-//! cargo run -p viewer --example merge_scans -- \
+//! cargo run -p mlsslice-viewer --example merge_scans -- \
 //!     ../shared/data/real/stanford_bunny/range_scans/bun.conf /tmp/bunny-merged.ply
 //! ```
 //! Each `bmesh FILE tx ty tz qx qy qz qw` line places FILE's points at `q⁻¹·p + t` (the

@@ -38,11 +38,11 @@ impl OrbitCamera {
     /// Largest elevation: just short of the pole, where the view would flip.
     pub const MAX_PITCH: f32 = 1.55;
 
-    /// The horizontal frame `(u, v)` with `u × v = up` (the slicer's [`slicer_cli::LayerFrame`]).
+    /// The horizontal frame `(u, v)` with `u × v = up` (the slicer's [`mls_slicer::LayerFrame`]).
     fn frame(&self) -> (V3, V3, V3) {
         let up = V3::from(self.up).normalize_or(V3::Z);
         #[allow(clippy::cast_possible_truncation)] // the frame is for drawing
-        let f = slicer_cli::LayerFrame::from_axis(mls_core::Vec3::new(
+        let f = mls_slicer::LayerFrame::from_axis(mls_core::Vec3::new(
             f64::from(up.x),
             f64::from(up.y),
             f64::from(up.z),

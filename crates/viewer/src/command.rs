@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use slicer_cli::OutputFormat;
+use mls_slicer::Format;
 
 use crate::source::Source;
 
@@ -24,7 +24,7 @@ pub enum Command {
         /// Destination.
         path: PathBuf,
         /// Format.
-        format: OutputFormat,
+        format: Format,
     },
     /// Frame the whole part in the 3D view.
     FitView,

@@ -3,7 +3,7 @@
 //! A [`Job`] runs on a named thread and reports through a channel that the app polls each
 //! frame; its [`JobProgress`] is shared, so the progress bar reads it without locking and
 //! the Cancel button sets a flag the pipeline checks between stages and before each layer
-//! ([`slicer_cli::Progress::cancelled`]).
+//! ([`mls_slicer::Progress::cancelled`]).
 
 use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 
 use anyhow::{Context as _, Result};
 use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceOptions};
-use slicer_cli::{LayerPlan, SliceError, SliceResult, Stage, SurfaceSample};
+use mls_slicer::{Error, LayerPlan, SliceResult, Stage, SurfaceSample};
 
 use crate::scene::Analysis;
 use crate::source::Source;
@@ -30,7 +30,7 @@ pub struct Sliced {
     /// The planning samples: position on the surface and what the planner saw there.
     pub samples: Vec<(mls_core::Vec3, SurfaceSample)>,
     /// The process stage's toolpaths, when a process was chosen.
-    pub toolpaths: Option<slicer_cli::Toolpaths>,
+    pub toolpaths: Option<mls_slicer::Toolpaths>,
 }
 
 /// A message from a job.
@@ -150,9 +150,11 @@ impl JobProgress {
     }
 }
 
-impl slicer_cli::Progress for JobProgress {
+impl mls_slicer::Progress for JobProgress {
     fn stage(&self, stage: Stage) {
         match stage {
+            Stage::Read => self.set_phase(Phase::Loading),
+            Stage::Surface { .. } => self.set_phase(Phase::Surface),
             Stage::Samples => self.set_phase(Phase::Samples),
             Stage::Plan => self.set_phase(Phase::Plan),
             Stage::Contours { total } => {
@@ -165,6 +167,8 @@ impl slicer_cli::Progress for JobProgress {
                 self.total.store(total, Ordering::Relaxed);
                 self.set_phase(Phase::Measure);
             }
+            // The process stage and stages to come: the phase as it was.
+            _ => {}
         }
     }
 
@@ -190,7 +194,7 @@ pub struct Job {
 impl Job {
     fn spawn(
         what: String,
-        work: impl FnOnce(&JobProgress) -> JobEvent + Send + 'static,
+        work: impl FnOnce(&Arc<JobProgress>) -> JobEvent + Send + 'static,
     ) -> Result<Self> {
         let progress = Arc::new(JobProgress::default());
         let (tx, rx) = mpsc::channel();
@@ -258,7 +262,7 @@ impl Job {
         Self::spawn("slicing".into(), move |progress| {
             match slice_job(&cloud, surface, h, &params, progress) {
                 Ok(sliced) => JobEvent::Sliced(Box::new(sliced)),
-                Err(SliceError::Cancelled) => JobEvent::Cancelled,
+                Err(Error::Cancelled) => JobEvent::Cancelled,
                 Err(e) => JobEvent::Failed(format!("{e:#}")),
             }
         })
@@ -312,8 +316,8 @@ fn slice_job(
     surface: Option<Arc<MlsSurface>>,
     h: Option<Real>,
     params: &crate::state::SliceParams,
-    progress: &JobProgress,
-) -> Result<Sliced, SliceError> {
+    progress: &Arc<JobProgress>,
+) -> Result<Sliced, Error> {
     let surface = match surface {
         Some(s) => s,
         None => {
@@ -325,26 +329,30 @@ fn slice_job(
         }
     };
     if progress.is_cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
-    let opts = params.slice_options(&surface)?;
-    let (result, plan) = slicer_cli::slice(&surface, &opts, progress)?;
+    // The same job as the command line's, on the surface already built.
+    let height = mls_slicer::part_height(&surface, params.axis.vector());
+    let settings = params.settings(height);
+    let sliced = mls_slicer::Job::from_surface(Arc::clone(&surface))
+        .settings(settings)
+        .process(mls_slicer::Process::of(settings.process).with_machine(settings.machine))
+        .progress_shared(Arc::clone(progress) as Arc<dyn mls_slicer::Progress + Send + Sync>)
+        .run()?;
     progress.set_phase(Phase::Analysis);
-    let samples = slicer_cli::surface_samples(&surface, opts.axis, opts.sample_cell * surface.h());
+    let opts = sliced.options().clone();
+    let samples = mls_slicer::surface_samples(&surface, opts.axis, opts.sample_cell * surface.h());
     if progress.is_cancelled() {
-        return Err(SliceError::Cancelled);
+        return Err(Error::Cancelled);
     }
-    let analysis = Analysis::new(&result, &plan, &samples, &opts);
-    let toolpaths = match opts.process {
-        slicer_cli::ProcessOptions::Contours => None,
-        process => Some(slicer_cli::toolpaths(&result, &process, opts.units_mm)?),
-    };
+    let analysis = Analysis::new(sliced.result(), sliced.plan(), &samples, &opts);
+    let parts = sliced.into_parts();
     Ok(Sliced {
         surface,
-        result,
-        plan,
+        result: parts.result,
+        plan: parts.plan,
         analysis,
         samples,
-        toolpaths,
+        toolpaths: parts.toolpaths,
     })
 }

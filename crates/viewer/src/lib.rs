@@ -21,7 +21,7 @@
 //! ## Example
 //! Slice a generated sphere without any window, then look at a layer and export it:
 //! ```
-//! use viewer::{Command, Model, Source, ViewerState};
+//! use mlsslice_viewer::{Command, Model, Source, ViewerState};
 //!
 //! let mut model = Model::new(ViewerState { auto_slice: true, ..ViewerState::default() });
 //! model.apply(Command::Open(Source::parse("synth:sphere:3000")));
@@ -35,7 +35,7 @@
 //!
 //! let dir = tempfile::tempdir()?;
 //! let path = dir.path().join("sphere.cli");
-//! model.apply(Command::Export { path: path.clone(), format: slicer_cli::OutputFormat::Cli });
+//! model.apply(Command::Export { path: path.clone(), format: mls_slicer::Format::Cli });
 //! assert!(path.exists(), "{}", model.status.text);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

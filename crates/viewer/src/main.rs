@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
 use clap::Parser;
-use viewer::{Axis, ColorMode, Command, Model, RunMode, Source, ViewerApp, ViewerState};
+use mlsslice_viewer::{Axis, ColorMode, Command, Model, RunMode, Source, ViewerApp, ViewerState};
 
 /// An egui inspector for point clouds, MLS surfaces and slices.
 #[derive(Debug, Parser)]
@@ -82,9 +82,9 @@ fn main() -> ExitCode {
     };
     state.params.cusp = args.cusp;
     state.params.process = match args.process.as_str() {
-        "fdm" => slicer_cli::Process::Fdm,
-        "slm" => slicer_cli::Process::Slm,
-        _ => slicer_cli::Process::Contours,
+        "fdm" => mls_slicer::ProcessKind::Fdm,
+        "slm" => mls_slicer::ProcessKind::Slm,
+        _ => mls_slicer::ProcessKind::Contours,
     };
     state.params.units = args.units;
     state.params.h = args.h;
@@ -115,7 +115,7 @@ fn main() -> ExitCode {
         model.state.layer = layer;
     }
 
-    let outcome: viewer::Outcome = Arc::new(Mutex::new(None));
+    let outcome: mlsslice_viewer::Outcome = Arc::new(Mutex::new(None));
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("mlsslice-view")

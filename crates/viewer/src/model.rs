@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use mls_core::Vec3;
-use slicer_cli::{Layer, OutputOptions};
+use mls_slicer::Layer;
 
 use crate::camera::OrbitCamera;
 use crate::command::Command;
@@ -82,7 +82,7 @@ impl Model {
 
     /// The toolpaths of the selected layer, when the last slice ran a process.
     #[must_use]
-    pub fn layer_toolpaths(&self) -> Option<&slicer_cli::process::LayerToolpaths> {
+    pub fn layer_toolpaths(&self) -> Option<&mls_slicer::process::LayerToolpaths> {
         let index = self.layer()?.index;
         self.doc
             .toolpaths
@@ -113,18 +113,12 @@ impl Model {
                 self.state.layer = self.clamp_layer(next);
             }
             Command::Export { path, format } => match &self.doc.result {
-                Some(result) => {
-                    match slicer_cli::write_output(&path, format, result, &OutputOptions::default())
-                    {
-                        Ok(()) => {
-                            self.set_status(
-                                &format!("wrote {format} to {}", path.display()),
-                                false,
-                            );
-                        }
-                        Err(e) => self.set_status(&format!("{e:#}"), true),
+                Some(result) => match mls_slicer::write_layers(&path, format, result, 1.0) {
+                    Ok(()) => {
+                        self.set_status(&format!("wrote {format} to {}", path.display()), false);
                     }
-                }
+                    Err(e) => self.set_status(&format!("{e:#}"), true),
+                },
                 None => self.set_status("nothing to export: slice first", true),
             },
             Command::FitView => self.fit_view(),

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use mls_core::{MlsSurface, PointCloud, Real, Vec3};
-use slicer_cli::{LayerFrame, LayerPlan, SliceOptions, SliceResult, SurfaceSample};
+use mls_slicer::{LayerFrame, LayerPlan, SliceOptions, SliceResult, SurfaceSample};
 
 use crate::source::Source;
 use crate::state::{ColorMode, ViewOptions};
@@ -82,7 +82,7 @@ impl Analysis {
 
 /// The plan options of uniform layers of thickness `t`, for the comparison with the
 /// adaptive plan (the limits widened to take `t`).
-fn uniform_options(opts: &SliceOptions, t: Real) -> slicer_cli::PlanOptions {
+fn uniform_options(opts: &SliceOptions, t: Real) -> mls_slicer::PlanOptions {
     opts.plan
         .with_uniform(Some(t))
         .with_layer_limits(t.min(opts.plan.layer_min), t.max(opts.plan.layer_max))
@@ -108,7 +108,7 @@ fn uniform_count(
     let cusp_of = |n: usize| {
         #[allow(clippy::cast_precision_loss)] // counts are at most 2^16
         let t = (range.1 - range.0) / n as Real;
-        slicer_cli::plan_layers(&plan_samples, result.axis, range, &uniform_options(opts, t))
+        mls_slicer::plan_layers(&plan_samples, result.axis, range, &uniform_options(opts, t))
             .ok()
             .map(|p| p.max_cusp)
     };
@@ -148,7 +148,7 @@ pub struct Document {
     /// The planning samples of the last slice.
     pub samples: Vec<(Vec3, SurfaceSample)>,
     /// The toolpaths of the last slice, when a process was chosen.
-    pub toolpaths: Option<slicer_cli::Toolpaths>,
+    pub toolpaths: Option<mls_slicer::Toolpaths>,
     /// Bumped whenever what the 3D view draws changes, so the GPU buffers are re-uploaded
     /// only then.
     pub generation: u64,

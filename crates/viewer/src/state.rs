@@ -2,8 +2,8 @@
 
 use mls_core::MlsSurface;
 use mls_core::{Real, Vec3};
+use mls_slicer::{Containment, Error, ProcessKind, SliceOptions, SliceSettings};
 use serde::{Deserialize, Serialize};
-use slicer_cli::{Containment, Process, SliceError, SliceOptions, SliceSettings};
 
 /// The build axis, one of the coordinate axes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -73,7 +73,7 @@ pub struct SliceParams {
     pub uniform: Option<Real>,
     /// What the layers are made into; with a process, the layer view shows the toolpaths
     /// of the layer. Default: contours (none).
-    pub process: Process,
+    pub process: ProcessKind,
     /// Size of one input unit in mm, for a process. Default: `None` = 1.
     pub units: Option<Real>,
 }
@@ -88,7 +88,7 @@ impl Default for SliceParams {
             containment: Containment::Mid,
             mode: LayerMode::Adaptive,
             uniform: None,
-            process: Process::Contours,
+            process: ProcessKind::Contours,
             units: None,
         }
     }
@@ -106,7 +106,6 @@ impl SliceParams {
         s.cusp = self.cusp;
         s.chord = self.chord;
         s.process = self.process;
-        s.data_edge = self.process.default_data_edge();
         s.units = self.units;
         if self.mode == LayerMode::Uniform {
             s.uniform = Some(
@@ -121,10 +120,10 @@ impl SliceParams {
     /// automatic.
     ///
     /// # Errors
-    /// [`SliceError`] for a value out of range (naming its field) or a part that is flat
+    /// [`Error`] for a value out of range (naming its field) or a part that is flat
     /// along the axis.
-    pub fn slice_options(&self, surface: &MlsSurface) -> Result<SliceOptions, SliceError> {
-        let height = slicer_cli::part_height(surface, self.axis.vector());
+    pub fn slice_options(&self, surface: &MlsSurface) -> Result<SliceOptions, Error> {
+        let height = mls_slicer::part_height(surface, self.axis.vector());
         self.settings(height).resolve(surface)
     }
 }
@@ -233,10 +232,10 @@ mod tests {
             ..SliceParams::default()
         };
         let e = p.settings(1.0).resolve_for(1.0, 0.1).unwrap_err();
-        assert_eq!(e.field(), Some(slicer_cli::Field::Cusp), "{e}");
+        assert_eq!(e.field(), Some(mls_slicer::Field::Cusp), "{e}");
         assert!(matches!(
             SliceParams::default().settings(0.0).resolve_for(0.0, 0.1),
-            Err(SliceError::FlatAlongAxis { .. })
+            Err(Error::FlatAlongAxis { .. })
         ));
     }
 

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use slicer_cli::OutputFormat;
-use viewer::panels::params::extension;
-use viewer::{ColorMode, Command, Geometry, LayerMode, Model, Source, ViewerState};
+use mls_slicer::Format;
+use mlsslice_viewer::panels::params::extension;
+use mlsslice_viewer::{ColorMode, Command, Geometry, LayerMode, Model, Source, ViewerState};
 
 fn sliced_sphere() -> Model {
     let mut model = Model::new(ViewerState {
@@ -63,7 +63,7 @@ fn layer_selection_is_clamped() {
 fn every_format_is_exported_and_json_reads_back() {
     let mut model = sliced_sphere();
     let dir = tempfile::tempdir().unwrap();
-    for format in OutputFormat::ALL {
+    for format in Format::ALL {
         let path = dir.path().join(format!("out.{}", extension(format)));
         model.apply(Command::Export {
             path: path.clone(),
@@ -87,7 +87,7 @@ fn every_format_is_exported_and_json_reads_back() {
     // The JSON is the CLI's own writer's output, byte for byte.
     let original = model.doc.result.clone().unwrap();
     let mut expected = Vec::new();
-    slicer_cli::write_json(&mut expected, &original).unwrap();
+    mls_slicer::write_json(&mut expected, &original).unwrap();
     let json = dir.path().join("out.json");
     assert_eq!(std::fs::read(&json).unwrap(), expected);
 
@@ -134,7 +134,7 @@ fn bad_inputs_give_a_status_error() {
 
     model.apply(Command::Export {
         path: dir.path().join("x.cli"),
-        format: OutputFormat::Cli,
+        format: Format::Cli,
     });
     assert!(model.status.error);
     assert!(!Path::new(&dir.path().join("x.cli")).exists());
@@ -208,12 +208,12 @@ fn geometry_follows_the_display_options() {
 
 #[test]
 fn with_a_process_the_layer_view_has_toolpaths() {
-    use slicer_cli::{PathRole, Process};
+    use mls_slicer::{PathRole, ProcessKind};
     let mut state = ViewerState {
         auto_slice: true,
         ..ViewerState::default()
     };
-    state.params.process = Process::Fdm;
+    state.params.process = ProcessKind::Fdm;
     state.params.units = Some(10.0);
     let mut model = Model::new(state);
     model.apply(Command::Open(Source::parse("synth:sphere:3000")));
@@ -227,12 +227,12 @@ fn with_a_process_the_layer_view_has_toolpaths() {
     assert!(layer.paths.iter().any(|p| p.role == PathRole::WallOuter));
     assert!(layer.paths.iter().any(|p| p.role == PathRole::Fill));
     assert!(
-        viewer::panels::layer::layer_summary(&model)
+        mlsslice_viewer::panels::layer::layer_summary(&model)
             .unwrap()
             .contains("toolpaths")
     );
     // Back to contours: no toolpaths after the next slice.
-    model.state.params.process = Process::Contours;
+    model.state.params.process = ProcessKind::Contours;
     model.apply(Command::Slice);
     model.wait_idle();
     assert!(model.doc.toolpaths.is_none());

@@ -6,8 +6,10 @@ use std::time::Duration;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use viewer::panels::params::params_ui;
-use viewer::{Command, LayerMode, Model, RunMode, SliceParams, Source, ViewerApp, ViewerState};
+use mlsslice_viewer::panels::params::params_ui;
+use mlsslice_viewer::{
+    Command, LayerMode, Model, RunMode, SliceParams, Source, ViewerApp, ViewerState,
+};
 
 #[test]
 fn choosing_uniform_layers_shows_the_thickness_field() {
@@ -24,7 +26,7 @@ fn choosing_uniform_layers_shows_the_thickness_field() {
     assert!(harness.query_by_label("thickness").is_some());
     harness.get_by_label("y").click();
     harness.run();
-    assert_eq!(harness.state().axis, viewer::Axis::Y);
+    assert_eq!(harness.state().axis, mlsslice_viewer::Axis::Y);
 }
 
 #[test]

@@ -7,19 +7,19 @@
 //! achieved cusp against the nominal surface, uniform layers for the same cusp), (c) the
 //! real Stanford bunny against its reconstructed mesh, with the projection baseline.
 
-use slicer_cli::SliceSettings;
+use mls_slicer::SliceSettings;
 use std::time::Instant;
 
 use anyhow::Context as _;
 use mls_core::synth::{self, RevolvedShape, Sampling};
 use mls_core::{MlsSurface, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3};
+use mls_slicer::{
+    Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
+};
 use mlsslice_experiments::{
     BUNNY_HOLE_BANDS, CliRun, Fig11Case, Mesh, Nominal, bunny_conf_path, bunny_path, fig11_cases,
     mls_residual, optimum_for_samples, optimum_layers, quantile, slice_as_cli, slice_z,
     sphere_shape,
-};
-use slicer_cli::{
-    Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
 };
 
 fn main() -> anyhow::Result<()> {
@@ -629,7 +629,7 @@ fn timed(
     path: &std::path::Path,
     run: &CliRun,
     runs: usize,
-) -> anyhow::Result<(slicer_cli::SliceResult, Real)> {
+) -> anyhow::Result<(mls_slicer::SliceResult, Real)> {
     let mut best = Real::INFINITY;
     let mut last = None;
     for _ in 0..runs.max(1) {
@@ -640,7 +640,7 @@ fn timed(
     Ok((last.context("no run")?, best))
 }
 
-fn points_of(r: &slicer_cli::SliceResult) -> Vec<(Real, Vec3)> {
+fn points_of(r: &mls_slicer::SliceResult) -> Vec<(Real, Vec3)> {
     r.layers
         .iter()
         .flat_map(|l| {
@@ -666,7 +666,7 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
     let spacing =
         MlsSurface::new(mls_core::read_cloud(&bunny)?, &SurfaceOptions::default())?.spacing();
     let margin = 2.5 * spacing;
-    let bunny_figures = |r: &slicer_cli::SliceResult| {
+    let bunny_figures = |r: &mls_slicer::SliceResult| {
         let (mut all, mut away) = (Vec::new(), Vec::new());
         for (y, p) in points_of(r) {
             let d = mesh.distance(p);
@@ -686,7 +686,7 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
             quantile(&away, 0.95),
         )
     };
-    let scan_figures = |r: &slicer_cli::SliceResult| {
+    let scan_figures = |r: &mls_slicer::SliceResult| {
         let mut d: Vec<Real> = points_of(r)
             .iter()
             .map(|(_, p)| mesh.distance_within(*p, 0.01))

@@ -13,11 +13,11 @@ use anyhow::Context as _;
 use clap::Parser;
 use mls_core::synth::{self, RevolvedShape, Sampling, Torus};
 use mls_core::{DataEdge, MlsSurface, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3};
+use mls_slicer::{ContourOptions, Silent, SliceResult, SliceSettings};
 use mlsslice_experiments::{
     BUNNY_HOLE_BANDS, CliRun, Fig11Case, Mesh, Nominal, bunny_conf_path, bunny_path, fig11_cases,
     quantile, slice_as_cli, slice_z, slice_z_with,
 };
-use slicer_cli::{ContourOptions, Silent, SliceResult, SliceSettings};
 
 #[derive(Parser)]
 struct Args {
@@ -531,7 +531,7 @@ impl EdgeChoice {
             .resolve(surface)?;
         opts.contour.data_edge = self.edge;
         opts.contour.gap_length = self.gap_length;
-        Ok(slicer_cli::slice(surface, &opts, &Silent)?.0)
+        Ok(mls_slicer::slice(surface, &opts, &Silent)?.0)
     }
 }
 

@@ -7,14 +7,14 @@
 //! (the bunny is read from `/work/shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply`
 //! or the path given as the first argument; it is skipped if missing).
 
-use slicer_cli::SliceSettings;
+use mls_slicer::SliceSettings;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use mls_core::synth::{self, RevolvedShape, Sampling};
 use mls_core::{CurvatureEstimator, MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
+use mls_slicer::{Silent, SliceOptions, slice};
 use mlsslice_experiments::{BUNNY_DATA, Nominal, optimum_layers};
-use slicer_cli::{Silent, SliceOptions, slice};
 
 fn run(
     label: &str,

@@ -7,11 +7,11 @@ use std::time::Instant;
 
 use mls_core::synth::{RevolvedShape, Sampling};
 use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions};
+use mls_slicer::{Containment, Restack, Silent, SliceSettings, slice};
 use mlsslice_experiments::{
     Nominal, bottle, cup, exact_envelope_greedy_layers, mls_envelope_greedy_layers,
     result_wrong_side, sphere_shape, torus_shape, two_tori,
 };
-use slicer_cli::{Containment, Restack, Silent, SliceSettings, slice};
 
 /// One shape of the table.
 struct Case {

@@ -11,13 +11,13 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3, read_cloud};
+use mls_slicer::{
+    GcodeScripts, MachineSettings, ProcessKind, ProcessOptions, Silent, SliceSettings, SvgLayout,
+    SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
+};
 use mlsslice_experiments::{
     HatchLayer, bunny_path, deposited_at, deposited_volume, hatch_layer, outer_wall_offset_error,
     process_shapes, slice_shape,
-};
-use slicer_cli::{
-    GcodeScripts, MachineSettings, Process, ProcessOptions, Silent, SliceSettings, SvgLayout,
-    SvgOptions, toolpaths, write_fdm_gcode, write_toolpaths_svg,
 };
 
 /// mm per unit of the unit-sized shapes.
@@ -80,7 +80,7 @@ fn main() -> anyhow::Result<()> {
     let mut fdm_result = None;
     for shape in process_shapes()? {
         let settings = SliceSettings::default()
-            .with_process(Process::Fdm)
+            .with_process(ProcessKind::Fdm)
             .with_units(Some(UNITS));
         let (result, opts) = slice_shape(&shape.shape, 20_000, &settings)?;
         let ProcessOptions::Fdm(o) = opts.process else {
@@ -158,7 +158,7 @@ fn main() -> anyhow::Result<()> {
         let mut machine = MachineSettings::default();
         machine.z_step = Some(0.01);
         let settings = SliceSettings::default()
-            .with_process(Process::Slm)
+            .with_process(ProcessKind::Slm)
             .with_units(Some(4.0))
             .with_machine(machine);
         let (result, opts) = slice_shape(&shape.shape, 20_000, &settings)?;
@@ -240,7 +240,7 @@ fn main() -> anyhow::Result<()> {
         let surface = MlsSurface::new(cloud, &SurfaceOptions::default())?;
         let opts = SliceSettings::default()
             .with_axis(Vec3::Y)
-            .with_process(Process::Fdm)
+            .with_process(ProcessKind::Fdm)
             .with_units(Some(1000.0))
             .resolve(&surface)?;
         writeln!(
@@ -256,7 +256,7 @@ fn main() -> anyhow::Result<()> {
             let (mut ts, mut tt) = (Vec::new(), Vec::new());
             for _ in 0..3 {
                 let t0 = Instant::now();
-                let (result, _) = pool.install(|| slicer_cli::slice(&surface, &opts, &Silent))?;
+                let (result, _) = pool.install(|| mls_slicer::slice(&surface, &opts, &Silent))?;
                 ts.push(t0.elapsed().as_secs_f64());
                 let t0 = Instant::now();
                 let paths = pool.install(|| toolpaths(&result, &opts.process, opts.units_mm))?;

@@ -2,7 +2,7 @@
 //! reconstruction mesh. Skipped (with a message) when the data is absent.
 
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
-use slicer_cli::{Silent, SliceResult, SliceSettings, slice};
+use mls_slicer::{Silent, SliceResult, SliceSettings, slice};
 
 use mlsslice_experiments::{BUNNY_DATA, BUNNY_HOLE_BANDS, Mesh, bunny_path, quantile};
 

@@ -7,7 +7,7 @@
 
 use mls_core::Real;
 use mls_core::synth::RevolvedShape;
-use slicer_cli::{Containment, Silent, slice};
+use mls_slicer::{Containment, Silent, slice};
 
 use mlsslice_experiments::{Nominal, bottle, cup, torus_shape, two_tori};
 

@@ -37,9 +37,9 @@ fn revolved_surface(
 fn settings(
     surface: &mls_core::MlsSurface,
     cusp: mls_core::Real,
-    containment: slicer_cli::Containment,
-) -> slicer_cli::SliceOptions {
-    slicer_cli::SliceSettings::default()
+    containment: mls_slicer::Containment,
+) -> mls_slicer::SliceOptions {
+    mls_slicer::SliceSettings::default()
         .with_cusp(cusp)
         .with_containment(containment)
         .resolve(surface)

@@ -2,7 +2,7 @@
 
 use mls_core::synth::{Sampling, sphere};
 use mls_core::{MlsSurface, Real, SurfaceOptions};
-use slicer_cli::{Containment, Silent, SliceSettings, slice};
+use mls_slicer::{Containment, Silent, SliceSettings, slice};
 
 use mlsslice_experiments::{
     Nominal, bottle, exact_envelope_greedy_layers, mls_envelope_greedy_layers, optimum_layers,
@@ -63,7 +63,7 @@ fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
         let opts = crate::settings(&surface, cusp, containment);
         let (result, _) = slice(&surface, &opts, &Silent).unwrap();
         let mut plain = opts;
-        plain.restack = slicer_cli::Restack::Off;
+        plain.restack = mls_slicer::Restack::Off;
         let (before, _) = slice(&surface, &plain, &Silent).unwrap();
         // Under excess, the fewest whose walls stand where the profile reaches farthest
         // out over each layer (the outline the slicer builds).
@@ -82,7 +82,7 @@ fn the_cans_restacked_stack_is_within_three_percent_of_the_fewest() {
         assert_eq!(result.stats.containment_violations, 0);
         let measured = result.stats.measured.unwrap().cusp;
         assert!(
-            measured <= cusp * (1.0 + slicer_cli::MEASURE_TOLERANCE),
+            measured <= cusp * (1.0 + mls_slicer::MEASURE_TOLERANCE),
             "{measured}"
         );
     }

@@ -12,13 +12,13 @@
 )]
 
 use mls_core::Real;
+use mls_slicer::{
+    FdmOptions, MachineSettings, PathRole, ProcessKind, ProcessLimits, ProcessOptions, SliceResult,
+    SliceSettings, Toolpaths, toolpaths,
+};
 use mlsslice_experiments::{
     HatchLayer, ProcessShape, deposited_at, hatch_layer, outer_wall_offset_error, process_shapes,
     slice_shape,
-};
-use slicer_cli::{
-    FdmOptions, MachineSettings, PathRole, Process, ProcessLimits, ProcessOptions, SliceResult,
-    SliceSettings, Toolpaths, toolpaths,
 };
 
 /// mm per shape unit: the unit shapes become 20 mm parts.
@@ -26,7 +26,7 @@ const UNITS: Real = 10.0;
 /// Points per shape.
 const POINTS: usize = 20_000;
 
-fn fdm(opts: &slicer_cli::SliceOptions) -> FdmOptions {
+fn fdm(opts: &mls_slicer::SliceOptions) -> FdmOptions {
     match opts.process {
         ProcessOptions::Fdm(o) => o,
         other => panic!("not fdm: {other:?}"),
@@ -36,7 +36,7 @@ fn fdm(opts: &slicer_cli::SliceOptions) -> FdmOptions {
 /// The shape sliced for FDM with the defaults, in mm through `UNITS`.
 fn fdm_slice(shape: &ProcessShape) -> (SliceResult, FdmOptions) {
     let settings = SliceSettings::default()
-        .with_process(Process::Fdm)
+        .with_process(ProcessKind::Fdm)
         .with_units(Some(UNITS));
     let (result, opts) = slice_shape(&shape.shape, POINTS, &settings).unwrap();
     (result, fdm(&opts))
@@ -138,7 +138,7 @@ fn slm_hatches_lie_inside_their_contours_and_cover_them() {
         let mut machine = MachineSettings::default();
         machine.z_step = Some(0.01);
         let settings = SliceSettings::default()
-            .with_process(Process::Slm)
+            .with_process(ProcessKind::Slm)
             .with_units(Some(units))
             .with_machine(machine);
         let (result, opts) = slice_shape(&shape.shape, POINTS, &settings).unwrap();

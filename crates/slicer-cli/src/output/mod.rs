@@ -15,7 +15,6 @@
 
 mod cli_format;
 mod fdm_gcode;
-mod gcode;
 mod json;
 mod svg;
 mod template;
@@ -33,17 +32,17 @@ pub use cli_format::{
     write_toolpaths_cli_binary,
 };
 pub use fdm_gcode::{BED_MARGIN, GcodeScripts, bed_placement, check_toolpaths, write_fdm_gcode};
-pub use gcode::{GcodeOptions, write_gcode};
 pub use json::write_json;
 pub use svg::{SvgLayout, SvgOptions, write_svg};
 pub use template::{GcodeTemplate, PLACEHOLDERS, TemplateError};
 pub use toolpath_svg::{role_colour, write_toolpaths_svg};
 
 use crate::model::{Contour, LayerFrame, SliceResult};
+use crate::process::ProcessKind;
 
 /// An output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum OutputFormat {
+pub enum Format {
     /// The JSON layers document, format version 1 (`json`).
     Json,
     /// Common Layer Interface v2.0, ASCII (`cli`).
@@ -52,29 +51,74 @@ pub enum OutputFormat {
     CliBinary,
     /// An SVG 1.1 picture of the layers (`svg`).
     Svg,
-    /// Marlin-flavoured G-code of the perimeters (`gcode`).
+    /// Marlin-flavoured G-code (`gcode`): the FDM toolpaths, or the contours as single
+    /// perimeters with the contours process.
     Gcode,
 }
 
-impl OutputFormat {
-    /// All formats, in the order of the names in [`OutputFormat::name`].
-    pub const ALL: [OutputFormat; 5] = [
-        OutputFormat::Json,
-        OutputFormat::Cli,
-        OutputFormat::CliBinary,
-        OutputFormat::Svg,
-        OutputFormat::Gcode,
+impl Format {
+    /// All formats, in the order of the names in [`Format::name`].
+    pub const ALL: [Format; 5] = [
+        Format::Json,
+        Format::Cli,
+        Format::CliBinary,
+        Format::Svg,
+        Format::Gcode,
     ];
 
     /// The format's name on the command line: `json`, `cli`, `cli-binary`, `svg`, `gcode`.
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
-            OutputFormat::Json => "json",
-            OutputFormat::Cli => "cli",
-            OutputFormat::CliBinary => "cli-binary",
-            OutputFormat::Svg => "svg",
-            OutputFormat::Gcode => "gcode",
+            Format::Json => "json",
+            Format::Cli => "cli",
+            Format::CliBinary => "cli-binary",
+            Format::Svg => "svg",
+            Format::Gcode => "gcode",
+        }
+    }
+
+    /// The extension a file of this format gets: `json`, `cli`, `clib`, `svg`, `gcode`.
+    #[must_use]
+    pub const fn extension(self) -> &'static str {
+        match self {
+            Format::Json => "json",
+            Format::Cli => "cli",
+            Format::CliBinary => "clib",
+            Format::Svg => "svg",
+            Format::Gcode => "gcode",
+        }
+    }
+
+    /// Whether the format can hold what `process` makes: JSON holds contours only,
+    /// G-code the contours or FDM toolpaths (not SLM's), CLI and SVG everything.
+    #[must_use]
+    pub const fn accepts(self, process: ProcessKind) -> bool {
+        !matches!(
+            (self, process),
+            (Format::Json, ProcessKind::Fdm | ProcessKind::Slm) | (Format::Gcode, ProcessKind::Slm)
+        )
+    }
+
+    /// Why the format cannot hold what `process` makes, and what to write instead (for
+    /// [`Format::accepts`] false).
+    #[must_use]
+    pub fn refusal(self, process: ProcessKind) -> String {
+        match (self, process) {
+            (Format::Gcode, _) => "--process slm writes CLI (.cli, .clib) or SVG for a powder-bed machine, not G-code; use --process fdm for G-code".to_owned(),
+            _ => format!(
+                "--process {process}: JSON holds the contours, not toolpaths; write .gcode, .cli, .clib or .svg, or leave --process out"
+            ),
+        }
+    }
+
+    /// The process a file of this format gets when none is chosen: `fdm` for G-code
+    /// (a printer runs it), `contours` for the rest.
+    #[must_use]
+    pub const fn default_process(self) -> ProcessKind {
+        match self {
+            Format::Gcode => ProcessKind::Fdm,
+            _ => ProcessKind::Contours,
         }
     }
 
@@ -85,17 +129,17 @@ impl OutputFormat {
     pub fn from_extension(path: &Path) -> Option<Self> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
-            "json" => Some(OutputFormat::Json),
-            "cli" => Some(OutputFormat::Cli),
-            "clib" | "clb" => Some(OutputFormat::CliBinary),
-            "svg" => Some(OutputFormat::Svg),
-            "gcode" | "gco" | "g" | "nc" => Some(OutputFormat::Gcode),
+            "json" => Some(Format::Json),
+            "cli" => Some(Format::Cli),
+            "clib" | "clb" => Some(Format::CliBinary),
+            "svg" => Some(Format::Svg),
+            "gcode" | "gco" | "g" | "nc" => Some(Format::Gcode),
             _ => None,
         }
     }
 }
 
-impl fmt::Display for OutputFormat {
+impl fmt::Display for Format {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
@@ -117,18 +161,18 @@ impl fmt::Display for UnknownFormat {
 
 impl std::error::Error for UnknownFormat {}
 
-impl FromStr for OutputFormat {
+impl FromStr for Format {
     type Err = UnknownFormat;
 
-    /// Parses a name of [`OutputFormat::name`] (case-insensitive; `cli_binary` and `clib`
+    /// Parses a name of [`Format::name`] (case-insensitive; `cli_binary` and `clib`
     /// are accepted for `cli-binary`).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let lower = s.to_ascii_lowercase();
         match lower.as_str() {
-            "cli_binary" | "clib" => return Ok(OutputFormat::CliBinary),
+            "cli_binary" | "clib" => return Ok(Format::CliBinary),
             _ => {}
         }
-        OutputFormat::ALL
+        Format::ALL
             .into_iter()
             .find(|f| f.name() == lower)
             .ok_or_else(|| UnknownFormat(s.to_owned()))
@@ -143,8 +187,6 @@ pub struct OutputOptions {
     pub cli: CliOptions,
     /// Options of the SVG writer. Default: [`SvgOptions::DEFAULT`].
     pub svg: SvgOptions,
-    /// Options of the G-code writer. Default: [`GcodeOptions::DEFAULT`].
-    pub gcode: GcodeOptions,
 }
 
 impl OutputOptions {
@@ -152,7 +194,6 @@ impl OutputOptions {
     pub const DEFAULT: Self = Self {
         cli: CliOptions::DEFAULT,
         svg: SvgOptions::DEFAULT,
-        gcode: GcodeOptions::DEFAULT,
     };
 
     /// With these CLI options.
@@ -168,32 +209,191 @@ impl OutputOptions {
         self.svg = svg;
         self
     }
+}
 
-    /// With these G-code options.
-    #[must_use]
-    pub fn with_gcode(mut self, gcode: GcodeOptions) -> Self {
-        self.gcode = gcode;
-        self
+/// What a format is written from: the layers as sliced, or the toolpaths a process made
+/// of them. Every writer is reached through [`Payload::write`] (or
+/// [`Payload::write_file`]); [`crate::Sliced`] picks the payload for its process.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum Payload<'a> {
+    /// The layers and their contours (JSON, CLI, SVG).
+    Layers(&'a SliceResult),
+    /// Toolpaths (G-code, CLI, SVG), with the options of the process that made them and
+    /// the G-code's start and end scripts.
+    Toolpaths {
+        /// The toolpaths, mm.
+        toolpaths: std::borrow::Cow<'a, crate::process::Toolpaths>,
+        /// The process's options (FDM's for G-code).
+        process: crate::process::ProcessOptions,
+        /// The G-code's start and end scripts.
+        scripts: &'a GcodeScripts,
+    },
+}
+
+impl Payload<'_> {
+    /// Checks every number before a byte is written (no NaN or infinity, heights that
+    /// rise).
+    ///
+    /// # Errors
+    /// [`io::ErrorKind::InvalidData`] naming the first bad number.
+    pub fn check(&self) -> io::Result<()> {
+        match self {
+            Payload::Layers(r) => check_result(r),
+            Payload::Toolpaths { toolpaths, .. } => check_toolpaths(toolpaths),
+        }
+    }
+
+    /// Writes the payload in `format` to `w` (unbuffered).
+    ///
+    /// # Errors
+    /// As the format's writer; [`io::ErrorKind::InvalidInput`] for a format that cannot
+    /// hold the payload (G-code of layers: make them toolpaths first, as
+    /// [`contour_toolpaths`] does; JSON of toolpaths).
+    pub fn write<W: Write>(&self, w: W, format: Format, opts: &OutputOptions) -> io::Result<()> {
+        match self {
+            Payload::Layers(r) => match format {
+                Format::Json => write_json(w, r),
+                Format::Cli => write_cli_ascii(w, r, &opts.cli),
+                Format::CliBinary => write_cli_binary(w, r, &opts.cli),
+                Format::Svg => write_svg(w, r, &opts.svg),
+                Format::Gcode => Err(invalid_input(
+                    "G-code is written from toolpaths: make the layers into toolpaths first"
+                        .to_owned(),
+                )),
+            },
+            Payload::Toolpaths {
+                toolpaths,
+                process,
+                scripts,
+            } => write_toolpaths_to(w, format, toolpaths, process, opts, scripts),
+        }
+    }
+
+    /// Writes the file `path` atomically (a temporary file renamed over it when
+    /// complete); bad data is refused before any file is made.
+    ///
+    /// # Errors
+    /// [`crate::Error::Write`] naming the path and format.
+    pub fn write_file(
+        &self,
+        path: &Path,
+        format: Format,
+        opts: &OutputOptions,
+    ) -> Result<(), crate::Error> {
+        let fail = |source: io::Error| crate::Error::Write {
+            path: path.to_path_buf(),
+            format,
+            source,
+        };
+        self.check().map_err(fail)?;
+        mls_core::write_atomically(path, |w| {
+            self.write(w, format, opts)
+                .map_err(|error| mls_core::MlsError::Io {
+                    path: path.to_path_buf(),
+                    error,
+                })
+        })
+        .map_err(|e| fail(io_error(e)))
     }
 }
 
-/// Writes `r` in `format` to `w`.
+/// Writes the layers `r` (a result made earlier, or read back from JSON) to the file
+/// `path` in `format`, atomically, as a contours job would: G-code as the contours made
+/// into single perimeters with the default machine settings, CLI in mm through
+/// `units_mm`.
 ///
 /// # Errors
-/// As the format's writer: [`io::ErrorKind::InvalidData`] for a non-finite number in `r`,
-/// [`io::ErrorKind::InvalidInput`] for bad options, or the error of `w`.
-pub fn write_to<W: Write>(
-    w: W,
-    format: OutputFormat,
+/// [`crate::Error::Write`] naming the path and format.
+pub fn write_layers(
+    path: &Path,
+    format: Format,
     r: &SliceResult,
-    opts: &OutputOptions,
-) -> io::Result<()> {
-    match format {
-        OutputFormat::Json => write_json(w, r),
-        OutputFormat::Cli => write_cli_ascii(w, r, &opts.cli),
-        OutputFormat::CliBinary => write_cli_binary(w, r, &opts.cli),
-        OutputFormat::Svg => write_svg(w, r, &opts.svg),
-        OutputFormat::Gcode => write_gcode(w, r, &opts.gcode),
+    units_mm: Real,
+) -> Result<(), crate::Error> {
+    let scripts = GcodeScripts::default();
+    let machine = crate::settings::MachineSettings::default();
+    let opts = OutputOptions::default().with_cli(CliOptions::default().with_units_mm(units_mm));
+    Payload::of_layers(r, format, units_mm, &machine, &scripts).write_file(path, format, &opts)
+}
+
+impl<'a> Payload<'a> {
+    /// What `format` is written from for the layers `r` of the contours process: the
+    /// layers themselves, or for G-code the contours made into single perimeters
+    /// ([`contour_toolpaths`]) with `machine`'s FDM settings.
+    #[must_use]
+    pub fn of_layers(
+        r: &'a SliceResult,
+        format: Format,
+        units_mm: Real,
+        machine: &crate::settings::MachineSettings,
+        scripts: &'a GcodeScripts,
+    ) -> Self {
+        if format == Format::Gcode {
+            let fdm = machine.fdm_options();
+            Payload::Toolpaths {
+                toolpaths: std::borrow::Cow::Owned(contour_toolpaths(r, units_mm, fdm.line_width)),
+                process: crate::process::ProcessOptions::Fdm(fdm),
+                scripts,
+            }
+        } else {
+            Payload::Layers(r)
+        }
+    }
+}
+
+/// The contours of `r` as toolpaths (mm, `units_mm` per input unit): each closed contour
+/// one perimeter loop of `width`, each open one a single line, in the order sliced, heights
+/// above the lowest layer's bottom. What the contours process writes as G-code.
+#[must_use]
+pub fn contour_toolpaths(
+    r: &SliceResult,
+    units_mm: Real,
+    width: Real,
+) -> crate::process::Toolpaths {
+    use crate::process::{LayerToolpaths, PathRole, ProcessKind, Toolpath, Toolpaths};
+    let frame = LayerFrame::from_axis(r.axis);
+    let base = r
+        .layers
+        .iter()
+        .map(|l| l.bottom)
+        .reduce(Real::min)
+        .unwrap_or(0.0);
+    let layers = r
+        .layers
+        .iter()
+        .map(|l| LayerToolpaths {
+            index: l.index,
+            bottom: (l.bottom - base) * units_mm,
+            top: (l.top - base) * units_mm,
+            height: l.thickness * units_mm,
+            paths: l
+                .contours
+                .iter()
+                .filter(|c| c.points.len() >= 2)
+                .map(|c| Toolpath {
+                    role: if c.closed {
+                        PathRole::WallOuter
+                    } else {
+                        PathRole::OpenLine
+                    },
+                    closed: c.closed,
+                    width,
+                    points: contour_uv(&frame, c)
+                        .into_iter()
+                        .map(|[u, v]| [u * units_mm, v * units_mm])
+                        .collect(),
+                    travel: Vec::new(),
+                })
+                .collect(),
+        })
+        .collect();
+    Toolpaths {
+        process: ProcessKind::Contours,
+        units_mm,
+        base,
+        layers,
+        stats: crate::process::ProcessStats::default(),
     }
 }
 
@@ -205,73 +405,27 @@ pub fn write_to<W: Write>(
 /// bad options; otherwise as the format's writer.
 pub fn write_toolpaths_to<W: Write>(
     w: W,
-    format: OutputFormat,
+    format: Format,
     t: &crate::process::Toolpaths,
     process: &crate::process::ProcessOptions,
     opts: &OutputOptions,
     scripts: &GcodeScripts,
 ) -> io::Result<()> {
     match (format, process) {
-        (OutputFormat::Gcode, crate::process::ProcessOptions::Fdm(o)) => {
+        (Format::Gcode, crate::process::ProcessOptions::Fdm(o)) => {
             write_fdm_gcode(w, t, o, scripts)
         }
-        (OutputFormat::Gcode, _) => Err(invalid_input(format!(
+        (Format::Gcode, _) => Err(invalid_input(format!(
             "G-code is written for the fdm process, not {}",
             process.process()
         ))),
-        (OutputFormat::Cli, _) => write_toolpaths_cli_ascii(w, t, &opts.cli),
-        (OutputFormat::CliBinary, _) => write_toolpaths_cli_binary(w, t, &opts.cli),
-        (OutputFormat::Svg, _) => write_toolpaths_svg(w, t, &opts.svg),
-        (OutputFormat::Json, _) => Err(invalid_input(
+        (Format::Cli, _) => write_toolpaths_cli_ascii(w, t, &opts.cli),
+        (Format::CliBinary, _) => write_toolpaths_cli_binary(w, t, &opts.cli),
+        (Format::Svg, _) => write_toolpaths_svg(w, t, &opts.svg),
+        (Format::Json, _) => Err(invalid_input(
             "JSON holds the contours, not toolpaths; write it with the contours process".to_owned(),
         )),
     }
-}
-
-/// Why [`write_output`] could not write a file. Its message names the format, the path and
-/// the cause.
-#[derive(Debug, thiserror::Error)]
-#[error("writing {format} to {}: {error}", path.display())]
-pub struct WriteError {
-    /// The file that was to be written.
-    pub path: std::path::PathBuf,
-    /// The format.
-    pub format: OutputFormat,
-    /// The cause: [`io::ErrorKind::InvalidData`] for a non-finite number in the result,
-    /// [`io::ErrorKind::InvalidInput`] for bad options, or the file system's error. Part of
-    /// the message, not a separate `source`, so a printed chain names it once.
-    pub error: io::Error,
-}
-
-/// Writes `r` in `format` to the file `path`, atomically: the data goes to a temporary file
-/// beside `path`, which replaces `path` only when everything was written. On any error an
-/// existing file at `path` is left as it was, and no file is created where none was.
-///
-/// # Errors
-/// When the data or options are invalid (see [`write_to`]) or the file cannot be written;
-/// the message names the path.
-pub fn write_output(
-    path: &Path,
-    format: OutputFormat,
-    r: &SliceResult,
-    opts: &OutputOptions,
-) -> Result<(), WriteError> {
-    let fail = |error: io::Error| WriteError {
-        path: path.to_path_buf(),
-        format,
-        error,
-    };
-    // Check before touching the file system, so bad data never even creates a temp file.
-    check_result(r).map_err(fail)?;
-    let mut file = mls_core::AtomicFile::create(path).map_err(|e| fail(io_error(e)))?;
-    file.write_with(|w| {
-        write_to(w, format, r, opts).map_err(|error| mls_core::MlsError::Io {
-            path: path.to_path_buf(),
-            error,
-        })
-    })
-    .map_err(|e| fail(io_error(e)))?;
-    file.commit().map_err(|e| fail(io_error(e)))
 }
 
 /// The I/O error inside an error of the atomic writer.
@@ -417,17 +571,17 @@ mod tests {
 
     #[test]
     fn formats_from_names_and_extensions() {
-        for f in OutputFormat::ALL {
-            assert_eq!(f.name().parse::<OutputFormat>().unwrap(), f);
+        for f in Format::ALL {
+            assert_eq!(f.name().parse::<Format>().unwrap(), f);
         }
-        assert!("pdf".parse::<OutputFormat>().is_err());
-        let ext = |s: &str| OutputFormat::from_extension(Path::new(s));
-        assert_eq!(ext("a/b.JSON"), Some(OutputFormat::Json));
-        assert_eq!(ext("b.cli"), Some(OutputFormat::Cli));
-        assert_eq!(ext("b.clib"), Some(OutputFormat::CliBinary));
-        assert_eq!(ext("b.svg"), Some(OutputFormat::Svg));
-        assert_eq!(ext("b.gco"), Some(OutputFormat::Gcode));
-        assert_eq!(ext("b.nc"), Some(OutputFormat::Gcode));
+        assert!("pdf".parse::<Format>().is_err());
+        let ext = |s: &str| Format::from_extension(Path::new(s));
+        assert_eq!(ext("a/b.JSON"), Some(Format::Json));
+        assert_eq!(ext("b.cli"), Some(Format::Cli));
+        assert_eq!(ext("b.clib"), Some(Format::CliBinary));
+        assert_eq!(ext("b.svg"), Some(Format::Svg));
+        assert_eq!(ext("b.gco"), Some(Format::Gcode));
+        assert_eq!(ext("b.nc"), Some(Format::Gcode));
         assert_eq!(ext("b.stl"), None);
         assert_eq!(ext("noext"), None);
     }

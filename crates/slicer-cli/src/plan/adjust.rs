@@ -106,7 +106,7 @@ pub fn with_first_layer(plan: &mut LayerPlan, height: Real, layer_min: Real, lay
 /// the top at or above the part's top.
 ///
 /// The caller makes sure a whole number of steps lies within the limits
-/// ([`crate::SliceError::NoWholeSteps`]); without one, layers are one step at least.
+/// ([`crate::Error::NoWholeSteps`]); without one, layers are one step at least.
 pub fn snap_to_steps(plan: &mut LayerPlan, step: Real, layer_min: Real, layer_max: Real) {
     let b = boundaries(plan);
     let (Some(&b0), Some(&last)) = (b.first(), b.last()) else {

@@ -42,7 +42,7 @@ mod uniform;
 use mls_core::{Real, Vec3};
 use rayon::prelude::*;
 
-use crate::error::Field;
+use crate::field::Field;
 use crate::model::Containment;
 
 pub use adaptive::fewest_layers;

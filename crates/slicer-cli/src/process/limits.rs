@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 /// What the layers are made into.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Process {
+pub enum ProcessKind {
     /// The contours only, as sliced (no process stage): what every output wrote before the
     /// process stage existed.
     #[default]
@@ -19,14 +19,14 @@ pub enum Process {
     Slm,
 }
 
-impl Process {
+impl ProcessKind {
     /// `contours`, `fdm` or `slm`.
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
-            Process::Contours => "contours",
-            Process::Fdm => "fdm",
-            Process::Slm => "slm",
+            ProcessKind::Contours => "contours",
+            ProcessKind::Fdm => "fdm",
+            ProcessKind::Slm => "slm",
         }
     }
 
@@ -40,13 +40,13 @@ impl Process {
     #[must_use]
     pub const fn default_data_edge(self) -> Option<mls_core::DataEdge> {
         match self {
-            Process::Contours => Some(mls_core::DataEdge::DEFAULT),
-            Process::Fdm | Process::Slm => None,
+            ProcessKind::Contours => Some(mls_core::DataEdge::DEFAULT),
+            ProcessKind::Fdm | ProcessKind::Slm => None,
         }
     }
 }
 
-impl std::fmt::Display for Process {
+impl std::fmt::Display for ProcessKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
@@ -173,11 +173,11 @@ pub enum ProcessOptions {
 impl ProcessOptions {
     /// Which process.
     #[must_use]
-    pub const fn process(&self) -> Process {
+    pub const fn process(&self) -> ProcessKind {
         match self {
-            ProcessOptions::Contours => Process::Contours,
-            ProcessOptions::Fdm(_) => Process::Fdm,
-            ProcessOptions::Slm(_) => Process::Slm,
+            ProcessOptions::Contours => ProcessKind::Contours,
+            ProcessOptions::Fdm(_) => ProcessKind::Fdm,
+            ProcessOptions::Slm(_) => ProcessKind::Slm,
         }
     }
 }

@@ -38,7 +38,7 @@ pub use extrusion::{cross_section, filament_per_mm, spacing};
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
 pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
-pub use limits::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
+pub use limits::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
 pub use perimeters::{Perimeters, perimeters};
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;

@@ -3,7 +3,7 @@
 use mls_core::Real;
 use serde::{Deserialize, Serialize};
 
-use super::limits::Process;
+use super::limits::ProcessKind;
 use crate::polygon::{Point2, distance, polyline_length, ring_length};
 
 /// What a path is for; the G-code's `;TYPE:` comment and the SVG's colour.
@@ -175,7 +175,7 @@ pub struct ProcessStats {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Toolpaths {
     /// The process they are for.
-    pub process: Process,
+    pub process: ProcessKind,
     /// mm per input unit of the slice they came from.
     pub units_mm: Real,
     /// The lowest layer bottom of the slice, input units: heights here are above it.

@@ -438,12 +438,12 @@ fn ten_percent_far_outliers_still_slice_the_sphere() {
     assert!(info["points"].as_u64().unwrap() >= 3000);
 }
 
-/// The same contradictions at the library level: [`slicer_cli::plan_layers`] returns a
-/// typed [`slicer_cli::PlanError`] for each.
+/// The same contradictions at the library level: [`mls_slicer::plan_layers`] returns a
+/// typed [`mls_slicer::PlanError`] for each.
 #[test]
 fn plan_layers_returns_typed_errors() {
     use mls_core::Vec3;
-    use slicer_cli::{Field, PlanError, PlanOptions, SurfaceSample, plan_layers};
+    use mls_slicer::{Field, PlanError, PlanOptions, SurfaceSample, plan_layers};
     let samples: Vec<SurfaceSample> = (0..20)
         .map(|i| SurfaceSample {
             height: f64::from(i) / 19.0,

@@ -2,7 +2,7 @@
 //! use it on the writers' output.
 
 use mls_core::Vec3;
-use slicer_cli::{CliOptions, LayerFrame, SliceResult, write_cli_ascii, write_cli_binary};
+use mls_slicer::{CliOptions, LayerFrame, SliceResult, write_cli_ascii, write_cli_binary};
 
 use crate::fixture::{golden, sample, sample_on, sample_with_nan};
 
@@ -474,19 +474,19 @@ fn the_strict_reader_rejects_broken_files() {
 }
 
 /// SLM toolpaths of the sample (mm): compensated contours and hatches.
-fn slm_toolpaths() -> slicer_cli::Toolpaths {
-    let settings = slicer_cli::SliceSettings::default().with_process(slicer_cli::Process::Slm);
+fn slm_toolpaths() -> mls_slicer::Toolpaths {
+    let settings = mls_slicer::SliceSettings::default().with_process(mls_slicer::ProcessKind::Slm);
     let mut opts = settings.resolve_for(0.75, 0.1).unwrap();
-    if let slicer_cli::ProcessOptions::Slm(o) = &mut opts.process {
+    if let mls_slicer::ProcessOptions::Slm(o) = &mut opts.process {
         o.hatch_spacing = 0.5;
     }
-    slicer_cli::toolpaths(&sample(), &opts.process, 1.0).unwrap()
+    mls_slicer::toolpaths(&sample(), &opts.process, 1.0).unwrap()
 }
 
 /// Checks a parsed file against toolpaths: one polyline per contour or open line, one
 /// hatch command per run of hatches, every number within `tol`.
-fn check_toolpaths_file(f: &CliFile, t: &slicer_cli::Toolpaths, tol: f64) {
-    use slicer_cli::PathRole;
+fn check_toolpaths_file(f: &CliFile, t: &mls_slicer::Toolpaths, tol: f64) {
+    use mls_slicer::PathRole;
     assert_eq!(f.header.units, 1.0, "toolpaths are in mm");
     assert_eq!(f.layers.len(), t.layers.len());
     for (fl, l) in f.layers.iter().zip(&t.layers) {
@@ -544,21 +544,21 @@ fn slm_contours_and_hatches_read_back_in_both_forms() {
     let t = slm_toolpaths();
     assert!(t.stats.hatches > 50, "{:?}", t.stats);
     let mut ascii = Vec::new();
-    slicer_cli::write_toolpaths_cli_ascii(&mut ascii, &t, &CliOptions::default()).unwrap();
+    mls_slicer::write_toolpaths_cli_ascii(&mut ascii, &t, &CliOptions::default()).unwrap();
     let text = String::from_utf8(ascii).unwrap();
     assert!(text.contains("$$HATCHES/1,"));
     let f = parse_ascii(&text).unwrap();
     check_toolpaths_file(&f, &t, 1e-6);
     let mut binary = Vec::new();
-    slicer_cli::write_toolpaths_cli_binary(&mut binary, &t, &CliOptions::default()).unwrap();
+    mls_slicer::write_toolpaths_cli_binary(&mut binary, &t, &CliOptions::default()).unwrap();
     let f = parse_binary(&binary).unwrap();
     check_toolpaths_file(&f, &t, 1e-5);
     // The hatches turn by the rotation from layer to layer.
-    let dir = |l: &slicer_cli::process::LayerToolpaths| {
+    let dir = |l: &mls_slicer::process::LayerToolpaths| {
         let h = l
             .paths
             .iter()
-            .find(|p| p.role == slicer_cli::PathRole::Hatch)
+            .find(|p| p.role == mls_slicer::PathRole::Hatch)
             .unwrap();
         let (a, b) = (h.points[0], h.points[1]);
         (b[1] - a[1])

@@ -1,7 +1,7 @@
 use std::path::PathBuf;
 
 use mls_core::Vec3;
-use slicer_cli::{
+use mls_slicer::{
     Containment, Contour, Layer, LayerFrame, ResultParams, SliceResult, SliceStats, StageSeconds,
 };
 
@@ -143,17 +143,4 @@ pub fn golden(name: &str, actual: &str) {
             actual.lines().count()
         );
     }
-}
-
-/// Length of a contour in (u, v), including the closing segment of a closed one.
-pub fn contour_length(closed: bool, pts: &[[f64; 2]]) -> f64 {
-    let mut len: f64 = pts
-        .windows(2)
-        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-        .sum();
-    if closed && pts.len() > 1 {
-        let (a, b) = (pts[pts.len() - 1], pts[0]);
-        len += (b[0] - a[0]).hypot(b[1] - a[1]);
-    }
-    len
 }

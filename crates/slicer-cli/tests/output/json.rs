@@ -1,5 +1,5 @@
+use mls_slicer::{SliceResult, write_json};
 use serde_json::Value;
-use slicer_cli::{SliceResult, write_json};
 
 use crate::fixture::{golden, sample, sample_with_nan};
 

@@ -2,7 +2,7 @@
 //!
 //! Every format is read back by an independent strict parser written here from the
 //! format's specification (not from the writer's code), and compared with committed golden
-//! files in `tests/golden/` (`UPDATE_GOLDEN=1 cargo test -p slicer-cli --test output`
+//! files in `tests/golden/` (`UPDATE_GOLDEN=1 cargo test -p mls-slicer --test output`
 //! rewrites them).
 #![allow(
     clippy::unwrap_used,
@@ -13,15 +13,15 @@
 /// The sample result and the golden-file helper.
 mod fixture;
 
-/// `write_output`: atomic file writes, format dispatch.
+/// `Payload::write_file` and `write_layers`: atomic file writes, format dispatch.
 mod atomic;
 /// CLI ASCII and binary, read back by a strict CLI v2.0 parser.
 mod cli;
 /// FDM G-code of toolpaths, checked line by line against Marlin's conventions.
 mod fdm_gcode;
-/// G-code, read back by a strict RepRap/Marlin parser that tracks extrusion.
-mod gcode;
 /// JSON, checked field by field against the DESIGN.md schema.
 mod json;
+/// JSON of real slices, validated against `docs/layers.schema.json`.
+mod json_schema;
 /// SVG, read back as strict XML with roxmltree.
 mod svg;

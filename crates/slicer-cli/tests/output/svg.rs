@@ -1,5 +1,5 @@
+use mls_slicer::{SvgLayout, SvgOptions, write_svg};
 use roxmltree::{Document, Node};
-use slicer_cli::{SvgLayout, SvgOptions, write_svg};
 
 use crate::fixture::{golden, sample, sample_contours, sample_with_nan};
 

@@ -5,7 +5,7 @@
 use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
 use mls_core::Real;
-use slicer_cli::{LayerFrame, PathRole};
+use mls_slicer::{LayerFrame, PathRole};
 
 use crate::command::Command;
 use crate::model::Model;

@@ -1,6 +1,6 @@
 //! The side panel: slicing parameters, progress, display options, export.
 
-use slicer_cli::{Containment, OutputFormat, Process};
+use mls_slicer::{Containment, Format, ProcessKind};
 
 use crate::command::Command;
 use crate::jobs::JobProgress;
@@ -69,21 +69,21 @@ pub fn params_ui(ui: &mut egui::Ui, p: &mut SliceParams) -> bool {
     ui.horizontal(|ui| {
         ui.label("process");
         for (process, name) in [
-            (Process::Contours, "contours"),
-            (Process::Fdm, "fdm"),
-            (Process::Slm, "slm"),
+            (ProcessKind::Contours, "contours"),
+            (ProcessKind::Fdm, "fdm"),
+            (ProcessKind::Slm, "slm"),
         ] {
             changed |= ui
                 .radio_value(&mut p.process, process, name)
                 .on_hover_text(match process {
-                    Process::Fdm => "perimeters, skins and infill (Marlin G-code)",
-                    Process::Slm => "beam-compensated contours and hatches (CLI)",
+                    ProcessKind::Fdm => "perimeters, skins and infill (Marlin G-code)",
+                    ProcessKind::Slm => "beam-compensated contours and hatches (CLI)",
                     _ => "the contours as sliced",
                 })
                 .changed();
         }
     });
-    if p.process != Process::Contours {
+    if p.process != ProcessKind::Contours {
         ui.horizontal(|ui| {
             ui.label("mm per unit");
             let mut units = p.units.unwrap_or(1.0);
@@ -169,7 +169,7 @@ pub fn export_ui(ui: &mut egui::Ui, stem: &mut String, enabled: bool) -> Option<
             .on_hover_text("path without extension; the format adds it");
     });
     ui.horizontal_wrapped(|ui| {
-        for format in OutputFormat::ALL {
+        for format in Format::ALL {
             let ext = extension(format);
             if ui
                 .add_enabled(enabled, egui::Button::new(format!("{format}")))
@@ -188,12 +188,12 @@ pub fn export_ui(ui: &mut egui::Ui, stem: &mut String, enabled: bool) -> Option<
 
 /// The file extension the CLI reads each format from.
 #[must_use]
-pub fn extension(format: OutputFormat) -> &'static str {
+pub fn extension(format: Format) -> &'static str {
     match format {
-        OutputFormat::Json => "json",
-        OutputFormat::Cli => "cli",
-        OutputFormat::CliBinary => "clib",
-        OutputFormat::Svg => "svg",
-        OutputFormat::Gcode => "gcode",
+        Format::Json => "json",
+        Format::Cli => "cli",
+        Format::CliBinary => "clib",
+        Format::Svg => "svg",
+        Format::Gcode => "gcode",
     }
 }

@@ -4,8 +4,8 @@
 
 use mls_core::synth::RevolvedShape;
 use mls_core::{Real, Vec3};
+use mls_slicer::SliceSettings;
 use plotters::prelude::*;
-use slicer_cli::SliceSettings;
 
 use crate::CMD;
 use crate::page::{Page, fmt};

@@ -2,10 +2,10 @@
 //! Stanford bunny, measured against the reconstruction mesh.
 
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
+use mls_slicer::SliceSettings;
+use mls_slicer::{Contour, projection_contours};
 use mlsslice_experiments::{Mesh, bunny_path, cloud_seeds, quantile, read_ascii_triangles};
 use plotters::prelude::*;
-use slicer_cli::SliceSettings;
-use slicer_cli::{Contour, projection_contours};
 
 use crate::CMD;
 use crate::page::Page;

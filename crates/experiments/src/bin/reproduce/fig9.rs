@@ -4,8 +4,8 @@
 
 use mls_core::synth::{RevolvedShape, Sampling, Torus};
 use mls_core::{MlsSurface, Real, SurfaceOptions, Vec3};
+use mls_slicer::{Contour, LayerFrame};
 use plotters::prelude::*;
-use slicer_cli::{Contour, LayerFrame};
 
 use crate::CMD;
 use crate::can::noisy_can;

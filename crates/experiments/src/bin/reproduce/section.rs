@@ -3,8 +3,8 @@
 //! neighbours (the seed's §6 item 2).
 
 use mls_core::{MlsSurface, Real, Vec3};
+use mls_slicer::{Contour, ContourOptions, LayerFrame, seeds_near, trace_slice};
 use mlsslice_experiments::cloud_seeds;
-use slicer_cli::{Contour, ContourOptions, LayerFrame, seeds_near, trace_slice};
 
 /// Contour points of the plane `frame.height(x) = height`, traced from the cloud's seeds.
 pub(crate) fn section(

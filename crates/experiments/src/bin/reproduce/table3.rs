@@ -7,12 +7,12 @@ use std::time::Instant;
 use anyhow::Context as _;
 use mls_core::synth::{self, RevolvedShape, Sampling, Torus};
 use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
-use mlsslice_experiments::bunny_path;
-use plotters::prelude::*;
-use slicer_cli::{
+use mls_slicer::{
     Containment, LayerPlan, Silent, SliceResult, SliceSettings, SurfaceSample, plan_layers, slice,
     surface_samples,
 };
+use mlsslice_experiments::bunny_path;
+use plotters::prelude::*;
 
 use crate::page::{Page, fmt};
 use crate::plot::{Area, FONT, GREEN, bbox2, canvas, equal_ranges};
@@ -478,7 +478,7 @@ pub(crate) fn front_view(
 }
 
 /// The largest cusp of the run's layers measured on the MLS surface (the slicer's own
-/// measurement, [`slicer_cli::SliceStats::measured`]); NaN where none was measured.
+/// measurement, [`mls_slicer::SliceStats::measured`]); NaN where none was measured.
 pub(crate) fn measured_cusp(run: &CaseRun) -> Real {
     run.result.stats.measured.map_or(Real::NAN, |m| m.cusp)
 }

@@ -1,6 +1,6 @@
 //! Raw command-line arguments, close to the flags. Validation into real types happens in
 //! [`crate::job`]; defaults that depend on the part are the library's
-//! ([`slicer_cli::SliceSettings`]).
+//! ([`mls_slicer::SliceSettings`]).
 
 use std::path::PathBuf;
 
@@ -239,7 +239,7 @@ pub enum FormatArg {
     Gcode,
 }
 
-impl From<FormatArg> for slicer_cli::OutputFormat {
+impl From<FormatArg> for mls_slicer::Format {
     fn from(f: FormatArg) -> Self {
         match f {
             FormatArg::Json => Self::Json,
@@ -262,7 +262,7 @@ pub enum ProcessArg {
     Slm,
 }
 
-impl From<ProcessArg> for slicer_cli::Process {
+impl From<ProcessArg> for mls_slicer::ProcessKind {
     fn from(p: ProcessArg) -> Self {
         match p {
             ProcessArg::Contours => Self::Contours,
@@ -336,7 +336,7 @@ pub struct SliceArgs {
     /// A march stops (the contour is open there) where the weight sum drops below this
     /// fraction of the typical weight: the data ends. Lower values follow sparse edges
     /// further.
-    #[arg(long, allow_negative_numbers = true, default_value_t = slicer_cli::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = mls_slicer::ContourOptions::DEFAULT_HOLE_WEIGHT_RATIO)]
     pub hole_weight: f64,
     /// `on`: open contours end where the data does (the points no longer surround the
     /// surface, or none is within a spacing for longer than a gap of the sampling), so no

@@ -1,52 +1,27 @@
-//! The libraries name the options their errors are about by field ([`slicer_cli::Field`],
+//! The libraries name the options their errors are about by field ([`mls_slicer::Field`],
 //! [`mls_core::MlsError::InvalidParameter`]'s `name`); this module says the same in the
 //! command line's words, naming the flags.
 
 use mls_core::MlsError;
-use slicer_cli::{Field, PlanError, SliceError};
+use mls_slicer::{Error, Field, PlanError};
 
-/// The flag that sets a slicer field.
-fn slice_flag(field: Field) -> &'static str {
-    match field {
-        Field::Cusp => "--cusp",
-        Field::Chord => "--chord",
-        Field::LayerMin => "--layer-min",
-        Field::LayerMax => "--layer-max",
-        Field::Uniform => "--uniform",
-        Field::Axis => "--axis",
-        Field::CloseGaps => "--close-gaps",
-        Field::HoleWeightRatio => "--hole-weight",
-        Field::RMax => "--r-max",
-        Field::Band => "--band",
-        Field::Units => "--units",
-        Field::Nozzle => "--nozzle",
-        Field::LineWidth => "--line-width",
-        Field::Perimeters => "--perimeters",
-        Field::Infill => "--infill",
-        Field::InfillAngle => "--infill-angle",
-        Field::TopThickness => "--top-thickness",
-        Field::BottomThickness => "--bottom-thickness",
-        Field::FirstLayerHeight => "--first-layer-height",
-        Field::ZStep => "--z-step",
-        Field::Filament => "--filament",
-        Field::Temperature => "--temperature",
-        Field::BedTemperature => "--bed-temperature",
-        Field::PrintSpeed => "--print-speed",
-        Field::FirstLayerSpeed => "--first-layer-speed",
-        Field::TravelSpeed => "--travel-speed",
-        Field::Retract => "--retract",
-        Field::RetractSpeed => "--retract-speed",
-        Field::BedSize => "--bed-size",
-        Field::BeamOffset => "--beam-offset",
-        Field::HatchSpacing => "--hatch-spacing",
-        Field::HatchAngle => "--hatch-angle",
-        Field::HatchRotation => "--hatch-rotation",
-        Field::HatchStripes => "--hatch-stripes",
-        Field::StartGcode => "--start-gcode",
-        Field::EndGcode => "--end-gcode",
-        // Not a flag; the field name is the best there is.
-        _ => field.name(),
-    }
+/// The flag that sets a field ([`Field::flag`]; its name where no flag sets it).
+fn slice_flag(field: Field) -> String {
+    field.flag().unwrap_or_else(|| field.name().to_owned())
+}
+
+/// Whether the field is an mls-core option (its errors say `invalid --flag = value`).
+const fn is_core(field: Field) -> bool {
+    matches!(
+        field,
+        Field::H
+            | Field::HFactor
+            | Field::Cutoff
+            | Field::NormalNeighbors
+            | Field::NormalSmoothing
+            | Field::OutlierNeighbors
+            | Field::Outliers
+    )
 }
 
 /// The flag that sets an mls-core option, by its field name.
@@ -62,31 +37,50 @@ fn core_flag(name: &str) -> Option<&'static str> {
     })
 }
 
-/// A slicer error, in the command line's words.
-pub fn slice_error(err: SliceError, axis_text: &str) -> anyhow::Error {
+/// A job's error, in the command line's words (its flags).
+pub fn job_error(err: Error, axis_text: &str) -> anyhow::Error {
     match err {
-        SliceError::InvalidValue {
+        Error::InvalidValue {
             field: Field::Axis,
             expected,
             ..
         } => anyhow::anyhow!("--axis {axis_text:?}: {expected}"),
-        SliceError::InvalidValue {
+        Error::InvalidValue {
+            field: Field::H,
+            value,
+            expected,
+        } => anyhow::anyhow!(
+            "invalid --h {value}: {expected} (`--h auto` picks h from the point spacing)"
+        ),
+        Error::InvalidValue {
             field,
             value,
             expected,
+        } if is_core(field) => {
+            anyhow::anyhow!("invalid {} = {value}: {expected}", slice_flag(field))
         }
-        | SliceError::Plan(PlanError::InvalidValue {
+        Error::InvalidValue {
+            field: Field::BedSize,
+            value,
+            expected,
+        } if value.is_nan() => anyhow::anyhow!("--bed-size: {expected}"),
+        Error::InvalidValue {
+            field,
+            value,
+            expected,
+        } => anyhow::anyhow!("{} {value}: {expected}", slice_flag(field)),
+        Error::Plan(PlanError::InvalidValue {
             field,
             value,
             expected,
         }) => anyhow::anyhow!("{} {value}: {expected}", slice_flag(field)),
-        SliceError::Plan(PlanError::ContradictoryLayerLimits {
+        Error::Plan(PlanError::ContradictoryLayerLimits {
             layer_min,
             layer_max,
         }) => anyhow::anyhow!(
             "--layer-min {layer_min} is larger than --layer-max {layer_max}: the thinnest layer cannot be thicker than the thickest"
         ),
-        SliceError::OutsideProcessLimits {
+        Error::OutsideProcessLimits {
             field,
             value,
             value_mm,
@@ -117,21 +111,21 @@ pub fn slice_error(err: SliceError, axis_text: &str) -> anyhow::Error {
                 slice_flag(field)
             )
         }
-        SliceError::NoWholeSteps {
+        Error::NoWholeSteps {
             step_mm,
             min_mm,
             max_mm,
         } => anyhow::anyhow!(
             "--z-step {step_mm}: no whole number of steps lies between the layer limits {min_mm} and {max_mm} mm; give a finer step or wider --layer-min/--layer-max"
         ),
-        SliceError::FlatAlongAxis { height, axis } => anyhow::anyhow!(
+        Error::FlatAlongAxis { height, axis } => anyhow::anyhow!(
             "the cloud is flat across the build axis (height {height:e} along {axis}): there \
              are no layers to slice; choose an --axis along which the part has some height"
         ),
-        SliceError::NoSurfaceSamples => anyhow::anyhow!(
+        Error::NoSurfaceSamples => anyhow::anyhow!(
             "no input point could be moved onto the MLS surface; check h (--h) and the normals"
         ),
-        SliceError::Surface(e) => core_error(e),
+        Error::Surface(e) | Error::Input(e) => core_error(e),
         other => anyhow::Error::from(other),
     }
 }
@@ -158,11 +152,11 @@ mod tests {
 
     #[test]
     fn fields_become_flags() {
-        let e = slice_error(
-            SliceError::InvalidValue {
+        let e = job_error(
+            Error::InvalidValue {
                 field: Field::Cusp,
                 value: -1.0,
-                expected: "must be a positive length in input units",
+                expected: "must be a positive length in input units".into(),
             },
             "",
         );
@@ -174,5 +168,15 @@ mod tests {
         assert_eq!(e.to_string(), "invalid --outliers = -1: positive");
         let e = core_error(MlsError::invalid("h", 50, "too large"));
         assert!(e.to_string().contains("--h 50") && e.to_string().contains("--h auto"));
+        // The same errors lifted into the library's one error type read the same.
+        for core in [
+            || MlsError::invalid("std_ratio", -1, "positive"),
+            || MlsError::invalid("h", 50, "too large"),
+        ] {
+            assert_eq!(
+                job_error(Error::from_surface(core()), "").to_string(),
+                core_error(core()).to_string()
+            );
+        }
     }
 }

@@ -66,7 +66,13 @@ fn remove_partial_files(select: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
 }
 
 /// A temporary file in the list while it lives.
-struct Registered(PathBuf);
+pub struct Registered(PathBuf);
+
+/// Puts the temporary file `path` in the list until the returned guard is dropped (for
+/// [`mls_slicer::Sliced::write_as_registered`]).
+pub fn register(path: &Path) -> Registered {
+    Registered::new(path)
+}
 
 impl Registered {
     fn new(path: &Path) -> Self {

@@ -5,13 +5,13 @@ use anyhow::{Context as _, Result, bail};
 use mls_core::{
     OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3, synth,
 };
-use slicer_cli::{
-    Containment, GcodeScripts, GcodeTemplate, MachineSettings, MethodSetting, OutputFormat,
-    Process, SliceSettings,
+use mls_slicer::{
+    Containment, Format, GcodeScripts, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
+    ProcessKind, SliceSettings,
 };
 
 use crate::args::{ContainmentArg, InputArgs, MethodArg, SliceArgs, SurfaceArgs};
-use crate::flags::{core_error, slice_error};
+use crate::flags::{core_error, job_error};
 
 /// Parses `x,y,z` (commas or spaces) into a vector of finite numbers.
 ///
@@ -151,24 +151,14 @@ fn synth_cloud(spec: &str) -> Result<PointCloud> {
 ///
 /// # Errors
 /// A process that cannot write the format (slm to G-code, fdm or slm to JSON).
-pub fn process(args: &SliceArgs, format: OutputFormat) -> Result<Process> {
-    let process = args.process.map_or(
-        if format == OutputFormat::Gcode {
-            Process::Fdm
-        } else {
-            Process::Contours
-        },
-        Process::from,
-    );
-    match (process, format) {
-        (Process::Slm, OutputFormat::Gcode) => bail!(
-            "--process slm writes CLI (.cli, .clib) or SVG for a powder-bed machine, not G-code; use --process fdm for G-code"
-        ),
-        (Process::Fdm | Process::Slm, OutputFormat::Json) => bail!(
-            "--process {process}: JSON holds the contours, not toolpaths; write .gcode, .cli, .clib or .svg, or leave --process out"
-        ),
-        _ => Ok(process),
+pub fn process(args: &SliceArgs, format: Format) -> Result<ProcessKind> {
+    let process = args
+        .process
+        .map_or(format.default_process(), ProcessKind::from);
+    if !format.accepts(process) {
+        bail!("{}", format.refusal(process));
     }
+    Ok(process)
 }
 
 /// Parses `--bed-size X,Y`.
@@ -244,7 +234,7 @@ pub fn gcode_scripts(args: &SliceArgs) -> Result<GcodeScripts> {
 ///
 /// # Errors
 /// A value out of range, named by its flag.
-pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSettings> {
+pub fn slice_settings(args: &SliceArgs, process: ProcessKind) -> Result<SliceSettings> {
     let mut settings = SliceSettings::default();
     settings.process = process;
     settings.units = args.units;
@@ -263,24 +253,52 @@ pub fn slice_settings(args: &SliceArgs, process: Process) -> Result<SliceSetting
     settings.close_gaps = args.close_gaps;
     settings.hole_weight_ratio = args.hole_weight;
     settings.data_edge = match args.data_edge {
-        Some(crate::args::Switch::On) => Some(mls_core::DataEdge::DEFAULT),
-        Some(crate::args::Switch::Off) => None,
-        None => process.default_data_edge(),
+        Some(crate::args::Switch::On) => Some(Some(mls_core::DataEdge::DEFAULT)),
+        Some(crate::args::Switch::Off) => Some(None),
+        None => None,
     };
     settings.restack = match args.restack {
-        crate::args::RestackArg::On => slicer_cli::Restack::Runs,
-        crate::args::RestackArg::Off => slicer_cli::Restack::Off,
-        crate::args::RestackArg::All => slicer_cli::Restack::All,
+        crate::args::RestackArg::On => mls_slicer::Restack::Runs,
+        crate::args::RestackArg::Off => mls_slicer::Restack::Off,
+        crate::args::RestackArg::All => mls_slicer::Restack::All,
     };
     settings.r_max = args.r_max;
     settings.method = match args.method {
         MethodArg::Mls => MethodSetting::Mls,
         MethodArg::Projection => MethodSetting::Projection { band: args.band },
     };
-    settings
-        .validate()
-        .map_err(|e| slice_error(e, &args.axis))?;
+    settings.validate().map_err(|e| job_error(e, &args.axis))?;
     Ok(settings)
+}
+
+/// The job the flags of `mlsslice slice` ask for, every flag checked before anything is
+/// read (the input is read when the job runs).
+///
+/// # Errors
+/// A value out of range or a process that cannot write `format`, named by its flag; an
+/// unreadable template.
+pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
+    let kind = process(args, format)?;
+    let settings = slice_settings(args, kind)?;
+    let scripts = gcode_scripts(args)?;
+    let mut process = Process::of(kind).with_machine(settings.machine);
+    if let Some(start) = scripts.start {
+        process = process.start_gcode(start);
+    }
+    if let Some(end) = scripts.end {
+        process = process.end_gcode(end);
+    }
+    let mut job = Job::from_input(&args.input.input)
+        .map_err(|e| job_error(e, &args.axis))?
+        .settings(settings)
+        .process(process)
+        .surface_options(surface_options(&args.surface)?)
+        .threads(args.threads);
+    if let Some(std_ratio) = args.input.outliers {
+        job = job.outliers(std_ratio, args.input.outlier_neighbors);
+    }
+    job.check().map_err(|e| job_error(e, &args.axis))?;
+    Ok(job)
 }
 
 /// `mlsslice synth`: writes a synthetic shape.

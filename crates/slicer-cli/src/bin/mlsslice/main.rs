@@ -1,4 +1,4 @@
-//! The `mlsslice` binary: parse → run → exit code. The slicing is the `slicer_cli`
+//! The `mlsslice` binary: parse → run → exit code. The slicing is the `mls_slicer`
 //! library; this is its command line: the flags ([`args`]), their validation into library
 //! settings ([`job`]), the subcommands ([`commands`]), the progress bar ([`progress`]) and
 //! the signal handling that leaves no partial file ([`interrupt`]).

@@ -1,7 +1,7 @@
 //! The progress bar on stderr (only when it is a terminal), fed by the library's
-//! [`slicer_cli::Progress`] reports.
+//! [`mls_slicer::Progress`] reports.
 
-use slicer_cli::{Progress, Stage};
+use mls_slicer::{Progress, Stage};
 
 /// A progress bar on stderr (only when it is a terminal): a ticking spinner with the
 /// elapsed time through every stage (reading, the surface with its normals, planning), and
@@ -9,12 +9,15 @@ use slicer_cli::{Progress, Stage};
 pub struct Bar {
     /// The bar, when one is shown.
     pub bar: Option<indicatif::ProgressBar>,
+    /// Whether notices (warnings found during the run) are printed.
+    notices: bool,
 }
 
 impl Bar {
-    /// A bar when `show`, else a silent one.
-    pub fn new(show: bool) -> Self {
+    /// A bar when `show`, else a silent one; notices printed when `notices`.
+    pub fn new(show: bool, notices: bool) -> Self {
         Self {
+            notices,
             bar: show.then(|| {
                 let bar = indicatif::ProgressBar::new(0);
                 bar.set_style(Self::style(false));
@@ -70,11 +73,29 @@ impl Drop for Bar {
 impl Progress for Bar {
     fn stage(&self, stage: Stage) {
         match stage {
+            Stage::Read => self.message("reading the input"),
+            Stage::Surface {
+                estimating_normals: false,
+            } => self.message("indexing the points"),
+            Stage::Surface {
+                estimating_normals: true,
+            } => self.message("indexing, estimating normals"),
+            Stage::Process => self.message("making toolpaths"),
             Stage::Samples => self.message("sampling the surface"),
             Stage::Plan => self.message("planning layers"),
             Stage::Contours { total } => self.counted("tracing contours (layers)", total),
             Stage::Measure { total } => {
                 self.counted("measuring layers against the surface (layers)", total);
+            }
+            _ => self.message("working"),
+        }
+    }
+
+    fn notice(&self, message: &str) {
+        if self.notices {
+            match &self.bar {
+                Some(bar) => bar.suspend(|| eprintln_notice(message)),
+                None => eprintln_notice(message),
             }
         }
     }
@@ -95,5 +116,13 @@ impl Progress for Bar {
                 bar.set_position(done as u64);
             }
         }
+    }
+}
+
+/// Prints a notice on stderr.
+fn eprintln_notice(message: &str) {
+    #[allow(clippy::print_stderr)] // a warning for the person at the terminal
+    {
+        eprintln!("{message}");
     }
 }
