@@ -185,6 +185,41 @@ pub enum MlsError {
         reason: String,
     },
 
+    /// An output path that cannot (or must not) be written: its folder is missing or is
+    /// not a folder, it names a folder, or it is one of the inputs
+    /// ([`crate::check_output`]).
+    ///
+    /// How to fix: choose another output path; the message says what is wrong with this
+    /// one.
+    #[error("{}: {reason}", path.display())]
+    InvalidOutput {
+        /// The output path as given.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+
+    /// An input (a file, a `synth:` spec, a `.conf`'s scans) or an option asks for more
+    /// points or memory than the [`crate::Limits`] allow. Checked before the memory is
+    /// allocated.
+    ///
+    /// How to fix: check the input (a header count may be wrong); if it is right and the
+    /// machine can hold it, raise the limit the message names (`Limits::max_points`, the
+    /// command line's `--max-points`; `Limits::max_memory`, `--max-memory`).
+    #[error("{}", over_limit_message(subject, what, *kind, *asked, *allowed))]
+    OverLimit {
+        /// The file or spec concerned (empty when a wrapping [`MlsError::InFile`] names it).
+        subject: String,
+        /// What asks for the amount (`"the header declares"`, `"the 12 scans declare"`).
+        what: String,
+        /// Which limit.
+        kind: LimitKind,
+        /// The amount asked: points, or bytes.
+        asked: u64,
+        /// The limit: points, or bytes.
+        allowed: u64,
+    },
+
     /// A bug in this crate. Please report it with the input that caused it.
     #[error("internal error (a bug in mls-core, please report it): {0}")]
     Internal(String),
@@ -212,6 +247,83 @@ impl MlsError {
             hint: hint.into(),
         }
     }
+}
+
+/// Which of the [`crate::Limits`] an [`MlsError::OverLimit`] exceeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum LimitKind {
+    /// [`crate::Limits::max_points`]: a number of points.
+    Points,
+    /// [`crate::Limits::max_memory`]: a number of bytes.
+    Memory,
+}
+
+impl LimitKind {
+    /// The limit's field name and the command line's flag for it.
+    #[must_use]
+    pub const fn option(self) -> &'static str {
+        match self {
+            Self::Points => "max_points, --max-points",
+            Self::Memory => "max_memory, --max-memory",
+        }
+    }
+
+    /// An amount of this kind in words: "1234 points", "3.2 GiB (3435973837 bytes)".
+    #[must_use]
+    pub fn amount(self, n: u64) -> String {
+        match self {
+            Self::Points => format!("{n} point{}", if n == 1 { "" } else { "s" }),
+            Self::Memory => format!("{} ({n} bytes)", human_bytes(n)),
+        }
+    }
+}
+
+/// Bytes in binary units with three significant digits: "512 B", "1.50 KiB", "16.0 GiB".
+#[must_use]
+pub(crate) fn human_bytes(n: u64) -> String {
+    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    if n < 1024 {
+        return format!("{n} B");
+    }
+    #[allow(clippy::cast_precision_loss)] // three digits are shown
+    let mut value = n as f64 / 1024.0;
+    let mut unit = UNITS[0];
+    for next in UNITS.iter().skip(1) {
+        if value < 1024.0 {
+            break;
+        }
+        value /= 1024.0;
+        unit = next;
+    }
+    if value < 10.0 {
+        format!("{value:.2} {unit}")
+    } else if value < 100.0 {
+        format!("{value:.1} {unit}")
+    } else {
+        format!("{value:.0} {unit}")
+    }
+}
+
+fn over_limit_message(
+    subject: &str,
+    what: &str,
+    kind: LimitKind,
+    asked: u64,
+    allowed: u64,
+) -> String {
+    let subject = if subject.is_empty() {
+        String::new()
+    } else {
+        format!("{subject}: ")
+    };
+    format!(
+        "{subject}{what} {}, more than the limit of {} ({}); check the input, or raise the \
+         limit if the machine can hold it",
+        kind.amount(asked),
+        kind.amount(allowed),
+        kind.option()
+    )
 }
 
 /// The crate's result type.

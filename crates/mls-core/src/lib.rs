@@ -77,6 +77,7 @@ mod bad_input_tests;
 mod cloud;
 mod error;
 mod field;
+mod limits;
 mod math;
 mod normals;
 mod options;
@@ -88,17 +89,20 @@ pub mod synth;
 
 pub use glam;
 
-pub use crate::atomic::{AtomicFile, write_atomically, write_file_atomically};
+pub use crate::atomic::{
+    AtomicFile, OutputMode, STDOUT_PATH, check_output, write_atomically, write_file_atomically,
+};
 pub use crate::cloud::{
     Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
     write_ply, write_ply_file,
 };
-pub use crate::error::{Location, MlsError, Result};
+pub use crate::error::{LimitKind, Location, MlsError, Result};
 pub use crate::field::{
     Curvature, CurvatureField, DataCoverage, DataEdge, FieldGradient, FieldSample, FieldValue,
     LeaveOneOut, LocalCurvature, MIN_POINTS, MlsSurface, NormalFieldValue, Patch, Projection,
     ScaleOffset,
 };
+pub use crate::limits::Limits;
 pub use crate::math::{
     Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer, symmetric_eigen,
 };
