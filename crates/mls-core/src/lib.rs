@@ -94,7 +94,7 @@ pub use crate::atomic::{
 };
 pub use crate::cloud::{
     Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
-    write_ply, write_ply_file,
+    read_cloud_from_with, read_cloud_with, read_conf_in_memory, write_ply, write_ply_file,
 };
 pub use crate::error::{LimitKind, Location, MlsError, Result};
 pub use crate::field::{

@@ -7,8 +7,8 @@
 mod io;
 
 pub use io::{
-    InputFormat, MAX_LINE_BYTES, PlyEncoding, read_cloud, read_cloud_from, write_ply,
-    write_ply_file,
+    InputFormat, MAX_LINE_BYTES, PlyEncoding, read_cloud, read_cloud_from, read_cloud_from_with,
+    read_cloud_with, read_conf_in_memory, write_ply, write_ply_file,
 };
 
 use crate::error::{MlsError, Result};

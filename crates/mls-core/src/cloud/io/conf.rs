@@ -26,11 +26,13 @@
 //! `#` comments are skipped. A quaternion must have length 1 within 10⁻³ (the files print
 //! 6 significant digits); it is then normalised.
 
+use std::collections::HashMap;
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 use crate::cloud::PointCloud;
-use crate::error::{Location, MlsError, Result};
+use crate::error::{LimitKind, Location, MlsError, Result};
+use crate::limits::Limits;
 use crate::math::Vec3;
 
 use super::lines::{LineReader, utf8};
@@ -52,9 +54,157 @@ struct Scan {
 
 /// Reads a `.conf` file from `reader`, resolving scan file names against `base` (the
 /// `.conf`'s folder).
-pub(super) fn read<R: BufRead>(reader: R, base: &Path) -> Result<PointCloud> {
+pub(super) fn read<R: BufRead>(reader: R, base: &Path, limits: &Limits) -> Result<PointCloud> {
     let scans = parse(reader)?;
-    merge(&scans, base)
+    merge(&scans, &mut FileScans { base }, limits)
+}
+
+/// Reads a Stanford `.conf` alignment from bytes, its scans from `files` (name → bytes,
+/// the names as the `.conf` writes them; each scan's format from its extension, else
+/// sniffed), under `limits`. The same rules as [`crate::read_cloud`] on a `.conf` file: the
+/// scans' declared points are summed and checked before any is read, a scan listed several
+/// times is read once. A name not in `files` is an error at its line, as a missing file
+/// would be. For tests, fuzzing, and callers that hold the scans in memory.
+///
+/// # Errors
+/// [`MlsError::Parse`] for a malformed statement or scan (at the `.conf`'s line);
+/// [`MlsError::OverLimit`] when the scans hold more than `limits` allow.
+pub fn read_conf_in_memory(
+    conf: &[u8],
+    files: &[(&str, &[u8])],
+    limits: &Limits,
+) -> Result<PointCloud> {
+    let scans = parse(conf)?;
+    merge(&scans, &mut MemoryScans { files }, limits)
+}
+
+/// What identifies a scan file (the same file named twice, through any alias, has one key)
+/// and the points its header declares (`None`: no count in the format, or not probed).
+struct ScanInfo {
+    key: String,
+    declared: Option<u64>,
+}
+
+/// Where scans come from: files beside the `.conf`, or memory.
+trait ScanSource {
+    /// Identifies the scan and reads the point count its header declares (the header only).
+    fn probe(&mut self, name: &str) -> Result<ScanInfo>;
+    /// Reads the scan under `limits`.
+    fn read(&mut self, name: &str, limits: &Limits) -> Result<PointCloud>;
+}
+
+struct FileScans<'a> {
+    base: &'a Path,
+}
+
+impl ScanSource for FileScans<'_> {
+    fn probe(&mut self, name: &str) -> Result<ScanInfo> {
+        let path: PathBuf = self.base.join(name);
+        let meta = std::fs::metadata(&path).map_err(|error| MlsError::Io {
+            path: path.clone(),
+            error,
+        })?;
+        let key = file_key(&meta, &path);
+        // Only a regular file is probed: a FIFO would be consumed by the probe.
+        if !meta.is_file() {
+            return Ok(ScanInfo {
+                key,
+                declared: None,
+            });
+        }
+        let opened = super::open_input(&path)?;
+        let declared = super::declared_points(opened.reader, opened.format)
+            .map_err(|e| super::name_file(e, &path))?;
+        Ok(ScanInfo { key, declared })
+    }
+
+    fn read(&mut self, name: &str, limits: &Limits) -> Result<PointCloud> {
+        super::read_cloud_file(&self.base.join(name), false, limits)
+    }
+}
+
+/// The kind and amounts of an [`MlsError::OverLimit`] (inside an [`MlsError::InFile`]);
+/// any other error back.
+fn over_limit(e: MlsError) -> std::result::Result<(LimitKind, u64, u64), MlsError> {
+    match e {
+        MlsError::OverLimit {
+            kind,
+            asked,
+            allowed,
+            ..
+        } => Ok((kind, asked, allowed)),
+        MlsError::InFile { path, error } => match over_limit(*error) {
+            Ok(found) => Ok(found),
+            Err(error) => Err(MlsError::InFile {
+                path,
+                error: Box::new(error),
+            }),
+        },
+        other => Err(other),
+    }
+}
+
+/// Device and inode on Unix; the canonical path elsewhere.
+fn file_key(meta: &std::fs::Metadata, path: &Path) -> String {
+    #[cfg(unix)]
+    {
+        let _ = path;
+        use std::os::unix::fs::MetadataExt as _;
+        format!("{}:{}", meta.dev(), meta.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        std::fs::canonicalize(path)
+            .unwrap_or_else(|_| path.to_path_buf())
+            .display()
+            .to_string()
+    }
+}
+
+struct MemoryScans<'a> {
+    files: &'a [(&'a str, &'a [u8])],
+}
+
+impl MemoryScans<'_> {
+    fn get(&self, name: &str) -> Result<(&[u8], InputFormat)> {
+        let Some((_, bytes)) = self.files.iter().find(|(n, _)| *n == name) else {
+            return Err(MlsError::Io {
+                path: PathBuf::from(name),
+                error: std::io::Error::new(std::io::ErrorKind::NotFound, "no such scan"),
+            });
+        };
+        let format = InputFormat::from_path(Path::new(name))
+            .or_else(|| InputFormat::sniff(bytes))
+            .ok_or_else(|| MlsError::Unsupported {
+                message: format!("{name}: cannot tell the format from the name or the content"),
+            })?;
+        if format == InputFormat::Conf {
+            return Err(MlsError::Unsupported {
+                message: "a .conf alignment cannot name another .conf; list its scans instead"
+                    .to_string(),
+            });
+        }
+        Ok((bytes, format))
+    }
+}
+
+impl ScanSource for MemoryScans<'_> {
+    fn probe(&mut self, name: &str) -> Result<ScanInfo> {
+        let (bytes, format) = self.get(name)?;
+        let declared = super::declared_points(bytes, format)
+            .map_err(|e| super::name_file(e, Path::new(name)))?;
+        Ok(ScanInfo {
+            key: name.to_string(),
+            declared,
+        })
+    }
+
+    fn read(&mut self, name: &str, limits: &Limits) -> Result<PointCloud> {
+        let (bytes, format) = self.get(name)?;
+        super::read_cloud_from_with(bytes, format, Some(bytes.len() as u64), limits)
+            .map_err(|e| super::name_file(e, Path::new(name)))
+    }
 }
 
 /// Parses every statement; the scans in file order.
@@ -148,24 +298,105 @@ fn numbers(tokens: &[&str; 7], err: &dyn Fn(String) -> MlsError) -> Result<[f64;
     Ok(out)
 }
 
-/// Reads every scan, transforms it, and concatenates the points in file order.
-fn merge(scans: &[Scan], base: &Path) -> Result<PointCloud> {
-    let mut positions = Vec::new();
-    let mut normals: Option<Vec<Vec3>> = Some(Vec::new());
+/// Reads every scan, transforms it, and concatenates the points in file order. The points
+/// the scans' headers declare are summed and checked against `limits` first; a file listed
+/// several times is read once.
+fn merge(scans: &[Scan], source: &mut dyn ScanSource, limits: &Limits) -> Result<PointCloud> {
+    // Probe every scan: its identity and declared count, before anything is read.
+    let mut keys: Vec<String> = Vec::with_capacity(scans.len());
+    let mut uses: HashMap<String, usize> = HashMap::new();
+    let mut declared: u64 = 0;
     for scan in scans {
-        let path: PathBuf = base.join(&scan.name);
         let err = |message: String| MlsError::parse(FORMAT, Location::Line(scan.line), message);
-        if InputFormat::from_path(&path) == Some(InputFormat::Conf) {
+        if InputFormat::from_path(Path::new(&scan.name)) == Some(InputFormat::Conf) {
             return Err(err(format!(
                 "scan {:?} is itself a .conf file; nested alignments are not read (list its \
                  scans here instead)",
                 scan.name
             )));
         }
-        let cloud = super::read_cloud_file(&path, false).map_err(|e| {
-            // `e` names the scan's full path (and its line or byte).
-            err(format!("cannot read the scan {:?}: {e}", scan.name))
-        })?;
+        let info = source
+            .probe(&scan.name)
+            .map_err(|e| err(format!("cannot read the scan {:?}: {e}", scan.name)))?;
+        declared = declared.saturating_add(info.declared.unwrap_or(0));
+        *uses.entry(info.key.clone()).or_insert(0) += 1;
+        keys.push(info.key);
+    }
+    let repeated = scans
+        .iter()
+        .zip(&keys)
+        .find_map(|(scan, key)| {
+            let n = uses.get(key).copied().unwrap_or(0);
+            (n > 1).then(|| format!(" ({:?} is listed {n} times)", scan.name))
+        })
+        .unwrap_or_default();
+    limits.check_points(
+        "",
+        &format!(
+            "the {} scan{} it lists{repeated} declare",
+            scans.len(),
+            if scans.len() == 1 { "" } else { "s" }
+        ),
+        declared,
+        super::point_bytes(true),
+    )?;
+
+    let mut positions: Vec<Vec3> = Vec::new();
+    let mut normals: Option<Vec<Vec3>> = Some(Vec::new());
+    // Clouds of files listed again later, kept until their last use.
+    let mut cache: HashMap<&str, PointCloud> = HashMap::new();
+    for (scan, key) in scans.iter().zip(&keys) {
+        let err = |message: String| MlsError::parse(FORMAT, Location::Line(scan.line), message);
+        let left = uses.get_mut(key.as_str()).map_or(0, |n| {
+            *n = n.saturating_sub(1);
+            *n
+        });
+        let cloud = match cache.remove(key.as_str()) {
+            Some(cloud) => cloud,
+            None => {
+                // What is left of the budget bounds scans without a declared count.
+                let used = u64::try_from(positions.len()).unwrap_or(u64::MAX);
+                let remaining = Limits::new(
+                    limits.max_points.saturating_sub(used),
+                    limits
+                        .max_memory
+                        .saturating_sub(used.saturating_mul(super::point_bytes(true))),
+                );
+                source
+                    .read(&scan.name, &remaining)
+                    .map_err(|e| match over_limit(e) {
+                        // Over what was left: reported against the whole budget.
+                        Ok((kind, asked, _)) => {
+                            let (so_far, allowed) = match kind {
+                                LimitKind::Points => (used, limits.max_points),
+                                _ => (
+                                    used.saturating_mul(super::point_bytes(true)),
+                                    limits.max_memory,
+                                ),
+                            };
+                            MlsError::OverLimit {
+                                subject: String::new(),
+                                what: format!(
+                                    "the scans up to line {} ({:?}) hold at least",
+                                    scan.line, scan.name
+                                ),
+                                kind,
+                                asked: asked.saturating_add(so_far),
+                                allowed,
+                            }
+                        }
+                        // `e` names the scan's full path (and its line or byte).
+                        Err(e) => err(format!("cannot read the scan {:?}: {e}", scan.name)),
+                    })?
+            }
+        };
+        let used = u64::try_from(positions.len().saturating_add(cloud.len())).unwrap_or(u64::MAX);
+        limits.check_points(
+            "",
+            "the scans it lists hold at least",
+            used,
+            super::point_bytes(true),
+        )?;
         // The inverse rotation: see the module docs for the measurement behind it.
         let rotation = glam::DMat3::from_quat(scan.rotation.conjugate());
         positions.extend(
@@ -174,13 +405,16 @@ fn merge(scans: &[Scan], base: &Path) -> Result<PointCloud> {
                 .iter()
                 .map(|p| rotation * *p + scan.translation),
         );
-        normals = match (normals, cloud.normals) {
+        normals = match (normals, &cloud.normals) {
             (Some(mut all), Some(ns)) => {
                 all.extend(ns.iter().map(|n| rotation * *n));
                 Some(all)
             }
             _ => None,
         };
+        if left > 0 {
+            cache.insert(key.as_str(), cloud);
+        }
     }
     Ok(PointCloud { positions, normals })
 }

@@ -39,6 +39,8 @@ mod prop_tests;
 #[cfg(test)]
 mod real_data_tests;
 #[cfg(test)]
+mod stream_tests;
+#[cfg(test)]
 mod text_tests;
 
 use std::fs::File;
@@ -47,7 +49,9 @@ use std::path::{Path, PathBuf};
 
 use crate::cloud::PointCloud;
 use crate::error::{MlsError, Result};
+use crate::limits::Limits;
 
+pub use conf::read_conf_in_memory;
 pub use lines::MAX_LINE_BYTES;
 
 /// The path put into [`MlsError::Io`] by [`read_cloud_from`], which knows no file name;
@@ -98,24 +102,33 @@ impl InputFormat {
     /// `# .PCD` comment or a `VERSION` line before any data → PCD; a `v ` line before any
     /// data → OBJ; a `camera ` or `bmesh ` line before any data → CONF; a line of numbers
     /// (after at most one header row) → XYZ. `None` when nothing matches (no data line, NUL
-    /// bytes, several lines of words).
+    /// bytes other than in a PCD's binary body, several lines of words).
     #[must_use]
     pub fn sniff(head: &[u8]) -> Option<Self> {
         let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
         if head.starts_with(b"ply\n") || head.starts_with(b"ply\r") || head == b"ply" {
             return Some(Self::Ply);
         }
-        if head.contains(&0) {
-            return None;
-        }
+        // A binary body after a text header (PCD's `DATA binary`): only the text before the
+        // first NUL is read, and only a PCD header is recognised there.
+        let (text, binary) = match head.iter().position(|&b| b == 0) {
+            Some(end) => (head.get(..end).unwrap_or_default(), true),
+            None => (head, false),
+        };
         let mut saw_text = false;
-        for line in head.split(|&b| b == b'\n').take(256) {
+        for line in text.split(|&b| b == b'\n').take(256) {
             let line = line.trim_ascii();
             if line.is_empty() {
                 continue;
             }
             if line.starts_with(b"# .PCD") || line.starts_with(b"VERSION") {
                 return Some(Self::Pcd);
+            }
+            if binary {
+                if line.starts_with(b"#") || line.starts_with(b"FIELDS") {
+                    continue;
+                }
+                return None;
             }
             if line.starts_with(b"#") || line.starts_with(b"//") {
                 continue;
@@ -185,57 +198,155 @@ pub enum PlyEncoding {
     BinaryLittleEndian,
 }
 
-/// Reads a point cloud file.
+/// Reads a point cloud file, with the default [`Limits`] (see [`read_cloud_with`]).
+///
+/// # Errors
+/// As [`read_cloud_with`].
+pub fn read_cloud(path: &Path) -> Result<PointCloud> {
+    read_cloud_with(path, &Limits::default())
+}
+
+/// Reads a point cloud file, a FIFO, or the standard input (`-`), refusing inputs that ask
+/// for more points or memory than `limits` allow before allocating them.
 ///
 /// The format comes from the extension ([`InputFormat::from_path`]); without a known
-/// extension it is sniffed from the first bytes ([`InputFormat::sniff`]). The file's length
-/// bounds what its header may declare (see [`read_cloud_from`]).
+/// extension (and always for `-`) it is sniffed from the first bytes
+/// ([`InputFormat::sniff`]). A regular file's length bounds what its header may declare
+/// (see [`read_cloud_from`]); a stream (a pipe, a FIFO, a terminal) has no length known in
+/// advance and is read to its end, the points it holds bounded by `limits`.
 ///
 /// # Errors
 /// [`MlsError::Io`] when the file cannot be opened or read; [`MlsError::Unsupported`] when
 /// the format cannot be recognised; otherwise the reader's error wrapped in
 /// [`MlsError::InFile`], so that the message names the path, then the line or byte. For a
 /// `.conf`, an error in a scan it names is reported at the `.conf`'s line, with the scan's
-/// own error (its path, line or byte) in the message.
-pub fn read_cloud(path: &Path) -> Result<PointCloud> {
-    read_cloud_file(path, true)
+/// own error (its path, line or byte) in the message. [`MlsError::OverLimit`] (wrapped)
+/// when a header, the scans of a `.conf`, or the data of a stream hold more than `limits`.
+pub fn read_cloud_with(path: &Path, limits: &Limits) -> Result<PointCloud> {
+    read_cloud_file(path, true, limits)
 }
 
-/// [`read_cloud`]; with `allow_conf` false a `.conf` (by extension or content) is refused,
-/// so that an alignment cannot name itself or another alignment.
-fn read_cloud_file(path: &Path, allow_conf: bool) -> Result<PointCloud> {
+/// The name used for the standard input in messages.
+const STDIN_NAME: &str = "<stdin>";
+
+/// Bytes of sniffed head read before the format is chosen (or the whole input if shorter).
+const SNIFF_BYTES: usize = 16 * 1024;
+
+/// An input opened for reading: its buffered bytes (the sniffed head first), format and
+/// length when it is a regular file.
+pub(super) struct Opened {
+    pub(super) reader: BufReader<Box<dyn Read>>,
+    pub(super) format: InputFormat,
+    pub(super) len: Option<u64>,
+    /// The name for messages (`<stdin>` for `-`).
+    pub(super) shown: PathBuf,
+}
+
+/// Opens `path` (`-` for the standard input), takes the length of regular files only, and
+/// chooses the format (from the extension, else from the first bytes).
+pub(super) fn open_input(path: &Path) -> Result<Opened> {
+    let is_stdin = path.as_os_str() == crate::atomic::STDOUT_PATH;
+    let shown = if is_stdin {
+        PathBuf::from(STDIN_NAME)
+    } else {
+        path.to_path_buf()
+    };
     let io_err = |source| MlsError::Io {
-        path: path.to_path_buf(),
+        path: shown.clone(),
         error: source,
     };
-    let file = File::open(path).map_err(io_err)?;
-    let len = file.metadata().map_err(io_err)?.len();
-    let mut reader = BufReader::with_capacity(64 * 1024, file);
-    let format = match InputFormat::from_path(path) {
-        Some(format) => format,
+    let (mut input, len): (Box<dyn Read>, Option<u64>) = if is_stdin {
+        (Box::new(std::io::stdin()), None)
+    } else {
+        let file = File::open(path).map_err(io_err)?;
+        let meta = file.metadata().map_err(io_err)?;
+        if meta.is_dir() {
+            return Err(MlsError::Io {
+                path: shown,
+                error: std::io::Error::other("is a folder, not a point cloud file"),
+            });
+        }
+        // Only a regular file's length is its content's: a pipe, a FIFO, a device reports
+        // 0 (or anything) and is read to its end instead.
+        let len = meta.is_file().then_some(meta.len());
+        (Box::new(file), len)
+    };
+    let known = if is_stdin {
+        None
+    } else {
+        InputFormat::from_path(path)
+    };
+    let (format, head) = match known {
+        Some(format) => (format, Vec::new()),
         None => {
-            let head = reader.fill_buf().map_err(io_err)?;
+            let head = read_head(&mut input, SNIFF_BYTES).map_err(io_err)?;
             if head.is_empty() {
                 return Err(MlsError::InFile {
-                    path: path.to_path_buf(),
+                    path: shown,
                     error: Box::new(MlsError::Unsupported {
                         message: "empty file: expected a point cloud (PLY, XYZ, PCD or OBJ)"
                             .to_string(),
                     }),
                 });
             }
-            InputFormat::sniff(head).ok_or_else(|| MlsError::Unsupported {
-                message: format!(
-                    "{}: cannot tell the format from the name or the content; use a .ply, \
-                     .xyz/.txt/.csv, .pcd or .obj extension",
-                    path.display()
-                ),
-            })?
+            let Some(format) = InputFormat::sniff(&head) else {
+                return Err(MlsError::Unsupported {
+                    message: if is_stdin {
+                        format!(
+                            "{}: cannot tell the format from the content; give PLY, XYZ, PCD \
+                             or OBJ data",
+                            shown.display()
+                        )
+                    } else {
+                        format!(
+                            "{}: cannot tell the format from the name or the content; use a \
+                             .ply, .xyz/.txt/.csv, .pcd or .obj extension",
+                            shown.display()
+                        )
+                    },
+                });
+            };
+            (format, head)
         }
     };
+    let input: Box<dyn Read> = if head.is_empty() {
+        input
+    } else {
+        Box::new(std::io::Cursor::new(head).chain(input))
+    };
+    Ok(Opened {
+        reader: BufReader::with_capacity(64 * 1024, input),
+        format,
+        len,
+        shown,
+    })
+}
+
+/// Reads up to `n` bytes (fewer only at the end of the input), however the stream
+/// delivers them.
+fn read_head(input: &mut dyn Read, n: usize) -> std::io::Result<Vec<u8>> {
+    let mut head = Vec::with_capacity(n);
+    input.take(n as u64).read_to_end(&mut head)?;
+    Ok(head)
+}
+
+/// [`read_cloud`]; with `allow_conf` false a `.conf` (by extension or content) is refused,
+/// so that an alignment cannot name itself or another alignment.
+fn read_cloud_file(path: &Path, allow_conf: bool, limits: &Limits) -> Result<PointCloud> {
+    let Opened {
+        reader,
+        format,
+        len,
+        shown,
+    } = open_input(path)?;
     let result = if format == InputFormat::Conf {
         if allow_conf {
-            conf::read(reader, path.parent().unwrap_or(Path::new("")))
+            let base = if shown.as_os_str() == STDIN_NAME {
+                Path::new("")
+            } else {
+                path.parent().unwrap_or(Path::new(""))
+            };
+            conf::read(reader, base, limits)
         } else {
             Err(MlsError::Unsupported {
                 message: "a .conf alignment cannot name another .conf; list its scans instead"
@@ -243,9 +354,9 @@ fn read_cloud_file(path: &Path, allow_conf: bool) -> Result<PointCloud> {
             })
         }
     } else {
-        read_buffered(reader, format, Some(len))
+        read_buffered(reader, format, len, limits)
     };
-    result.map_err(|err| name_file(err, path))
+    result.map_err(|err| name_file(err, &shown))
 }
 
 /// Puts the path into an error from a reader.
@@ -295,19 +406,45 @@ pub fn read_cloud_from<R: Read>(
     format: InputFormat,
     len: Option<u64>,
 ) -> Result<PointCloud> {
-    read_buffered(BufReader::with_capacity(64 * 1024, reader), format, len)
+    read_cloud_from_with(reader, format, len, &Limits::UNLIMITED)
+}
+
+/// [`read_cloud_from`] under explicit [`Limits`] ([`read_cloud_from`] itself sets none:
+/// what it allocates is bounded by the data that arrives, preallocation being capped when
+/// the length is unknown, but a stream may bring any amount): header counts (PLY, PCD) and the
+/// decompressed size of a PCD `binary_compressed` body are checked against them before
+/// anything is allocated, and formats without counts (XYZ, OBJ) stop with an error when
+/// the points read reach them. The reader need not be seekable (a pipe, the standard
+/// input): pass `len: None` for those.
+///
+/// # Errors
+/// As [`read_cloud_from`]; [`MlsError::OverLimit`] when the input holds or declares more
+/// than `limits` allow.
+pub fn read_cloud_from_with<R: Read>(
+    reader: R,
+    format: InputFormat,
+    len: Option<u64>,
+    limits: &Limits,
+) -> Result<PointCloud> {
+    read_buffered(
+        BufReader::with_capacity(64 * 1024, reader),
+        format,
+        len,
+        limits,
+    )
 }
 
 fn read_buffered<R: BufRead>(
     reader: R,
     format: InputFormat,
     len: Option<u64>,
+    limits: &Limits,
 ) -> Result<PointCloud> {
     match format {
-        InputFormat::Ply => ply::read(reader, len),
-        InputFormat::Xyz => text::read(reader),
-        InputFormat::Pcd => pcd::read(reader, len),
-        InputFormat::Obj => obj::read(reader),
+        InputFormat::Ply => ply::read(reader, len, limits),
+        InputFormat::Xyz => text::read(reader, limits),
+        InputFormat::Pcd => pcd::read(reader, len, limits),
+        InputFormat::Obj => obj::read(reader, limits),
         InputFormat::Conf => Err(MlsError::Unsupported {
             message: "a .conf alignment names other files relative to its folder; read it from \
                       a path (read_cloud), not from a stream"
@@ -350,6 +487,49 @@ fn initial_capacity(declared: u64, len_checked: bool) -> usize {
         declared.min(MAX_PREALLOCATED_POINTS)
     };
     usize::try_from(n).unwrap_or(0)
+}
+
+/// Bytes a point takes in a cloud: its position, and its normal when it has one.
+const fn point_bytes(with_normals: bool) -> u64 {
+    if with_normals { 48 } else { 24 }
+}
+
+/// Checks a header's declared point count against `limits` before anything is allocated.
+fn check_declared(limits: &Limits, declared: u64, with_normals: bool) -> Result<()> {
+    limits.check_points(
+        "",
+        "the header declares",
+        declared,
+        point_bytes(with_normals),
+    )
+}
+
+/// For readers without a declared count: checks that one more point, after `count`, stays
+/// within `limits`.
+fn check_one_more(limits: &Limits, count: usize, with_normals: bool) -> Result<()> {
+    let next = u64::try_from(count).unwrap_or(u64::MAX).saturating_add(1);
+    if next <= limits.max_points
+        && next.saturating_mul(point_bytes(with_normals)) <= limits.max_memory
+    {
+        return Ok(());
+    }
+    limits.check_points(
+        "",
+        "the data holds at least",
+        next,
+        point_bytes(with_normals),
+    )
+}
+
+/// The number of points a PLY or PCD header declares (the `vertex` element's count,
+/// `POINTS`), reading the header only; `None` for formats without a count (XYZ, OBJ) and
+/// for `.conf`.
+fn declared_points<R: BufRead>(reader: R, format: InputFormat) -> Result<Option<u64>> {
+    match format {
+        InputFormat::Ply => ply::declared(reader).map(Some),
+        InputFormat::Pcd => pcd::declared(reader).map(Some),
+        InputFormat::Xyz | InputFormat::Obj | InputFormat::Conf => Ok(None),
+    }
 }
 
 /// Parses one number; `None` when the token is not a number.

@@ -10,11 +10,12 @@ use crate::error::{Location, MlsError, Result};
 use crate::math::Vec3;
 
 use super::lines::{LineReader, utf8};
-use super::parse_number;
+use super::{check_one_more, parse_number};
+use crate::limits::Limits;
 
 const FORMAT: &str = "OBJ";
 
-pub(super) fn read<R: BufRead>(reader: R) -> Result<PointCloud> {
+pub(super) fn read<R: BufRead>(reader: R, limits: &Limits) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let mut positions = Vec::new();
     let mut any_line = false;
@@ -56,6 +57,7 @@ pub(super) fn read<R: BufRead>(reader: R) -> Result<PointCloud> {
             *value = parsed;
         }
         let [x, y, z] = xyz;
+        check_one_more(limits, positions.len(), false)?;
         positions.push(Vec3::new(x, y, z));
     }
     if !any_line {
@@ -75,7 +77,7 @@ mod tests {
     #[test]
     fn reads_v_lines_only() {
         let obj = b"# comment \xff\nmtllib x.mtl\no \xe9l\xe9phant\nv 1 2 3\nv 4 5 6 1.0\nv 7 8 9 0.5 0.5 0.5\nvn 0 0 1\nvt 0 0\nf 1 2 3\n  v\t-1e-3 0 2\n";
-        let cloud = read(&obj[..]).unwrap();
+        let cloud = read(&obj[..], &Limits::UNLIMITED).unwrap();
         assert_eq!(
             cloud.positions,
             vec![
@@ -90,23 +92,31 @@ mod tests {
 
     #[test]
     fn errors_name_the_line() {
-        let e = read(&b"v 1 2 3\nv 1 2\n"[..]).unwrap_err().to_string();
+        let e = read(&b"v 1 2 3\nv 1 2\n"[..], &Limits::UNLIMITED)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("OBJ line 2") && e.contains("expected 3 numbers") && e.contains("found 2"),
             "{e}"
         );
-        let e = read(&b"v 1 2 3\n\nv 1 nan 3\n"[..])
+        let e = read(&b"v 1 2 3\n\nv 1 nan 3\n"[..], &Limits::UNLIMITED)
             .unwrap_err()
             .to_string();
         assert!(
             e.contains("OBJ line 3") && e.contains("'nan'") && e.contains("y of vertex 1"),
             "{e}"
         );
-        let e = read(&b"v 1 2 \xff\n"[..]).unwrap_err().to_string();
+        let e = read(&b"v 1 2 \xff\n"[..], &Limits::UNLIMITED)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("OBJ line 1") && e.contains("UTF-8"), "{e}");
-        let e = read(&b""[..]).unwrap_err().to_string();
+        let e = read(&b""[..], &Limits::UNLIMITED).unwrap_err().to_string();
         assert!(e.contains("empty file"), "{e}");
         // Faces only: a valid file with no points.
-        assert!(read(&b"f 1 2 3\n"[..]).unwrap().is_empty());
+        assert!(
+            read(&b"f 1 2 3\n"[..], &Limits::UNLIMITED)
+                .unwrap()
+                .is_empty()
+        );
     }
 }

@@ -15,7 +15,8 @@ use crate::math::Vec3;
 
 use super::lines::{ByteReader, LineReader, utf8};
 use super::scalar::Scalar;
-use super::{initial_capacity, lzf, parse_number};
+use super::{check_declared, initial_capacity, lzf, parse_number};
+use crate::limits::Limits;
 
 const FORMAT: &str = "PCD";
 
@@ -238,7 +239,19 @@ fn finish_header(raw: RawHeader, data: Data, data_line: usize) -> Result<Header>
         });
     }
     let grid = match (raw.width, raw.height) {
-        (Some(w), h) => w.checked_mul(h.unwrap_or(1)),
+        (Some(w), h) => {
+            let h = h.unwrap_or(1);
+            let Some(grid) = w.checked_mul(h) else {
+                return Err(err(
+                    data_line,
+                    format!(
+                        "WIDTH {w} × HEIGHT {h} overflows a 64-bit point count; one of them is \
+                         wrong"
+                    ),
+                ));
+            };
+            Some(grid)
+        }
         (None, _) => None,
     };
     let points = match (raw.points, grid) {
@@ -412,7 +425,13 @@ impl Points {
     }
 }
 
-pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>) -> Result<PointCloud> {
+/// The declared point count (`POINTS`, else `WIDTH × HEIGHT`), from the header alone.
+pub(super) fn declared<R: BufRead>(reader: R) -> Result<u64> {
+    let mut lines = LineReader::new(reader, FORMAT);
+    Ok(parse_header(&mut lines)?.points)
+}
+
+pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>, limits: &Limits) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let header = parse_header(&mut lines)?;
     let layout = layout(&header)?;
@@ -420,6 +439,26 @@ pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>) -> Result<PointCloud
     let available = len.map(|l| l.saturating_sub(header_bytes));
     if let Some(available) = available {
         check_length(&header, &layout, available)?;
+    }
+    // After the length check: a count the file cannot hold is better told as such.
+    check_declared(limits, header.points, layout.with_normals)?;
+    if header.data == Data::Compressed {
+        // The whole body is decompressed at once: its size, checked before anything is
+        // read or allocated.
+        let Some(bytes) = header.points.checked_mul(layout.stride as u64) else {
+            return Err(err(
+                header.data_line,
+                format!(
+                    "POINTS {} × the point size of {} bytes overflows a 64-bit size",
+                    header.points, layout.stride
+                ),
+            ));
+        };
+        limits.check_memory(
+            "",
+            "the decompressed data (POINTS × point size) needs",
+            bytes,
+        )?;
     }
     let capacity = initial_capacity(header.points, len.is_some());
     let mut out = Points {
@@ -434,7 +473,7 @@ pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>) -> Result<PointCloud
         }
         Data::Compressed => {
             let mut bytes = ByteReader::new(lines.into_inner(), header_bytes);
-            read_compressed(&mut bytes, &header, &layout, available, &mut out)?;
+            read_compressed(&mut bytes, &header, &layout, available, limits, &mut out)?;
         }
     }
     Ok(PointCloud {
@@ -548,6 +587,7 @@ fn read_compressed<R: BufRead>(
     header: &Header,
     layout: &Layout,
     available: Option<u64>,
+    limits: &Limits,
     out: &mut Points,
 ) -> Result<()> {
     let start = bytes.offset();
@@ -595,6 +635,7 @@ fn read_compressed<R: BufRead>(
             ),
         ));
     }
+    limits.check_memory("", "the compressed data's size field declares", compressed)?;
     let data_start = bytes.offset();
     let packed = bytes.read_up_to(compressed)?;
     if (packed.len() as u64) < compressed {

@@ -12,7 +12,8 @@ use crate::math::Vec3;
 
 use super::lines::{ByteReader, LineReader, utf8};
 use super::scalar::Scalar;
-use super::{PlyEncoding, initial_capacity, parse_number};
+use super::{PlyEncoding, check_declared, initial_capacity, parse_number};
+use crate::limits::Limits;
 
 const FORMAT: &str = "PLY";
 
@@ -384,7 +385,24 @@ fn check_length(header: &Header, vertex_index: usize, header_bytes: u64, len: u6
     Ok(())
 }
 
-pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>) -> Result<PointCloud> {
+/// The `vertex` element's declared count, from the header alone.
+pub(super) fn declared<R: BufRead>(reader: R) -> Result<u64> {
+    let mut lines = LineReader::new(reader, FORMAT);
+    let header = parse_header(&mut lines)?;
+    header
+        .elements
+        .iter()
+        .find(|e| e.name == "vertex")
+        .map(|e| e.count)
+        .ok_or_else(|| {
+            err(
+                header.end_line,
+                "the header has no 'vertex' element (expected 'element vertex <count>')",
+            )
+        })
+}
+
+pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>, limits: &Limits) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let header = parse_header(&mut lines)?;
     let header_bytes = lines.offset();
@@ -403,6 +421,8 @@ pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>) -> Result<PointCloud
     if let Some(len) = len {
         check_length(&header, vertex_index, header_bytes, len)?;
     }
+    // After the length check: a count the file cannot hold is better told as such.
+    check_declared(limits, vertex.count, with_normals)?;
     let capacity = initial_capacity(vertex.count, len.is_some());
     let mut out = Points::new(capacity, with_normals);
     let before = header.elements.get(..vertex_index).unwrap_or(&[]);

@@ -19,7 +19,8 @@ use crate::error::{Location, MlsError, Result};
 use crate::math::Vec3;
 
 use super::lines::{LineReader, utf8};
-use super::parse_number;
+use super::{check_one_more, parse_number};
+use crate::limits::Limits;
 
 const FORMAT: &str = "XYZ";
 
@@ -113,7 +114,7 @@ fn column_names(fields: &[&str]) -> Vec<String> {
     fields.iter().map(|f| normalise(f)).collect()
 }
 
-pub(super) fn read<R: BufRead>(reader: R) -> Result<PointCloud> {
+pub(super) fn read<R: BufRead>(reader: R, limits: &Limits) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let mut positions = Vec::new();
     let mut normals: Vec<Vec3> = Vec::new();
@@ -188,6 +189,7 @@ pub(super) fn read<R: BufRead>(reader: R) -> Result<PointCloud> {
             ));
         }
         let p = read_vector(line, &row, layout.position, "x y z")?;
+        check_one_more(limits, positions.len(), layout.normal.is_some())?;
         positions.push(p);
         if let Some(columns) = layout.normal {
             normals.push(read_vector(line, &row, columns, "nx ny nz")?);
