@@ -130,3 +130,36 @@ fn degenerate_but_valid_clouds_build() {
         .unwrap();
     assert!(((p.point - Vec3::splat(1e6)).length() - 1.0).abs() < 0.05);
 }
+
+#[test]
+fn tiny_distinct_clouds_and_tiny_values_are_told_in_short_numbers() {
+    // Distinct points 1e-300 apart: their squared distances underflow.
+    let tiny: Vec<Vec3> = sphere(200, 1e-300, Vec3::ZERO);
+    let err = build(tiny, &SurfaceOptions::default()).unwrap_err();
+    let m = err.to_string();
+    assert!(matches!(err, MlsError::DegenerateCloud { .. }), "{m}");
+    assert!(
+        m.contains("distinct") && m.contains("floating-point resolution"),
+        "{m}"
+    );
+    assert!(m.contains("e-300") && !m.contains("00000000"), "{m}");
+    assert!(m.len() < 400, "{m}");
+    // Copies of one point are still "at the same place", in short numbers.
+    let m = build(vec![Vec3::splat(1e-300); 10], &SurfaceOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(m.contains("same place ([1e-300, 1e-300, 1e-300])"), "{m}");
+    // An option's value too.
+    let m = MlsError::invalid("h", 1e-300, "must fit the cloud").to_string();
+    assert_eq!(m, "invalid h = 1e-300: must fit the cloud");
+    let m = MlsError::invalid("h", 0.25, "x").to_string();
+    assert_eq!(m, "invalid h = 0.25: x");
+    let e = MlsError::NoSurfaceNearby {
+        point: Vec3::new(1e300, 0.5, 0.0),
+        weight_sum: 0.0,
+    };
+    assert!(
+        e.to_string().starts_with("no surface near [1e300, 0.5, 0]"),
+        "{e}"
+    );
+}

@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, short, short_vec};
 
 /// Where in an input file a problem was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,7 +82,8 @@ pub enum MlsError {
     ///
     /// How to fix: remove or repair the point; scanners write NaN for missing returns.
     #[error(
-        "point {index} has a non-finite coordinate ({value}); remove invalid returns from the scan"
+        "point {index} has a non-finite coordinate ({}); remove invalid returns from the scan",
+        short_vec(*value)
     )]
     NonFiniteCoordinate {
         /// Index of the point (0-based, in file order).
@@ -147,7 +148,8 @@ pub enum MlsError {
     ///
     /// How to fix: query closer to the data, or use a larger `h`.
     #[error(
-        "no surface near {point}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h"
+        "no surface near {}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h",
+        short_vec(*point)
     )]
     NoSurfaceNearby {
         /// The query point.
@@ -161,7 +163,8 @@ pub enum MlsError {
     /// How to fix: the point is far from the surface or between two sheets; try a larger
     /// `h` or a point closer to the data.
     #[error(
-        "projection from {point} did not converge after {iterations} iterations (last step {residual:.3e})"
+        "projection from {} did not converge after {iterations} iterations (last step {residual:.3e})",
+        short_vec(*point)
     )]
     ProjectionDidNotConverge {
         /// The query point.
@@ -177,7 +180,7 @@ pub enum MlsError {
     ///
     /// How to fix: evaluate on the surface, within the data; use a larger `h` or a wider
     /// fit ([`crate::CurvatureEstimator`]).
-    #[error("curvature undefined at {point}: {reason}")]
+    #[error("curvature undefined at {}: {reason}", short_vec(*point))]
     CurvatureUndefined {
         /// The query point.
         point: Vec3,
@@ -241,9 +244,15 @@ impl MlsError {
         value: impl std::fmt::Display,
         hint: impl Into<String>,
     ) -> Self {
+        // A float printed with `{}` can run to hundreds of digits (1e-300): shortened.
+        let text = value.to_string();
+        let value = match text.parse::<Real>() {
+            Ok(x) if text.len() > 24 => short(x),
+            _ => text,
+        };
         MlsError::InvalidParameter {
             name,
-            value: value.to_string(),
+            value,
             hint: hint.into(),
         }
     }

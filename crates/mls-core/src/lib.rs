@@ -107,7 +107,8 @@ pub use crate::math::{
     Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer, symmetric_eigen,
 };
 pub use crate::normals::{
-    DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION, NormalEstimate, Orientation, compute_normals,
+    DEFAULT_SMOOTHING_PASSES, INCONSISTENT_FRACTION as INCONSISTENT_NORMALS_FRACTION,
+    NOISY_VARIATION, NormalEstimate, NormalsReport, Orientation, compute_normals,
     compute_normals_with, estimate_unoriented, orient_normals,
 };
 pub use crate::options::{CurvatureEstimator, Scale, SurfaceKind, SurfaceOptions};

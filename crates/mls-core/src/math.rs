@@ -85,6 +85,22 @@ pub fn symmetric_eigen(m: &Mat3) -> ([Real; 3], [Vec3; 3]) {
     (values, vectors)
 }
 
+/// A number for a message: Rust's shortest round-trip form between 10⁻⁴ and 10¹⁵ (and for
+/// 0, NaN, ±∞), scientific notation outside (`1e-300`, not 300 digits).
+pub(crate) fn short(x: Real) -> String {
+    let magnitude = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&magnitude) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A vector for a message, each coordinate as [`short`]: `[1e-300, 0, 2.5]`.
+pub(crate) fn short_vec(v: Vec3) -> String {
+    format!("[{}, {}, {}]", short(v.x), short(v.y), short(v.z))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,7 +183,7 @@ pub fn exp_weight(x: Real) -> Real {
 
 #[cfg(test)]
 mod exp_tests {
-    use super::exp_weight;
+    use super::{Real, Vec3, exp_weight, short, short_vec};
 
     #[test]
     fn exp_weight_is_within_one_ulp_of_exp() {
@@ -186,5 +202,16 @@ mod exp_tests {
         assert!(worst <= 1, "{worst} ulp");
         assert_eq!(exp_weight(0.0), 1.0);
         assert_eq!(exp_weight(-800.0), 0.0);
+    }
+
+    #[test]
+    fn short_numbers_for_messages() {
+        assert_eq!(short(1e-300), "1e-300");
+        assert_eq!(short(-2.5e300), "-2.5e300");
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(short(Real::NAN), "NaN");
+        assert_eq!(short(123_456.5), "123456.5");
+        assert_eq!(short_vec(Vec3::new(1e-300, 0.0, 3.0)), "[1e-300, 0, 3]");
     }
 }

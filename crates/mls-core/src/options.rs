@@ -1,5 +1,6 @@
 //! Plain-data options with documented defaults.
 
+use crate::limits::Limits;
 use crate::math::Real;
 
 /// How the Gaussian scale `h` is chosen.
@@ -229,6 +230,14 @@ pub struct SurfaceOptions {
     /// fit (the winner of `docs/curvature.md`), with or without the normals depending on
     /// where they came from. [`CurvatureEstimator::ClosedForm`] is the seed's formula.
     pub curvature: CurvatureEstimator,
+    /// Budgets checked before the surface allocates what an option asks for (the k-NN
+    /// graph of [`SurfaceOptions::normal_neighbors`]). `None`: [`Limits::default`], from
+    /// the machine's memory. Default: `None`.
+    pub limits: Option<Limits>,
+    /// Whether given normals are checked for consistency (neighbours' normals pointing
+    /// opposite ways) and re-oriented when they disagree; see
+    /// [`crate::MlsSurface::normals_reoriented`]. Default: `true`.
+    pub check_normals: bool,
 }
 
 impl SurfaceOptions {
@@ -270,6 +279,8 @@ impl SurfaceOptions {
         normal_neighbors: Self::DEFAULT_NORMAL_NEIGHBORS,
         normal_smoothing: None,
         curvature: CurvatureEstimator::Auto,
+        limits: None,
+        check_normals: true,
     };
 
     /// Sets a fixed `h`.
@@ -304,6 +315,21 @@ impl SurfaceOptions {
     #[must_use]
     pub const fn with_curvature(mut self, curvature: CurvatureEstimator) -> Self {
         self.curvature = curvature;
+        self
+    }
+
+    /// Sets the budgets (see [`SurfaceOptions::limits`]).
+    #[must_use]
+    pub const fn with_limits(mut self, limits: Limits) -> Self {
+        self.limits = Some(limits);
+        self
+    }
+
+    /// Sets whether given normals are checked for consistency
+    /// ([`SurfaceOptions::check_normals`]).
+    #[must_use]
+    pub const fn with_check_normals(mut self, check: bool) -> Self {
+        self.check_normals = check;
         self
     }
 

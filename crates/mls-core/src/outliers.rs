@@ -42,6 +42,9 @@ pub struct OutlierFilter {
 impl OutlierFilter {
     /// Default k: 16 neighbours.
     pub const DEFAULT_NEIGHBORS: usize = 16;
+    /// Most neighbours accepted: far above any useful count, low enough that the per-thread
+    /// neighbour lists stay small whatever the option says.
+    pub const MAX_NEIGHBORS: usize = 10_000;
     /// Default n: 3 standard deviations.
     pub const DEFAULT_STD_RATIO: Real = 3.0;
     /// Default rounds: 2.
@@ -97,6 +100,16 @@ pub fn remove_outliers(
             "std_ratio",
             filter.std_ratio,
             "the threshold is a positive number of standard deviations (2 to 3 is typical)",
+        ));
+    }
+    if k > OutlierFilter::MAX_NEIGHBORS {
+        return Err(MlsError::invalid(
+            "neighbors",
+            k,
+            format!(
+                "at most {} neighbours are used for the outlier statistics; 16 is typical",
+                OutlierFilter::MAX_NEIGHBORS
+            ),
         ));
     }
     let positions = &cloud.positions;
@@ -241,5 +254,26 @@ mod tests {
             remove_outliers(&nan, &f(16, 3.0)),
             Err(MlsError::NonFiniteCoordinate { index: 5, .. })
         ));
+    }
+
+    #[test]
+    fn absurd_neighbour_counts_are_refused_before_allocating() {
+        let cloud = synth::sphere(100, 1.0, synth::Sampling::QuasiUniform);
+        let filter = OutlierFilter {
+            neighbors: 1_000_000_000,
+            ..OutlierFilter::default()
+        };
+        let err = remove_outliers(&cloud, &filter).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                MlsError::InvalidParameter {
+                    name: "neighbors",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("at most 10000"), "{err}");
     }
 }

@@ -12,7 +12,7 @@ pub use io::{
 };
 
 use crate::error::{MlsError, Result};
-use crate::math::{Real, Vec3, outer, symmetric_eigen};
+use crate::math::{Real, Vec3, outer, short, short_vec, symmetric_eigen};
 
 /// An axis-aligned bounding box.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -144,13 +144,27 @@ impl PointCloud {
         let size = bbox.diagonal();
         let largest = bbox.min.abs().max(bbox.max.abs()).max_element();
         if size <= largest * 1e-12 || size == 0.0 {
-            return Err(MlsError::DegenerateCloud {
-                reason: format!(
+            let extent = (bbox.max - bbox.min).max_element();
+            let reason = if extent > 0.0 {
+                // Distinct, but the differences are lost in squares and products (1e-300
+                // apart: the squared distances underflow) or in the coordinates' own
+                // rounding.
+                format!(
+                    "the {} points are distinct but all within {} of each other (around {}), \
+                     closer than the floating-point resolution allows the surface to use; \
+                     scale the cloud (e.g. to millimetres) or check the export's units",
+                    self.positions.len(),
+                    short(extent),
+                    short_vec(bbox.min)
+                )
+            } else {
+                format!(
                     "all {} points are at the same place ({})",
                     self.positions.len(),
-                    bbox.min
-                ),
-            });
+                    short_vec(bbox.min)
+                )
+            };
+            return Err(MlsError::DegenerateCloud { reason });
         }
         // Distance from the principal axis: zero when all points are on one line. Measured
         // on the points, not as an eigenvalue ratio: two small clusters far apart have a

@@ -40,7 +40,7 @@ use kernel::Near;
 use crate::cloud::{Aabb, PointCloud};
 use crate::error::{MlsError, Result};
 use crate::math::{Mat3, Real, Vec3, exp_weight};
-use crate::normals::compute_normals_with;
+use crate::normals::{NormalsReport, compute_normals_with};
 use crate::options::{Scale, SurfaceKind, SurfaceOptions};
 use crate::spatial::{Neighbor, SpatialIndex, density_spacing, point_spacing};
 
@@ -119,6 +119,8 @@ pub struct MlsSurface {
     components: usize,
     /// Exact duplicate points merged before anything else ([`PointCloud::remove_duplicates`]).
     duplicates: usize,
+    /// What the check of the given normals found, when it re-oriented them.
+    normals_report: Option<NormalsReport>,
     options: SurfaceOptions,
 }
 
@@ -128,6 +130,31 @@ thread_local! {
 
 /// How many points of a cloud at least: fewer cannot define a surface patch.
 pub const MIN_POINTS: usize = 4;
+
+/// Checks given normals against their neighbours ([`crate::normals`]' consistency check, one
+/// k-NN pass) and re-orients them along the spanning tree when too many disagree.
+fn reorient_if_inconsistent(
+    positions: &[Vec3],
+    normals: &mut [Vec3],
+    index: &SpatialIndex,
+    options: &SurfaceOptions,
+    limits: &crate::limits::Limits,
+) -> Result<Option<NormalsReport>> {
+    let (disagreeing, pairs) = crate::normals::disagreement(positions, normals, index);
+    if disagreeing <= crate::normals::INCONSISTENT_FRACTION {
+        return Ok(None);
+    }
+    crate::normals::check_neighbors(positions.len(), options.normal_neighbors, limits)?;
+    let k = options
+        .normal_neighbors
+        .min(positions.len().saturating_sub(1));
+    let orientation = crate::normals::orient_normals(positions, index, normals, k)?;
+    Ok(Some(NormalsReport {
+        disagreeing,
+        pairs,
+        flipped: orientation.flipped,
+    }))
+}
 
 impl MlsSurface {
     /// Builds the surface: validates the cloud, indexes it, picks `h`, computes and orients
@@ -203,9 +230,28 @@ impl MlsSurface {
         };
         let cutoff_radius = options.cutoff * h_max;
 
+        let limits = options.limits.unwrap_or_default();
+        let mut normals_report = None;
         let (normals, normals_computed, components) = match cloud.normals.take() {
-            Some(normals) if !options.recompute_normals => (normals, false, 0),
+            Some(mut normals) if !options.recompute_normals => {
+                if options.check_normals {
+                    normals_report = reorient_if_inconsistent(
+                        &cloud.positions,
+                        &mut normals,
+                        &index,
+                        options,
+                        &limits,
+                    )?;
+                }
+                (normals, false, 0)
+            }
             _ => {
+                // The neighbour count before anything is allocated for it.
+                crate::normals::check_neighbors(
+                    cloud.positions.len(),
+                    options.normal_neighbors,
+                    &limits,
+                )?;
                 let estimate = compute_normals_with(
                     &cloud.positions,
                     &index,
@@ -233,6 +279,7 @@ impl MlsSurface {
             normals_computed,
             components,
             duplicates,
+            normals_report,
             options: *options,
         };
         surface.typical_weight = surface.measure_typical_weight();
@@ -422,6 +469,17 @@ impl MlsSurface {
     #[must_use]
     pub fn normals_computed(&self) -> bool {
         self.normals_computed
+    }
+
+    /// `Some` when the input's normals disagreed with their neighbours (more than
+    /// [`crate::INCONSISTENT_NORMALS_FRACTION`] of neighbour pairs pointing opposite ways, on
+    /// one sheet) and were re-oriented along a spanning tree before the surface was built:
+    /// the caller should warn ([`NormalsReport::message`]) and suggest recomputing them.
+    /// `None` when they were consistent, computed here, or not checked
+    /// ([`SurfaceOptions::check_normals`]).
+    #[must_use]
+    pub fn normals_reoriented(&self) -> Option<NormalsReport> {
+        self.normals_report
     }
 
     /// Connected components found when orienting computed normals (0 if given).

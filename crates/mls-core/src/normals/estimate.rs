@@ -8,6 +8,7 @@
 use rayon::prelude::*;
 
 use crate::error::{MlsError, Result};
+use crate::limits::Limits;
 use crate::math::{Mat3, Real, Vec3, outer, symmetric_eigen};
 use crate::spatial::{Neighbor, SpatialIndex};
 
@@ -65,6 +66,44 @@ pub(super) fn check_arguments(
             "normal_neighbors",
             k,
             "a tangent plane needs at least 3 neighbours; 16 is a good default",
+        ));
+    }
+    check_neighbors(positions.len(), k, &Limits::default())
+}
+
+/// Bytes the k-NN graph and the orientation's edge list take per point and neighbour.
+pub(crate) const GRAPH_BYTES_PER_EDGE: u64 = 16;
+
+/// Refuses a neighbour count `k` that the cloud of `n` points cannot give (`k ≥ n`, beyond
+/// the default 16, which a small cloud simply gives fewer of) or whose k-NN graph would not
+/// fit `limits`, before anything is allocated.
+///
+/// # Errors
+/// [`MlsError::InvalidParameter`] naming `normal_neighbors`.
+pub(crate) fn check_neighbors(n: usize, k: usize, limits: &Limits) -> Result<()> {
+    if k >= n && k > crate::SurfaceOptions::DEFAULT_NORMAL_NEIGHBORS {
+        return Err(MlsError::invalid(
+            "normal_neighbors",
+            k,
+            format!(
+                "the cloud has only {} other points to be neighbours; 16 is a good default",
+                n.saturating_sub(1)
+            ),
+        ));
+    }
+    let bytes = (n as u64)
+        .saturating_mul(k.min(n) as u64)
+        .saturating_mul(GRAPH_BYTES_PER_EDGE);
+    if bytes > limits.max_memory {
+        return Err(MlsError::invalid(
+            "normal_neighbors",
+            k,
+            format!(
+                "the neighbour graph of {n} points × {k} neighbours needs {}, more than the \
+                 memory limit of {} (max_memory, --max-memory); 16 is a good default",
+                crate::error::human_bytes(bytes),
+                crate::error::human_bytes(limits.max_memory)
+            ),
         ));
     }
     Ok(())

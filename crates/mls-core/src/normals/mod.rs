@@ -4,6 +4,8 @@
 //! - [`compute_normals`]: both steps, sharing one k-NN graph; what `MlsSurface::new` calls.
 //! - [`estimate_unoriented`]: the PCA normals alone (arbitrary signs), in `estimate.rs`.
 //! - [`orient_normals`]: orientation of given unoriented normals, in `orient.rs`.
+//! - [`NormalsReport`]: the check of given normals against their neighbours (one k-NN
+//!   pass; `consistency.rs`), which `MlsSurface::new` runs and acts on.
 //!
 //! Plain nearest-neighbour flooding (the paper's sketch) flips across thin parts; the
 //! spanning tree propagates along the most reliable edges first, and its edge cost also
@@ -14,13 +16,17 @@ use crate::error::Result;
 use crate::math::{Real, Vec3};
 use crate::spatial::SpatialIndex;
 
+/// Whether given normals agree with their neighbours.
+mod consistency;
 /// Gaussian-weighted PCA normals.
 mod estimate;
 /// Minimum-spanning-tree orientation.
 mod orient;
 
+pub(crate) use consistency::disagreement;
+pub use consistency::{INCONSISTENT_FRACTION, NormalsReport};
 pub use estimate::estimate_unoriented;
-pub(crate) use estimate::pca_normal;
+pub(crate) use estimate::{check_neighbors, pca_normal};
 pub use orient::Orientation;
 
 /// Oriented normals and what the orientation found.
@@ -105,5 +111,7 @@ pub fn orient_normals(
 
 pub use estimate::{DEFAULT_SMOOTHING_PASSES, NOISY_VARIATION};
 
+#[cfg(test)]
+mod consistency_tests;
 #[cfg(test)]
 mod tests;

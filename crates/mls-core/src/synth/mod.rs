@@ -10,7 +10,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, Normal};
 
 use crate::cloud::PointCloud;
-use crate::error::{MlsError, Result};
+use crate::error::{LimitKind, MlsError, Result};
+use crate::limits::Limits;
 use crate::math::{Real, Vec3};
 
 use std::f64::consts::{PI, TAU};
@@ -30,8 +31,18 @@ pub const DEFAULT_COUNT: usize = 20_000;
 /// seed paper's revolved shapes, [`RevolvedShape`]).
 ///
 /// # Errors
-/// [`MlsError::UnknownShape`] for any other name.
+/// [`MlsError::UnknownShape`] for any other name; [`MlsError::OverLimit`] for more than
+/// [`MAX_COUNT`] points.
 pub fn named(name: &str, count: usize, sampling: Sampling) -> Result<PointCloud> {
+    if count > MAX_COUNT {
+        return Err(MlsError::OverLimit {
+            subject: format!("synthetic {name}"),
+            what: "asks for".to_string(),
+            kind: LimitKind::Points,
+            asked: u64::try_from(count).unwrap_or(u64::MAX),
+            allowed: MAX_COUNT as u64,
+        });
+    }
     Ok(match name {
         "sphere" => sphere(count, 1.0, sampling),
         "torus" => Torus {
@@ -51,27 +62,61 @@ pub fn named(name: &str, count: usize, sampling: Sampling) -> Result<PointCloud>
     })
 }
 
+/// Most points a synthetic shape may have (as the `synth` command allows): 10⁸.
+pub const MAX_COUNT: usize = 100_000_000;
+
 /// The quasi-uniform cloud a spec `SHAPE` or `SHAPE:N` names (what follows `synth:` on
-/// the command line): [`named`] with `N` points, [`DEFAULT_COUNT`] without.
+/// the command line): [`named`] with `N` points, [`DEFAULT_COUNT`] without; with the
+/// default [`Limits`] (see [`from_spec_with`]).
 ///
 /// # Errors
-/// [`MlsError::InvalidParameter`] for a count that is not a whole number of at least
-/// [`crate::MIN_POINTS`]; [`MlsError::UnknownShape`] for an unknown name.
+/// As [`from_spec_with`].
 pub fn from_spec(spec: &str) -> Result<PointCloud> {
+    from_spec_with(spec, &Limits::default())
+}
+
+/// [`from_spec`] under `limits`: `N` must be at least [`crate::MIN_POINTS`] and at most
+/// [`MAX_COUNT`] and [`Limits::max_points`], and its points must fit
+/// [`Limits::max_memory`] at [`Limits::BYTES_PER_POINT`] each; checked before anything is
+/// allocated.
+///
+/// # Errors
+/// [`MlsError::InvalidParameter`] (name `point count`) for a count that is not a whole
+/// number of at least [`crate::MIN_POINTS`]; [`MlsError::OverLimit`] naming the spec for
+/// one above the limits; [`MlsError::UnknownShape`] for an unknown name.
+pub fn from_spec_with(spec: &str, limits: &Limits) -> Result<PointCloud> {
     let (name, count) = match spec.split_once(':') {
-        Some((name, n)) => (
-            name,
-            n.parse::<usize>()
-                .ok()
-                .filter(|&n| n >= crate::MIN_POINTS)
-                .ok_or_else(|| {
-                    MlsError::invalid(
-                        "point count",
-                        format!("{n:?}"),
-                        format!("must be a whole number ≥ {}", crate::MIN_POINTS),
-                    )
-                })?,
-        ),
+        Some((name, n)) => {
+            let too_few = || {
+                MlsError::invalid(
+                    "point count",
+                    format!("{:?}", n.chars().take(40).collect::<String>()),
+                    format!(
+                        "must be a whole number from {} to {MAX_COUNT}",
+                        crate::MIN_POINTS
+                    ),
+                )
+            };
+            let digits = n;
+            if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(too_few());
+            }
+            // All digits: a count too large for u64 is still a count, over every limit.
+            let count = digits.parse::<u64>().unwrap_or(u64::MAX);
+            if count < crate::MIN_POINTS as u64 {
+                return Err(too_few());
+            }
+            let subject = format!("synth:{spec}");
+            let cap = limits.max_points.min(MAX_COUNT as u64);
+            Limits::new(cap, limits.max_memory).check_points(
+                &subject,
+                "the spec asks for",
+                count,
+                Limits::BYTES_PER_POINT,
+            )?;
+            let count = usize::try_from(count).map_err(|_| too_few())?;
+            (name, count)
+        }
         None => (spec, DEFAULT_COUNT),
     };
     named(name, count, Sampling::QuasiUniform)
@@ -292,5 +337,53 @@ mod tests {
             / 5000.0)
             .sqrt();
         assert!((rms - 0.01).abs() < 0.001, "rms {rms}");
+    }
+
+    #[test]
+    fn spec_counts_are_capped_before_allocating() {
+        let m = |spec: &str| from_spec(spec).unwrap_err().to_string();
+        // u64::MAX used to abort with "capacity overflow".
+        let e = m("sphere:18446744073709551615");
+        assert!(
+            e.starts_with("synth:sphere:18446744073709551615: the spec asks for"),
+            "{e}"
+        );
+        assert!(
+            e.contains("limit of 100000000 points") && e.contains("--max-points"),
+            "{e}"
+        );
+        let e = m("sphere:99999999999999999999999999");
+        assert!(e.contains("limit of 100000000 points"), "{e}");
+        let e = m("torus:100000001");
+        assert!(e.contains("100000001 points"), "{e}");
+        // The caller's limits: fewer points, or less memory.
+        let limits = Limits::UNLIMITED.with_max_points(1000);
+        let e = from_spec_with("sphere:1001", &limits)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("limit of 1000 points"), "{e}");
+        assert_eq!(from_spec_with("sphere:1000", &limits).unwrap().len(), 1000);
+        let limits = Limits::UNLIMITED.with_max_memory(1 << 20);
+        let e = from_spec_with("sphere:20000", &limits)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--max-memory"), "{e}");
+        // Not counts.
+        for bad in [
+            "sphere:3",
+            "sphere:-5",
+            "sphere:1e6",
+            "sphere:",
+            "sphere: 12",
+        ] {
+            assert!(
+                matches!(from_spec(bad), Err(MlsError::InvalidParameter { .. })),
+                "{bad}"
+            );
+        }
+        assert!(matches!(
+            named("sphere", MAX_COUNT + 1, Sampling::QuasiUniform),
+            Err(MlsError::OverLimit { .. })
+        ));
     }
 }

@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 use crate::cloud::PointCloud;
 use crate::error::{LimitKind, Location, MlsError, Result};
 use crate::limits::Limits;
-use crate::math::Vec3;
+use crate::math::{Vec3, short};
 
 use super::lines::{LineReader, utf8};
 use super::{InputFormat, parse_number};
@@ -249,9 +249,13 @@ fn parse<R: BufRead>(reader: R) -> Result<Vec<Scan>> {
                 let len = q.length();
                 if !((len - 1.0).abs() <= QUAT_TOLERANCE) {
                     return Err(err(format!(
-                        "the rotation quaternion (qx qy qz qw) = ({qx}, {qy}, {qz}, {qw}) has \
+                        "the rotation quaternion (qx qy qz qw) = ({}, {}, {}, {}) has \
                          length {len:.6}, expected a unit quaternion (length 1 within \
-                         {QUAT_TOLERANCE}); the identity is 0 0 0 1"
+                         {QUAT_TOLERANCE}); the identity is 0 0 0 1",
+                        short(qx),
+                        short(qy),
+                        short(qz),
+                        short(qw)
                     )));
                 }
                 scans.push(Scan {

@@ -11,7 +11,7 @@ use std::io::BufRead;
 
 use crate::cloud::PointCloud;
 use crate::error::{Location, MlsError, Result};
-use crate::math::Vec3;
+use crate::math::{Vec3, short_vec};
 
 use super::lines::{ByteReader, LineReader, utf8};
 use super::scalar::Scalar;
@@ -407,15 +407,18 @@ impl Points {
         }
         if !p.is_finite() {
             return Err(format!(
-                "point {index} has a non-finite position {p}; remove invalid points"
+                "point {index} has a non-finite position {}; remove invalid points",
+                short_vec(p)
             ));
         }
         if let Some(normals) = &mut self.normals {
             let n = Vec3::new(nx, ny, nz);
             if !n.is_finite() {
                 return Err(format!(
-                    "point {index} at {p} has a non-finite normal {n}; remove the point or \
-                     drop the normal fields (normals can be recomputed)"
+                    "point {index} at {} has a non-finite normal {}; remove the point or \
+                     drop the normal fields (normals can be recomputed)",
+                    short_vec(p),
+                    short_vec(n)
                 ));
             }
             normals.push(n);
