@@ -177,3 +177,36 @@ fn absurd_normal_neighbour_counts_are_refused_before_allocating() {
     small.normals = None;
     let _ = MlsSurface::new(small, &SurfaceOptions::default().with_h(0.8));
 }
+
+/// The bunny's normals (PCL's, and ours computed by PCA + MST, thin ears included) are
+/// consistent: the check leaves real scans alone. Skipped where the data set is absent.
+#[test]
+#[allow(clippy::print_stdout, reason = "reports the measured fractions")]
+fn the_bunny_is_not_flagged() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/real");
+    if !dir.exists() {
+        println!("skipped: real data set not found at {}", dir.display());
+        return;
+    }
+    let pcl = crate::read_cloud(&dir.join("pcl_bunny_pcd/bun0.pcd")).unwrap();
+    let pcl_fraction = fraction(&pcl);
+    let zipper =
+        crate::read_cloud(&dir.join("stanford_bunny/reconstruction/bun_zipper.ply")).unwrap();
+    let surface = MlsSurface::new(zipper, &SurfaceOptions::default()).unwrap();
+    let computed = PointCloud::with_normals(
+        surface.positions().to_vec(),
+        surface.point_normals().to_vec(),
+    )
+    .unwrap();
+    let computed_fraction = fraction(&computed);
+    println!("bunny: PCL normals {pcl_fraction:.4}, computed {computed_fraction:.4}");
+    // PCL's normals of its 397-point bunny were oriented towards a viewpoint, not along
+    // the surface: 4.7% of pairs disagree (measured), under the threshold.
+    assert!(pcl_fraction < 0.5 * super::INCONSISTENT_FRACTION, "{pcl_fraction}");
+    let pcl_surface = MlsSurface::new(pcl, &SurfaceOptions::default()).unwrap();
+    assert_eq!(pcl_surface.normals_reoriented(), None);
+    assert!(computed_fraction < 0.02, "{computed_fraction}");
+    // Given back as the input's normals, they are kept as they are.
+    let again = MlsSurface::new(computed, &SurfaceOptions::default()).unwrap();
+    assert_eq!(again.normals_reoriented(), None);
+}
