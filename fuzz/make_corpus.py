@@ -100,3 +100,20 @@ put("obj", "tabs_crlf", "v\t1\t2\t3\r\nvt 0 0\r\n")
 # --- regressions (findings kept as seeds)
 put("pcd", "regression_compressed_bomb", b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
     b"WIDTH 1000000000000000\nHEIGHT 1\nDATA binary_compressed\n\x01\0\0\0\x0c\0\0\0\0")
+
+# --- synth: specs (mls_core::synth::from_spec_with)
+for name, spec in [("sphere", "sphere"), ("sphere_n", "sphere:1000"), ("torus_n", "torus:5000"),
+                   ("glass", "wine-glass:200"), ("u64_max", "sphere:18446744073709551615"),
+                   ("huge", "can:99999999999999999999999"), ("too_few", "reducer:3"),
+                   ("not_a_count", "glass:1e6"), ("unknown", "cube:100"), ("empty_count", "torus:")]:
+    put("synth_spec", name, spec)
+# --- .conf alignments (mls_core::read_conf_in_memory; the scans are fuzz/src/lib.rs's CONF_FILES)
+put("conf", "identity", "camera 0 0 1 0 0 0 1\nbmesh a.ply 0 0 0 0 0 0 1\n")
+put("conf", "every_format", "bmesh a.ply 0 0 0 0 0 0 1\nbmesh n.ply 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n"
+    "mesh p.xyz 0 0 0 0 0 0 1\nbmesh m.obj 0 0 0 0 0 0 1\nbmesh c.pcd 0 0 0 0 0 0 1\n")
+put("conf", "repeated", "bmesh a.ply 0 0 0 0 0 0 1\n" * 50)
+put("conf", "over_limit", "bmesh big.ply 0 0 0 0 0 0 1\n")
+put("conf", "broken_scan", "bmesh bad.ply 0 0 0 0 0 0 1\n")
+put("conf", "missing_and_nested", "bmesh gone.ply 0 0 0 0 0 0 1\nbmesh x.conf 0 0 0 0 0 0 1\n")
+put("conf", "bad_quaternion", "# comment\nbmesh a.ply 0 0 0 1 1 0 0\n")
+put("conf", "bad_numbers", "camera 0 0 0 0 0 x 1\nbmesh a.ply 0 0 1e400 0 0 0 1\n")

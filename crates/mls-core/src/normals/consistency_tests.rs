@@ -202,7 +202,10 @@ fn the_bunny_is_not_flagged() {
     println!("bunny: PCL normals {pcl_fraction:.4}, computed {computed_fraction:.4}");
     // PCL's normals of its 397-point bunny were oriented towards a viewpoint, not along
     // the surface: 4.7% of pairs disagree (measured), under the threshold.
-    assert!(pcl_fraction < 0.5 * super::INCONSISTENT_FRACTION, "{pcl_fraction}");
+    assert!(
+        pcl_fraction < 0.5 * super::INCONSISTENT_FRACTION,
+        "{pcl_fraction}"
+    );
     let pcl_surface = MlsSurface::new(pcl, &SurfaceOptions::default()).unwrap();
     assert_eq!(pcl_surface.normals_reoriented(), None);
     assert!(computed_fraction < 0.02, "{computed_fraction}");

@@ -87,7 +87,7 @@ pub fn from_spec(spec: &str) -> Result<PointCloud> {
 pub fn from_spec_with(spec: &str, limits: &Limits) -> Result<PointCloud> {
     let (name, count) = match spec.split_once(':') {
         Some((name, n)) => {
-            let too_few = || {
+            let not_a_count = || {
                 MlsError::invalid(
                     "point count",
                     format!("{:?}", n.chars().take(40).collect::<String>()),
@@ -97,28 +97,27 @@ pub fn from_spec_with(spec: &str, limits: &Limits) -> Result<PointCloud> {
                     ),
                 )
             };
-            let digits = n;
-            if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-                return Err(too_few());
+            if n.is_empty() || !n.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(not_a_count());
             }
             // All digits: a count too large for u64 is still a count, over every limit.
-            let count = digits.parse::<u64>().unwrap_or(u64::MAX);
+            let count = n.parse::<u64>().unwrap_or(u64::MAX);
             if count < crate::MIN_POINTS as u64 {
-                return Err(too_few());
+                return Err(not_a_count());
             }
-            let subject = format!("synth:{spec}");
-            let cap = limits.max_points.min(MAX_COUNT as u64);
-            Limits::new(cap, limits.max_memory).check_points(
-                &subject,
-                "the spec asks for",
-                count,
-                Limits::BYTES_PER_POINT,
-            )?;
-            let count = usize::try_from(count).map_err(|_| too_few())?;
             (name, count)
         }
-        None => (spec, DEFAULT_COUNT),
+        None => (spec, DEFAULT_COUNT as u64),
     };
+    let cap = limits.max_points.min(MAX_COUNT as u64);
+    Limits::new(cap, limits.max_memory).check_points(
+        &format!("synth:{spec}"),
+        "the spec asks for",
+        count,
+        Limits::BYTES_PER_POINT,
+    )?;
+    let count =
+        usize::try_from(count).map_err(|_| MlsError::Internal("count over MAX_COUNT".into()))?;
     named(name, count, Sampling::QuasiUniform)
 }
 
@@ -363,6 +362,12 @@ mod tests {
             .to_string();
         assert!(e.contains("limit of 1000 points"), "{e}");
         assert_eq!(from_spec_with("sphere:1000", &limits).unwrap().len(), 1000);
+        // The default count too.
+        let e = from_spec_with("sphere", &limits).unwrap_err().to_string();
+        assert!(
+            e.contains("synth:sphere: the spec asks for 20000 points"),
+            "{e}"
+        );
         let limits = Limits::UNLIMITED.with_max_memory(1 << 20);
         let e = from_spec_with("sphere:20000", &limits)
             .unwrap_err()
