@@ -2,13 +2,13 @@
 //! out at random (a bad export, every other scan line flipped) makes an MLS surface with
 //! no closed section, slowly.
 //!
-//! One k-NN pass (over at most [`MAX_CHECKED_POINTS`] points spread over the cloud) counts
+//! One k-NN pass (over at most `MAX_CHECKED_POINTS` points spread over the cloud) counts
 //! the neighbour pairs whose normals point clearly opposite ways (nᵢ·nⱼ < −½) although the
 //! two points are on one sheet. The two sides of a thin wall (a bunny's ear, a glass) are
 //! close together with opposite normals too, legitimately; they are told apart by where
 //! each point lies relative to the other's normal: outward normals of a wall point away
 //! from each other, so the offset d = pⱼ − pᵢ runs against both,
-//! d·(nᵢ − nⱼ) < −[`GAP_RATIO`]·|d|·|nᵢ − nⱼ|. Two neighbours on one smooth sheet, one of
+//! d·(nᵢ − nⱼ) < −`GAP_RATIO`·|d|·|nᵢ − nⱼ|. Two neighbours on one smooth sheet, one of
 //! them flipped, have d·(nᵢ − nⱼ) ≈ 0 (exactly 0 on a sphere), and count as disagreeing.
 
 use rayon::prelude::*;

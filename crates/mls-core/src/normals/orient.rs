@@ -2,7 +2,7 @@
 //!
 //! The graph is the symmetrised k-NN graph. An edge (i, j) costs
 //! `1 − |nᵢ·nⱼ|` (Hoppe's cost: propagate first between nearly parallel normals) plus
-//! [`TANGENT_WEIGHT`] times how far the edge leaves the two tangent planes,
+//! `TANGENT_WEIGHT` times how far the edge leaves the two tangent planes,
 //! `(|d̂·nᵢ| + |d̂·nⱼ|)/2` with d̂ the unit edge direction. The second term is what keeps
 //! the propagation on one sheet of a thin wall: an edge across the wall runs along the
 //! normals (term ≈ 1) while edges within a sheet are tangent (term ≈ 0), although both
