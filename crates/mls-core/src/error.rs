@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, short, short_vec};
 
 /// Where in an input file a problem was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,7 +82,8 @@ pub enum MlsError {
     ///
     /// How to fix: remove or repair the point; scanners write NaN for missing returns.
     #[error(
-        "point {index} has a non-finite coordinate ({value}); remove invalid returns from the scan"
+        "point {index} has a non-finite coordinate ({}); remove invalid returns from the scan",
+        short_vec(*value)
     )]
     NonFiniteCoordinate {
         /// Index of the point (0-based, in file order).
@@ -147,7 +148,8 @@ pub enum MlsError {
     ///
     /// How to fix: query closer to the data, or use a larger `h`.
     #[error(
-        "no surface near {point}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h"
+        "no surface near {}: weight sum {weight_sum:.3e} is below the threshold; query closer to the points or increase h",
+        short_vec(*point)
     )]
     NoSurfaceNearby {
         /// The query point.
@@ -161,7 +163,8 @@ pub enum MlsError {
     /// How to fix: the point is far from the surface or between two sheets; try a larger
     /// `h` or a point closer to the data.
     #[error(
-        "projection from {point} did not converge after {iterations} iterations (last step {residual:.3e})"
+        "projection from {} did not converge after {iterations} iterations (last step {residual:.3e})",
+        short_vec(*point)
     )]
     ProjectionDidNotConverge {
         /// The query point.
@@ -177,12 +180,47 @@ pub enum MlsError {
     ///
     /// How to fix: evaluate on the surface, within the data; use a larger `h` or a wider
     /// fit ([`crate::CurvatureEstimator`]).
-    #[error("curvature undefined at {point}: {reason}")]
+    #[error("curvature undefined at {}: {reason}", short_vec(*point))]
     CurvatureUndefined {
         /// The query point.
         point: Vec3,
         /// Why.
         reason: String,
+    },
+
+    /// An output path that cannot (or must not) be written: its folder is missing or is
+    /// not a folder, it names a folder, or it is one of the inputs
+    /// ([`crate::check_output`]).
+    ///
+    /// How to fix: choose another output path; the message says what is wrong with this
+    /// one.
+    #[error("{}: {reason}", path.display())]
+    InvalidOutput {
+        /// The output path as given.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+
+    /// An input (a file, a `synth:` spec, a `.conf`'s scans) or an option asks for more
+    /// points or memory than the [`crate::Limits`] allow. Checked before the memory is
+    /// allocated.
+    ///
+    /// How to fix: check the input (a header count may be wrong); if it is right and the
+    /// machine can hold it, raise the limit the message names (`Limits::max_points`, the
+    /// command line's `--max-points`; `Limits::max_memory`, `--max-memory`).
+    #[error("{}", over_limit_message(subject, what, *kind, *asked, *allowed))]
+    OverLimit {
+        /// The file or spec concerned (empty when a wrapping [`MlsError::InFile`] names it).
+        subject: String,
+        /// What asks for the amount (`"the header declares"`, `"the 12 scans declare"`).
+        what: String,
+        /// Which limit.
+        kind: LimitKind,
+        /// The amount asked: points, or bytes.
+        asked: u64,
+        /// The limit: points, or bytes.
+        allowed: u64,
     },
 
     /// A bug in this crate. Please report it with the input that caused it.
@@ -206,12 +244,95 @@ impl MlsError {
         value: impl std::fmt::Display,
         hint: impl Into<String>,
     ) -> Self {
+        // A float printed with `{}` can run to hundreds of digits (1e-300): shortened.
+        let text = value.to_string();
+        let value = match text.parse::<Real>() {
+            Ok(x) if text.len() > 24 => short(x),
+            _ => text,
+        };
         MlsError::InvalidParameter {
             name,
-            value: value.to_string(),
+            value,
             hint: hint.into(),
         }
     }
+}
+
+/// Which of the [`crate::Limits`] an [`MlsError::OverLimit`] exceeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum LimitKind {
+    /// [`crate::Limits::max_points`]: a number of points.
+    Points,
+    /// [`crate::Limits::max_memory`]: a number of bytes.
+    Memory,
+}
+
+impl LimitKind {
+    /// The limit's field name and the command line's flag for it.
+    #[must_use]
+    pub const fn option(self) -> &'static str {
+        match self {
+            Self::Points => "max_points, --max-points",
+            Self::Memory => "max_memory, --max-memory",
+        }
+    }
+
+    /// An amount of this kind in words: "1234 points", "3.2 GiB (3435973837 bytes)".
+    #[must_use]
+    pub fn amount(self, n: u64) -> String {
+        match self {
+            Self::Points => format!("{n} point{}", if n == 1 { "" } else { "s" }),
+            Self::Memory => format!("{} ({n} bytes)", human_bytes(n)),
+        }
+    }
+}
+
+/// Bytes in binary units with three significant digits: "512 B", "1.50 KiB", "16.0 GiB".
+#[must_use]
+pub(crate) fn human_bytes(n: u64) -> String {
+    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    if n < 1024 {
+        return format!("{n} B");
+    }
+    #[allow(clippy::cast_precision_loss)] // three digits are shown
+    let mut value = n as f64 / 1024.0;
+    let mut unit = UNITS[0];
+    for next in UNITS.iter().skip(1) {
+        if value < 1024.0 {
+            break;
+        }
+        value /= 1024.0;
+        unit = next;
+    }
+    if value < 10.0 {
+        format!("{value:.2} {unit}")
+    } else if value < 100.0 {
+        format!("{value:.1} {unit}")
+    } else {
+        format!("{value:.0} {unit}")
+    }
+}
+
+fn over_limit_message(
+    subject: &str,
+    what: &str,
+    kind: LimitKind,
+    asked: u64,
+    allowed: u64,
+) -> String {
+    let subject = if subject.is_empty() {
+        String::new()
+    } else {
+        format!("{subject}: ")
+    };
+    format!(
+        "{subject}{what} {}, more than the limit of {} ({}); check the input, or raise the \
+         limit if the machine can hold it",
+        kind.amount(asked),
+        kind.amount(allowed),
+        kind.option()
+    )
 }
 
 /// The crate's result type.
