@@ -83,6 +83,7 @@ pub use model::{
     Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
     SliceWarning, StageSeconds, WarningKind,
 };
+pub use output::write_fdm_gcode_with;
 pub use output::{
     BED_MARGIN, CliOptions, GcodeOptions, GcodeScripts, GcodeTemplate, OutputFormat, OutputOptions,
     PLACEHOLDERS, SvgLayout, SvgOptions, TemplateError, UnknownFormat, WriteError, bed_placement,
@@ -103,6 +104,7 @@ pub use probe::{ProbeCurvature, ProbeReport, ProbeSample, probe, probe_with};
 pub use process::{
     FdmOptions, PathRole, Process, ProcessLimits, ProcessOptions, SlmOptions, Toolpath, Toolpaths,
 };
+pub use process::{PrintEstimate, QualityOptions, Seam, estimate_gcode, finish_toolpaths};
 pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units,

@@ -10,7 +10,9 @@ use mls_core::Real;
 use super::template::GcodeTemplate;
 use super::{Fixed, invalid_data, invalid_input};
 use crate::polygon::{Point2, distance};
-use crate::process::{FdmOptions, PathRole, Toolpaths, cross_section};
+use crate::process::{
+    FdmOptions, PathRole, QualityOptions, Toolpaths, cross_section, estimate_gcode,
+};
 
 /// The start and end scripts; `None` writes the built-in Marlin ones.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -410,4 +412,31 @@ pub fn check_toolpaths(t: &Toolpaths) -> io::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Writes G-code as [`write_fdm_gcode`] does, with Cura's estimate in the header: after
+/// `;FLAVOR:Marlin`, `;TIME:` (seconds) and `;Filament used:` (metres) of the moves as
+/// written ([`crate::process::estimate_gcode`] under [`QualityOptions::acceleration`] and
+/// [`QualityOptions::junction_deviation`]). Skirt and brim loops, if the toolpaths have
+/// them ([`crate::process::finish_toolpaths`]), are marked `;TYPE:SKIRT`. Otherwise the
+/// program is [`write_fdm_gcode`]'s, byte for byte.
+///
+/// # Errors
+/// As [`write_fdm_gcode`].
+pub fn write_fdm_gcode_with<W: Write>(
+    mut w: W,
+    t: &Toolpaths,
+    o: &FdmOptions,
+    scripts: &GcodeScripts,
+    q: &QualityOptions,
+) -> io::Result<()> {
+    let mut body = Vec::new();
+    write_fdm_gcode(&mut body, t, o, scripts)?;
+    let text = String::from_utf8(body).map_err(|e| invalid_data(e.to_string()))?;
+    let e = estimate_gcode(&text, q.acceleration, q.junction_deviation);
+    let (first, rest) = text.split_once('\n').unwrap_or((&text, ""));
+    writeln!(w, "{first}")?;
+    w.write_all(e.cura_header().as_bytes())?;
+    w.write_all(rest.as_bytes())?;
+    w.flush()
 }

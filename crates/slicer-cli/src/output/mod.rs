@@ -32,6 +32,7 @@ pub use cli_format::{
     CliOptions, write_cli_ascii, write_cli_binary, write_toolpaths_cli_ascii,
     write_toolpaths_cli_binary,
 };
+pub use fdm_gcode::write_fdm_gcode_with;
 pub use fdm_gcode::{BED_MARGIN, GcodeScripts, bed_placement, check_toolpaths, write_fdm_gcode};
 pub use gcode::{GcodeOptions, write_gcode};
 pub use json::write_json;

@@ -21,6 +21,7 @@ pub const fn role_colour(role: PathRole) -> &'static str {
         PathRole::OpenLine => "#8c564b",
         PathRole::Contour => "#1f77b4",
         PathRole::Hatch => "#17becf",
+        PathRole::Skirt => "#7f7f7f",
     }
 }
 
@@ -140,11 +141,16 @@ pub fn write_toolpaths_svg<W: Write>(mut w: W, t: &Toolpaths, o: &SvgOptions) ->
                 PathRole::OpenLine => "open-line",
                 PathRole::Contour => "contour",
                 PathRole::Hatch => "hatch",
+                PathRole::Skirt => "skirt",
             };
             let tag = if path.closed { "polygon" } else { "polyline" };
             let wide = matches!(
                 path.role,
-                PathRole::WallOuter | PathRole::WallInner | PathRole::Skin | PathRole::Fill
+                PathRole::WallOuter
+                    | PathRole::WallInner
+                    | PathRole::Skin
+                    | PathRole::Fill
+                    | PathRole::Skirt
             );
             let stroke = if wide {
                 Fixed(path.width, d.max(3)).to_string()

@@ -21,25 +21,41 @@
 //! `toolpath` (the result types), `travel`, and one file per process assembling a
 //! layer (`fdm`, `slm`).
 
+mod adhesion;
 mod compensation;
+mod estimate;
 mod extrusion;
 mod fdm;
 mod hatches;
 mod infill;
 mod limits;
 mod perimeters;
+mod quality;
+mod seam;
+mod simplify;
 mod skins;
 mod slm;
 mod toolpath;
 mod travel;
 
+pub use adhesion::{SKIRT_JOIN, add_adhesion, adhesion_loops, first_layer_outline};
 pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
+pub use estimate::{PrintEstimate, estimate, estimate_gcode};
 pub use extrusion::{cross_section, filament_per_mm, spacing};
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
 pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
 pub use limits::{FdmOptions, Process, ProcessLimits, ProcessOptions, SlmOptions};
 pub use perimeters::{Perimeters, perimeters};
+pub use quality::{QualityOptions, finish_toolpaths};
+pub use seam::{
+    CORNER_ANGLE, CORNER_WINDOW, SEAM_FOLLOW, SEAM_MIN_EDGE, SEAM_SNAP, Seam, place_seams,
+    reorder_after_walls,
+};
+pub use simplify::{
+    DEFAULT_RESOLUTION, max_deviation, segment_distance, simplify_polyline, simplify_ring,
+    simplify_toolpath, simplify_toolpaths,
+};
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
 pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};

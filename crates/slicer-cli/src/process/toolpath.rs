@@ -24,11 +24,13 @@ pub enum PathRole {
     Contour,
     /// SLM: one hatch segment (two points).
     Hatch,
+    /// FDM: a skirt or brim loop on the first layer (`;TYPE:SKIRT`, as Cura marks both).
+    Skirt,
 }
 
 impl PathRole {
     /// Cura's `;TYPE:` name, which common G-code viewers know: `WALL-OUTER`,
-    /// `WALL-INNER`, `SKIN`, `FILL` (open lines are `WALL-OUTER`, the surface's own
+    /// `WALL-INNER`, `SKIN`, `FILL`, `SKIRT` (open lines are `WALL-OUTER`, the surface's own
     /// outline; SLM roles have no G-code name and say `CONTOUR`/`HATCH`).
     #[must_use]
     pub const fn cura_name(self) -> &'static str {
@@ -39,11 +41,14 @@ impl PathRole {
             PathRole::Fill => "FILL",
             PathRole::Contour => "CONTOUR",
             PathRole::Hatch => "HATCH",
+            PathRole::Skirt => "SKIRT",
         }
     }
 
-    /// All roles, in print order within an island.
-    pub const ALL: [PathRole; 7] = [
+    /// All roles, in print order within an island (the skirt, on the first layer only,
+    /// before every island).
+    pub const ALL: [PathRole; 8] = [
+        PathRole::Skirt,
         PathRole::WallInner,
         PathRole::WallOuter,
         PathRole::OpenLine,

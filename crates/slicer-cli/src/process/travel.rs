@@ -14,7 +14,7 @@ use crate::polygon::{Point2, distance};
 pub type IslandPaths = Vec<Vec<Toolpath>>;
 
 /// The nearest entry into `path` from `pos`: (distance, vertex index, reversed).
-fn entry(path: &Toolpath, pos: Point2) -> (Real, usize, bool) {
+pub(super) fn entry(path: &Toolpath, pos: Point2) -> (Real, usize, bool) {
     if path.closed {
         path.points
             .iter()
@@ -37,7 +37,7 @@ fn entry(path: &Toolpath, pos: Point2) -> (Real, usize, bool) {
 
 /// `path` entered as [`entry`] says: a loop rotated to start at vertex `i`, an open path
 /// reversed.
-fn entered(mut path: Toolpath, i: usize, reversed: bool) -> Toolpath {
+pub(super) fn entered(mut path: Toolpath, i: usize, reversed: bool) -> Toolpath {
     if path.closed {
         path.points.rotate_left(i);
     } else if reversed {
