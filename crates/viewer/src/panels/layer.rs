@@ -28,6 +28,7 @@ pub fn toolpath_colour(role: PathRole) -> Color32 {
         PathRole::OpenLine => Color32::from_rgb(200, 160, 110),
         PathRole::Contour => Color32::from_rgb(80, 170, 255),
         PathRole::Hatch => Color32::from_rgb(60, 210, 220),
+        PathRole::Skirt => Color32::from_rgb(150, 150, 150),
     }
 }
 
@@ -42,6 +43,7 @@ pub fn toolpath_name(role: PathRole) -> &'static str {
         PathRole::OpenLine => "open line",
         PathRole::Contour => "beam contour",
         PathRole::Hatch => "hatch",
+        PathRole::Skirt => "skirt",
     }
 }
 
