@@ -24,6 +24,11 @@ pub struct PrintEstimate {
     pub seconds: Real,
     /// The same without acceleration (every move at its feed rate), s: a lower bound.
     pub seconds_at_feed_rates: Real,
+    /// Of [`PrintEstimate::seconds`], the moves without extrusion (travels, Z moves), s.
+    pub travel_seconds: Real,
+    /// Of [`PrintEstimate::seconds`], the extruder-only moves (retractions, unretractions),
+    /// s.
+    pub retract_seconds: Real,
     /// Filament pushed (net E of the program), mm.
     pub filament_mm: Real,
     /// Moves planned (motion blocks of non-zero length).
@@ -59,6 +64,8 @@ struct Block {
     speed: Real,
     /// Unit direction in XYZ (zero for an extruder-only move).
     dir: [Real; 3],
+    /// Whether it extrudes (or retracts) filament.
+    extrudes: bool,
     /// Largest speed at its start: junction and feed rates, mm/s.
     max_entry: Real,
     /// Planned speed at its start, mm/s.
@@ -179,6 +186,7 @@ impl Reader {
                         length,
                         speed: self.feed,
                         dir,
+                        extrudes: de != 0.0,
                         max_entry: 0.0,
                         entry: 0.0,
                     });
@@ -237,6 +245,7 @@ pub fn estimate_gcode(text: &str, acceleration: Real, junction_deviation: Real) 
     // Forward pass: and to speed up to it from the previous entry.
     let mut seconds = r.dwell;
     let mut at_feed = r.dwell;
+    let (mut travel_seconds, mut retract_seconds) = (0.0, 0.0);
     for k in 0..blocks.len() {
         let b = blocks[k];
         let reachable = (b.entry * b.entry + 2.0 * a * b.length).sqrt();
@@ -247,16 +256,24 @@ pub fn estimate_gcode(text: &str, acceleration: Real, junction_deviation: Real) 
             }
             None => 0.0,
         };
-        seconds += if a.is_finite() {
+        let dt = if a.is_finite() {
             trapezoid(b.length, b.entry, exit, b.speed, a)
         } else {
             b.length / b.speed
         };
+        seconds += dt;
+        if b.dir == [0.0; 3] {
+            retract_seconds += dt;
+        } else if !b.extrudes {
+            travel_seconds += dt;
+        }
         at_feed += b.length / b.speed;
     }
     PrintEstimate {
         seconds,
         seconds_at_feed_rates: at_feed,
+        travel_seconds,
+        retract_seconds,
         filament_mm: r.filament,
         moves: r.blocks.len(),
     }

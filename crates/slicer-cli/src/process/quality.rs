@@ -155,3 +155,7 @@ pub fn finish_toolpaths(
         .sum();
     Ok(())
 }
+
+#[cfg(test)]
+#[path = "quality_tests.rs"]
+mod quality_tests;

@@ -8,8 +8,9 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use slicer_cli::{
-    FdmOptions, GcodeScripts, GcodeTemplate, Process, ProcessOptions, SliceSettings, Toolpaths,
-    toolpaths, write_fdm_gcode,
+    FdmOptions, GcodeScripts, GcodeTemplate, Process, ProcessOptions, QualityOptions,
+    SliceSettings, Toolpaths, estimate_gcode, finish_toolpaths, toolpaths, write_fdm_gcode,
+    write_fdm_gcode_with,
 };
 
 use crate::fixture::sample;
@@ -87,7 +88,7 @@ fn check(text: &str) -> Result<Checked, String> {
                 c.layers.push(f64::NAN);
                 layer_z = None;
             } else if let Some(t) = comment.strip_prefix("TYPE:") {
-                if !["WALL-OUTER", "WALL-INNER", "SKIN", "FILL"].contains(&t) {
+                if !["WALL-OUTER", "WALL-INNER", "SKIN", "FILL", "SKIRT"].contains(&t) {
                     return Err(fail("unknown ;TYPE:"));
                 }
                 c.types.push(t.to_owned());
@@ -282,4 +283,125 @@ fn a_part_larger_than_the_bed_is_refused() {
     let err = write_fdm_gcode(Vec::new(), &t, &o, &GcodeScripts::default()).unwrap_err();
     assert_eq!(err.kind(), std::io::ErrorKind::InvalidInput);
     assert!(err.to_string().contains("bed_size"), "{err}");
+}
+
+#[test]
+fn the_estimate_header_leaves_the_program_as_it_was() {
+    let o = fdm_options();
+    let t = sample_toolpaths(&o);
+    let q = QualityOptions::default();
+    let (mut old, mut new) = (Vec::new(), Vec::new());
+    write_fdm_gcode(&mut old, &t, &o, &GcodeScripts::default()).unwrap();
+    write_fdm_gcode_with(&mut new, &t, &o, &GcodeScripts::default(), &q).unwrap();
+    let (old, new) = (
+        String::from_utf8(old).unwrap(),
+        String::from_utf8(new).unwrap(),
+    );
+    let lines: Vec<&str> = new.lines().collect();
+    assert_eq!(lines[0], ";FLAVOR:Marlin");
+    let time: f64 = lines[1].strip_prefix(";TIME:").unwrap().parse().unwrap();
+    let metres: f64 = lines[2]
+        .strip_prefix(";Filament used: ")
+        .and_then(|m| m.strip_suffix('m'))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let e = estimate_gcode(&old, q.acceleration, q.junction_deviation);
+    assert_eq!(time, e.seconds.round());
+    assert!((metres - e.filament_mm / 1000.0).abs() < 1e-5);
+    // With acceleration the estimate is above the time at the feed rates.
+    assert!(e.seconds > e.seconds_at_feed_rates);
+    let without: Vec<&str> = lines[..1].iter().chain(&lines[3..]).copied().collect();
+    assert_eq!(without.join("\n") + "\n", old);
+}
+
+#[test]
+fn finished_toolpaths_print_a_skirt_first_and_pass_the_checker() {
+    let o = fdm_options();
+    let mut t = sample_toolpaths(&o);
+    let q = QualityOptions::default();
+    finish_toolpaths(&mut t, &q, &o).unwrap();
+    let mut out = Vec::new();
+    write_fdm_gcode_with(&mut out, &t, &o, &GcodeScripts::default(), &q).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let c = check(&text).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(c.types.first().map(String::as_str), Some("SKIRT"));
+    assert_eq!(c.types.iter().filter(|t| *t == "SKIRT").count(), 1);
+    // The filament header counts the part's filament (and the prime line's).
+    let metres: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix(";Filament used: "))
+        .and_then(|m| m.strip_suffix('m'))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(metres * 1000.0 > c.part_filament);
+}
+
+/// printrun's estimate of a program (`printrun.gcoder`, its acceleration 2000 mm/s²), if
+/// `python3` has printrun.
+fn printrun_seconds(text: &str) -> Option<f64> {
+    let dir = tempfile::tempdir().ok()?;
+    let path = dir.path().join("part.gcode");
+    std::fs::write(&path, text).ok()?;
+    let python = std::env::var("PRINTRUN_PYTHON").unwrap_or_else(|_| "python3".to_owned());
+    let out = std::process::Command::new(python)
+        .arg("-c")
+        .arg(
+            "import sys; from printrun import gcoder; \
+             print(gcoder.GCode(open(sys.argv[1])).estimate_duration()[1].total_seconds())",
+        )
+        .arg(&path)
+        .output()
+        .ok()?;
+    out.status.success().then_some(())?;
+    String::from_utf8(out.stdout).ok()?.trim().parse().ok()
+}
+
+#[test]
+fn the_estimate_agrees_with_printrun_without_acceleration_where_printrun_is_installed() {
+    // A sphere 20 mm across, sliced with the defaults.
+    let cloud = mls_core::synth::sphere(3000, 1.0, mls_core::synth::Sampling::QuasiUniform);
+    let surface =
+        mls_core::MlsSurface::new(cloud, &mls_core::SurfaceOptions::default().with_h(0.15))
+            .unwrap();
+    let opts = SliceSettings::default()
+        .with_process(Process::Fdm)
+        .with_units(Some(10.0))
+        .resolve(&surface)
+        .unwrap();
+    let (result, _) = slicer_cli::slice(&surface, &opts, &slicer_cli::Silent).unwrap();
+    let ProcessOptions::Fdm(o) = opts.process else {
+        panic!("{:?}", opts.process)
+    };
+    let mut t = toolpaths(&result, &opts.process, opts.units_mm).unwrap();
+    finish_toolpaths(&mut t, &QualityOptions::default(), &o).unwrap();
+    let mut out = Vec::new();
+    write_fdm_gcode(&mut out, &t, &o, &GcodeScripts::default()).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    if let Ok(dir) = std::env::var("MLSSLICE_KEEP_GCODE") {
+        std::fs::write(std::path::Path::new(&dir).join("sphere.gcode"), &text).unwrap();
+    }
+    let Some(printrun) = printrun_seconds(&text) else {
+        eprintln!("printrun not installed (PRINTRUN_PYTHON or python3): comparison skipped");
+        return;
+    };
+    // printrun keeps the feed rate through every corner short of a reversal (and
+    // accelerates only where F changes or the move turns back): next to the time at the
+    // feed rates. Without acceleration ours is that time; with it, above.
+    let unbounded = estimate_gcode(&text, 1e12, 0.013);
+    let at_2000 = estimate_gcode(&text, 2000.0, 0.013).seconds;
+    let default = estimate_gcode(&text, 1000.0, 0.013);
+    eprintln!(
+        "sphere: printrun {printrun} s; ours {:.1} s without acceleration, {at_2000:.1} s at \
+         2000 mm/s² (printrun's), {:.1} s at 1000 ({:.1} s travels, {:.1} s retractions)",
+        unbounded.seconds, default.seconds, default.travel_seconds, default.retract_seconds
+    );
+    // printrun rounds down to whole seconds.
+    assert!(
+        (unbounded.seconds / printrun - 1.0).abs() < 0.02,
+        "{} vs {printrun}",
+        unbounded.seconds
+    );
+    assert!(at_2000 > printrun && default.seconds > at_2000);
 }
