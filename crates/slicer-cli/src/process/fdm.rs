@@ -3,7 +3,8 @@
 
 use mls_core::Real;
 
-use super::compensation::{Section, compensate};
+use super::anchors::InfillStyle;
+use super::compensation::{JOIN, Section, compensate};
 use super::extrusion::spacing;
 use super::infill::{Zigzag, rectilinear};
 use super::limits::FdmOptions;
@@ -61,6 +62,22 @@ pub fn fdm_layer(
     index: usize,
     o: &FdmOptions,
 ) -> Result<LayerWork, PolygonError> {
+    fdm_layer_styled(section, cover, height, index, o, InfillStyle::PLAIN)
+}
+
+/// [`fdm_layer`] with the sparse infill drawn as `style` says
+/// ([`super::fdm_layer_with`]).
+///
+/// # Errors
+/// As [`fdm_layer`].
+pub(super) fn fdm_layer_styled(
+    section: &Section,
+    cover: &Cover,
+    height: Real,
+    index: usize,
+    o: &FdmOptions,
+    style: InfillStyle,
+) -> Result<LayerWork, PolygonError> {
     let width = o.line_width;
     let s = spacing(width, height);
     let comp = compensate(&section.region, 0.5 * width)?;
@@ -100,11 +117,17 @@ pub fn fdm_layer(
         ));
         if o.infill > 0.0 {
             let d = s / o.infill;
+            // With an overlap, the lines reach into the innermost wall (not into the skin).
+            let lines = if style.overlap > 0.0 && !sparse.is_empty() {
+                &sparse.offset(style.overlap, JOIN)?.difference(&skin)
+            } else {
+                &sparse
+            };
             classes.push(paths(
                 PathRole::Fill,
                 width,
-                rectilinear(&sparse, angle, d, MAX_JOIN_SPACINGS * d)?,
-                false,
+                rectilinear(lines, angle, d, MAX_JOIN_SPACINGS * d)?,
+                style.anchors,
             ));
         }
         islands.push(classes);

@@ -22,6 +22,7 @@
 //! layer (`fdm`, `slm`).
 
 mod adhesion;
+mod anchors;
 mod compensation;
 mod estimate;
 mod extrusion;
@@ -39,6 +40,7 @@ mod toolpath;
 mod travel;
 
 pub use adhesion::{SKIRT_JOIN, add_adhesion, adhesion_loops, first_layer_outline};
+pub use anchors::{InfillStyle, fdm_layer_with};
 pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
 pub use estimate::{PrintEstimate, estimate, estimate_gcode};
 pub use extrusion::{cross_section, filament_per_mm, spacing};

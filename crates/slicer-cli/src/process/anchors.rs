@@ -1,0 +1,146 @@
+//! Sparse infill bonded to the walls (issue 29, PrusaSlicer's `infill_overlap` and infill
+//! anchors): the lines reach [`crate::process::QualityOptions::infill_overlap`] of the
+//! line width into the innermost wall, and consecutive lines are joined by extruded
+//! anchors along it (the zigzag's joins, at most [`super::MAX_JOIN_SPACINGS`] line
+//! spacings long and inside the part) instead of travel moves, so the infill runs in long
+//! unbroken zigzags held at both ends. Solid skins keep travel joins (an extruded join
+//! there would overfill the strip the lines' ends already fill).
+
+use mls_core::Real;
+
+use super::compensation::Section;
+use super::fdm::{LayerWork, fdm_layer_styled};
+use super::limits::FdmOptions;
+use super::quality::QualityOptions;
+use super::skins::Cover;
+use crate::polygon::PolygonError;
+
+/// How the sparse infill of a layer is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InfillStyle {
+    /// The lines reach this far into the innermost wall, mm.
+    pub overlap: Real,
+    /// Whether the joins of the lines are extruded (anchors) rather than travelled.
+    pub anchors: bool,
+}
+
+impl InfillStyle {
+    /// [`super::fdm_layer`]'s: lines end at the wall, joins travelled.
+    pub const PLAIN: Self = Self {
+        overlap: 0.0,
+        anchors: false,
+    };
+
+    /// Overlapping the wall by `overlap` × the line `width`, anchored.
+    #[must_use]
+    pub fn anchored(overlap: Real, width: Real) -> Self {
+        Self {
+            overlap: (overlap * width).max(0.0),
+            anchors: true,
+        }
+    }
+}
+
+/// [`super::fdm_layer`] with the sparse infill overlapping the innermost wall by
+/// [`QualityOptions::infill_overlap`] × the line width and anchored along it (see the
+/// module docs). The process stage's orchestration ([`crate::toolpaths`]) calls
+/// [`super::fdm_layer`]; this is its replacement once the quality options reach it.
+///
+/// # Errors
+/// As [`super::fdm_layer`].
+pub fn fdm_layer_with(
+    section: &Section,
+    cover: &Cover,
+    height: Real,
+    index: usize,
+    o: &FdmOptions,
+    q: &QualityOptions,
+) -> Result<LayerWork, PolygonError> {
+    fdm_layer_styled(
+        section,
+        cover,
+        height,
+        index,
+        o,
+        InfillStyle::anchored(q.infill_overlap, o.line_width),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polygon::{FillRule, Region};
+    use crate::process::{PathRole, Toolpath, fdm_layer};
+
+    fn options() -> FdmOptions {
+        let opts = crate::SliceSettings::default()
+            .with_process(crate::Process::Fdm)
+            .resolve_for(20.0, 0.1)
+            .unwrap();
+        match opts.process {
+            crate::ProcessOptions::Fdm(o) => o,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    fn disc(r: Real) -> Section {
+        let ring: Vec<_> = (0..720)
+            .map(|i| {
+                let t = std::f64::consts::TAU * f64::from(i) / 720.0;
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect();
+        Section {
+            region: Region::from_rings(&[ring], FillRule::EvenOdd).unwrap(),
+            open: Vec::new(),
+        }
+    }
+
+    fn fill(work: &LayerWork) -> Vec<&Toolpath> {
+        work.islands
+            .iter()
+            .flatten()
+            .flatten()
+            .filter(|p| p.role == PathRole::Fill)
+            .collect()
+    }
+
+    #[test]
+    fn anchored_infill_reaches_into_the_wall_in_long_extruded_runs() {
+        let o = options();
+        let section = disc(10.0);
+        let plain = fdm_layer(&section, &Cover::Everything, 0.2, 3, &o).unwrap();
+        let q = QualityOptions::default();
+        let anchored = fdm_layer_with(&section, &Cover::Everything, 0.2, 3, &o, &q).unwrap();
+        let (a, b) = (fill(&plain), fill(&anchored));
+        // Joins extruded: no travel segment left, and as few paths.
+        assert!(a.iter().any(|p| !p.travel.is_empty()));
+        assert!(b.iter().all(|p| p.travel.is_empty()));
+        assert!(b.len() <= a.len());
+        // The extruded runs (split at travels) are longer.
+        let runs = |paths: &[&Toolpath]| -> (usize, Real) {
+            let n: usize = paths.iter().map(|p| p.travel.len() + 1).sum();
+            (n, paths.iter().map(|p| p.length()).sum())
+        };
+        let ((na, la), (nb, lb)) = (runs(&a), runs(&b));
+        assert!(
+            lb / nb as Real > 2.0 * la / na as Real,
+            "{la}/{na} vs {lb}/{nb}"
+        );
+        // The lines reach 15% of the width further out: the farthest point of the fill
+        // from the centre.
+        let reach = |paths: &[&Toolpath]| {
+            paths
+                .iter()
+                .flat_map(|p| &p.points)
+                .map(|p| p[0].hypot(p[1]))
+                .fold(0.0, Real::max)
+        };
+        let grown = reach(&b) - reach(&a);
+        assert!(
+            (grown - 0.15 * o.line_width).abs() < 0.02,
+            "{grown} vs {}",
+            0.15 * o.line_width
+        );
+    }
+}
