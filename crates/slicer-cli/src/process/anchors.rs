@@ -15,35 +15,41 @@ use super::quality::QualityOptions;
 use super::skins::Cover;
 use crate::polygon::PolygonError;
 
-/// How the sparse infill of a layer is drawn.
+/// How an FDM layer's sparse infill and thin parts are drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InfillStyle {
+pub struct LayerStyle {
     /// The lines reach this far into the innermost wall, mm.
     pub overlap: Real,
     /// Whether the joins of the lines are extruded (anchors) rather than travelled.
     pub anchors: bool,
+    /// Whether islands narrower than two lines get one line down the middle
+    /// ([`super::thin_wall`]) instead of a loop (or of nothing, below one line).
+    pub thin_walls: bool,
 }
 
-impl InfillStyle {
+impl LayerStyle {
     /// [`super::fdm_layer`]'s: lines end at the wall, joins travelled.
     pub const PLAIN: Self = Self {
         overlap: 0.0,
         anchors: false,
+        thin_walls: false,
     };
 
-    /// Overlapping the wall by `overlap` × the line `width`, anchored.
+    /// Overlapping the wall by `overlap` × the line `width`, anchored, with thin walls.
     #[must_use]
     pub fn anchored(overlap: Real, width: Real) -> Self {
         Self {
             overlap: (overlap * width).max(0.0),
             anchors: true,
+            thin_walls: true,
         }
     }
 }
 
 /// [`super::fdm_layer`] with the sparse infill overlapping the innermost wall by
 /// [`QualityOptions::infill_overlap`] × the line width and anchored along it (see the
-/// module docs). The process stage's orchestration ([`crate::toolpaths`]) calls
+/// module docs), and thin walls ([`super::thin_wall`]) where an island is narrower than
+/// two lines. The process stage's orchestration ([`crate::toolpaths`]) calls
 /// [`super::fdm_layer`]; this is its replacement once the quality options reach it.
 ///
 /// # Errors
@@ -62,7 +68,7 @@ pub fn fdm_layer_with(
         height,
         index,
         o,
-        InfillStyle::anchored(q.infill_overlap, o.line_width),
+        LayerStyle::anchored(q.infill_overlap, o.line_width),
     )
 }
 
@@ -142,5 +148,59 @@ mod tests {
             "{grown} vs {}",
             0.15 * o.line_width
         );
+    }
+
+    #[test]
+    fn narrow_islands_get_one_line_instead_of_a_loop_or_nothing() {
+        let o = options();
+        let w = o.line_width;
+        let band = |y0: Real, width: Real| {
+            vec![[0.0, y0], [10.0, y0], [10.0, y0 + width], [0.0, y0 + width]]
+        };
+        // 1.2 lines wide (a loop's sides would overlap), 0.6 lines (dropped today), 3
+        // lines (a loop).
+        let section = Section {
+            region: Region::from_rings(
+                &[band(0.0, 1.2 * w), band(5.0, 0.6 * w), band(10.0, 3.0 * w)],
+                FillRule::EvenOdd,
+            )
+            .unwrap(),
+            open: Vec::new(),
+        };
+        let plain = fdm_layer(&section, &Cover::Everything, 0.2, 3, &o).unwrap();
+        assert_eq!(plain.stats.dropped_features, 1);
+        let q = QualityOptions::default();
+        let work = fdm_layer_with(&section, &Cover::Everything, 0.2, 3, &o, &q).unwrap();
+        assert_eq!(work.stats.dropped_features, 0);
+        let walls: Vec<&Toolpath> = work
+            .islands
+            .iter()
+            .flatten()
+            .flatten()
+            .filter(|p| p.role == PathRole::WallOuter)
+            .collect();
+        let thin: Vec<&&Toolpath> = walls.iter().filter(|p| !p.closed).collect();
+        assert_eq!(thin.len(), 2, "{walls:?}");
+        for p in thin {
+            let v = p.points[0][1];
+            let (y0, nominal) = if v < 2.0 {
+                (0.0, 1.2 * w)
+            } else {
+                (5.0, 0.6 * w)
+            };
+            // Down the middle, about as wide as the band (its mean width: 2 A / P).
+            assert!(
+                p.points
+                    .iter()
+                    .all(|q| (q[1] - (y0 + 0.5 * nominal)).abs() < 1e-6)
+            );
+            assert!(
+                (p.width - nominal).abs() < 0.02 * nominal,
+                "{} vs {nominal}",
+                p.width
+            );
+        }
+        // The wide band keeps its loop.
+        assert!(walls.iter().any(|p| p.closed));
     }
 }

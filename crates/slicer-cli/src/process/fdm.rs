@@ -3,13 +3,14 @@
 
 use mls_core::Real;
 
-use super::anchors::InfillStyle;
+use super::anchors::LayerStyle;
 use super::compensation::{JOIN, Section, compensate};
 use super::extrusion::spacing;
 use super::infill::{Zigzag, rectilinear};
 use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
+use super::thin_walls::{MIN_THIN_FRACTION, mean_width, thin_wall, thin_width};
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
 use crate::polygon::{Point2, PolygonError};
@@ -62,7 +63,7 @@ pub fn fdm_layer(
     index: usize,
     o: &FdmOptions,
 ) -> Result<LayerWork, PolygonError> {
-    fdm_layer_styled(section, cover, height, index, o, InfillStyle::PLAIN)
+    fdm_layer_styled(section, cover, height, index, o, LayerStyle::PLAIN)
 }
 
 /// [`fdm_layer`] with the sparse infill drawn as `style` says
@@ -76,7 +77,7 @@ pub(super) fn fdm_layer_styled(
     height: Real,
     index: usize,
     o: &FdmOptions,
-    style: InfillStyle,
+    style: LayerStyle,
 ) -> Result<LayerWork, PolygonError> {
     let width = o.line_width;
     let s = spacing(width, height);
@@ -91,7 +92,28 @@ pub(super) fn fdm_layer_styled(
     let turn = if index % 2 == 1 { 90.0 } else { 0.0 };
     let angle = (o.infill_angle + turn).to_radians();
     let mut islands = Vec::with_capacity(comp.islands.len() + section.open.len());
+    if style.thin_walls {
+        // Islands narrower than a line: a thin wall where one fits, instead of nothing.
+        for p in section.region.polygons() {
+            let w = mean_width(p);
+            if w < MIN_THIN_FRACTION * width || comp.islands.iter().any(|i| i.nominal == *p) {
+                continue;
+            }
+            if let Some(path) = thin_wall(p, w) {
+                stats.dropped_features = stats.dropped_features.saturating_sub(1);
+                stats.dropped_area = (stats.dropped_area - p.area()).max(0.0);
+                islands.push(vec![vec![path]]);
+            }
+        }
+    }
     for island in &comp.islands {
+        if style.thin_walls
+            && let Some(w) = thin_width(&island.nominal, island.compensated.polygons(), width)
+            && let Some(path) = thin_wall(&island.nominal, w)
+        {
+            islands.push(vec![vec![path]]);
+            continue;
+        }
         let per = perimeters(&island.compensated, o.perimeters, width, s)?;
         let (mut sparse, skin) = cover.split(&per.inside);
         // Skin slivers narrower than a line on average (2 × area / perimeter: the bands a

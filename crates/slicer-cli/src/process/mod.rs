@@ -36,11 +36,12 @@ mod seam;
 mod simplify;
 mod skins;
 mod slm;
+mod thin_walls;
 mod toolpath;
 mod travel;
 
 pub use adhesion::{SKIRT_JOIN, add_adhesion, adhesion_loops, first_layer_outline};
-pub use anchors::{InfillStyle, fdm_layer_with};
+pub use anchors::{LayerStyle, fdm_layer_with};
 pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
 pub use estimate::{PrintEstimate, estimate, estimate_gcode};
 pub use extrusion::{cross_section, filament_per_mm, spacing};
@@ -60,5 +61,8 @@ pub use simplify::{
 };
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
+pub use thin_walls::{
+    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width,
+};
 pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};
 pub use travel::{IslandPaths, order};
