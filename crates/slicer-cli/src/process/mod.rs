@@ -16,10 +16,21 @@
 //! [`crate::write_toolpaths_cli_ascii`], [`crate::write_toolpaths_cli_binary`] and
 //! [`crate::write_toolpaths_svg`].
 //!
+//! Print quality (issue 29), after the travel order and before a writer:
+//! [`finish_toolpaths`] with [`QualityOptions`] simplifies every path within the machine's
+//! resolution ([`simplify_toolpaths`]), places the seams ([`place_seams`], [`Seam`]) and
+//! adds skirt and brim to the first layer ([`add_adhesion`]), sequentially over the
+//! layers; [`fdm_layer_with`] is [`fdm_layer`] with the sparse infill overlapping the
+//! innermost wall and anchored along it, and thin walls ([`thin_wall`]);
+//! [`estimate_gcode`] is the print time and filament of a program
+//! ([`crate::write_fdm_gcode_with`] writes them in Cura's header).
+//!
 //! One concept per file: `limits` (the processes and their options), `compensation`,
 //! `perimeters`, `infill`, `skins`, `hatches`, `extrusion` (the line's cross-section),
 //! `toolpath` (the result types), `travel`, and one file per process assembling a
-//! layer (`fdm`, `slm`).
+//! layer (`fdm`, `slm`); for print quality `quality` (the options and the finishing
+//! steps), `simplify`, `seam`, `adhesion` (skirt and brim), `anchors` (infill overlap and
+//! anchors), `thin_walls`, `estimate`.
 
 mod adhesion;
 mod anchors;
