@@ -201,6 +201,16 @@ impl Reader {
 /// mm/s² and a junction deviation of `junction_deviation` mm (Marlin's default 0.013).
 /// Feed rates start at 0 (a move before any `F` is not counted); unknown commands are
 /// skipped.
+///
+/// ```
+/// use slicer_cli::estimate_gcode;
+///
+/// // 100 mm at 50 mm/s: 1.25 mm to speed up and 1.25 mm to stop at 1000 mm/s².
+/// let e = estimate_gcode("M83\nG1 X100 E5 F3000\n", 1000.0, 0.013);
+/// assert!((e.seconds - (0.1 + 97.5 / 50.0)).abs() < 1e-9);
+/// assert!((e.filament_mm - 5.0).abs() < 1e-12);
+/// assert!(e.cura_header().starts_with(";TIME:2\n"));
+/// ```
 #[must_use]
 pub fn estimate_gcode(text: &str, acceleration: Real, junction_deviation: Real) -> PrintEstimate {
     let mut r = Reader {

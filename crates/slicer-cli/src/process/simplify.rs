@@ -78,6 +78,14 @@ fn douglas_peucker(points: &[Point2], idx: &[usize], tolerance: Real, keep: &mut
 }
 
 /// An open polyline simplified within `tolerance`: its ends kept.
+///
+/// ```
+/// use slicer_cli::process::simplify_polyline;
+///
+/// // Tiny collinear steps merge into one move; a real corner stays.
+/// let line = [[0.0, 0.0], [0.01, 0.0], [0.02, 0.0], [1.0, 0.0], [1.0, 1.0]];
+/// assert_eq!(simplify_polyline(&line, 0.0125), vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]);
+/// ```
 #[must_use]
 pub fn simplify_polyline(points: &[Point2], tolerance: Real) -> Vec<Point2> {
     if points.len() <= 2 {
