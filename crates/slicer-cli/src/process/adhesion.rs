@@ -97,7 +97,7 @@ pub fn adhesion_loops(
     let brim_extent = brim_loops as Real * s;
     for k in 0..q.skirt_loops {
         #[expect(clippy::cast_precision_loss, reason = "a small count")]
-        let d = width + brim_extent + q.skirt_distance + k as Real * s;
+        let d = width + brim_extent + q.skirt_distance.max(0.0) + k as Real * s;
         skirt.push(ring_paths(&outline.offset(d, SKIRT_JOIN)?));
     }
     Ok(skirt

@@ -15,6 +15,9 @@ use super::simplify::{DEFAULT_RESOLUTION, simplify_toolpaths};
 use super::toolpath::{Toolpath, Toolpaths};
 
 /// The options of the finishing steps and of the print estimate, in mm, mm/s² and g/cm³.
+/// Nothing here is validated (the settings will be, once they carry these): a negative
+/// or NaN resolution, brim width, skirt distance or overlap acts as 0, and a
+/// non-positive acceleration as none (every move at its feed rate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct QualityOptions {
