@@ -87,6 +87,7 @@ pub use model::{
     Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
     SliceWarning, StageSeconds, WarningKind,
 };
+pub use output::write_fdm_gcode_with;
 #[doc(hidden)]
 pub use output::write_toolpaths_to;
 pub use output::{
@@ -109,6 +110,7 @@ pub use process::{
     FdmOptions, PathRole, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions, Toolpath,
     Toolpaths,
 };
+pub use process::{PrintEstimate, QualityOptions, Seam, estimate_gcode, finish_toolpaths};
 pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units,

@@ -16,31 +16,64 @@
 //! [`crate::write_toolpaths_cli_ascii`], [`crate::write_toolpaths_cli_binary`] and
 //! [`crate::write_toolpaths_svg`].
 //!
+//! Print quality (issue 29), after the travel order and before a writer:
+//! [`finish_toolpaths`] with [`QualityOptions`] simplifies every path within the machine's
+//! resolution ([`simplify_toolpaths`]), places the seams ([`place_seams`], [`Seam`]) and
+//! adds skirt and brim to the first layer ([`add_adhesion`]), sequentially over the
+//! layers; [`fdm_layer_with`] is [`fdm_layer`] with the sparse infill overlapping the
+//! innermost wall and anchored along it, and thin walls ([`thin_wall`]);
+//! [`estimate_gcode`] is the print time and filament of a program
+//! ([`crate::write_fdm_gcode_with`] writes them in Cura's header).
+//!
 //! One concept per file: `limits` (the processes and their options), `compensation`,
 //! `perimeters`, `infill`, `skins`, `hatches`, `extrusion` (the line's cross-section),
 //! `toolpath` (the result types), `travel`, and one file per process assembling a
-//! layer (`fdm`, `slm`).
+//! layer (`fdm`, `slm`); for print quality `quality` (the options and the finishing
+//! steps), `simplify`, `seam`, `adhesion` (skirt and brim), `anchors` (infill overlap and
+//! anchors), `thin_walls`, `estimate`.
 
+mod adhesion;
+mod anchors;
 mod compensation;
+mod estimate;
 mod extrusion;
 mod fdm;
 mod hatches;
 mod infill;
 mod limits;
 mod perimeters;
+mod quality;
+mod seam;
+mod simplify;
 mod skins;
 mod slm;
+mod thin_walls;
 mod toolpath;
 mod travel;
 
+pub use adhesion::{SKIRT_JOIN, add_adhesion, adhesion_loops, first_layer_outline};
+pub use anchors::{LayerStyle, fdm_layer_with};
 pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
+pub use estimate::{PrintEstimate, estimate, estimate_gcode};
 pub use extrusion::{cross_section, filament_per_mm, spacing};
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
 pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
 pub use limits::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
 pub use perimeters::{Perimeters, perimeters};
+pub use quality::{QualityOptions, finish_toolpaths};
+pub use seam::{
+    CORNER_ANGLE, CORNER_WINDOW, SEAM_FOLLOW, SEAM_MIN_EDGE, SEAM_SNAP, Seam, place_seams,
+    reorder_after_walls,
+};
+pub use simplify::{
+    DEFAULT_RESOLUTION, max_deviation, segment_distance, simplify_polyline, simplify_ring,
+    simplify_toolpath, simplify_toolpaths,
+};
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
+pub use thin_walls::{
+    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width,
+};
 pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};
 pub use travel::{IslandPaths, order};

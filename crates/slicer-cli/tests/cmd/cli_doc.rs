@@ -14,7 +14,11 @@ fn help(args: &[&str]) -> String {
         .env("COLUMNS", "100")
         .output()
         .unwrap();
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     String::from_utf8(o.stdout).unwrap()
 }
 
@@ -60,7 +64,14 @@ fn docs_cli_md_is_the_help_of_every_command() {
         );
     }
     // Every long flag of `slice` is on the page (a sanity check of the generator).
-    for flag in ["--cusp", "--chord", "--units", "--process", "--nozzle", "--threads"] {
+    for flag in [
+        "--cusp",
+        "--chord",
+        "--units",
+        "--process",
+        "--nozzle",
+        "--threads",
+    ] {
         assert!(want.contains(flag), "{flag} missing");
     }
 }
