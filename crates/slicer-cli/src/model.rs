@@ -288,6 +288,8 @@ pub enum WarningKind {
     CuspOverBound,
     /// Layers whose walls lie on the side the containment forbids.
     ContainmentViolated,
+    /// The input's normals disagreed with their neighbours and were re-oriented.
+    NormalsReoriented,
     /// A kind this version does not know (from a newer writer).
     #[serde(other)]
     Other,

@@ -16,8 +16,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use mls_core::{
-    CurvatureEstimator, DataEdge, MlsSurface, OutlierFilter, OutlierReport, PointCloud, Real,
-    Scale, SurfaceKind, SurfaceOptions, Vec3,
+    CurvatureEstimator, DataEdge, Limits, MlsSurface, OutlierFilter, OutlierReport, PointCloud,
+    Real, Scale, SurfaceKind, SurfaceOptions, Vec3,
 };
 
 pub use process::Process;
@@ -117,9 +117,13 @@ pub struct Job {
     settings: SliceSettings,
     process: Process,
     threads: Option<usize>,
+    limits: Limits,
     progress: Option<Arc<dyn Progress + Send + Sync>>,
     cancel: CancelToken,
 }
+
+/// The most worker threads a job starts, per core: more only queue.
+pub const THREADS_PER_CORE: usize = 4;
 
 impl std::fmt::Debug for Job {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -149,6 +153,7 @@ impl Job {
             settings: SliceSettings::default(),
             process: Process::default(),
             threads: None,
+            limits: Limits::default(),
             progress: None,
             cancel: CancelToken::new(),
         }
@@ -419,6 +424,35 @@ impl Job {
         self
     }
 
+    /// The budgets checked before anything large is allocated: the most points read or
+    /// generated, and the memory they may take ([`Limits`]; default: 2×10⁸ points, half
+    /// the machine's memory).
+    pub fn limits(mut self, limits: Limits) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    /// Checks that `path` can take the output before the work: its folder exists, it is
+    /// not a folder, and it is not the input (the same file through any alias). `-` is
+    /// standard output.
+    ///
+    /// # Errors
+    /// [`Error::Io`] naming the path and what is wrong.
+    pub fn check_output(&self, path: impl AsRef<Path>) -> Result<(), Error> {
+        let path = path.as_ref();
+        let inputs: Vec<&Path> = match &self.input {
+            Input::File(input) => vec![input.as_path()],
+            _ => Vec::new(),
+        };
+        mls_core::check_output(path, &inputs).map_err(|e| match e {
+            mls_core::MlsError::InvalidOutput { path, reason } => Error::Io {
+                path,
+                source: std::io::Error::new(std::io::ErrorKind::InvalidInput, reason),
+            },
+            other => Error::from_input(other),
+        })
+    }
+
     /// Where progress goes: stages, layers done, planning samples, notices.
     pub fn progress(mut self, progress: impl Progress + Send + Sync + 'static) -> Self {
         self.progress = Some(Arc::new(progress));
@@ -482,7 +516,18 @@ impl Job {
             inner: self.progress.clone(),
             cancel: self.cancel.clone(),
         };
-        let pool = match self.threads {
+        let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+        let threads = self.threads.map(|n| {
+            let cap = THREADS_PER_CORE * cores;
+            if n > cap {
+                progress.notice(&format!(
+                    "warning: --threads {n} is more than {THREADS_PER_CORE} per core on this \
+                     machine's {cores}; using {cap} (the output is the same for any count)"
+                ));
+            }
+            n.min(cap)
+        });
+        let pool = match threads {
             Some(n) => Some(
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
@@ -526,7 +571,11 @@ impl Job {
                     estimating_normals: cloud.normals.is_none() || self.surface.recompute_normals,
                 });
                 let t = Instant::now();
-                let surface = MlsSurface::new(cloud, &self.surface).map_err(|e| match e {
+                let mut options = self.surface.clone();
+                if options.limits.is_none() {
+                    options.limits = Some(self.limits);
+                }
+                let surface = MlsSurface::new(cloud, &options).map_err(|e| match e {
                     // The reader's checks, made again on the way in (NaN, too few points).
                     e @ (mls_core::MlsError::NonFiniteCoordinate { .. }
                     | mls_core::MlsError::TooFewPoints { .. }
@@ -552,8 +601,21 @@ impl Job {
         if let Some(w) = &units_warning {
             progress.notice(w);
         }
+        let normals_warning = surface.normals_reoriented().map(|r| r.message());
+        if let Some(w) = &normals_warning {
+            progress.notice(&format!("warning: {w}"));
+        }
         let opts = settings.resolve(&surface)?;
         let (mut result, plan) = crate::pipeline::slice(&surface, &opts, progress)?;
+        if let Some(message) = normals_warning {
+            result.stats.warnings.insert(
+                0,
+                crate::model::SliceWarning {
+                    kind: crate::model::WarningKind::NormalsReoriented,
+                    message,
+                },
+            );
+        }
         result.stats.points_in = points_in;
         result.stats.seconds.read = read_seconds;
         result.stats.seconds.surface = surface_seconds;
@@ -599,12 +661,16 @@ impl Job {
     /// Reads (or generates) the cloud and drops outliers.
     fn load(&self, input: &Input) -> Result<(PointCloud, Option<OutlierReport>), Error> {
         let cloud = match input {
-            Input::File(path) => mls_core::read_cloud(path).map_err(Error::from_input)?,
+            Input::File(path) => {
+                mls_core::read_cloud_with(path, &self.limits).map_err(Error::from_input)?
+            }
             #[cfg(feature = "synth")]
-            Input::Synth(spec) => mls_core::synth::from_spec(spec).map_err(|e| match e {
-                mls_core::MlsError::UnknownShape { .. } => Error::Input(e),
-                e => Error::from_input(e),
-            })?,
+            Input::Synth(spec) => {
+                mls_core::synth::from_spec_with(spec, &self.limits).map_err(|e| match e {
+                    mls_core::MlsError::UnknownShape { .. } => Error::Input(e),
+                    e => Error::from_input(e),
+                })?
+            }
             Input::Cloud(cloud) => cloud.clone(),
             Input::Surface(_) => {
                 return Err(Error::Input(mls_core::MlsError::Internal(

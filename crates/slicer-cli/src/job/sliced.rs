@@ -202,7 +202,9 @@ impl Sliced {
 
     /// Writes the file `path`, the format from its extension ([`Format::from_extension`]),
     /// atomically: a temporary file beside it, renamed over it only when everything was
-    /// written, so a failure leaves the old file (or none).
+    /// written, so a failure leaves the old file (or none). A target that is not a regular
+    /// file (a device, a FIFO) is written into, never replaced, and `-` is standard
+    /// output; a symbolic link to a file keeps the link and replaces the file.
     ///
     /// # Errors
     /// [`Error::Format`] for an extension that names no format or one the process cannot
@@ -256,8 +258,9 @@ impl Sliced {
         // Bad data never even creates a temporary file.
         payload.check().map_err(fail)?;
         let opts = self.output_options();
-        let mut file = mls_core::AtomicFile::create(path).map_err(core)?;
-        let guard = register(file.temp_path());
+        let mut file = mls_core::AtomicFile::create_output(path).map_err(core)?;
+        // A device, a FIFO or standard output is written into: no temporary file.
+        let guard = file.temp_file().map(register);
         file.write_with(|w| {
             payload
                 .write(w, format, &opts)

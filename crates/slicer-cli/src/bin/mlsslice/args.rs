@@ -63,6 +63,14 @@ pub struct InputArgs {
     /// Neighbours per point for --outliers.
     #[arg(long, default_value_t = mls_core::OutlierFilter::DEFAULT_NEIGHBORS)]
     pub outlier_neighbors: usize,
+    /// The most points read or generated (a header, a .conf or a synth: spec that implies
+    /// more is refused before anything is allocated). Default: 200 000 000.
+    #[arg(long, value_name = "N")]
+    pub max_points: Option<u64>,
+    /// The memory the points may take, bytes, or with a unit: 512M, 8G. Default: half of
+    /// this machine's memory.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 /// Options of the MLS surface.

@@ -192,6 +192,12 @@ fn probe(args: &ProbeArgs, out: &mut dyn Write) -> Result<ExitCode> {
 fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let cloud = load_input(&args.input)?;
     let surface = build_surface(cloud, &surface_options(&args.surface)?)?;
+    if let Some(report) = surface.normals_reoriented() {
+        #[allow(clippy::print_stderr)] // a warning for the person at the terminal
+        {
+            eprintln!("warning: {}", report.message());
+        }
+    }
     let with_normals = PointCloud::with_normals(
         surface.positions().to_vec(),
         surface.point_normals().to_vec(),

@@ -126,6 +126,8 @@ pub fn job_error(err: Error, axis_text: &str) -> anyhow::Error {
             "no input point could be moved onto the MLS surface; check h (--h) and the normals"
         ),
         Error::Surface(e) | Error::Input(e) => core_error(e),
+        // The cause is in the message already: no chain to print it twice.
+        e @ (Error::Io { .. } | Error::Write { .. }) => anyhow::anyhow!("{e}"),
         other => anyhow::Error::from(other),
     }
 }

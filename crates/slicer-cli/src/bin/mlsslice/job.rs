@@ -3,7 +3,8 @@
 
 use anyhow::{Context as _, Result, bail};
 use mls_core::{
-    OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions, Vec3, synth,
+    Limits, OutlierFilter, OutlierReport, PointCloud, Real, Scale, SurfaceKind, SurfaceOptions,
+    Vec3, synth,
 };
 use mls_slicer::{
     Containment, Format, GcodeScripts, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
@@ -119,11 +120,12 @@ pub fn load_input(args: &InputArgs) -> Result<PointCloud> {
 /// # Errors
 /// As [`load_input`], and invalid `--outliers` parameters.
 pub fn load_input_report(args: &InputArgs) -> Result<(PointCloud, Option<OutlierReport>)> {
+    let limits = limits(args)?;
     let cloud = if let Some(spec) = args.input.strip_prefix("synth:") {
-        synth_cloud(spec)?
+        synth_cloud(spec, &limits)?
     } else {
         let path = std::path::Path::new(&args.input);
-        mls_core::read_cloud(path).map_err(core_error)?
+        mls_core::read_cloud_with(path, &limits).map_err(core_error)?
     };
     let Some(std_ratio) = args.outliers else {
         return Ok((cloud, None));
@@ -139,11 +141,62 @@ pub fn load_input_report(args: &InputArgs) -> Result<(PointCloud, Option<Outlier
     Ok((kept, Some(report)))
 }
 
-/// The generated clouds behind `synth:SHAPE[:N]`.
-fn synth_cloud(spec: &str) -> Result<PointCloud> {
-    synth::from_spec(spec)
-        .map_err(anyhow::Error::from)
-        .with_context(|| format!("synth:{spec}"))
+/// The generated clouds behind `synth:SHAPE[:N]`, within `limits`.
+fn synth_cloud(spec: &str, limits: &Limits) -> Result<PointCloud> {
+    synth::from_spec_with(spec, limits).map_err(|e| match e {
+        // The limit's message names the spec and the flag already.
+        e @ mls_core::MlsError::OverLimit { .. } => anyhow::Error::from(e),
+        e => anyhow::Error::from(e).context(format!("synth:{spec}")),
+    })
+}
+
+/// Parses `--max-memory`: bytes, or a number with K, M, G or T (powers of 1024).
+fn memory_size(text: &str) -> Result<u64> {
+    let t = text.trim();
+    let (number, unit) = match t.find(|c: char| c.is_ascii_alphabetic()) {
+        Some(i) => (&t[..i], t[i..].to_ascii_uppercase()),
+        None => (t, String::new()),
+    };
+    let scale: u64 = match unit.trim_end_matches("IB").trim_end_matches('B') {
+        "" => 1,
+        "K" => 1 << 10,
+        "M" => 1 << 20,
+        "G" => 1 << 30,
+        "T" => 1 << 40,
+        _ => bail!("--max-memory {text:?}: expected bytes or a size such as 512M or 8G"),
+    };
+    let value: f64 = number
+        .trim()
+        .parse()
+        .with_context(|| format!("--max-memory {text:?}: {number:?} is not a number"))?;
+    if !(value.is_finite() && value > 0.0) {
+        bail!("--max-memory {text:?}: give a positive size");
+    }
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss,
+        reason = "a positive size, saturated"
+    )]
+    Ok((value * scale as f64).min(u64::MAX as f64) as u64)
+}
+
+/// The budgets of `--max-points` and `--max-memory` (the defaults where absent).
+///
+/// # Errors
+/// A malformed size, or a zero point count.
+pub fn limits(args: &InputArgs) -> Result<Limits> {
+    let mut limits = Limits::default();
+    if let Some(n) = args.max_points {
+        if n == 0 {
+            bail!("--max-points 0: allow at least one point");
+        }
+        limits = limits.with_max_points(n);
+    }
+    if let Some(size) = &args.max_memory {
+        limits = limits.with_max_memory(memory_size(size)?);
+    }
+    Ok(limits)
 }
 
 /// The process the flags ask for: `--process`, else fdm for G-code and contours for every
@@ -290,6 +343,7 @@ pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
     }
     let mut job = Job::from_input(&args.input.input)
         .map_err(|e| job_error(e, &args.axis))?
+        .limits(limits(&args.input)?)
         .settings(settings)
         .process(process)
         .surface_options(surface_options(&args.surface)?)
@@ -298,6 +352,9 @@ pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
         job = job.outliers(std_ratio, args.input.outlier_neighbors);
     }
     job.check().map_err(|e| job_error(e, &args.axis))?;
+    // The output is checked before the work too: its folder, and that it is not the input.
+    job.check_output(&args.output)
+        .map_err(|e| job_error(e, &args.axis))?;
     Ok(job)
 }
 
