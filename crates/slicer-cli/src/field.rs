@@ -81,6 +81,20 @@ pub enum Field {
     StartGcode,
     /// The end G-code template.
     EndGcode,
+    /// The FDM path resolution.
+    Resolution,
+    /// The seam placement.
+    Seam,
+    /// The skirt loops.
+    SkirtLoops,
+    /// The skirt's distance from the part.
+    SkirtDistance,
+    /// The brim's width.
+    BrimWidth,
+    /// The print estimate's acceleration.
+    Acceleration,
+    /// The infill's overlap with the inner wall.
+    InfillOverlap,
     /// The Gaussian scale h of the MLS surface (input units).
     H,
     /// The multiple of the point spacing the automatic h takes.
@@ -145,6 +159,13 @@ impl Field {
             Field::HatchStripes => "hatch_stripes",
             Field::StartGcode => "start_gcode",
             Field::EndGcode => "end_gcode",
+            Field::Resolution => "resolution",
+            Field::Seam => "seam",
+            Field::SkirtLoops => "skirt_loops",
+            Field::SkirtDistance => "skirt_distance",
+            Field::BrimWidth => "brim_width",
+            Field::Acceleration => "acceleration",
+            Field::InfillOverlap => "infill_overlap",
             Field::H => "h",
             Field::HFactor => "h_factor",
             Field::Cutoff => "cutoff",

@@ -27,8 +27,8 @@ use crate::plan::{
 };
 use crate::polygon::{Point2, signed_area};
 use crate::process::{
-    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
-    fdm_layer, order, slm_layer,
+    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover, order,
+    slm_layer,
 };
 use crate::verify::Restack;
 use crate::{verify, warnings};
@@ -1026,7 +1026,7 @@ pub fn toolpaths(
                     } else {
                         cover(&regions, &slabs, i, o.top_thickness, o.bottom_thickness)
                     };
-                    fdm_layer(&sections[i], &c, height, i, o)
+                    crate::process::fdm_layer_with(&sections[i], &c, height, i, o, &o.quality)
                 }
                 ProcessOptions::Slm(o) => slm_layer(&sections[i], i, o),
                 ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
@@ -1058,6 +1058,12 @@ pub fn toolpaths(
             height: slab.top - slab.bottom,
             paths,
         });
+    }
+    // Print quality across layers: paths at the machine's resolution, seams aligned from
+    // layer to layer, the skirt and brim on the first layer (one layer after the other:
+    // the same for any thread count).
+    if let ProcessOptions::Fdm(o) = process {
+        crate::process::finish_toolpaths(&mut out, &o.quality, o)?;
     }
     Ok(out)
 }

@@ -10,7 +10,9 @@ use crate::field::Field;
 use crate::model::Containment;
 use crate::pipeline::{Method, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
-use crate::process::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
+use crate::process::{
+    FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, QualityOptions, Seam, SlmOptions,
+};
 use crate::verify::Restack;
 
 /// How the contours are made, as a user chooses it.
@@ -138,6 +140,22 @@ pub struct MachineSettings {
     pub hatch_rotation: Option<Real>,
     /// SLM stripe width (hatch lines cut into stripes). Default: `None` (whole lines).
     pub hatch_stripes: Option<Real>,
+    /// FDM: paths simplified within this distance, mm (0: not simplified). Default:
+    /// 0.0125 (PrusaSlicer's `gcode_resolution`).
+    pub resolution: Option<Real>,
+    /// FDM: where outer loops start. Default: [`Seam::Aligned`].
+    pub seam: Option<Seam>,
+    /// FDM: skirt loops around the first layer (0: none). Default: 1.
+    pub skirt_loops: Option<usize>,
+    /// FDM: gap between the part (or brim) and the skirt, mm. Default: 3.
+    pub skirt_distance: Option<Real>,
+    /// FDM: brim width around the first layer, mm (0: none). Default: 0.
+    pub brim_width: Option<Real>,
+    /// FDM: acceleration of the print-time estimate, mm/s². Default: 1000.
+    pub acceleration: Option<Real>,
+    /// FDM: sparse infill reaches this fraction of the line width into the inner wall.
+    /// Default: 0.15.
+    pub infill_overlap: Option<Real>,
 }
 
 impl MachineSettings {
@@ -214,6 +232,7 @@ impl MachineSettings {
             (Field::TravelSpeed, self.travel_speed),
             (Field::RetractSpeed, self.retract_speed),
             (Field::HatchSpacing, self.hatch_spacing),
+            (Field::Acceleration, self.acceleration),
             (Field::HatchStripes, self.hatch_stripes),
         ] {
             if let Some(v) = value
@@ -231,6 +250,9 @@ impl MachineSettings {
             (Field::BottomThickness, self.bottom_thickness),
             (Field::Retract, self.retract),
             (Field::BeamOffset, self.beam_offset),
+            (Field::Resolution, self.resolution),
+            (Field::SkirtDistance, self.skirt_distance),
+            (Field::BrimWidth, self.brim_width),
         ] {
             if let Some(v) = value
                 && !(v.is_finite() && v >= 0.0)
@@ -267,6 +289,21 @@ impl MachineSettings {
             {
                 return bad(field, v, "must be a finite angle in degrees");
             }
+        }
+        if let Some(v) = self.infill_overlap
+            && !(0.0..=1.0).contains(&v)
+        {
+            return bad(
+                Field::InfillOverlap,
+                v,
+                "must be a fraction of the line width from 0 to 1",
+            );
+        }
+        if let Some(n) = self.skirt_loops
+            && n > 100
+        {
+            #[expect(clippy::cast_precision_loss, reason = "a small count, for the message")]
+            return bad(Field::SkirtLoops, n as Real, "must be at most 100 loops");
         }
         if let Some(n) = self.perimeters
             && n > 100
@@ -328,7 +365,23 @@ impl MachineSettings {
             retract_speed: self.retract_speed.unwrap_or(Self::DEFAULT_RETRACT_SPEED),
             retract_min_travel: Self::RETRACT_MIN_TRAVEL,
             bed: self.bed.unwrap_or(Self::DEFAULT_BED),
+            quality: self.quality(),
         }
+    }
+
+    /// The print-quality options these settings give, with the defaults filled in.
+    #[must_use]
+    pub fn quality(&self) -> QualityOptions {
+        let d = QualityOptions::default();
+        d.with_resolution(self.resolution.unwrap_or(d.resolution))
+            .with_seam(self.seam.unwrap_or(d.seam))
+            .with_skirt(
+                self.skirt_loops.unwrap_or(d.skirt_loops),
+                self.skirt_distance.unwrap_or(d.skirt_distance),
+            )
+            .with_brim_width(self.brim_width.unwrap_or(d.brim_width))
+            .with_acceleration(self.acceleration.unwrap_or(d.acceleration))
+            .with_infill_overlap(self.infill_overlap.unwrap_or(d.infill_overlap))
     }
 
     /// The SLM options these settings give, with the defaults filled in.

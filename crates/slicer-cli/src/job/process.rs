@@ -160,6 +160,21 @@ impl Process {
         hatch_rotation: Real;
         /// SLM: hatch lines cut into stripes of this width, mm. Default: whole lines.
         hatch_stripes: Real;
+        /// FDM: paths simplified within this distance, mm (0: not). Default 0.0125.
+        resolution: Real;
+        /// FDM: where the outer loops start. Default [`crate::Seam::Aligned`].
+        seam: crate::Seam;
+        /// FDM: skirt loops around the first layer (0: none). Default 1.
+        skirt_loops: usize;
+        /// FDM: the skirt's distance from the part, mm. Default 3.
+        skirt_distance: Real;
+        /// FDM: brim width around the first layer, mm (0: none). Default 0.
+        brim_width: Real;
+        /// FDM: acceleration of the print-time estimate, mm/s². Default 1000.
+        acceleration: Real;
+        /// FDM: sparse infill reaches this fraction of the line width into the inner
+        /// wall. Default 0.15.
+        infill_overlap: Real;
     }
 }
 

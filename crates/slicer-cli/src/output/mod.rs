@@ -414,7 +414,7 @@ pub fn write_toolpaths_to<W: Write>(
 ) -> io::Result<()> {
     match (format, process) {
         (Format::Gcode, crate::process::ProcessOptions::Fdm(o)) => {
-            write_fdm_gcode(w, t, o, scripts)
+            write_fdm_gcode_with(w, t, o, scripts, &o.quality)
         }
         (Format::Gcode, _) => Err(invalid_input(format!(
             "G-code is written for the fdm process, not {}",

@@ -139,6 +139,9 @@ pub struct FdmOptions {
     pub retract_min_travel: Real,
     /// Bed size (x, y), mm; the part is centred on it.
     pub bed: [Real; 2],
+    /// Print quality: path resolution, seams, skirt and brim, infill overlap, the print
+    /// estimate's acceleration.
+    pub quality: super::QualityOptions,
 }
 
 /// The resolved options of the SLM process, in mm and degrees.

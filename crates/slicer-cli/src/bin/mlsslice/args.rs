@@ -259,6 +259,30 @@ impl From<FormatArg> for mls_slicer::Format {
     }
 }
 
+/// Seams, as the CLI spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SeamArg {
+    /// In line with the layer below, in a concave corner where there is one.
+    Aligned,
+    /// Nearest to where the nozzle is.
+    Nearest,
+    /// At the rear of the part.
+    Rear,
+    /// At a point chosen by a hash of the layer and the loop (the same every run).
+    Random,
+}
+
+impl From<SeamArg> for mls_slicer::Seam {
+    fn from(s: SeamArg) -> Self {
+        match s {
+            SeamArg::Aligned => Self::Aligned,
+            SeamArg::Nearest => Self::Nearest,
+            SeamArg::Rear => Self::Rear,
+            SeamArg::Random => Self::Random,
+        }
+    }
+}
+
 /// Processes, as the CLI spells them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ProcessArg {
@@ -460,6 +484,31 @@ pub struct SliceArgs {
     /// SLM: cut the hatches into stripes of this width, mm. Default: whole lines.
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub hatch_stripes: Option<f64>,
+    /// FDM: simplify every path within this distance, mm, never moving a wall more (0:
+    /// not simplified). Default: 0.0125 (PrusaSlicer's gcode_resolution).
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub resolution: Option<f64>,
+    /// FDM: where the outer loops start: `aligned` (in line with the layer below, in a
+    /// concave corner where there is one), `nearest`, `rear` or `random`. Default: aligned.
+    #[arg(long, value_enum)]
+    pub seam: Option<SeamArg>,
+    /// FDM: skirt loops around the first layer (0: none). Default: 1.
+    #[arg(long, value_name = "N")]
+    pub skirt_loops: Option<usize>,
+    /// FDM: the skirt's distance from the part (or its brim), mm. Default: 3.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub skirt_distance: Option<f64>,
+    /// FDM: a brim of this width around the first layer, mm (0: none). Default: 0.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub brim_width: Option<f64>,
+    /// FDM: the acceleration of the print-time estimate (;TIME: in the G-code), mm/s².
+    /// Default: 1000.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM_S2")]
+    pub acceleration: Option<f64>,
+    /// FDM: sparse infill reaches this fraction of the line width into the inner wall.
+    /// Default: 0.15.
+    #[arg(long, allow_negative_numbers = true, value_name = "FRACTION")]
+    pub infill_overlap: Option<f64>,
     /// No progress bar and no summary on stderr (`warning:` lines are still printed).
     #[arg(short, long)]
     pub quiet: bool,

@@ -257,6 +257,13 @@ fn machine(args: &SliceArgs) -> Result<MachineSettings> {
     m.hatch_angle = args.hatch_angle;
     m.hatch_rotation = args.hatch_rotation;
     m.hatch_stripes = args.hatch_stripes;
+    m.resolution = args.resolution;
+    m.seam = args.seam.map(mls_slicer::Seam::from);
+    m.skirt_loops = args.skirt_loops;
+    m.skirt_distance = args.skirt_distance;
+    m.brim_width = args.brim_width;
+    m.acceleration = args.acceleration;
+    m.infill_overlap = args.infill_overlap;
     Ok(m)
 }
 
