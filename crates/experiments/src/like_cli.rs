@@ -4,8 +4,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use mls_core::{MlsSurface, OutlierFilter, Real, SurfaceOptions, Vec3};
-use mls_slicer::{Silent, SliceResult, SliceSettings};
+use mls_core::{OutlierFilter, Real, SurfaceOptions, Vec3};
+use mls_slicer::{SliceResult, SliceSettings};
 
 /// The flags of a run that differ from the defaults.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -33,28 +33,24 @@ pub struct CliRun {
 /// Unreadable input, and every error the command would report.
 pub fn slice_as_cli(input: &Path, axis: Vec3, run: &CliRun) -> anyhow::Result<SliceResult> {
     let started = Instant::now();
-    let mut cloud = mls_core::read_cloud(input)?;
-    if run.outliers {
-        cloud = mls_core::remove_outliers(&cloud, &OutlierFilter::default())?.0;
-    }
-    let read = started.elapsed().as_secs_f64();
-    let points_in = cloud.len();
-    let t = Instant::now();
     let mut surface_opts = run.surface.unwrap_or_default();
     if let Some(h) = run.h {
         surface_opts = surface_opts.with_h(h);
     }
-    let surface = MlsSurface::new(cloud, &surface_opts)?;
-    let surface_seconds = t.elapsed().as_secs_f64();
     let mut settings = run.settings.unwrap_or_default().with_axis(axis);
     if let Some(gap) = run.close_gaps {
         settings.close_gaps = gap;
     }
-    let opts = settings.resolve(&surface)?;
-    let (mut result, _) = mls_slicer::slice(&surface, &opts, &Silent)?;
-    result.stats.points_in = points_in;
-    result.stats.seconds.read = Some(read);
-    result.stats.seconds.surface = Some(surface_seconds);
+    // The command line's job: the same read, surface, defaults and slice.
+    let mut job = mls_slicer::Job::from_file(input)?
+        .surface_options(surface_opts)
+        .settings(settings)
+        .process(mls_slicer::Process::of(settings.process).with_machine(settings.machine));
+    if run.outliers {
+        let f = OutlierFilter::default();
+        job = job.outliers(f.std_ratio, f.neighbors);
+    }
+    let mut result = job.run()?.into_result();
     let t = Instant::now();
     mls_slicer::write_json(std::io::sink(), &result)?;
     result.stats.seconds.write = Some(t.elapsed().as_secs_f64());

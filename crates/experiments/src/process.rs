@@ -188,8 +188,13 @@ pub fn deposited_at(
     let mut o = *fdm;
     o.infill = infill;
     let t = toolpaths(result, &ProcessOptions::Fdm(o), units)?;
+    // The part's volume: the skirt and brim are not the part.
+    let mut part = t.clone();
+    for l in &mut part.layers {
+        l.paths.retain(|p| p.role != mls_slicer::PathRole::Skirt);
+    }
     let mut gcode = Vec::new();
-    write_fdm_gcode(&mut gcode, &t, &o, &GcodeScripts::default())?;
+    write_fdm_gcode(&mut gcode, &part, &o, &GcodeScripts::default())?;
     Ok((deposited_volume(&String::from_utf8(gcode)?, o.filament), t))
 }
 

@@ -170,6 +170,15 @@ pub enum Error {
 
 impl Error {
     /// The setting a bad value came from, when the error is about one.
+    ///
+    /// ```
+    /// use mls_slicer::{Field, Job, Process};
+    /// let points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    /// let job = Job::from_points(&points, None).unwrap();
+    /// let err = job.process(Process::fdm().nozzle(-0.4)).run().unwrap_err();
+    /// assert_eq!(err.field(), Some(Field::Nozzle));
+    /// assert!(err.to_string().starts_with("nozzle = -0.4"), "{err}");
+    /// ```
     #[must_use]
     pub fn field(&self) -> Option<Field> {
         match self {

@@ -182,6 +182,14 @@ impl Field {
     /// The `mlsslice` flag that sets the field (`--cusp`, `--hole-weight`, …): the name with
     /// `-` for `_`, but where the flag is shorter. `None` for what no flag sets (the
     /// points of an array, the planning grid).
+    ///
+    /// ```
+    /// use mls_slicer::Field;
+    /// assert_eq!(Field::LayerMin.name(), "layer_min"); // the setting, as Python spells it
+    /// assert_eq!(Field::LayerMin.flag().as_deref(), Some("--layer-min"));
+    /// assert_eq!(Field::HoleWeightRatio.flag().as_deref(), Some("--hole-weight"));
+    /// assert_eq!(Field::Points.flag(), None);
+    /// ```
     #[must_use]
     pub fn flag(self) -> Option<String> {
         let name = match self {

@@ -977,6 +977,23 @@ pub fn toolpaths(
     process: &ProcessOptions,
     units_mm: Real,
 ) -> Result<Toolpaths, Error> {
+    let mut out = layer_toolpaths(result, process, units_mm)?;
+    // Print quality across layers: paths at the machine's resolution, seams aligned from
+    // layer to layer, the skirt and brim on the first layer (one layer after the other:
+    // the same for any thread count).
+    if let ProcessOptions::Fdm(o) = process {
+        crate::process::finish_toolpaths(&mut out, &o.quality, o)?;
+    }
+    Ok(out)
+}
+
+/// [`toolpaths`] as the per-layer stage makes them, before the finishing across layers
+/// (simplification, seams, skirt).
+pub(crate) fn layer_toolpaths(
+    result: &SliceResult,
+    process: &ProcessOptions,
+    units_mm: Real,
+) -> Result<Toolpaths, Error> {
     positive_length(Field::Units, units_mm)?;
     let frame = LayerFrame::from_axis(result.axis);
     let base = result
@@ -1058,12 +1075,6 @@ pub fn toolpaths(
             height: slab.top - slab.bottom,
             paths,
         });
-    }
-    // Print quality across layers: paths at the machine's resolution, seams aligned from
-    // layer to layer, the skirt and brim on the first layer (one layer after the other:
-    // the same for any thread count).
-    if let ProcessOptions::Fdm(o) = process {
-        crate::process::finish_toolpaths(&mut out, &o.quality, o)?;
     }
     Ok(out)
 }

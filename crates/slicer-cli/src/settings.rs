@@ -203,6 +203,12 @@ impl MachineSettings {
     pub const DEFAULT_HATCH_SPACING: Real = 0.1;
     /// Default SLM hatch rotation per layer, degrees.
     pub const DEFAULT_HATCH_ROTATION: Real = 67.0;
+    /// The most motor steps in the thickest layer: a finer `z_step` is refused.
+    pub const MAX_STEPS_PER_LAYER: Real = 1e6;
+    /// The slowest feed rate accepted, mm/s (a printer handed F0 stalls).
+    pub const MIN_SPEED: Real = 0.1;
+    /// The fastest feed rate accepted, mm/s.
+    pub const MAX_SPEED: Real = 2000.0;
     /// The FDM default cusp as a fraction of the thickest layer.
     pub const FDM_CUSP_PER_LAYER_MAX: Real = 1.0 / 3.0;
     /// The SLM default cusp as a fraction of the thickest layer.
@@ -244,6 +250,31 @@ impl MachineSettings {
                     "must be a positive number (mm, or mm/s for speeds)",
                 );
             }
+        }
+        for (field, value) in [
+            (Field::PrintSpeed, self.print_speed),
+            (Field::FirstLayerSpeed, self.first_layer_speed),
+            (Field::TravelSpeed, self.travel_speed),
+            (Field::RetractSpeed, self.retract_speed),
+        ] {
+            if let Some(v) = value
+                && !(Self::MIN_SPEED..=Self::MAX_SPEED).contains(&v)
+            {
+                return bad(
+                    field,
+                    v,
+                    "must be a feed rate a printer can run, from 0.1 to 2000 mm/s",
+                );
+            }
+        }
+        if let Some(v) = self.retract
+            && v > 20.0
+        {
+            return bad(
+                Field::Retract,
+                v,
+                "must be at most 20 mm of filament (a few mm is usual; 0 for none)",
+            );
         }
         for (field, value) in [
             (Field::TopThickness, self.top_thickness),
@@ -729,6 +760,18 @@ impl SliceSettings {
             _ => None,
         };
         if let Some(step) = m.z_step {
+            // A step far finer than any motor's is refused before the rounding counts it.
+            let steps = max_mm / step;
+            if !(steps <= MachineSettings::MAX_STEPS_PER_LAYER) {
+                return Err(Error::invalid_owned(
+                    Field::ZStep,
+                    step,
+                    format!(
+                        "makes {steps:.3e} motor steps per layer of {max_mm} mm; a step this fine is no motor's (at least {:.3e} mm here)",
+                        max_mm / MachineSettings::MAX_STEPS_PER_LAYER
+                    ),
+                ));
+            }
             let tol = 1e-9;
             if (min_mm / step - tol).ceil() > (max_mm / step + tol).floor() {
                 return Err(Error::NoWholeSteps {
@@ -1031,6 +1074,53 @@ mod tests {
             fdm.with_units(Some(-1.0)).validate().unwrap_err().field(),
             Some(Field::Units)
         );
+    }
+
+    #[test]
+    fn values_a_machine_cannot_run_are_refused_before_any_work() {
+        let fdm = SliceSettings::default().with_process(ProcessKind::Fdm);
+        // A motor step of 1e-300 mm would make 3e299 steps per layer to round to.
+        let machine = MachineSettings {
+            z_step: Some(1e-300),
+            ..MachineSettings::default()
+        };
+        let e = fdm
+            .with_machine(machine)
+            .resolve_for(10.0, 0.1)
+            .unwrap_err();
+        assert_eq!(e.field(), Some(Field::ZStep), "{e}");
+        assert!(e.to_string().contains("motor steps per layer"), "{e}");
+        // A feed rate of 1e-300 mm/s prints as F0: a printer stalls.
+        for machine in [
+            MachineSettings {
+                print_speed: Some(1e-300),
+                ..MachineSettings::default()
+            },
+            MachineSettings {
+                travel_speed: Some(1e9),
+                ..MachineSettings::default()
+            },
+        ] {
+            let e = fdm.with_machine(machine).validate().unwrap_err();
+            assert!(
+                matches!(e.field(), Some(Field::PrintSpeed | Field::TravelSpeed)),
+                "{e}"
+            );
+        }
+        let machine = MachineSettings {
+            retract: Some(500.0),
+            ..MachineSettings::default()
+        };
+        assert_eq!(
+            fdm.with_machine(machine).validate().unwrap_err().field(),
+            Some(Field::Retract)
+        );
+        // A usual step is fine.
+        let machine = MachineSettings {
+            z_step: Some(0.0025),
+            ..MachineSettings::default()
+        };
+        assert!(fdm.with_machine(machine).resolve_for(10.0, 0.1).is_ok());
     }
 
     #[test]

@@ -75,9 +75,19 @@ fn fdm_volumes_perimeters_and_layer_heights_against_exact_shapes() {
         assert!(err.abs() < 0.10, "{}: {:+.2}%", shape.name, 100.0 * err);
 
         // The default density: perimeters + skins + density × the rest, i.e. linear in
-        // the density between no infill (perimeters and skins) and full.
-        let (hollow, _) = volume_at(&result, &o, 0.0);
-        let (default, t) = volume_at(&result, &o, MachineSettings::DEFAULT_INFILL);
+        // the density between no infill (perimeters and skins) and full — for the plain
+        // lines (`--infill-overlap 0`); the default anchors add their joins and overlap
+        // on top, by design (reported, and tested in process/anchors.rs).
+        let mut plain = o;
+        plain.quality = plain.quality.with_infill_overlap(0.0);
+        let (hollow, _) = volume_at(&result, &plain, 0.0);
+        let (default, _) = volume_at(&result, &plain, MachineSettings::DEFAULT_INFILL);
+        let (anchored, t) = volume_at(&result, &o, MachineSettings::DEFAULT_INFILL);
+        eprintln!(
+            "{}: the default anchors and overlap add {:+.2}% to the plain infill's deposit",
+            shape.name,
+            100.0 * (anchored / default - 1.0)
+        );
         let expected = hollow + MachineSettings::DEFAULT_INFILL * (full - hollow);
         let rel = default / expected - 1.0;
         eprintln!(

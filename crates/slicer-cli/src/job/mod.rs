@@ -162,6 +162,14 @@ impl Job {
     /// A job on the points of a file (PLY, XYZ/CSV, PCD, OBJ, a Stanford `.conf`), read
     /// when the job runs.
     ///
+    /// ```
+    /// use mls_slicer::{Error, Job};
+    /// // A missing file is found at once, before any setting is looked at.
+    /// let err = Job::from_file("no/such/scan.ply").unwrap_err();
+    /// assert!(matches!(err, Error::Io { .. }), "{err}");
+    /// assert!(err.to_string().starts_with("no/such/scan.ply"));
+    /// ```
+    ///
     /// # Errors
     /// [`Error::Io`] when the path does not exist or is a folder.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
@@ -436,6 +444,19 @@ impl Job {
     /// not a folder, and it is not the input (the same file through any alias). `-` is
     /// standard output.
     ///
+    /// ```
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let dir = tempfile::tempdir()?;
+    /// let scan = dir.path().join("scan.xyz");
+    /// std::fs::write(&scan, "0 0 0\n1 0 0\n0 1 0\n0 0 1\n")?;
+    /// let job = mls_slicer::Job::from_file(&scan)?;
+    /// assert!(job.check_output(dir.path().join("part.cli")).is_ok());
+    /// assert!(job.check_output(&scan).is_err()); // the input itself
+    /// assert!(job.check_output(dir.path().join("missing/part.cli")).is_err());
+    /// assert!(job.check_output("-").is_ok()); // standard output
+    /// # Ok(()) }
+    /// ```
+    ///
     /// # Errors
     /// [`Error::Io`] naming the path and what is wrong.
     pub fn check_output(&self, path: impl AsRef<Path>) -> Result<(), Error> {
@@ -505,6 +526,16 @@ impl Job {
 
     /// Runs the job: checks the settings, reads the points, builds the surface, slices,
     /// and makes the toolpaths of the process.
+    ///
+    /// A [`CancelToken`] cancelled before (or while) it runs stops it:
+    /// ```
+    /// use mls_slicer::{CancelToken, Error, Job};
+    /// let cloud = mls_core::PointCloud::new(vec![mls_core::Vec3::ZERO; 4]);
+    /// let token = CancelToken::new();
+    /// token.cancel();
+    /// let run = Job::from_cloud(cloud).cancel_token(token).run();
+    /// assert!(matches!(run, Err(Error::Cancelled) | Err(Error::Input(_))));
+    /// ```
     ///
     /// # Errors
     /// Any [`Error`]: a bad setting first (nothing read), then the input's, the surface's,

@@ -109,6 +109,12 @@ impl Process {
     }
 
     /// FDM: the bed's size (x, y) in mm; the part is centred on it. Default 220 × 220.
+    ///
+    /// ```
+    /// let p = mls_slicer::Process::fdm().bed_size(300.0, 300.0).temperature(240.0);
+    /// assert_eq!(p.machine().bed, Some([300.0, 300.0]));
+    /// assert_eq!(p.machine().temperature, Some(240.0));
+    /// ```
     pub fn bed_size(mut self, x_mm: Real, y_mm: Real) -> Self {
         self.machine.bed = Some([x_mm, y_mm]);
         self

@@ -298,6 +298,14 @@ impl Sliced {
 
     /// The one-screen summary the binary prints after a slice, naming `format` and `path`
     /// as written.
+    ///
+    /// ```
+    /// use mls_slicer::{Format, Job};
+    /// let cloud = mls_core::synth::sphere(2000, 1.0, mls_core::synth::Sampling::QuasiUniform);
+    /// let sliced = Job::from_cloud(cloud).uniform(0.5).run().unwrap();
+    /// let text = sliced.summary(Format::Cli, "ball.cli".as_ref());
+    /// assert!(text.starts_with("mlsslice: 2000 points → 4 layers"), "{text}");
+    /// ```
     #[must_use]
     pub fn summary(&self, format: Format, path: &Path) -> String {
         super::summary::summary(self, format, path)

@@ -93,6 +93,16 @@ impl Format {
 
     /// Whether the format can hold what `process` makes: JSON holds contours only,
     /// G-code the contours or FDM toolpaths (not SLM's), CLI and SVG everything.
+    ///
+    /// ```
+    /// use mls_slicer::{Format, ProcessKind};
+    /// let f = Format::from_extension("part.GCODE".as_ref()).unwrap();
+    /// assert_eq!((f, f.extension()), (Format::Gcode, "gcode"));
+    /// assert!(f.accepts(ProcessKind::Fdm) && !f.accepts(ProcessKind::Slm));
+    /// assert!(!Format::Json.accepts(ProcessKind::Fdm));
+    /// assert_eq!(Format::Gcode.default_process(), ProcessKind::Fdm);
+    /// assert_eq!("cli-binary".parse::<Format>().unwrap(), Format::CliBinary);
+    /// ```
     #[must_use]
     pub const fn accepts(self, process: ProcessKind) -> bool {
         !matches!(

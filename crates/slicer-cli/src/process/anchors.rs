@@ -62,14 +62,17 @@ pub fn fdm_layer_with(
     o: &FdmOptions,
     q: &QualityOptions,
 ) -> Result<LayerWork, PolygonError> {
-    fdm_layer_styled(
-        section,
-        cover,
-        height,
-        index,
-        o,
-        LayerStyle::anchored(q.infill_overlap, o.line_width),
-    )
+    // `infill_overlap` 0 is the plain infill: lines end at the wall, joins travelled
+    // (thin walls still get their line).
+    let style = if q.infill_overlap > 0.0 {
+        LayerStyle::anchored(q.infill_overlap, o.line_width)
+    } else {
+        LayerStyle {
+            thin_walls: true,
+            ..LayerStyle::PLAIN
+        }
+    };
+    fdm_layer_styled(section, cover, height, index, o, style)
 }
 
 #[cfg(test)]

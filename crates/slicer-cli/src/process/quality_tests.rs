@@ -4,9 +4,10 @@
 use mls_core::{MlsSurface, Real, SurfaceOptions, synth};
 
 use super::*;
+use crate::pipeline::layer_toolpaths;
 use crate::polygon::{Point2, distance};
 use crate::process::{PathRole, ProcessOptions, max_deviation};
-use crate::{GcodeScripts, Silent, SliceSettings, slice, toolpaths, write_fdm_gcode};
+use crate::{GcodeScripts, Silent, SliceSettings, slice, write_fdm_gcode};
 
 /// A sphere of radius 10 mm (as a unit sphere at 10 mm per unit) sliced for FDM with
 /// the defaults, and its toolpaths as the process stage makes them.
@@ -22,7 +23,10 @@ fn sphere_toolpaths() -> (Toolpaths, FdmOptions) {
     let ProcessOptions::Fdm(o) = opts.process else {
         panic!("{:?}", opts.process)
     };
-    (toolpaths(&result, &opts.process, opts.units_mm).unwrap(), o)
+    (
+        layer_toolpaths(&result, &opts.process, opts.units_mm).unwrap(),
+        o,
+    )
 }
 
 /// Lengths of the extruding XY moves of a G-code program (after the start script).
