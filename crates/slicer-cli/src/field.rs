@@ -3,7 +3,7 @@
 //! its command-line flag (`--cusp`), so that every caller names it the same way.
 
 /// An option of [`crate::SliceSettings`] / [`crate::SliceOptions`], by name: what a
-/// [`Error::InvalidValue`] is about.
+/// [`crate::Error::InvalidValue`] is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Field {

@@ -1013,8 +1013,10 @@ mod tests {
                 .is_some()
         );
         // Setting the field directly, not through `with_process`, gets the same default.
-        let mut direct = SliceSettings::default();
-        direct.process = ProcessKind::Fdm;
+        let direct = SliceSettings {
+            process: ProcessKind::Fdm,
+            ..SliceSettings::default()
+        };
         assert_eq!(direct.effective_data_edge(), None);
         assert!(
             direct

@@ -340,7 +340,7 @@ fn slice_job(
         .progress_shared(Arc::clone(progress) as Arc<dyn mls_slicer::Progress + Send + Sync>)
         .run()?;
     progress.set_phase(Phase::Analysis);
-    let opts = sliced.options().clone();
+    let opts = *sliced.options();
     let samples = mls_slicer::surface_samples(&surface, opts.axis, opts.sample_cell * surface.h());
     if progress.is_cancelled() {
         return Err(Error::Cancelled);

@@ -475,7 +475,7 @@ impl Job {
     }
 
     /// Where progress goes: stages, layers done, planning samples, notices.
-    pub fn progress(mut self, progress: impl Progress + Send + Sync + 'static) -> Self {
+    pub fn progress(mut self, progress: impl Progress + Send + 'static) -> Self {
         self.progress = Some(Arc::new(progress));
         self
     }
@@ -502,7 +502,6 @@ impl Job {
     }
 
     /// The process as it stands.
-    #[must_use]
     pub const fn process_settings(&self) -> &Process {
         &self.process
     }
@@ -602,7 +601,7 @@ impl Job {
                     estimating_normals: cloud.normals.is_none() || self.surface.recompute_normals,
                 });
                 let t = Instant::now();
-                let mut options = self.surface.clone();
+                let mut options = self.surface;
                 if options.limits.is_none() {
                     options.limits = Some(self.limits);
                 }

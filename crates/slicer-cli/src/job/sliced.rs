@@ -323,7 +323,7 @@ impl Sliced {
         Ok(match &self.toolpaths {
             Some(tp) => Payload::Toolpaths {
                 toolpaths: std::borrow::Cow::Borrowed(tp),
-                process: self.options.process.clone(),
+                process: Box::new(self.options.process),
                 scripts: &self.scripts,
             },
             None => Payload::of_layers(

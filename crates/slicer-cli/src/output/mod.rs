@@ -1,14 +1,14 @@
-//! Writers of a [`SliceResult`]: JSON, CLI (Common Layer Interface, ASCII and binary), SVG and
-//! G-code.
+//! Writers of the layers ([`SliceResult`]) and of their toolpaths: JSON, CLI (Common
+//! Layer Interface, ASCII and binary), SVG and G-code.
 //!
-//! Every writer is generic over [`std::io::Write`] and checks the whole result first (no
-//! NaN or infinite number anywhere, a non-zero axis), so nothing is written at all for bad
-//! data. The writers do no buffering of their own: hand them a [`std::io::BufWriter`] when
-//! writing to a file. [`write_output`] does that and writes atomically (a temporary file
-//! renamed over the target only on success).
-//!
-//! Entry points: [`write_json`], [`write_cli_ascii`], [`write_cli_binary`], [`write_svg`],
-//! [`write_gcode`], the dispatcher [`write_to`] and the file writer [`write_output`].
+//! Every writer is generic over [`std::io::Write`] and checks its whole input first (no
+//! NaN or infinite number anywhere, a non-zero axis, rising heights), so nothing is written
+//! at all for bad data. The writers do no buffering of their own. One way in: a
+//! [`Payload`] — the layers, or toolpaths with their process's options — written in a
+//! [`Format`] by [`Payload::write`] or, atomically, [`Payload::write_file`];
+//! [`crate::Sliced`] picks the payload for its process. There is one G-code writer
+//! ([`write_fdm_gcode_with`]): the contours process's G-code is the contours made into
+//! single perimeters ([`contour_toolpaths`]).
 //!
 //! 2D formats (CLI, SVG, G-code) use the layer frame's in-plane coordinates
 //! `(u, v) = LayerFrame::from_axis(r.axis).to_layer(p)`; for `--axis z` that is plain (x, y).
@@ -190,7 +190,7 @@ impl FromStr for Format {
     }
 }
 
-/// The options of all writers together, for [`write_to`] and [`write_output`].
+/// The options of all writers together, for [`Payload::write`] and [`Payload::write_file`].
 #[derive(Debug, Clone, Default, PartialEq)]
 #[non_exhaustive]
 pub struct OutputOptions {
@@ -236,7 +236,7 @@ pub enum Payload<'a> {
         /// The toolpaths, mm.
         toolpaths: std::borrow::Cow<'a, crate::process::Toolpaths>,
         /// The process's options (FDM's for G-code).
-        process: crate::process::ProcessOptions,
+        process: Box<crate::process::ProcessOptions>,
         /// The G-code's start and end scripts.
         scripts: &'a GcodeScripts,
     },
@@ -344,7 +344,7 @@ impl<'a> Payload<'a> {
             let fdm = machine.fdm_options();
             Payload::Toolpaths {
                 toolpaths: std::borrow::Cow::Owned(contour_toolpaths(r, units_mm, fdm.line_width)),
-                process: crate::process::ProcessOptions::Fdm(fdm),
+                process: Box::new(crate::process::ProcessOptions::Fdm(fdm)),
                 scripts,
             }
         } else {
