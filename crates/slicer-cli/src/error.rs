@@ -39,7 +39,7 @@ pub enum Error {
     /// A setting has a value outside its range.
     ///
     /// How to fix: give a value that meets `expected`, or leave the setting automatic.
-    #[error("{field} = {value}: {expected}")]
+    #[error("{field} = {}: {expected}", short(*value))]
     InvalidValue {
         /// The setting.
         field: Field,
@@ -166,6 +166,18 @@ pub enum Error {
     /// The layer plan could not be made (contradictory layer limits, too many layers, …).
     #[error("cannot plan the layers: {0}")]
     Plan(PlanError),
+}
+
+/// A number as a message shows it: plainly, but in exponent form when it is very small or
+/// very large (`1e-300`, not three hundred zeros).
+#[must_use]
+pub fn short(v: Real) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 impl Error {

@@ -80,7 +80,7 @@ pub use contour::{
     trace_slice, trace_slice_with,
 };
 pub use deviation::{LayerWalls, MeasuredDeviation, measure_layer};
-pub use error::Error;
+pub use error::{Error, short};
 pub use field::Field;
 pub use job::{CancelToken, Job, Process, Sliced, SlicedParts};
 pub use model::{

@@ -7,6 +7,8 @@ mod cli_doc;
 mod errors;
 mod inspect;
 mod interrupted;
+/// Outputs never replaced, checked before the work.
+mod outputs;
 mod process;
 mod slicing;
 mod util;

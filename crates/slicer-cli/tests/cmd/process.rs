@@ -52,6 +52,26 @@ fn bad_process_flags_are_refused_by_name_and_nothing_is_written() {
             ],
         ),
         (vec!["--process", "slm"], vec!["--process slm", "G-code"]),
+        // A template that is not a small regular file is never read (a device would be
+        // read for ever), nor a folder.
+        (
+            vec!["--start-gcode", "/dev/zero"],
+            vec!["--start-gcode /dev/zero", "regular file"],
+        ),
+        (
+            vec!["--end-gcode", "."],
+            vec!["--end-gcode .", "regular file"],
+        ),
+        (
+            vec!["--print-speed", "1e-300"],
+            vec!["--print-speed 1e-300", "feed rate"],
+        ),
+        (
+            vec!["--z-step", "1e-300"],
+            vec!["--z-step", "motor steps per layer"],
+        ),
+        (vec!["--seam", "left"], vec!["--seam", "aligned"]),
+        (vec!["--infill-overlap", "2"], vec!["--infill-overlap 2"]),
     ];
     for (args, needles) in cases {
         let mut all = vec!["slice", "synth:sphere:2000", "-o", "out.gcode"];

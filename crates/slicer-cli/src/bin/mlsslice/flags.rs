@@ -3,7 +3,7 @@
 //! command line's words, naming the flags.
 
 use mls_core::MlsError;
-use mls_slicer::{Error, Field, PlanError};
+use mls_slicer::{Error, Field, PlanError, short};
 
 /// The flag that sets a field ([`Field::flag`]; its name where no flag sets it).
 fn slice_flag(field: Field) -> String {
@@ -68,7 +68,7 @@ pub fn job_error(err: Error, axis_text: &str) -> anyhow::Error {
             field,
             value,
             expected,
-        } => anyhow::anyhow!("{} {value}: {expected}", slice_flag(field)),
+        } => anyhow::anyhow!("{} {}: {expected}", slice_flag(field), short(value)),
         Error::Plan(PlanError::InvalidValue {
             field,
             value,

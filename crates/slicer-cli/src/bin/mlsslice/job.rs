@@ -267,11 +267,31 @@ fn machine(args: &SliceArgs) -> Result<MachineSettings> {
     Ok(m)
 }
 
+/// The largest G-code template read, bytes.
+const MAX_TEMPLATE_BYTES: u64 = 1 << 20;
+
 /// Reads and checks a G-code template named by `flag`.
 fn template(flag: &str, path: Option<&std::path::Path>) -> Result<Option<GcodeTemplate>> {
     let Some(path) = path else {
         return Ok(None);
     };
+    // A template is a small regular file: a device (/dev/zero) or a FIFO with no writer
+    // would be read for ever.
+    let meta = std::fs::metadata(path)
+        .with_context(|| format!("{flag} {}: cannot read the template", path.display()))?;
+    if !meta.is_file() {
+        bail!(
+            "{flag} {}: a template must be a regular file (not a device, FIFO or folder)",
+            path.display()
+        );
+    }
+    if meta.len() > MAX_TEMPLATE_BYTES {
+        bail!(
+            "{flag} {}: the template is {} bytes, more than {MAX_TEMPLATE_BYTES} (1 MiB); a start or end script is a few lines",
+            path.display(),
+            meta.len()
+        );
+    }
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{flag} {}: cannot read the template", path.display()))?;
     GcodeTemplate::parse(&text)
