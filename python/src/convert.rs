@@ -20,7 +20,7 @@ fn array(py: Python<'_>, rows: usize, width: usize, flat: Vec<f64>) -> PyResult<
 
 /// Points as an (N, 3) float64 array.
 pub(crate) fn vec3_array(py: Python<'_>, points: &[Vec3]) -> PyResult<Py<PyArray2<f64>>> {
-    let flat = points.iter().flat_map(|p| p.to_array()).collect();
+    let flat = points.iter().flat_map(Vec3::to_array).collect();
     array(py, points.len(), 3, flat)
 }
 
@@ -49,16 +49,17 @@ fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f6
         ));
     }
     if shape.first() == Some(&0) {
-        return Err(error(py, Some(name), format!("{name} is empty: give at least one point")));
+        return Err(error(
+            py,
+            Some(name),
+            format!("{name} is empty: give at least one point"),
+        ));
     }
     let arr: PyReadonlyArray2<'_, f64> = arr.extract()?;
     let flat = arr
         .as_slice()
         .map_err(|e| error(py, Some(name), format!("{name}: {e}")))?;
-    let rows: Vec<[f64; 3]> = flat
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
+    let rows: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     if let Some(i) = rows.iter().position(|r| !r.iter().all(|v| v.is_finite())) {
         return Err(error(
             py,
@@ -69,13 +70,16 @@ fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f6
     Ok(rows)
 }
 
+/// Points or normals as the library takes them.
+pub(crate) type Rows = Vec<[f64; 3]>;
+
 /// The points (and normals) `slice` was given: arrays, or a `Cloud` (its normals when
 /// none are given).
 pub(crate) fn input_points(
     py: Python<'_>,
     points: &Bound<'_, PyAny>,
     normals: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(Vec<[f64; 3]>, Option<Vec<[f64; 3]>>)> {
+) -> PyResult<(Rows, Option<Rows>)> {
     let normals = normals.filter(|n| !n.is_none());
     if let Ok(cloud) = points.cast::<crate::Cloud>() {
         let cloud = cloud.get();

@@ -131,7 +131,9 @@ fn read(py: Python<'_>, path: PathBuf) -> PyResult<Cloud> {
         None => mls_core::read_cloud(&path),
     });
     let cloud = cloud.map_err(|e| match e {
-        mls_core::MlsError::Io { ref error, .. } if error.kind() == std::io::ErrorKind::NotFound => {
+        mls_core::MlsError::Io { ref error, .. }
+            if error.kind() == std::io::ErrorKind::NotFound =>
+        {
             PyFileNotFoundError::new_err(e.to_string())
         }
         mls_core::MlsError::Io { .. } => PyOSError::new_err(e.to_string()),

@@ -157,7 +157,11 @@ impl Value<'_, '_> {
             .value
             .repr()
             .map_or_else(|_| "?".to_owned(), |r| r.to_string());
-        error(self.py(), Some(self.name), format!("{} = {shown}: {expected}", self.name))
+        error(
+            self.py(),
+            Some(self.name),
+            format!("{} = {shown}: {expected}", self.name),
+        )
     }
 
     /// A number (an int or a float, not a bool or a string).
@@ -167,7 +171,9 @@ impl Value<'_, '_> {
         {
             return Err(self.bad("expected a number"));
         }
-        self.value.extract::<f64>().map_err(|_| self.bad("expected a number"))
+        self.value
+            .extract::<f64>()
+            .map_err(|_| self.bad("expected a number"))
     }
 
     /// A whole number ≥ 0.
@@ -181,14 +187,19 @@ impl Value<'_, '_> {
     }
 
     fn boolean(&self) -> PyResult<bool> {
-        self.value.extract::<bool>().map_err(|_| self.bad("expected True or False"))
+        self.value
+            .extract::<bool>()
+            .map_err(|_| self.bad("expected True or False"))
     }
 
     /// One of `choices`, by name (case-insensitive).
     fn choice<T: Copy>(&self, choices: &[(&str, T)]) -> PyResult<T> {
         let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
         let expected = format!("expected one of {}", names.join(", "));
-        let text = self.value.extract::<String>().map_err(|_| self.bad(&expected))?;
+        let text = self
+            .value
+            .extract::<String>()
+            .map_err(|_| self.bad(&expected))?;
         choices
             .iter()
             .find(|(n, _)| n.eq_ignore_ascii_case(&text))
@@ -214,7 +225,9 @@ impl Value<'_, '_> {
                 .collect::<Result<_, _>>()
                 .map_err(|_| self.bad(expected))?
         } else {
-            self.value.extract::<Vec<f64>>().map_err(|_| self.bad(expected))?
+            self.value
+                .extract::<Vec<f64>>()
+                .map_err(|_| self.bad(expected))?
         };
         match parts.as_slice() {
             [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
@@ -232,7 +245,9 @@ impl Value<'_, '_> {
                 .collect::<Result<_, _>>()
                 .map_err(|_| self.bad(expected))?
         } else {
-            self.value.extract::<Vec<f64>>().map_err(|_| self.bad(expected))?
+            self.value
+                .extract::<Vec<f64>>()
+                .map_err(|_| self.bad(expected))?
         };
         match parts.as_slice() {
             [x, y] => Ok([*x, *y]),
@@ -248,8 +263,15 @@ impl Value<'_, '_> {
             .value
             .extract()
             .map_err(|_| self.bad("expected the path of a template file"))?;
-        let fail = |what: String| error(self.py(), Some(self.name), format!("{} {}: {what}", self.name, path.display()));
-        let meta = std::fs::metadata(&path).map_err(|e| fail(format!("cannot read the template: {e}")))?;
+        let fail = |what: String| {
+            error(
+                self.py(),
+                Some(self.name),
+                format!("{} {}: {what}", self.name, path.display()),
+            )
+        };
+        let meta =
+            std::fs::metadata(&path).map_err(|e| fail(format!("cannot read the template: {e}")))?;
         if !meta.is_file() {
             return Err(fail(
                 "a template must be a regular file (not a device, FIFO or folder)".to_owned(),
@@ -270,9 +292,16 @@ impl Value<'_, '_> {
     fn memory(&self) -> PyResult<u64> {
         let expected = "expected bytes or a size such as \"512M\" or \"8G\"";
         if let Ok(n) = self.value.extract::<u64>() {
-            return if n > 0 { Ok(n) } else { Err(self.bad("give a positive size")) };
+            return if n > 0 {
+                Ok(n)
+            } else {
+                Err(self.bad("give a positive size"))
+            };
         }
-        let text = self.value.extract::<String>().map_err(|_| self.bad(expected))?;
+        let text = self
+            .value
+            .extract::<String>()
+            .map_err(|_| self.bad(expected))?;
         let t = text.trim();
         let (number, unit) = match t.find(|c: char| c.is_ascii_alphabetic()) {
             Some(i) => (&t[..i], t[i..].to_ascii_uppercase()),
@@ -301,7 +330,8 @@ impl Value<'_, '_> {
 }
 
 /// The binary's `--surface`, `--curvature`, … choices.
-const SURFACES: &[(&str, SurfaceKind)] = &[("apss", SurfaceKind::Apss), ("ak", SurfaceKind::AmentaKil)];
+const SURFACES: &[(&str, SurfaceKind)] =
+    &[("apss", SurfaceKind::Apss), ("ak", SurfaceKind::AmentaKil)];
 const CURVATURES: &[(&str, CurvatureEstimator)] = &[
     ("auto", CurvatureEstimator::Auto),
     ("closed", CurvatureEstimator::ClosedForm),
@@ -313,7 +343,11 @@ const CONTAINMENTS: &[(&str, Containment)] = &[
     ("excess", Containment::Excess),
     ("deficient", Containment::Deficient),
 ];
-const RESTACKS: &[(&str, Restack)] = &[("on", Restack::Runs), ("off", Restack::Off), ("all", Restack::All)];
+const RESTACKS: &[(&str, Restack)] = &[
+    ("on", Restack::Runs),
+    ("off", Restack::Off),
+    ("all", Restack::All),
+];
 const PROCESSES: &[(&str, ProcessKind)] = &[
     ("contours", ProcessKind::Contours),
     ("fdm", ProcessKind::Fdm),
@@ -353,7 +387,9 @@ pub(crate) fn job(
     if let Some(options) = options {
         for (k, v) in options.iter() {
             let name: String = k.extract()?;
-            if !OPTION_NAMES.contains(&name.as_str()) || ["points", "normals", "progress"].contains(&name.as_str()) {
+            if !OPTION_NAMES.contains(&name.as_str())
+                || ["points", "normals", "progress"].contains(&name.as_str())
+            {
                 return Err(unknown(py, &name));
             }
             if !v.is_none() {
@@ -443,7 +479,9 @@ pub(crate) fn job(
                 } else {
                     let h = v.real()?;
                     if !(h.is_finite() && h > 0.0) {
-                        return Err(v.bad("h must be a positive length in input units, or \"auto\""));
+                        return Err(
+                            v.bad("h must be a positive length in input units, or \"auto\"")
+                        );
                     }
                     Scale::Fixed(h)
                 });

@@ -67,7 +67,12 @@ impl Recorder {
     }
 
     fn take(&self) -> (Vec<Event>, Vec<String>) {
-        self.with(|s| (std::mem::take(&mut s.events), std::mem::take(&mut s.notices)))
+        self.with(|s| {
+            (
+                std::mem::take(&mut s.events),
+                std::mem::take(&mut s.notices),
+            )
+        })
     }
 }
 
@@ -132,7 +137,11 @@ impl Done {
 }
 
 /// Gives the recorded events to `callback` and the notices to `warnings.warn`.
-fn deliver(py: Python<'_>, recorder: &Recorder, callback: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+fn deliver(
+    py: Python<'_>,
+    recorder: &Recorder,
+    callback: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
     let (events, notices) = recorder.take();
     if !notices.is_empty() {
         let warnings = py.import("warnings")?;
@@ -150,7 +159,11 @@ fn deliver(py: Python<'_>, recorder: &Recorder, callback: Option<&Bound<'_, PyAn
 }
 
 /// Runs `job` as described in the module docs.
-pub(crate) fn run(py: Python<'_>, job: Job, callback: Option<&Bound<'_, PyAny>>) -> PyResult<Sliced> {
+pub(crate) fn run(
+    py: Python<'_>,
+    job: Job,
+    callback: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Sliced> {
     let token = CancelToken::new();
     let recorder = Arc::new(Recorder::default());
     let job = job

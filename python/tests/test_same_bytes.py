@@ -32,12 +32,13 @@ def test_json_is_the_binarys(binary, bunny, tmp_path):
 
 
 def test_gcode_is_the_binarys(binary, bunny, tmp_path):
-    flags = ["--axis", "0,1,0", "--units", "1000", "--process", "fdm", "--infill", "0.3",
-             "--seam", "rear", "--layer-min", "0.0001"]
+    # A 30 mm bunny (200 mm per unit of the scan's metres): ~100 layers, a few seconds.
+    flags = ["--axis", "0,1,0", "--units", "200", "--process", "fdm", "--infill", "0.3",
+             "--seam", "rear", "--perimeters", "3"]
     expected = run_binary(binary, bunny, tmp_path / "cli.gcode", *flags)
     cloud = mlsslice.read(bunny)
-    result = mlsslice.slice(cloud, axis="0,1,0", units_mm=1000, process="fdm", infill=0.3,
-                            seam="rear", layer_min=0.0001)
+    result = mlsslice.slice(cloud, axis="0,1,0", units_mm=200, process="fdm", infill=0.3,
+                            seam="rear", perimeters=3)
     result.write(tmp_path / "py.out", format="gcode")
     assert (tmp_path / "py.out").read_bytes() == expected
     assert result.to_bytes("gcode") == expected

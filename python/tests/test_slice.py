@@ -1,6 +1,7 @@
 """slice(): input conversions, results, errors, progress, cancellation."""
 
 import _thread
+import re
 import threading
 import time
 import warnings
@@ -36,16 +37,22 @@ def test_layers_and_contours():
     assert result.process == "contours" and result.toolpaths is None
 
 
+def layers_json(*args, **kwargs):
+    """The JSON document of a slice, without its wall-clock times."""
+    return re.sub(r'"seconds":\{[^}]*\}', "", mlsslice.slice(*args, **kwargs).to_json())
+
+
 def test_float32_and_any_memory_order_give_the_same_layers():
     p, n = sphere()
     p32 = p.astype(np.float32)
-    base = mlsslice.slice(p32.astype(np.float64), n, uniform=0.25).to_json()
-    assert mlsslice.slice(p32, n, uniform=0.25).to_json() == base
+    base = layers_json(p32.astype(np.float64), n, uniform=0.25)
+    assert layers_json(p32, n, uniform=0.25) == base
     fortran = np.asfortranarray(p32)
-    assert mlsslice.slice(fortran, n, uniform=0.25).to_json() == base
+    assert not fortran.flags.c_contiguous
+    assert layers_json(fortran, n, uniform=0.25) == base
     strided = np.zeros((len(p), 6), np.float32)
     strided[:, ::2] = p32
-    assert mlsslice.slice(strided[:, ::2], n, uniform=0.25).to_json() == base
+    assert layers_json(strided[:, ::2], n, uniform=0.25) == base
     # A list of lists works too.
     assert len(mlsslice.slice(p.tolist(), n.tolist(), uniform=0.5).layers) == 4
 
@@ -139,7 +146,7 @@ def test_a_notice_is_a_warning():
     p, n = sphere(1000)
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
-        mlsslice.slice(p * 0.001, n, process="slm")  # a 2 µm part in mm
+        mlsslice.slice(p * 0.05, n, process="slm")  # a 0.1 mm part: in metres?
     assert any("units" in str(x.message) for x in w)
 
 
