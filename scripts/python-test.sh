@@ -14,6 +14,7 @@ python=${PYTHON:-python3}
 if [ ! -x "$venv/bin/python" ]; then
   "$python" -m venv "$venv"
 fi
+export PATH="$venv/bin:$PATH" # maturin, for the build backend
 "$venv/bin/python" -m pip install -q --upgrade pip
 "$venv/bin/python" -m pip install -q "maturin>=1.7,<2" pytest numpy
 # maturin is in the venv already: no isolated build environment to download again.

@@ -17,6 +17,9 @@ use crate::job_error;
 /// How often the calling thread checks for signals and delivers progress.
 const POLL: Duration = Duration::from_millis(50);
 
+/// How long a cancelled job is waited for before Python is given back its exception.
+const STOP_WAIT: Duration = Duration::from_secs(1);
+
 /// The most progress events kept between two polls (counts are merged, so only stage
 /// starts add up; a runaway is cut rather than grown without bound).
 const MAX_EVENTS: usize = 4096;
@@ -181,12 +184,14 @@ pub(crate) fn run(
             })
             .map_err(|e| PyRuntimeError::new_err(format!("cannot start the slicing thread: {e}")))?
     };
-    // Stops the job, waits for it (it checks the token between stages and before every
-    // layer) and hands back `err`.
+    // Stops the job and hands back `err`. The job checks the token between stages and
+    // before every layer; a stage that checks none (building the surface of a large
+    // cloud) is not waited for past STOP_WAIT: the worker then ends on its own, its
+    // result dropped, and Python gets its KeyboardInterrupt at once.
     let stop = |err: PyErr| -> PyResult<Sliced> {
         token.cancel();
         py.detach(|| {
-            let _ = done.wait(Duration::from_secs(3600));
+            let _ = done.wait(STOP_WAIT);
         });
         Err(err)
     };

@@ -152,17 +152,26 @@ def test_a_notice_is_a_warning():
 
 def test_ctrl_c_interrupts_a_slow_slice():
     cloud = mlsslice.read("synth:sphere:200000")
-    timer = threading.Timer(0.5, _thread.interrupt_main)
+    fired = []
+
+    def ctrl_c():
+        fired.append(time.monotonic())
+        _thread.interrupt_main()  # as a SIGINT would
+
+    timer = threading.Timer(1.0, ctrl_c)
     t = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        mlsslice.slice(cloud.points, cloud.normals, cusp=0.0005, containment="excess",
-                       restack="all")
-        # Not interrupted: finished before the timer fired.
-        pytest.fail(f"the slice finished in {time.monotonic() - t:.1f} s, before Ctrl-C")
-    elapsed = time.monotonic() - t
-    timer.cancel()
-    assert elapsed < 5, f"KeyboardInterrupt took {elapsed:.1f} s"
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            # Tens of seconds of work uninterrupted.
+            mlsslice.slice(cloud.points, cloud.normals, cusp=0.0005, containment="excess",
+                           restack="all")
+            pytest.fail(f"the slice finished in {time.monotonic() - t:.1f} s, before Ctrl-C")
+    finally:
+        timer.cancel()
+    latency = time.monotonic() - fired[0]
+    assert latency < 1.5, f"KeyboardInterrupt came {latency:.2f} s after Ctrl-C"
     # The module still works after an interrupt.
     p, n = sphere(500)
     assert len(mlsslice.slice(p, n, uniform=0.5).layers) == 4
+
