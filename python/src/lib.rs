@@ -115,9 +115,6 @@ impl Cloud {
     }
 }
 
-/// read(path) -> Cloud
-/// --
-///
 /// Reads a point cloud file as the `mlsslice` binary does: PLY (ASCII or binary),
 /// XYZ/TXT/CSV, PCD, OBJ (its vertices), a Stanford `.conf` alignment (its scans merged),
 /// or `"synth:SHAPE[:N]"` for a generated test shape (sphere, torus, can, wine-glass,
@@ -152,15 +149,13 @@ fn read(py: Python<'_>, path: PathBuf) -> PyResult<Cloud> {
     })
 }
 
-/// slice(points, normals=None, *, axis=(0, 0, 1), cusp=None, chord=None, units_mm=None, process=None, progress=None, **options) -> Slices
-/// --
-///
 /// Slices a point cloud into layers through its MLS surface, as `mlsslice slice` does
 /// with the same settings (the defaults are the binary's).
 ///
 /// `points`: an (N, 3) array of any float type and memory order (or a `Cloud`, whose
 /// normals are used when `normals` is None), input units. `normals`: (N, 3) or None
-/// (then estimated). `cusp`, `chord`: the bounds, input units (None: automatic).
+/// (then estimated). `axis`: the build axis, default (0, 0, 1) (a sequence or "x,y,z").
+/// `cusp`, `chord`: the bounds, input units (None: automatic).
 /// `units_mm`: mm per input unit (1000 for metres). `process`: "contours" (None),
 /// "fdm" or "slm". `progress`: a callable `(stage, done, total)` called from this
 /// thread while the slice runs. `options`: every other flag of `mlsslice slice` with
@@ -250,9 +245,6 @@ impl Slices {
             .map(|tp| tp.layers.iter().map(|l| (l.bottom, l.top)).collect())
     }
 
-    /// write(path, format=None)
-    /// --
-    ///
     /// Writes the file `path` atomically, the same bytes as `mlsslice slice` writes with
     /// the same settings. `format`: "json", "cli", "cli-binary", "svg" or "gcode" (the
     /// binary's `--format`); None: from the extension (.json .cli .clib .svg .gcode).
@@ -266,9 +258,6 @@ impl Slices {
         .map_err(|e| job_error(py, e))
     }
 
-    /// to_json() -> str
-    /// --
-    ///
     /// The JSON document the binary writes (`--format json`): layers, parameters, stats.
     /// Contours only: a result of fdm or slm raises `mlsslice.Error` (write CLI, SVG or
     /// G-code).
@@ -279,9 +268,6 @@ impl Slices {
         String::from_utf8(out).map_err(|e| error(py, None, e.to_string()))
     }
 
-    /// to_bytes(format) -> bytes
-    /// --
-    ///
     /// The file `write` would write in `format`, as bytes.
     fn to_bytes(&self, py: Python<'_>, format: &str) -> PyResult<Vec<u8>> {
         let format = parse_format(py, format)?;
@@ -291,9 +277,6 @@ impl Slices {
         Ok(out)
     }
 
-    /// summary(format, path) -> str
-    /// --
-    ///
     /// The summary the binary prints after writing `path` in `format`.
     fn summary(&self, py: Python<'_>, format: &str, path: PathBuf) -> PyResult<String> {
         Ok(self.sliced.summary(parse_format(py, format)?, &path))
