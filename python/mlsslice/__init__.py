@@ -11,10 +11,12 @@ flag a keyword with ``_`` for ``-``; ``Slices.write`` writes the binary's bytes.
 raises ``Error`` (a ``ValueError``) whose ``field`` names the keyword.
 """
 
-from ._mlsslice import OPTIONS, Cloud, Contour, Error, Layer, Slices, read, slice
+from ._mlsslice import OPTIONS, Cloud, Contour, Error, Layer, SliceWarning, Slices, read, slice
 
 # `field` is set on every Error mlsslice raises; this answers for one made by hand.
 Error.field = None
 
-__all__ = ["OPTIONS", "Cloud", "Contour", "Error", "Layer", "Slices", "read", "slice"]
+__all__ = [
+    "OPTIONS", "Cloud", "Contour", "Error", "Layer", "SliceWarning", "Slices", "read", "slice",
+]
 __version__ = "0.1.0"

@@ -19,6 +19,10 @@ class Error(ValueError):
     #: The keyword argument the error is about ("cusp", "points", "infill"), or None.
     field: Optional[str]
 
+class SliceWarning(UserWarning):
+    """What the binary prints as `warning:` lines (a part size that says the unit is wrong,
+    layers over the cusp bound, open contours that cannot be contained)."""
+
 class Cloud:
     """A point cloud read by `read`."""
 

@@ -26,6 +26,22 @@ pyo3::create_exception!(
      argument the error is about (`\"cusp\"`, `\"points\"`), or is None."
 );
 
+pyo3::create_exception!(
+    mlsslice,
+    SliceWarning,
+    pyo3::exceptions::PyUserWarning,
+    "What the binary prints as `warning:` lines: an implausible part size without \
+     `units_mm`, layers over the cusp bound, open contours that cannot be contained, …"
+);
+
+/// Warns `message` (less a leading `warning: `) as an `mlsslice.SliceWarning`.
+pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+    let text = message.strip_prefix("warning: ").unwrap_or(message);
+    py.import("warnings")?
+        .call_method1("warn", (text, py.get_type::<SliceWarning>()))?;
+    Ok(())
+}
+
 /// An `mlsslice.Error` with `message`, about the keyword `field` (or none).
 pub(crate) fn error(py: Python<'_>, field: Option<&str>, message: impl Into<String>) -> PyErr {
     let err = Error::new_err(message.into());
@@ -190,6 +206,10 @@ fn slice(
     drop((points, normals));
     let progress = progress.filter(|p| !p.is_none());
     let sliced = run::run(py, job, progress)?;
+    // As the binary prints them after the slice.
+    for w in &sliced.stats().warnings {
+        warn(py, &w.to_string())?;
+    }
     Ok(Slices { sliced })
 }
 
@@ -305,6 +325,7 @@ fn parse_format(py: Python<'_>, name: &str) -> PyResult<Format> {
 #[pymodule]
 fn _mlsslice(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("Error", m.py().get_type::<Error>())?;
+    m.add("SliceWarning", m.py().get_type::<SliceWarning>())?;
     m.add_class::<Cloud>()?;
     m.add_class::<Slices>()?;
     m.add_class::<convert::Layer>()?;

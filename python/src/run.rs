@@ -146,12 +146,8 @@ fn deliver(
     callback: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<()> {
     let (events, notices) = recorder.take();
-    if !notices.is_empty() {
-        let warnings = py.import("warnings")?;
-        for n in notices {
-            let text = n.strip_prefix("warning: ").unwrap_or(&n).to_owned();
-            warnings.call_method1("warn", (text,))?;
-        }
+    for n in notices {
+        crate::warn(py, &n)?;
     }
     if let Some(callback) = callback {
         for e in events {

@@ -147,7 +147,7 @@ def test_a_notice_is_a_warning():
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
         mlsslice.slice(p * 0.05, n, process="slm")  # a 0.1 mm part: in metres?
-    assert any("units" in str(x.message) for x in w)
+    assert any("units" in str(x.message) and x.category is mlsslice.SliceWarning for x in w)
 
 
 def test_ctrl_c_interrupts_a_slow_slice():
