@@ -2,6 +2,7 @@
 
 import _thread
 import re
+import signal
 import threading
 import time
 import warnings
@@ -150,13 +151,17 @@ def test_a_notice_is_a_warning():
     assert any("units" in str(x.message) and x.category is mlsslice.SliceWarning for x in w)
 
 
-def test_ctrl_c_interrupts_a_slow_slice():
+@pytest.mark.parametrize("how", ["interrupt_main", "SIGINT"])
+def test_ctrl_c_interrupts_a_slow_slice(how):
     cloud = mlsslice.read("synth:sphere:200000")
     fired = []
 
     def ctrl_c():
         fired.append(time.monotonic())
-        _thread.interrupt_main()  # as a SIGINT would
+        if how == "SIGINT":
+            signal.raise_signal(signal.SIGINT)  # a real signal, as a terminal sends it
+        else:
+            _thread.interrupt_main()
 
     timer = threading.Timer(1.0, ctrl_c)
     t = time.monotonic()
