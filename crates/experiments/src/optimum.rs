@@ -101,8 +101,8 @@ fn greedy_under(
 /// for excess and deficient.
 fn planner_cuts(containment: Containment, b: Real, t: Real) -> Vec<Real> {
     match containment {
-        Containment::Mid => vec![0.5 * (b + t)],
         Containment::Excess | Containment::Deficient => vec![b, t],
+        _ => vec![0.5 * (b + t)],
     }
 }
 
@@ -223,7 +223,7 @@ pub fn exact_greedy_layers(nominal: &Nominal, opts: &PlanOptions) -> Vec<mls_sli
         let wrong = match opts.containment {
             Containment::Excess => dev.deficit,
             Containment::Deficient => dev.excess,
-            Containment::Mid => 0.0,
+            _ => 0.0,
         };
         (dev.cusp(), wrong)
     };
@@ -257,11 +257,7 @@ pub fn mls_greedy_layers(
             // surface inside the layer.
             return (Real::INFINITY, Real::INFINITY);
         }
-        let contour = Contour {
-            closed: false,
-            hole: false,
-            points,
-        };
+        let contour = Contour::new(points, false, false);
         let walls = LayerWalls {
             bottom: b,
             top: t,
@@ -320,11 +316,7 @@ pub fn dense_deviation(
         return (0.0, 0.0);
     }
     let frame = LayerFrame::from_axis(Vec3::Z);
-    let contour = Contour {
-        closed: false,
-        hole: false,
-        points: points.to_vec(),
-    };
+    let contour = Contour::new(points.to_vec(), false, false);
     let c = walls.slice_height;
     (0..=DENSE_PER_WALL)
         .map(|k| {
@@ -451,7 +443,7 @@ pub fn exact_envelope_greedy_layers(
         let wrong = match containment {
             Containment::Excess => dev.deficit,
             Containment::Deficient => dev.excess,
-            Containment::Mid => 0.0,
+            _ => 0.0,
         };
         (dev.cusp(), wrong)
     };

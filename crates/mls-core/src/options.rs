@@ -74,6 +74,7 @@ impl Default for Scale {
 /// Which moving-least-squares surface the points define (see `docs/accuracy.md` for the
 /// measured comparison).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum SurfaceKind {
     /// Amenta–Kil (the seed's surface): the zero set of g(x) = Σ 2θᵢ dᵢ(1 − dᵢ²/h²) along
     /// the averaged normal n(x). A weighted plane fit at heart: it rounds every bend by
@@ -102,6 +103,7 @@ impl SurfaceKind {
 /// How curvature is estimated by [`crate::MlsSurface::curvature_at`] (see
 /// `docs/curvature.md` for the measured comparison).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub enum CurvatureEstimator {
     /// The closed formula on the exact Hessian of g at the point (the seed's eq. 8): exact
     /// for the MLS surface, but the MLS surface itself ripples at the scale of h on

@@ -8,6 +8,7 @@ use crate::deviation::MeasuredDeviation;
 /// How the layered part relates to the nominal part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Containment {
     /// The layered part contains the nominal part (machining stock).
     Excess,
@@ -73,6 +74,7 @@ impl LayerFrame {
 
 /// One polyline of a slice.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Contour {
     /// Whether the polyline is a closed loop (the last point connects to the first, which is
     /// not repeated). Open contours are where the scan has holes.
@@ -84,9 +86,22 @@ pub struct Contour {
     pub points: Vec<Vec3>,
 }
 
+impl Contour {
+    /// A contour of `points` (3D, input units, on the slice plane).
+    #[must_use]
+    pub const fn new(points: Vec<Vec3>, closed: bool, hole: bool) -> Self {
+        Self {
+            closed,
+            hole,
+            points,
+        }
+    }
+}
+
 /// One layer: the slab between `bottom` and `top` along the axis, and its contours cut at
 /// `slice_height`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Layer {
     /// 0-based, bottom-up.
     pub index: usize,
@@ -105,6 +120,29 @@ pub struct Layer {
     pub measured: Option<MeasuredDeviation>,
     /// The contours, outer loops before the holes they contain.
     pub contours: Vec<Contour>,
+}
+
+impl Layer {
+    /// Layer `index` from `bottom` to `top`, its `contours` cut at `slice_height`, not
+    /// measured.
+    #[must_use]
+    pub fn new(
+        index: usize,
+        bottom: Real,
+        top: Real,
+        slice_height: Real,
+        contours: Vec<Contour>,
+    ) -> Self {
+        Self {
+            index,
+            bottom,
+            top,
+            thickness: top - bottom,
+            slice_height,
+            measured: None,
+            contours,
+        }
+    }
 }
 
 /// Wall-clock seconds of each stage of a run; a stage that did not run (or whose time was
@@ -203,6 +241,7 @@ pub struct ResultParams {
 /// written before them reads back with their defaults.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
+#[non_exhaustive]
 pub struct SliceStats {
     /// Points read.
     pub points_in: usize,
@@ -295,8 +334,29 @@ pub enum WarningKind {
     Other,
 }
 
+impl SliceResult {
+    /// A result (format version 1) of `layers` along `axis`, with its parameters and
+    /// statistics.
+    #[must_use]
+    pub const fn new(
+        axis: Vec3,
+        params: ResultParams,
+        layers: Vec<Layer>,
+        stats: SliceStats,
+    ) -> Self {
+        Self {
+            version: 1,
+            axis,
+            params,
+            layers,
+            stats,
+        }
+    }
+}
+
 /// Everything a run produces; the JSON output is this, serialised (format version 1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct SliceResult {
     /// Format version, 1.
     pub version: u32,

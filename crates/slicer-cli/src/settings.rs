@@ -8,12 +8,11 @@ use crate::contour::ContourOptions;
 use crate::error::Error;
 use crate::field::Field;
 use crate::model::Containment;
-use crate::pipeline::{Method, SliceOptions, check_contour_fractions};
+use crate::options::{Method, Restack, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
 use crate::process::{
     FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, QualityOptions, Seam, SlmOptions,
 };
-use crate::verify::Restack;
 
 /// How the contours are made, as a user chooses it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -46,9 +46,12 @@ use rayon::prelude::*;
 
 use crate::deviation::{LayerWalls, MeasuredDeviation, measure_layer};
 use crate::model::{Containment, Layer, SliceStats};
-use crate::pipeline::PLAN_MARGIN;
-use crate::pipeline::{Built, LayerTracer, Method, Progress};
+use crate::options::Method;
+use crate::options::PLAN_MARGIN;
+pub use crate::options::Restack;
+use crate::pipeline::{Built, LayerTracer};
 use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
+use crate::progress::Progress;
 
 /// Relative allowance on the measured cusp and on the containment: a layer is over the
 /// bound when its measured cusp exceeds `δ (1 + MEASURE_TOLERANCE)`, on the wrong side when
@@ -313,27 +316,6 @@ fn restack_runs(
         }
     }
     (layers, restacked)
-}
-
-/// Which layers are stacked again by measuring on the surface, after the planner has
-/// planned them and the measurement has measured them ([`crate::SliceOptions::restack`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Restack {
-    /// None: the planner's layers, split where the measurement finds them over the bound.
-    Off,
-    /// The runs of layers the planner's model got wrong (well under the bound where it put
-    /// them at it, or over it), kept where they cost fewer layers, and adjacent layers far
-    /// under the bound merged where their union is measured within it. The default.
-    #[default]
-    Runs,
-    /// Every layer, bottom-up: from each bottom the thickest layer whose measured cusp is
-    /// within the bound (and on the side the containment asks), bisected to
-    /// [`GREEDY_PRECISION`] of its thickness. The fewest layers the measured bound admits
-    /// where greedy stacking is optimal (where a thinner layer from the same bottom is
-    /// within the bound when a thicker one is; at the cup's rim of docs/plans.md it is not,
-    /// and the stack costs a layer more than [`Restack::Runs`]), at about ten trial
-    /// layers per layer.
-    All,
 }
 
 /// A greedy layer's top is bisected until the bracket is this share of its thickness.

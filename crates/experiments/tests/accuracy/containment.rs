@@ -29,7 +29,7 @@ fn wrong_side(shape: &RevolvedShape, points: usize, containment: Containment) ->
     let depth = match containment {
         Containment::Excess => dev.deficit,
         Containment::Deficient => dev.excess,
-        Containment::Mid => 0.0,
+        _ => 0.0,
     };
     let allowance = own + 0.1 * cusp;
     println!(

@@ -43,6 +43,7 @@ use crate::process::ProcessKind;
 
 /// An output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Format {
     /// The JSON layers document, format version 1 (`json`).
     Json,

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 /// What the layers are made into.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ProcessKind {
     /// The contours only, as sliced (no process stage): what every output wrote before the
     /// process stage existed.

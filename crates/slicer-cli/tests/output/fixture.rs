@@ -39,25 +39,19 @@ pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
             #[expect(clippy::cast_precision_loss)]
             let bottom = z0 + index as f64 * THICKNESS;
             let slice_height = bottom + 0.5 * THICKNESS;
-            Layer {
-                index,
-                bottom,
-                top: bottom + THICKNESS,
-                thickness: THICKNESS,
-                slice_height,
-                measured: None,
-                contours: contours
-                    .into_iter()
-                    .map(|(closed, hole, pts)| Contour {
-                        closed,
-                        hole,
-                        points: pts
-                            .into_iter()
-                            .map(|uv| frame.to_world(uv, slice_height))
-                            .collect(),
-                    })
-                    .collect(),
-            }
+            let contours = contours
+                .into_iter()
+                .map(|(closed, hole, pts)| {
+                    let points = pts
+                        .into_iter()
+                        .map(|uv| frame.to_world(uv, slice_height))
+                        .collect();
+                    Contour::new(points, closed, hole)
+                })
+                .collect();
+            let mut layer = Layer::new(index, bottom, bottom + THICKNESS, slice_height, contours);
+            layer.thickness = THICKNESS;
+            layer
         })
         .collect();
     let contours = layers.iter().map(|l| l.contours.len()).sum();
@@ -82,23 +76,16 @@ pub fn sample_on(axis: Vec3, z0: f64) -> SliceResult {
         total: Some(1.0),
         ..StageSeconds::default()
     };
-    SliceResult {
-        version: 1,
-        axis,
-        params,
-        stats: SliceStats {
-            points_in: 1234,
-            layers: layers.len(),
-            contours,
-            open_contours: 1,
-            contour_points,
-            max_chord_error: 0.004,
-            max_cusp: 0.03,
-            seconds,
-            ..SliceStats::default()
-        },
-        layers,
-    }
+    let mut stats = SliceStats::default();
+    stats.points_in = 1234;
+    stats.layers = layers.len();
+    stats.contours = contours;
+    stats.open_contours = 1;
+    stats.contour_points = contour_points;
+    stats.max_chord_error = 0.004;
+    stats.max_cusp = 0.03;
+    stats.seconds = seconds;
+    SliceResult::new(axis, params, layers, stats)
 }
 
 /// The sample on the z axis, starting at height 0.

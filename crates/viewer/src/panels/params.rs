@@ -186,14 +186,9 @@ pub fn export_ui(ui: &mut egui::Ui, stem: &mut String, enabled: bool) -> Option<
     cmd
 }
 
-/// The file extension the CLI reads each format from.
+/// The file extension the CLI reads each format from ([`Format::extension`]: the
+/// library's one table).
 #[must_use]
 pub fn extension(format: Format) -> &'static str {
-    match format {
-        Format::Json => "json",
-        Format::Cli => "cli",
-        Format::CliBinary => "clib",
-        Format::Svg => "svg",
-        Format::Gcode => "gcode",
-    }
+    format.extension()
 }
