@@ -49,7 +49,7 @@ use crate::model::{Containment, Layer, SliceStats};
 use crate::options::Method;
 use crate::options::PLAN_MARGIN;
 pub use crate::options::Restack;
-use crate::pipeline::{Built, LayerTracer};
+use crate::pipeline::layers::{Built, LayerTracer};
 use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
 use crate::progress::Progress;
 

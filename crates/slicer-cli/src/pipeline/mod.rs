@@ -9,7 +9,7 @@
 //! function of the surface and the plane, and the planning samples in blocks collected in
 //! sample order, so the result is the same for any number of threads, byte for byte.
 
-mod layers;
+pub(crate) mod layers;
 mod samples;
 mod toolpaths;
 
