@@ -9,7 +9,7 @@ secs="${1:-60}"
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(ply_ascii ply_binary xyz pcd obj synth_spec conf)
+  targets=(ply_ascii ply_binary xyz pcd obj synth_spec conf template)
 fi
 # cargo-fuzz needs nightly flags (-Z sanitizer); the pinned stable toolchain accepts them
 # with RUSTC_BOOTSTRAP=1.

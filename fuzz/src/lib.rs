@@ -79,3 +79,21 @@ pub fn conf(data: &[u8]) {
         }
     }
 }
+
+/// A G-code start or end template (`--start-gcode FILE`): any text parses into a template
+/// or a typed error naming the line, and a parsed template renders with every placeholder
+/// replaced, never a panic; the rendering is no larger than the text plus the values.
+pub fn template(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    match mls_slicer::GcodeTemplate::parse(text) {
+        Ok(t) => {
+            let out = t.render(&|name| format!("<{name}>"));
+            assert!(out.len() <= 16 * text.len() + 64, "{} bytes", out.len());
+        }
+        Err(err) => {
+            let _ = err.to_string();
+        }
+    }
+}
