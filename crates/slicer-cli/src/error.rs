@@ -49,6 +49,20 @@ pub enum Error {
         expected: Cow<'static, str>,
     },
 
+    /// A count setting (loops, neighbours) is outside its range; `value` is the count as
+    /// given, printed as a whole number.
+    ///
+    /// How to fix: give a count that meets `expected`.
+    #[error("{field} = {value}: {expected}")]
+    InvalidCount {
+        /// The setting.
+        field: Field,
+        /// The count given.
+        value: u64,
+        /// What the count must be.
+        expected: Cow<'static, str>,
+    },
+
     /// A layer option (`layer_min`, `layer_max`, `uniform`, `first_layer_height`) asks
     /// for a thickness the process cannot build.
     ///
@@ -194,9 +208,9 @@ impl Error {
     #[must_use]
     pub fn field(&self) -> Option<Field> {
         match self {
-            Error::InvalidValue { field, .. } | Error::OutsideProcessLimits { field, .. } => {
-                Some(*field)
-            }
+            Error::InvalidValue { field, .. }
+            | Error::InvalidCount { field, .. }
+            | Error::OutsideProcessLimits { field, .. } => Some(*field),
             Error::FlatAlongAxis { .. } => Some(Field::Axis),
             Error::NoWholeSteps { .. } => Some(Field::ZStep),
             Error::Plan(e) => e.field(),

@@ -58,6 +58,7 @@
 #![deny(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod budget;
 mod containment;
 mod contour;
 mod deviation;
@@ -75,6 +76,7 @@ mod settings;
 mod verify;
 mod warnings;
 
+pub use budget::{BYTES_PER_POINT, MAX_LAYERS, PartSize, WorkEstimate, check_budgets};
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,
@@ -113,7 +115,7 @@ pub use process::{
 pub use process::{PrintEstimate, QualityOptions, Seam, estimate_gcode, finish_toolpaths};
 pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
-    suggest_units,
+    suggest_units, unit_axis,
 };
 pub use verify::Restack;
 #[doc(hidden)]

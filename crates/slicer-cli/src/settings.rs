@@ -183,6 +183,8 @@ impl MachineSettings {
     pub const DEFAULT_BED_TEMPERATURE: Real = 60.0;
     /// Hottest temperature accepted, °C.
     pub const MAX_TEMPERATURE: Real = 450.0;
+    /// Hottest bed accepted, °C.
+    pub const MAX_BED_TEMPERATURE: Real = 200.0;
     /// Default printing speed, mm/s.
     pub const DEFAULT_PRINT_SPEED: Real = 40.0;
     /// Default first-layer speed, mm/s.
@@ -195,6 +197,8 @@ impl MachineSettings {
     pub const DEFAULT_RETRACT_SPEED: Real = 35.0;
     /// Travels shorter than this do not retract, mm (PrusaSlicer's `retract_before_travel`).
     pub const RETRACT_MIN_TRAVEL: Real = 2.0;
+    /// The largest bed side accepted, mm (10 m).
+    pub const MAX_BED: Real = 10_000.0;
     /// Default bed, mm (a common 220 × 220 bed).
     pub const DEFAULT_BED: [Real; 2] = [220.0, 220.0];
     /// Default SLM beam offset, mm.
@@ -310,6 +314,15 @@ impl MachineSettings {
                 return bad(field, v, "must be a temperature from 0 to 450 °C");
             }
         }
+        if let Some(v) = self.bed_temperature
+            && v > Self::MAX_BED_TEMPERATURE
+        {
+            return bad(
+                Field::BedTemperature,
+                v,
+                "must be at most 200 °C: heated beds reach 60–160 °C (0 for unheated)",
+            );
+        }
         for (field, value) in [
             (Field::InfillAngle, self.infill_angle),
             (Field::HatchAngle, self.hatch_angle),
@@ -330,22 +343,31 @@ impl MachineSettings {
                 "must be a fraction of the line width from 0 to 1",
             );
         }
-        if let Some(n) = self.skirt_loops
-            && n > 100
-        {
-            #[expect(clippy::cast_precision_loss, reason = "a small count, for the message")]
-            return bad(Field::SkirtLoops, n as Real, "must be at most 100 loops");
+        for (field, value) in [
+            (Field::SkirtLoops, self.skirt_loops),
+            (Field::Perimeters, self.perimeters),
+        ] {
+            if let Some(n) = value
+                && n > 100
+            {
+                return Err(Error::InvalidCount {
+                    field,
+                    value: u64::try_from(n).unwrap_or(u64::MAX),
+                    expected: "must be at most 100 loops".into(),
+                });
+            }
         }
-        if let Some(n) = self.perimeters
-            && n > 100
-        {
-            #[expect(clippy::cast_precision_loss, reason = "a small count, for the message")]
-            return bad(Field::Perimeters, n as Real, "must be at most 100 loops");
-        }
-        if let Some(bed) = self.bed
-            && let Some(&v) = bed.iter().find(|v| !(v.is_finite() && **v > 0.0))
-        {
-            return bad(Field::BedSize, v, "must be two positive lengths in mm");
+        if let Some(bed) = self.bed {
+            if let Some(&v) = bed.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+                return bad(Field::BedSize, v, "must be two positive lengths in mm");
+            }
+            if let Some(&v) = bed.iter().find(|v| **v > Self::MAX_BED) {
+                return bad(
+                    Field::BedSize,
+                    v,
+                    "must be at most 10000 mm a side: no printer's bed is 10 m (is it in µm?)",
+                );
+            }
         }
         Ok(())
     }
@@ -845,15 +867,22 @@ pub fn part_height(surface: &MlsSurface, axis: Vec3) -> Real {
     hi - lo
 }
 
-/// `axis` scaled to unit length (divided by its length, as the command line always has).
-fn unit_axis(axis: Vec3) -> Result<Vec3, Error> {
-    let len = axis.length();
-    if axis.is_finite() && len > 1e-12 {
-        Ok(axis / len)
+/// `axis` scaled to unit length: divided by its largest component first, then by its
+/// length, so that neither a huge axis (`1e300,1e300,0`, whose length overflows) nor a
+/// tiny one (`1e-300,0,0`, whose square underflows) loses its direction.
+///
+/// # Errors
+/// [`Error::InvalidValue`] for [`Field::Axis`] when a component is not finite or all are
+/// zero.
+pub fn unit_axis(axis: Vec3) -> Result<Vec3, Error> {
+    let largest = axis.abs().max_element();
+    if axis.is_finite() && largest > 0.0 {
+        let scaled = axis / largest;
+        Ok(scaled / scaled.length())
     } else {
         Err(Error::InvalidValue {
             field: Field::Axis,
-            value: len,
+            value: axis.length(),
             expected: "the build axis has zero length; give a direction such as 0,0,1".into(),
         })
     }
@@ -1123,6 +1152,19 @@ mod tests {
             ..MachineSettings::default()
         };
         assert!(fdm.with_machine(machine).resolve_for(10.0, 0.1).is_ok());
+    }
+
+    #[test]
+    fn huge_and_tiny_axes_keep_their_direction() {
+        let d = unit_axis(Vec3::new(1e300, 1e300, 0.0)).unwrap();
+        assert!(
+            (d - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-15,
+            "{d}"
+        );
+        assert_eq!(unit_axis(Vec3::new(0.0, -1e-300, 0.0)).unwrap(), -Vec3::Y);
+        assert_eq!(unit_axis(Vec3::new(5e-324, 0.0, 0.0)).unwrap(), Vec3::X);
+        assert!(unit_axis(Vec3::ZERO).is_err());
+        assert!(unit_axis(Vec3::new(f64::INFINITY, 0.0, 0.0)).is_err());
     }
 
     #[test]

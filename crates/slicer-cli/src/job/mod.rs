@@ -636,6 +636,13 @@ impl Job {
             progress.notice(&format!("warning: {w}"));
         }
         let opts = settings.resolve(&surface)?;
+        // The work asked for, against the budgets, before anything long or large starts.
+        crate::budget::check_budgets(
+            &settings,
+            &opts,
+            &crate::budget::PartSize::of(&surface, opts.axis),
+            &self.limits,
+        )?;
         let (mut result, plan) = crate::pipeline::slice(&surface, &opts, progress)?;
         if let Some(message) = normals_warning {
             result.stats.warnings.insert(

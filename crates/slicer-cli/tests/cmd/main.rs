@@ -2,6 +2,8 @@
 #![allow(clippy::unwrap_used)] // test helpers: a failed unwrap is a failed test
 
 mod bad_inputs;
+/// Runaway work and machine values refused before the work, under a memory cap.
+mod budgets;
 /// `docs/cli.md` against the binary's `--help`.
 mod cli_doc;
 mod errors;

@@ -69,6 +69,11 @@ pub fn job_error(err: Error, axis_text: &str) -> anyhow::Error {
             value,
             expected,
         } => anyhow::anyhow!("{} {}: {expected}", slice_flag(field), short(value)),
+        Error::InvalidCount {
+            field,
+            value,
+            expected,
+        } => anyhow::anyhow!("{} {value}: {expected}", slice_flag(field)),
         Error::Plan(PlanError::InvalidValue {
             field,
             value,

@@ -47,11 +47,7 @@ pub fn parse_vec3(flag: &str, text: &str) -> Result<Vec3> {
 /// Malformed text or a zero-length axis.
 pub fn parse_axis(text: &str) -> Result<Vec3> {
     let axis = parse_vec3("axis", text)?;
-    let len = axis.length();
-    if !(len > 1e-12) {
-        bail!("--axis {text:?}: the build axis has zero length; give a direction such as 0,0,1");
-    }
-    Ok(axis / len)
+    mls_slicer::unit_axis(axis).map_err(|e| crate::flags::job_error(e, text))
 }
 
 /// Builds the surface options from the flags.
