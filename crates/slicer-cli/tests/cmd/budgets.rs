@@ -186,22 +186,41 @@ fn a_huge_axis_keeps_its_direction() {
 }
 
 #[test]
-fn the_defaults_pass_the_budgets_on_the_bunny() {
+fn the_defaults_pass_the_budgets() {
+    // The FDM and SLM defaults on a 40 mm ball (the bunny in metres at --units 1000
+    // --process fdm passes too, in about a minute: `budget_tests.rs` checks its estimate).
+    for args in [
+        &["slice", SPHERE, "-o", "out.gcode", "--units", "20"][..],
+        &[
+            "slice",
+            SPHERE,
+            "-o",
+            "out.cli",
+            "--units",
+            "20",
+            "--process",
+            "slm",
+        ],
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let (o, _) = run_capped(dir.path(), args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    }
     let Some(data) = real_data() else { return };
     let bunny = data.join("stanford_bunny/reconstruction/bun_zipper.ply");
     if !bunny.is_file() {
         eprintln!("skipping: {} is absent", bunny.display());
         return;
     }
-    let bunny = bunny.to_str().unwrap();
-    for extra in [
-        &[][..],
-        &["--units", "1000", "--process", "fdm", "-o", "out.gcode"],
-    ] {
-        let dir = tempfile::tempdir().unwrap();
-        let mut args = vec!["slice", bunny, "--axis", "0,1,0", "-o", "out.json"];
-        args.extend_from_slice(extra);
-        let (o, _) = run_capped(dir.path(), &args);
-        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
-    }
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "slice",
+        bunny.to_str().unwrap(),
+        "--axis",
+        "0,1,0",
+        "-o",
+        "out.json",
+    ];
+    let (o, _) = run_capped(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
 }
