@@ -50,6 +50,8 @@ pub struct PartSize {
     pub across: [Real; 2],
     /// The surface's Gaussian scale h: the smallest radius its sections resolve.
     pub h: Real,
+    /// The surface's area, about: points × spacing².
+    pub area: Real,
 }
 
 impl PartSize {
@@ -65,10 +67,13 @@ impl PartSize {
             hi = hi.max(q);
         }
         let size = (hi - lo).max(Vec3::ZERO);
+        #[expect(clippy::cast_precision_loss, reason = "an estimate")]
+        let points = surface.positions().len() as Real;
         Self {
             height: size.z,
             across: [size.x, size.y],
             h: surface.h(),
+            area: points * surface.spacing().powi(2),
         }
     }
 
@@ -188,11 +193,17 @@ pub fn check_budgets(
             layer_value,
             format!(
                 "makes about {} layers over the part's height {} (layers {} thick); at most \
-                 {} are planned: a layer at least {} thick here",
+                 {} are planned: {}, a layer at least {} thick here",
                 count(layers),
                 len(part.height),
                 len(thickness),
                 count(MAX_LAYERS),
+                match layer_field {
+                    Field::Uniform => "thicker uniform layers",
+                    Field::LayerMin => "raise the thinnest layer",
+                    Field::Units => "check the units",
+                    _ => "raise the cusp",
+                },
                 at_least(part.height / MAX_LAYERS)
             ),
         ));
@@ -207,8 +218,12 @@ pub fn check_budgets(
         .map_or(part.h, |r| r.min(part.h))
         .max(chord);
     let step_of = |chord: Real| (8.0 * radius * chord).sqrt().min(2.0 * part.h);
+    // The sections' length over all layers: π × the width a layer, but no more than the
+    // surface's area over the layers' thickness (plus one layer's worth), which is what
+    // bounds a part of small pieces far apart.
     let perimeter = std::f64::consts::PI * part.width();
-    let per_layer = (perimeter / step_of(chord)).max(1.0);
+    let total_length = (layers * perimeter).min(part.area / thickness + perimeter);
+    let per_layer = (total_length / layers / step_of(chord)).max(1.0);
     let contour_points = match opts.method {
         Method::Mls => layers * per_layer,
         Method::Projection { .. } => 0.0,
@@ -216,7 +231,7 @@ pub fn check_budgets(
     if !(contour_points <= budget) {
         let (field, value, fix) = if settings.chord.is_some() {
             // The step that fits, and the chord that gives it: δs = step² / (8 ρ).
-            let step = layers * perimeter / budget;
+            let step = total_length / budget;
             (
                 Field::Chord,
                 chord,
@@ -238,12 +253,12 @@ pub fn check_budgets(
             field,
             value,
             format!(
-                "makes about {} contour points ({} layers × {} points on a perimeter of about \
+                "makes about {} contour points ({} layers × {} points on sections of about \
                  {} at steps of {}); {budget_words}: {fix}",
                 count(contour_points),
                 count(layers),
                 count(per_layer),
-                len(perimeter),
+                len(total_length / layers),
                 len(step_of(chord)),
             ),
         ));

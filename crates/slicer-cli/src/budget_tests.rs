@@ -7,6 +7,7 @@ const SPHERE: PartSize = PartSize {
     height: 2.0,
     across: [2.0, 2.0],
     h: 0.05,
+    area: 12.6,
 };
 
 /// The bunny in metres: 0.15 tall, 0.155 across, h 3.2 mm.
@@ -14,6 +15,7 @@ const BUNNY: PartSize = PartSize {
     height: 0.15,
     across: [0.155, 0.12],
     h: 0.0032,
+    area: 0.057,
 };
 
 const LIMITS: Limits = Limits::new(200_000_000, 8 << 30);
@@ -124,6 +126,19 @@ fn a_part_must_fit_the_machine() {
     let e = check(fdm.with_units(Some(1000.0)), &SPHERE).unwrap_err();
     assert_eq!(e.field(), Some(Field::Units), "{e}");
     assert!(e.to_string().contains("does not fit"), "{e}");
+}
+
+#[test]
+fn small_pieces_far_apart_are_not_one_huge_loop() {
+    // Two unit spheres 1.7e6 apart: the width is 1.7e6, the sections a few units long.
+    let far = PartSize {
+        height: 1.7e6,
+        across: [1.7e6, 1.7e6],
+        h: 0.1,
+        area: 25.0,
+    };
+    let e = check(SliceSettings::default(), &far).unwrap();
+    assert!(e.contour_points < 1e8, "{e:?}");
 }
 
 #[test]

@@ -187,7 +187,7 @@ fn a_huge_axis_keeps_its_direction() {
 
 #[test]
 fn the_defaults_pass_the_budgets() {
-    // The FDM and SLM defaults on a 40 mm ball (the bunny in metres at --units 1000
+    // The FDM defaults on a 40 mm ball, SLM on a 10 mm one (the bunny in metres at --units 1000
     // --process fdm passes too, in about a minute: `budget_tests.rs` checks its estimate).
     for args in [
         &["slice", SPHERE, "-o", "out.gcode", "--units", "20"][..],
