@@ -8,6 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
 target=${CARGO_TARGET_DIR:-$PWD/target}
+# python/ is a workspace of its own (its default target folder would be python/target): build
+# it into the root's target folder, where the binary's build shares its dependencies.
+export CARGO_TARGET_DIR=$target
 venv=${PY_VENV:-$target/py-venv}
 python=${PYTHON:-python3}
 
