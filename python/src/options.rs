@@ -302,30 +302,7 @@ impl Value<'_, '_> {
             .value
             .extract::<String>()
             .map_err(|_| self.bad(expected))?;
-        let t = text.trim();
-        let (number, unit) = match t.find(|c: char| c.is_ascii_alphabetic()) {
-            Some(i) => (&t[..i], t[i..].to_ascii_uppercase()),
-            None => (t, String::new()),
-        };
-        let scale: u64 = match unit.trim_end_matches("IB").trim_end_matches('B') {
-            "" => 1,
-            "K" => 1 << 10,
-            "M" => 1 << 20,
-            "G" => 1 << 30,
-            "T" => 1 << 40,
-            _ => return Err(self.bad(expected)),
-        };
-        let value: f64 = number.trim().parse().map_err(|_| self.bad(expected))?;
-        if !(value.is_finite() && value > 0.0) {
-            return Err(self.bad("give a positive size"));
-        }
-        #[expect(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            clippy::cast_precision_loss,
-            reason = "a positive size, saturated"
-        )]
-        Ok((value * scale as f64).min(u64::MAX as f64) as u64)
+        Limits::parse_memory(&text).ok_or_else(|| self.bad(expected))
     }
 }
 

@@ -25,6 +25,37 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// Parses a memory size as `--max-memory` takes it: bytes, or a number with K, M, G or
+    /// T (powers of 1024; `B`/`iB` may follow: `512M`, `8GiB`). `None` for anything else,
+    /// zero, or a negative size.
+    #[must_use]
+    pub fn parse_memory(text: &str) -> Option<u64> {
+        let t = text.trim();
+        let (number, unit) = match t.find(|c: char| c.is_ascii_alphabetic()) {
+            Some(i) => (&t[..i], t[i..].to_ascii_uppercase()),
+            None => (t, String::new()),
+        };
+        let scale: u64 = match unit.trim_end_matches("IB").trim_end_matches('B') {
+            "" => 1,
+            "K" => 1 << 10,
+            "M" => 1 << 20,
+            "G" => 1 << 30,
+            "T" => 1 << 40,
+            _ => return None,
+        };
+        let value: f64 = number.trim().parse().ok()?;
+        if !(value.is_finite() && value > 0.0) {
+            return None;
+        }
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            clippy::cast_precision_loss,
+            reason = "a positive size, saturated"
+        )]
+        Some((value * scale as f64).min(u64::MAX as f64) as u64)
+    }
+
     /// Default point limit: 2·10⁸ points, about 20 GB at the whole pipeline's ~100 bytes per
     /// point.
     pub const DEFAULT_MAX_POINTS: u64 = 200_000_000;
@@ -150,6 +181,17 @@ fn parse_mem_total(meminfo: &str) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn memory_sizes_are_parsed() {
+        assert_eq!(Limits::parse_memory("4096"), Some(4096));
+        assert_eq!(Limits::parse_memory("512M"), Some(512 << 20));
+        assert_eq!(Limits::parse_memory(" 8GiB "), Some(8 << 30));
+        assert_eq!(Limits::parse_memory("1.5k"), Some(1536));
+        for bad in ["", "0", "-1G", "12Q", "nanG", "G"] {
+            assert_eq!(Limits::parse_memory(bad), None, "{bad:?}");
+        }
+    }
 
     #[test]
     fn meminfo_is_parsed() {

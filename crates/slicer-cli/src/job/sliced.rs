@@ -243,35 +243,13 @@ impl Sliced {
         format: Format,
         register: impl FnOnce(&Path) -> G,
     ) -> Result<(), Error> {
-        let path = path.as_ref();
         let t = Instant::now();
-        let payload = self.payload(format)?;
-        let fail = |source: std::io::Error| Error::Write {
-            path: path.to_path_buf(),
+        self.payload(format)?.write_file_registered(
+            path.as_ref(),
             format,
-            source,
-        };
-        let core = |e: mls_core::MlsError| match e {
-            mls_core::MlsError::Io { error, .. } => fail(error),
-            other => fail(std::io::Error::other(other.to_string())),
-        };
-        // Bad data never even creates a temporary file.
-        payload.check().map_err(fail)?;
-        let opts = self.output_options();
-        let mut file = mls_core::AtomicFile::create_output(path).map_err(core)?;
-        // A device, a FIFO or standard output is written into: no temporary file.
-        let guard = file.temp_file().map(register);
-        file.write_with(|w| {
-            payload
-                .write(w, format, &opts)
-                .map_err(|error| mls_core::MlsError::Io {
-                    path: path.to_path_buf(),
-                    error,
-                })
-        })
-        .map_err(core)?;
-        file.commit().map_err(core)?;
-        drop(guard);
+            &self.output_options(),
+            register,
+        )?;
         if let Ok(mut w) = self.write_seconds.lock() {
             *w = Some(t.elapsed().as_secs_f64());
         }

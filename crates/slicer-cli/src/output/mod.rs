@@ -293,20 +293,44 @@ impl Payload<'_> {
         format: Format,
         opts: &OutputOptions,
     ) -> Result<(), crate::Error> {
+        self.write_file_registered(path, format, opts, |_| ())
+    }
+
+    /// [`Payload::write_file`], calling `register` with the temporary file's path once it
+    /// exists and keeping what it returns until the file is complete: how an application
+    /// that handles signals removes an unfinished temporary file. A target that is not a
+    /// regular file (a device, a FIFO) is written into and `-` is standard output: no
+    /// temporary file, nothing registered.
+    ///
+    /// # Errors
+    /// [`crate::Error::Write`] naming the path and format.
+    pub fn write_file_registered<G>(
+        &self,
+        path: &Path,
+        format: Format,
+        opts: &OutputOptions,
+        register: impl FnOnce(&Path) -> G,
+    ) -> Result<(), crate::Error> {
         let fail = |source: io::Error| crate::Error::Write {
             path: path.to_path_buf(),
             format,
             source,
         };
+        // Bad data never even creates a temporary file.
         self.check().map_err(fail)?;
-        mls_core::write_atomically(path, |w| {
+        let mut file = mls_core::AtomicFile::create_output(path).map_err(|e| fail(io_error(e)))?;
+        let guard = file.temp_file().map(register);
+        file.write_with(|w| {
             self.write(w, format, opts)
                 .map_err(|error| mls_core::MlsError::Io {
                     path: path.to_path_buf(),
                     error,
                 })
         })
-        .map_err(|e| fail(io_error(e)))
+        .map_err(|e| fail(io_error(e)))?;
+        file.commit().map_err(|e| fail(io_error(e)))?;
+        drop(guard);
+        Ok(())
     }
 }
 

@@ -146,37 +146,6 @@ fn synth_cloud(spec: &str, limits: &Limits) -> Result<PointCloud> {
     })
 }
 
-/// Parses `--max-memory`: bytes, or a number with K, M, G or T (powers of 1024).
-fn memory_size(text: &str) -> Result<u64> {
-    let t = text.trim();
-    let (number, unit) = match t.find(|c: char| c.is_ascii_alphabetic()) {
-        Some(i) => (&t[..i], t[i..].to_ascii_uppercase()),
-        None => (t, String::new()),
-    };
-    let scale: u64 = match unit.trim_end_matches("IB").trim_end_matches('B') {
-        "" => 1,
-        "K" => 1 << 10,
-        "M" => 1 << 20,
-        "G" => 1 << 30,
-        "T" => 1 << 40,
-        _ => bail!("--max-memory {text:?}: expected bytes or a size such as 512M or 8G"),
-    };
-    let value: f64 = number
-        .trim()
-        .parse()
-        .with_context(|| format!("--max-memory {text:?}: {number:?} is not a number"))?;
-    if !(value.is_finite() && value > 0.0) {
-        bail!("--max-memory {text:?}: give a positive size");
-    }
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        clippy::cast_precision_loss,
-        reason = "a positive size, saturated"
-    )]
-    Ok((value * scale as f64).min(u64::MAX as f64) as u64)
-}
-
 /// The budgets of `--max-points` and `--max-memory` (the defaults where absent).
 ///
 /// # Errors
@@ -190,7 +159,10 @@ pub fn limits(args: &InputArgs) -> Result<Limits> {
         limits = limits.with_max_points(n);
     }
     if let Some(size) = &args.max_memory {
-        limits = limits.with_max_memory(memory_size(size)?);
+        let bytes = Limits::parse_memory(size).with_context(|| {
+            format!("--max-memory {size:?}: expected a positive number of bytes or a size such as 512M or 8G")
+        })?;
+        limits = limits.with_max_memory(bytes);
     }
     Ok(limits)
 }
