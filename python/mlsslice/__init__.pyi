@@ -135,6 +135,7 @@ def slice(
     bottom_thickness: Optional[float] = ...,
     first_layer_height: Optional[float] = ...,
     z_step: Optional[float] = ...,
+    layer_step: Optional[float] = ...,
     filament: Optional[float] = ...,
     temperature: Optional[float] = ...,
     bed_temperature: Optional[float] = ...,

@@ -75,6 +75,7 @@ mod probe;
 pub mod process;
 mod progress;
 mod settings;
+mod smooth;
 mod verify;
 mod warnings;
 

@@ -288,6 +288,15 @@ pub struct SliceStats {
     /// outline could not take in (a scan's holes and edges bound no area): those layers'
     /// containment is not guaranteed there. 0 for mid.
     pub uncontained_contours: usize,
+    /// Layers of the measured stack before the layer-step smoothing made adjacent layers
+    /// differ by at most the step (`--layer-step`); 0 when not
+    /// smoothed (then not written).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub unsmoothed_layers: usize,
+    /// Adjacent layers (the first with the second not counted) that still differ by more
+    /// than the layer step; 0 when not smoothed (then not written).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub layer_steps_over: usize,
     /// What may make this result unfit for use, each also printed as a `warning:` line.
     pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.
@@ -368,4 +377,13 @@ pub struct SliceResult {
     pub layers: Vec<Layer>,
     /// Summary figures.
     pub stats: SliceStats,
+}
+
+/// Whether a count is zero (serde: counts of an optional step left out when zero).
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "serde's skip_serializing_if signature"
+)]
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }

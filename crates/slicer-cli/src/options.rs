@@ -57,6 +57,10 @@ pub struct SliceOptions {
     /// Layer boundaries are rounded to whole multiples of this motor step (input units),
     /// within the layer limits. Default: `None`.
     pub z_step: Option<Real>,
+    /// Adjacent layers differ by at most this much (input units), by thinning layers of the
+    /// measured stack; the first layer is exempt. Not applied with
+    /// [`SliceOptions::z_step`] (boundaries on motor steps stay). Default: `None`.
+    pub layer_step: Option<Real>,
     /// Which layers are stacked again by measuring on the surface ([`Restack`]): by
     /// default the runs the planner's model got wrong (fewer layers where an arc meets a
     /// line, or than splitting would leave, at the cost of the layers built to find
@@ -81,6 +85,7 @@ impl SliceOptions {
             units_mm: 1.0,
             first_layer: None,
             z_step: None,
+            layer_step: None,
             restack: Restack::Runs,
         }
     }
@@ -115,6 +120,9 @@ impl SliceOptions {
         }
         if let Some(step) = self.z_step {
             positive_length(Field::ZStep, step)?;
+        }
+        if let Some(step) = self.layer_step {
+            positive_length(Field::LayerStep, step)?;
         }
         if let Some(edge) = &self.contour.data_edge {
             edge.validate()?;

@@ -107,6 +107,11 @@ pub struct MachineSettings {
     /// Layer heights are rounded to whole multiples of this motor step (the layer limits
     /// still hold). Default: `None` (no rounding).
     pub z_step: Option<Real>,
+    /// Adjacent layers differ by at most this much, mm, by thinning layers (the measured
+    /// cusp bound holds on every layer; the first layer is exempt; 0: not smoothed).
+    /// Default: FDM [`MachineSettings::DEFAULT_LAYER_STEP`]; SLM and contours not
+    /// smoothed. Not applied with [`MachineSettings::z_step`].
+    pub layer_step: Option<Real>,
     /// FDM filament diameter. Default: 1.75.
     pub filament: Option<Real>,
     /// FDM nozzle temperature, °C, at most [`MachineSettings::MAX_TEMPERATURE`].
@@ -174,6 +179,9 @@ impl MachineSettings {
     pub const DEFAULT_BOTTOM_THICKNESS: Real = 0.6;
     /// Default first layer per nozzle diameter (FDM).
     pub const DEFAULT_FIRST_LAYER_PER_NOZZLE: Real = 0.5;
+    /// Default FDM [`MachineSettings::layer_step`], mm (Cura's `--layer-step 0.01` is
+    /// finer; PrusaSlicer's adaptive layers have no such bound).
+    pub const DEFAULT_LAYER_STEP: Real = 0.05;
     /// Default filament diameter, mm.
     pub const DEFAULT_FILAMENT: Real = 1.75;
     /// Default nozzle temperature, °C (PLA).
@@ -287,6 +295,7 @@ impl MachineSettings {
             (Field::Resolution, self.resolution),
             (Field::SkirtDistance, self.skirt_distance),
             (Field::BrimWidth, self.brim_width),
+            (Field::LayerStep, self.layer_step),
         ] {
             if let Some(v) = value
                 && !(v.is_finite() && v >= 0.0)
@@ -652,6 +661,7 @@ impl SliceSettings {
         };
         let chord = self.chord.unwrap_or(0.5 * cusp);
         let (process, first_layer, z_step) = self.process_options(units, layer_min, layer_max)?;
+        let layer_step = self.layer_step_mm().map(|mm| mm / units);
         let plan = PlanOptions::default()
             .with_cusp(cusp)
             .with_containment(self.containment)
@@ -678,10 +688,27 @@ impl SliceSettings {
             units_mm: units,
             first_layer,
             z_step,
+            layer_step,
             restack: self.restack,
         };
         opts.validate()?;
         Ok(opts)
+    }
+
+    /// The layer step in mm: as given (0: none), else the process's default (FDM
+    /// [`MachineSettings::DEFAULT_LAYER_STEP`], none for SLM and contours); none with a
+    /// motor step.
+    #[must_use]
+    pub fn layer_step_mm(&self) -> Option<Real> {
+        if self.machine.z_step.is_some() {
+            return None;
+        }
+        let step = match (self.machine.layer_step, self.process) {
+            (Some(mm), _) => mm,
+            (None, ProcessKind::Fdm) => MachineSettings::DEFAULT_LAYER_STEP,
+            (None, _) => return None,
+        };
+        (step > 0.0).then_some(step)
     }
 
     /// Cusp and layer limits (input units) without a process: relative to the part.

@@ -102,51 +102,7 @@ pub(crate) fn measure_and_split(
     restack: Restack,
     progress: &dyn Progress,
 ) -> Verified {
-    let measure_only = |mut b: Built| {
-        if tracer.method == Method::Mls && !progress.cancelled() {
-            let walls = LayerWalls {
-                bottom: b.planned.bottom,
-                top: b.planned.top,
-                slice_height: b.planned.slice_height,
-            };
-            b.measured = Some(measure_layer(
-                tracer.surface,
-                tracer.frame,
-                walls,
-                b.lifted.as_deref().unwrap_or(&b.contours),
-                cusp,
-            ));
-        }
-        b
-    };
-    // A contained layer within the cusp bound whose walls the measurement finds on the
-    // wrong side takes the section where it found them farthest (up to REFINE_ROUNDS
-    // more), kept where that brings them nearer.
-    let containment = planner.options().containment;
-    let wrong = |b: &Built| b.measured.map_or(0.0, |m| m.wrong_side(containment));
-    let measure = |b: Built| {
-        let mut b = measure_only(b);
-        for _ in 0..REFINE_ROUNDS {
-            // (A layer over the cusp bound is split or refused anyway: its halves or the
-            // layer taken instead are refined.)
-            if wrong(&b) <= MEASURE_TOLERANCE * cusp || is_over(&b, cusp) || progress.cancelled() {
-                break;
-            }
-            let Some(refined) = b
-                .measured
-                .and_then(|m| m.wrong_side_at(containment))
-                .and_then(|height| tracer.refine_contained(&b, height))
-            else {
-                break;
-            };
-            let refined = measure_only(refined);
-            if wrong(&refined) >= wrong(&b) {
-                break;
-            }
-            b = refined;
-        }
-        b
-    };
+    let measure = |b: Built| measure_built(tracer, planner, cusp, progress, b);
     let mut layers: Vec<Built> = layers
         .into_par_iter()
         .with_max_len(1) // one task per layer, as the traces (`crate::pipeline`)
@@ -189,6 +145,79 @@ pub(crate) fn measure_and_split(
         });
         restacked += merged;
     }
+    let (layers, splits) = split_over(tracer, planner, layers, cusp, rule, progress);
+    Verified {
+        layers,
+        splits,
+        restacked,
+    }
+}
+
+/// A built layer measured against the surface ([`crate::measure_layer`]); a contained
+/// layer within the cusp bound whose walls the measurement finds on the wrong side takes
+/// the section where it found them farthest (up to `REFINE_ROUNDS` more), kept where that
+/// brings them nearer. The projection method's layers are not measured.
+pub(crate) fn measure_built(
+    tracer: &LayerTracer<'_>,
+    planner: &Planner,
+    cusp: Real,
+    progress: &dyn Progress,
+    b: Built,
+) -> Built {
+    let measure_only = |mut b: Built| {
+        if tracer.method == Method::Mls && !progress.cancelled() {
+            let walls = LayerWalls {
+                bottom: b.planned.bottom,
+                top: b.planned.top,
+                slice_height: b.planned.slice_height,
+            };
+            b.measured = Some(measure_layer(
+                tracer.surface,
+                tracer.frame,
+                walls,
+                b.lifted.as_deref().unwrap_or(&b.contours),
+                cusp,
+            ));
+        }
+        b
+    };
+    let containment = planner.options().containment;
+    let wrong = |b: &Built| b.measured.map_or(0.0, |m| m.wrong_side(containment));
+    let mut b = measure_only(b);
+    for _ in 0..REFINE_ROUNDS {
+        // (A layer over the cusp bound is split or refused anyway: its halves or the
+        // layer taken instead are refined.)
+        if wrong(&b) <= MEASURE_TOLERANCE * cusp || is_over(&b, cusp) || progress.cancelled() {
+            break;
+        }
+        let Some(refined) = b
+            .measured
+            .and_then(|m| m.wrong_side_at(containment))
+            .and_then(|height| tracer.refine_contained(&b, height))
+        else {
+            break;
+        };
+        let refined = measure_only(refined);
+        if wrong(&refined) >= wrong(&b) {
+            break;
+        }
+        b = refined;
+    }
+    b
+}
+
+/// Splits the layers over the cusp bound that `rule` allows at their middle, builds and
+/// measures the halves, and again, up to `MAX_ROUNDS` rounds: the layers and how many
+/// were split.
+pub(crate) fn split_over(
+    tracer: &LayerTracer<'_>,
+    planner: &Planner,
+    mut layers: Vec<Built>,
+    cusp: Real,
+    rule: SplitRule,
+    progress: &dyn Progress,
+) -> (Vec<Built>, usize) {
+    let measure = |b: Built| measure_built(tracer, planner, cusp, progress, b);
     let mut splits = 0;
     let rounds = if rule == SplitRule::None {
         0
@@ -229,11 +258,7 @@ pub(crate) fn measure_and_split(
         }
         layers = next;
     }
-    Verified {
-        layers,
-        splits,
-        restacked,
-    }
+    (layers, splits)
 }
 
 /// The runs of `layers` the planner's model got wrong ([`off_layers`]), stacked again by
@@ -618,7 +643,7 @@ const RUN_GAP: usize = 3;
 const PAST_TRIALS: usize = 16;
 
 /// Whether the layer's measured cusp is over the bound.
-fn is_over(b: &Built, cusp: Real) -> bool {
+pub(crate) fn is_over(b: &Built, cusp: Real) -> bool {
     b.measured
         .is_some_and(|m| m.cusp > cusp * (1.0 + MEASURE_TOLERANCE))
 }

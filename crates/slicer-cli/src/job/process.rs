@@ -140,6 +140,9 @@ impl Process {
         first_layer_height: Real;
         /// Layer heights rounded to whole motor steps of this size, mm. Default: none.
         z_step: Real;
+        /// Adjacent layers differ by at most this much, mm, by thinning layers (0: not
+        /// smoothed). Default: FDM 0.05; SLM and contours not smoothed.
+        layer_step: Real;
         /// FDM: filament diameter, mm. Default 1.75.
         filament: Real;
         /// FDM: nozzle temperature, °C. Default 210.

@@ -18,7 +18,8 @@ pub(super) fn summary(sliced: &Sliced, format: Format, path: &Path) -> String {
     let (write, total) = sliced.timings();
     stats.seconds.write = write;
     stats.seconds.total = Some(total);
-    let mut summary = layers_summary(r, &stats, sliced.surface(), format, path);
+    let units = sliced.options().units_mm;
+    let mut summary = layers_summary(r, &stats, sliced.surface(), units, format, path);
     if let (Some(tp), Some(seconds)) = (sliced.toolpaths(), sliced.toolpath_seconds()) {
         process_summary(&mut summary, tp, &stats, seconds);
     }
@@ -50,6 +51,7 @@ fn layers_summary(
     r: &SliceResult,
     stats: &SliceStats,
     surface: &MlsSurface,
+    units: f64,
     format: Format,
     path: &std::path::Path,
 ) -> String {
@@ -77,6 +79,22 @@ fn layers_summary(
     );
     let _ = writeln!(s, "  contour points    {}", stats.contour_points);
     let _ = writeln!(s, "  layer thickness   {tmin:.4e} … {tmax:.4e}");
+    if stats.unsmoothed_layers > 0 {
+        let step = r
+            .layers
+            .windows(2)
+            .skip(1)
+            .map(|w| (w[1].thickness - w[0].thickness).abs())
+            .fold(0.0_f64, f64::max);
+        let _ = writeln!(
+            s,
+            "  layer steps       {:.4} mm max between neighbours (the first layer aside); {} layers, {} before smoothing; {} step(s) over the bound",
+            step * units,
+            stats.layers,
+            stats.unsmoothed_layers,
+            stats.layer_steps_over
+        );
+    }
     let _ = writeln!(
         s,
         "  chord error       {:.4e} max (bound {:.4e})",

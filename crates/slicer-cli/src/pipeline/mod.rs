@@ -175,6 +175,25 @@ pub fn slice(
         opts.restack,
         progress,
     );
+    let mut verified = verified;
+    let mut smoothing = (0, 0);
+    if let Some(step) = opts.layer_step
+        && rule != verify::SplitRule::None
+        && opts.method == Method::Mls
+        && opts.plan.uniform.is_none()
+    {
+        let before = verified.layers.len();
+        let smoothed = crate::smooth::smooth_steps(
+            &tracer,
+            &planner,
+            std::mem::take(&mut verified.layers),
+            opts.plan.cusp,
+            step,
+            progress,
+        );
+        verified.layers = smoothed.layers;
+        smoothing = (before, smoothed.steps_over);
+    }
     seconds.measure = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(Error::Cancelled);
@@ -248,6 +267,8 @@ pub fn slice(
         samples: sample_counts.0,
         samples_dropped: sample_counts.1,
         uncontained_contours,
+        unsmoothed_layers: smoothing.0,
+        layer_steps_over: smoothing.1,
         seconds,
         ..SliceStats::default()
     };

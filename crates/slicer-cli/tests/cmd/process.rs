@@ -249,3 +249,71 @@ fn fdm_closes_sections_across_a_small_hole_by_default() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(open_count(&o) > 0, "{}", stderr(&o));
 }
+
+/// The `;HEIGHT:` of every layer of a G-code file, mm.
+fn layer_heights(gcode: &str) -> Vec<f64> {
+    gcode
+        .lines()
+        .filter_map(|l| l.strip_prefix(";HEIGHT:"))
+        .map(|h| h.trim().parse::<f64>().unwrap())
+        .collect()
+}
+
+/// The largest difference between adjacent layers, the first layer's with the second
+/// aside.
+fn largest_step(heights: &[f64]) -> f64 {
+    heights
+        .windows(2)
+        .skip(1)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Issue 29, smooth heights: a can's adaptive layers jump (the thin layers at its rim next
+/// to the thick ones of its wall) unless `--layer-step` smooths them. By default adjacent
+/// FDM layers differ by at most 0.05 mm (`;HEIGHT:` has three decimals) and `--layer-step
+/// 0.01` by 0.01 mm, at a few more layers, with the measured cusp still within the bound;
+/// `--layer-step 0` gives the unsmoothed stack back.
+#[test]
+fn fdm_layers_step_smoothly_within_the_cusp_bound() {
+    let (dir, run) = setup();
+    let slice = |name: &str, extra: &[&str]| {
+        let mut args = vec!["slice", "synth:can:10000", "--units", "20", "-o", name];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let g = fs::read_to_string(dir.path().join(name)).unwrap();
+        (layer_heights(&g), stderr(&o))
+    };
+    let (raw, raw_err) = slice("raw.gcode", &["--layer-step", "0"]);
+    assert!(
+        largest_step(&raw) > 0.1,
+        "the unsmoothed can should jump: {raw:?}"
+    );
+    assert!(!raw_err.contains("layer steps"), "{raw_err}");
+    for (step, name) in [(0.05, "default.gcode"), (0.01, "fine.gcode")] {
+        let extra: Vec<String> = if name == "default.gcode" {
+            Vec::new()
+        } else {
+            vec!["--layer-step".into(), step.to_string()]
+        };
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let (h, err) = slice(name, &extra);
+        assert!(largest_step(&h) <= step + 1.1e-3, "{step}: {h:?}");
+        assert!(h.len() >= raw.len(), "{} < {}", h.len(), raw.len());
+        assert!(err.contains("0 step(s) over the bound"), "{err}");
+        assert!(err.contains("0 layer(s) over it"), "{err}");
+        // The part's height is the same.
+        let (top, raw_top) = (h.iter().sum::<f64>(), raw.iter().sum::<f64>());
+        assert!((top - raw_top).abs() < 0.01, "{top} vs {raw_top}");
+    }
+    // A finer step costs more layers.
+    let (fine, _) = slice("fine2.gcode", &["--layer-step", "0.01"]);
+    let (default, _) = slice("default2.gcode", &[]);
+    assert!(
+        fine.len() > default.len(),
+        "{} ≤ {}",
+        fine.len(),
+        default.len()
+    );
+}

@@ -409,6 +409,11 @@ pub struct SliceArgs {
     /// Layers rounded to whole multiples of this motor step, mm (the layer limits hold).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub z_step: Option<f64>,
+    /// Adjacent layers differ by at most this much, mm, by thinning layers of the cusp
+    /// plan (the measured cusp bound holds; the first layer is exempt; 0: off). Default:
+    /// fdm 0.05 (0.01 is Cura's variation step); slm and contours off.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub layer_step: Option<f64>,
     /// Height of the first layer, mm. Default: fdm half the nozzle (0.2 mm).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub first_layer_height: Option<f64>,
