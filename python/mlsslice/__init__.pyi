@@ -127,6 +127,7 @@ def slice(
     bed_size: Union[Sequence[float], str, None] = ...,
     start_gcode: Optional[PathLike] = ...,
     end_gcode: Optional[PathLike] = ...,
+    config: Optional[PathLike] = ...,
     nozzle: Optional[float] = ...,
     line_width: Optional[float] = ...,
     infill: Optional[float] = ...,

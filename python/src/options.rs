@@ -13,6 +13,7 @@ use mls_core::{
 };
 use mls_slicer::{
     Containment, ContourOptions, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
+    PrusaConfig,
     ProcessKind, Restack, Seam, SliceSettings,
 };
 
@@ -114,6 +115,7 @@ pub(crate) const OPTION_NAMES: &[&str] = &[
     "bed_size",
     "start_gcode",
     "end_gcode",
+    "config",
     "nozzle",
     "line_width",
     "infill",
@@ -290,6 +292,16 @@ impl Value<'_, '_> {
         GcodeTemplate::parse(&text).map_err(|e| fail(e.to_string()))
     }
 
+    /// A PrusaSlicer config file, read as the binary reads `--config`.
+    fn config(&self) -> PyResult<PrusaConfig> {
+        let path: PathBuf = self
+            .value
+            .extract()
+            .map_err(|_| self.bad("expected the path of a PrusaSlicer .ini"))?;
+        PrusaConfig::read(&path)
+            .map_err(|e| error(self.py(), Some(self.name), format!("{}: {e}", self.name)))
+    }
+
     /// `--max-memory`: bytes (an int), or a size with K, M, G or T (powers of 1024).
     fn memory(&self) -> PyResult<u64> {
         let expected = "expected bytes or a size such as \"512M\" or \"8G\"";
@@ -383,6 +395,7 @@ pub(crate) fn job(
     let mut kind = ProcessKind::Contours;
     let mut start_gcode = None;
     let mut end_gcode = None;
+    let mut config = None;
     let mut axis = Vec3::Z;
     let mut containment = Containment::Mid;
     let mut close_gaps = 0.0;
@@ -492,6 +505,7 @@ pub(crate) fn job(
             "bed_size" => machine.bed = Some(v.pair()?),
             "start_gcode" => start_gcode = Some(v.template()?),
             "end_gcode" => end_gcode = Some(v.template()?),
+            "config" => config = Some(v.config()?),
             other if MACHINE_REALS.contains(&other) => {
                 set_machine_real(&mut machine, other, v.real()?);
             }
@@ -499,7 +513,15 @@ pub(crate) fn job(
         }
     }
 
-    // As `slice_settings` of the binary.
+    // As `slice_settings` of the binary: the keywords given win over the config.
+    if let Some(c) = &config {
+        if let Some(w) = c.warning() {
+            crate::warn(py, &format!("config: {w}"))?;
+        }
+        machine = machine.or(&c.machine);
+        start_gcode = start_gcode.or_else(|| c.start_gcode.clone());
+        end_gcode = end_gcode.or_else(|| c.end_gcode.clone());
+    }
     settings.process = kind;
     settings.machine = machine;
     settings.axis = axis;

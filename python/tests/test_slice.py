@@ -6,6 +6,7 @@ import signal
 import threading
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -180,3 +181,27 @@ def test_ctrl_c_interrupts_a_slow_slice(how):
     p, n = sphere(500)
     assert len(mlsslice.slice(p, n, uniform=0.5).layers) == 4
 
+
+
+def test_a_prusaslicer_config_sets_the_machine(tmp_path):
+    """`config=` reads a PrusaSlicer .ini as the binary's --config: its temperatures and
+    start script reach the G-code, a keyword wins over it, and what has no meaning here is
+    one warning."""
+    ini = Path(__file__).resolve().parents[2] / "crates/slicer-cli/tests/data/prusa_mk3s.ini"
+    p, n = sphere()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        s = mlsslice.slice(p, n, units_mm=20, process="fdm", config=str(ini),
+                           bed_temperature=70)
+    assert any("avoid_crossing_perimeters" in str(w.message) for w in caught)
+    out = tmp_path / "c.gcode"
+    s.write(str(out))
+    g = out.read_text()
+    assert 'M862.3 P "MK3S"' in g
+    assert "M104 S210 ; set extruder temp" in g
+    assert "M190 S70 ; wait for bed temp" in g
+    with pytest.raises(mlsslice.Error) as e:
+        bad = tmp_path / "bad.ini"
+        bad.write_text("nozzle_diameter = 0.4\nnot a setting\n")
+        mlsslice.slice(p, n, units_mm=20, process="fdm", config=str(bad))
+    assert "line 2" in str(e.value)

@@ -59,6 +59,7 @@
 #![forbid(unsafe_code)]
 
 mod budget;
+mod config;
 mod containment;
 mod contour;
 mod deviation;
@@ -80,6 +81,7 @@ mod verify;
 mod warnings;
 
 pub use budget::{BYTES_PER_POINT, MAX_LAYERS, PartSize, WorkEstimate, check_budgets};
+pub use config::{ConfigError, PrusaConfig};
 pub use contour::{
     ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,

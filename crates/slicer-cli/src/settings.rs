@@ -225,6 +225,45 @@ impl MachineSettings {
     /// The SLM default cusp as a fraction of the thickest layer.
     pub const SLM_CUSP_PER_LAYER_MAX: Real = 1.0 / 3.0;
 
+    /// These settings, each left `None` taking `fallback`'s: a printer profile
+    /// ([`crate::PrusaConfig`]) under the flags given.
+    #[must_use]
+    pub fn or(self, fallback: &Self) -> Self {
+        Self {
+            nozzle: self.nozzle.or(fallback.nozzle),
+            line_width: self.line_width.or(fallback.line_width),
+            perimeters: self.perimeters.or(fallback.perimeters),
+            infill: self.infill.or(fallback.infill),
+            infill_angle: self.infill_angle.or(fallback.infill_angle),
+            top_thickness: self.top_thickness.or(fallback.top_thickness),
+            bottom_thickness: self.bottom_thickness.or(fallback.bottom_thickness),
+            first_layer_height: self.first_layer_height.or(fallback.first_layer_height),
+            z_step: self.z_step.or(fallback.z_step),
+            layer_step: self.layer_step.or(fallback.layer_step),
+            filament: self.filament.or(fallback.filament),
+            temperature: self.temperature.or(fallback.temperature),
+            bed_temperature: self.bed_temperature.or(fallback.bed_temperature),
+            print_speed: self.print_speed.or(fallback.print_speed),
+            first_layer_speed: self.first_layer_speed.or(fallback.first_layer_speed),
+            travel_speed: self.travel_speed.or(fallback.travel_speed),
+            retract: self.retract.or(fallback.retract),
+            retract_speed: self.retract_speed.or(fallback.retract_speed),
+            bed: self.bed.or(fallback.bed),
+            beam_offset: self.beam_offset.or(fallback.beam_offset),
+            hatch_spacing: self.hatch_spacing.or(fallback.hatch_spacing),
+            hatch_angle: self.hatch_angle.or(fallback.hatch_angle),
+            hatch_rotation: self.hatch_rotation.or(fallback.hatch_rotation),
+            hatch_stripes: self.hatch_stripes.or(fallback.hatch_stripes),
+            resolution: self.resolution.or(fallback.resolution),
+            seam: self.seam.or(fallback.seam),
+            skirt_loops: self.skirt_loops.or(fallback.skirt_loops),
+            skirt_distance: self.skirt_distance.or(fallback.skirt_distance),
+            brim_width: self.brim_width.or(fallback.brim_width),
+            acceleration: self.acceleration.or(fallback.acceleration),
+            infill_overlap: self.infill_overlap.or(fallback.infill_overlap),
+        }
+    }
+
     /// Checks the values given, each on its own: positive lengths and speeds, fractions
     /// in range, temperatures in [0, 450] °C, finite angles.
     ///

@@ -317,3 +317,75 @@ fn fdm_layers_step_smoothly_within_the_cusp_bound() {
         default.len()
     );
 }
+
+/// Issue 29, the user's printer profile: `--config` reads a PrusaSlicer export; its
+/// scripts (placeholders translated, `[printer_model]` from the file), bed, temperatures,
+/// speeds and skirt reach the G-code; a flag wins; what has no meaning here is one warning
+/// (the end script's `{if}` included, the default end script used); a malformed file is
+/// refused naming its line, and nothing is written.
+#[test]
+fn a_prusaslicer_config_sets_the_printer() {
+    let (dir, run) = setup();
+    let ini = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/prusa_mk3s.ini");
+    let ini = ini.to_str().unwrap();
+    let o = run(&[
+        "slice",
+        "synth:sphere:3000",
+        "--units",
+        "20",
+        "-o",
+        "c.gcode",
+        "--config",
+        ini,
+        "--bed-temperature",
+        "70",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains("--config")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(warnings[0].starts_with("warning: --config"), "{err}");
+    assert!(
+        warnings[0].contains("avoid_crossing_perimeters, wipe"),
+        "{err}"
+    );
+    assert!(warnings[0].contains("end_gcode"), "{err}");
+    let g = fs::read_to_string(dir.path().join("c.gcode")).unwrap();
+    for needle in [
+        "M862.3 P \"MK3S\" ; printer model check",
+        "M104 S210 ; set extruder temp",
+        "M190 S70 ; wait for bed temp",
+        "G28 W ; home all without mesh bed level",
+        ";TYPE:SKIRT",
+        "F10800", // travel_speed = 180 mm/s
+    ] {
+        assert!(g.contains(needle), "G-code lacks {needle:?}");
+    }
+    // The part is centred on the 250 × 210 bed.
+    let xs: Vec<f64> = g
+        .lines()
+        .filter(|l| l.starts_with("G1 X"))
+        .filter_map(|l| l.split_whitespace().nth(1)?.strip_prefix('X')?.parse().ok())
+        .collect();
+    let mid = 0.5
+        * (xs.iter().copied().fold(f64::INFINITY, f64::min)
+            + xs.iter().copied().fold(0.0, f64::max));
+    assert!((mid - 125.0).abs() < 3.0, "{mid}");
+    fs::write(
+        dir.path().join("bad.ini"),
+        "nozzle_diameter = 0.4\nnot a setting\n",
+    )
+    .unwrap();
+    let o = run(&[
+        "slice",
+        "synth:sphere:3000",
+        "--units",
+        "20",
+        "-o",
+        "bad.gcode",
+        "--config",
+        "bad.ini",
+    ]);
+    assert_fails_with(&o, &["--config", "bad.ini", "line 2", "key = value"]);
+    assert!(!dir.path().join("bad.gcode").exists());
+}

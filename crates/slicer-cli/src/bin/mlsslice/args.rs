@@ -409,6 +409,12 @@ pub struct SliceArgs {
     /// Layers rounded to whole multiples of this motor step, mm (the layer limits hold).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub z_step: Option<f64>,
+    /// A PrusaSlicer config (`key = value` lines, as its Export Config writes): nozzle,
+    /// filament, bed, temperatures, first layer, perimeters, infill, skins, skirt, speeds,
+    /// retraction, start and end scripts. The flags given here win; keys with no meaning
+    /// here are listed in one warning.
+    #[arg(long, value_name = "FILE.ini")]
+    pub config: Option<std::path::PathBuf>,
     /// Adjacent layers differ by at most this much, mm, by thinning layers of the cusp
     /// plan (the measured cusp bound holds; the first layer is exempt; 0: off). Default:
     /// fdm 0.05 (0.01 is Cura's variation step); slm and contours off.

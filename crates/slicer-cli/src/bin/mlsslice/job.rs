@@ -8,7 +8,7 @@ use mls_core::{
 };
 use mls_slicer::{
     Containment, Format, GcodeScripts, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
-    ProcessKind, SliceSettings,
+    ProcessKind, PrusaConfig, SliceSettings,
 };
 
 use crate::args::{ContainmentArg, InputArgs, MethodArg, SliceArgs, SurfaceArgs};
@@ -268,14 +268,35 @@ fn template(flag: &str, path: Option<&std::path::Path>) -> Result<Option<GcodeTe
         .with_context(|| format!("{flag} {}", path.display()))
 }
 
-/// The start and end scripts of `--start-gcode` / `--end-gcode`, read and checked.
+/// The start and end scripts of `--start-gcode` / `--end-gcode`, read and checked, else
+/// the config's.
 ///
 /// # Errors
 /// A missing or unreadable file, or an unknown placeholder, named with its flag.
-pub fn gcode_scripts(args: &SliceArgs) -> Result<GcodeScripts> {
-    Ok(GcodeScripts::default()
-        .with_start(template("--start-gcode", args.start_gcode.as_deref())?)
-        .with_end(template("--end-gcode", args.end_gcode.as_deref())?))
+pub fn gcode_scripts(args: &SliceArgs, config: Option<&PrusaConfig>) -> Result<GcodeScripts> {
+    let start = template("--start-gcode", args.start_gcode.as_deref())?
+        .or_else(|| config.and_then(|c| c.start_gcode.clone()));
+    let end = template("--end-gcode", args.end_gcode.as_deref())?
+        .or_else(|| config.and_then(|c| c.end_gcode.clone()));
+    Ok(GcodeScripts::default().with_start(start).with_end(end))
+}
+
+/// The `--config` file read, its one warning printed.
+///
+/// # Errors
+/// An unreadable file, or one that is no PrusaSlicer config, named with the line.
+pub fn prusa_config(args: &SliceArgs) -> Result<Option<PrusaConfig>> {
+    let Some(path) = args.config.as_deref() else {
+        return Ok(None);
+    };
+    let config = PrusaConfig::read(path).map_err(|e| anyhow::anyhow!("--config: {e}"))?;
+    if let Some(w) = config.warning() {
+        #[allow(clippy::print_stderr)] // a warning for the person at the terminal
+        {
+            eprintln!("warning: --config {}: {w}", path.display());
+        }
+    }
+    Ok(Some(config))
 }
 
 /// The slicer settings the flags ask for (what they leave out stays automatic), checked
@@ -283,11 +304,18 @@ pub fn gcode_scripts(args: &SliceArgs) -> Result<GcodeScripts> {
 ///
 /// # Errors
 /// A value out of range, named by its flag.
-pub fn slice_settings(args: &SliceArgs, process: ProcessKind) -> Result<SliceSettings> {
+pub fn slice_settings(
+    args: &SliceArgs,
+    process: ProcessKind,
+    config: Option<&PrusaConfig>,
+) -> Result<SliceSettings> {
     let mut settings = SliceSettings::default();
     settings.process = process;
     settings.units = args.units;
-    settings.machine = machine(args)?;
+    settings.machine = match config {
+        Some(c) => machine(args)?.or(&c.machine),
+        None => machine(args)?,
+    };
     settings.axis = parse_vec3("axis", &args.axis)?;
     settings.cusp = args.cusp;
     settings.chord = args.chord;
@@ -328,8 +356,9 @@ pub fn slice_settings(args: &SliceArgs, process: ProcessKind) -> Result<SliceSet
 /// unreadable template.
 pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
     let kind = process(args, format)?;
-    let settings = slice_settings(args, kind)?;
-    let scripts = gcode_scripts(args)?;
+    let config = prusa_config(args)?;
+    let settings = slice_settings(args, kind, config.as_ref())?;
+    let scripts = gcode_scripts(args, config.as_ref())?;
     let mut process = Process::of(kind).with_machine(settings.machine);
     if let Some(start) = scripts.start {
         process = process.start_gcode(start);
