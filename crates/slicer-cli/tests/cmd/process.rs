@@ -389,3 +389,170 @@ fn a_prusaslicer_config_sets_the_printer() {
     assert_fails_with(&o, &["--config", "bad.ini", "line 2", "key = value"]);
     assert!(!dir.path().join("bad.gcode").exists());
 }
+
+/// Issue 29: printrun's gcoder (an independent G-code reader; Debian's `printrun`, read by
+/// /usr/bin/python3) parses every line of our G-code. Its time estimate is printed, not
+/// compared: it slows down only where the feed rate changes or a move reverses, not at
+/// corners, so it reads a part of many short curved moves as faster than a planner does
+/// (the wine glass: ours 25% longer; the bunny 7%); the estimator is checked against
+/// PrusaSlicer's own below. Skipped, saying so, where printrun is not installed.
+#[test]
+fn printrun_parses_every_line() {
+    let python = "/usr/bin/python3";
+    let has = std::process::Command::new(python)
+        .args(["-c", "import printrun.gcoder"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has {
+        eprintln!("skipping: printrun's gcoder is not installed (apt-get install printrun)");
+        return;
+    }
+    let (dir, run) = setup();
+    for (name, extra) in [
+        ("g.gcode", &[][..]),
+        (
+            "s.gcode",
+            &["--process", "contours", "--brim-width", "3"][..],
+        ),
+    ] {
+        let mut args = vec![
+            "slice",
+            "synth:wine-glass:20000",
+            "--units",
+            "40",
+            "-o",
+            name,
+        ];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let path = dir.path().join(name);
+        let code = "import sys\nfrom printrun import gcoder\n\
+            g = gcoder.GCode(open(sys.argv[1]).readlines())\n\
+            bad = [l.raw for l in g.lines if l.raw.strip() and not l.raw.strip().startswith(';') and l.command is None]\n\
+            d = g.estimate_duration()[1]\n\
+            print(len(bad), d.total_seconds() if hasattr(d, 'total_seconds') else d, repr(bad[:3]))\n";
+        let out = std::process::Command::new(python)
+            .args(["-c", code, path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout).to_string();
+        let bad: usize = text.split_whitespace().next().unwrap().parse().unwrap();
+        assert_eq!(bad, 0, "{name}: unparsed lines: {text}");
+        eprintln!("{name}: printrun: {text}");
+    }
+}
+
+/// A closed triangle mesh of a sphere of radius `r` mm centred over the bed, as an ASCII
+/// STL.
+fn sphere_stl(r: f64) -> String {
+    let (nu, nv) = (48, 24);
+    let p = |i: usize, j: usize| {
+        let th = std::f64::consts::PI * j as f64 / nv as f64;
+        let ph = std::f64::consts::TAU * i as f64 / nu as f64;
+        [
+            r * th.sin() * ph.cos(),
+            r * th.sin() * ph.sin(),
+            r + r * th.cos(),
+        ]
+    };
+    let mut s = String::from("solid ball\n");
+    let mut tri = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
+        s.push_str(" facet normal 0 0 0\n  outer loop\n");
+        for q in [a, b, c] {
+            s.push_str(&format!("   vertex {} {} {}\n", q[0], q[1], q[2]));
+        }
+        s.push_str("  endloop\n endfacet\n");
+    };
+    for j in 0..nv {
+        for i in 0..nu {
+            let (a, b, c, d) = (p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1));
+            if j > 0 {
+                tri(a, c, b);
+            }
+            if j + 1 < nv {
+                tri(a, d, c);
+            }
+        }
+    }
+    s.push_str("endsolid ball\n");
+    s
+}
+
+/// Issue 29, print time: the estimator that writes our `;TIME:` (Marlin's trapezoid
+/// planner with junction deviation, at 1000 mm/s²) reads PrusaSlicer 2.5's G-code of a
+/// 30 mm ball within 10% of PrusaSlicer's own estimate of it (its machine limits set to
+/// the same acceleration). Skipped, saying so, where PrusaSlicer is not installed.
+#[test]
+fn the_time_estimate_agrees_with_prusaslicers_on_its_own_file() {
+    let Ok(prusa) = which_prusa() else {
+        eprintln!("skipping: prusa-slicer is not installed (apt-get install prusa-slicer)");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("ball.stl"), sphere_stl(15.0)).unwrap();
+    fs::write(
+        dir.path().join("p.ini"),
+        "layer_height = 0.2\nfirst_layer_height = 0.2\nperimeters = 2\nfill_density = 20%\n\
+         perimeter_speed = 40\nexternal_perimeter_speed = 40\ninfill_speed = 40\n\
+         solid_infill_speed = 40\ntop_solid_infill_speed = 40\nfirst_layer_speed = 20\n\
+         travel_speed = 150\ngcode_flavor = marlin2\nmachine_limits_usage = time_estimate_only\n\
+         machine_max_acceleration_extruding = 1000\nmachine_max_acceleration_travel = 1000\n\
+         machine_max_acceleration_x = 1000\nmachine_max_acceleration_y = 1000\n\
+         default_acceleration = 1000\nuse_relative_e_distances = 1\nlayer_gcode = G92 E0\n",
+    )
+    .unwrap();
+    let o = std::process::Command::new(prusa)
+        .args([
+            "--export-gcode",
+            "--load",
+            "p.ini",
+            "-o",
+            "p.gcode",
+            "ball.stl",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let g = fs::read_to_string(dir.path().join("p.gcode")).unwrap();
+    let theirs = g
+        .lines()
+        .find_map(|l| l.strip_prefix("; estimated printing time (normal mode) = "))
+        .map(|t| {
+            t.split_whitespace()
+                .map(|w| {
+                    let (n, unit) = w.split_at(w.len() - 1);
+                    let n: f64 = n.parse().unwrap();
+                    n * match unit {
+                        "d" => 86400.0,
+                        "h" => 3600.0,
+                        "m" => 60.0,
+                        _ => 1.0,
+                    }
+                })
+                .sum::<f64>()
+        })
+        .unwrap();
+    let ours = mls_slicer::estimate_gcode(&g, 1000.0, 0.013).seconds;
+    eprintln!("ours {ours:.0} s, PrusaSlicer's {theirs:.0} s");
+    assert!(
+        (ours / theirs - 1.0).abs() <= 0.10,
+        "ours {ours:.0} s, PrusaSlicer's {theirs:.0} s"
+    );
+}
+
+/// `prusa-slicer` on the PATH.
+fn which_prusa() -> Result<std::path::PathBuf, ()> {
+    std::env::var_os("PATH")
+        .into_iter()
+        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
+        .map(|d| d.join("prusa-slicer"))
+        .find(|p| p.is_file())
+        .ok_or(())
+}
