@@ -1,8 +1,9 @@
 #!/bin/bash
 # The cost of --layer-step in layers on the bunny, a wine glass and a can (docs/process.md):
 # part | step | layers | largest step, steps > 0.05 | steps over the bound | seconds | measured cusp.
-B=${BUNNY:-$(dirname "$0")/../../shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply}
-M=${MLSSLICE:-$(dirname "$0")/../target/release/mlsslice}
+HERE=$(cd "$(dirname "$0")" && pwd)
+B=${BUNNY:-$HERE/../../shared/data/real/stanford_bunny/reconstruction/bun_zipper.ply}
+M=${MLSSLICE:-$HERE/../target/release/mlsslice}
 cd "${TMPDIR:-/tmp}"
 for part in "$B --units 1000 --axis 0,1,0|bunny" "synth:wine-glass:150000 --units 40|wine glass (150000 points, 40 mm per unit)" "synth:can:30000 --units 20|can (30000 points, 20 mm per unit)"; do
   args=${part%%|*}; name=${part##*|}
