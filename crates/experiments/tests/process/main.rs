@@ -207,3 +207,73 @@ fn slm_hatches_lie_inside_their_contours_and_cover_them() {
         );
     }
 }
+
+/// Issue 29, thin walls: the pipe reducer's walls (`RevolvedShape::REDUCER_WALL`, 0.1
+/// units) at 6 mm per unit are 0.6 mm thick, 1.33 line widths: too thin for two loops.
+/// The process's own error is measured against what it is given, the sections' area ×
+/// the layer heights: at `--infill 1` the deposited volume is within 10% of it (the
+/// layers under 1.5 lines get one closed line down the middle of each ring, `thin_ring`;
+/// from 1.5 to 2 lines two loops still overlap). Printed alongside, not asserted: the MLS
+/// sections of so thin a wall are wider than the exact one (+13.6% of its volume here: a
+/// figure of the surface, issue 28's, not of the process), and the thin layers' share.
+#[test]
+fn a_shell_thinner_than_two_lines_deposits_its_volume() {
+    use mls_core::synth::RevolvedShape;
+    use mls_slicer::LayerFrame;
+    use mls_slicer::process::Section;
+    const SHELL_UNITS: Real = 6.0;
+    let shape = RevolvedShape::reducer();
+    let exact = mlsslice_experiments::revolved_volume(&shape) * SHELL_UNITS.powi(3);
+    let settings = SliceSettings::default()
+        .with_process(ProcessKind::Fdm)
+        .with_units(Some(SHELL_UNITS));
+    let (result, opts) = slice_shape(&shape, 60_000, &settings).unwrap();
+    let o = fdm(&opts);
+    let frame = LayerFrame::from_axis(result.axis);
+    // Per layer: the section's area × height, and whether every island is under 1.5 lines.
+    let mut thin_nominal = 0.0;
+    let mut thin_layers = Vec::new();
+    let mut all_nominal = 0.0;
+    for (i, l) in result.layers.iter().enumerate() {
+        let s = Section::of_layer(l, &frame, SHELL_UNITS).unwrap();
+        let v = s.region.area() * l.thickness * SHELL_UNITS;
+        all_nominal += v;
+        let thin = s.region.polygons().iter().all(|p| {
+            p.holes.len() == 1 && mls_slicer::process::mean_width(p) < 1.5 * o.line_width
+        });
+        if thin {
+            thin_nominal += v;
+            thin_layers.push(i);
+        }
+    }
+    let (_, t) = deposited_at(&result, &o, 1.0, SHELL_UNITS).unwrap();
+    // The volume the thin layers' paths deposit: Σ width × height × length.
+    let deposited_in = |layers: &[usize]| -> Real {
+        layers
+            .iter()
+            .map(|&i| {
+                let l = &t.layers[i];
+                l.paths
+                    .iter()
+                    .filter(|p| p.role != PathRole::Skirt)
+                    .map(|p| mls_slicer::process::cross_section(p.width, l.height) * p.length())
+                    .sum::<Real>()
+            })
+            .sum()
+    };
+    let thin_deposited = deposited_in(&thin_layers);
+    let all: Vec<usize> = (0..t.layers.len()).collect();
+    let all_deposited = deposited_in(&all);
+    let err = thin_deposited / thin_nominal.max(1e-9) - 1.0;
+    eprintln!(
+        "0.6 mm shell: exact {exact:.1} mm³, sections {all_nominal:.1} mm³ ({:+.2}%), deposited {all_deposited:.1} mm³ ({:+.2}% of the sections); \
+         layers under 1.5 lines: {} of {}, deposited {thin_deposited:.1} of {thin_nominal:.1} mm³ ({:+.2}%)",
+        100.0 * (all_nominal / exact - 1.0),
+        100.0 * (all_deposited / all_nominal - 1.0),
+        thin_layers.len(),
+        t.layers.len(),
+        100.0 * err,
+    );
+    let process_err = all_deposited / all_nominal - 1.0;
+    assert!(process_err.abs() <= 0.10, "{:+.2}%", 100.0 * process_err);
+}

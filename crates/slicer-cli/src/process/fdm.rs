@@ -10,7 +10,7 @@ use super::infill::{Zigzag, rectilinear};
 use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
-use super::thin_walls::{MIN_THIN_FRACTION, mean_width, thin_wall, thin_width};
+use super::thin_walls::{MIN_THIN_FRACTION, mean_width, thin_ring, thin_wall, thin_width};
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
 use crate::polygon::{Point2, PolygonError};
@@ -110,6 +110,12 @@ pub(super) fn fdm_layer_styled(
         if style.thin_walls
             && let Some(w) = thin_width(&island.nominal, island.compensated.polygons(), width)
             && let Some(path) = thin_wall(&island.nominal, w)
+        {
+            islands.push(vec![vec![path]]);
+            continue;
+        }
+        if style.thin_walls
+            && let Some(path) = thin_ring(&island.nominal, island.compensated.polygons(), width)?
         {
             islands.push(vec![vec![path]]);
             continue;

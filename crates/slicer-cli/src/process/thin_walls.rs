@@ -17,8 +17,9 @@
 
 use mls_core::Real;
 
+use super::compensation::JOIN;
 use super::toolpath::{PathRole, Toolpath};
-use crate::polygon::{Point2, Polygon, distance, polyline_length};
+use crate::polygon::{FillRule, Point2, Polygon, PolygonError, Region, distance, polyline_length};
 
 /// A compensated island is a thin wall below this mean width, × the line width.
 pub const THIN_FACTOR: Real = 0.5;
@@ -229,6 +230,43 @@ pub fn thin_width(nominal: &Polygon, compensated: &[Polygon], width: Real) -> Op
         .then(|| mean_width(nominal))
 }
 
+/// A thin ring: an island with one hole (a tube's wall, a cup's side) whose compensated
+/// ring is narrower than [`THIN_FACTOR`] × `width` on average gets one closed line along
+/// the middle of its compensated ring (its outer boundary moved in by half its mean
+/// width), as wide as the nominal ring's mean width, instead of two loops whose sides
+/// overlap (a 0.6 mm tube wall printed as two 0.45 mm loops deposited +22%). `None`
+/// where the island is not such a ring.
+///
+/// # Errors
+/// A polygon operation's refusal (non-finite data).
+pub fn thin_ring(
+    nominal: &Polygon,
+    compensated: &[Polygon],
+    width: Real,
+) -> Result<Option<Toolpath>, PolygonError> {
+    let [c] = compensated else { return Ok(None) };
+    if c.holes.len() != 1 || nominal.holes.len() != 1 {
+        return Ok(None);
+    }
+    let wc = mean_width(c);
+    if !(wc < THIN_FACTOR * width) {
+        return Ok(None);
+    }
+    let outer = Region::from_rings(std::slice::from_ref(&c.outer), FillRule::EvenOdd)?;
+    let mid = outer.offset(-0.5 * wc, JOIN)?;
+    let [m] = mid.polygons() else { return Ok(None) };
+    if m.outer.len() < 3 {
+        return Ok(None);
+    }
+    Ok(Some(Toolpath {
+        role: PathRole::WallOuter,
+        closed: true,
+        width: mean_width(nominal),
+        points: m.outer.clone(),
+        travel: Vec::new(),
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,13 +302,48 @@ mod tests {
         );
         // Compensated by 0.225: a strip 0.15 wide is thin (mean width below 0.225).
         let c = Region::from_normalised(s.clone())
-            .offset(-0.225, super::super::JOIN)
+            .offset(-0.225, JOIN)
             .unwrap();
         assert!(thin_width(&s, c.polygons(), 0.45).is_some());
         let wide = strip(10.0, 1.2);
         let c = Region::from_normalised(wide.clone())
-            .offset(-0.225, super::super::JOIN)
+            .offset(-0.225, JOIN)
             .unwrap();
         assert!(thin_width(&wide, c.polygons(), 0.45).is_none());
+    }
+
+    #[test]
+    fn a_thin_ring_gets_one_loop_down_its_middle() {
+        let n = 96;
+        let ring = |r: Real, ccw: bool| -> Vec<Point2> {
+            (0..n)
+                .map(|i| {
+                    let t = std::f64::consts::TAU * Real::from(i) / Real::from(n);
+                    let t = if ccw { t } else { -t };
+                    [r * t.cos(), r * t.sin()]
+                })
+                .collect()
+        };
+        let nominal = Region::from_rings(&[ring(10.0, true), ring(9.4, false)], FillRule::EvenOdd)
+            .unwrap()
+            .into_polygons()
+            .remove(0);
+        let comp = Region::from_rings(&[ring(9.775, true), ring(9.625, false)], FillRule::EvenOdd)
+            .unwrap();
+        let loop_ = thin_ring(&nominal, comp.polygons(), 0.45).unwrap().unwrap();
+        assert!(loop_.closed);
+        assert!((loop_.width - 0.6).abs() < 0.01, "{}", loop_.width);
+        for p in &loop_.points {
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            assert!((r - 9.7).abs() < 0.01, "{r}");
+        }
+        // A ring two lines wide keeps its loops.
+        let wide =
+            Region::from_rings(&[ring(9.9, true), ring(9.5, false)], FillRule::EvenOdd).unwrap();
+        assert!(
+            thin_ring(&nominal, wide.polygons(), 0.45)
+                .unwrap()
+                .is_none()
+        );
     }
 }
