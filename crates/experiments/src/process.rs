@@ -217,9 +217,11 @@ pub fn distance_to_ring(p: Point2, ring: &[Point2]) -> Real {
         .fold(Real::INFINITY, Real::min)
 }
 
-/// The largest deviation, mm, of an outer wall's vertex from half a line width inside its
+/// The largest deviation, mm, of an outer wall's vertex from half its width inside its
 /// layer's contour (the distance to the nearest ring of the layer's section minus w/2),
 /// over every layer of `paths` (the toolpaths of `result` at `units` mm per unit).
+/// (An open wall is measured against half a line width, a closed one against half its
+/// own: a thin ring's line is as wide as the ring.)
 ///
 /// # Errors
 /// A layer whose section cannot be built.
@@ -240,7 +242,13 @@ pub fn outer_wall_offset_error(
                     .iter()
                     .map(|r| distance_to_ring(p, r))
                     .fold(Real::INFINITY, Real::min);
-                worst = worst.max((d - 0.5 * line_width).abs());
+                // Half its own width: a thin ring's line is as wide as the ring.
+                let half = if path.closed {
+                    0.5 * path.width
+                } else {
+                    0.5 * line_width
+                };
+                worst = worst.max((d - half).abs());
             }
         }
     }

@@ -238,9 +238,10 @@ fn a_shell_thinner_than_two_lines_deposits_its_volume() {
         let s = Section::of_layer(l, &frame, SHELL_UNITS).unwrap();
         let v = s.region.area() * l.thickness * SHELL_UNITS;
         all_nominal += v;
-        let thin = s.region.polygons().iter().all(|p| {
-            p.holes.len() == 1 && mls_slicer::process::mean_width(p) < 1.5 * o.line_width
-        });
+        let thin =
+            s.region.polygons().iter().all(|p| {
+                p.holes.len() == 1 && mls_slicer::process::mean_width(p) < 1.5 * o.line_width
+            });
         if thin {
             thin_nominal += v;
             thin_layers.push(i);
