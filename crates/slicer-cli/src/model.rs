@@ -288,6 +288,17 @@ pub struct SliceStats {
     /// outline could not take in (a scan's holes and edges bound no area): those layers'
     /// containment is not guaranteed there. 0 for mid.
     pub uncontained_contours: usize,
+    /// The surface's lowest and highest heights along the axis, found by climbing from the
+    /// extreme planning samples: the plan's range for a part to build (`fdm`, `slm`), whose
+    /// first layer starts at the lowest (the G-code's z = 0) and last ends at the highest.
+    /// `None` for the contours alone (their range is the samples').
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<[Real; 2]>,
+    /// The input points' lowest and highest heights along the axis, beside
+    /// [`SliceStats::extremes`]: where the surface's are nearer each other, the MLS surface
+    /// rounds a thin tip away (by about h²κ/2). `None` with `extremes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub data_extremes: Option<[Real; 2]>,
     /// What may make this result unfit for use, each also printed as a `warning:` line.
     pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.

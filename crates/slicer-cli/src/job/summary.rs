@@ -157,6 +157,13 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
         seconds,
         100.0 * seconds / stats.seconds.contours.unwrap_or(f64::NAN).max(1e-9)
     );
+    if let (Some([lo, hi]), Some([dlo, dhi])) = (stats.extremes, stats.data_extremes) {
+        let _ = writeln!(
+            s,
+            "  extremes          the surface from {lo:.6} to {hi:.6} along the axis, climbed (the points: {dlo:.6} to {dhi:.6}): {:.3} mm tall, z = 0 at its lowest point",
+            (hi - lo) * tp.units_mm
+        );
+    }
     if tp.process == ProcessKind::Fdm {
         let _ = writeln!(
             s,

@@ -9,6 +9,7 @@
 //! function of the surface and the plane, and the planning samples in blocks collected in
 //! sample order, so the result is the same for any number of threads, byte for byte.
 
+mod extremes;
 pub(crate) mod layers;
 mod samples;
 mod toolpaths;
@@ -80,9 +81,21 @@ pub fn slice(
     progress.stage(Stage::Plan);
     let t = Instant::now();
     let heights = samples.iter().map(|(_, s)| s.height);
-    let range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| {
+    let mut range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| {
         (lo.min(h), hi.max(h))
     });
+    // A part to build spans the surface's own extremes, found by climbing from the
+    // extreme samples: its first layer starts at the lowest point (the G-code's z = 0), its
+    // last ends at the highest. The contours alone keep the samples' range.
+    let solid = !matches!(opts.process, ProcessOptions::Contours);
+    let mut extent = None;
+    if solid
+        && let Some(e) =
+            extremes::extremes(surface, axis, &samples, opts.contour.data_edge.as_ref())
+    {
+        range = (range.0.min(e.lowest.0), range.1.max(e.highest.0));
+        extent = Some(e);
+    }
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
     // The samples are not needed past here, nor their copy once the planner has prepared
     // its own: free them before the seeds are made (10 M points: about 240 + 150 MB). The
@@ -249,6 +262,16 @@ pub fn slice(
         samples_dropped: sample_counts.1,
         uncontained_contours,
         seconds,
+        extremes: extent.map(|e| [e.lowest.0, e.highest.0]),
+        data_extremes: extent.map(|_| {
+            surface
+                .positions()
+                .iter()
+                .map(|p| p.dot(axis))
+                .fold([Real::INFINITY, Real::NEG_INFINITY], |[lo, hi], z| {
+                    [lo.min(z), hi.max(z)]
+                })
+        }),
         ..SliceStats::default()
     };
     verify::summarise(&mut stats, &layers, &opts.plan);

@@ -10,7 +10,7 @@ use super::infill::{Zigzag, rectilinear};
 use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
-use super::thin_walls::{MIN_THIN_FRACTION, mean_width, thin_wall, thin_width};
+use super::thin_walls::{MIN_THIN_FRACTION, mean_width, thin_wall, thin_width, tip_line};
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
 use crate::polygon::{Point2, PolygonError};
@@ -96,10 +96,16 @@ pub(super) fn fdm_layer_styled(
         // Islands narrower than a line: a thin wall where one fits, instead of nothing.
         for p in section.region.polygons() {
             let w = mean_width(p);
-            if w < MIN_THIN_FRACTION * width || comp.islands.iter().any(|i| i.nominal == *p) {
+            if comp.islands.iter().any(|i| i.nominal == *p) {
                 continue;
             }
-            if let Some(path) = thin_wall(p, w) {
+            // Narrower still: a tip, built as one thin line rather than lost.
+            let path = if w < MIN_THIN_FRACTION * width {
+                tip_line(p, width)
+            } else {
+                thin_wall(p, w)
+            };
+            if let Some(path) = path {
                 stats.dropped_features = stats.dropped_features.saturating_sub(1);
                 stats.dropped_area = (stats.dropped_area - p.area()).max(0.0);
                 islands.push(vec![vec![path]]);

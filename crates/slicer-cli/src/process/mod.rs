@@ -73,7 +73,7 @@ pub use simplify::{
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
 pub use thin_walls::{
-    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width,
+    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width, tip_line,
 };
 pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};
 pub use travel::{IslandPaths, order};

@@ -12,6 +12,10 @@
 //! the tips so the line's round ends stay inside. It is written as an open outer wall
 //! ([`PathRole::WallOuter`]) as wide as the strip's mean width.
 //!
+//! An island narrower still (below [`MIN_THIN_FRACTION`] of a line: the last sections of
+//! an ear's tip) gets one line of that fraction's width between its farthest points
+//! ([`tip_line`]), so a part's thin tips reach their height instead of vanishing.
+//!
 //! A strip that branches (a Y) or a thick island with a thin fin is not handled: the first
 //! gets one line between its two farthest points, the second keeps its loop.
 
@@ -220,6 +224,46 @@ pub fn thin_wall(nominal: &Polygon, wall_width: Real) -> Option<Toolpath> {
     })
 }
 
+/// The line of a tip: an island narrower than [`MIN_THIN_FRACTION`] of a line (an ear's
+/// top, a spike's last sections) that no thin wall fits, which would otherwise be dropped
+/// and leave the part short of its highest point. One line of [`MIN_THIN_FRACTION`] ×
+/// `line_width` between the island's two farthest points (lengthened about its middle to
+/// that width where it is shorter: a dot), so the tip is built to its height, a little
+/// wider than the surface's section. `None` for a degenerate polygon.
+#[must_use]
+pub fn tip_line(nominal: &Polygon, line_width: Real) -> Option<Toolpath> {
+    let ring = &nominal.outer;
+    let mut best: Option<(Real, Point2, Point2)> = None;
+    for (i, &a) in ring.iter().enumerate() {
+        for &b in &ring[i + 1..] {
+            let d = distance(a, b);
+            if best.is_none_or(|(bd, _, _)| d > bd) {
+                best = Some((d, a, b));
+            }
+        }
+    }
+    let (d, a, b) = best?;
+    let width = MIN_THIN_FRACTION * line_width;
+    let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+    let dir = if d > 0.0 {
+        [(b[0] - a[0]) / d, (b[1] - a[1]) / d]
+    } else {
+        [1.0, 0.0]
+    };
+    let half = 0.5 * d.max(width);
+    let points = vec![
+        [mid[0] - half * dir[0], mid[1] - half * dir[1]],
+        [mid[0] + half * dir[0], mid[1] + half * dir[1]],
+    ];
+    (points.iter().all(|p| p[0].is_finite() && p[1].is_finite())).then_some(Toolpath {
+        role: PathRole::WallOuter,
+        closed: false,
+        width,
+        points,
+        travel: Vec::new(),
+    })
+}
+
 /// Whether a compensated island (`compensated`, inset by half of `width` from `nominal`)
 /// is a thin wall; its line's width if so (the nominal mean width).
 #[must_use]
@@ -272,5 +316,20 @@ mod tests {
             .offset(-0.225, super::super::JOIN)
             .unwrap();
         assert!(thin_width(&wide, c.polygons(), 0.45).is_none());
+    }
+
+    #[test]
+    fn a_tip_gets_a_line_through_its_farthest_points() {
+        let tip = strip(0.1, 0.05);
+        let line = tip_line(&tip, 0.45).unwrap();
+        assert!((line.width - MIN_THIN_FRACTION * 0.45).abs() < 1e-12);
+        // Shorter than the line is wide: a dot as long as the line is wide, about its middle.
+        assert!(
+            (line.length() - MIN_THIN_FRACTION * 0.45).abs() < 1e-9,
+            "{line:?}"
+        );
+        let long = strip(0.5, 0.02);
+        let line = tip_line(&long, 0.45).unwrap();
+        assert!((line.length() - 0.5004).abs() < 1e-3, "{line:?}");
     }
 }
