@@ -49,6 +49,8 @@ pub enum Field {
     FirstLayerHeight,
     /// The motor step layer heights are rounded to.
     ZStep,
+    /// The thickness of the shell a one-sided scan is built as.
+    Shell,
     /// The filament diameter.
     Filament,
     /// The nozzle temperature.
@@ -143,6 +145,7 @@ impl Field {
             Field::BottomThickness => "bottom_thickness",
             Field::FirstLayerHeight => "first_layer_height",
             Field::ZStep => "z_step",
+            Field::Shell => "shell",
             Field::Filament => "filament",
             Field::Temperature => "temperature",
             Field::BedTemperature => "bed_temperature",

@@ -75,6 +75,7 @@ mod probe;
 pub mod process;
 mod progress;
 mod settings;
+mod shell;
 mod verify;
 mod warnings;
 
@@ -119,8 +120,9 @@ pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units, unit_axis,
 };
+pub use shell::{MAX_WIDENING, shell_contours};
 pub use verify::Restack;
 #[doc(hidden)]
 pub use verify::{GREEDY_PRECISION, MEASURE_TOLERANCE};
 #[doc(hidden)]
-pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};
+pub use warnings::{FLAT_DEVIATION, MOSTLY_OPEN, NOT_A_SURFACE_FRACTION, mostly_open};

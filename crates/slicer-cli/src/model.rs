@@ -340,6 +340,9 @@ pub enum WarningKind {
     ContainmentViolated,
     /// The input's normals disagreed with their neighbours and were re-oriented.
     NormalsReoriented,
+    /// A part to build whose layers are mostly open lines: a scan seen from one side;
+    /// `--shell` builds it as a solid.
+    MostlyOpen,
     /// A kind this version does not know (from a newer writer).
     #[serde(other)]
     Other,

@@ -62,6 +62,9 @@ pub struct SliceOptions {
     /// line, or than splitting would leave, at the cost of the layers built to find
     /// them). Default: [`Restack::Runs`].
     pub restack: Restack,
+    /// Build the surface as a shell this thick (input units): each layer's section is the
+    /// band within ±shell/2 of the surface ([`crate::shell_contours`]). Default: `None`.
+    pub shell: Option<Real>,
 }
 
 impl SliceOptions {
@@ -82,6 +85,7 @@ impl SliceOptions {
             first_layer: None,
             z_step: None,
             restack: Restack::Runs,
+            shell: None,
         }
     }
 
@@ -115,6 +119,9 @@ impl SliceOptions {
         }
         if let Some(step) = self.z_step {
             positive_length(Field::ZStep, step)?;
+        }
+        if let Some(shell) = self.shell {
+            positive_length(Field::Shell, shell)?;
         }
         if let Some(edge) = &self.contour.data_edge {
             edge.validate()?;

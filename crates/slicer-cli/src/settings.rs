@@ -107,6 +107,11 @@ pub struct MachineSettings {
     /// Layer heights are rounded to whole multiples of this motor step (the layer limits
     /// still hold). Default: `None` (no rounding).
     pub z_step: Option<Real>,
+    /// Build the surface as a shell this thick, mm: the band within ±shell/2 of the MLS
+    /// surface, ended at the data's edge ([`crate::shell_contours`]), for a scan seen from
+    /// one side, whose sections are open lines. Turns the data edge on unless
+    /// [`SliceSettings::data_edge`] says otherwise. Default: `None` (no shell).
+    pub shell: Option<Real>,
     /// FDM filament diameter. Default: 1.75.
     pub filament: Option<Real>,
     /// FDM nozzle temperature, °C, at most [`MachineSettings::MAX_TEMPERATURE`].
@@ -235,6 +240,7 @@ impl MachineSettings {
             (Field::LineWidth, self.line_width),
             (Field::FirstLayerHeight, self.first_layer_height),
             (Field::ZStep, self.z_step),
+            (Field::Shell, self.shell),
             (Field::Filament, self.filament),
             (Field::PrintSpeed, self.print_speed),
             (Field::FirstLayerSpeed, self.first_layer_speed),
@@ -534,6 +540,8 @@ impl SliceSettings {
     pub const fn effective_data_edge(&self) -> Option<DataEdge> {
         match self.data_edge {
             Some(edge) => edge,
+            // A shell ends at the data's edge: past it the surface is extrapolated.
+            None if self.machine.shell.is_some() => Some(DataEdge::DEFAULT),
             None => self.process.default_data_edge(),
         }
     }
@@ -679,6 +687,7 @@ impl SliceSettings {
             first_layer,
             z_step,
             restack: self.restack,
+            shell: self.machine.shell.map(|mm| mm / units),
         };
         opts.validate()?;
         Ok(opts)

@@ -9,6 +9,7 @@
 //! | [`WarningKind::DroppedSamples`] | a planning sample did not reach the surface |
 //! | [`WarningKind::CuspOverBound`] | a layer's measured cusp is over the bound after splitting |
 //! | [`WarningKind::ContainmentViolated`] | a layer lies on the side the containment forbids, or an open contour cannot be contained |
+//! | [`WarningKind::MostlyOpen`] | a part to build (`fdm`, `slm`) without `--shell` whose layers are mostly ([`MOSTLY_OPEN`]) open: a scan seen from one side ([`one_sided`]) |
 
 use mls_core::{MlsSurface, Real, SCATTERED_VARIATION};
 
@@ -17,6 +18,35 @@ use crate::model::{Containment, ResultParams, SliceStats, SliceWarning, WarningK
 /// Fraction of scattered neighbourhoods from which a cloud is said not to look like a
 /// surface ("nearly everywhere").
 pub const NOT_A_SURFACE_FRACTION: Real = 0.8;
+
+/// Share of a run's layers holding an open contour from which its scan is taken for one
+/// seen from one side ([`WarningKind::MostlyOpen`]), whose sections the process stage then
+/// does not close across holes (a side is no hole).
+pub const MOSTLY_OPEN: Real = 0.5;
+
+/// Whether `open_layers` of `layers` are mostly open ([`MOSTLY_OPEN`]).
+#[must_use]
+pub fn mostly_open(open_layers: usize, layers: usize) -> bool {
+    #[allow(clippy::cast_precision_loss)] // counts
+    let share = open_layers as Real / layers.max(1) as Real;
+    layers > 0 && share > MOSTLY_OPEN
+}
+
+/// Adds the [`WarningKind::MostlyOpen`] warning to `stats` of a part to build whose traced
+/// layers hold `open_layers` with an open contour, when they are mostly open.
+pub(crate) fn one_sided(stats: &mut SliceStats, open_layers: usize) {
+    if mostly_open(open_layers, stats.layers) {
+        stats.warnings.push(SliceWarning {
+            kind: WarningKind::MostlyOpen,
+            message: format!(
+                "{open_layers} of {} layers are open lines ({} of {} contours open): a scan \
+                 seen from one side has no inside to fill, so they print as single lines; \
+                 --shell MM prints the surface as a solid MM thick",
+                stats.layers, stats.open_contours, stats.contours
+            ),
+        });
+    }
+}
 
 /// Largest distance from the best-fit plane, in point spacings, of a cloud said to be flat.
 pub const FLAT_DEVIATION: Real = 0.01;

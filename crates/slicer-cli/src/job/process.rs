@@ -140,6 +140,9 @@ impl Process {
         first_layer_height: Real;
         /// Layer heights rounded to whole motor steps of this size, mm. Default: none.
         z_step: Real;
+        /// A one-sided scan built as a shell this thick, mm: the band within ±shell/2 of
+        /// the surface, ended at the data's edge. Default: none.
+        shell: Real;
         /// FDM: filament diameter, mm. Default 1.75.
         filament: Real;
         /// FDM: nozzle temperature, °C. Default 210.

@@ -175,6 +175,11 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
     }
     let _ = writeln!(
         s,
+        "  holes closed      {} outline(s) closed across the scan's holes by {} bridge(s), {:.1} mm long: {:.2} mm² of hole spanned",
+        st.holes_closed, st.bridges, st.bridge_length, st.hole_area
+    );
+    let _ = writeln!(
+        s,
         "  open contours     {} written as single lines (not offset)",
         st.open_lines
     );

@@ -422,6 +422,7 @@ pub fn contour_toolpaths(
                     travel: Vec::new(),
                 })
                 .collect(),
+            hole_area: 0.0,
         })
         .collect();
     Toolpaths {

@@ -31,7 +31,8 @@ pub(crate) struct Extremes {
 /// component, every trial point projected back onto the surface and kept only where the
 /// field is a valid root (and, with `edge`, within the data), until the tangent component
 /// vanishes or no step gains height. Never worse than the samples themselves: `None`
-/// only without samples.
+/// only without samples. (A start that is itself outside the data by `edge` climbs
+/// nowhere: the samples' own height stands.)
 pub(crate) fn extremes(
     surface: &MlsSurface,
     axis: Vec3,

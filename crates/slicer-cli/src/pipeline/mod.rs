@@ -35,8 +35,8 @@ use crate::plan::{
 };
 use crate::polygon::{Point2, signed_area};
 use crate::process::{
-    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover, order,
-    slm_layer,
+    Closed, Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
+    order, slm_layer,
 };
 use crate::{verify, warnings};
 
@@ -89,10 +89,13 @@ pub fn slice(
     // last ends at the highest. The contours alone keep the samples' range.
     let solid = !matches!(opts.process, ProcessOptions::Contours);
     let mut extent = None;
-    if solid
-        && let Some(e) =
-            extremes::extremes(surface, axis, &samples, opts.contour.data_edge.as_ref())
-    {
+    // The climb stays within the data (the default edge test where the contours have
+    // none): past a scan's edge the surface is only extrapolated.
+    let climb_edge = opts
+        .contour
+        .data_edge
+        .unwrap_or(mls_core::DataEdge::DEFAULT);
+    if solid && let Some(e) = extremes::extremes(surface, axis, &samples, Some(&climb_edge)) {
         range = (range.0.min(e.lowest.0), range.1.max(e.highest.0));
         extent = Some(e);
     }
@@ -208,7 +211,7 @@ pub fn slice(
         .iter()
         .map(|b| b.chord_error)
         .fold(0.0, Real::max);
-    let layers: Vec<Layer> = verified
+    let mut layers: Vec<Layer> = verified
         .layers
         .into_iter()
         .enumerate()
@@ -222,6 +225,23 @@ pub fn slice(
             contours: b.contours,
         })
         .collect();
+    // The layers' open figures before a shell closes them: a run mostly open warns.
+    let open_layers_traced = layers
+        .iter()
+        .filter(|l| l.contours.iter().any(|c| !c.closed))
+        .count();
+    if let Some(thickness) = opts.shell {
+        layers.par_iter_mut().try_for_each(|l| {
+            l.contours = crate::shell::shell_contours(
+                surface,
+                frame,
+                l.slice_height,
+                &l.contours,
+                thickness,
+            )?;
+            Ok::<_, Error>(())
+        })?;
+    }
     let contours = layers.iter().map(|l| l.contours.len()).sum();
     let open_contours = layers
         .iter()
@@ -276,6 +296,9 @@ pub fn slice(
     };
     verify::summarise(&mut stats, &layers, &opts.plan);
     stats.warnings = warnings::collect(surface, &stats, &params);
+    if solid && opts.shell.is_none() {
+        warnings::one_sided(&mut stats, open_layers_traced);
+    }
     let result = SliceResult {
         version: 1,
         axis,

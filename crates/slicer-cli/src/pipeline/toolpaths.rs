@@ -53,11 +53,22 @@ pub(crate) fn layer_toolpaths(
     if matches!(process, ProcessOptions::Contours) {
         return Ok(out);
     }
-    let sections: Vec<Section> = result
+    // A solid's sections: open contours closed across the scan's holes; not a scan seen
+    // from one side (mostly open layers: a side is no hole, see --shell).
+    let close = !warnings::mostly_open(result.stats.open_layers, result.layers.len());
+    let (sections, closings): (Vec<Section>, Vec<Closed>) = result
         .layers
         .par_iter()
-        .map(|l| Section::of_layer(l, &frame, units_mm))
-        .collect::<Result<_, _>>()?;
+        .map(|l| {
+            if close {
+                Section::of_layer_closed(l, &frame, units_mm)
+            } else {
+                Section::of_layer(l, &frame, units_mm).map(|s| (s, Closed::default()))
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
     let slabs: Vec<Slab> = result
         .layers
         .iter()
@@ -93,8 +104,18 @@ pub(crate) fn layer_toolpaths(
             Ok::<_, Error>((work.stats, paths))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    for (((w, paths), slab), layer) in layers.into_iter().zip(&slabs).zip(&result.layers) {
+    for ((((w, paths), slab), layer), closed) in layers
+        .into_iter()
+        .zip(&slabs)
+        .zip(&result.layers)
+        .zip(&closings)
+    {
         let s = &mut out.stats;
+        let hole_area = closed.length * (slab.top - slab.bottom);
+        s.holes_closed += closed.rings.len();
+        s.bridges += closed.bridges;
+        s.bridge_length += closed.length;
+        s.hole_area += hole_area;
         s.islands += w.islands;
         s.dropped_features += w.dropped_features;
         s.dropped_area += w.dropped_area;
@@ -115,6 +136,7 @@ pub(crate) fn layer_toolpaths(
             top: slab.top,
             height: slab.top - slab.bottom,
             paths,
+            hole_area,
         });
     }
     Ok(out)

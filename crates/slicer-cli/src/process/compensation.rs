@@ -4,6 +4,7 @@
 
 use mls_core::Real;
 
+use super::holes::{Closed, close_open};
 use crate::model::{Layer, LayerFrame};
 use crate::polygon::{FillRule, Join, Point2, Polygon, PolygonError, Region};
 
@@ -51,6 +52,51 @@ impl Section {
             region: Region::from_rings(&rings, FillRule::EvenOdd)?,
             open,
         })
+    }
+
+    /// [`Section::of_layer`] with the open contours closed across the scan's holes
+    /// ([`close_open`]): the section of a solid to build. Also what the closing did.
+    ///
+    /// # Errors
+    /// As [`Section::of_layer`].
+    pub fn of_layer_closed(
+        layer: &Layer,
+        frame: &LayerFrame,
+        units: Real,
+    ) -> Result<(Self, Closed), PolygonError> {
+        let mut rings = Vec::new();
+        let mut open = Vec::new();
+        for c in &layer.contours {
+            let pts: Vec<Point2> = c
+                .points
+                .iter()
+                .map(|&p| {
+                    let [u, v] = frame.to_layer(p);
+                    [u * units, v * units]
+                })
+                .collect();
+            if c.closed {
+                rings.push(pts);
+            } else if pts.len() >= 2 {
+                open.push(pts);
+            }
+        }
+        if open.is_empty() {
+            return Ok((
+                Self {
+                    region: Region::from_rings(&rings, FillRule::EvenOdd)?,
+                    open,
+                },
+                Closed::default(),
+            ));
+        }
+        let mut closed = close_open(&rings, open);
+        rings.extend(closed.rings.iter().cloned());
+        let section = Self {
+            region: Region::from_rings(&rings, FillRule::EvenOdd)?,
+            open: std::mem::take(&mut closed.open),
+        };
+        Ok((section, closed))
     }
 }
 

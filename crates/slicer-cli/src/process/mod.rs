@@ -9,7 +9,8 @@
 //! ([`rectilinear`]), alternating 90° per layer and joined where cheap; SLM: the
 //! compensated contours and the hatches inside them ([`hatches`]), turning by the hatch
 //! rotation per layer. Open contours are not offset: they are written as single lines and
-//! counted. Then the travel order ([`order`]).
+//! counted. Before all that, for a solid, the open contours are closed across the scan's
+//! holes ([`close_open`], [`Section::of_layer_closed`]). Then the travel order ([`order`]).
 //!
 //! All polygon work is [`crate::polygon`]'s. The orchestration over layers (in
 //! parallel) is [`crate::toolpaths`]; the writers are [`crate::write_fdm_gcode`],
@@ -27,7 +28,7 @@
 //!
 //! One concept per file: `limits` (the processes and their options), `compensation`,
 //! `perimeters`, `infill`, `skins`, `hatches`, `extrusion` (the line's cross-section),
-//! `toolpath` (the result types), `travel`, and one file per process assembling a
+//! `toolpath` (the result types), `travel`, `holes` (closing open contours), and one file per process assembling a
 //! layer (`fdm`, `slm`); for print quality `quality` (the options and the finishing
 //! steps), `simplify`, `seam`, `adhesion` (skirt and brim), `anchors` (infill overlap and
 //! anchors), `thin_walls`, `estimate`.
@@ -39,6 +40,7 @@ mod estimate;
 mod extrusion;
 mod fdm;
 mod hatches;
+mod holes;
 mod infill;
 mod limits;
 mod perimeters;
@@ -58,6 +60,7 @@ pub use estimate::{PrintEstimate, estimate, estimate_gcode};
 pub use extrusion::{cross_section, filament_per_mm, spacing};
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
+pub use holes::{Closed, MAX_BRIDGE_SHARE, close_open};
 pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
 pub use limits::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
 pub use perimeters::{Perimeters, perimeters};

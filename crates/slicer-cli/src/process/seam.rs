@@ -372,6 +372,7 @@ mod tests {
                     top: 0.2 * (index + 1) as Real,
                     height: 0.2,
                     paths,
+                    hole_area: 0.0,
                 })
                 .collect(),
             stats: ProcessStats::default(),

@@ -151,6 +151,19 @@ pub struct LayerToolpaths {
     pub height: Real,
     /// The paths, in print order.
     pub paths: Vec<Toolpath>,
+    /// Area of the scan's holes this layer spans, mm²: the length of the bridges that
+    /// closed its open contours ([`crate::process::close_open`]) × its height.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub hole_area: Real,
+}
+
+/// Whether a figure is 0 (left out of the serialised form).
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "serde's skip_serializing_if"
+)]
+fn is_zero(x: &Real) -> bool {
+    *x == 0.0
 }
 
 /// What the process stage counted.
@@ -164,6 +177,20 @@ pub struct ProcessStats {
     pub dropped_area: Real,
     /// Open contours written as single lines.
     pub open_lines: usize,
+    /// Rings closed across the scan's holes by bridges ([`crate::process::close_open`]):
+    /// open contours that became a solid's outline.
+    #[serde(default)]
+    pub holes_closed: usize,
+    /// The bridges that closed them.
+    #[serde(default)]
+    pub bridges: usize,
+    /// Their length summed over the layers, mm.
+    #[serde(default)]
+    pub bridge_length: Real,
+    /// Area of the scan's holes spanned, mm²: each layer's bridge length × its height,
+    /// summed ([`LayerToolpaths::hole_area`]).
+    #[serde(default)]
+    pub hole_area: Real,
     /// Layers with no path at all.
     pub empty_layers: usize,
     /// Area of the solid skins summed over the layers, mm².

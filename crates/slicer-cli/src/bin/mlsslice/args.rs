@@ -409,6 +409,12 @@ pub struct SliceArgs {
     /// Layers rounded to whole multiples of this motor step, mm (the layer limits hold).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub z_step: Option<f64>,
+    /// Print the surface as a shell MM thick: the band within ±MM/2 of the MLS surface,
+    /// ended at the data's edge, whose sections are closed loops. For a scan seen from one
+    /// side (a single depth-camera view, a face, a relief), whose sections are open lines
+    /// that no hole filling can close.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub shell: Option<f64>,
     /// Height of the first layer, mm. Default: fdm half the nozzle (0.2 mm).
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub first_layer_height: Option<f64>,

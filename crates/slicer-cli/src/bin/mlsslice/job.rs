@@ -211,6 +211,7 @@ fn machine(args: &SliceArgs) -> Result<MachineSettings> {
     m.bottom_thickness = args.bottom_thickness;
     m.first_layer_height = args.first_layer_height;
     m.z_step = args.z_step;
+    m.shell = args.shell;
     m.filament = args.filament;
     m.temperature = args.temperature;
     m.bed_temperature = args.bed_temperature;
