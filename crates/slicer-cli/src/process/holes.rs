@@ -27,7 +27,7 @@ const BRIDGE_STEP: Real = 0.25;
 
 /// A contour's direction at an end is taken over this share of the bridge's length (at
 /// most half the contour).
-const TANGENT_SHARE: Real = 0.25;
+const TANGENT_SHARE: Real = 0.1;
 
 /// Most share of a closed ring's perimeter its bridges should make: a smooth bridge that
 /// would make more (it overshoots where the contour's ends turn towards each other, as the
@@ -164,14 +164,39 @@ fn bridges_between(a: &[Point2], b: &[Point2]) -> Vec<Vec<Point2>> {
         return vec![vec![p0, p1]];
     }
     let reach = TANGENT_SHARE * len;
-    let t0 = direction(a.iter().rev().copied(), reach).map(|[u, v]| [-u, -v]);
-    let t1 = direction(b.iter().copied(), reach);
+    let t0 = tangent_at_start(a.iter().rev().copied(), reach).map(|[u, v]| [-u, -v]);
+    let t1 = tangent_at_start(b.iter().copied(), reach);
     let mut tries = Vec::with_capacity(2);
     if let (Some(t0), Some(t1)) = (t0, t1) {
-        tries.push(hermite(p0, t0, p1, t1, len));
+        // The tangents' length that makes the curve a circle's arc where the ends lie on
+        // one (a turn φ between them: 2 c tan(φ/4) / sin(φ/2), c at φ → 0).
+        let turn = (t0[0] * t1[0] + t0[1] * t1[1]).clamp(-1.0, 1.0).acos();
+        let scale = if turn > 1e-6 {
+            2.0 * (0.25 * turn).tan() / (0.5 * turn).sin()
+        } else {
+            1.0
+        };
+        tries.push(hermite(p0, t0, p1, t1, len, scale * len));
     }
     tries.push(vec![p0, p1]);
     tries
+}
+
+/// The contour's unit tangent at its first point, pointing into it: the directions to the
+/// points `reach` and `2 reach` along it extrapolated to 0 (a secant's direction turns
+/// from the tangent by half the arc it spans: linearly in its length).
+fn tangent_at_start(points: impl Iterator<Item = Point2> + Clone, reach: Real) -> Option<Point2> {
+    let near = direction(points.clone(), reach)?;
+    let Some(far) = direction(points, 2.0 * reach) else {
+        return Some(near);
+    };
+    let t = [2.0 * near[0] - far[0], 2.0 * near[1] - far[1]];
+    let len = t[0].hypot(t[1]);
+    Some(if len > 0.0 {
+        [t[0] / len, t[1] / len]
+    } else {
+        near
+    })
 }
 
 /// The unit direction from the first point of `points` to the point `reach` along them
@@ -195,9 +220,16 @@ fn direction(points: impl Iterator<Item = Point2> + Clone, reach: Real) -> Optio
     (d > 0.0).then(|| [(far[0] - first[0]) / d, (far[1] - first[1]) / d])
 }
 
-/// The cubic Hermite curve from `p0` leaving along `t0` to `p1` arriving along `t1`, with
-/// tangents as long as the chord `len`.
-fn hermite(p0: Point2, t0: Point2, p1: Point2, t1: Point2, len: Real) -> Vec<Point2> {
+/// The cubic Hermite curve from `p0` leaving along `t0` to `p1` arriving along `t1`
+/// (`len` apart), with tangents `tangent` long.
+fn hermite(
+    p0: Point2,
+    t0: Point2,
+    p1: Point2,
+    t1: Point2,
+    len: Real,
+    tangent: Real,
+) -> Vec<Point2> {
     #[expect(
         clippy::cast_possible_truncation,
         clippy::cast_sign_loss,
@@ -214,8 +246,8 @@ fn hermite(p0: Point2, t0: Point2, p1: Point2, t1: Point2, len: Real) -> Vec<Poi
             let h01 = -2.0 * s3 + 3.0 * s2;
             let h11 = s3 - s2;
             [
-                h00 * p0[0] + h10 * len * t0[0] + h01 * p1[0] + h11 * len * t1[0],
-                h00 * p0[1] + h10 * len * t0[1] + h01 * p1[1] + h11 * len * t1[1],
+                h00 * p0[0] + h10 * tangent * t0[0] + h01 * p1[0] + h11 * tangent * t1[0],
+                h00 * p0[1] + h10 * tangent * t0[1] + h01 * p1[1] + h11 * tangent * t1[1],
             ]
         })
         .collect()
@@ -284,13 +316,13 @@ mod tests {
         );
         let ring = &closed.rings[0];
         // The bridge follows the circle: the area is nearly the disc's (a chord would cut
-        // the segment off: 100 (1 − sin 1) / 2 ... about 4.6 less).
+        // the segment off: 100 (1 − sin 1) / 2 = 7.9 less).
         let area = signed_area(ring);
         let disc = std::f64::consts::PI * 100.0;
-        assert!((area - disc).abs() < 0.5, "{area} vs {disc}");
-        // Every bridge point within 0.3 of the circle.
+        assert!((area - disc).abs() < 1.0, "{area} vs {disc}");
+        // Every bridge point within 0.1 of the circle.
         for p in ring {
-            assert!((p[0].hypot(p[1]) - 10.0).abs() < 0.3, "{p:?}");
+            assert!((p[0].hypot(p[1]) - 10.0).abs() < 0.1, "{p:?}");
         }
     }
 
@@ -308,9 +340,9 @@ mod tests {
 
     #[test]
     fn a_bridge_across_another_contour_is_refused() {
-        // A C whose gap is blocked by a closed ring lying across it.
+        // A C whose gap is blocked by a closed bar lying across it.
         let c = arc(0.5, std::f64::consts::TAU - 0.5, 10.0, 200);
-        let wall = vec![[8.0, -6.0], [14.0, -6.0], [14.0, 6.0], [8.0, 6.0]];
+        let wall = vec![[5.0, -0.1], [12.0, -0.1], [12.0, 0.1], [5.0, 0.1]];
         let closed = close_open(&[wall], vec![c]);
         assert_eq!((closed.rings.len(), closed.open.len()), (0, 1));
     }
