@@ -13,6 +13,8 @@ mod interrupted;
 mod outputs;
 mod process;
 mod slicing;
+/// Issue 28: extremes kept, holes closed, shells.
+mod solids;
 mod util;
 /// The warnings of `slice`: stderr lines and the JSON list.
 mod warnings;
