@@ -1064,6 +1064,23 @@ mod tests {
     }
 
     #[test]
+    fn a_shell_ends_at_the_data_edge_in_input_units() {
+        let mut fdm = SliceSettings::default()
+            .with_process(ProcessKind::Fdm)
+            .with_units(Some(1000.0));
+        fdm.machine.shell = Some(2.0);
+        assert_eq!(fdm.effective_data_edge(), Some(DataEdge::DEFAULT));
+        let opts = fdm.resolve_for(0.15, 1e-3).unwrap();
+        assert_eq!(opts.shell, Some(0.002));
+        assert!(opts.contour.data_edge.is_some());
+        // Asked off, it stays off.
+        assert_eq!(fdm.with_data_edge(None).effective_data_edge(), None);
+        fdm.machine.shell = Some(-1.0);
+        let e = fdm.resolve_for(0.15, 1e-3).unwrap_err();
+        assert_eq!(e.field(), Some(Field::Shell), "{e}");
+    }
+
+    #[test]
     fn values_the_process_cannot_build_are_refused() {
         let fdm = SliceSettings::default().with_process(ProcessKind::Fdm);
         let e = SliceSettings {

@@ -130,6 +130,14 @@ fn write_half_cylinder(dir: &Path) {
 }
 
 #[test]
+fn a_negative_shell_is_refused_naming_its_flag() {
+    let (dir, run) = setup();
+    write_half_cylinder(dir.path());
+    let o = run(&["slice", "cap.xyz", "-o", "cap.gcode", "--shell", "-1"]);
+    crate::util::assert_fails_with(&o, &["--shell"]);
+}
+
+#[test]
 fn a_one_sided_scan_warns_naming_shell() {
     let (dir, run) = setup();
     write_half_cylinder(dir.path());
