@@ -51,6 +51,8 @@ pub enum Field {
     ZStep,
     /// The most adjacent layers may differ by.
     LayerStep,
+    /// The thickness of the shell a one-sided scan is built as.
+    Shell,
     /// The filament diameter.
     Filament,
     /// The nozzle temperature.
@@ -146,6 +148,7 @@ impl Field {
             Field::FirstLayerHeight => "first_layer_height",
             Field::ZStep => "z_step",
             Field::LayerStep => "layer_step",
+            Field::Shell => "shell",
             Field::Filament => "filament",
             Field::Temperature => "temperature",
             Field::BedTemperature => "bed_temperature",

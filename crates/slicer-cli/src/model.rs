@@ -297,6 +297,17 @@ pub struct SliceStats {
     /// than the layer step; 0 when not smoothed (then not written).
     #[serde(skip_serializing_if = "is_zero")]
     pub layer_steps_over: usize,
+    /// The surface's lowest and highest heights along the axis, found by climbing from the
+    /// extreme planning samples: the plan's range for a part to build (`fdm`, `slm`), whose
+    /// first layer starts at the lowest (the G-code's z = 0) and last ends at the highest.
+    /// `None` for the contours alone (their range is the samples').
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<[Real; 2]>,
+    /// The input points' lowest and highest heights along the axis, beside
+    /// [`SliceStats::extremes`]: where the surface's are nearer each other, the MLS surface
+    /// rounds a thin tip away (by about h²κ/2). `None` with `extremes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub data_extremes: Option<[Real; 2]>,
     /// What may make this result unfit for use, each also printed as a `warning:` line.
     pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.
@@ -338,6 +349,9 @@ pub enum WarningKind {
     ContainmentViolated,
     /// The input's normals disagreed with their neighbours and were re-oriented.
     NormalsReoriented,
+    /// A part to build whose layers are mostly open lines: a scan seen from one side;
+    /// `--shell` builds it as a solid.
+    MostlyOpen,
     /// A kind this version does not know (from a newer writer).
     #[serde(other)]
     Other,

@@ -112,6 +112,11 @@ pub struct MachineSettings {
     /// Default: FDM [`MachineSettings::DEFAULT_LAYER_STEP`]; SLM and contours not
     /// smoothed. Not applied with [`MachineSettings::z_step`].
     pub layer_step: Option<Real>,
+    /// Build the surface as a shell this thick, mm: the band within ±shell/2 of the MLS
+    /// surface, ended at the data's edge ([`crate::shell_contours`]), for a scan seen from
+    /// one side, whose sections are open lines. Turns the data edge on unless
+    /// [`SliceSettings::data_edge`] says otherwise. Default: `None` (no shell).
+    pub shell: Option<Real>,
     /// FDM filament diameter. Default: 1.75.
     pub filament: Option<Real>,
     /// FDM nozzle temperature, °C, at most [`MachineSettings::MAX_TEMPERATURE`].
@@ -240,6 +245,7 @@ impl MachineSettings {
             first_layer_height: self.first_layer_height.or(fallback.first_layer_height),
             z_step: self.z_step.or(fallback.z_step),
             layer_step: self.layer_step.or(fallback.layer_step),
+            shell: self.shell.or(fallback.shell),
             filament: self.filament.or(fallback.filament),
             temperature: self.temperature.or(fallback.temperature),
             bed_temperature: self.bed_temperature.or(fallback.bed_temperature),
@@ -282,6 +288,7 @@ impl MachineSettings {
             (Field::LineWidth, self.line_width),
             (Field::FirstLayerHeight, self.first_layer_height),
             (Field::ZStep, self.z_step),
+            (Field::Shell, self.shell),
             (Field::Filament, self.filament),
             (Field::PrintSpeed, self.print_speed),
             (Field::FirstLayerSpeed, self.first_layer_speed),
@@ -582,6 +589,8 @@ impl SliceSettings {
     pub const fn effective_data_edge(&self) -> Option<DataEdge> {
         match self.data_edge {
             Some(edge) => edge,
+            // A shell ends at the data's edge: past it the surface is extrapolated.
+            None if self.machine.shell.is_some() => Some(DataEdge::DEFAULT),
             None => self.process.default_data_edge(),
         }
     }
@@ -729,6 +738,7 @@ impl SliceSettings {
             z_step,
             layer_step,
             restack: self.restack,
+            shell: self.machine.shell.map(|mm| mm / units),
         };
         opts.validate()?;
         Ok(opts)
@@ -1118,6 +1128,23 @@ mod tests {
                 .effective_data_edge()
                 .is_some()
         );
+    }
+
+    #[test]
+    fn a_shell_ends_at_the_data_edge_in_input_units() {
+        let mut fdm = SliceSettings::default()
+            .with_process(ProcessKind::Fdm)
+            .with_units(Some(1000.0));
+        fdm.machine.shell = Some(2.0);
+        assert_eq!(fdm.effective_data_edge(), Some(DataEdge::DEFAULT));
+        let opts = fdm.resolve_for(0.15, 1e-3).unwrap();
+        assert_eq!(opts.shell, Some(0.002));
+        assert!(opts.contour.data_edge.is_some());
+        // Asked off, it stays off.
+        assert_eq!(fdm.with_data_edge(None).effective_data_edge(), None);
+        fdm.machine.shell = Some(-1.0);
+        let e = fdm.resolve_for(0.15, 1e-3).unwrap_err();
+        assert_eq!(e.field(), Some(Field::Shell), "{e}");
     }
 
     #[test]

@@ -143,6 +143,9 @@ impl Process {
         /// Adjacent layers differ by at most this much, mm, by thinning layers (0: not
         /// smoothed). Default: FDM 0.05; SLM and contours not smoothed.
         layer_step: Real;
+        /// A one-sided scan built as a shell this thick, mm: the band within ±shell/2 of
+        /// the surface, ended at the data's edge. Default: none.
+        shell: Real;
         /// FDM: filament diameter, mm. Default 1.75.
         filament: Real;
         /// FDM: nozzle temperature, °C. Default 210.

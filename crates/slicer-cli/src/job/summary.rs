@@ -175,6 +175,13 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
         seconds,
         100.0 * seconds / stats.seconds.contours.unwrap_or(f64::NAN).max(1e-9)
     );
+    if let (Some([lo, hi]), Some([dlo, dhi])) = (stats.extremes, stats.data_extremes) {
+        let _ = writeln!(
+            s,
+            "  extremes          the surface from {lo:.6} to {hi:.6} along the axis, climbed (the points: {dlo:.6} to {dhi:.6}): {:.3} mm tall, z = 0 at its lowest point",
+            (hi - lo) * tp.units_mm
+        );
+    }
     if tp.process == ProcessKind::Fdm {
         let _ = writeln!(
             s,
@@ -184,6 +191,11 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
     } else {
         let _ = writeln!(s, "  hatches           {} segments", st.hatches);
     }
+    let _ = writeln!(
+        s,
+        "  holes closed      {} outline(s) closed across the scan's holes by {} bridge(s), {:.1} mm long: {:.2} mm² of hole spanned",
+        st.holes_closed, st.bridges, st.bridge_length, st.hole_area
+    );
     let _ = writeln!(
         s,
         "  open contours     {} written as single lines (not offset)",

@@ -9,6 +9,7 @@
 //! function of the surface and the plane, and the planning samples in blocks collected in
 //! sample order, so the result is the same for any number of threads, byte for byte.
 
+mod extremes;
 pub(crate) mod layers;
 mod samples;
 mod toolpaths;
@@ -34,8 +35,8 @@ use crate::plan::{
 };
 use crate::polygon::{Point2, signed_area};
 use crate::process::{
-    Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover, order,
-    slm_layer,
+    Closed, Cover, LayerToolpaths, ProcessOptions, ProcessStats, Section, Slab, Toolpaths, cover,
+    order, slm_layer,
 };
 use crate::{verify, warnings};
 
@@ -80,9 +81,24 @@ pub fn slice(
     progress.stage(Stage::Plan);
     let t = Instant::now();
     let heights = samples.iter().map(|(_, s)| s.height);
-    let range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| {
+    let mut range = heights.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), h| {
         (lo.min(h), hi.max(h))
     });
+    // A part to build spans the surface's own extremes, found by climbing from the
+    // extreme samples: its first layer starts at the lowest point (the G-code's z = 0), its
+    // last ends at the highest. The contours alone keep the samples' range.
+    let solid = !matches!(opts.process, ProcessOptions::Contours);
+    let mut extent = None;
+    // The climb stays within the data (the default edge test where the contours have
+    // none): past a scan's edge the surface is only extrapolated.
+    let climb_edge = opts
+        .contour
+        .data_edge
+        .unwrap_or(mls_core::DataEdge::DEFAULT);
+    if solid && let Some(e) = extremes::extremes(surface, axis, &samples, Some(&climb_edge)) {
+        range = (range.0.min(e.lowest.0), range.1.max(e.highest.0));
+        extent = Some(e);
+    }
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
     // The samples are not needed past here, nor their copy once the planner has prepared
     // its own: free them before the seeds are made (10 M points: about 240 + 150 MB). The
@@ -214,7 +230,7 @@ pub fn slice(
         .iter()
         .map(|b| b.chord_error)
         .fold(0.0, Real::max);
-    let layers: Vec<Layer> = verified
+    let mut layers: Vec<Layer> = verified
         .layers
         .into_iter()
         .enumerate()
@@ -228,6 +244,23 @@ pub fn slice(
             contours: b.contours,
         })
         .collect();
+    // The layers' open figures before a shell closes them: a run mostly open warns.
+    let open_layers_traced = layers
+        .iter()
+        .filter(|l| l.contours.iter().any(|c| !c.closed))
+        .count();
+    if let Some(thickness) = opts.shell {
+        layers.par_iter_mut().try_for_each(|l| {
+            l.contours = crate::shell::shell_contours(
+                surface,
+                frame,
+                l.slice_height,
+                &l.contours,
+                thickness,
+            )?;
+            Ok::<_, Error>(())
+        })?;
+    }
     let contours = layers.iter().map(|l| l.contours.len()).sum();
     let open_contours = layers
         .iter()
@@ -270,10 +303,23 @@ pub fn slice(
         unsmoothed_layers: smoothing.0,
         layer_steps_over: smoothing.1,
         seconds,
+        extremes: extent.map(|e| [e.lowest.0, e.highest.0]),
+        data_extremes: extent.map(|_| {
+            surface
+                .positions()
+                .iter()
+                .map(|p| p.dot(axis))
+                .fold([Real::INFINITY, Real::NEG_INFINITY], |[lo, hi], z| {
+                    [lo.min(z), hi.max(z)]
+                })
+        }),
         ..SliceStats::default()
     };
     verify::summarise(&mut stats, &layers, &opts.plan);
     stats.warnings = warnings::collect(surface, &stats, &params);
+    if solid && opts.shell.is_none() {
+        warnings::one_sided(&mut stats, open_layers_traced);
+    }
     let result = SliceResult {
         version: 1,
         axis,
