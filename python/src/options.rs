@@ -13,7 +13,7 @@ use mls_core::{
 };
 use mls_slicer::{
     Containment, ContourOptions, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
-    ProcessKind, Restack, Seam, SliceSettings,
+    ProcessKind, Restack, Seam, SliceSettings, SupportMode,
 };
 
 use crate::{error, job_error};
@@ -69,6 +69,11 @@ machine_reals!(
     brim_width,
     acceleration,
     infill_overlap,
+    support_angle,
+    support_spacing,
+    support_z_gap,
+    support_xy_gap,
+    bridge_speed,
 );
 
 /// Every keyword of `slice` but `points`, `normals` and `progress`: the flags of
@@ -139,6 +144,13 @@ pub(crate) const OPTION_NAMES: &[&str] = &[
     "brim_width",
     "acceleration",
     "infill_overlap",
+    "supports",
+    "support_angle",
+    "support_spacing",
+    "support_interface_layers",
+    "support_z_gap",
+    "support_xy_gap",
+    "bridge_speed",
 ];
 
 /// A keyword's value, read with the keyword's name in every error.
@@ -330,6 +342,12 @@ const PROCESSES: &[(&str, ProcessKind)] = &[
     ("fdm", ProcessKind::Fdm),
     ("slm", ProcessKind::Slm),
 ];
+const SUPPORTS: &[(&str, SupportMode)] = &[
+    ("none", SupportMode::None),
+    ("buildplate", SupportMode::Buildplate),
+    ("everywhere", SupportMode::Everywhere),
+];
+
 const SEAMS: &[(&str, Seam)] = &[
     ("aligned", Seam::Aligned),
     ("nearest", Seam::Nearest),
@@ -487,6 +505,10 @@ pub(crate) fn job(
             "perimeters" => machine.perimeters = Some(v.count()?),
             "skirt_loops" => machine.skirt_loops = Some(v.count()?),
             "seam" => machine.seam = Some(v.choice(SEAMS)?),
+            "supports" => machine.supports = Some(v.choice(SUPPORTS)?),
+            "support_interface_layers" => {
+                machine.support_interface_layers = Some(v.count()?);
+            }
             "bed_size" => machine.bed = Some(v.pair()?),
             "start_gcode" => start_gcode = Some(v.template()?),
             "end_gcode" => end_gcode = Some(v.template()?),

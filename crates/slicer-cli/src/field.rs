@@ -95,6 +95,20 @@ pub enum Field {
     Acceleration,
     /// The infill's overlap with the inner wall.
     InfillOverlap,
+    /// Where supports stand.
+    Supports,
+    /// The overhang angle from vertical.
+    SupportAngle,
+    /// The distance between sparse support lines.
+    SupportSpacing,
+    /// The support's dense interface layers.
+    SupportInterfaceLayers,
+    /// The gap between the support and the part above it.
+    SupportZGap,
+    /// The gap between the support and the part beside it.
+    SupportXyGap,
+    /// The speed of bridge lines.
+    BridgeSpeed,
     /// The Gaussian scale h of the MLS surface (input units).
     H,
     /// The multiple of the point spacing the automatic h takes.
@@ -166,6 +180,13 @@ impl Field {
             Field::BrimWidth => "brim_width",
             Field::Acceleration => "acceleration",
             Field::InfillOverlap => "infill_overlap",
+            Field::Supports => "supports",
+            Field::SupportAngle => "support_angle",
+            Field::SupportSpacing => "support_spacing",
+            Field::SupportInterfaceLayers => "support_interface_layers",
+            Field::SupportZGap => "support_z_gap",
+            Field::SupportXyGap => "support_xy_gap",
+            Field::BridgeSpeed => "bridge_speed",
             Field::H => "h",
             Field::HFactor => "h_factor",
             Field::Cutoff => "cutoff",

@@ -88,8 +88,8 @@ pub use error::{Error, short};
 pub use field::Field;
 pub use job::{CancelToken, Job, Process, Sliced, SlicedParts};
 pub use model::{
-    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
-    SliceWarning, StageSeconds, WarningKind,
+    Containment, Contour, Layer, LayerFrame, MethodParam, OverhangStats, ResultParams, SliceResult,
+    SliceStats, SliceWarning, StageSeconds, WarningKind,
 };
 pub use output::write_fdm_gcode_with;
 #[doc(hidden)]
@@ -115,6 +115,7 @@ pub use process::{
     Toolpaths,
 };
 pub use process::{PrintEstimate, QualityOptions, Seam, estimate_gcode, finish_toolpaths};
+pub use process::{SupportMode, SupportOptions};
 pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units, unit_axis,
@@ -123,4 +124,7 @@ pub use verify::Restack;
 #[doc(hidden)]
 pub use verify::{GREEDY_PRECISION, MEASURE_TOLERANCE};
 #[doc(hidden)]
-pub use warnings::{FLAT_DEVIATION, NOT_A_SURFACE_FRACTION};
+pub use warnings::{
+    FLAT_DEVIATION, MIN_WARNED_OVERHANG, MIN_WARNED_SHARE, NOT_A_SURFACE_FRACTION, overhang_stats,
+    overhang_warning,
+};

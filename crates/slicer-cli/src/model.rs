@@ -288,10 +288,44 @@ pub struct SliceStats {
     /// outline could not take in (a scan's holes and edges bound no area): those layers'
     /// containment is not guaranteed there. 0 for mid.
     pub uncontained_contours: usize,
+    /// FDM: the overhangs and what holds them (issue 30), in mm; `None` without the FDM
+    /// process stage (and so never in a JSON file, which holds contours only: the Python
+    /// package's `stats` has it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub overhangs: Option<OverhangStats>,
     /// What may make this result unfit for use, each also printed as a `warning:` line.
     pub warnings: Vec<SliceWarning>,
     /// Seconds per stage.
     pub seconds: StageSeconds,
+}
+
+/// The overhangs of an FDM run and what holds them ([`SliceStats::overhangs`]), mm and mm²:
+/// a layer's overhang is what reaches past the layer below grown by `height ×
+/// tan(support_angle) + w/2`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+#[non_exhaustive]
+pub struct OverhangStats {
+    /// Overhang area summed over the layers, mm².
+    pub area: Real,
+    /// The part of it over the support layer under it, mm².
+    pub supported_area: Real,
+    /// The part of it printed as bridges, mm².
+    pub bridged_area: Real,
+    /// The rest, over air, mm².
+    pub unsupported_area: Real,
+    /// Layers with an overhang.
+    pub layers: usize,
+    /// Bridges (bridged overhang polygons, over the layers).
+    pub bridges: usize,
+    /// Support area summed over the layers, mm².
+    pub support_area: Real,
+    /// Extruded length of the support paths, mm.
+    pub support_length: Real,
+    /// Their volume, mm³.
+    pub support_volume: Real,
+    /// Overhang area of every layer, bottom-up, mm².
+    pub per_layer: Vec<Real>,
 }
 
 /// Something about a run that may make its result unfit for use ([`SliceStats::warnings`]).
@@ -329,6 +363,9 @@ pub enum WarningKind {
     ContainmentViolated,
     /// The input's normals disagreed with their neighbours and were re-oriented.
     NormalsReoriented,
+    /// FDM: overhangs print over air (no supports asked, or the supports asked for cannot
+    /// reach them).
+    UnsupportedOverhang,
     /// A kind this version does not know (from a newer writer).
     #[serde(other)]
     Other,

@@ -12,6 +12,7 @@ use crate::options::{Method, Restack, SliceOptions, check_contour_fractions};
 use crate::plan::{PlanError, PlanOptions, positive_length};
 use crate::process::{
     FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, QualityOptions, Seam, SlmOptions,
+    SupportMode, SupportOptions,
 };
 
 /// How the contours are made, as a user chooses it.
@@ -155,6 +156,23 @@ pub struct MachineSettings {
     /// FDM: sparse infill reaches this fraction of the line width into the inner wall.
     /// Default: 0.15.
     pub infill_overlap: Option<Real>,
+    /// FDM: where supports stand (and whether bridges are printed). Default:
+    /// [`SupportMode::None`].
+    pub supports: Option<SupportMode>,
+    /// FDM: overhang angle from vertical, degrees, in [0, 89]. Default: 50 (Cura's).
+    pub support_angle: Option<Real>,
+    /// FDM: distance between sparse support lines, mm, at least the line width. Default: 2.
+    pub support_spacing: Option<Real>,
+    /// FDM: dense interface layers at the top of the supports (at most 100). Default: 2.
+    pub support_interface_layers: Option<usize>,
+    /// FDM: empty gap between the support and the part above it, mm, at most 5. Default:
+    /// 0.2.
+    pub support_z_gap: Option<Real>,
+    /// FDM: gap between the support and the part beside it, mm, at most 10. Default: 0.6
+    /// × the line width.
+    pub support_xy_gap: Option<Real>,
+    /// FDM: speed of bridge lines, mm/s. Default: 25.
+    pub bridge_speed: Option<Real>,
 }
 
 impl MachineSettings {
@@ -243,6 +261,8 @@ impl MachineSettings {
             (Field::HatchSpacing, self.hatch_spacing),
             (Field::Acceleration, self.acceleration),
             (Field::HatchStripes, self.hatch_stripes),
+            (Field::SupportSpacing, self.support_spacing),
+            (Field::BridgeSpeed, self.bridge_speed),
         ] {
             if let Some(v) = value
                 && !(v.is_finite() && v > 0.0)
@@ -259,6 +279,7 @@ impl MachineSettings {
             (Field::FirstLayerSpeed, self.first_layer_speed),
             (Field::TravelSpeed, self.travel_speed),
             (Field::RetractSpeed, self.retract_speed),
+            (Field::BridgeSpeed, self.bridge_speed),
         ] {
             if let Some(v) = value
                 && !(Self::MIN_SPEED..=Self::MAX_SPEED).contains(&v)
@@ -287,11 +308,50 @@ impl MachineSettings {
             (Field::Resolution, self.resolution),
             (Field::SkirtDistance, self.skirt_distance),
             (Field::BrimWidth, self.brim_width),
+            (Field::SupportZGap, self.support_z_gap),
+            (Field::SupportXyGap, self.support_xy_gap),
         ] {
             if let Some(v) = value
                 && !(v.is_finite() && v >= 0.0)
             {
                 return bad(field, v, "must be a length ≥ 0 in mm");
+            }
+        }
+        if let Some(v) = self.support_z_gap
+            && v > 5.0
+        {
+            return bad(
+                Field::SupportZGap,
+                v,
+                "must be at most 5 mm (a layer or two, 0.1–0.3 mm, is usual)",
+            );
+        }
+        if let Some(v) = self.support_xy_gap
+            && v > 10.0
+        {
+            return bad(
+                Field::SupportXyGap,
+                v,
+                "must be at most 10 mm (about half a line width is usual)",
+            );
+        }
+        if let Some(v) = self.support_angle
+            && !(0.0..=89.0).contains(&v)
+        {
+            return bad(
+                Field::SupportAngle,
+                v,
+                "must be an angle from vertical from 0 to 89 degrees (50 is usual)",
+            );
+        }
+        if let Some(v) = self.support_spacing {
+            let w = self.fdm_options().line_width;
+            if v < w || v > 100.0 {
+                return Err(Error::invalid_owned(
+                    Field::SupportSpacing,
+                    v,
+                    format!("must be from the line width ({w} mm) to 100 mm between support lines"),
+                ));
             }
         }
         if let Some(v) = self.infill
@@ -341,6 +401,15 @@ impl MachineSettings {
                 v,
                 "must be a fraction of the line width from 0 to 1",
             );
+        }
+        if let Some(n) = self.support_interface_layers
+            && n > 100
+        {
+            return Err(Error::InvalidCount {
+                field: Field::SupportInterfaceLayers,
+                value: u64::try_from(n).unwrap_or(u64::MAX),
+                expected: "must be at most 100 layers".into(),
+            });
         }
         for (field, value) in [
             (Field::SkirtLoops, self.skirt_loops),
@@ -418,7 +487,23 @@ impl MachineSettings {
             retract_min_travel: Self::RETRACT_MIN_TRAVEL,
             bed: self.bed.unwrap_or(Self::DEFAULT_BED),
             quality: self.quality(),
+            support: self.support(line_width),
         }
+    }
+
+    /// The support options these settings give for lines `line_width` mm wide, with the
+    /// defaults filled in.
+    #[must_use]
+    pub fn support(&self, line_width: Real) -> SupportOptions {
+        let d = SupportOptions::new(line_width);
+        let mut s = d.with_mode(self.supports.unwrap_or(d.mode));
+        s.angle = self.support_angle.unwrap_or(d.angle);
+        s.spacing = self.support_spacing.unwrap_or(d.spacing);
+        s.interface_layers = self.support_interface_layers.unwrap_or(d.interface_layers);
+        s.z_gap = self.support_z_gap.unwrap_or(d.z_gap);
+        s.xy_gap = self.support_xy_gap.unwrap_or(d.xy_gap);
+        s.bridge_speed = self.bridge_speed.unwrap_or(d.bridge_speed);
+        s
     }
 
     /// The print-quality options these settings give, with the defaults filled in.

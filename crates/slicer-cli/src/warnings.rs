@@ -9,6 +9,7 @@
 //! | [`WarningKind::DroppedSamples`] | a planning sample did not reach the surface |
 //! | [`WarningKind::CuspOverBound`] | a layer's measured cusp is over the bound after splitting |
 //! | [`WarningKind::ContainmentViolated`] | a layer lies on the side the containment forbids, or an open contour cannot be contained |
+//! | [`WarningKind::UnsupportedOverhang`] | FDM: over [`MIN_WARNED_OVERHANG`] mm² of overhang prints over air ([`overhang_warning`]) |
 
 use mls_core::{MlsSurface, Real, SCATTERED_VARIATION};
 
@@ -20,6 +21,85 @@ pub const NOT_A_SURFACE_FRACTION: Real = 0.8;
 
 /// Largest distance from the best-fit plane, in point spacings, of a cloud said to be flat.
 pub const FLAT_DEVIATION: Real = 0.01;
+
+/// Overhang over air below which no warning is given, mm² (and, with supports, below
+/// [`MIN_WARNED_SHARE`] of the overhang).
+pub const MIN_WARNED_OVERHANG: Real = 1.0;
+
+/// With supports, the share of the overhang left over air below which no warning is given.
+pub const MIN_WARNED_SHARE: Real = 0.05;
+
+/// The overhang statistics of FDM toolpaths ([`crate::SliceStats::overhangs`]).
+#[must_use]
+pub fn overhang_stats(t: &crate::process::Toolpaths) -> crate::model::OverhangStats {
+    let s = &t.stats;
+    let per_layer = t
+        .layers
+        .iter()
+        .map(|l| {
+            l.overhang
+                .iter()
+                .map(|r| crate::polygon::signed_area(r))
+                .sum::<Real>()
+        })
+        .collect();
+    crate::model::OverhangStats {
+        area: s.overhang_area,
+        supported_area: s.supported_area,
+        bridged_area: s.bridged_area,
+        unsupported_area: s.unsupported_area(),
+        layers: s.overhang_layers,
+        bridges: s.bridges,
+        support_area: s.support_area,
+        support_length: s.support_length,
+        support_volume: s.support_volume,
+        per_layer,
+    }
+}
+
+/// The warning of overhangs that print over air: without supports, any over
+/// [`MIN_WARNED_OVERHANG`] mm², naming `--supports`; with them, what they leave over air
+/// when it is over that and over [`MIN_WARNED_SHARE`] of the overhang.
+#[must_use]
+pub fn overhang_warning(
+    o: &crate::model::OverhangStats,
+    s: &crate::process::SupportOptions,
+) -> Option<SliceWarning> {
+    use crate::process::SupportMode;
+    let air = o.unsupported_area;
+    if air < MIN_WARNED_OVERHANG {
+        return None;
+    }
+    let message = match s.mode {
+        SupportMode::None => format!(
+            "{air:.0} mm² of overhang in {} layer(s) prints over air (walls leaning out more \
+             than {}° from vertical, --support-angle): add --supports buildplate or --supports \
+             everywhere",
+            o.layers, s.angle
+        ),
+        mode => {
+            if air < MIN_WARNED_SHARE * o.area {
+                return None;
+            }
+            let why = if mode == SupportMode::Buildplate {
+                "supports from the bed cannot reach it past the part (--supports everywhere \
+                 would)"
+            } else {
+                "within the supports' gaps to the part, or too close to the bed"
+            };
+            format!(
+                "{air:.0} mm² of {:.0} mm² of overhang ({:.0}%) prints over air with --supports \
+                 {mode}: {why}",
+                o.area,
+                100.0 * air / o.area.max(1e-12)
+            )
+        }
+    };
+    Some(SliceWarning {
+        kind: WarningKind::UnsupportedOverhang,
+        message,
+    })
+}
 
 /// The warnings of a run on `surface` with these figures, in the order of the table above.
 #[must_use]

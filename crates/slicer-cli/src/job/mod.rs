@@ -671,6 +671,14 @@ impl Job {
                             e.to_string().trim_start_matches("bed_size: ").to_owned(),
                         )
                     })?;
+                    // Overhangs (issue 30): their figures, and a warning where they print
+                    // over air.
+                    let overhangs = crate::warnings::overhang_stats(&tp);
+                    // (Printed with the others at the end, also under --quiet.)
+                    if let Some(w) = crate::warnings::overhang_warning(&overhangs, &o.support) {
+                        result.stats.warnings.push(w);
+                    }
+                    result.stats.overhangs = Some(overhangs);
                 }
                 Some(tp)
             }

@@ -181,6 +181,22 @@ impl Process {
         /// FDM: sparse infill reaches this fraction of the line width into the inner
         /// wall. Default 0.15.
         infill_overlap: Real;
+        /// FDM: where supports stand (`none` also prints no bridges). Default
+        /// [`crate::SupportMode::None`].
+        supports: crate::SupportMode;
+        /// FDM: overhang angle from vertical, degrees. Default 50.
+        support_angle: Real;
+        /// FDM: distance between sparse support lines, mm. Default 2.
+        support_spacing: Real;
+        /// FDM: dense interface layers at the top of the supports. Default 2.
+        support_interface_layers: usize;
+        /// FDM: empty gap between the support and the part above it, mm. Default 0.2.
+        support_z_gap: Real;
+        /// FDM: gap between the support and the part beside it, mm. Default 0.6 × the
+        /// line width.
+        support_xy_gap: Real;
+        /// FDM: speed of bridge lines, mm/s. Default 25.
+        bridge_speed: Real;
     }
 }
 

@@ -166,6 +166,9 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
     } else {
         let _ = writeln!(s, "  hatches           {} segments", st.hatches);
     }
+    if tp.process == ProcessKind::Fdm {
+        overhang_summary(s, st);
+    }
     let _ = writeln!(
         s,
         "  open contours     {} written as single lines (not offset)",
@@ -181,6 +184,29 @@ fn process_summary(s: &mut String, tp: &Toolpaths, stats: &SliceStats, seconds: 
             s,
             "  empty layers      {} (nothing to build)",
             st.empty_layers
+        );
+    }
+}
+
+/// The overhang lines of the summary (issue 30).
+fn overhang_summary(s: &mut String, st: &crate::process::ProcessStats) {
+    let share = |a: f64| 100.0 * a / st.overhang_area.max(1e-12);
+    let _ = writeln!(
+        s,
+        "  overhangs         {:.0} mm² in {} layers: {:.0} mm² over support ({:.0}%), {:.0} mm² bridged ({} bridges), {:.0} mm² over air",
+        st.overhang_area,
+        st.overhang_layers,
+        st.supported_area,
+        share(st.supported_area),
+        st.bridged_area,
+        st.bridges,
+        st.unsupported_area()
+    );
+    if st.support_length > 0.0 {
+        let _ = writeln!(
+            s,
+            "  supports          {:.0} mm² over the layers, {:.0} mm of lines, {:.0} mm³",
+            st.support_area, st.support_length, st.support_volume
         );
     }
 }

@@ -12,6 +12,7 @@ use super::{Fixed, invalid_data, invalid_input};
 use crate::polygon::{Point2, distance};
 use crate::process::{
     FdmOptions, PathRole, QualityOptions, Toolpaths, cross_section, estimate_gcode,
+    path_cross_section,
 };
 
 /// The start and end scripts; `None` writes the built-in Marlin ones.
@@ -113,8 +114,8 @@ impl<W: Write> Machine<'_, W> {
         Ok(())
     }
 
-    /// Travels to `p` (printed), retracting first when the travel is long.
-    fn travel(&mut self, p: &(Real, Real, String, String)) -> io::Result<()> {
+    /// Travels to `p` (printed), retracting first when the travel is long or `always`.
+    fn travel(&mut self, p: &(Real, Real, String, String), always: bool) -> io::Result<()> {
         let target = [p.0, p.1];
         if self.pos == Some(target) {
             return Ok(());
@@ -122,7 +123,7 @@ impl<W: Write> Machine<'_, W> {
         let far = self
             .pos
             .is_none_or(|q| distance(q, target) >= self.o.retract_min_travel);
-        if far {
+        if far || always {
             self.retract()?;
         }
         writeln!(
@@ -161,7 +162,11 @@ impl<W: Write> Machine<'_, W> {
 ///   cross-section ([`cross_section`] of its width and the layer's height) / the
 ///   filament's area.
 /// - Speeds: [`FdmOptions::first_layer_speed`] on layer 0, [`FdmOptions::print_speed`]
-///   above.
+///   above; bridges at [`crate::SupportOptions::bridge_speed`].
+/// - Supports (issue 30): `;TYPE:SUPPORT` and `;TYPE:SUPPORT-INTERFACE`; every travel
+///   from a part's path to a support's or back retracts, however short. Bridges:
+///   `;TYPE:SKIN` then `;BRIDGE` (Cura's marks), E of a round thread
+///   ([`crate::process::bridge_cross_section`] of the path's width, the nozzle).
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] for a part larger than the bed or options that are not
@@ -186,7 +191,7 @@ pub fn write_fdm_gcode<W: Write>(
         .map(|l| {
             l.paths
                 .iter()
-                .map(|p| p.length() * cross_section(p.width, l.height))
+                .map(|p| p.length() * path_cross_section(p.role, p.width, l.height))
                 .sum::<Real>()
         })
         .sum::<Real>()
@@ -276,17 +281,30 @@ pub fn write_fdm_gcode<W: Write>(
             if pts.len() < 2 {
                 continue;
             }
-            m.travel(first)?;
+            // Into or out of a support: retracted, whatever the distance (the travel
+            // crosses the gap between support and part).
+            let to_or_from_support = m
+                .role
+                .is_some_and(|r| r.is_support() != path.role.is_support());
+            m.travel(first, to_or_from_support)?;
             m.unretract()?;
             if m.role != Some(path.role) {
                 writeln!(m.w, ";TYPE:{}", path.role.cura_name())?;
+                if path.role == PathRole::Bridge {
+                    writeln!(m.w, ";BRIDGE")?;
+                }
                 m.role = Some(path.role);
             }
             if m.width != path.width {
                 writeln!(m.w, ";WIDTH:{}", Fixed(path.width, 3))?;
                 m.width = path.width;
             }
-            let per_mm = cross_section(path.width, layer.height) / m.filament_area;
+            let per_mm = path_cross_section(path.role, path.width, layer.height) / m.filament_area;
+            let f_path = if path.role == PathRole::Bridge {
+                Fixed(o.support.bridge_speed * 60.0, 0)
+            } else {
+                f_print
+            };
             let mut at = (first.0, first.1);
             let mut with_feed = true;
             for (i, b) in pts[1..].iter().enumerate() {
@@ -311,7 +329,7 @@ pub fn write_fdm_gcode<W: Write>(
                 m.filament += e;
                 write!(m.w, "G1 X{} Y{} E{}", b.2, b.3, Fixed(e, 5))?;
                 if with_feed {
-                    write!(m.w, " F{f_print}")?;
+                    write!(m.w, " F{f_path}")?;
                     with_feed = false;
                 }
                 writeln!(m.w)?;

@@ -422,6 +422,7 @@ pub fn contour_toolpaths(
                     travel: Vec::new(),
                 })
                 .collect(),
+            overhang: Vec::new(),
         })
         .collect();
     Toolpaths {

@@ -22,6 +22,9 @@ pub const fn role_colour(role: PathRole) -> &'static str {
         PathRole::Contour => "#1f77b4",
         PathRole::Hatch => "#17becf",
         PathRole::Skirt => "#7f7f7f",
+        PathRole::Support => "#bcbd22",
+        PathRole::SupportInterface => "#e377c2",
+        PathRole::Bridge => "#1f3fbf",
     }
 }
 
@@ -32,7 +35,7 @@ pub const fn role_colour(role: PathRole) -> &'static str {
 /// `<g id="layer-N" class="layer">` with a label and one geometry group in data
 /// coordinates (mm, +v up); each path a `<polyline>` (or `<polygon>` for a loop) of
 /// `class` = its role (`wall-outer`, `wall-inner`, `skin`, `fill`, `open-line`,
-/// `contour`, `hatch`), FDM paths drawn as wide as their line (translucent, so overlaps
+/// `contour`, `hatch`, `skirt`, `support`, `support-interface`, `bridge`), FDM paths drawn as wide as their line (translucent, so overlaps
 /// show), contours and hatches with the stroke width of [`SvgOptions::stroke_px`]. A
 /// legend names the colours.
 ///
@@ -142,6 +145,9 @@ pub fn write_toolpaths_svg<W: Write>(mut w: W, t: &Toolpaths, o: &SvgOptions) ->
                 PathRole::Contour => "contour",
                 PathRole::Hatch => "hatch",
                 PathRole::Skirt => "skirt",
+                PathRole::Support => "support",
+                PathRole::SupportInterface => "support-interface",
+                PathRole::Bridge => "bridge",
             };
             let tag = if path.closed { "polygon" } else { "polyline" };
             let wide = matches!(
@@ -151,6 +157,9 @@ pub fn write_toolpaths_svg<W: Write>(mut w: W, t: &Toolpaths, o: &SvgOptions) ->
                     | PathRole::Skin
                     | PathRole::Fill
                     | PathRole::Skirt
+                    | PathRole::Support
+                    | PathRole::SupportInterface
+                    | PathRole::Bridge
             );
             let stroke = if wide {
                 Fixed(path.width, d.max(3)).to_string()

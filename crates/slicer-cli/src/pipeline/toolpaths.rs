@@ -2,6 +2,8 @@
 //! across layers.
 
 use super::*;
+use crate::polygon::Region;
+use crate::process::{Bridge, FdmOptions, LayerSupport};
 
 /// The process stage: the toolpaths of every layer of `result` for `process`, in mm
 /// (`units_mm` per input unit), heights above the lowest layer bottom. Sections and layers
@@ -72,11 +74,19 @@ pub(crate) fn layer_toolpaths(
     let corner: Point2 =
         crate::polygon::bounds_of(sections.iter().filter_map(|s| s.region.bounds()).flatten())
             .map_or([0.0, 0.0], |[lo, _]| lo);
+    let fdm = match process {
+        ProcessOptions::Fdm(o) => Some(o),
+        _ => None,
+    };
+    let across = match fdm {
+        Some(o) => overhangs_and_supports(&regions, &slabs, o)?,
+        None => Across::default(),
+    };
     let layers = (0..sections.len())
         .into_par_iter()
         .map(|i| {
             let height = slabs[i].top - slabs[i].bottom;
-            let work = match process {
+            let mut work = match process {
                 ProcessOptions::Fdm(o) => {
                     let c = if o.infill >= 1.0 {
                         // Solid everywhere: no skin needed.
@@ -84,16 +94,38 @@ pub(crate) fn layer_toolpaths(
                     } else {
                         cover(&regions, &slabs, i, o.top_thickness, o.bottom_thickness)
                     };
-                    crate::process::fdm_layer_with(&sections[i], &c, height, i, o, &o.quality)
+                    let bridges = across.bridges.get(i).map_or(&[][..], Vec::as_slice);
+                    crate::process::fdm_layer_bridged(
+                        &sections[i],
+                        &c,
+                        height,
+                        i,
+                        o,
+                        &o.quality,
+                        bridges,
+                    )
                 }
                 ProcessOptions::Slm(o) => slm_layer(&sections[i], i, o),
                 ProcessOptions::Contours => Ok(crate::process::LayerWork::default()),
             }?;
+            if let (Some(o), Some(s)) = (fdm, across.supports.get(i)) {
+                work.islands.extend(crate::process::support_islands(
+                    s,
+                    height,
+                    o.line_width,
+                    &o.support,
+                )?);
+            }
             let (paths, _) = order(work.islands, corner);
             Ok::<_, Error>((work.stats, paths))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    for (((w, paths), slab), layer) in layers.into_iter().zip(&slabs).zip(&result.layers) {
+    for (i, (((w, paths), slab), layer)) in layers
+        .into_iter()
+        .zip(&slabs)
+        .zip(&result.layers)
+        .enumerate()
+    {
         let s = &mut out.stats;
         s.islands += w.islands;
         s.dropped_features += w.dropped_features;
@@ -109,13 +141,112 @@ pub(crate) fn layer_toolpaths(
         if paths.is_empty() {
             s.empty_layers += 1;
         }
+        let height = slab.top - slab.bottom;
+        for p in paths.iter().filter(|p| p.role.is_support()) {
+            let len = p.length();
+            s.support_length += len;
+            s.support_volume += len * crate::process::cross_section(p.width, height);
+        }
+        let overhang = across.overhangs.get(i).cloned().unwrap_or_default();
         out.layers.push(LayerToolpaths {
             index: layer.index,
             bottom: slab.bottom,
             top: slab.top,
-            height: slab.top - slab.bottom,
+            height,
             paths,
+            overhang: overhang.rings().map(<[_]>::to_vec).collect(),
         });
     }
+    let s = &mut out.stats;
+    s.overhang_area = across.overhangs.iter().map(Region::area).sum();
+    s.overhang_layers = across.overhangs.iter().filter(|o| !o.is_empty()).count();
+    s.supported_area = across.supported_area;
+    s.bridged_area = across.bridged_area;
+    s.bridges = across.bridges.iter().map(Vec::len).sum();
+    s.support_area = across.supports.iter().map(|l| l.support.area()).sum();
     Ok(out)
+}
+
+/// What the layers' neighbours make of each layer (issue 30): its overhang, its bridges,
+/// its support; empty without FDM.
+#[derive(Debug, Default)]
+struct Across {
+    overhangs: Vec<Region>,
+    bridges: Vec<Vec<Bridge>>,
+    supports: Vec<LayerSupport>,
+    supported_area: Real,
+    bridged_area: Real,
+}
+
+/// Every layer's overhang (in parallel); with supports on, its bridges (in parallel) and
+/// the supports (top-down, one layer after the other). The same for any thread count.
+fn overhangs_and_supports(
+    regions: &[Region],
+    slabs: &[Slab],
+    o: &FdmOptions,
+) -> Result<Across, Error> {
+    let so = &o.support;
+    let reach = |i: usize| so.reach(slabs[i].top - slabs[i].bottom, o.line_width);
+    let overhangs: Vec<Region> = (0..regions.len())
+        .into_par_iter()
+        .map(|i| {
+            let below = i.checked_sub(1).and_then(|k| regions.get(k));
+            crate::process::overhang(below, &regions[i], reach(i))
+        })
+        .collect::<Result<_, _>>()?;
+    if !so.mode.is_on() {
+        return Ok(Across {
+            overhangs,
+            ..Across::default()
+        });
+    }
+    let bridges: Vec<Vec<Bridge>> = (0..regions.len())
+        .into_par_iter()
+        .map(|i| match i.checked_sub(1).and_then(|k| regions.get(k)) {
+            Some(below) => {
+                crate::process::find_bridges(&overhangs[i], below, reach(i), o.line_width)
+            }
+            None => Ok(Vec::new()),
+        })
+        .collect::<Result<_, _>>()?;
+    let needs: Vec<Region> = overhangs
+        .par_iter()
+        .zip(&bridges)
+        .map(|(over, b)| {
+            if b.is_empty() {
+                over.clone()
+            } else {
+                over.difference(&Region::union_all(b.iter().map(|b| &b.overhang)))
+            }
+        })
+        .collect();
+    let keep_out: Vec<Region> = regions
+        .par_iter()
+        .map(|r| r.offset(so.xy_gap, crate::process::JOIN))
+        .collect::<Result<_, _>>()?;
+    let supports = crate::process::plan_supports(&needs, &keep_out, slabs, so, o.line_width)?;
+    let bridged_area = overhangs
+        .iter()
+        .zip(&needs)
+        .map(|(over, need)| over.area() - need.area())
+        .sum();
+    let supported_area = (0..regions.len())
+        .into_par_iter()
+        .map(|i| {
+            let need = &needs[i];
+            match crate::process::support_top(slabs, i, so.z_gap) {
+                Some(j) if !need.is_empty() => need.intersection(&supports[j].support).area(),
+                _ => 0.0,
+            }
+        })
+        .collect::<Vec<Real>>()
+        .iter()
+        .sum();
+    Ok(Across {
+        overhangs,
+        bridges,
+        supports,
+        supported_area,
+        bridged_area,
+    })
 }

@@ -8,6 +8,7 @@
 
 use mls_core::Real;
 
+use super::bridges::Bridge;
 use super::compensation::Section;
 use super::fdm::{LayerWork, fdm_layer_styled};
 use super::limits::FdmOptions;
@@ -62,6 +63,23 @@ pub fn fdm_layer_with(
     o: &FdmOptions,
     q: &QualityOptions,
 ) -> Result<LayerWork, PolygonError> {
+    fdm_layer_bridged(section, cover, height, index, o, q, &[])
+}
+
+/// [`fdm_layer_with`] with the solid area within reach of `bridges` (the layer's, from
+/// [`super::find_bridges`]) printed as bridge lines across their span.
+///
+/// # Errors
+/// As [`super::fdm_layer`].
+pub fn fdm_layer_bridged(
+    section: &Section,
+    cover: &Cover,
+    height: Real,
+    index: usize,
+    o: &FdmOptions,
+    q: &QualityOptions,
+    bridges: &[Bridge],
+) -> Result<LayerWork, PolygonError> {
     // `infill_overlap` 0 is the plain infill: lines end at the wall, joins travelled
     // (thin walls still get their line).
     let style = if q.infill_overlap > 0.0 {
@@ -72,7 +90,7 @@ pub fn fdm_layer_with(
             ..LayerStyle::PLAIN
         }
     };
-    fdm_layer_styled(section, cover, height, index, o, style)
+    fdm_layer_styled(section, cover, height, index, o, style, bridges)
 }
 
 #[cfg(test)]

@@ -20,6 +20,24 @@ pub fn spacing(width: Real, height: Real) -> Real {
     cross_section(width, height) / height
 }
 
+/// Area of a bridge thread `width` wide, mm²: a round thread, `π·width²/4` (PrusaSlicer's
+/// bridge flow, whatever the layer's height).
+#[must_use]
+pub fn bridge_cross_section(width: Real) -> Real {
+    PI * width * width / 4.0
+}
+
+/// Area of the cross-section of a path of `role`, `width` wide in a layer `height` high:
+/// [`bridge_cross_section`] for a bridge, [`cross_section`] for every other path.
+#[must_use]
+pub fn path_cross_section(role: super::PathRole, width: Real, height: Real) -> Real {
+    if role == super::PathRole::Bridge {
+        bridge_cross_section(width)
+    } else {
+        cross_section(width, height)
+    }
+}
+
 /// Filament length (mm) pushed per mm of a line, for a filament of `diameter` mm.
 #[must_use]
 pub fn filament_per_mm(width: Real, height: Real, diameter: Real) -> Real {

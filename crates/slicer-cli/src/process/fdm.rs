@@ -4,6 +4,7 @@
 use mls_core::Real;
 
 use super::anchors::LayerStyle;
+use super::bridges::{BRIDGE_EXTRA_SPACING, Bridge};
 use super::compensation::{JOIN, Section, compensate};
 use super::extrusion::spacing;
 use super::infill::{Zigzag, rectilinear};
@@ -63,11 +64,12 @@ pub fn fdm_layer(
     index: usize,
     o: &FdmOptions,
 ) -> Result<LayerWork, PolygonError> {
-    fdm_layer_styled(section, cover, height, index, o, LayerStyle::PLAIN)
+    fdm_layer_styled(section, cover, height, index, o, LayerStyle::PLAIN, &[])
 }
 
 /// [`fdm_layer`] with the sparse infill drawn as `style` says
-/// ([`super::fdm_layer_with`]).
+/// ([`super::fdm_layer_with`]), and the solid area within reach of `bridges` printed as
+/// bridge lines ([`super::find_bridges`]) instead of skin or infill.
 ///
 /// # Errors
 /// As [`fdm_layer`].
@@ -78,6 +80,7 @@ pub(super) fn fdm_layer_styled(
     index: usize,
     o: &FdmOptions,
     style: LayerStyle,
+    bridges: &[Bridge],
 ) -> Result<LayerWork, PolygonError> {
     let width = o.line_width;
     let s = spacing(width, height);
@@ -123,10 +126,31 @@ pub(super) fn fdm_layer_styled(
         if kept.polygons().len() != skin.polygons().len() {
             sparse = per.inside.difference(&kept);
         }
-        let skin = kept;
+        let mut skin = kept;
+        let mut bridge_lines = Vec::new();
+        for b in bridges {
+            let here = per.inside.intersection(&b.area);
+            if here.is_empty() {
+                continue;
+            }
+            skin = skin.difference(&here);
+            sparse = sparse.difference(&here);
+            // Round threads a nozzle wide, a little apart (PrusaSlicer's bridge flow),
+            // joined by travel (a join over air would sag).
+            let d = o.nozzle + BRIDGE_EXTRA_SPACING;
+            bridge_lines.extend(paths(
+                PathRole::Bridge,
+                o.nozzle,
+                rectilinear(&here, b.angle, d, MAX_JOIN_SPACINGS * d)?,
+                false,
+            ));
+        }
         stats.skin_area += skin.area();
         stats.fill_area += sparse.area();
         let mut classes: IslandPaths = per.levels.into_iter().rev().collect();
+        if !bridge_lines.is_empty() {
+            classes.push(bridge_lines);
+        }
         // Lines are joined by travel inside the part (no retraction), not by extruded
         // joins: a join runs in the strip its lines' ends already fill, so extruding it
         // would overfill narrow regions (a 0.7 mm band of solid infill by half) and make

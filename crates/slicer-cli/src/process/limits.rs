@@ -143,6 +143,8 @@ pub struct FdmOptions {
     /// Print quality: path resolution, seams, skirt and brim, infill overlap, the print
     /// estimate's acceleration.
     pub quality: super::QualityOptions,
+    /// Overhangs, supports and bridges (issue 30).
+    pub support: super::SupportOptions,
 }
 
 /// The resolved options of the SLM process, in mm and degrees.

@@ -25,15 +25,22 @@
 //! [`estimate_gcode`] is the print time and filament of a program
 //! ([`crate::write_fdm_gcode_with`] writes them in Cura's header).
 //!
+//! Overhangs, supports and bridges (issue 30), across layers before the per-layer stage:
+//! every layer's [`overhang`], its bridges ([`find_bridges`]), the supports planned
+//! top-down ([`plan_supports`], [`SupportOptions`]); the layer stage prints the bridges
+//! ([`fdm_layer_bridged`]) and the support ([`support_islands`]).
+//!
 //! One concept per file: `limits` (the processes and their options), `compensation`,
 //! `perimeters`, `infill`, `skins`, `hatches`, `extrusion` (the line's cross-section),
 //! `toolpath` (the result types), `travel`, and one file per process assembling a
-//! layer (`fdm`, `slm`); for print quality `quality` (the options and the finishing
+//! layer (`fdm`, `slm`); across layers `supports` (overhangs and the supports under
+//! them) and `bridges` (issue 30); for print quality `quality` (the options and the finishing
 //! steps), `simplify`, `seam`, `adhesion` (skirt and brim), `anchors` (infill overlap and
 //! anchors), `thin_walls`, `estimate`.
 
 mod adhesion;
 mod anchors;
+mod bridges;
 mod compensation;
 mod estimate;
 mod extrusion;
@@ -47,15 +54,21 @@ mod seam;
 mod simplify;
 mod skins;
 mod slm;
+mod supports;
 mod thin_walls;
 mod toolpath;
 mod travel;
 
 pub use adhesion::{SKIRT_JOIN, add_adhesion, adhesion_loops, first_layer_outline};
-pub use anchors::{LayerStyle, fdm_layer_with};
+pub use anchors::{LayerStyle, fdm_layer_bridged, fdm_layer_with};
+pub use bridges::{
+    BRIDGE_ANCHORED, BRIDGE_ANGLES, BRIDGE_EXTRA_SPACING, Bridge, MAX_BRIDGE_SPAN, find_bridges,
+};
 pub use compensation::{Compensated, Island, JOIN, MITER_LIMIT, Section, compensate};
 pub use estimate::{PrintEstimate, estimate, estimate_gcode};
-pub use extrusion::{cross_section, filament_per_mm, spacing};
+pub use extrusion::{
+    bridge_cross_section, cross_section, filament_per_mm, path_cross_section, spacing,
+};
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
 pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
@@ -72,6 +85,10 @@ pub use simplify::{
 };
 pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
+pub use supports::{
+    INTERFACE_GAP, LayerSupport, MIN_OVERHANG_AREA, SupportMode, SupportOptions, overhang,
+    plan_supports, support_islands, support_top,
+};
 pub use thin_walls::{
     MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width,
 };

@@ -372,6 +372,7 @@ mod tests {
                     top: 0.2 * (index + 1) as Real,
                     height: 0.2,
                     paths,
+                    overhang: Vec::new(),
                 })
                 .collect(),
             stats: ProcessStats::default(),

@@ -26,37 +26,57 @@ pub enum PathRole {
     Hatch,
     /// FDM: a skirt or brim loop on the first layer (`;TYPE:SKIRT`, as Cura marks both).
     Skirt,
+    /// FDM: sparse support under an overhang (`;TYPE:SUPPORT`).
+    Support,
+    /// FDM: the dense top layers of a support, under the part (`;TYPE:SUPPORT-INTERFACE`).
+    SupportInterface,
+    /// FDM: a bridge line over air, held at both ends (`;TYPE:SKIN` then `;BRIDGE`, as
+    /// Cura marks its bridge skin), round threads at the bridge speed.
+    Bridge,
 }
 
 impl PathRole {
     /// Cura's `;TYPE:` name, which common G-code viewers know: `WALL-OUTER`,
-    /// `WALL-INNER`, `SKIN`, `FILL`, `SKIRT` (open lines are `WALL-OUTER`, the surface's own
-    /// outline; SLM roles have no G-code name and say `CONTOUR`/`HATCH`).
+    /// `WALL-INNER`, `SKIN`, `FILL`, `SKIRT`, `SUPPORT`, `SUPPORT-INTERFACE` (open lines are
+    /// `WALL-OUTER`, the surface's own outline; bridges are `SKIN`, followed by a `;BRIDGE`
+    /// comment as Cura writes; SLM roles have no G-code name and say `CONTOUR`/`HATCH`).
     #[must_use]
     pub const fn cura_name(self) -> &'static str {
         match self {
             PathRole::WallOuter | PathRole::OpenLine => "WALL-OUTER",
             PathRole::WallInner => "WALL-INNER",
-            PathRole::Skin => "SKIN",
+            PathRole::Skin | PathRole::Bridge => "SKIN",
             PathRole::Fill => "FILL",
             PathRole::Contour => "CONTOUR",
             PathRole::Hatch => "HATCH",
             PathRole::Skirt => "SKIRT",
+            PathRole::Support => "SUPPORT",
+            PathRole::SupportInterface => "SUPPORT-INTERFACE",
         }
     }
 
     /// All roles, in print order within an island (the skirt, on the first layer only,
-    /// before every island).
-    pub const ALL: [PathRole; 8] = [
+    /// before every island; a support is an island of its own, sparse lines before its
+    /// interface).
+    pub const ALL: [PathRole; 11] = [
         PathRole::Skirt,
         PathRole::WallInner,
         PathRole::WallOuter,
         PathRole::OpenLine,
+        PathRole::Bridge,
         PathRole::Skin,
         PathRole::Fill,
         PathRole::Contour,
         PathRole::Hatch,
+        PathRole::Support,
+        PathRole::SupportInterface,
     ];
+
+    /// Whether the path is support (sparse or interface): travels to and from it retract.
+    #[must_use]
+    pub const fn is_support(self) -> bool {
+        matches!(self, PathRole::Support | PathRole::SupportInterface)
+    }
 }
 
 /// One path: a polyline (or a closed loop) of one role and width, in layer (u, v)
@@ -151,6 +171,11 @@ pub struct LayerToolpaths {
     pub height: Real,
     /// The paths, in print order.
     pub paths: Vec<Toolpath>,
+    /// FDM: the layer's overhang (what reaches past the layer below by more than the
+    /// support angle allows, [`super::overhang`]) as rings, outer counter-clockwise and
+    /// holes clockwise, (u, v) in mm; empty where there is none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub overhang: Vec<Vec<Point2>>,
 }
 
 /// What the process stage counted.
@@ -174,6 +199,38 @@ pub struct ProcessStats {
     pub path_length: Real,
     /// Hatch segments (SLM).
     pub hatches: usize,
+    /// FDM: area of the overhangs summed over the layers, mm² ([`super::overhang`]).
+    #[serde(default)]
+    pub overhang_area: Real,
+    /// FDM: the part of it over support (the support layer under it), mm².
+    #[serde(default)]
+    pub supported_area: Real,
+    /// FDM: the part of it bridged, mm².
+    #[serde(default)]
+    pub bridged_area: Real,
+    /// FDM: layers with an overhang.
+    #[serde(default)]
+    pub overhang_layers: usize,
+    /// FDM: bridges (one per bridged overhang polygon and layer).
+    #[serde(default)]
+    pub bridges: usize,
+    /// FDM: area of the supports summed over the layers, mm².
+    #[serde(default)]
+    pub support_area: Real,
+    /// FDM: extruded length of the support paths (interface included), mm.
+    #[serde(default)]
+    pub support_length: Real,
+    /// FDM: their volume (length × the line's cross-section), mm³.
+    #[serde(default)]
+    pub support_volume: Real,
+}
+
+impl ProcessStats {
+    /// Overhang area over neither support nor a bridge, mm².
+    #[must_use]
+    pub fn unsupported_area(&self) -> Real {
+        (self.overhang_area - self.supported_area - self.bridged_area).max(0.0)
+    }
 }
 
 /// The process stage's result: the toolpaths of every layer.

@@ -283,6 +283,27 @@ impl From<SeamArg> for mls_slicer::Seam {
     }
 }
 
+/// Where supports stand, as the CLI spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SupportsArg {
+    /// No supports: overhangs print over air (with a warning).
+    None,
+    /// Supports standing on the bed only.
+    Buildplate,
+    /// Supports on the bed and on the part below.
+    Everywhere,
+}
+
+impl From<SupportsArg> for mls_slicer::SupportMode {
+    fn from(s: SupportsArg) -> Self {
+        match s {
+            SupportsArg::None => Self::None,
+            SupportsArg::Buildplate => Self::Buildplate,
+            SupportsArg::Everywhere => Self::Everywhere,
+        }
+    }
+}
+
 /// Processes, as the CLI spells them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ProcessArg {
@@ -509,6 +530,32 @@ pub struct SliceArgs {
     /// Default: 0.15.
     #[arg(long, allow_negative_numbers = true, value_name = "FRACTION")]
     pub infill_overlap: Option<f64>,
+    /// FDM: supports under overhangs: `none` (overhangs print over air, with a warning),
+    /// `buildplate` (standing on the bed only) or `everywhere` (also on the part); with
+    /// supports, overhangs held on both sides print as bridges. Default: none.
+    #[arg(long, value_enum)]
+    pub supports: Option<SupportsArg>,
+    /// FDM: a wall leaning out more than this from vertical overhangs, degrees (0–89).
+    /// Default: 50 (Cura's).
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
+    pub support_angle: Option<f64>,
+    /// FDM: distance between sparse support lines, mm. Default: 2.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub support_spacing: Option<f64>,
+    /// FDM: dense interface layers at the top of the supports. Default: 2.
+    #[arg(long, value_name = "N")]
+    pub support_interface_layers: Option<usize>,
+    /// FDM: the layers within this distance under an overhang are left empty, so the
+    /// support peels off, mm. Default: 0.2.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub support_z_gap: Option<f64>,
+    /// FDM: supports keep this far from the part beside them, mm. Default: 0.6 × the line
+    /// width.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM")]
+    pub support_xy_gap: Option<f64>,
+    /// FDM: speed of bridge lines, mm/s. Default: 25.
+    #[arg(long, allow_negative_numbers = true, value_name = "MM_S")]
+    pub bridge_speed: Option<f64>,
     /// No progress bar and no summary on stderr (`warning:` lines are still printed).
     #[arg(short, long)]
     pub quiet: bool,

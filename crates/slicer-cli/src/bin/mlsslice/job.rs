@@ -232,6 +232,13 @@ fn machine(args: &SliceArgs) -> Result<MachineSettings> {
     m.brim_width = args.brim_width;
     m.acceleration = args.acceleration;
     m.infill_overlap = args.infill_overlap;
+    m.supports = args.supports.map(mls_slicer::SupportMode::from);
+    m.support_angle = args.support_angle;
+    m.support_spacing = args.support_spacing;
+    m.support_interface_layers = args.support_interface_layers;
+    m.support_z_gap = args.support_z_gap;
+    m.support_xy_gap = args.support_xy_gap;
+    m.bridge_speed = args.bridge_speed;
     Ok(m)
 }
 
