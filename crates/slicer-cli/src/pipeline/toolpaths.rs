@@ -209,33 +209,57 @@ fn overhangs_and_supports(
             None => Ok(Vec::new()),
         })
         .collect::<Result<_, _>>()?;
-    let needs: Vec<Region> = overhangs
-        .par_iter()
-        .zip(&bridges)
-        .map(|(over, b)| {
-            if b.is_empty() {
-                over.clone()
+    // What each layer asks to be supported: near its overhang, over air, less its bridges.
+    let needs: Vec<Region> = (0..regions.len())
+        .into_par_iter()
+        .map(|i| {
+            let (over, b) = (&overhangs[i], &bridges[i]);
+            let Some(below) = i.checked_sub(1).and_then(|k| regions.get(k)) else {
+                return Ok(Region::empty());
+            };
+            let need = crate::process::support_need(over, &regions[i], below, reach(i))?;
+            Ok(if b.is_empty() {
+                need
             } else {
-                over.difference(&Region::union_all(b.iter().map(|b| &b.overhang)))
-            }
+                let bridged = Region::union_all(b.iter().map(|b| &b.area));
+                need.difference(&bridged)
+            })
         })
-        .collect();
+        .collect::<Result<_, crate::polygon::PolygonError>>()?;
     let keep_out: Vec<Region> = regions
         .par_iter()
         .map(|r| r.offset(so.xy_gap, crate::process::JOIN))
         .collect::<Result<_, _>>()?;
     let supports = crate::process::plan_supports(&needs, &keep_out, slabs, so, o.line_width)?;
     let bridged_area = overhangs
+        .par_iter()
+        .zip(&bridges)
+        .map(|(over, b)| {
+            if b.is_empty() {
+                0.0
+            } else {
+                over.intersection(&Region::union_all(b.iter().map(|b| &b.overhang)))
+                    .area()
+            }
+        })
+        .collect::<Vec<Real>>()
         .iter()
-        .zip(&needs)
-        .map(|(over, need)| over.area() - need.area())
         .sum();
+    // The overhang over the support layer under it (bridged parts apart).
     let supported_area = (0..regions.len())
         .into_par_iter()
         .map(|i| {
-            let need = &needs[i];
+            let over = &overhangs[i];
             match crate::process::support_top(slabs, i, so.z_gap) {
-                Some(j) if !need.is_empty() => need.intersection(&supports[j].support).area(),
+                Some(j) if !over.is_empty() && !supports[j].support.is_empty() => {
+                    let b = &bridges[i];
+                    let over = if b.is_empty() {
+                        over.clone()
+                    } else {
+                        over.difference(&Region::union_all(b.iter().map(|b| &b.overhang)))
+                    };
+                    over.intersection(&supports[j].support).area()
+                }
                 _ => 0.0,
             }
         })

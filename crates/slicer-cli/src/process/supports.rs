@@ -186,18 +186,45 @@ pub struct LayerSupport {
 
 /// The layer under which the support of an overhang in a layer starting at `bottom`
 /// begins: the highest layer below `above` (an index) whose top is at least `z_gap` under
-/// `bottom`; `None` when every such layer is too close (the overhang is within the gap of
-/// the bed).
+/// `bottom`; where the gap reaches into the first layer (an overhang of the second layer,
+/// or a gap over the first layer's height), the first layer: that overhang rests on
+/// first-layer support without a gap, and peels off it as a brim does. `None` for the
+/// first layer (on the bed) and past the last layer.
 #[must_use]
 pub fn support_top(slabs: &[Slab], above: usize, z_gap: Real) -> Option<usize> {
     let bottom = slabs.get(above)?.bottom;
-    (0..above.min(slabs.len()))
+    if above == 0 {
+        return None;
+    }
+    (0..above)
         .rev()
         .find(|&j| slabs[j].top <= bottom - z_gap + EPS)
+        .or(Some(0))
+}
+
+/// What layer `i` asks to be supported: its region over air (`region` less `below`) near
+/// its `overhang` (within `reach` of it), so that the thin overhang bands of a slope
+/// (apart by the reach, where each layer rests on the one below) make one column.
+///
+/// # Errors
+/// A polygon operation's refusal (non-finite data).
+pub fn support_need(
+    overhang: &Region,
+    region: &Region,
+    below: &Region,
+    reach: Real,
+) -> Result<Region, PolygonError> {
+    if overhang.is_empty() {
+        return Ok(Region::empty());
+    }
+    Ok(overhang
+        .offset(reach, JOIN)?
+        .intersection(&region.difference(below))
+        .union(overhang))
 }
 
 /// The supports of every layer, top-down (see the module docs): `needs[i]` what layer `i`
-/// asks to be supported (its overhang less what is bridged), `keep_out[j]` the part of
+/// asks to be supported ([`support_need`] of its overhang less what is bridged), `keep_out[j]` the part of
 /// layer j grown by [`SupportOptions::xy_gap`], `slabs` the layers' heights; lines
 /// `line_width` wide. Every input has one entry per layer.
 ///

@@ -36,12 +36,11 @@ fn plan(regions: &[Region], slabs: &[Slab], o: &SupportOptions) -> Vec<LayerSupp
     let needs: Vec<Region> = (0..regions.len())
         .map(|i| {
             let h = slabs[i].top - slabs[i].bottom;
-            overhang(
-                i.checked_sub(1).map(|k| &regions[k]),
-                &regions[i],
-                o.reach(h, W),
-            )
-            .unwrap()
+            let below = i.checked_sub(1).map(|k| &regions[k]);
+            let over = overhang(below, &regions[i], o.reach(h, W)).unwrap();
+            below.map_or_else(Region::empty, |b| {
+                support_need(&over, &regions[i], b, o.reach(h, W)).unwrap()
+            })
         })
         .collect();
     let keep: Vec<Region> = regions
@@ -164,8 +163,10 @@ fn support_top_leaves_the_z_gap_for_any_layer_heights() {
         },
     ];
     // Under layer 3 (bottom 0.35) the gap 0.2 leaves 0.15..0.35 empty: layer 0 is too
-    // high (top 0.2), so nothing: the overhang is within the gap of the bed.
-    assert_eq!(support_top(&s, 3, 0.2), None);
+    // high (top 0.2), so the first layer holds it without a gap.
+    assert_eq!(support_top(&s, 3, 0.2), Some(0));
+    assert_eq!(support_top(&s, 0, 0.2), None);
+    assert_eq!(support_top(&s, 9, 0.2), None);
     assert_eq!(support_top(&s, 3, 0.05), Some(1));
     assert_eq!(support_top(&s, 3, 0.0), Some(2));
 }
