@@ -30,10 +30,11 @@ use serde::{Deserialize, Serialize};
 use super::compensation::JOIN;
 use super::extrusion::spacing;
 use super::infill::rectilinear;
+use super::simplify::simplify_ring;
 use super::skins::Slab;
 use super::toolpath::{PathRole, Toolpath};
 use super::travel::IslandPaths;
-use crate::polygon::{PolygonError, Region};
+use crate::polygon::{FillRule, PolygonError, Region};
 
 /// Where supports may stand.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -175,6 +176,18 @@ pub fn overhang(
         .filtered(|p| p.area() >= MIN_OVERHANG_AREA))
 }
 
+/// Support outlines are simplified within this distance as they are carried down, mm.
+pub const SUPPORT_RESOLUTION: Real = 0.02;
+
+/// `r` with its rings simplified within [`SUPPORT_RESOLUTION`].
+fn coarse(r: &Region) -> Result<Region, PolygonError> {
+    let rings: Vec<Vec<crate::polygon::Point2>> = r
+        .rings()
+        .map(|ring| simplify_ring(ring, SUPPORT_RESOLUTION))
+        .collect();
+    Region::from_rings(&rings, FillRule::NonZero)
+}
+
 /// One layer's support, in the layer's (u, v) in mm.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LayerSupport {
@@ -256,17 +269,22 @@ pub fn plan_supports(
     let mut carry = Region::empty();
     let narrow = |p: &crate::polygon::Polygon| 4.0 * p.area() >= line_width * p.perimeter();
     let mut columns: Vec<Region> = vec![Region::empty(); n];
+    // What starts at each layer: the areas right under the part.
+    let mut tops: Vec<Region> = vec![Region::empty(); n];
     for j in (0..n).rev() {
         let mut s = carry;
         if !starts[j].is_empty() {
             let new = Region::union_all(starts[j].iter().map(|&i| &needs[i]));
             s = s.union(&new);
+            tops[j] = new;
         }
         if s.is_empty() {
             carry = s;
             continue;
         }
-        s = s.difference(&keep_out[j]);
+        // At the support's resolution before the part is cut out (so the cut is exact):
+        // the outlines of every layer below would pile up in the carried region.
+        s = coarse(&s)?.difference(&keep_out[j]);
         if o.mode == SupportMode::Everywhere {
             // Resting on the part: the z gap over it too.
             let bottom = slabs[j].bottom;
@@ -288,7 +306,9 @@ pub fn plan_supports(
             if columns[j].is_empty() {
                 continue;
             }
-            let below = columns[j - 1].clone();
+            // Within the column below at the support's resolution (the cut stays this
+            // layer's own: the result lies inside `columns[j]`).
+            let below = coarse(&columns[j - 1])?;
             columns[j] = columns[j].intersection(&below).filtered(narrow);
         }
     }
@@ -300,18 +320,12 @@ pub fn plan_supports(
         let interface = if o.interface_layers == 0 {
             Region::empty()
         } else {
-            // The part of the column that does not go on for every one of the
-            // interface layers above.
-            let above = (j + 1..=j + o.interface_layers).map(|k| columns.get(k));
-            let mut all: Option<Region> = None;
-            for r in above {
-                let r = r.cloned().unwrap_or_default();
-                all = Some(match all {
-                    None => r,
-                    Some(a) => a.intersection(&r),
-                });
-            }
-            s.difference(&all.unwrap_or_default())
+            // Under what the support holds within the interface layers above (the
+            // columns' own edges, which wander with the walls from layer to layer, stay
+            // sparse).
+            let last = (j + o.interface_layers).min(n);
+            let under = Region::union_all(tops[j..last].iter());
+            s.intersection(&under).filtered(narrow)
         };
         out[j] = LayerSupport {
             support: s.clone(),
