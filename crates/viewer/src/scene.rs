@@ -460,6 +460,24 @@ impl Geometry {
                     }
                 }
             }
+            if view.overhangs
+                && let Some(tp) = &doc.toolpaths
+            {
+                // Each overhang ring at its layer's bottom, in the input's units.
+                let mm = tp.units_mm.max(1e-300);
+                let c = [1.0, 0.25, 0.85];
+                for layer in &tp.layers {
+                    let h = tp.base + layer.bottom / mm;
+                    for ring in &layer.overhang {
+                        let world = |p: &[Real; 2]| frame.to_world([p[0] / mm, p[1] / mm], h);
+                        for (k, p) in ring.iter().enumerate() {
+                            let q = &ring[(k + 1) % ring.len()];
+                            g.lines.push(rel(world(p), c));
+                            g.lines.push(rel(world(q), c));
+                        }
+                    }
+                }
+            }
         }
         g
     }

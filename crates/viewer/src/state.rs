@@ -152,6 +152,9 @@ pub struct ViewOptions {
     pub planes: bool,
     /// Draw the contours. Default: true.
     pub contours: bool,
+    /// Draw the overhangs of the last FDM slice (the areas that reach past the layer below
+    /// by more than the support angle), outlined at their layer's height. Default: false.
+    pub overhangs: bool,
     /// Point size in pixels. Default: 2.
     pub point_size: f32,
     /// In the layer view, input points within this distance of the plane are shown, in
@@ -167,6 +170,7 @@ impl Default for ViewOptions {
             normals: false,
             planes: false,
             contours: true,
+            overhangs: false,
             point_size: 2.0,
             near_band: 1.5,
         }

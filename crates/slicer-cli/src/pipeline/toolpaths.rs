@@ -226,9 +226,16 @@ fn overhangs_and_supports(
             })
         })
         .collect::<Result<_, crate::polygon::PolygonError>>()?;
+    // The part grown by the xy gap, at the support's resolution (a scan's walls have a
+    // point every few hundredths of a mm; the gap is a few tenths).
     let keep_out: Vec<Region> = regions
         .par_iter()
-        .map(|r| r.offset(so.xy_gap, crate::process::JOIN))
+        .map(|r| {
+            crate::process::coarse(&r.offset(
+                so.xy_gap + crate::process::SUPPORT_RESOLUTION,
+                crate::process::JOIN,
+            )?)
+        })
         .collect::<Result<_, _>>()?;
     let supports = crate::process::plan_supports(&needs, &keep_out, slabs, so, o.line_width)?;
     let bridged_area = overhangs

@@ -87,7 +87,7 @@ pub use skins::{Cover, Slab, cover};
 pub use slm::slm_layer;
 pub use supports::{
     INTERFACE_GAP, LayerSupport, MIN_OVERHANG_AREA, SUPPORT_RESOLUTION, SupportMode,
-    SupportOptions, overhang, plan_supports, support_islands, support_need, support_top,
+    SupportOptions, coarse, overhang, plan_supports, support_islands, support_need, support_top,
 };
 pub use thin_walls::{
     MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_wall, thin_width,

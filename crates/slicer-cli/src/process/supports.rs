@@ -179,13 +179,29 @@ pub fn overhang(
 /// Support outlines are simplified within this distance as they are carried down, mm.
 pub const SUPPORT_RESOLUTION: Real = 0.02;
 
-/// `r` with its rings simplified within [`SUPPORT_RESOLUTION`].
-fn coarse(r: &Region) -> Result<Region, PolygonError> {
+/// `r` with its rings simplified within [`SUPPORT_RESOLUTION`] (a region grown by it
+/// first still holds all of `r`).
+///
+/// # Errors
+/// A polygon operation's refusal (non-finite data).
+pub fn coarse(r: &Region) -> Result<Region, PolygonError> {
     let rings: Vec<Vec<crate::polygon::Point2>> = r
         .rings()
         .map(|ring| simplify_ring(ring, SUPPORT_RESOLUTION))
         .collect();
     Region::from_rings(&rings, FillRule::NonZero)
+}
+
+/// The polygons of `r` whose boxes meet the box of `of` (what an operation with `of` can
+/// touch: the rest of a large part is left out of it).
+fn near(r: &Region, of: &Region) -> Region {
+    let Some([lo, hi]) = of.bounds() else {
+        return Region::empty();
+    };
+    r.filtered(|p| {
+        crate::polygon::bounds_of(p.outer.iter().copied())
+            .is_some_and(|[a, b]| a[0] <= hi[0] && b[0] >= lo[0] && a[1] <= hi[1] && b[1] >= lo[1])
+    })
 }
 
 /// One layer's support, in the layer's (u, v) in mm.
@@ -284,7 +300,8 @@ pub fn plan_supports(
         }
         // At the support's resolution before the part is cut out (so the cut is exact):
         // the outlines of every layer below would pile up in the carried region.
-        s = coarse(&s)?.difference(&keep_out[j]);
+        s = coarse(&s)?;
+        s = s.difference(&near(&keep_out[j], &s));
         if o.mode == SupportMode::Everywhere {
             // Resting on the part: the z gap over it too.
             let bottom = slabs[j].bottom;
@@ -292,7 +309,7 @@ pub fn plan_supports(
                 if slabs[k].top <= bottom - o.z_gap + EPS {
                     break;
                 }
-                s = s.difference(&keep_out[k]);
+                s = s.difference(&near(&keep_out[k], &s));
             }
         }
         // Slivers narrower than half a line on average print nothing useful.

@@ -17,7 +17,7 @@ use crate::fixture::sample;
 
 /// What the checker found.
 #[derive(Debug, Default)]
-struct Checked {
+pub(crate) struct Checked {
     layers: Vec<f64>,
     /// Filament pushed by extruding moves of the part (after `;END_START`), mm.
     part_filament: f64,
@@ -43,7 +43,7 @@ fn sample_toolpaths(o: &FdmOptions) -> Toolpaths {
 
 /// Checks a program; returns what it found or the first broken rule with its line.
 #[allow(clippy::too_many_lines)]
-fn check(text: &str) -> Result<Checked, String> {
+pub(crate) fn check(text: &str) -> Result<Checked, String> {
     let known: BTreeMap<&str, &str> = [
         ("G0", "XYZEF"),
         ("G1", "XYZEF"),
@@ -88,7 +88,17 @@ fn check(text: &str) -> Result<Checked, String> {
                 c.layers.push(f64::NAN);
                 layer_z = None;
             } else if let Some(t) = comment.strip_prefix("TYPE:") {
-                if !["WALL-OUTER", "WALL-INNER", "SKIN", "FILL", "SKIRT"].contains(&t) {
+                if ![
+                    "WALL-OUTER",
+                    "WALL-INNER",
+                    "SKIN",
+                    "FILL",
+                    "SKIRT",
+                    "SUPPORT",
+                    "SUPPORT-INTERFACE",
+                ]
+                .contains(&t)
+                {
                     return Err(fail("unknown ;TYPE:"));
                 }
                 c.types.push(t.to_owned());

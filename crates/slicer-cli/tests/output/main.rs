@@ -23,5 +23,7 @@ mod fdm_gcode;
 mod json;
 /// JSON of real slices, validated against `docs/layers.schema.json`.
 mod json_schema;
+/// Supports and bridges (issue 30) on a sphere: overhangs held, nothing inside the part.
+mod supports;
 /// SVG, read back as strict XML with roxmltree.
 mod svg;

@@ -29,6 +29,9 @@ pub fn toolpath_colour(role: PathRole) -> Color32 {
         PathRole::Contour => Color32::from_rgb(80, 170, 255),
         PathRole::Hatch => Color32::from_rgb(60, 210, 220),
         PathRole::Skirt => Color32::from_rgb(150, 150, 150),
+        PathRole::Support => Color32::from_rgb(190, 190, 60),
+        PathRole::SupportInterface => Color32::from_rgb(230, 120, 190),
+        PathRole::Bridge => Color32::from_rgb(60, 90, 230),
     }
 }
 
@@ -44,6 +47,9 @@ pub fn toolpath_name(role: PathRole) -> &'static str {
         PathRole::Contour => "beam contour",
         PathRole::Hatch => "hatch",
         PathRole::Skirt => "skirt",
+        PathRole::Support => "support",
+        PathRole::SupportInterface => "support interface",
+        PathRole::Bridge => "bridge",
     }
 }
 

@@ -155,6 +155,8 @@ pub fn view_ui(ui: &mut egui::Ui, v: &mut ViewOptions) {
         ui.checkbox(&mut v.normals, "normals");
         ui.checkbox(&mut v.planes, "planes");
         ui.checkbox(&mut v.contours, "contours");
+        ui.checkbox(&mut v.overhangs, "overhangs")
+            .on_hover_text("FDM: what reaches past the layer below by more than the support angle");
     });
     ui.add(egui::Slider::new(&mut v.point_size, 1.0..=8.0).text("point size"));
     ui.add(egui::Slider::new(&mut v.near_band, 0.25..=5.0).text("near band (layers)"));
