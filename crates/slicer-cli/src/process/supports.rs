@@ -287,6 +287,8 @@ pub fn plan_supports(
     let mut columns: Vec<Region> = vec![Region::empty(); n];
     // What starts at each layer: the areas right under the part.
     let mut tops: Vec<Region> = vec![Region::empty(); n];
+    // Buildplate: where each layer's incoming support meets the part.
+    let mut hits: Vec<Region> = vec![Region::empty(); n];
     for j in (0..n).rev() {
         let mut s = carry;
         if !starts[j].is_empty() {
@@ -301,7 +303,12 @@ pub fn plan_supports(
         // At the support's resolution before the part is cut out (so the cut is exact):
         // the outlines of every layer below would pile up in the carried region.
         s = coarse(&s)?;
-        s = s.difference(&near(&keep_out[j], &s));
+        let part = near(&keep_out[j], &s);
+        if o.mode == SupportMode::Buildplate && !part.is_empty() {
+            // Where the column meets the part: it would rest on it.
+            hits[j] = s.intersection(&part);
+        }
+        s = s.difference(&part);
         if o.mode == SupportMode::Everywhere {
             // Resting on the part: the z gap over it too.
             let bottom = slabs[j].bottom;
@@ -318,15 +325,17 @@ pub fn plan_supports(
         carry = s;
     }
     if o.mode == SupportMode::Buildplate {
-        // Only what reaches the bed: bottom-up, each layer within the one below.
-        for j in 1..n {
-            if columns[j].is_empty() {
-                continue;
+        // Only what reaches the bed: bottom-up, every column that met the part below is
+        // cut from there up.
+        let mut blocked = Region::empty();
+        for j in 0..n {
+            if !blocked.is_empty() && !columns[j].is_empty() {
+                let b = near(&blocked, &columns[j]);
+                columns[j] = columns[j].difference(&b).filtered(narrow);
             }
-            // Within the column below at the support's resolution (the cut stays this
-            // layer's own: the result lies inside `columns[j]`).
-            let below = coarse(&columns[j - 1])?;
-            columns[j] = columns[j].intersection(&below).filtered(narrow);
+            if !hits[j].is_empty() {
+                blocked = coarse(&blocked.union(&hits[j]))?;
+            }
         }
     }
     for j in 0..n {
