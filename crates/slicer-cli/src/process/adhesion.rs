@@ -25,7 +25,8 @@ pub const SKIRT_JOIN: Join = Join::Round {
     max_angle: std::f64::consts::FRAC_PI_8,
 };
 
-/// The first layer's outline: its closed outer walls' region with the holes filled.
+/// The first layer's outline: its closed outer walls' region, with its support lines (closed
+/// over gaps up to twice [`SUPPORT_CLOSE`]), the holes filled.
 ///
 /// # Errors
 /// A polygon operation's refusal (non-finite data).
@@ -35,10 +36,47 @@ pub fn first_layer_outline(paths: &[Toolpath]) -> Result<Region, PolygonError> {
         .filter(|p| p.closed && p.role == PathRole::WallOuter)
         .map(|p| p.points.clone())
         .collect();
-    let region = Region::from_rings(&rings, FillRule::EvenOdd)?;
+    let mut region = Region::from_rings(&rings, FillRule::EvenOdd)?;
+    // First-layer support (issue 30) is inside the skirt too: its lines as bands, closed
+    // over the gaps between them.
+    let bands: Vec<Vec<Point2>> = paths
+        .iter()
+        .filter(|p| p.role.is_support())
+        .flat_map(|p| {
+            let half = 0.5 * p.width;
+            p.points
+                .windows(2)
+                .enumerate()
+                .filter(|(i, _)| !p.is_travel(*i))
+                .filter_map(move |(_, w)| {
+                    let (a, b) = (w[0], w[1]);
+                    let len = crate::polygon::distance(a, b);
+                    (len > 1e-9).then(|| {
+                        let n = [-(b[1] - a[1]) / len * half, (b[0] - a[0]) / len * half];
+                        vec![
+                            [a[0] + n[0], a[1] + n[1]],
+                            [b[0] + n[0], b[1] + n[1]],
+                            [b[0] - n[0], b[1] - n[1]],
+                            [a[0] - n[0], a[1] - n[1]],
+                        ]
+                    })
+                })
+        })
+        .collect();
+    if !bands.is_empty() {
+        let close = SUPPORT_CLOSE;
+        let support = Region::from_rings(&bands, FillRule::NonZero)?
+            .offset(close, JOIN)?
+            .offset(-close, JOIN)?;
+        region = region.union(&support);
+    }
     let outers: Vec<Vec<Point2>> = region.polygons().iter().map(|p| p.outer.clone()).collect();
     Region::from_rings(&outers, FillRule::NonZero)
 }
+
+/// First-layer support lines this far apart or closer make one area inside the skirt, mm
+/// (half the default support spacing and more).
+const SUPPORT_CLOSE: Real = 1.5;
 
 /// The skirt and brim loops of a first layer whose outer walls are in `paths` (centre
 /// lines, `width` wide, the layer `height` thick), the outermost first.
