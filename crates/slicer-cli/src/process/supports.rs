@@ -319,9 +319,9 @@ pub fn plan_supports(
                 s = s.difference(&near(&keep_out[k], &s));
             }
         }
-        // Slivers narrower than half a line on average print nothing useful.
-        s = s.filtered(narrow);
-        columns[j] = s.clone();
+        // Slivers narrower than half a line on average print nothing useful (but they are
+        // carried down: a slope's thin bands add up to a column).
+        columns[j] = s.filtered(narrow);
         carry = s;
     }
     if o.mode == SupportMode::Buildplate {
