@@ -166,6 +166,11 @@ pub struct SlmOptions {
 /// The process stage's resolved options; [`ProcessOptions::Contours`] runs no stage.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[non_exhaustive]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "made once per run and passed by reference; boxing the FDM options would cost a \
+              `Copy` the callers rely on"
+)]
 pub enum ProcessOptions {
     /// No process stage: the contours as sliced.
     #[default]
