@@ -26,7 +26,7 @@ pub const SKIRT_JOIN: Join = Join::Round {
 };
 
 /// The first layer's outline: its closed outer walls' region, with its support lines (closed
-/// over gaps up to twice [`SUPPORT_CLOSE`]), the holes filled.
+/// over gaps up to 3 mm), the holes filled.
 ///
 /// # Errors
 /// A polygon operation's refusal (non-finite data).
