@@ -92,8 +92,8 @@ pub use error::{Error, short};
 pub use field::Field;
 pub use job::{CancelToken, Job, Process, Sliced, SlicedParts};
 pub use model::{
-    Containment, Contour, Layer, LayerFrame, MethodParam, ResultParams, SliceResult, SliceStats,
-    SliceWarning, StageSeconds, WarningKind,
+    Containment, Contour, Layer, LayerFrame, MethodParam, OverhangStats, ResultParams, SliceResult,
+    SliceStats, SliceWarning, StageSeconds, WarningKind,
 };
 pub use output::write_fdm_gcode_with;
 #[doc(hidden)]
@@ -119,6 +119,7 @@ pub use process::{
     Toolpaths,
 };
 pub use process::{PrintEstimate, QualityOptions, Seam, estimate_gcode, finish_toolpaths};
+pub use process::{SupportMode, SupportOptions};
 pub use settings::{
     MachineSettings, MethodSetting, PLAUSIBLE_PART_MM, SliceSettings, UnitsSuggestion, part_height,
     suggest_units, unit_axis,
@@ -128,4 +129,7 @@ pub use verify::Restack;
 #[doc(hidden)]
 pub use verify::{GREEDY_PRECISION, MEASURE_TOLERANCE};
 #[doc(hidden)]
-pub use warnings::{FLAT_DEVIATION, MOSTLY_OPEN, NOT_A_SURFACE_FRACTION, mostly_open};
+pub use warnings::{
+    FLAT_DEVIATION, MIN_WARNED_OVERHANG, MIN_WARNED_SHARE, MOSTLY_OPEN, NOT_A_SURFACE_FRACTION,
+    mostly_open, overhang_stats, overhang_warning,
+};

@@ -228,6 +228,10 @@ impl OutputOptions {
 /// [`Payload::write_file`]); [`crate::Sliced`] picks the payload for its process.
 #[derive(Debug, Clone)]
 #[non_exhaustive]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one payload is made per file written; its size on the stack does not matter"
+)]
 pub enum Payload<'a> {
     /// The layers and their contours (JSON, CLI, SVG).
     Layers(&'a SliceResult),
@@ -423,6 +427,7 @@ pub fn contour_toolpaths(
                 })
                 .collect(),
             hole_area: 0.0,
+            overhang: Vec::new(),
         })
         .collect();
     Toolpaths {

@@ -143,6 +143,8 @@ pub struct FdmOptions {
     /// Print quality: path resolution, seams, skirt and brim, infill overlap, the print
     /// estimate's acceleration.
     pub quality: super::QualityOptions,
+    /// Overhangs, supports and bridges (issue 30).
+    pub support: super::SupportOptions,
 }
 
 /// The resolved options of the SLM process, in mm and degrees.
@@ -164,6 +166,11 @@ pub struct SlmOptions {
 /// The process stage's resolved options; [`ProcessOptions::Contours`] runs no stage.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[non_exhaustive]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "made once per run and passed by reference; boxing the FDM options would cost a \
+              `Copy` the callers rely on"
+)]
 pub enum ProcessOptions {
     /// No process stage: the contours as sliced.
     #[default]

@@ -373,6 +373,7 @@ mod tests {
                     height: 0.2,
                     paths,
                     hole_area: 0.0,
+                    overhang: Vec::new(),
                 })
                 .collect(),
             stats: ProcessStats::default(),
