@@ -13,7 +13,7 @@ use mls_core::{
 };
 use mls_slicer::{
     Containment, ContourOptions, GcodeTemplate, Job, MachineSettings, MethodSetting, Process,
-    PrusaConfig, ProcessKind, Restack, Seam, SliceSettings, SupportMode,
+    ProcessKind, PrusaConfig, Restack, Seam, SliceSettings, SupportMode,
 };
 
 use crate::{error, job_error};

@@ -196,8 +196,8 @@ struct Across {
     bridged_area: Real,
 }
 
-/// Every layer's overhang (in parallel); with supports on, its bridges (in parallel) and
-/// the supports (top-down, one layer after the other). The same for any thread count.
+/// Every layer's overhang and its bridges (in parallel); with supports on, the supports
+/// (top-down, one layer after the other). The same for any thread count.
 fn overhangs_and_supports(
     regions: &[Region],
     slabs: &[Slab],
@@ -212,12 +212,6 @@ fn overhangs_and_supports(
             crate::process::overhang(below, &regions[i], reach(i))
         })
         .collect::<Result<_, _>>()?;
-    if !so.mode.is_on() {
-        return Ok(Across {
-            overhangs,
-            ..Across::default()
-        });
-    }
     let bridges: Vec<Vec<Bridge>> = (0..regions.len())
         .into_par_iter()
         .map(|i| match i.checked_sub(1).and_then(|k| regions.get(k)) {
@@ -227,6 +221,30 @@ fn overhangs_and_supports(
             None => Ok(Vec::new()),
         })
         .collect::<Result<_, _>>()?;
+    let bridged_area = overhangs
+        .par_iter()
+        .zip(&bridges)
+        .map(|(over, b)| {
+            if b.is_empty() {
+                0.0
+            } else {
+                over.intersection(&Region::union_all(b.iter().map(|b| &b.overhang)))
+                    .area()
+            }
+        })
+        .collect::<Vec<Real>>()
+        .iter()
+        .sum();
+    // Bridges print whether or not supports are asked for: a span held on both sides
+    // needs none.
+    if !so.mode.is_on() {
+        return Ok(Across {
+            overhangs,
+            bridges,
+            bridged_area,
+            ..Across::default()
+        });
+    }
     // What each layer asks to be supported: near its overhang, over air, less its bridges.
     let needs: Vec<Region> = (0..regions.len())
         .into_par_iter()
@@ -256,20 +274,6 @@ fn overhangs_and_supports(
         })
         .collect::<Result<_, _>>()?;
     let supports = crate::process::plan_supports(&needs, &keep_out, slabs, so, o.line_width)?;
-    let bridged_area = overhangs
-        .par_iter()
-        .zip(&bridges)
-        .map(|(over, b)| {
-            if b.is_empty() {
-                0.0
-            } else {
-                over.intersection(&Region::union_all(b.iter().map(|b| &b.overhang)))
-                    .area()
-            }
-        })
-        .collect::<Vec<Real>>()
-        .iter()
-        .sum();
     // The overhang over the support layer under it (bridged parts apart).
     let supported_area = (0..regions.len())
         .into_par_iter()
