@@ -237,3 +237,39 @@ fn with_a_process_the_layer_view_has_toolpaths() {
     model.wait_idle();
     assert!(model.doc.toolpaths.is_none());
 }
+
+/// Issue 30, the 3D view's overhangs: an FDM slice of a sphere has overhangs (its lower
+/// cap), and turning `overhangs` on adds their outlines to the lines drawn, each at a
+/// layer's height within the part.
+#[test]
+fn the_3d_view_outlines_the_overhangs_of_an_fdm_slice() {
+    let mut state = ViewerState {
+        auto_slice: true,
+        ..ViewerState::default()
+    };
+    state.params.process = mls_slicer::ProcessKind::Fdm;
+    state.params.units = Some(20.0);
+    let mut model = Model::new(state);
+    model.apply(Command::Open(Source::parse("synth:sphere:3000")));
+    model.wait_idle();
+    assert!(!model.status.error, "{:?}", model.status);
+    let tp = model
+        .doc
+        .toolpaths
+        .as_ref()
+        .expect("an FDM slice has toolpaths");
+    let rings: usize = tp.layers.iter().map(|l| l.overhang.len()).sum();
+    assert!(rings > 0, "a sphere's lower cap overhangs");
+    let mut view = model.state.view.clone();
+    view.overhangs = false;
+    let off = Geometry::build(&model.doc, &view, model.axis()).lines.len();
+    view.overhangs = true;
+    let on = Geometry::build(&model.doc, &view, model.axis()).lines.len();
+    let segments: usize = tp
+        .layers
+        .iter()
+        .flat_map(|l| &l.overhang)
+        .map(Vec::len)
+        .sum();
+    assert_eq!(on - off, 2 * segments, "{on} vs {off} lines");
+}
