@@ -260,7 +260,7 @@ fn the_3d_view_outlines_the_overhangs_of_an_fdm_slice() {
         .expect("an FDM slice has toolpaths");
     let rings: usize = tp.layers.iter().map(|l| l.overhang.len()).sum();
     assert!(rings > 0, "a sphere's lower cap overhangs");
-    let mut view = model.state.view.clone();
+    let mut view = model.state.view;
     view.overhangs = false;
     let off = Geometry::build(&model.doc, &view, model.axis()).lines.len();
     view.overhangs = true;
