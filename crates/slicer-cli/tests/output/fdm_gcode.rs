@@ -226,12 +226,20 @@ fn the_fdm_gcode_passes_the_checker_and_deposits_the_toolpaths_volume() {
             c.types
         );
     }
-    // The filament is the toolpaths' volume: length × ((w − h) h + π h²/4) / filament area.
+    // The filament is the toolpaths' volume: length × ((w − h) h + π h²/4) / filament area
+    // (a bridge: a round thread, π w²/4, PrusaSlicer's bridge flow).
     let volume: f64 = t
         .layers
         .iter()
         .flat_map(|l| l.paths.iter().map(move |p| (l.height, p)))
-        .map(|(h, p)| p.length() * ((p.width - h) * h + PI * h * h / 4.0))
+        .map(|(h, p)| {
+            let section = if p.role == mls_slicer::PathRole::Bridge {
+                PI * p.width * p.width / 4.0
+            } else {
+                (p.width - h) * h + PI * h * h / 4.0
+            };
+            p.length() * section
+        })
         .sum();
     let filament = volume / (PI * 0.25 * o.filament * o.filament);
     assert!(
