@@ -207,7 +207,8 @@ def printrun(path):
         "import sys\nfrom printrun import gcoder\n"
         "g = gcoder.GCode(open(sys.argv[1]).readlines())\n"
         "bad = sum(1 for l in g.lines if l.raw.strip() and not l.raw.strip().startswith(';') and l.command is None)\n"
-        "print(bad, g.estimate_duration()[1].total_seconds() if hasattr(g.estimate_duration()[1], 'total_seconds') else g.estimate_duration()[1])\n"
+        "d = g.estimate_duration()[1]\n"
+        "print(bad, d.total_seconds() if hasattr(d, 'total_seconds') else d)\n"
     )
     if not Path(py).exists():
         return None

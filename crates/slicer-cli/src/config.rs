@@ -83,7 +83,7 @@ pub struct PrusaConfig {
 }
 
 /// The keys read (the rest are [`PrusaConfig::ignored`]).
-const READ: [&str; 31] = [
+const READ: [&str; 30] = [
     "nozzle_diameter",
     "filament_diameter",
     "bed_shape",
@@ -114,7 +114,6 @@ const READ: [&str; 31] = [
     "machine_max_acceleration_extruding",
     "start_gcode",
     "end_gcode",
-    "first_layer_temperature",
 ];
 
 /// PrusaSlicer's script placeholders and this crate's of the same meaning.
@@ -297,15 +296,34 @@ impl Reader<'_> {
         (!first.is_empty() && first != "nil").then_some(first)
     }
 
+    /// The first value of `key` as a number or a percentage (`20%`), or the error saying
+    /// it must be `expected`.
+    fn value(&self, key: &str, expected: &'static str) -> Result<Option<Value>, ConfigError> {
+        let Some(v) = self.first(key) else {
+            return Ok(None);
+        };
+        let (text, percent) = match v.strip_suffix('%') {
+            Some(p) => (p.trim(), true),
+            None => (v, false),
+        };
+        let x = text
+            .parse::<Real>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| self.bad(key, expected))?;
+        Ok(Some(if percent {
+            Value::Percent(x)
+        } else {
+            Value::Number(x)
+        }))
+    }
+
     fn number(&self, key: &str) -> Result<Option<Real>, ConfigError> {
-        self.first(key)
-            .map(|v| {
-                v.parse::<Real>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| self.bad(key, "a number"))
-            })
-            .transpose()
+        match self.value(key, "a number")? {
+            Some(Value::Number(x)) => Ok(Some(x)),
+            Some(Value::Percent(_)) => Err(self.bad(key, "a number")),
+            None => Ok(None),
+        }
     }
 
     fn count(&self, key: &str) -> Result<Option<usize>, ConfigError> {
@@ -319,35 +337,22 @@ impl Reader<'_> {
 
     /// A number, or a percentage of `base` (`None` without a base: left out).
     fn relative(&self, key: &str, base: Option<Real>) -> Result<Option<Real>, ConfigError> {
-        let Some(v) = self.first(key) else {
-            return Ok(None);
-        };
-        if let Some(p) = v.strip_suffix('%') {
-            let p: Real = p
-                .trim()
-                .parse()
-                .ok()
-                .filter(|x: &Real| x.is_finite())
-                .ok_or_else(|| self.bad(key, "a number or a percentage"))?;
-            return Ok(base.map(|b| b * p / 100.0));
-        }
-        self.number(key)
+        Ok(match self.value(key, "a number or a percentage")? {
+            Some(Value::Number(x)) => Some(x),
+            Some(Value::Percent(p)) => base.map(|b| b * p / 100.0),
+            None => None,
+        })
     }
 
     /// `fill_density`: `20%` or `0.2`.
     fn fraction(&self, key: &str) -> Result<Option<Real>, ConfigError> {
-        let Some(v) = self.first(key) else {
-            return Ok(None);
-        };
-        let (text, scale) = match v.strip_suffix('%') {
-            Some(p) => (p.trim(), 0.01),
-            None => (v, 1.0),
-        };
-        text.parse::<Real>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .map(|x| Some(x * scale))
-            .ok_or_else(|| self.bad(key, "a percentage such as 20% (or a fraction)"))
+        Ok(
+            match self.value(key, "a percentage such as 20% (or a fraction)")? {
+                Some(Value::Number(x)) => Some(x),
+                Some(Value::Percent(p)) => Some(p / 100.0),
+                None => None,
+            },
+        )
     }
 
     /// A skin's thickness: `*_solid_min_thickness`, else `*_solid_layers × layer_height`,
@@ -405,26 +410,24 @@ impl Reader<'_> {
     /// `infill_overlap`: mm, or a percentage of the line width; this crate takes the
     /// fraction of the width.
     fn overlap(&self, width: Option<Real>) -> Result<Option<Real>, ConfigError> {
-        let Some(v) = self.first("infill_overlap") else {
-            return Ok(None);
-        };
-        if let Some(p) = v.strip_suffix('%') {
-            return p
-                .trim()
-                .parse::<Real>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .map(|x| Some(x / 100.0))
-                .ok_or_else(|| self.bad("infill_overlap", "mm, or a percentage of the width"));
-        }
-        let mm = self
-            .number("infill_overlap")?
-            .ok_or_else(|| self.bad("infill_overlap", "mm, or a percentage of the width"))?;
         let width = width.unwrap_or(
             MachineSettings::DEFAULT_NOZZLE * MachineSettings::DEFAULT_LINE_WIDTH_PER_NOZZLE,
         );
-        Ok(Some(mm / width))
+        Ok(
+            match self.value("infill_overlap", "mm, or a percentage of the width")? {
+                Some(Value::Number(mm)) => Some(mm / width),
+                Some(Value::Percent(p)) => Some(p / 100.0),
+                None => None,
+            },
+        )
     }
+}
+
+/// A config value read as a number: plain, or a percentage.
+#[derive(Debug, Clone, Copy)]
+enum Value {
+    Number(Real),
+    Percent(Real),
 }
 
 /// A PrusaSlicer script as a template of this crate's placeholders (see the module docs),

@@ -182,7 +182,7 @@ pub fn slice(
     } else {
         verify::SplitRule::Any
     };
-    let verified = verify::measure_and_split(
+    let mut verified = verify::measure_and_split(
         &tracer,
         &planner,
         traced,
@@ -191,7 +191,6 @@ pub fn slice(
         opts.restack,
         progress,
     );
-    let mut verified = verified;
     let mut smoothing = (0, 0);
     if let Some(step) = opts.layer_step
         && rule != verify::SplitRule::None

@@ -31,23 +31,7 @@ impl Section {
     /// # Errors
     /// [`PolygonError::BadCoordinate`] for a non-finite point.
     pub fn of_layer(layer: &Layer, frame: &LayerFrame, units: Real) -> Result<Self, PolygonError> {
-        let mut rings = Vec::new();
-        let mut open = Vec::new();
-        for c in &layer.contours {
-            let pts: Vec<Point2> = c
-                .points
-                .iter()
-                .map(|&p| {
-                    let [u, v] = frame.to_layer(p);
-                    [u * units, v * units]
-                })
-                .collect();
-            if c.closed {
-                rings.push(pts);
-            } else if pts.len() >= 2 {
-                open.push(pts);
-            }
-        }
+        let (rings, open) = layer_rings(layer, frame, units);
         Ok(Self {
             region: Region::from_rings(&rings, FillRule::EvenOdd)?,
             open,
@@ -64,23 +48,7 @@ impl Section {
         frame: &LayerFrame,
         units: Real,
     ) -> Result<(Self, Closed), PolygonError> {
-        let mut rings = Vec::new();
-        let mut open = Vec::new();
-        for c in &layer.contours {
-            let pts: Vec<Point2> = c
-                .points
-                .iter()
-                .map(|&p| {
-                    let [u, v] = frame.to_layer(p);
-                    [u * units, v * units]
-                })
-                .collect();
-            if c.closed {
-                rings.push(pts);
-            } else if pts.len() >= 2 {
-                open.push(pts);
-            }
-        }
+        let (mut rings, open) = layer_rings(layer, frame, units);
         if open.is_empty() {
             return Ok((
                 Self {
@@ -98,6 +66,33 @@ impl Section {
         };
         Ok((section, closed))
     }
+}
+
+/// A layer's contours in (u, v) mm: the closed ones as rings, the open ones (of two points
+/// or more) as polylines.
+fn layer_rings(
+    layer: &Layer,
+    frame: &LayerFrame,
+    units: Real,
+) -> (Vec<Vec<Point2>>, Vec<Vec<Point2>>) {
+    let mut rings = Vec::new();
+    let mut open = Vec::new();
+    for c in &layer.contours {
+        let pts: Vec<Point2> = c
+            .points
+            .iter()
+            .map(|&p| {
+                let [u, v] = frame.to_layer(p);
+                [u * units, v * units]
+            })
+            .collect();
+        if c.closed {
+            rings.push(pts);
+        } else if pts.len() >= 2 {
+            open.push(pts);
+        }
+    }
+    (rings, open)
 }
 
 /// One island of a section (a polygon with its holes) and its compensated region.
