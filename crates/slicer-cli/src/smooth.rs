@@ -68,23 +68,54 @@ struct Cap {
     thickness: Real,
 }
 
-/// The largest thickness a layer over `(lo, hi)` may have: the smallest
-/// `√(T_k² + 2s·dist)` over the caps it overlaps (`dist` 0) or that lie above it (a cap
-/// below it does not bound it: rising is bounded by the step alone).
-fn cap_over(caps: &[Cap], lo: Real, hi: Real, step: Real, tol: Real) -> Real {
-    caps.iter()
-        .map(|c| {
-            if lo >= c.top - tol {
-                // Below the layer: rising is bounded by the step alone.
-                return Real::INFINITY;
-            }
-            let dist = if hi <= c.bottom + tol {
-                c.bottom - hi
-            } else {
-                0.0
-            };
-            (c.thickness * c.thickness + 2.0 * step * dist.max(0.0)).sqrt()
-        })
+/// The caps of a stack: the measured layers' (bottom-up, each starting where the one
+/// below ends) and those of new layers measured over the bound (few).
+#[derive(Debug, Clone)]
+struct Caps {
+    /// The measured stack's, ascending and not overlapping.
+    stack: Vec<Cap>,
+    /// The new layers' found over the bound.
+    extra: Vec<Cap>,
+    /// How far above a layer a cap can still bound it below `layer_max`:
+    /// `layer_max² / 2s` (farther, `√(T² + 2s·dist)` is over `layer_max`, which every
+    /// caller clamps to anyway).
+    reach: Real,
+}
+
+impl Caps {
+    fn new(stack: Vec<Cap>, step: Real, layer_max: Real) -> Self {
+        Self {
+            stack,
+            extra: Vec::new(),
+            reach: layer_max * layer_max / (2.0 * step),
+        }
+    }
+}
+
+/// The largest thickness a layer over `(lo, hi)` may have, where it is under the thickest
+/// layer (callers clamp to that): the smallest `√(T_k² + 2s·dist)` over the caps it
+/// overlaps (`dist` 0) or that lie above it (a cap below it does not bound it: rising is
+/// bounded by the step alone). Only the stack's caps from `lo` to `reach` above `hi` are
+/// looked at.
+fn cap_over(caps: &Caps, lo: Real, hi: Real, step: Real, tol: Real) -> Real {
+    let value = |c: &Cap| {
+        if lo >= c.top - tol {
+            // Below the layer: rising is bounded by the step alone.
+            return Real::INFINITY;
+        }
+        let dist = if hi <= c.bottom + tol {
+            c.bottom - hi
+        } else {
+            0.0
+        };
+        (c.thickness * c.thickness + 2.0 * step * dist.max(0.0)).sqrt()
+    };
+    let first = caps.stack.partition_point(|c| c.top <= lo + tol);
+    caps.stack[first..]
+        .iter()
+        .take_while(|c| c.bottom - hi <= caps.reach)
+        .chain(&caps.extra)
+        .map(value)
         .fold(Real::INFINITY, Real::min)
 }
 
@@ -93,7 +124,7 @@ const RESYNC_LAYERS: usize = 6;
 
 /// The thickest layer from `z` no thicker than `lim` and within the cap over its span
 /// (`cap_over` falls as the span grows: bisected), at least `layer_min`.
-fn thickest(caps: &[Cap], z: Real, lim: Real, step: Real, layer_min: Real, tol: Real) -> Real {
+fn thickest(caps: &Caps, z: Real, lim: Real, step: Real, layer_min: Real, tol: Real) -> Real {
     if lim <= cap_over(caps, z, z + lim, step, tol) {
         return lim.max(layer_min);
     }
@@ -128,7 +159,7 @@ fn thickest(caps: &[Cap], z: Real, lim: Real, step: Real, layer_min: Real, tol: 
 /// combination of the two sequences steps by at most `step` too.
 #[expect(clippy::too_many_arguments, reason = "one stack's figures, used once")]
 fn resync(
-    caps: &[Cap],
+    caps: &Caps,
     old: &[Real],
     z: Real,
     prev: Option<Real>,
@@ -194,7 +225,7 @@ fn resync(
 /// stack's `old` boundaries (ascending, `end` the last) as soon as a few equal layers
 /// within those bounds reach one.
 fn stack(
-    caps: &[Cap],
+    caps: &Caps,
     old: &[Real],
     z0: Real,
     end: Real,
@@ -294,7 +325,7 @@ pub(crate) fn smooth_steps(
             .map_or(1.0, |m| (cusp / m.cusp).sqrt().clamp(1.0, MOST_GAIN));
         (t * gain).min(layer_max)
     };
-    let mut caps: Vec<Cap> = layers[1..]
+    let measured: Vec<Cap> = layers[1..]
         .iter()
         .map(|b| Cap {
             bottom: b.planned.bottom,
@@ -302,6 +333,7 @@ pub(crate) fn smooth_steps(
             thickness: admits(b).max(b.planned.top - b.planned.bottom),
         })
         .collect();
+    let mut caps = Caps::new(measured, step, layer_max);
     let key = |b: Real, t: Real| (b.to_bits(), t.to_bits());
     let mut layers = layers.into_iter();
     let Some(first) = layers.next() else {
@@ -343,7 +375,7 @@ pub(crate) fn smooth_steps(
                 // The thickness scaled linearly to the bound: safe for either law.
                 let t = b.planned.top - b.planned.bottom;
                 let scale = b.measured.map_or(0.8, |m| (0.98 * cusp / m.cusp).min(0.95));
-                caps.push(Cap {
+                caps.extra.push(Cap {
                     bottom: b.planned.bottom,
                     top: b.planned.top,
                     thickness: (scale * t).max(layer_min),
@@ -388,14 +420,16 @@ pub(crate) fn steps_over(layers: &[Built], step: Real) -> usize {
 mod tests {
     use super::*;
 
-    fn caps_of(b: &[Real]) -> Vec<Cap> {
-        b.windows(2)
+    fn caps_of(b: &[Real]) -> Caps {
+        let stack = b
+            .windows(2)
             .map(|w| Cap {
                 bottom: w[0],
                 top: w[1],
                 thickness: w[1] - w[0],
             })
-            .collect()
+            .collect();
+        Caps::new(stack, 0.05, 0.3)
     }
 
     fn thick(b: &[Real]) -> Vec<Real> {
@@ -422,7 +456,7 @@ mod tests {
         }
         for w in b.windows(2) {
             let d = w[1] - w[0];
-            for c in &caps {
+            for c in &caps.stack {
                 if w[0] < c.top - 1e-12 && w[1] > c.bottom + 1e-12 {
                     assert!(d <= c.thickness + 1e-9, "{w:?} over {c:?}");
                 }
@@ -454,11 +488,15 @@ mod tests {
 
     #[test]
     fn the_cap_falls_as_the_square_root() {
-        let caps = [Cap {
-            bottom: 1.0,
-            top: 1.1,
-            thickness: 0.1,
-        }];
+        let caps = Caps::new(
+            vec![Cap {
+                bottom: 1.0,
+                top: 1.1,
+                thickness: 0.1,
+            }],
+            0.05,
+            0.3,
+        );
         assert!((cap_over(&caps, 1.02, 1.05, 0.05, 0.0) - 0.1).abs() < 1e-12);
         let c = cap_over(&caps, 0.5, 0.7, 0.05, 0.0);
         assert!(
