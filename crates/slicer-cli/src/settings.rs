@@ -166,7 +166,7 @@ pub struct MachineSettings {
     /// FDM: sparse infill reaches this fraction of the line width into the inner wall.
     /// Default: 0.15.
     pub infill_overlap: Option<Real>,
-    /// FDM: where supports stand (and whether bridges are printed). Default:
+    /// FDM: where supports stand (bridges print in every mode). Default:
     /// [`SupportMode::None`].
     pub supports: Option<SupportMode>,
     /// FDM: overhang angle from vertical, degrees, in [0, 89]. Default: 50 (Cura's).

@@ -2,7 +2,7 @@
 
 use mls_core::MlsSurface;
 use mls_core::{Real, Vec3};
-use mls_slicer::{Containment, Error, ProcessKind, SliceOptions, SliceSettings};
+use mls_slicer::{Containment, Error, ProcessKind, SliceOptions, SliceSettings, SupportMode};
 use serde::{Deserialize, Serialize};
 
 /// The build axis, one of the coordinate axes.
@@ -76,6 +76,8 @@ pub struct SliceParams {
     pub process: ProcessKind,
     /// Size of one input unit in mm, for a process. Default: `None` = 1.
     pub units: Option<Real>,
+    /// FDM: where supports stand, as `--supports`. Default: none.
+    pub supports: SupportMode,
 }
 
 impl Default for SliceParams {
@@ -90,6 +92,7 @@ impl Default for SliceParams {
             uniform: None,
             process: ProcessKind::Contours,
             units: None,
+            supports: SupportMode::None,
         }
     }
 }
@@ -107,6 +110,9 @@ impl SliceParams {
         s.chord = self.chord;
         s.process = self.process;
         s.units = self.units;
+        if self.supports.is_on() {
+            s.machine.supports = Some(self.supports);
+        }
         if self.mode == LayerMode::Uniform {
             s.uniform = Some(
                 self.uniform

@@ -273,3 +273,42 @@ fn the_3d_view_outlines_the_overhangs_of_an_fdm_slice() {
         .sum();
     assert_eq!(on - off, 2 * segments, "{on} vs {off} lines");
 }
+
+/// Issue 30, the layer view's supports: a sphere sliced for FDM with buildplate supports
+/// has support and interface paths under its lower cap, none without.
+#[test]
+fn supports_chosen_in_the_viewer_are_drawn_in_the_layer_view() {
+    use mls_slicer::{PathRole, SupportMode};
+    let mut state = ViewerState {
+        auto_slice: true,
+        ..ViewerState::default()
+    };
+    state.params.process = mls_slicer::ProcessKind::Fdm;
+    state.params.units = Some(20.0);
+    state.params.supports = SupportMode::Buildplate;
+    let mut model = Model::new(state);
+    model.apply(Command::Open(Source::parse("synth:sphere:3000")));
+    model.wait_idle();
+    assert!(!model.status.error, "{:?}", model.status);
+    let count = |model: &Model, role: PathRole| -> usize {
+        model.doc.toolpaths.as_ref().map_or(0, |tp| {
+            tp.layers
+                .iter()
+                .flat_map(|l| &l.paths)
+                .filter(|p| p.role == role)
+                .count()
+        })
+    };
+    assert!(
+        count(&model, PathRole::Support) > 0,
+        "support under the cap"
+    );
+    assert!(
+        count(&model, PathRole::SupportInterface) > 0,
+        "an interface"
+    );
+    model.state.params.supports = SupportMode::None;
+    model.apply(Command::Slice);
+    model.wait_idle();
+    assert_eq!(count(&model, PathRole::Support), 0);
+}

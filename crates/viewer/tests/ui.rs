@@ -187,3 +187,29 @@ fn cancel_stops_the_slicing() {
     assert_eq!(model.status.text, "cancelled", "{:?}", model.status);
     assert!(model.doc.result.is_none());
 }
+
+/// Issue 30: with FDM chosen the panel offers the supports, and the choice reaches the
+/// job's machine settings as `--supports` would.
+#[test]
+fn fdm_offers_supports_and_the_choice_reaches_the_job() {
+    let mut harness = Harness::new_ui_state(
+        |ui, p: &mut SliceParams| {
+            params_ui(ui, p);
+        },
+        SliceParams::default(),
+    );
+    assert!(harness.query_by_label("buildplate").is_none());
+    harness.get_by_label("fdm").click();
+    harness.run();
+    harness.get_by_label("buildplate").click();
+    harness.run();
+    assert_eq!(
+        harness.state().supports,
+        mls_slicer::SupportMode::Buildplate
+    );
+    let settings = harness.state().settings(1.0);
+    assert_eq!(
+        settings.machine.supports,
+        Some(mls_slicer::SupportMode::Buildplate)
+    );
+}

@@ -41,7 +41,7 @@ use crate::polygon::{FillRule, PolygonError, Region};
 #[serde(rename_all = "lowercase")]
 #[non_exhaustive]
 pub enum SupportMode {
-    /// No supports (and no bridges): overhangs print over air, with a warning.
+    /// No supports: overhangs print over air, with a warning (bridges still print).
     #[default]
     None,
     /// Supports standing on the bed only: a column that would rest on the part is left
@@ -62,7 +62,7 @@ impl SupportMode {
         }
     }
 
-    /// Whether supports (and bridges) are made.
+    /// Whether supports are made.
     #[must_use]
     pub const fn is_on(self) -> bool {
         !matches!(self, SupportMode::None)

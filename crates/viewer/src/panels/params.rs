@@ -1,6 +1,6 @@
 //! The side panel: slicing parameters, progress, display options, export.
 
-use mls_slicer::{Containment, Format, ProcessKind};
+use mls_slicer::{Containment, Format, ProcessKind, SupportMode};
 
 use crate::command::Command;
 use crate::jobs::JobProgress;
@@ -99,6 +99,25 @@ pub fn params_ui(ui: &mut egui::Ui, p: &mut SliceParams) -> bool {
             {
                 p.units = Some(units);
                 changed = true;
+            }
+        });
+    }
+    if p.process == ProcessKind::Fdm {
+        ui.horizontal(|ui| {
+            ui.label("supports");
+            for mode in [
+                SupportMode::None,
+                SupportMode::Buildplate,
+                SupportMode::Everywhere,
+            ] {
+                changed |= ui
+                    .radio_value(&mut p.supports, mode, mode.name())
+                    .on_hover_text(match mode {
+                        SupportMode::None => "overhangs print over air (bridges still print)",
+                        SupportMode::Buildplate => "supports standing on the bed only",
+                        _ => "supports on the bed and on the part below",
+                    })
+                    .changed();
             }
         });
     }
