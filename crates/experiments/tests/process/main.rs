@@ -210,12 +210,11 @@ fn slm_hatches_lie_inside_their_contours_and_cover_them() {
 
 /// Issue 29, thin walls: the pipe reducer's walls (`RevolvedShape::REDUCER_WALL`, 0.1
 /// units) at 6 mm per unit are 0.6 mm thick, 1.33 line widths: too thin for two loops.
-/// The process's own error is measured against what it is given, the sections' area ×
-/// the layer heights: at `--infill 1` the deposited volume is within 10% of it (the
-/// layers under 1.5 lines get one closed line down the middle of each ring, `thin_ring`;
-/// from 1.5 to 2 lines two loops still overlap). Printed alongside, not asserted: the MLS
-/// sections of so thin a wall are wider than the exact one (+13.6% of its volume here: a
-/// figure of the surface, issue 28's, not of the process), and the thin layers' share.
+/// Rings under 1.5 lines get one closed line down the middle, from 1.5 lines to two
+/// spacings two loops a quarter of the width inside each side, each line as wide as fills
+/// its strip (`thin_ring`, `filling_width`). At `--infill 1` the deposited volume is
+/// within 10% of the sections' area × the layer heights, of the exact shell's volume, and,
+/// for the layers under 1.5 lines, of theirs.
 #[test]
 fn a_shell_thinner_than_two_lines_deposits_its_volume() {
     use mls_core::synth::RevolvedShape;
@@ -227,7 +226,10 @@ fn a_shell_thinner_than_two_lines_deposits_its_volume() {
     let settings = SliceSettings::default()
         .with_process(ProcessKind::Fdm)
         .with_units(Some(SHELL_UNITS));
-    let (result, opts) = slice_shape(&shape, 60_000, &settings).unwrap();
+    // 240 000 points: about 5 point spacings across the wall. At 60 000 (2.6 spacings) the
+    // kernel spans both sides of the wall and the sections come out 13.6% too wide (the
+    // process then deposits −1.4% of them, +12% of the exact volume).
+    let (result, opts) = slice_shape(&shape, 240_000, &settings).unwrap();
     let o = fdm(&opts);
     let frame = LayerFrame::from_axis(result.axis);
     // Per layer: the section's area × height, and whether every island is under 1.5 lines.
@@ -277,4 +279,17 @@ fn a_shell_thinner_than_two_lines_deposits_its_volume() {
     );
     let process_err = all_deposited / all_nominal - 1.0;
     assert!(process_err.abs() <= 0.10, "{:+.2}%", 100.0 * process_err);
+    // Issue 29: the shell deposits its volume within 10%, and so do its thin layers.
+    let exact_err = all_deposited / exact - 1.0;
+    assert!(
+        exact_err.abs() <= 0.10,
+        "{:+.2}% of the exact",
+        100.0 * exact_err
+    );
+    assert!(
+        thin_layers.len() * 2 > t.layers.len(),
+        "{} thin layers",
+        thin_layers.len()
+    );
+    assert!(err.abs() <= 0.10, "thin layers {:+.2}%", 100.0 * err);
 }

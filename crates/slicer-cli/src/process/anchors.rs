@@ -209,15 +209,16 @@ mod tests {
             } else {
                 (5.0, 0.6 * w)
             };
-            // Down the middle, about as wide as the band (its mean width: 2 A / P).
+            // Down the middle, filling the band (its mean width: 2 A / P) in a 0.2 mm layer.
             assert!(
                 p.points
                     .iter()
                     .all(|q| (q[1] - (y0 + 0.5 * nominal)).abs() < 1e-6)
             );
+            let want = crate::process::filling_width(nominal, 0.2);
             assert!(
-                (p.width - nominal).abs() < 0.02 * nominal,
-                "{} vs {nominal}",
+                (p.width - want).abs() < 0.02 * nominal,
+                "{} vs {want}",
                 p.width
             );
         }

@@ -7,12 +7,12 @@ use super::anchors::LayerStyle;
 use super::bridges::{BRIDGE_EXTRA_SPACING, Bridge};
 use super::compensation::{JOIN, Section, compensate};
 use super::extrusion::spacing;
-use super::infill::{Zigzag, rectilinear};
+use super::infill::{Zigzag, connected, rectilinear};
 use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
 use super::thin_walls::{
-    MIN_THIN_FRACTION, mean_width, thin_ring, thin_wall, thin_width, tip_line,
+    MIN_THIN_FRACTION, filling_width, mean_width, thin_ring, thin_wall, thin_width, tip_line,
 };
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
@@ -20,6 +20,15 @@ use crate::polygon::{Point2, PolygonError};
 
 /// Joins of infill lines may be this many line spacings long.
 pub const MAX_JOIN_SPACINGS: Real = 3.0;
+
+/// Anchored sparse infill is connected along its boundary by arcs up to this many line
+/// spacings long ([`connected`]; 11 mm at the default 20%, PrusaSlicer's
+/// `infill_anchor_max` is 12 mm).
+pub const MAX_ANCHOR_SPACINGS: Real = 5.0;
+
+/// Anchored infill denser than this keeps straight joins: an arc along the boundary runs
+/// where the lines' ends already fill, which dense lines would overfill.
+pub const MAX_CONNECTED_DENSITY: Real = 0.5;
 
 /// A layer's paths by island (unordered) and what was counted.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -108,7 +117,10 @@ pub(super) fn fdm_layer_styled(
             let path = if w < MIN_THIN_FRACTION * width {
                 tip_line(p, width)
             } else {
-                thin_wall(p, w)
+                thin_wall(p, w).map(|mut path| {
+                    path.width = filling_width(w, height);
+                    path
+                })
             };
             if let Some(path) = path {
                 stats.dropped_features = stats.dropped_features.saturating_sub(1);
@@ -120,16 +132,24 @@ pub(super) fn fdm_layer_styled(
     for island in &comp.islands {
         if style.thin_walls
             && let Some(w) = thin_width(&island.nominal, island.compensated.polygons(), width)
-            && let Some(path) = thin_wall(&island.nominal, w)
+            && let Some(mut path) = thin_wall(&island.nominal, w)
         {
+            path.width = filling_width(w, height);
             islands.push(vec![vec![path]]);
             continue;
         }
-        if style.thin_walls
-            && let Some(path) = thin_ring(&island.nominal, island.compensated.polygons(), width)?
-        {
-            islands.push(vec![vec![path]]);
-            continue;
+        if style.thin_walls {
+            let ring = thin_ring(
+                &island.nominal,
+                island.compensated.polygons(),
+                width,
+                s,
+                height,
+            )?;
+            if !ring.is_empty() {
+                islands.push(vec![ring]);
+                continue;
+            }
         }
         let per = perimeters(&island.compensated, o.perimeters, width, s)?;
         let (mut sparse, skin) = cover.split(&per.inside);
@@ -183,12 +203,12 @@ pub(super) fn fdm_layer_styled(
             } else {
                 &sparse
             };
-            classes.push(paths(
-                PathRole::Fill,
-                width,
-                rectilinear(lines, angle, d, MAX_JOIN_SPACINGS * d)?,
-                style.anchors,
-            ));
+            let zigzags = if style.anchors && o.infill <= MAX_CONNECTED_DENSITY {
+                connected(lines, angle, d, MAX_ANCHOR_SPACINGS * d)
+            } else {
+                rectilinear(lines, angle, d, MAX_JOIN_SPACINGS * d)?
+            };
+            classes.push(paths(PathRole::Fill, width, zigzags, style.anchors));
         }
         islands.push(classes);
     }

@@ -74,7 +74,7 @@ pub use extrusion::{
 pub use fdm::{LayerWork, MAX_JOIN_SPACINGS, fdm_layer};
 pub use hatches::hatches;
 pub use holes::{Closed, MAX_BRIDGE_SHARE, close_open};
-pub use infill::{LineGrid, Piece, Zigzag, rectilinear};
+pub use infill::{LineGrid, Piece, Zigzag, connected, rectilinear};
 pub use limits::{FdmOptions, ProcessKind, ProcessLimits, ProcessOptions, SlmOptions};
 pub use perimeters::{Perimeters, perimeters};
 pub use quality::{QualityOptions, finish_toolpaths};
@@ -93,8 +93,8 @@ pub use supports::{
     SupportOptions, coarse, overhang, plan_supports, support_islands, support_need, support_top,
 };
 pub use thin_walls::{
-    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, mean_width, thin_ring, thin_wall, thin_width,
-    tip_line,
+    MIN_THIN_FRACTION, THIN_FACTOR, centre_line, filling_width, mean_width, thin_ring, thin_wall,
+    thin_width, tip_line,
 };
 pub use toolpath::{LayerToolpaths, PathRole, ProcessStats, Toolpath, Toolpaths};
 pub use travel::{IslandPaths, order};

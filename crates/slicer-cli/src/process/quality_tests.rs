@@ -164,3 +164,34 @@ fn finishing_is_the_same_for_any_number_of_threads() {
     };
     assert_eq!(run(1), run(3));
 }
+
+/// Issue 29, joined infill: the sphere's sparse infill is one chain a layer (its lines
+/// joined along the wall, [`crate::process::connected`]), not islands of lines joined by
+/// travel.
+#[test]
+fn a_spheres_sparse_infill_is_one_chain_a_layer() {
+    let (t, _) = sphere_toolpaths();
+    let mut with_fill = 0;
+    let mut one_chain = 0;
+    for l in &t.layers {
+        let fill: Vec<_> = l
+            .paths
+            .iter()
+            .filter(|p| p.role == PathRole::Fill)
+            .collect();
+        if fill.is_empty() {
+            continue;
+        }
+        with_fill += 1;
+        assert!(fill.iter().all(|p| p.travel.is_empty()), "joins extruded");
+        if fill.len() == 1 {
+            one_chain += 1;
+        }
+    }
+    eprintln!("{one_chain} of {with_fill} layers with sparse infill in one chain");
+    assert!(with_fill > 20, "{with_fill}");
+    assert!(
+        one_chain * 10 >= with_fill * 9,
+        "{one_chain} of {with_fill}"
+    );
+}

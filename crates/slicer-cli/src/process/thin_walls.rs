@@ -274,12 +274,24 @@ pub fn thin_width(nominal: &Polygon, compensated: &[Polygon], width: Real) -> Op
         .then(|| mean_width(nominal))
 }
 
-/// A thin ring: an island with one hole (a tube's wall, a cup's side) whose compensated
-/// ring is narrower than [`THIN_FACTOR`] × `width` on average gets one closed line along
-/// the middle of its compensated ring (its outer boundary moved in by half its mean
-/// width), as wide as the nominal ring's mean width, instead of two loops whose sides
-/// overlap (a 0.6 mm tube wall printed as two 0.45 mm loops deposited +22%). `None`
-/// where the island is not such a ring.
+/// The width of one line that fills a strip `strip` wide in a layer `height` high: its
+/// cross-section ([`super::cross_section`], a stadium) is `strip × height`, i.e. its
+/// [`super::spacing`] is `strip` (PrusaSlicer's flow: `spacing = width − h (1 − π/4)`).
+#[must_use]
+pub fn filling_width(strip: Real, height: Real) -> Real {
+    strip + height * (1.0 - std::f64::consts::FRAC_PI_4)
+}
+
+/// A thin ring: an island with one hole (a tube's wall, a cup's side) narrower than two
+/// perimeters, whose two loops of the line `width` (`spacing` apart) would overlap.
+/// Where its compensated ring is narrower than [`THIN_FACTOR`] × `width` on average (the
+/// nominal ring under 1.5 lines), one closed line along its middle (the compensated outer
+/// boundary moved in by half its mean width) that fills the ring's mean width
+/// ([`filling_width`] in a layer `height` high); where the nominal ring is narrower than
+/// two spacings, two closed lines a quarter of its mean width W inside each side, each
+/// filling W/2 — so a 0.6 mm tube wall deposits its volume, where two 0.45 mm loops
+/// deposited +22%. Both are outer walls (each side of a tube is the part's surface).
+/// Empty where the island is not such a ring.
 ///
 /// # Errors
 /// A polygon operation's refusal (non-finite data).
@@ -287,34 +299,69 @@ pub fn thin_ring(
     nominal: &Polygon,
     compensated: &[Polygon],
     width: Real,
-) -> Result<Option<Toolpath>, PolygonError> {
-    let [c] = compensated else { return Ok(None) };
+    spacing: Real,
+    height: Real,
+) -> Result<Vec<Toolpath>, PolygonError> {
+    let [c] = compensated else {
+        return Ok(Vec::new());
+    };
     if c.holes.len() != 1 || nominal.holes.len() != 1 {
-        return Ok(None);
+        return Ok(Vec::new());
     }
-    let wc = mean_width(c);
-    if !(wc < THIN_FACTOR * width) {
-        return Ok(None);
-    }
-    let outer = Region::from_rings(std::slice::from_ref(&c.outer), FillRule::EvenOdd)?;
-    let mid = outer.offset(-0.5 * wc, JOIN)?;
-    let [m] = mid.polygons() else { return Ok(None) };
-    if m.outer.len() < 3 {
-        return Ok(None);
-    }
-    Ok(Some(Toolpath {
+    let wall = |points: Vec<Point2>, strip: Real| Toolpath {
         role: PathRole::WallOuter,
         closed: true,
-        width: mean_width(nominal),
-        points: m.outer.clone(),
+        width: filling_width(strip, height),
+        points,
         travel: Vec::new(),
-    }))
+    };
+    // A ring has no ends: its mean width is 2 A / P (the rectangle of [`mean_width`] would
+    // count two ends it does not have).
+    let ring_width = |p: &Polygon| {
+        let perimeter = p.perimeter();
+        if perimeter > 0.0 {
+            2.0 * p.area() / perimeter
+        } else {
+            0.0
+        }
+    };
+    let (wc, wn) = (ring_width(c), ring_width(nominal));
+    if wc < THIN_FACTOR * width {
+        let outer = Region::from_rings(std::slice::from_ref(&c.outer), FillRule::EvenOdd)?;
+        let mid = outer.offset(-0.5 * wc, JOIN)?;
+        let [m] = mid.polygons() else {
+            return Ok(Vec::new());
+        };
+        if m.outer.len() < 3 {
+            return Ok(Vec::new());
+        }
+        return Ok(vec![wall(m.outer.clone(), wn)]);
+    }
+    if !(wn < 2.0 * spacing) {
+        return Ok(Vec::new());
+    }
+    // The compensated ring is half a line inside each side; a quarter of W is wanted.
+    let quarter =
+        Region::from_polygons(std::slice::from_ref(c))?.offset(0.5 * width - 0.25 * wn, JOIN)?;
+    let [q] = quarter.polygons() else {
+        return Ok(Vec::new());
+    };
+    let [hole] = q.holes.as_slice() else {
+        return Ok(Vec::new());
+    };
+    if q.outer.len() < 3 || hole.len() < 3 {
+        return Ok(Vec::new());
+    }
+    Ok(vec![
+        wall(q.outer.clone(), 0.5 * wn),
+        wall(hole.clone(), 0.5 * wn),
+    ])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::polygon::{FillRule, Region};
+    use crate::polygon::{FillRule, Region, ring_length};
 
     fn strip(len: Real, w: Real) -> Polygon {
         Region::from_rings(
@@ -357,7 +404,7 @@ mod tests {
     }
 
     #[test]
-    fn a_thin_ring_gets_one_loop_down_its_middle() {
+    fn a_thin_ring_gets_lines_that_fill_it() {
         let n = 96;
         let ring = |r: Real, ccw: bool| -> Vec<Point2> {
             (0..n)
@@ -368,27 +415,70 @@ mod tests {
                 })
                 .collect()
         };
-        let nominal = Region::from_rings(&[ring(10.0, true), ring(9.4, false)], FillRule::EvenOdd)
-            .unwrap()
-            .into_polygons()
-            .remove(0);
-        let comp = Region::from_rings(&[ring(9.775, true), ring(9.625, false)], FillRule::EvenOdd)
+        let (w, h) = (0.45, 0.2);
+        let s = super::super::spacing(w, h);
+        // A ring `outer` to `inner` and its compensation, half a line inside each side.
+        let case = |outer: Real, inner: Real| {
+            let nominal =
+                Region::from_rings(&[ring(outer, true), ring(inner, false)], FillRule::EvenOdd)
+                    .unwrap()
+                    .into_polygons()
+                    .remove(0);
+            let comp = Region::from_rings(
+                &[ring(outer - 0.5 * w, true), ring(inner + 0.5 * w, false)],
+                FillRule::EvenOdd,
+            )
             .unwrap();
-        let loop_ = thin_ring(&nominal, comp.polygons(), 0.45).unwrap().unwrap();
+            let paths = thin_ring(&nominal, comp.polygons(), w, s, h).unwrap();
+            (nominal, paths)
+        };
+        // The deposit of the paths against the ring's area × height.
+        let filled = |nominal: &Polygon, paths: &[Toolpath]| {
+            let v: Real = paths
+                .iter()
+                .map(|p| super::super::cross_section(p.width, h) * ring_length(&p.points))
+                .sum();
+            v / (nominal.area() * h) - 1.0
+        };
+        // 0.6 mm (1.33 lines): one loop down the middle, filling it.
+        let (nominal, paths) = case(10.0, 9.4);
+        let [loop_] = paths.as_slice() else {
+            panic!("{paths:?}")
+        };
         assert!(loop_.closed);
-        assert!((loop_.width - 0.6).abs() < 0.01, "{}", loop_.width);
+        assert!(
+            (loop_.width - filling_width(0.6, h)).abs() < 0.01,
+            "{}",
+            loop_.width
+        );
         for p in &loop_.points {
             let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
             assert!((r - 9.7).abs() < 0.01, "{r}");
         }
-        // A ring two lines wide keeps its loops.
-        let wide =
-            Region::from_rings(&[ring(9.9, true), ring(9.5, false)], FillRule::EvenOdd).unwrap();
         assert!(
-            thin_ring(&nominal, wide.polygons(), 0.45)
-                .unwrap()
-                .is_none()
+            filled(&nominal, &paths).abs() < 0.01,
+            "{}",
+            filled(&nominal, &paths)
         );
+        // 0.75 mm (1.67 lines, under two spacings): two loops a quarter inside each side.
+        let (nominal, paths) = case(10.0, 9.25);
+        let [a, b] = paths.as_slice() else {
+            panic!("{paths:?}")
+        };
+        for (p, want) in [(a, 10.0 - 0.1875), (b, 9.25 + 0.1875)] {
+            assert!(p.closed && p.role == PathRole::WallOuter);
+            for q in &p.points {
+                let r = (q[0] * q[0] + q[1] * q[1]).sqrt();
+                assert!((r - want).abs() < 0.01, "{r} vs {want}");
+            }
+        }
+        assert!(
+            filled(&nominal, &paths).abs() < 0.01,
+            "{}",
+            filled(&nominal, &paths)
+        );
+        // Two spacings or wider keeps its perimeters.
+        assert!(case(10.0, 10.0 - 2.0 * s - 0.01).1.is_empty());
     }
 
     #[test]
