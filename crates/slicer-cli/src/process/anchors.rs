@@ -225,4 +225,68 @@ mod tests {
         // The wide band keeps its loop.
         assert!(walls.iter().any(|p| p.closed));
     }
+
+    #[test]
+    fn a_neck_too_narrow_for_two_loops_gets_gap_fill() {
+        let o = options();
+        let w = o.line_width;
+        // Two squares joined by a neck 2.2 lines wide: the outer loops fit, the inner
+        // loop does not, a gap of 2.2 lines less the outer loop's width and spacing is
+        // left between (0.13 mm).
+        let n = 2.2 * w;
+        let ring = vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 5.0 - 0.5 * n],
+            [15.0, 5.0 - 0.5 * n],
+            [15.0, 0.0],
+            [25.0, 0.0],
+            [25.0, 10.0],
+            [15.0, 10.0],
+            [15.0, 5.0 + 0.5 * n],
+            [10.0, 5.0 + 0.5 * n],
+            [10.0, 10.0],
+            [0.0, 10.0],
+        ];
+        let section = Section {
+            region: Region::from_rings(&[ring], FillRule::EvenOdd).unwrap(),
+            open: Vec::new(),
+        };
+        let in_neck = |work: &LayerWork| -> Vec<Toolpath> {
+            work.islands
+                .iter()
+                .flatten()
+                .flatten()
+                .filter(|p| {
+                    p.role == PathRole::WallInner
+                        && !p.closed
+                        && p.points.iter().all(|q| (9.5..=15.5).contains(&q[0]))
+                })
+                .cloned()
+                .collect()
+        };
+        let plain = fdm_layer(&section, &Cover::Everything, 0.2, 3, &o).unwrap();
+        assert!(in_neck(&plain).is_empty());
+        let q = QualityOptions::default();
+        let work = fdm_layer_with(&section, &Cover::Everything, 0.2, 3, &o, &q).unwrap();
+        let gap = in_neck(&work);
+        assert_eq!(gap.len(), 1, "{gap:?}");
+        // Down the neck's middle, about its length, filling the gap left.
+        assert!(
+            gap[0].points.iter().all(|p| (p[1] - 5.0).abs() < 0.05),
+            "{gap:?}"
+        );
+        assert!(
+            (5.0..=6.0).contains(&gap[0].length()),
+            "{}",
+            gap[0].length()
+        );
+        let left = n - w - crate::process::spacing(w, 0.2);
+        let want = crate::process::filling_width(left, 0.2);
+        assert!(
+            (gap[0].width - want).abs() < 0.05 * w,
+            "{} vs {want}",
+            gap[0].width
+        );
+    }
 }

@@ -53,6 +53,36 @@ fn paths(role: PathRole, width: Real, zigzags: Vec<Zigzag>, extrude_joins: bool)
         .collect()
 }
 
+/// Gaps narrower than this fraction of the line width get no gap fill (slivers at corners).
+pub const MIN_GAP_FRACTION: Real = 0.25;
+
+/// Gap fill (PrusaSlicer's): one line down the middle of each gap between perimeters
+/// ([`super::Perimeters::gaps`]) from [`MIN_GAP_FRACTION`] to 1.5 line `width`s wide on
+/// average, longer than two widths, as wide as fills it in a layer `height` high; an inner
+/// wall. Wider gaps (two lines' worth) and gaps whose centre line is no strip's (longer
+/// than the gap's area over its width: a gap that curls or branches) are left unfilled.
+fn gap_fill(gaps: &crate::polygon::Region, width: Real, height: Real) -> Vec<Toolpath> {
+    gaps.polygons()
+        .iter()
+        .filter_map(|p| {
+            let w = mean_width(p);
+            if !(MIN_GAP_FRACTION * width..=1.5 * width).contains(&w) || p.area() < 2.0 * width * w
+            {
+                return None;
+            }
+            let mut path = thin_wall(p, w)?;
+            // A strip's centre line is shorter than the strip; one much longer is not a
+            // strip's (a gap that curls or branches): left out rather than overfilled.
+            if path.length() * w > 1.1 * p.area() {
+                return None;
+            }
+            path.role = PathRole::WallInner;
+            path.width = filling_width(w, height);
+            Some(path)
+        })
+        .collect()
+}
+
 fn open_line(width: Real, points: Vec<Point2>) -> Toolpath {
     Toolpath {
         role: PathRole::OpenLine,
@@ -181,7 +211,15 @@ pub(super) fn fdm_layer_styled(
         }
         stats.skin_area += skin.area();
         stats.fill_area += sparse.area();
+        let gap_fill = if style.thin_walls {
+            gap_fill(&per.gaps, width, height)
+        } else {
+            Vec::new()
+        };
         let mut classes: IslandPaths = per.levels.into_iter().rev().collect();
+        if !gap_fill.is_empty() {
+            classes.push(gap_fill);
+        }
         if !bridge_lines.is_empty() {
             classes.push(bridge_lines);
         }

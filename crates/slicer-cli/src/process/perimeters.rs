@@ -22,6 +22,10 @@ pub struct Perimeters {
     /// line (with no loops: the compensated outline grown by half a spacing, what one line
     /// of the outer band covers).
     pub inside: Region,
+    /// The gaps between the loops: where the next loop's strip did not fit (a neck, a
+    /// taper narrower than two spacings), the region inside a loop's strip that neither
+    /// the next loop's strip nor the inside covers — for gap fill.
+    pub gaps: Region,
 }
 
 /// `count` loops inside `compensated` (the island inset by half the line `width`), each
@@ -42,6 +46,7 @@ pub fn perimeters(
         return Ok(Perimeters {
             levels,
             inside: compensated.offset(0.5 * spacing, JOIN)?,
+            gaps: Region::default(),
         });
     }
     // Level 0 is the compensated outline. Loop k ≥ 1 goes where the previous level
@@ -63,12 +68,22 @@ pub fn perimeters(
     let mut level = compensated.clone();
     levels.push(loops(&level, PathRole::WallOuter));
     let mut inside = None;
+    let mut gaps = Region::default();
     for _ in 1..count {
         let eroded = level.offset(-1.5 * spacing, JOIN)?;
         if eroded.is_empty() {
             break;
         }
-        level = eroded.offset(0.5 * spacing, JOIN)?;
+        let next = eroded.offset(0.5 * spacing, JOIN)?;
+        // Inside this loop's strip, less the next loop's strip and what it encloses (grown
+        // by 2% of a spacing, so the two offsets' rounding leaves no hairline between).
+        let gap = level
+            .offset(-0.5 * spacing, JOIN)?
+            .difference(&next.offset(0.52 * spacing, JOIN)?);
+        if !gap.is_empty() {
+            gaps = gaps.union(&gap);
+        }
+        level = next;
         levels.push(loops(&level, PathRole::WallInner));
         inside = Some(eroded);
     }
@@ -76,7 +91,11 @@ pub fn perimeters(
         Some(inside) => inside,
         None => level.offset(-0.5 * spacing, JOIN)?,
     };
-    Ok(Perimeters { levels, inside })
+    Ok(Perimeters {
+        levels,
+        inside,
+        gaps,
+    })
 }
 
 #[cfg(test)]
@@ -114,5 +133,49 @@ mod tests {
             (inside[1][1] - inside[0][1] - 0.5).abs() < 1e-6,
             "{inside:?}"
         );
+    }
+
+    #[test]
+    fn a_neck_too_narrow_for_the_second_loop_is_a_gap() {
+        // Two 10 × 10 squares joined by a neck 1.0 wide from x = 10 to 15: the second
+        // loop (1.5 spacings in: 0.6 from each side) does not fit the neck.
+        let ring = vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 4.5],
+            [15.0, 4.5],
+            [15.0, 0.0],
+            [25.0, 0.0],
+            [25.0, 10.0],
+            [15.0, 10.0],
+            [15.0, 5.5],
+            [10.0, 5.5],
+            [10.0, 10.0],
+            [0.0, 10.0],
+        ];
+        let region = Region::from_rings(&[ring], FillRule::EvenOdd).unwrap();
+        let p = perimeters(&region, 2, 0.45, 0.4).unwrap();
+        assert_eq!(p.levels.len(), 2);
+        // In the neck: inside the outer loop's strip (0.2 from each side) 0.6 wide.
+        let neck: Vec<_> = p
+            .gaps
+            .polygons()
+            .iter()
+            .filter(|g| {
+                let b = crate::polygon::bounds_of(g.outer.iter().copied()).unwrap();
+                b[0][0] > 9.0 && b[1][0] < 16.0
+            })
+            .collect();
+        assert_eq!(neck.len(), 1, "{:?}", p.gaps);
+        let area = neck[0].area();
+        assert!((2.5..=3.3).contains(&area), "{area}");
+        // A plain square has no gap worth filling (its corners' slivers aside).
+        let sq = Region::from_rings(
+            &[vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]],
+            FillRule::EvenOdd,
+        )
+        .unwrap();
+        let p = perimeters(&sq, 2, 0.45, 0.4).unwrap();
+        assert!(p.gaps.area() < 0.01, "{}", p.gaps.area());
     }
 }
