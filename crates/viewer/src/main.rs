@@ -54,6 +54,12 @@ struct Args {
     /// Size of one input unit in mm, for a process (1000 for metres).
     #[arg(long)]
     units: Option<f64>,
+    /// FDM: where supports stand, as `mlsslice slice --supports`.
+    #[arg(long, value_parser = ["none", "buildplate", "everywhere"], default_value = "none")]
+    supports: String,
+    /// FDM: outline the overhangs in the 3D view.
+    #[arg(long)]
+    overhangs: bool,
 }
 
 fn parse_size(text: &str) -> Option<[f32; 2]> {
@@ -87,6 +93,12 @@ fn main() -> ExitCode {
         _ => mls_slicer::ProcessKind::Contours,
     };
     state.params.units = args.units;
+    state.params.supports = match args.supports.as_str() {
+        "buildplate" => mls_slicer::SupportMode::Buildplate,
+        "everywhere" => mls_slicer::SupportMode::Everywhere,
+        _ => mls_slicer::SupportMode::None,
+    };
+    state.view.overhangs = args.overhangs;
     state.params.h = args.h;
     state.view.normals = args.normals;
     state.view.planes = args.planes;

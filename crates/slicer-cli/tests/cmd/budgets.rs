@@ -1,7 +1,9 @@
 //! Settings that ask for runaway work (layers, contour points, hatch and infill lines,
 //! loops) or that no machine runs are refused before the work, in words naming the flag:
-//! each run under a 2 GB address-space cap and a 30 s timeout, so that a regression fails
-//! the test (exit 134/137 or a timeout) instead of taking the machine.
+//! each run under a 2 GB address-space cap and a 120 s timeout, so that a regression fails
+//! the test (exit 134/137 or a timeout) instead of taking the machine. The timeout is a
+//! guard against runaway work, not a speed figure (speed lives in the benches): the runs
+//! take a few seconds alone, and up to a minute on a 2-core machine under a load of 10.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -10,7 +12,7 @@ use std::time::{Duration, Instant};
 use crate::util::{real_data, stderr};
 
 /// Runs the binary in `dir` with `args` under a 2 GB address space (`prlimit --as`, or
-/// `ulimit -v` through bash where prlimit is missing) and `timeout 30`; the output and the
+/// `ulimit -v` through bash where prlimit is missing) and `timeout 120`; the output and the
 /// wall time.
 fn run_capped(dir: &Path, args: &[&str]) -> (Output, Duration) {
     let bin = env!("CARGO_BIN_EXE_mlsslice");
@@ -19,7 +21,7 @@ fn run_capped(dir: &Path, args: &[&str]) -> (Output, Duration) {
         .output()
         .is_ok_and(|o| o.status.success());
     let mut cmd = Command::new("timeout");
-    cmd.arg("30");
+    cmd.arg("120");
     if has_prlimit {
         cmd.args(["prlimit", "--as=2000000000", bin]);
     } else {
@@ -176,7 +178,7 @@ fn a_huge_axis_keeps_its_direction() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(!err.contains("[0, 0, 0]"), "{err}");
-    assert!(took < Duration::from_secs(30));
+    assert!(took < Duration::from_secs(120), "{took:?}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("out.json")).unwrap())
             .unwrap();
