@@ -16,7 +16,7 @@ use super::thin_walls::{
 };
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
-use crate::polygon::{Point2, PolygonError};
+use crate::polygon::{Point2, Polygon, PolygonError, Region};
 
 /// Joins of infill lines may be this many line spacings long.
 pub const MAX_JOIN_SPACINGS: Real = 3.0;
@@ -57,30 +57,66 @@ fn paths(role: PathRole, width: Real, zigzags: Vec<Zigzag>, extrude_joins: bool)
 pub const MIN_GAP_FRACTION: Real = 0.25;
 
 /// Gap fill (PrusaSlicer's): one line down the middle of each gap between perimeters
-/// ([`super::Perimeters::gaps`]) from [`MIN_GAP_FRACTION`] to 1.5 line `width`s wide on
-/// average, longer than two widths, as wide as fills it in a layer `height` high; an inner
-/// wall. Wider gaps (two lines' worth) and gaps whose centre line is no strip's (longer
-/// than the gap's area over its width: a gap that curls or branches) are left unfilled.
-fn gap_fill(gaps: &crate::polygon::Region, width: Real, height: Real) -> Vec<Toolpath> {
+/// ([`super::Perimeters::gaps`]), see [`gap_line`].
+fn gap_fill(gaps: &Region, width: Real, height: Real) -> Vec<Toolpath> {
     gaps.polygons()
         .iter()
-        .filter_map(|p| {
-            let w = mean_width(p);
-            if !(MIN_GAP_FRACTION * width..=1.5 * width).contains(&w) || p.area() < 2.0 * width * w
-            {
-                return None;
-            }
-            let mut path = thin_wall(p, w)?;
-            // A strip's centre line is shorter than the strip; one much longer is not a
-            // strip's (a gap that curls or branches): left out rather than overfilled.
-            if path.length() * w > 1.1 * p.area() {
-                return None;
-            }
-            path.role = PathRole::WallInner;
-            path.width = filling_width(w, height);
-            Some(path)
-        })
+        .filter_map(|p| gap_line(p, width, height))
         .collect()
+}
+
+/// One gap-fill line for `p` (a gap between perimeters, or a band of infill too narrow for
+/// infill lines): down its middle, as wide as fills it in a layer `height` high, an inner
+/// wall — where `p` is a strip from [`MIN_GAP_FRACTION`] to 1.5 line `width`s wide on
+/// average and longer than two widths. Wider gaps (two lines' worth) and gaps whose
+/// centre line is no strip's (longer than the gap's area over its width: a gap that curls
+/// or branches) get none.
+fn gap_line(p: &Polygon, width: Real, height: Real) -> Option<Toolpath> {
+    let w = mean_width(p);
+    if !(MIN_GAP_FRACTION * width..=1.5 * width).contains(&w) || p.area() < 2.0 * width * w {
+        return None;
+    }
+    let mut path = thin_wall(p, w)?;
+    // A strip's centre line is shorter than the strip; one much longer is not a strip's
+    // (a gap that curls or branches): left out rather than overfilled.
+    if path.length() * w > 1.1 * p.area() {
+        return None;
+    }
+    path.role = PathRole::WallInner;
+    path.width = filling_width(w, height);
+    Some(path)
+}
+
+/// One closed gap-fill line for `p`, a ring (one hole) from [`MIN_GAP_FRACTION`] to 1.5
+/// line `width`s wide on average (2 A / P): along its middle, as wide as fills it.
+fn ring_line(p: &Polygon, width: Real, height: Real) -> Result<Option<Toolpath>, PolygonError> {
+    let perimeter = p.perimeter();
+    let w = if perimeter > 0.0 {
+        2.0 * p.area() / perimeter
+    } else {
+        0.0
+    };
+    if !(MIN_GAP_FRACTION * width..=1.5 * width).contains(&w) {
+        return Ok(None);
+    }
+    let outer = Region::from_rings(
+        std::slice::from_ref(&p.outer),
+        crate::polygon::FillRule::EvenOdd,
+    )?;
+    let mid = outer.offset(-0.5 * w, JOIN)?;
+    let [m] = mid.polygons() else {
+        return Ok(None);
+    };
+    if m.outer.len() < 3 {
+        return Ok(None);
+    }
+    Ok(Some(Toolpath {
+        role: PathRole::WallInner,
+        closed: true,
+        width: filling_width(w, height),
+        points: m.outer.clone(),
+        travel: Vec::new(),
+    }))
 }
 
 fn open_line(width: Real, points: Vec<Point2>) -> Toolpath {
@@ -209,13 +245,32 @@ pub(super) fn fdm_layer_styled(
                 false,
             ));
         }
-        stats.skin_area += skin.area();
-        stats.fill_area += sparse.area();
-        let gap_fill = if style.thin_walls {
+        let mut gap_fill = if style.thin_walls {
             gap_fill(&per.gaps, width, height)
         } else {
             Vec::new()
         };
+        // Bands of infill under 1.5 lines wide (a thin wall's inside, between its inner
+        // perimeters): one line filling each, as gap fill, not dashes of sparse infill.
+        if style.thin_walls && !sparse.is_empty() {
+            let mut filled = Vec::new();
+            for p in sparse.polygons() {
+                let line = match p.holes.len() {
+                    0 => gap_line(p, width, height),
+                    1 => ring_line(p, width, height)?,
+                    _ => None,
+                };
+                if let Some(line) = line {
+                    gap_fill.push(line);
+                    filled.push(p.clone());
+                }
+            }
+            if !filled.is_empty() {
+                sparse = sparse.difference(&Region::from_polygons(&filled)?);
+            }
+        }
+        stats.skin_area += skin.area();
+        stats.fill_area += sparse.area();
         let mut classes: IslandPaths = per.levels.into_iter().rev().collect();
         if !gap_fill.is_empty() {
             classes.push(gap_fill);
