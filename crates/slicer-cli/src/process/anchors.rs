@@ -289,4 +289,57 @@ mod tests {
             gap[0].width
         );
     }
+
+    #[test]
+    fn a_narrow_band_of_infill_is_one_line_that_fills_it() {
+        let o = options();
+        let (w, h) = (o.line_width, 0.2);
+        let sp = crate::process::spacing(w, h);
+        // A tube wall leaving a 0.5 mm band inside its two loops on each side.
+        let band = 0.5;
+        let wall = band + w + 3.0 * sp;
+        let ring = |r: Real, ccw: bool| -> Vec<[Real; 2]> {
+            (0..720)
+                .map(|i| {
+                    let t = std::f64::consts::TAU * Real::from(i) / 720.0;
+                    let t = if ccw { t } else { -t };
+                    [r * t.cos(), r * t.sin()]
+                })
+                .collect()
+        };
+        let section = Section {
+            region: Region::from_rings(
+                &[ring(10.0, true), ring(10.0 - wall, false)],
+                FillRule::EvenOdd,
+            )
+            .unwrap(),
+            open: Vec::new(),
+        };
+        let plain = fdm_layer(&section, &Cover::Everything, h, 3, &o).unwrap();
+        assert!(!fill(&plain).is_empty(), "dashes of infill without it");
+        let q = QualityOptions::default();
+        let work = fdm_layer_with(&section, &Cover::Everything, h, 3, &o, &q).unwrap();
+        assert!(fill(&work).is_empty());
+        let mid = 10.0 - 0.5 * wall;
+        let lines: Vec<&Toolpath> = work
+            .islands
+            .iter()
+            .flatten()
+            .flatten()
+            .filter(|p| {
+                p.role == PathRole::WallInner
+                    && p.closed
+                    && p.points
+                        .iter()
+                        .all(|q| (q[0].hypot(q[1]) - mid).abs() < 0.02)
+            })
+            .collect();
+        assert_eq!(lines.len(), 1);
+        let want = crate::process::filling_width(band, h);
+        assert!(
+            (lines[0].width - want).abs() < 0.02,
+            "{} vs {want}",
+            lines[0].width
+        );
+    }
 }
