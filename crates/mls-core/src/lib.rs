@@ -93,8 +93,9 @@ pub use crate::atomic::{
     AtomicFile, OutputMode, STDOUT_PATH, check_output, write_atomically, write_file_atomically,
 };
 pub use crate::cloud::{
-    Aabb, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, read_cloud, read_cloud_from,
-    read_cloud_from_with, read_cloud_with, read_conf_in_memory, write_ply, write_ply_file,
+    Aabb, Band, BandRead, InputFormat, MAX_LINE_BYTES, PlyEncoding, PointCloud, filter_whole,
+    read_cloud, read_cloud_from, read_cloud_from_with, read_cloud_in_band, read_cloud_with,
+    read_conf_in_memory, write_ply, write_ply_file,
 };
 pub use crate::error::{LimitKind, Location, MlsError, Result};
 pub use crate::field::{

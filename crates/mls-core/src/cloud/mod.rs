@@ -7,8 +7,9 @@
 mod io;
 
 pub use io::{
-    InputFormat, MAX_LINE_BYTES, PlyEncoding, read_cloud, read_cloud_from, read_cloud_from_with,
-    read_cloud_with, read_conf_in_memory, write_ply, write_ply_file,
+    Band, BandRead, InputFormat, MAX_LINE_BYTES, PlyEncoding, filter_whole, read_cloud,
+    read_cloud_from, read_cloud_from_with, read_cloud_in_band, read_cloud_with,
+    read_conf_in_memory, write_ply, write_ply_file,
 };
 
 use crate::error::{MlsError, Result};

@@ -1,7 +1,8 @@
 //! Point cloud readers and the PLY writer.
 //!
 //! Entry points: [`read_cloud`] (a file; format from the extension, else from the content),
-//! [`read_cloud_from`] (any reader, format given), [`write_ply`] / [`write_ply_file`].
+//! [`read_cloud_from`] (any reader, format given), [`read_cloud_in_band`] (only the points
+//! of a band of heights, streamed: `band.rs`), [`write_ply`] / [`write_ply_file`].
 //! One file per format: `ply.rs` (reader and writer), `text.rs` (XYZ/TXT/CSV/PTS),
 //! `pcd.rs` (PCL's PCD, with `lzf.rs` for `binary_compressed`), `obj.rs` (Wavefront `v`
 //! lines), `conf.rs` (Stanford `.conf` alignments: several scans, each read by the others
@@ -21,6 +22,7 @@
 //!   no bytes at all is an error ("empty file").
 //! - Normals are taken as they are written (not normalised, which `validate` does).
 
+mod band;
 mod conf;
 mod lines;
 mod lzf;
@@ -51,6 +53,7 @@ use crate::cloud::PointCloud;
 use crate::error::{MlsError, Result};
 use crate::limits::Limits;
 
+pub use band::{Band, BandRead, filter_whole, read_cloud_in_band};
 pub use conf::read_conf_in_memory;
 pub use lines::MAX_LINE_BYTES;
 

@@ -10,9 +10,10 @@ use crate::cloud::PointCloud;
 use crate::error::{Location, MlsError, Result};
 use crate::math::Vec3;
 
+use super::band::Filter;
 use super::lines::{ByteReader, LineReader, utf8};
 use super::scalar::Scalar;
-use super::{PlyEncoding, check_declared, initial_capacity, parse_number};
+use super::{PlyEncoding, check_declared, check_one_more, initial_capacity, parse_number};
 use crate::limits::Limits;
 
 const FORMAT: &str = "PLY";
@@ -403,6 +404,18 @@ pub(super) fn declared<R: BufRead>(reader: R) -> Result<u64> {
 }
 
 pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>, limits: &Limits) -> Result<PointCloud> {
+    read_filtered(reader, len, limits, &mut Filter::all())
+}
+
+/// [`read`], keeping only the points `filter` keeps (streaming: the others are never
+/// stored). Through a band, the header's count is not what is kept: the kept points are
+/// checked against `limits` as they come, and preallocation is capped.
+pub(super) fn read_filtered<R: BufRead>(
+    reader: R,
+    len: Option<u64>,
+    limits: &Limits,
+    filter: &mut Filter,
+) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let header = parse_header(&mut lines)?;
     let header_bytes = lines.offset();
@@ -422,9 +435,12 @@ pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>, limits: &Limits) -> 
         check_length(&header, vertex_index, header_bytes, len)?;
     }
     // After the length check: a count the file cannot hold is better told as such.
-    check_declared(limits, vertex.count, with_normals)?;
-    let capacity = initial_capacity(vertex.count, len.is_some());
-    let mut out = Points::new(capacity, with_normals);
+    let banded = filter.is_band();
+    if !banded {
+        check_declared(limits, vertex.count, with_normals)?;
+    }
+    let capacity = initial_capacity(vertex.count, len.is_some() && !banded);
+    let mut out = Points::new(capacity, with_normals, filter, banded.then_some(limits));
     let before = header.elements.get(..vertex_index).unwrap_or(&[]);
     match header.body {
         Body::Ascii => {
@@ -444,26 +460,45 @@ pub(super) fn read<R: BufRead>(reader: R, len: Option<u64>, limits: &Limits) -> 
     Ok(out.into_cloud())
 }
 
-/// Positions and normals as they are read.
-struct Points {
+/// Positions and normals as they are read, those `filter` keeps.
+struct Points<'a> {
     positions: Vec<Vec3>,
     normals: Option<Vec<Vec3>>,
+    filter: &'a mut Filter,
+    /// The limits the kept points are checked against one by one (a band's read, whose
+    /// header count is not what is kept).
+    limits: Option<&'a Limits>,
 }
 
-impl Points {
-    fn new(capacity: usize, with_normals: bool) -> Self {
+impl<'a> Points<'a> {
+    fn new(
+        capacity: usize,
+        with_normals: bool,
+        filter: &'a mut Filter,
+        limits: Option<&'a Limits>,
+    ) -> Self {
         Self {
             positions: Vec::with_capacity(capacity),
             normals: with_normals.then(|| Vec::with_capacity(capacity)),
+            filter,
+            limits,
         }
     }
 
-    fn push(&mut self, v: &[f64; 6]) {
+    fn push(&mut self, v: &[f64; 6]) -> Result<()> {
         let [x, y, z, nx, ny, nz] = *v;
-        self.positions.push(Vec3::new(x, y, z));
+        let p = Vec3::new(x, y, z);
+        if !self.filter.keep(p) {
+            return Ok(());
+        }
+        if let Some(limits) = self.limits {
+            check_one_more(limits, self.positions.len(), self.normals.is_some())?;
+        }
+        self.positions.push(p);
         if let Some(normals) = &mut self.normals {
             normals.push(Vec3::new(nx, ny, nz));
         }
+        Ok(())
     }
 
     fn into_cloud(self) -> PointCloud {
@@ -511,7 +546,7 @@ fn read_ascii_vertices<R: BufRead>(
     lines: &mut LineReader<R>,
     vertex: &Element,
     slots: &[Option<usize>],
-    out: &mut Points,
+    out: &mut Points<'_>,
 ) -> Result<()> {
     let has_lists = vertex.has_lists();
     let mut values = [0.0f64; 6];
@@ -592,7 +627,7 @@ fn read_ascii_vertices<R: BufRead>(
         if tokens.next().is_some() {
             return Err(count_error());
         }
-        out.push(&values);
+        out.push(&values)?;
     }
     Ok(())
 }
@@ -760,13 +795,13 @@ fn read_binary_vertices<R: BufRead>(
     vertex: &Element,
     slots: &[Option<usize>],
     big_endian: bool,
-    out: &mut Points,
+    out: &mut Points<'_>,
 ) -> Result<()> {
     let mut values = [0.0f64; 6];
     let Some(stride) = vertex.fixed_stride() else {
         for row in 0..vertex.count {
             read_binary_row(bytes, vertex, row, slots, big_endian, &mut values)?;
-            out.push(&values);
+            out.push(&values)?;
         }
         return Ok(());
     };
@@ -805,7 +840,7 @@ fn read_binary_vertices<R: BufRead>(
                 *entry = value;
             }
         }
-        out.push(&values);
+        out.push(&values)?;
     }
     Ok(())
 }

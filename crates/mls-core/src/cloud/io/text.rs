@@ -18,6 +18,7 @@ use crate::cloud::PointCloud;
 use crate::error::{Location, MlsError, Result};
 use crate::math::Vec3;
 
+use super::band::Filter;
 use super::lines::{LineReader, utf8};
 use super::{check_one_more, parse_number};
 use crate::limits::Limits;
@@ -115,6 +116,16 @@ fn column_names(fields: &[&str]) -> Vec<String> {
 }
 
 pub(super) fn read<R: BufRead>(reader: R, limits: &Limits) -> Result<PointCloud> {
+    read_filtered(reader, limits, &mut Filter::all())
+}
+
+/// [`read`], keeping only the points `filter` keeps (streaming: the others are never
+/// stored; a row is still checked whole, its normal included, kept or not).
+pub(super) fn read_filtered<R: BufRead>(
+    reader: R,
+    limits: &Limits,
+    filter: &mut Filter,
+) -> Result<PointCloud> {
     let mut lines = LineReader::new(reader, FORMAT);
     let mut positions = Vec::new();
     let mut normals: Vec<Vec3> = Vec::new();
@@ -189,10 +200,16 @@ pub(super) fn read<R: BufRead>(reader: R, limits: &Limits) -> Result<PointCloud>
             ));
         }
         let p = read_vector(line, &row, layout.position, "x y z")?;
-        check_one_more(limits, positions.len(), layout.normal.is_some())?;
-        positions.push(p);
-        if let Some(columns) = layout.normal {
-            normals.push(read_vector(line, &row, columns, "nx ny nz")?);
+        let normal = match layout.normal {
+            Some(columns) => Some(read_vector(line, &row, columns, "nx ny nz")?),
+            None => None,
+        };
+        if filter.keep(p) {
+            check_one_more(limits, positions.len(), layout.normal.is_some())?;
+            positions.push(p);
+            if let Some(n) = normal {
+                normals.push(n);
+            }
         }
         storage = recycle(row);
     }
