@@ -138,6 +138,20 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// A partial result of a slab-wise run (a `.slab` file) cannot be read, or does not
+    /// join with the others: written by another version or with other settings, for
+    /// another input or number of slabs, a slab missing or given twice.
+    ///
+    /// How to fix: as the message says; slice every slab with the same flags and input
+    /// (`--slab K/N`, K from 1 to N) and merge them all.
+    #[error("{}{message}", if path.as_os_str().is_empty() { String::new() } else { format!("{}: ", path.display()) })]
+    Slab {
+        /// The file (empty where the fault is in the set, not one file).
+        path: PathBuf,
+        /// What is wrong.
+        message: Cow<'static, str>,
+    },
+
     /// The output format cannot hold what the process makes (toolpaths as JSON, SLM as
     /// G-code), or a file name's extension names no format.
     ///

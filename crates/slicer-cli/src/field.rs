@@ -129,6 +129,10 @@ pub enum Field {
     Outliers,
     /// The worker threads.
     Threads,
+    /// The number of slabs a slab-wise run cuts the part into (`--slabs N`).
+    Slabs,
+    /// The one slab a run computes (`--slab K/N`).
+    Slab,
     /// The input points (an empty or malformed array).
     Points,
     /// The input normals (not one per point).
@@ -201,6 +205,8 @@ impl Field {
             Field::OutlierNeighbors => "outlier_neighbors",
             Field::Outliers => "outliers",
             Field::Threads => "threads",
+            Field::Slabs => "slabs",
+            Field::Slab => "slab",
             Field::Points => "points",
             Field::Normals => "normals",
         }

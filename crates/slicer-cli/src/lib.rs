@@ -77,6 +77,7 @@ pub mod process;
 mod progress;
 mod settings;
 mod shell;
+pub mod slab;
 mod smooth;
 mod verify;
 mod warnings;
@@ -125,6 +126,7 @@ pub use settings::{
     suggest_units, unit_axis,
 };
 pub use shell::{MAX_WIDENING, shell_contours};
+pub use slab::{SlabHeader, SlabPart, SlabsSummary};
 pub use verify::Restack;
 #[doc(hidden)]
 pub use verify::{GREEDY_PRECISION, MEASURE_TOLERANCE};

@@ -69,6 +69,11 @@ pub struct SliceOptions {
     /// Build the surface as a shell this thick (input units): each layer's section is the
     /// band within ±shell/2 of the surface ([`crate::shell_contours`]). Default: `None`.
     pub shell: Option<Real>,
+    /// Plan only this window of heights: the slab of a slab-wise run
+    /// ([`crate::Job::run_slab`]); its planning samples are those inside, its layers start
+    /// at its bottom and end at its top where they are given. Default: `None` (the whole
+    /// part).
+    pub window: Option<HeightWindow>,
 }
 
 impl SliceOptions {
@@ -91,6 +96,7 @@ impl SliceOptions {
             layer_step: None,
             restack: Restack::Runs,
             shell: None,
+            window: None,
         }
     }
 
@@ -180,4 +186,23 @@ pub enum Restack {
     /// and the stack costs a layer more than [`Restack::Runs`]), at about ten trial
     /// layers per layer.
     All,
+}
+
+/// The heights a slab's plan covers ([`SliceOptions::window`]): `None` at an end of the
+/// part (the first slab's bottom, the last one's top), where the surface's own extreme is
+/// the plan's end as in a whole-cloud run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeightWindow {
+    /// The slab's bottom, `None` for the first slab.
+    pub bottom: Option<Real>,
+    /// The slab's top, `None` for the last slab.
+    pub top: Option<Real>,
+}
+
+impl HeightWindow {
+    /// Whether a height is inside (ends included).
+    #[must_use]
+    pub fn contains(&self, height: Real) -> bool {
+        self.bottom.is_none_or(|b| height >= b) && self.top.is_none_or(|t| height <= t)
+    }
 }

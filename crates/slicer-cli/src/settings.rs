@@ -833,6 +833,7 @@ impl SliceSettings {
             layer_step,
             restack: self.restack,
             shell: self.machine.shell.map(|mm| mm / units),
+            window: None,
         };
         opts.validate()?;
         Ok(opts)

@@ -138,18 +138,36 @@ pub(crate) fn collect(
     stats: &SliceStats,
     params: &ResultParams,
 ) -> Vec<SliceWarning> {
+    collect_with(shape_warnings(surface), stats, params)
+}
+
+/// [`collect`] with the warnings of the cloud's shape found already (those of each slab,
+/// for a result joined from slabs).
+pub(crate) fn collect_with(
+    shape: Vec<SliceWarning>,
+    stats: &SliceStats,
+    params: &ResultParams,
+) -> Vec<SliceWarning> {
     let mut out = Vec::new();
-    let mut warn = |kind, message: String| out.push(SliceWarning { kind, message });
     if stats.contours == stats.open_contours {
-        warn(
-            WarningKind::NoClosedContour,
-            format!(
+        out.push(SliceWarning {
+            kind: WarningKind::NoClosedContour,
+            message: format!(
                 "no closed contour in {} layer(s) ({} open): nothing bounds an area, this is \
                  not a part that can be built",
                 stats.layers, stats.open_contours
             ),
-        );
+        });
     }
+    out.extend(shape);
+    stats_warnings(&mut out, stats, params);
+    out
+}
+
+/// The warnings of the cloud's shape: [`WarningKind::NotASurface`], [`WarningKind::FlatPatch`].
+pub(crate) fn shape_warnings(surface: &MlsSurface) -> Vec<SliceWarning> {
+    let mut out = Vec::new();
+    let mut warn = |kind, message: String| out.push(SliceWarning { kind, message });
     let shape = surface.cloud_shape();
     if shape.scattered_fraction >= NOT_A_SURFACE_FRACTION {
         warn(
@@ -173,6 +191,12 @@ pub(crate) fn collect(
             ),
         );
     }
+    out
+}
+
+/// The warnings of the run's figures, after those of the shape.
+fn stats_warnings(out: &mut Vec<SliceWarning>, stats: &SliceStats, params: &ResultParams) {
+    let mut warn = |kind, message: String| out.push(SliceWarning { kind, message });
     if stats.samples_dropped > 0 {
         #[allow(clippy::cast_precision_loss)] // counts
         let percent =
@@ -232,7 +256,6 @@ pub(crate) fn collect(
             ),
         );
     }
-    out
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@ use mls_core::{
 };
 
 pub use process::Process;
+pub(crate) use sliced::Parts as SlicedBuild;
 pub use sliced::{Sliced, SlicedParts};
 
 use crate::error::Error;
@@ -67,7 +68,7 @@ impl CancelToken {
 
 /// Where a job's points come from.
 #[derive(Debug, Clone)]
-enum Input {
+pub(crate) enum Input {
     /// A file, read when the job runs.
     File(PathBuf),
     /// `synth:SHAPE[:N]`, generated when the job runs.
@@ -111,13 +112,13 @@ enum Input {
 #[derive(Clone)]
 #[must_use]
 pub struct Job {
-    input: Input,
-    surface: SurfaceOptions,
-    outliers: Option<OutlierFilter>,
-    settings: SliceSettings,
-    process: Process,
+    pub(crate) input: Input,
+    pub(crate) surface: SurfaceOptions,
+    pub(crate) outliers: Option<OutlierFilter>,
+    pub(crate) settings: SliceSettings,
+    pub(crate) process: Process,
     threads: Option<usize>,
-    limits: Limits,
+    pub(crate) limits: Limits,
     progress: Option<Arc<dyn Progress + Send + Sync>>,
     cancel: CancelToken,
 }
@@ -541,6 +542,15 @@ impl Job {
     /// the plan's, the process's; [`Error::Cancelled`] when the token was cancelled.
     pub fn run(self) -> Result<Sliced, Error> {
         self.check()?;
+        self.in_pool(|job, progress, started| job.run_in_pool(progress, started))
+    }
+
+    /// Runs `work` in the job's worker threads (its own pool when [`Job::threads`] was
+    /// given), with the job's progress and cancel token.
+    pub(crate) fn in_pool<T: Send>(
+        &self,
+        work: impl FnOnce(&Self, &JobProgress, Instant) -> Result<T, Error> + Send,
+    ) -> Result<T, Error> {
         let started = Instant::now();
         let progress = JobProgress {
             inner: self.progress.clone(),
@@ -573,8 +583,8 @@ impl Job {
             None => None,
         };
         match &pool {
-            Some(pool) => pool.install(|| self.run_in_pool(&progress, started)),
-            None => self.run_in_pool(&progress, started),
+            Some(pool) => pool.install(|| work(self, &progress, started)),
+            None => work(self, &progress, started),
         }
     }
 
@@ -658,38 +668,13 @@ impl Job {
         result.stats.seconds.surface = surface_seconds;
 
         let t = Instant::now();
-        let toolpaths = match opts.process {
-            ProcessOptions::Contours => None,
-            process => {
-                progress.stage(Stage::Process);
-                let tp = crate::pipeline::toolpaths(&result, &process, opts.units_mm)?;
-                if let ProcessOptions::Fdm(o) = &process {
-                    crate::output::bed_placement(&tp, o).map_err(|e| {
-                        Error::invalid_owned(
-                            Field::BedSize,
-                            Real::NAN,
-                            e.to_string().trim_start_matches("bed_size: ").to_owned(),
-                        )
-                    })?;
-                    // Overhangs (issue 30): their figures, and a warning where they print
-                    // over air.
-                    let overhangs = crate::warnings::overhang_stats(&tp);
-                    // (Printed with the others at the end, also under --quiet.)
-                    if let Some(w) = crate::warnings::overhang_warning(&overhangs, &o.support) {
-                        result.stats.warnings.push(w);
-                    }
-                    result.stats.overhangs = Some(overhangs);
-                }
-                Some(tp)
-            }
-        };
+        let toolpaths = process_stage(&mut result, &opts, progress)?;
         let toolpath_seconds = toolpaths.as_ref().map(|_| t.elapsed().as_secs_f64());
         result.stats.seconds.total = Some(started.elapsed().as_secs_f64());
-        let scripts = GcodeScripts::default()
-            .with_start(self.process.start_gcode_template().cloned())
-            .with_end(self.process.end_gcode_template().cloned());
+        let scripts = self.scripts();
         Ok(Sliced::new(sliced::Parts {
-            surface,
+            surface: Some(surface),
+            slabs: None,
             result,
             plan,
             toolpaths,
@@ -701,6 +686,13 @@ impl Job {
             toolpath_seconds,
             started,
         }))
+    }
+
+    /// The G-code start and end scripts of the process.
+    pub(crate) fn scripts(&self) -> GcodeScripts {
+        GcodeScripts::default()
+            .with_start(self.process.start_gcode_template().cloned())
+            .with_end(self.process.end_gcode_template().cloned())
     }
 
     /// Reads (or generates) the cloud and drops outliers.
@@ -730,6 +722,39 @@ impl Job {
             mls_core::remove_outliers(&cloud, filter).map_err(Error::from_input)?;
         Ok((kept, Some(report)))
     }
+}
+
+/// The process stage over the layers of `result` (`None` for contours): the toolpaths, the
+/// bed placement check and, for FDM, the overhang figures and warning put into
+/// `result`'s stats.
+pub(crate) fn process_stage(
+    result: &mut crate::model::SliceResult,
+    opts: &crate::pipeline::SliceOptions,
+    progress: &dyn Progress,
+) -> Result<Option<crate::process::Toolpaths>, Error> {
+    let process = match opts.process {
+        ProcessOptions::Contours => return Ok(None),
+        process => process,
+    };
+    progress.stage(Stage::Process);
+    let tp = crate::pipeline::toolpaths(result, &process, opts.units_mm)?;
+    if let ProcessOptions::Fdm(o) = &process {
+        crate::output::bed_placement(&tp, o).map_err(|e| {
+            Error::invalid_owned(
+                Field::BedSize,
+                Real::NAN,
+                e.to_string().trim_start_matches("bed_size: ").to_owned(),
+            )
+        })?;
+        // Overhangs (issue 30): their figures, and a warning where they print over air.
+        let overhangs = crate::warnings::overhang_stats(&tp);
+        // (Printed with the others at the end, also under --quiet.)
+        if let Some(w) = crate::warnings::overhang_warning(&overhangs, &o.support) {
+            result.stats.warnings.push(w);
+        }
+        result.stats.overhangs = Some(overhangs);
+    }
+    Ok(Some(tp))
 }
 
 /// The surface options' own checks, in the settings' names.
@@ -765,7 +790,14 @@ fn units_warning(surface: &MlsSurface, units: Option<f64>) -> Option<String> {
         (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)),
         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
     );
-    let size = (hi - lo).max_element();
+    units_warning_for((hi - lo).max_element(), units)
+}
+
+/// [`units_warning`] for a part `size` across (its bounding box's largest side).
+pub(crate) fn units_warning_for(size: Real, units: Option<f64>) -> Option<String> {
+    if units.is_some() {
+        return None;
+    }
     let s = crate::settings::suggest_units(size)?;
     Some(format!(
         "warning: without --units the part is {:.4} mm across (1 unit = 1 mm), which is {}; \
@@ -783,7 +815,7 @@ fn units_warning(surface: &MlsSurface, units: Option<f64>) -> Option<String> {
 }
 
 /// The caller's progress and the cancel token, as the pipeline sees them.
-struct JobProgress {
+pub(crate) struct JobProgress {
     inner: Option<Arc<dyn Progress + Send + Sync>>,
     cancel: CancelToken,
 }

@@ -16,8 +16,9 @@ use crate::process::{ProcessKind, Toolpaths};
 use crate::settings::MachineSettings;
 
 /// What [`Sliced::new`] is made of.
-pub(super) struct Parts {
-    pub surface: Arc<MlsSurface>,
+pub(crate) struct Parts {
+    pub surface: Option<Arc<MlsSurface>>,
+    pub slabs: Option<crate::slab::SlabsSummary>,
     pub result: SliceResult,
     pub plan: LayerPlan,
     pub toolpaths: Option<Toolpaths>,
@@ -40,8 +41,9 @@ pub struct SlicedParts {
     pub plan: LayerPlan,
     /// The toolpaths of `fdm` and `slm`.
     pub toolpaths: Option<Toolpaths>,
-    /// The surface the layers were cut from.
-    pub surface: Arc<MlsSurface>,
+    /// The surface the layers were cut from; `None` for a result joined from slabs
+    /// ([`crate::Job::run_slabs`], [`crate::Job::merge_slabs`]), each cut from its own.
+    pub surface: Option<Arc<MlsSurface>>,
 }
 
 /// A finished slice: the layers, their statistics, the toolpaths where the process makes
@@ -77,7 +79,8 @@ pub struct SlicedParts {
 /// ```
 #[derive(Debug)]
 pub struct Sliced {
-    surface: Arc<MlsSurface>,
+    surface: Option<Arc<MlsSurface>>,
+    slabs: Option<crate::slab::SlabsSummary>,
     result: SliceResult,
     plan: LayerPlan,
     toolpaths: Option<Toolpaths>,
@@ -92,9 +95,10 @@ pub struct Sliced {
 }
 
 impl Sliced {
-    pub(super) fn new(p: Parts) -> Self {
+    pub(crate) fn new(p: Parts) -> Self {
         Self {
             surface: p.surface,
+            slabs: p.slabs,
             result: p.result,
             plan: p.plan,
             toolpaths: p.toolpaths,
@@ -150,10 +154,17 @@ impl Sliced {
         &self.plan
     }
 
-    /// The surface the layers were cut from.
+    /// The surface the layers were cut from; `None` for a result joined from slabs
+    /// ([`crate::Job::run_slabs`], [`crate::Job::merge_slabs`]), each slab cut from its own.
     #[must_use]
-    pub fn surface(&self) -> &Arc<MlsSurface> {
-        &self.surface
+    pub const fn surface(&self) -> Option<&Arc<MlsSurface>> {
+        self.surface.as_ref()
+    }
+
+    /// How the result was cut into slabs and joined; `None` for a whole-cloud run.
+    #[must_use]
+    pub const fn slabs(&self) -> Option<&crate::slab::SlabsSummary> {
+        self.slabs.as_ref()
     }
 
     /// The toolpaths (mm) of `fdm` and `slm`; `None` for contours.

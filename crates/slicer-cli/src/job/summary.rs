@@ -3,8 +3,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use mls_core::MlsSurface;
-
 use super::Sliced;
 use crate::model::{Containment, SliceResult, SliceStats};
 use crate::output::Format;
@@ -19,17 +17,23 @@ pub(super) fn summary(sliced: &Sliced, format: Format, path: &Path) -> String {
     stats.seconds.write = write;
     stats.seconds.total = Some(total);
     let units = sliced.options().units_mm;
-    let mut summary = layers_summary(r, &stats, sliced.surface(), units, format, path);
+    let (h, spacing, duplicates) = match (sliced.surface(), sliced.slabs()) {
+        (Some(s), _) => (s.h(), s.spacing(), s.duplicates_removed()),
+        (None, Some(slabs)) => (r.params.h, slabs.spacing, slabs.duplicates_removed),
+        (None, None) => (r.params.h, f64::NAN, 0),
+    };
+    let mut summary = layers_summary(r, &stats, (h, spacing), units, format, path);
     if let (Some(tp), Some(seconds)) = (sliced.toolpaths(), sliced.toolpath_seconds()) {
         process_summary(&mut summary, tp, &stats, seconds);
     }
-    let surface = sliced.surface();
-    if surface.duplicates_removed() > 0 {
+    if duplicates > 0 {
         let _ = writeln!(
             summary,
-            "  duplicates        {} exact copies of points merged into one each",
-            surface.duplicates_removed()
+            "  duplicates        {duplicates} exact copies of points merged into one each"
         );
+    }
+    if let Some(slabs) = sliced.slabs() {
+        crate::slab::summary_lines(&mut summary, slabs);
     }
     if let Some(o) = sliced.outliers() {
         let _ = writeln!(
@@ -50,7 +54,7 @@ pub(super) fn summary(sliced: &Sliced, format: Format, path: &Path) -> String {
 fn layers_summary(
     r: &SliceResult,
     stats: &SliceStats,
-    surface: &MlsSurface,
+    (h, spacing): (f64, f64),
     units: f64,
     format: Format,
     path: &std::path::Path,
@@ -66,12 +70,7 @@ fn layers_summary(
         stats.layers,
         path.display()
     );
-    let _ = writeln!(
-        s,
-        "  h                 {:.4e} (spacing {:.4e})",
-        surface.h(),
-        surface.spacing()
-    );
+    let _ = writeln!(s, "  h                 {h:.4e} (spacing {spacing:.4e})");
     let _ = writeln!(
         s,
         "  contours          {} ({closed} closed, {} open)",

@@ -67,12 +67,22 @@ pub fn slice(
 
     progress.stage(Stage::Samples);
     let t = Instant::now();
-    let (samples, field, thinned) =
+    let (mut samples, field, thinned) =
         surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
+    let mut dropped = thinned - samples.len();
+    if let Some(window) = &opts.window {
+        // A slab: only its own samples plan its layers (its halo's belong to its
+        // neighbours). Its dropped samples are counted in the share of the samples it
+        // keeps (where a dropped one was is not known), so that the halos do not count
+        // them again.
+        let before = samples.len().max(1);
+        samples.retain(|(_, s)| window.contains(s.height));
+        dropped = dropped * samples.len() / before;
+    }
     if samples.is_empty() {
         return Err(Error::NoSurfaceSamples);
     }
-    let sample_counts = (samples.len(), thinned - samples.len());
+    let sample_counts = (samples.len(), dropped);
     seconds.samples = Some(t.elapsed().as_secs_f64());
     if progress.cancelled() {
         return Err(Error::Cancelled);
@@ -98,6 +108,13 @@ pub fn slice(
     if solid && let Some(e) = extremes::extremes(surface, axis, &samples, Some(&climb_edge)) {
         range = (range.0.min(e.lowest.0), range.1.max(e.highest.0));
         extent = Some(e);
+    }
+    // A slab's plan starts at its bottom and ends at its top, but at the part's ends.
+    if let Some(window) = &opts.window {
+        range = (
+            window.bottom.unwrap_or(range.0),
+            window.top.unwrap_or(range.1),
+        );
     }
     let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
     // The samples are not needed past here, nor their copy once the planner has prepared

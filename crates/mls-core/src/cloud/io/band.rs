@@ -72,6 +72,11 @@ pub struct BandRead {
     pub lowest: Real,
     /// The highest height of every point read (−∞ when none).
     pub highest: Real,
+    /// The smallest coordinates of every point read (+∞ when none): with
+    /// [`BandRead::max`], the cloud's bounding box.
+    pub min: Vec3,
+    /// The largest coordinates of every point read (−∞ when none).
+    pub max: Vec3,
 }
 
 /// The readers' filter: the band, and what it has seen.
@@ -81,6 +86,8 @@ pub(super) struct Filter {
     pub(super) seen: u64,
     pub(super) lowest: Real,
     pub(super) highest: Real,
+    pub(super) min: Vec3,
+    pub(super) max: Vec3,
 }
 
 impl Filter {
@@ -91,6 +98,8 @@ impl Filter {
             seen: 0,
             lowest: Real::INFINITY,
             highest: Real::NEG_INFINITY,
+            min: Vec3::INFINITY,
+            max: Vec3::NEG_INFINITY,
         }
     }
 
@@ -116,6 +125,8 @@ impl Filter {
         let h = p.dot(band.axis);
         self.lowest = self.lowest.min(h);
         self.highest = self.highest.max(h);
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
         band.contains(h)
     }
 }
@@ -163,6 +174,8 @@ pub fn read_cloud_in_band(path: &Path, limits: &Limits, band: &Band) -> Result<B
         points: filter.seen,
         lowest: filter.lowest,
         highest: filter.highest,
+        min: filter.min,
+        max: filter.max,
     })
 }
 
@@ -185,6 +198,8 @@ pub fn filter_whole(cloud: &PointCloud, band: &Band) -> BandRead {
         points: filter.seen,
         lowest: filter.lowest,
         highest: filter.highest,
+        min: filter.min,
+        max: filter.max,
     }
 }
 
