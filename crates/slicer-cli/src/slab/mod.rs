@@ -30,13 +30,13 @@
 //! may differ by more than the step.
 //!
 //! **The `.slab` file** ([`SlabPart`], format [`FORMAT`] version [`VERSION`]) is one JSON
-//! object: `format`, `version`, `mlsslice` (the writer's version), `settings` (every
+//! object `{"header": {…}, "result": {…}, "plan": {…}}`. The header: `format`, `version`, `mlsslice` (the writer's version), `settings` (every
 //! setting of the job that shapes the output, as text) and `settings_hash` (its FNV-1a
 //! 64-bit hash), `slab` (K, from 1) and `slabs` (N), `axis`, `cloud` (the first pass:
 //! `points`, `lowest`, `highest`, `min`, `max`), `bounds` (the slab's heights), `h`,
 //! `spacing` and `halo` (of the reference band), `points_kept`, `duplicates_removed`,
 //! `peak_rss` (bytes, where the system tells), optionally `command` (the flags that
-//! made it, for `mlsslice merge`), then `result` (the slab's layers, parameters and
+//! made it, for `mlsslice merge`). Then `result` (the slab's layers, parameters and
 //! statistics, as the JSON layers document) and `plan` (its layer plan). Numbers are
 //! written in the shortest form that reads back to the same `f64`, so a merge from
 //! files is the same bytes as one in memory. It is written atomically.
@@ -277,21 +277,28 @@ impl SlabPart {
     /// # Errors
     /// As [`SlabPart::read`] (the path empty).
     pub fn from_slice(bytes: &[u8]) -> Result<Self, Error> {
-        #[derive(Deserialize)]
+        #[derive(Deserialize, Default)]
         struct Head {
             format: Option<String>,
             version: Option<u32>,
             mlsslice: Option<String>,
         }
+        #[derive(Deserialize)]
+        struct Probe {
+            #[serde(default)]
+            header: Head,
+        }
         let bad = |message: String| Error::Slab {
             path: PathBuf::new(),
             message: message.into(),
         };
-        let head: Head = serde_json::from_slice(bytes).map_err(|e| {
-            bad(format!(
-                "not a .slab file (a partial result of `mlsslice slice --slab K/N`): {e}"
-            ))
-        })?;
+        let head = serde_json::from_slice::<Probe>(bytes)
+            .map(|p| p.header)
+            .map_err(|e| {
+                bad(format!(
+                    "not a .slab file (a partial result of `mlsslice slice --slab K/N`): {e}"
+                ))
+            })?;
         if head.format.as_deref() != Some(FORMAT) {
             return Err(bad(format!(
                 "not a .slab file: its format is {:?}, expected {FORMAT:?}",

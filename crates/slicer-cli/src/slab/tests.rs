@@ -95,7 +95,7 @@ fn merge_refuses_missing_duplicate_and_mismatched_slabs() {
             ..
         })
     ));
-    let junk = SlabPart::from_slice(b"{\"format\":\"x\"}").unwrap_err();
+    let junk = SlabPart::from_slice(br#"{"header":{"format":"x"}}"#).unwrap_err();
     assert!(junk.to_string().contains("not a .slab file"), "{junk}");
 }
 

@@ -28,6 +28,9 @@ pub enum Command {
     Slice(Box<SliceArgs>),
     /// Write a synthetic test shape as a point cloud with exact normals.
     Synth(SynthArgs),
+    /// Join the partial results of `slice --slab K/N` (every slab once) into the output
+    /// the one-machine `slice --slabs N` writes, byte for byte.
+    Merge(MergeArgs),
     /// Open the desktop viewer, `mlsslice-view` (installed separately:
     /// `cargo install --path crates/viewer`), passing it the arguments.
     View(ViewArgs),
@@ -576,6 +579,17 @@ pub struct SliceArgs {
     /// No progress bar and no summary on stderr (`warning:` lines are still printed).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Slice in N slabs along the axis, one after the other, each from only its points and
+    /// a halo of the kernel's support (streamed from PLY and XYZ/CSV): the peak memory
+    /// follows the largest slab. The process stage runs over the joined layers. See
+    /// docs/scale.md.
+    #[arg(long, value_name = "N", conflicts_with = "slab")]
+    pub slabs: Option<usize>,
+    /// Slice only slab K of N (K from 1) and write it as a partial result (a `.slab` file,
+    /// whatever the extension) for `mlsslice merge`. Give the process (`--process fdm`)
+    /// as the merge's output will need it: a `.slab` implies none.
+    #[arg(long, value_name = "K/N")]
+    pub slab: Option<String>,
     #[command(flatten)]
     /// Surface options.
     pub surface: SurfaceArgs,
@@ -598,4 +612,27 @@ pub struct SynthArgs {
     /// Sample i.i.d. at random with this seed instead of quasi-uniformly.
     #[arg(long)]
     pub random: Option<u64>,
+}
+
+/// `mlsslice merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The partial results (`.slab` files of `slice --slab K/N`), every slab of one run once,
+    /// in any order.
+    #[arg(required = true, value_name = "PARTS")]
+    pub parts: Vec<PathBuf>,
+    /// Output file; the format comes from --format or the extension (.json, .cli, .clib,
+    /// .svg, .gcode). Written atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Output format (overrides the extension).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+    /// Worker threads for the process stage (default: all cores). The output does not
+    /// depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No summary on stderr (`warning:` lines are still printed).
+    #[arg(short, long)]
+    pub quiet: bool,
 }

@@ -26,6 +26,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<ExitCode> {
         Command::Normals(args) => normals(&args, out),
         Command::Slice(args) => slice_cmd(&args, out),
         Command::Synth(args) => crate::job::synth(&args, out),
+        Command::Merge(args) => crate::slabs::merge(&args, out),
         Command::View(args) => view(&args.args),
     }
 }
@@ -232,6 +233,9 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<ExitCode> {
 }
 
 fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
+    if let Some(slab) = &args.slab {
+        return crate::slabs::slice_slab(args, slab);
+    }
     let format = match args.format {
         Some(f) => Format::from(f),
         None => Format::from_extension(&args.output).with_context(|| {
@@ -247,7 +251,11 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
         !args.quiet,
     ));
     let job = crate::job::slice_job(args, format)?.progress_shared(bar.clone());
-    let sliced = job.run().map_err(|e| job_error(e, &args.axis))?;
+    let sliced = match args.slabs {
+        Some(n) => job.run_slabs(n),
+        None => job.run(),
+    }
+    .map_err(|e| job_error(e, &args.axis))?;
     if let Some(bar) = &bar.bar {
         bar.finish_and_clear();
     }

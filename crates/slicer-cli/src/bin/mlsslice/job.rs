@@ -363,7 +363,16 @@ pub fn slice_settings(
 /// A value out of range or a process that cannot write `format`, named by its flag; an
 /// unreadable template.
 pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
-    let kind = process(args, format)?;
+    slice_job_of(args, process(args, format)?, None)
+}
+
+/// [`slice_job`] for the process `kind`, on `points` instead of the flags' input when
+/// given (a merge, whose input was read by the slabs' runs; the output is then not
+/// checked against the flags' `-o`).
+///
+/// # Errors
+/// As [`slice_job`].
+pub fn slice_job_of(args: &SliceArgs, kind: ProcessKind, points: Option<Job>) -> Result<Job> {
     let config = prusa_config(args)?;
     let settings = slice_settings(args, kind, config.as_ref())?;
     let scripts = gcode_scripts(args, config.as_ref())?;
@@ -374,8 +383,12 @@ pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
     if let Some(end) = scripts.end {
         process = process.end_gcode(end);
     }
-    let mut job = Job::from_input(&args.input.input)
-        .map_err(|e| job_error(e, &args.axis))?
+    let checks_output = points.is_none();
+    let base = match points {
+        Some(job) => job,
+        None => Job::from_input(&args.input.input).map_err(|e| job_error(e, &args.axis))?,
+    };
+    let mut job = base
         .limits(limits(&args.input)?)
         .settings(settings)
         .process(process)
@@ -386,8 +399,10 @@ pub fn slice_job(args: &SliceArgs, format: Format) -> Result<Job> {
     }
     job.check().map_err(|e| job_error(e, &args.axis))?;
     // The output is checked before the work too: its folder, and that it is not the input.
-    job.check_output(&args.output)
-        .map_err(|e| job_error(e, &args.axis))?;
+    if checks_output {
+        job.check_output(&args.output)
+            .map_err(|e| job_error(e, &args.axis))?;
+    }
     Ok(job)
 }
 

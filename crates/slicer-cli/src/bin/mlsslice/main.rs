@@ -9,6 +9,7 @@ mod flags;
 mod interrupt;
 mod job;
 mod progress;
+mod slabs;
 
 use std::io::Write as _;
 use std::process::ExitCode;
