@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 /// The subcommands, in the order of the page.
-const COMMANDS: [&str; 5] = ["slice", "info", "probe", "normals", "synth"];
+const COMMANDS: [&str; 6] = ["slice", "merge", "info", "probe", "normals", "synth"];
 
 fn help(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_mlsslice"))

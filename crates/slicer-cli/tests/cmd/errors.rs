@@ -63,6 +63,11 @@ fn bad_slice_parameters_are_refused_and_nothing_is_written() {
         vec!["--axis", "0,0,0"],
         vec!["--chord", "nan"],
         vec!["--threads", "0"],
+        vec!["--slabs", "0"],
+        vec!["--slab", "0/3"],
+        vec!["--slab", "4/3"],
+        vec!["--slab", "x"],
+        vec!["--slabs", "2", "--slab", "1/2"],
     ] {
         let mut all = vec!["slice", "synth:sphere:3000", "-o", "out.json"];
         all.extend(args.iter());

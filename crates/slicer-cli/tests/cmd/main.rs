@@ -12,6 +12,8 @@ mod interrupted;
 /// Outputs never replaced, checked before the work.
 mod outputs;
 mod process;
+/// Issue 27: `--slabs N`, `--slab K/N` and `merge`.
+mod slabs;
 mod slicing;
 /// Issue 28: extremes kept, holes closed, shells.
 mod solids;
