@@ -20,6 +20,13 @@ fi
 export PATH="$venv/bin:$PATH" # maturin, for the build backend
 "$venv/bin/python" -m pip install -q --upgrade pip
 "$venv/bin/python" -m pip install -q "maturin>=1.7,<2" pytest numpy
+# Dask, for the distributed slabs' test (tests/test_distributed.py; Ray is tested when
+# installed). MLSSLICE_PY_EXTRAS="" leaves it out.
+extras=${MLSSLICE_PY_EXTRAS-"dask[distributed]"}
+if [ -n "$extras" ]; then
+  # shellcheck disable=SC2086 # a list of requirements
+  "$venv/bin/python" -m pip install -q $extras
+fi
 # maturin is in the venv already: no isolated build environment to download again.
 "$venv/bin/python" -m pip install -q --no-build-isolation --force-reinstall --no-deps ./python
 echo "python-test: package built and installed in $((SECONDS - started)) s"

@@ -213,6 +213,119 @@ fn slice(
     Ok(Slices { sliced })
 }
 
+/// Slices slab `slab` (from 1) of `slabs` of the file (or `"synth:SHAPE[:N]"`) at `path`
+/// with the settings of `slice`, and writes the partial result to `out` (a `.slab` file,
+/// as `mlsslice slice PATH --slab K/N -o OUT` does). Returns the points the slab kept.
+/// The building block of `mlsslice.distributed.slice`: one call per task.
+#[pyfunction]
+#[pyo3(signature = (path, slab, slabs, out, *, axis=None, cusp=None, chord=None, units_mm=None, process=None, **options))]
+#[expect(clippy::too_many_arguments, reason = "the Python signature")]
+fn slice_slab(
+    py: Python<'_>,
+    path: &str,
+    slab: usize,
+    slabs: usize,
+    out: PathBuf,
+    axis: Option<&Bound<'_, PyAny>>,
+    cusp: Option<&Bound<'_, PyAny>>,
+    chord: Option<&Bound<'_, PyAny>>,
+    units_mm: Option<&Bound<'_, PyAny>>,
+    process: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<usize> {
+    let named = options::Named {
+        axis,
+        cusp,
+        chord,
+        units_mm,
+        process,
+    };
+    let base = mls_slicer::Job::from_input(path).map_err(|e| job_error(py, e))?;
+    let job = options::job_on(py, base, &named, options)?;
+    let part = py
+        .detach(|| {
+            let part = job.run_slab(slab, slabs)?;
+            part.write(&out)?;
+            Ok::<_, mls_slicer::Error>(part)
+        })
+        .map_err(|e| job_error(py, e))?;
+    Ok(part.header.points_kept)
+}
+
+/// Joins the `.slab` files at `parts` (every slab of one run once, any order), sliced
+/// with these settings, into the result the one-machine run in as many slabs gives: the
+/// same bytes (`write`). Raises `mlsslice.Error` for a slab missing, repeated, or made
+/// with other settings.
+#[pyfunction]
+#[pyo3(signature = (parts, *, axis=None, cusp=None, chord=None, units_mm=None, process=None, **options))]
+fn merge_slabs(
+    py: Python<'_>,
+    parts: Vec<PathBuf>,
+    axis: Option<&Bound<'_, PyAny>>,
+    cusp: Option<&Bound<'_, PyAny>>,
+    chord: Option<&Bound<'_, PyAny>>,
+    units_mm: Option<&Bound<'_, PyAny>>,
+    process: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Slices> {
+    let named = options::Named {
+        axis,
+        cusp,
+        chord,
+        units_mm,
+        process,
+    };
+    let base = mls_slicer::Job::from_cloud(mls_core::PointCloud::default());
+    let job = options::job_on(py, base, &named, options)?;
+    let sliced = py
+        .detach(|| {
+            let parts = parts
+                .iter()
+                .map(mls_slicer::SlabPart::read)
+                .collect::<Result<Vec<_>, _>>()?;
+            job.merge_slabs(parts)
+        })
+        .map_err(|e| job_error(py, e))?;
+    for w in &sliced.stats().warnings {
+        warn(py, &w.to_string())?;
+    }
+    Ok(Slices { sliced })
+}
+
+/// Slices the file at `path` in `slabs` slabs on this machine, one after the other (as
+/// `mlsslice slice PATH --slabs N`): the peak memory follows the largest slab.
+#[pyfunction]
+#[pyo3(signature = (path, slabs, *, axis=None, cusp=None, chord=None, units_mm=None, process=None, **options))]
+#[expect(clippy::too_many_arguments, reason = "the Python signature")]
+fn slice_slabs(
+    py: Python<'_>,
+    path: &str,
+    slabs: usize,
+    axis: Option<&Bound<'_, PyAny>>,
+    cusp: Option<&Bound<'_, PyAny>>,
+    chord: Option<&Bound<'_, PyAny>>,
+    units_mm: Option<&Bound<'_, PyAny>>,
+    process: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Slices> {
+    let named = options::Named {
+        axis,
+        cusp,
+        chord,
+        units_mm,
+        process,
+    };
+    let base = mls_slicer::Job::from_input(path).map_err(|e| job_error(py, e))?;
+    let job = options::job_on(py, base, &named, options)?;
+    let sliced = py
+        .detach(|| job.run_slabs(slabs))
+        .map_err(|e| job_error(py, e))?;
+    for w in &sliced.stats().warnings {
+        warn(py, &w.to_string())?;
+    }
+    Ok(Slices { sliced })
+}
+
 /// The result of `slice`: the layers, their statistics, the toolpaths of fdm and slm,
 /// and every output format written as the binary writes it.
 #[pyclass(frozen, module = "mlsslice")]
@@ -332,6 +445,9 @@ fn _mlsslice(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<convert::Contour>()?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(slice, m)?)?;
+    m.add_function(wrap_pyfunction!(slice_slab, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_slabs, m)?)?;
+    m.add_function(wrap_pyfunction!(slice_slabs, m)?)?;
     m.add("OPTIONS", options::OPTION_NAMES.to_vec())?;
     Ok(())
 }

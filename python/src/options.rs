@@ -381,6 +381,17 @@ pub(crate) fn job(
     named: &Named<'_, '_>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Job> {
+    let base = Job::from_points(points, normals).map_err(|e| job_error(py, e))?;
+    job_on(py, base, named, options)
+}
+
+/// [`job`] on the input of `base` (a file, or no points at all for a merge).
+pub(crate) fn job_on(
+    py: Python<'_>,
+    base: Job,
+    named: &Named<'_, '_>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Job> {
     // The keywords given (None is "not given", as a flag left out).
     let mut given: Vec<(String, Bound<'_, PyAny>)> = Vec::new();
     for (name, value) in [
@@ -585,8 +596,7 @@ pub(crate) fn job(
     if let Some(end) = end_gcode {
         process = process.end_gcode(end);
     }
-    let mut job = Job::from_points(points, normals)
-        .map_err(|e| job_error(py, e))?
+    let mut job = base
         .limits(limits)
         .settings(settings)
         .process(process)
