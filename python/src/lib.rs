@@ -258,6 +258,7 @@ fn slice_slab(
 /// with other settings.
 #[pyfunction]
 #[pyo3(signature = (parts, *, axis=None, cusp=None, chord=None, units_mm=None, process=None, **options))]
+#[expect(clippy::too_many_arguments, reason = "the Python signature")]
 fn merge_slabs(
     py: Python<'_>,
     parts: Vec<PathBuf>,

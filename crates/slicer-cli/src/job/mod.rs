@@ -542,7 +542,7 @@ impl Job {
     /// the plan's, the process's; [`Error::Cancelled`] when the token was cancelled.
     pub fn run(self) -> Result<Sliced, Error> {
         self.check()?;
-        self.in_pool(|job, progress, started| job.run_in_pool(progress, started))
+        self.in_pool(Self::run_in_pool)
     }
 
     /// Runs `work` in the job's worker threads (its own pool when [`Job::threads`] was
