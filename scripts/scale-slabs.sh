@@ -37,13 +37,15 @@ measure() { # measure NAME ARGS…
     wall=$(sed -n 's/^\s*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$dir/time.log")
     rss=$(sed -n 's/^\s*Maximum resident set size (kbytes): //p' "$dir/time.log")
     cpu=$(sed -n 's/^\s*Percent of CPU this job got: //p' "$dir/time.log")
-    echo "scale-slabs: $name: exit $status, wall $wall, CPU $cpu, peak RSS $((rss / 1024)) MiB"
+    user=$(sed -n 's/^\s*User time (seconds): //p' "$dir/time.log")
+    sys=$(sed -n 's/^\s*System time (seconds): //p' "$dir/time.log")
+    echo "scale-slabs: $name: exit $status, wall $wall, CPU $cpu (user $user s, sys $sys s), peak RSS $((rss / 1024)) MiB"
     [[ $status -eq 0 ]] || cat "$dir/err.log" >&2
 }
 
 measure "whole cloud ($points points)" slice "$cloud" -o "$dir/whole.cli" --quiet
 for n in "${slabs[@]}"; do
-    measure "--slabs $n" slice "$cloud" -o "$dir/s$n.cli" --quiet
+    measure "--slabs $n" slice "$cloud" --slabs "$n" -o "$dir/s$n.cli" --quiet
     k=$(( (n + 1) / 2 ))
     measure "--slab $k/$n alone" slice "$cloud" --slab "$k/$n" -o "$dir/p$k-$n.slab" --quiet
 done
