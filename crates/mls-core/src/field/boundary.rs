@@ -21,11 +21,15 @@
 //! default the angular gap (the scan's edges) and the nearest distance (holes smaller than
 //! the disc, whose rim surrounds their middle).
 
+use std::cell::RefCell;
 use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::MlsSurface;
 use crate::error::{MlsError, Result};
 use crate::math::{Real, Vec3, any_perpendicular};
+use crate::spatial::Neighbor;
 
 /// How the points around one surface point cover its tangent disc
 /// ([`MlsSurface::data_coverage`]).
@@ -185,30 +189,41 @@ impl MlsSurface {
     #[must_use]
     pub fn data_coverage(&self, x: Vec3, normal: Vec3, edge: &DataEdge) -> DataCoverage {
         let nearest = self.index.nearest(x);
-        let mut found = Vec::new();
-        // The density spacing at the nearest point, halved in area (on a straight edge half
-        // of its neighbours are missing, which would double the area each seems to own); it
-        // replaces the cloud's only where it is clearly sparser (a single point's r₁₆
-        // fluctuates by ±10% on an even sampling).
-        let local = self.positions.get(nearest.index).map_or(0.0, |q| {
-            self.index.k_nearest(*q, LOCAL_NEIGHBORS + 1, &mut found);
-            let r2 = found.last().map_or(0.0, |n| n.dist2);
-            let k = found.len().saturating_sub(1).max(1) as Real;
-            (0.5 * PI * r2 / k).sqrt()
-        });
+        let local = self.local_spacing(nearest.index);
         let spacing = if local.is_finite() && local > SPARSER * self.spacing {
             local
         } else {
             self.spacing
         };
         let radius = edge.radius * spacing;
+        SCRATCH.with_borrow_mut(|(found, angles)| {
+            self.coverage_in(x, normal, radius, spacing, nearest.dist2, found, angles)
+        })
+    }
+
+    /// [`MlsSurface::data_coverage`] past the spacing: the points within `radius` of `x`,
+    /// into the buffers `found` and `angles` (reused across calls).
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "one query's figures, and its buffers"
+    )]
+    fn coverage_in(
+        &self,
+        x: Vec3,
+        normal: Vec3,
+        radius: Real,
+        spacing: Real,
+        nearest_dist2: Real,
+        found: &mut Vec<Neighbor>,
+        angles: &mut Vec<Real>,
+    ) -> DataCoverage {
         let e1 = any_perpendicular(normal);
         let e2 = normal.cross(e1);
         let inv_r2 = 1.0 / (radius * radius);
-        let mut angles: Vec<Real> = Vec::new();
+        angles.clear();
         let (mut sum_w, mut cu, mut cv) = (0.0, 0.0, 0.0);
-        self.index.within_radius(x, radius, &mut found);
-        for nb in &found {
+        self.index.within_radius(x, radius, found);
+        for nb in found.iter() {
             if !(self.normals[nb.index].dot(normal) > 0.0) {
                 continue;
             }
@@ -223,13 +238,13 @@ impl MlsSurface {
             }
         }
         DataCoverage {
-            angular_gap: widest_gap(&mut angles),
+            angular_gap: widest_gap(angles),
             centroid_offset: if sum_w > 0.0 {
                 (cu.hypot(cv) / sum_w) / radius
             } else {
                 1.0
             },
-            nearest: nearest.dist2.sqrt(),
+            nearest: nearest_dist2.sqrt(),
             neighbors: angles.len(),
             spacing,
         }
@@ -242,6 +257,70 @@ impl MlsSurface {
     pub fn is_within_data(&self, x: Vec3, normal: Vec3, edge: &DataEdge) -> bool {
         edge.accepts(&self.data_coverage(x, normal, edge))
     }
+}
+
+impl MlsSurface {
+    /// The density spacing at the input point `i`, halved in area (on a straight edge half
+    /// of its neighbours are missing, which would double the area each seems to own): from
+    /// its [`LOCAL_NEIGHBORS`] nearest, found once per point ([`LocalSpacings`]); 0 for an
+    /// index out of range.
+    fn local_spacing(&self, i: usize) -> Real {
+        let compute = || {
+            self.positions.get(i).map_or(0.0, |q| {
+                SCRATCH.with_borrow_mut(|(found, _)| {
+                    self.index.k_nearest(*q, LOCAL_NEIGHBORS + 1, found);
+                    let r2 = found.last().map_or(0.0, |n| n.dist2);
+                    let k = found.len().saturating_sub(1).max(1) as Real;
+                    (0.5 * PI * r2 / k).sqrt()
+                })
+            })
+        };
+        match self.local_spacings.slot(self.positions.len(), i) {
+            Some(slot) => {
+                let bits = slot.load(Ordering::Relaxed);
+                if bits != LocalSpacings::UNSET {
+                    return Real::from_bits(bits);
+                }
+                let local = compute();
+                slot.store(local.to_bits(), Ordering::Relaxed);
+                local
+            }
+            None => compute(),
+        }
+    }
+}
+
+/// The local spacing of [`MlsSurface::data_coverage`] per input point, each found the first
+/// time the point is the nearest to a place asked about (a contour's stations ask about
+/// the same few points again and again: the bunny's G-code, 9 % of its time in these
+/// 17-nearest queries before). A pure function of the point, so the value stored is the
+/// one a query would give, whichever thread stored it. Clouds of more than
+/// [`LocalSpacings::MOST_POINTS`] points keep none (8 bytes a point) and query each time.
+#[derive(Debug, Default)]
+pub(super) struct LocalSpacings(OnceLock<Vec<AtomicU64>>);
+
+impl LocalSpacings {
+    /// Most points whose spacings are kept (32 MB).
+    const MOST_POINTS: usize = 1 << 22;
+    /// A slot not yet filled: a NaN no arithmetic produces (a square root's NaN has the
+    /// quiet bit and no payload).
+    const UNSET: u64 = u64::MAX;
+
+    /// The slot of point `i` of a cloud of `len` points (made on first use); `None` past
+    /// the size limit.
+    fn slot(&self, len: usize, i: usize) -> Option<&AtomicU64> {
+        if len > Self::MOST_POINTS {
+            return None;
+        }
+        self.0
+            .get_or_init(|| (0..len).map(|_| AtomicU64::new(Self::UNSET)).collect())
+            .get(i)
+    }
+}
+
+thread_local! {
+    /// The neighbour and angle buffers of [`MlsSurface::data_coverage`], reused.
+    static SCRATCH: RefCell<(Vec<Neighbor>, Vec<Real>)> = const { RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// Neighbours whose farthest sets the local spacing.

@@ -122,6 +122,9 @@ pub struct MlsSurface {
     /// What the check of the given normals found, when it re-oriented them.
     normals_report: Option<NormalsReport>,
     options: SurfaceOptions,
+    /// The local spacing of [`MlsSurface::data_coverage`] at each input point, found the
+    /// first time a point is the nearest one (see `boundary.rs`).
+    local_spacings: boundary::LocalSpacings,
 }
 
 thread_local! {
@@ -281,6 +284,7 @@ impl MlsSurface {
             duplicates,
             normals_report,
             options: *options,
+            local_spacings: boundary::LocalSpacings::default(),
         };
         surface.typical_weight = surface.measure_typical_weight();
         if !(surface.typical_weight > 1.0 + 1e-9) {

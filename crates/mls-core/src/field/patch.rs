@@ -43,6 +43,8 @@ struct Candidates {
     x: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
+    /// αᵢ of each candidate (also in `points`), for the cutoff filter.
+    alpha: Vec<Real>,
     points: Vec<Candidate>,
 }
 
@@ -88,6 +90,7 @@ impl Patch<'_> {
         c.x.clear();
         c.y.clear();
         c.z.clear();
+        c.alpha.clear();
         c.points.clear();
         // Loops of known length (no capacity check per push).
         let found = &self.found;
@@ -99,6 +102,7 @@ impl Patch<'_> {
         c.x.extend(c.points.iter().map(|p| p.q.x));
         c.y.extend(c.points.iter().map(|p| p.q.y));
         c.z.extend(c.points.iter().map(|p| p.q.z));
+        c.alpha.extend(c.points.iter().map(|p| p.alpha));
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -144,14 +148,27 @@ impl Patch<'_> {
             let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
             dist2[i] = dx * dx + dy * dy + dz * dz;
         }
-        self.selected.clear();
-        self.exponents.clear();
-        for (i, (&r2, cand)) in self.dist2.iter().zip(&c.points).enumerate() {
-            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
-                self.selected.push(i as u32);
-                self.exponents.push(-cand.alpha * r2);
+        // The filter without a branch on the test: every candidate is written at the next
+        // free place, which moves on only for those kept (a branch per candidate that goes
+        // either way was about 40 % of this function's time). The same entries in the same
+        // order as pushing the kept ones.
+        let alphas = &c.alpha[..n];
+        self.selected.resize(n, 0);
+        self.exponents.resize(n, 0.0);
+        let (selected, exponents) = (&mut self.selected[..n], &mut self.exponents[..n]);
+        let mut kept = 0;
+        for (i, (&r2, &alpha)) in dist2.iter().zip(alphas).enumerate() {
+            let keep = r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2);
+            // `kept` ≤ `i` < n: in bounds (`get_mut` keeps the check out of the loop's way).
+            if let (Some(index), Some(exponent)) = (selected.get_mut(kept), exponents.get_mut(kept))
+            {
+                *index = i as u32;
+                *exponent = -alpha * r2;
             }
+            kept += usize::from(keep);
         }
+        self.selected.truncate(kept);
+        self.exponents.truncate(kept);
         for e in &mut self.exponents {
             *e = exp_weight(*e);
         }
