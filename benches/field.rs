@@ -1,7 +1,7 @@
 //! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature, the patch
 //! evaluations of the march (APSS: summed from the selected candidates on the fly), the
 //! Gaussian-weight exp, the quadric fit at a known normal, the curvature field build and
-//! the noise estimate behind the default h.
+//! the noise estimate behind the default h, and the data-edge test of the march's stations.
 //!
 //! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
 //! per evaluation is printed once per cloud (it sets the cost).
@@ -11,7 +11,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{
-    CurvatureEstimator, CurvatureField, MlsSurface, SpatialIndex, SurfaceOptions, Vec3,
+    CurvatureEstimator, CurvatureField, DataEdge, MlsSurface, SpatialIndex, SurfaceOptions, Vec3,
 };
 use std::hint::black_box;
 
@@ -279,7 +279,44 @@ fn bandwidth(c: &mut Criterion) {
     group.finish();
 }
 
+/// The march's data-edge test at every station ([`MlsSurface::data_coverage`]): the nearest
+/// input point, its local spacing (its 17 nearest, kept per point after the first time:
+/// issue 24) and the points of the tangent disc. 256 surface points along an arc, each
+/// nearest to a point asked about before (as a contour's stations are, traced again by
+/// the restack's trial layers).
+fn data_coverage(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::QuasiUniform);
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.082)).expect("valid sphere");
+    let points: Vec<Vec3> = (0..256)
+        .map(|k| {
+            let t = 0.4 * f64::from(k) / 256.0;
+            Vec3::new(t.sin(), 0.0, t.cos())
+        })
+        .collect();
+    let edge = DataEdge::DEFAULT;
+    let mut group = c.benchmark_group("data_coverage");
+    group.throughput(Throughput::Elements(points.len() as u64));
+    group.bench_function("sphere_20k", |b| {
+        b.iter(|| {
+            points
+                .iter()
+                .map(|p| surface.data_coverage(black_box(*p), *p, &edge).angular_gap)
+                .sum::<f64>()
+        });
+    });
+    group.finish();
+}
+
 criterion_group!(
-    benches, tree_build, field, curvature, patch, exp, quadric, bandwidth
+    benches,
+    tree_build,
+    field,
+    curvature,
+    patch,
+    exp,
+    quadric,
+    bandwidth,
+    data_coverage
 );
 criterion_main!(benches);

@@ -156,17 +156,15 @@ impl Patch<'_> {
         self.selected.resize(n, 0);
         self.exponents.resize(n, 0.0);
         let (selected, exponents) = (&mut self.selected[..n], &mut self.exponents[..n]);
-        let mut kept = 0;
-        for (i, (&r2, &alpha)) in dist2.iter().zip(alphas).enumerate() {
-            let keep = r2 <= cut2 && (!s.adaptive || alpha * r2 <= c2);
-            // `kept` ≤ `i` < n: in bounds (`get_mut` keeps the check out of the loop's way).
-            if let (Some(index), Some(exponent)) = (selected.get_mut(kept), exponents.get_mut(kept))
-            {
-                *index = i as u32;
-                *exponent = -alpha * r2;
-            }
-            kept += usize::from(keep);
-        }
+        // The adaptive test hoisted out of the loop (a test per candidate kept the loop
+        // branching on it).
+        let kept = if s.adaptive {
+            compact(dist2, alphas, selected, exponents, |r2, alpha| {
+                (r2 <= cut2) & (alpha * r2 <= c2)
+            })
+        } else {
+            compact(dist2, alphas, selected, exponents, |r2, _| r2 <= cut2)
+        };
         self.selected.truncate(kept);
         self.exponents.truncate(kept);
         for e in &mut self.exponents {
@@ -247,6 +245,30 @@ impl Patch<'_> {
         self.gather(x);
         self.surface.sample_near(&self.near, x)
     }
+}
+
+/// The candidates `keep` accepts (of their squared distances `dist2` and scales `alphas`),
+/// their indices into `selected` and exponents −α r² into `exponents`, in candidate order;
+/// how many. Branch-free: each candidate is written at the next free place, which moves
+/// on only when it is kept. All four slices have one length.
+#[inline]
+fn compact(
+    dist2: &[Real],
+    alphas: &[Real],
+    selected: &mut [u32],
+    exponents: &mut [Real],
+    keep: impl Fn(Real, Real) -> bool,
+) -> usize {
+    let mut kept = 0;
+    for (i, (&r2, &alpha)) in dist2.iter().zip(alphas).enumerate() {
+        // `kept` ≤ `i` < the length: always in bounds.
+        if let (Some(index), Some(exponent)) = (selected.get_mut(kept), exponents.get_mut(kept)) {
+            *index = i as u32;
+            *exponent = -alpha * r2;
+        }
+        kept += usize::from(keep(r2, alpha));
+    }
+    kept
 }
 
 #[cfg(test)]
