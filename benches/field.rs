@@ -190,7 +190,7 @@ fn patch(c: &mut Criterion) {
 }
 
 /// The Gaussian weights' exp: libm's `f64::exp` against the vectorisable
-/// [`mlsslice::core::exp_weight`], over 1024 arguments in [−9, 0] (the default cutoff).
+/// [`mlsslice::core::exp_weight`] (and its batched [`mlsslice::core::exp_weights`]), over 1024 arguments in [−9, 0] (the default cutoff).
 fn exp(c: &mut Criterion) {
     let args: Vec<f64> = (0..1024).map(|i| -9.0 * f64::from(i) / 1023.0).collect();
     let mut out = vec![0.0; args.len()];
@@ -209,6 +209,14 @@ fn exp(c: &mut Criterion) {
             for (o, a) in out.iter_mut().zip(black_box(&args)) {
                 *o = mlsslice::core::exp_weight(*a);
             }
+            out[7]
+        });
+    });
+    // The same values, eight at a time through the polynomial (issue 24).
+    group.bench_function("exp_weights", |b| {
+        b.iter(|| {
+            out.copy_from_slice(black_box(&args));
+            mlsslice::core::exp_weights(&mut out);
             out[7]
         });
     });

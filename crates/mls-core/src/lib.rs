@@ -104,7 +104,7 @@ pub use crate::field::{
 };
 pub use crate::limits::Limits;
 pub use crate::math::{
-    Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer, symmetric_eigen,
+    Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, exp_weights, outer, symmetric_eigen,
 };
 pub use crate::normals::{
     DEFAULT_SMOOTHING_PASSES, INCONSISTENT_FRACTION as INCONSISTENT_NORMALS_FRACTION,

@@ -145,6 +145,35 @@ mod tests {
 #[inline]
 #[must_use]
 pub fn exp_weight(x: Real) -> Real {
+    let [e] = exp_weight_lanes([x]);
+    e
+}
+
+/// [`exp_weight`] of every element of `xs`, in place: the same value for each, bit for bit.
+///
+/// The polynomial is a chain of thirteen dependent multiply-adds; a loop of
+/// [`exp_weight`] vectorises two elements wide and runs one chain at a time, waiting on
+/// each step's latency. Here eight elements go through the chain together (four
+/// independent vector chains), each element's operations the same and in the same order.
+#[inline]
+pub fn exp_weights(xs: &mut [Real]) {
+    let mut chunks = xs.chunks_exact_mut(LANES);
+    for chunk in &mut chunks {
+        let mut lanes = [0.0; LANES];
+        lanes.copy_from_slice(chunk);
+        chunk.copy_from_slice(&exp_weight_lanes(lanes));
+    }
+    for x in chunks.into_remainder() {
+        *x = exp_weight(*x);
+    }
+}
+
+/// Elements [`exp_weights`] takes through the polynomial together.
+const LANES: usize = 8;
+
+/// [`exp_weight`] of `N` values at once, each step for all of them before the next.
+#[inline(always)]
+fn exp_weight_lanes<const N: usize>(x: [Real; N]) -> [Real; N] {
     // 1.5 × 2^52: adding it rounds to an integer in the low mantissa bits.
     const SHIFTER: Real = 6_755_399_441_055_744.0;
     // ln 2 = LN2_HI + LN2_LO, the high part with 32 significant bits (fdlibm's values).
@@ -166,19 +195,23 @@ pub fn exp_weight(x: Real) -> Real {
         1.0 / 479_001_600.0,
         1.0 / 6_227_020_800.0,
     ];
-    let below = x < -745.0;
-    let x = x.clamp(-708.0, 0.0);
-    let shifted = x * std::f64::consts::LOG2_E + SHIFTER;
-    let k = shifted - SHIFTER;
-    let f = (x - k * LN2_HI) - k * LN2_LO;
-    let mut p = INV[13];
+    let below: [bool; N] = std::array::from_fn(|i| x[i] < -745.0);
+    let x: [Real; N] = std::array::from_fn(|i| x[i].clamp(-708.0, 0.0));
+    let shifted: [Real; N] = std::array::from_fn(|i| x[i] * std::f64::consts::LOG2_E + SHIFTER);
+    let k: [Real; N] = std::array::from_fn(|i| shifted[i] - SHIFTER);
+    let f: [Real; N] = std::array::from_fn(|i| (x[i] - k[i] * LN2_HI) - k[i] * LN2_LO);
+    let mut p = [INV[13]; N];
     for c in INV[..13].iter().rev() {
-        p = p * f + c;
+        for (p, f) in p.iter_mut().zip(&f) {
+            *p = *p * f + c;
+        }
     }
-    // k is in [−1022, 0]: the biased exponent k + 1023 is in [1, 1023].
-    let k_int = shifted.to_bits().wrapping_sub(SHIFTER.to_bits());
-    let scale = Real::from_bits(k_int.wrapping_add(1023) << 52);
-    if below { 0.0 } else { p * scale }
+    std::array::from_fn(|i| {
+        // k is in [−1022, 0]: the biased exponent k + 1023 is in [1, 1023].
+        let k_int = shifted[i].to_bits().wrapping_sub(SHIFTER.to_bits());
+        let scale = Real::from_bits(k_int.wrapping_add(1023) << 52);
+        if below[i] { 0.0 } else { p[i] * scale }
+    })
 }
 
 #[cfg(test)]
@@ -200,6 +233,13 @@ mod exp_tests {
             worst = worst.max(a.to_bits().abs_diff(b.to_bits()));
         }
         assert!(worst <= 1, "{worst} ulp");
+        // The batched form gives the same bits (whole chunks and the remainder).
+        let xs: Vec<Real> = (0..=1003).map(|i| -12.0 * f64::from(i) / 1000.0).collect();
+        let mut batched = xs.clone();
+        super::exp_weights(&mut batched);
+        for (x, e) in xs.iter().zip(&batched) {
+            assert_eq!(e.to_bits(), exp_weight(*x).to_bits(), "{x}");
+        }
         assert_eq!(exp_weight(0.0), 1.0);
         assert_eq!(exp_weight(-800.0), 0.0);
     }

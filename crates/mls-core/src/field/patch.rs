@@ -9,7 +9,7 @@
 use super::kernel::Near;
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface, SurfaceKind, apss};
 use crate::error::{MlsError, Result};
-use crate::math::{Real, Vec3, exp_weight};
+use crate::math::{Real, Vec3, exp_weights};
 use crate::spatial::Neighbor;
 
 /// The field near a centre point; see the module docs.
@@ -167,9 +167,7 @@ impl Patch<'_> {
         };
         self.selected.truncate(kept);
         self.exponents.truncate(kept);
-        for e in &mut self.exponents {
-            *e = exp_weight(*e);
-        }
+        exp_weights(&mut self.exponents);
     }
 
     /// The neighbours [`Patch::select`] chose, made on the fly: exactly the entries

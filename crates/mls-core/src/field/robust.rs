@@ -28,7 +28,7 @@ use std::f64::consts::TAU;
 
 use super::{FieldSample, MlsSurface, Near};
 use crate::error::{MlsError, Result};
-use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, outer};
+use crate::math::{Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weights, outer};
 use crate::options::CurvatureEstimator;
 
 use super::curvature::Curvature;
@@ -521,9 +521,7 @@ fn quadric_fit_in(
     if count < TERMS {
         return None;
     }
-    for t in &mut f.theta {
-        *t = exp_weight(*t);
-    }
+    exp_weights(&mut f.theta);
     fill_powers(&mut f.v_powers, &f.v, &f.v, 2 * DEGREE);
     f.weights.clear();
     f.weights.extend_from_slice(&f.theta);
