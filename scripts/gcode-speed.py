@@ -8,13 +8,14 @@ Each round runs, one after the other (so a busy machine slows all alike):
 - `mlsslice slice bun_zipper.ply --units 1000 --axis 0,1,0 -o b.gcode` (the points to G-code),
 - with `--old`, the same with the old binary,
 - `prusa-slicer --export-gcode` of the bunny's mesh with the settings matched to ours
-  (`scripts/vs_prusaslicer.py` writes the STL and the config; 0.2 mm layers),
+  (the STL and the config as `scripts/vs_prusaslicer.py` writes them; 0.2 mm layers),
 - `mlsslice slice bun_zipper.ply --axis 0,1,0 -o b.cli` (contours only), and the old binary's.
 
 It prints the medians of the wall-clock times (each process timed whole), ours / PrusaSlicer's
 and the issue's targets: G-code ≤ 5 s and ≤ 0.25 × PrusaSlicer's, contours ≤ 0.30 s; then the
 medians of the stage times our binary reports (`seconds …` of its summary). The load average
 is printed before and after: read the ratios, not single figures, on a shared machine.
+Plain Python 3 (no numpy); PrusaSlicer from Debian's `prusa-slicer`.
 """
 import argparse
 import re
@@ -25,10 +26,54 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT.parent / "shared"
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import vs_prusaslicer as vp  # noqa: E402  (the STL, the matched config, the paths)
+
+def matched_config():
+    """PrusaSlicer's config matched to our FDM defaults: `vs_prusaslicer.py`'s (read from
+    its source, so that script's numpy is not needed here)."""
+    src = (Path(__file__).resolve().parent / "vs_prusaslicer.py").read_text()
+    return re.search(r'CONFIG = """\\\n(.*?)"""', src, re.S).group(1)
+
+
+def write_stl_mm(ply, stl):
+    """The PLY mesh (metres, y up) as an ASCII STL in mm, z up, its bottom at z = 0, as
+    `vs_prusaslicer.py` writes it."""
+    with open(ply, "rb") as f:
+        n_v = n_f = 0
+        while True:
+            line = f.readline().decode("ascii", "replace").strip()
+            if line.startswith("element vertex"):
+                n_v = int(line.split()[-1])
+            elif line.startswith("element face"):
+                n_f = int(line.split()[-1])
+            elif line == "end_header":
+                break
+        v = []
+        for _ in range(n_v):
+            x, y, z = map(float, f.readline().split()[:3])
+            v.append((x * 1000.0, -z * 1000.0, y * 1000.0))
+        faces = []
+        for _ in range(n_f):
+            w = f.readline().split()
+            idx = list(map(int, w[1 : 1 + int(w[0])]))
+            faces += [(idx[0], idx[j], idx[j + 1]) for j in range(1, len(idx) - 1)]
+    z0 = min(p[2] for p in v)
+    v = [(x, y, z - z0) for x, y, z in v]
+    with open(stl, "w") as out:
+        out.write("solid bunny\n")
+        for a, b, c in faces:
+            pa, pb, pc = v[a], v[b], v[c]
+            u = [pb[i] - pa[i] for i in range(3)]
+            w = [pc[i] - pa[i] for i in range(3)]
+            n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]]
+            length = sum(c * c for c in n) ** 0.5 or 1.0
+            out.write(f" facet normal {n[0] / length:e} {n[1] / length:e} {n[2] / length:e}\n  outer loop\n")
+            for p in (pa, pb, pc):
+                out.write(f"   vertex {p[0]:e} {p[1]:e} {p[2]:e}\n")
+            out.write("  endloop\n endfacet\n")
+        out.write("endsolid bunny\n")
 
 
 def run(cmd, cwd):
@@ -61,10 +106,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--mlsslice", default=str(vp.ROOT / "target" / "release" / "mlsslice"))
+    ap.add_argument("--mlsslice", default=str(ROOT / "target" / "release" / "mlsslice"))
     ap.add_argument("--old", help="an older mlsslice binary, timed in the same rounds")
-    ap.add_argument("--out", default=str(vp.ROOT / "target" / "gcode-speed"))
-    ap.add_argument("--ply", default=str(vp.SHARED / "data/real/stanford_bunny/reconstruction/bun_zipper.ply"))
+    ap.add_argument("--out", default=str(ROOT / "target" / "gcode-speed"))
+    ap.add_argument("--ply", default=str(SHARED / "data/real/stanford_bunny/reconstruction/bun_zipper.ply"))
     ap.add_argument("--no-prusaslicer", action="store_true", help="time our binaries only")
     args = ap.parse_args()
     out = Path(args.out)
@@ -80,13 +125,10 @@ def main():
         if not Path(b).exists():
             sys.exit(f"{b} is missing: cargo build --release -p mls-slicer")
     if not args.no_prusaslicer:
-        v, f = vp.read_ply(args.ply)
-        vm = np.stack([v[:, 0], -v[:, 2], v[:, 1]], axis=1) * 1000.0
-        vm[:, 2] -= vm[:, 2].min()
         stl = out / "bunny.stl"
-        vp.write_stl(stl, vm, f)
+        write_stl_mm(args.ply, stl)
         ini = out / "matched.ini"
-        ini.write_text(vp.CONFIG)
+        ini.write_text(matched_config())
     threads = ["--threads", str(args.threads)]
     times = {}
     stage_times = {}

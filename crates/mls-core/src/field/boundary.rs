@@ -190,6 +190,8 @@ impl MlsSurface {
     pub fn data_coverage(&self, x: Vec3, normal: Vec3, edge: &DataEdge) -> DataCoverage {
         let nearest = self.index.nearest(x);
         let local = self.local_spacing(nearest.index);
+        // It replaces the cloud's spacing only where it is clearly sparser (a single
+        // point's r₁₆ fluctuates by ±10% on an even sampling).
         let spacing = if local.is_finite() && local > SPARSER * self.spacing {
             local
         } else {
@@ -291,9 +293,9 @@ impl MlsSurface {
 }
 
 /// The local spacing of [`MlsSurface::data_coverage`] per input point, each found the first
-/// time the point is the nearest to a place asked about (a contour's stations ask about
-/// the same few points again and again: the bunny's G-code, 9 % of its time in these
-/// 17-nearest queries before). A pure function of the point, so the value stored is the
+/// time the point is the nearest to a place asked about (a contour's stations, and the
+/// stations of every trial layer traced near them, ask about the same few points again
+/// and again; each asking was a sorted 17-nearest query). A pure function of the point, so the value stored is the
 /// one a query would give, whichever thread stored it. Clouds of more than
 /// [`LocalSpacings::MOST_POINTS`] points keep none (8 bytes a point) and query each time.
 #[derive(Debug, Default)]
