@@ -1,7 +1,7 @@
 //! MLS field benchmarks: tree build, projection, exact g + ∇g + H, curvature, the patch
 //! evaluations of the march (APSS: summed from the selected candidates on the fly), the
 //! Gaussian-weight exp, the quadric fit at a known normal, the curvature field build and
-//! the noise estimate behind the default h.
+//! the noise estimate behind the default h, and the data-edge test of the march's stations.
 //!
 //! Run: `cargo bench --bench field`. Each group reports time per call; the neighbour count
 //! per evaluation is printed once per cloud (it sets the cost).
@@ -11,7 +11,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use mlsslice::core::synth::{self, Sampling};
 use mlsslice::core::{
-    CurvatureEstimator, CurvatureField, MlsSurface, SpatialIndex, SurfaceOptions, Vec3,
+    CurvatureEstimator, CurvatureField, DataEdge, MlsSurface, SpatialIndex, SurfaceOptions, Vec3,
 };
 use std::hint::black_box;
 
@@ -190,7 +190,7 @@ fn patch(c: &mut Criterion) {
 }
 
 /// The Gaussian weights' exp: libm's `f64::exp` against the vectorisable
-/// [`mlsslice::core::exp_weight`], over 1024 arguments in [−9, 0] (the default cutoff).
+/// [`mlsslice::core::exp_weight`] (and its batched [`mlsslice::core::exp_weights`]), over 1024 arguments in [−9, 0] (the default cutoff).
 fn exp(c: &mut Criterion) {
     let args: Vec<f64> = (0..1024).map(|i| -9.0 * f64::from(i) / 1023.0).collect();
     let mut out = vec![0.0; args.len()];
@@ -209,6 +209,14 @@ fn exp(c: &mut Criterion) {
             for (o, a) in out.iter_mut().zip(black_box(&args)) {
                 *o = mlsslice::core::exp_weight(*a);
             }
+            out[7]
+        });
+    });
+    // The same values, eight at a time through the polynomial (issue 24).
+    group.bench_function("exp_weights", |b| {
+        b.iter(|| {
+            out.copy_from_slice(black_box(&args));
+            mlsslice::core::exp_weights(&mut out);
             out[7]
         });
     });
@@ -279,7 +287,44 @@ fn bandwidth(c: &mut Criterion) {
     group.finish();
 }
 
+/// The march's data-edge test at every station ([`MlsSurface::data_coverage`]): the nearest
+/// input point, its local spacing (its 17 nearest, kept per point after the first time:
+/// issue 24) and the points of the tangent disc. 256 surface points along an arc, each
+/// nearest to a point asked about before (as a contour's stations are, traced again by
+/// the restack's trial layers).
+fn data_coverage(c: &mut Criterion) {
+    let cloud = synth::sphere(20_000, 1.0, Sampling::QuasiUniform);
+    let surface =
+        MlsSurface::new(cloud, &SurfaceOptions::default().with_h(0.082)).expect("valid sphere");
+    let points: Vec<Vec3> = (0..256)
+        .map(|k| {
+            let t = 0.4 * f64::from(k) / 256.0;
+            Vec3::new(t.sin(), 0.0, t.cos())
+        })
+        .collect();
+    let edge = DataEdge::DEFAULT;
+    let mut group = c.benchmark_group("data_coverage");
+    group.throughput(Throughput::Elements(points.len() as u64));
+    group.bench_function("sphere_20k", |b| {
+        b.iter(|| {
+            points
+                .iter()
+                .map(|p| surface.data_coverage(black_box(*p), *p, &edge).angular_gap)
+                .sum::<f64>()
+        });
+    });
+    group.finish();
+}
+
 criterion_group!(
-    benches, tree_build, field, curvature, patch, exp, quadric, bandwidth
+    benches,
+    tree_build,
+    field,
+    curvature,
+    patch,
+    exp,
+    quadric,
+    bandwidth,
+    data_coverage
 );
 criterion_main!(benches);

@@ -9,7 +9,7 @@
 use super::kernel::Near;
 use super::{FieldGradient, FieldSample, FieldValue, MlsSurface, SurfaceKind, apss};
 use crate::error::{MlsError, Result};
-use crate::math::{Real, Vec3, exp_weight};
+use crate::math::{Real, Vec3, exp_weights};
 use crate::spatial::Neighbor;
 
 /// The field near a centre point; see the module docs.
@@ -43,6 +43,8 @@ struct Candidates {
     x: Vec<Real>,
     y: Vec<Real>,
     z: Vec<Real>,
+    /// αᵢ of each candidate (also in `points`), for the cutoff filter.
+    alpha: Vec<Real>,
     points: Vec<Candidate>,
 }
 
@@ -88,6 +90,7 @@ impl Patch<'_> {
         c.x.clear();
         c.y.clear();
         c.z.clear();
+        c.alpha.clear();
         c.points.clear();
         // Loops of known length (no capacity check per push).
         let found = &self.found;
@@ -99,6 +102,7 @@ impl Patch<'_> {
         c.x.extend(c.points.iter().map(|p| p.q.x));
         c.y.extend(c.points.iter().map(|p| p.q.y));
         c.z.extend(c.points.iter().map(|p| p.q.z));
+        c.alpha.extend(c.points.iter().map(|p| p.alpha));
     }
 
     /// Whether `x` is within reach of the centre (evaluations there are exact).
@@ -144,17 +148,26 @@ impl Patch<'_> {
             let (dx, dy, dz) = (x.x - xs[i], x.y - ys[i], x.z - zs[i]);
             dist2[i] = dx * dx + dy * dy + dz * dz;
         }
-        self.selected.clear();
-        self.exponents.clear();
-        for (i, (&r2, cand)) in self.dist2.iter().zip(&c.points).enumerate() {
-            if r2 <= cut2 && (!s.adaptive || cand.alpha * r2 <= c2) {
-                self.selected.push(i as u32);
-                self.exponents.push(-cand.alpha * r2);
-            }
-        }
-        for e in &mut self.exponents {
-            *e = exp_weight(*e);
-        }
+        // The filter without a branch on the test: every candidate is written at the next
+        // free place, which moves on only for those kept (a branch per candidate that goes
+        // either way was about 40 % of this function's time). The same entries in the same
+        // order as pushing the kept ones.
+        let alphas = &c.alpha[..n];
+        self.selected.resize(n, 0);
+        self.exponents.resize(n, 0.0);
+        let (selected, exponents) = (&mut self.selected[..n], &mut self.exponents[..n]);
+        // The adaptive test hoisted out of the loop (a test per candidate kept the loop
+        // branching on it).
+        let kept = if s.adaptive {
+            compact(dist2, alphas, selected, exponents, |r2, alpha| {
+                (r2 <= cut2) & (alpha * r2 <= c2)
+            })
+        } else {
+            compact(dist2, alphas, selected, exponents, |r2, _| r2 <= cut2)
+        };
+        self.selected.truncate(kept);
+        self.exponents.truncate(kept);
+        exp_weights(&mut self.exponents);
     }
 
     /// The neighbours [`Patch::select`] chose, made on the fly: exactly the entries
@@ -230,6 +243,30 @@ impl Patch<'_> {
         self.gather(x);
         self.surface.sample_near(&self.near, x)
     }
+}
+
+/// The candidates `keep` accepts (of their squared distances `dist2` and scales `alphas`),
+/// their indices into `selected` and exponents −α r² into `exponents`, in candidate order;
+/// how many. Branch-free: each candidate is written at the next free place, which moves
+/// on only when it is kept. All four slices have one length.
+#[inline]
+fn compact(
+    dist2: &[Real],
+    alphas: &[Real],
+    selected: &mut [u32],
+    exponents: &mut [Real],
+    keep: impl Fn(Real, Real) -> bool,
+) -> usize {
+    let mut kept = 0;
+    for (i, (&r2, &alpha)) in dist2.iter().zip(alphas).enumerate() {
+        // `kept` ≤ `i` < the length: always in bounds.
+        if let (Some(index), Some(exponent)) = (selected.get_mut(kept), exponents.get_mut(kept)) {
+            *index = i as u32;
+            *exponent = -alpha * r2;
+        }
+        kept += usize::from(keep(r2, alpha));
+    }
+    kept
 }
 
 #[cfg(test)]
