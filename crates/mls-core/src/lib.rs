@@ -108,7 +108,7 @@ pub use crate::math::{
     Mat3, Real, Vec3, any_perpendicular, bilinear, exp_weight, exp_weights, outer, symmetric_eigen,
 };
 pub use crate::normals::{
-    DEFAULT_SMOOTHING_PASSES, INCONSISTENT_FRACTION as INCONSISTENT_NORMALS_FRACTION,
+    DEFAULT_SMOOTHING_PASSES, DisjointSets, INCONSISTENT_FRACTION as INCONSISTENT_NORMALS_FRACTION,
     NOISY_VARIATION, NormalEstimate, NormalsReport, Orientation, compute_normals,
     compute_normals_with, estimate_unoriented, orient_normals,
 };

@@ -27,7 +27,7 @@ pub(crate) use consistency::disagreement;
 pub use consistency::{INCONSISTENT_FRACTION, NormalsReport};
 pub use estimate::estimate_unoriented;
 pub(crate) use estimate::{check_neighbors, pca_normal};
-pub use orient::Orientation;
+pub use orient::{DisjointSets, Orientation};
 
 /// Oriented normals and what the orientation found.
 #[derive(Debug, Clone, PartialEq)]

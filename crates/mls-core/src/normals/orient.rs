@@ -35,14 +35,18 @@ pub struct Orientation {
     pub filled: usize,
 }
 
-/// Union-find with path halving and union by size.
-struct DisjointSets {
+/// Union-find over `0..n` with path halving and union by size (the MST orientation's
+/// Kruskal, the slicer's infill chains).
+#[derive(Debug, Clone)]
+pub struct DisjointSets {
     parent: Vec<u32>,
     size: Vec<u32>,
 }
 
 impl DisjointSets {
-    fn new(n: usize) -> Self {
+    /// `n` sets of one element each.
+    #[must_use]
+    pub fn new(n: usize) -> Self {
         Self {
             parent: (0..n)
                 .map(|i| u32::try_from(i).unwrap_or(u32::MAX))
@@ -51,7 +55,8 @@ impl DisjointSets {
         }
     }
 
-    fn find(&mut self, mut i: usize) -> usize {
+    /// The representative of `i`'s set.
+    pub fn find(&mut self, mut i: usize) -> usize {
         while self.parent[i] as usize != i {
             let grand = self.parent[self.parent[i] as usize];
             self.parent[i] = grand;
@@ -61,7 +66,7 @@ impl DisjointSets {
     }
 
     /// Joins the sets of `a` and `b`; false if they were one already.
-    fn union(&mut self, a: usize, b: usize) -> bool {
+    pub fn union(&mut self, a: usize, b: usize) -> bool {
         let (mut a, mut b) = (self.find(a), self.find(b));
         if a == b {
             return false;

@@ -12,7 +12,8 @@ use super::limits::FdmOptions;
 use super::perimeters::perimeters;
 use super::skins::Cover;
 use super::thin_walls::{
-    MIN_THIN_FRACTION, filling_width, mean_width, thin_ring, thin_wall, thin_width, tip_line,
+    MIN_THIN_FRACTION, filling_width, mean_width, middle_loop, ring_width, thin_ring, thin_wall,
+    thin_width, tip_line,
 };
 use super::toolpath::{PathRole, ProcessStats, Toolpath};
 use super::travel::IslandPaths;
@@ -88,33 +89,17 @@ fn gap_line(p: &Polygon, width: Real, height: Real) -> Option<Toolpath> {
 }
 
 /// One closed gap-fill line for `p`, a ring (one hole) from [`MIN_GAP_FRACTION`] to 1.5
-/// line `width`s wide on average (2 A / P): along its middle, as wide as fills it.
+/// line `width`s wide on average ([`ring_width`]): its [`middle_loop`], as wide as fills it.
 fn ring_line(p: &Polygon, width: Real, height: Real) -> Result<Option<Toolpath>, PolygonError> {
-    let perimeter = p.perimeter();
-    let w = if perimeter > 0.0 {
-        2.0 * p.area() / perimeter
-    } else {
-        0.0
-    };
+    let w = ring_width(p);
     if !(MIN_GAP_FRACTION * width..=1.5 * width).contains(&w) {
         return Ok(None);
     }
-    let outer = Region::from_rings(
-        std::slice::from_ref(&p.outer),
-        crate::polygon::FillRule::EvenOdd,
-    )?;
-    let mid = outer.offset(-0.5 * w, JOIN)?;
-    let [m] = mid.polygons() else {
-        return Ok(None);
-    };
-    if m.outer.len() < 3 {
-        return Ok(None);
-    }
-    Ok(Some(Toolpath {
+    Ok(middle_loop(p)?.map(|points| Toolpath {
         role: PathRole::WallInner,
         closed: true,
         width: filling_width(w, height),
-        points: m.outer.clone(),
+        points,
         travel: Vec::new(),
     }))
 }

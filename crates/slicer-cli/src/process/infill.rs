@@ -7,7 +7,7 @@
 //! is covered exactly: each line stands for the strip of `spacing` around it, and
 //! Σ length × spacing is the region's area up to the ends of the strips.
 
-use mls_core::Real;
+use mls_core::{DisjointSets, Real};
 
 use crate::polygon::{Point2, PolygonError, Region, distance};
 
@@ -306,11 +306,11 @@ pub fn connected(region: &Region, angle: Real, spacing: Real, max_arc: Real) -> 
         }
     }
     arcs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let mut sets = Sets::new(pieces.len());
+    let mut sets = DisjointSets::new(pieces.len());
     // For each end, the end it is joined to and whether the arc runs forward from it.
     let mut link: Vec<Option<(usize, bool)>> = vec![None; ends.len()];
     for &(_, a, b) in &arcs {
-        if link[a].is_none() && link[b].is_none() && sets.join(a / 2, b / 2) {
+        if link[a].is_none() && link[b].is_none() && sets.union(a / 2, b / 2) {
             link[a] = Some((b, true));
             link[b] = Some((a, false));
         }
@@ -417,43 +417,6 @@ impl<'a> Ring<'a> {
             }
         }
         out
-    }
-}
-
-/// Disjoint sets of pieces (union by size, path halving).
-struct Sets {
-    parent: Vec<usize>,
-    size: Vec<usize>,
-}
-
-impl Sets {
-    fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n).collect(),
-            size: vec![1; n],
-        }
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.parent[x] != x {
-            self.parent[x] = self.parent[self.parent[x]];
-            x = self.parent[x];
-        }
-        x
-    }
-
-    /// Joins the sets of `a` and `b`; false if they were one already.
-    fn join(&mut self, a: usize, b: usize) -> bool {
-        let (mut a, mut b) = (self.find(a), self.find(b));
-        if a == b {
-            return false;
-        }
-        if self.size[a] < self.size[b] {
-            std::mem::swap(&mut a, &mut b);
-        }
-        self.parent[b] = a;
-        self.size[a] += self.size[b];
-        true
     }
 }
 

@@ -282,6 +282,32 @@ pub fn filling_width(strip: Real, height: Real) -> Real {
     strip + height * (1.0 - std::f64::consts::FRAC_PI_4)
 }
 
+/// The mean width of a ring (a polygon with one hole): 2 A / P, as a ring has no ends
+/// (the rectangle of [`mean_width`] would count two it does not have).
+#[must_use]
+pub fn ring_width(p: &Polygon) -> Real {
+    let perimeter = p.perimeter();
+    if perimeter > 0.0 {
+        2.0 * p.area() / perimeter
+    } else {
+        0.0
+    }
+}
+
+/// The closed line along the middle of ring `p`: its outer boundary moved in by half its
+/// [`ring_width`]. `None` where that leaves no single loop.
+///
+/// # Errors
+/// A polygon operation's refusal (non-finite data).
+pub fn middle_loop(p: &Polygon) -> Result<Option<Vec<Point2>>, PolygonError> {
+    let outer = Region::from_rings(std::slice::from_ref(&p.outer), FillRule::EvenOdd)?;
+    let mid = outer.offset(-0.5 * ring_width(p), JOIN)?;
+    let [m] = mid.polygons() else {
+        return Ok(None);
+    };
+    Ok((m.outer.len() >= 3).then(|| m.outer.clone()))
+}
+
 /// A thin ring: an island with one hole (a tube's wall, a cup's side) narrower than two
 /// perimeters, whose two loops of the line `width` (`spacing` apart) would overlap.
 /// Where its compensated ring is narrower than [`THIN_FACTOR`] × `width` on average (the
@@ -315,27 +341,12 @@ pub fn thin_ring(
         points,
         travel: Vec::new(),
     };
-    // A ring has no ends: its mean width is 2 A / P (the rectangle of [`mean_width`] would
-    // count two ends it does not have).
-    let ring_width = |p: &Polygon| {
-        let perimeter = p.perimeter();
-        if perimeter > 0.0 {
-            2.0 * p.area() / perimeter
-        } else {
-            0.0
-        }
-    };
     let (wc, wn) = (ring_width(c), ring_width(nominal));
     if wc < THIN_FACTOR * width {
-        let outer = Region::from_rings(std::slice::from_ref(&c.outer), FillRule::EvenOdd)?;
-        let mid = outer.offset(-0.5 * wc, JOIN)?;
-        let [m] = mid.polygons() else {
-            return Ok(Vec::new());
-        };
-        if m.outer.len() < 3 {
-            return Ok(Vec::new());
-        }
-        return Ok(vec![wall(m.outer.clone(), wn)]);
+        return Ok(middle_loop(c)?
+            .map(|points| wall(points, wn))
+            .into_iter()
+            .collect());
     }
     if !(wn < 2.0 * spacing) {
         return Ok(Vec::new());
