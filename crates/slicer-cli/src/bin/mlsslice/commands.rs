@@ -259,22 +259,35 @@ fn slice_cmd(args: &SliceArgs, out: &mut dyn Write) -> Result<ExitCode> {
     if let Some(bar) = &bar.bar {
         bar.finish_and_clear();
     }
-    sliced
-        .write_as_registered(&args.output, format, crate::interrupt::register)
-        .map_err(|e| job_error(e, &args.axis))?;
+    write_and_report(&sliced, &args.output, format, args.quiet, &args.axis)?;
+    let _ = out;
+    Ok(ExitCode::SUCCESS)
+}
 
+/// Writes `sliced` to `output` as `format` (atomically, the temp file registered for
+/// Ctrl-C), then its warnings and, unless `quiet`, its summary on stderr: the end of
+/// `slice` and of `merge`. `axis` is the `--axis` text, for errors in its words.
+pub(crate) fn write_and_report(
+    sliced: &mls_slicer::Sliced,
+    output: &std::path::Path,
+    format: Format,
+    quiet: bool,
+    axis: &str,
+) -> Result<()> {
+    sliced
+        .write_as_registered(output, format, crate::interrupt::register)
+        .map_err(|e| job_error(e, axis))?;
     #[allow(clippy::print_stderr)] // warnings are for the person at the terminal
     for w in &sliced.stats().warnings {
         eprintln!("warning: {w}");
     }
-    if !args.quiet {
+    if !quiet {
         #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
         {
-            eprint!("{}", sliced.summary(format, &args.output));
+            eprint!("{}", sliced.summary(format, output));
         }
     }
-    let _ = out;
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 #[cfg(test)]

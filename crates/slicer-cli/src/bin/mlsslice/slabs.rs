@@ -161,19 +161,7 @@ pub fn merge(args: &MergeArgs, out: &mut dyn Write) -> Result<ExitCode> {
     let sliced = job
         .merge_slabs(parts)
         .map_err(|e| job_error(e, &slice.axis))?;
-    sliced
-        .write_as_registered(&args.output, format, crate::interrupt::register)
-        .map_err(|e| job_error(e, &slice.axis))?;
-    #[allow(clippy::print_stderr)] // warnings are for the person at the terminal
-    for w in &sliced.stats().warnings {
-        eprintln!("warning: {w}");
-    }
-    if !args.quiet {
-        #[allow(clippy::print_stderr)] // the summary is for the person at the terminal
-        {
-            eprint!("{}", sliced.summary(format, &args.output));
-        }
-    }
+    crate::commands::write_and_report(&sliced, &args.output, format, args.quiet, &slice.axis)?;
     let _ = out;
     Ok(ExitCode::SUCCESS)
 }
