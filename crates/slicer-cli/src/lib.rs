@@ -106,7 +106,10 @@ pub use output::{
     write_fdm_gcode, write_json, write_layers, write_svg, write_toolpaths_cli_ascii,
     write_toolpaths_cli_binary, write_toolpaths_svg,
 };
-pub use pipeline::{Method, Progress, Silent, SliceOptions, Stage, slice, toolpaths};
+pub use pipeline::{
+    Method, Progress, Silent, SliceOptions, Stage, UniformStack, slice, toolpaths,
+    uniform_for_bound,
+};
 #[doc(hidden)]
 pub use pipeline::{PLAN_MARGIN, surface_samples, surface_samples_and_field};
 pub use plan::{

@@ -345,7 +345,10 @@ fn slice_job(
     if progress.is_cancelled() {
         return Err(Error::Cancelled);
     }
-    let analysis = Analysis::new(sliced.result(), sliced.plan(), &samples, &opts);
+    // The uniform stack meeting the same bound, sliced and measured (the planner's model
+    // cusp is no fair judge of either stack).
+    let uniform = sliced.uniform_comparison(progress.as_ref())?;
+    let analysis = Analysis::new(sliced.result(), sliced.plan(), &samples, uniform);
     let parts = sliced.into_parts();
     Ok(Sliced {
         surface,

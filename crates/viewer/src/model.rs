@@ -229,8 +229,8 @@ impl Model {
                     "{} layers ({}), {} contours ({} open)",
                     s.result.layers.len(),
                     s.analysis
-                        .uniform_layers
-                        .map_or_else(|| "uniform".to_owned(), |u| format!("{u} uniform")),
+                        .uniform
+                        .map_or_else(|| "uniform".to_owned(), |u| format!("{} uniform", u.layers)),
                     s.result.stats.contours,
                     s.result.stats.open_contours
                 );

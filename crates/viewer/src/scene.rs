@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use mls_core::{MlsSurface, PointCloud, Real, Vec3};
-use mls_slicer::{LayerFrame, LayerPlan, SliceOptions, SliceResult, SurfaceSample};
+use mls_slicer::{LayerFrame, LayerPlan, SliceResult, SurfaceSample, UniformStack};
 
 use crate::source::Source;
 use crate::state::{ColorMode, ViewOptions};
@@ -16,9 +16,10 @@ pub struct Analysis {
     /// normal and the horizontal plane, and that sample's vertical curvature k. θ and k
     /// are NaN where no sample limited the layer (the thickness limit did).
     pub rows: Vec<LayerRow>,
-    /// The fewest uniform layers that reach the adaptive plan's largest cusp (`None` for a
+    /// The thickest uniform stack whose cusp, measured on the surface as the adaptive
+    /// layers' is, meets the same bound ([`mls_slicer::uniform_for_bound`]; `None` for a
     /// uniform plan or when no count up to 65 536 does).
-    pub uniform_layers: Option<usize>,
+    pub uniform: Option<UniformStack>,
 }
 
 /// One row of [`Analysis::rows`].
@@ -36,13 +37,14 @@ pub struct LayerRow {
 
 impl Analysis {
     /// The figures of a slice: θ and k of each layer's limiting sample, and the uniform
-    /// layer count reaching the same cusp (bisection over counts, as `reproduce` does).
+    /// stack meeting the same measured bound (found by the caller:
+    /// [`mls_slicer::Sliced::uniform_comparison`]).
     #[must_use]
     pub fn new(
         result: &SliceResult,
         plan: &LayerPlan,
         samples: &[(Vec3, SurfaceSample)],
-        opts: &SliceOptions,
+        uniform: Option<UniformStack>,
     ) -> Self {
         let axis = result.axis;
         let rows = plan
@@ -68,67 +70,8 @@ impl Analysis {
                 }
             })
             .collect();
-        let uniform_layers = if opts.plan.uniform.is_some() {
-            None
-        } else {
-            uniform_count(result, plan, samples, opts)
-        };
-        Self {
-            rows,
-            uniform_layers,
-        }
+        Self { rows, uniform }
     }
-}
-
-/// The plan options of uniform layers of thickness `t`, for the comparison with the
-/// adaptive plan (the limits widened to take `t`).
-fn uniform_options(opts: &SliceOptions, t: Real) -> mls_slicer::PlanOptions {
-    opts.plan
-        .with_uniform(Some(t))
-        .with_layer_limits(t.min(opts.plan.layer_min), t.max(opts.plan.layer_max))
-}
-
-/// The fewest uniform layers whose cusp does not exceed the adaptive plan's.
-fn uniform_count(
-    result: &SliceResult,
-    plan: &LayerPlan,
-    samples: &[(Vec3, SurfaceSample)],
-    opts: &SliceOptions,
-) -> Option<usize> {
-    let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
-    let range = plan_samples
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), s| {
-            (a.min(s.height), b.max(s.height))
-        });
-    if !(range.1 > range.0) {
-        return None;
-    }
-    let target = plan.max_cusp;
-    let cusp_of = |n: usize| {
-        #[allow(clippy::cast_precision_loss)] // counts are at most 2^16
-        let t = (range.1 - range.0) / n as Real;
-        mls_slicer::plan_layers(&plan_samples, result.axis, range, &uniform_options(opts, t))
-            .ok()
-            .map(|p| p.max_cusp)
-    };
-    let (mut lo, mut hi) = (1usize, 2 * result.layers.len().max(1));
-    while cusp_of(hi)? > target {
-        if hi >= 1 << 16 {
-            return None;
-        }
-        lo = hi;
-        hi *= 2;
-    }
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if cusp_of(mid)? <= target {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(hi)
 }
 
 /// What is loaded and computed. Replaced as a whole when a file is opened.

@@ -26,8 +26,12 @@ fn opening_a_shape_slices_it_and_analyses_the_layers() {
     assert_eq!(result.stats.open_contours, 0);
     let analysis = model.doc.analysis.as_ref().unwrap();
     assert_eq!(analysis.rows.len(), result.layers.len());
-    // A sphere needs more uniform layers than adaptive ones for the same cusp.
-    let uniform = analysis.uniform_layers.unwrap();
+    // A sphere needs more uniform layers than adaptive ones for the same measured cusp
+    // bound, and the uniform stack meets it.
+    let stack = analysis.uniform.unwrap();
+    let uniform = stack.layers;
+    let bound = result.params.cusp * (1.0 + mls_slicer::MEASURE_TOLERANCE);
+    assert!(stack.measured_cusp <= bound, "{stack:?}");
     assert!(
         uniform > result.layers.len(),
         "{uniform} uniform vs {}",
@@ -161,15 +165,7 @@ fn uniform_mode_and_reuse_of_the_surface() {
     let (last, rest) = t.split_last().unwrap();
     assert!(rest.iter().all(|d| (d - 0.25).abs() < 1e-9), "{t:?}");
     assert!(*last <= 0.25 + 1e-9, "{t:?}");
-    assert!(
-        model
-            .doc
-            .analysis
-            .as_ref()
-            .unwrap()
-            .uniform_layers
-            .is_none()
-    );
+    assert!(model.doc.analysis.as_ref().unwrap().uniform.is_none());
     // Same h: the surface was reused, not rebuilt.
     let again = model.doc.surface.as_ref().map(|(s, _)| s).unwrap();
     assert!(std::sync::Arc::ptr_eq(&surface, again));

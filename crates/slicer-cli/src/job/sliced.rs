@@ -161,6 +161,26 @@ impl Sliced {
         self.surface.as_ref()
     }
 
+    /// The thickest uniform stack whose cusp, measured on the surface as every layer of
+    /// this slice is, meets the same bound: what these adaptive layers save
+    /// ([`crate::uniform_for_bound`], a few uniform slices). `None` for a result joined
+    /// from slabs, the projection method, a uniform slice, or when no count up to 65 536
+    /// meets the bound.
+    ///
+    /// # Errors
+    /// Those of [`crate::slice()`] (cancellation by `progress` among them).
+    pub fn uniform_comparison(
+        &self,
+        progress: &dyn crate::Progress,
+    ) -> Result<Option<crate::UniformStack>, Error> {
+        match &self.surface {
+            Some(surface) if self.options.plan.uniform.is_none() => {
+                crate::uniform_for_bound(surface, &self.options, self.layers(), progress)
+            }
+            _ => Ok(None),
+        }
+    }
+
     /// How the result was cut into slabs and joined; `None` for a whole-cloud run.
     #[must_use]
     pub const fn slabs(&self) -> Option<&crate::slab::SlabsSummary> {

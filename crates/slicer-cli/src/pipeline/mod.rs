@@ -13,6 +13,7 @@ mod extremes;
 pub(crate) mod layers;
 mod samples;
 mod toolpaths;
+mod uniform;
 
 use std::time::Instant;
 
@@ -48,6 +49,7 @@ pub use samples::{surface_samples, surface_samples_and_field};
 #[cfg(test)]
 pub(crate) use toolpaths::layer_toolpaths;
 pub use toolpaths::toolpaths;
+pub use uniform::{UniformStack, uniform_for_bound};
 
 /// Slices the surface. `points_in` is reported in the stats.
 ///

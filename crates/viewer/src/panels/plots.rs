@@ -13,14 +13,16 @@ pub fn plots_ui(ui: &mut egui::Ui, model: &Model) {
         return;
     };
     let adaptive = result.layers.len();
-    let counts = match model.doc.analysis.as_ref().map(|a| a.uniform_layers) {
-        Some(Some(u)) => format!(
-            "{adaptive} adaptive layers; uniform layers need {u} for the same cusp ({:.2}×)",
+    let counts = match model.doc.analysis.as_ref().and_then(|a| a.uniform) {
+        Some(u) => format!(
+            "{adaptive} adaptive layers; uniform layers meet the same measured cusp bound from {} ({:.2}×, measured {:.3e})",
+            u.layers,
             {
                 #[allow(clippy::cast_precision_loss)]
-                let r = u as f64 / adaptive.max(1) as f64;
+                let r = u.layers as f64 / adaptive.max(1) as f64;
                 r
-            }
+            },
+            u.measured_cusp
         ),
         _ => format!("{adaptive} layers"),
     };

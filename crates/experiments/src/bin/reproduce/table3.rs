@@ -8,8 +8,8 @@ use anyhow::Context as _;
 use mls_core::synth::{self, RevolvedShape, Sampling, Torus};
 use mls_core::{MlsSurface, PointCloud, Real, SurfaceOptions, Vec3};
 use mls_slicer::{
-    Containment, LayerPlan, Silent, SliceResult, SliceSettings, SurfaceSample, plan_layers, slice,
-    surface_samples,
+    Containment, LayerPlan, Silent, SliceResult, SliceSettings, SurfaceSample, slice,
+    surface_samples, uniform_for_bound,
 };
 use mlsslice_experiments::bunny_path;
 use plotters::prelude::*;
@@ -54,7 +54,7 @@ pub(crate) struct CaseRun {
     pub(crate) samples: Vec<(Vec3, SurfaceSample)>,
     /// Wall-clock seconds of building the surface and slicing it.
     pub(crate) seconds: Real,
-    /// The number of uniform layers whose cusp is no larger (bisection).
+    /// The fewest uniform layers found whose measured cusp meets the bound (bisection).
     pub(crate) uniform: usize,
     /// That uniform stack's cusp.
     pub(crate) uniform_cusp: Real,
@@ -86,48 +86,15 @@ fn run_case(case: &Case) -> anyhow::Result<CaseRun> {
         .resolve(&surface)?;
     let (result, lp) = slice(&surface, &sopts, &Silent)?;
     let seconds = t.elapsed().as_secs_f64();
-    // The planner's samples, as the pipeline makes them, for the diagnostics and the
-    // uniform comparison.
+    // The planner's samples, as the pipeline makes them, for the diagnostics.
     let samples = surface_samples(&surface, axis, sopts.sample_cell * surface.h());
-    let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
-    let range = plan_samples
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), s| {
-            (a.min(s.height), b.max(s.height))
-        });
-    // The adaptive stack's worst cusp in the planner's model, as the uniform stacks are
-    // judged; capped at δ, since a layer restacked by measuring (issue 12) may be thicker
-    // than the model admits where the model overstates the cusp.
-    let target = lp.max_cusp.min(sopts.plan.cusp);
-    let uniform_cusp = |n: usize| {
-        let t = (range.1 - range.0) / n as Real;
-        plan_layers(
-            &plan_samples,
-            axis,
-            range,
-            &sopts
-                .plan
-                .with_uniform(Some(t))
-                .with_layer_limits(t.min(sopts.plan.layer_min), t.max(sopts.plan.layer_max)),
-        )
-        .map(|p| p.max_cusp)
-    };
-    let (mut lo_n, mut hi_n) = (1usize, 2 * result.layers.len().max(1));
-    while uniform_cusp(hi_n)? > target && hi_n < 1 << 16 {
-        lo_n = hi_n;
-        hi_n *= 2;
-    }
-    while hi_n - lo_n > 1 {
-        let mid = (lo_n + hi_n) / 2;
-        if uniform_cusp(mid)? <= target {
-            hi_n = mid;
-        } else {
-            lo_n = mid;
-        }
-    }
+    // The thickest uniform stack whose cusp, measured on the surface as the adaptive
+    // layers' is, meets the same bound.
+    let stack = uniform_for_bound(&surface, &sopts, &result.layers, &Silent)?
+        .context("no uniform stack up to 65 536 layers meets the bound")?;
     Ok(CaseRun {
-        uniform_cusp: uniform_cusp(hi_n)?,
-        uniform: hi_n,
+        uniform_cusp: stack.measured_cusp,
+        uniform: stack.layers,
         surface,
         result,
         plan: lp,
@@ -285,11 +252,13 @@ pub(crate) fn run(page: &mut Page) -> anyhow::Result<()> {
     page.p(
         "Each row: `slice` with containment **excess** (the seed's), cusp δ, chord δs = δ/2, \
          layer limits [δ/4, min(25δ, H/8)] (the CLI's defaults), the given h. *Uniform for \
-         the same cusp*: bisection on the number N of uniform layers (thickness H/N, cut as \
-         the planner's uniform mode cuts) until the planner's model's worst cusp \
-         (`LayerPlan::max_cusp`, over the same surface samples) is no larger than the \
-         adaptive stack's in the same model, or than δ where a layer restacked by measuring \
-         is thicker than the model admits; the cusp is not strictly monotone in N, so this is the \
+         the same cusp*: the thickest uniform stack whose cusp, measured on the MLS surface \
+         as every adaptive layer's is (`mls_slicer::uniform_for_bound`: uniform slices over \
+         the adaptive stack's range, from its count up along the measured cusp, then \
+         bisected), meets the same bound δ (to 10⁻³ δ); its measured cusp in brackets. Until \
+         this version the column compared both stacks in the planner's model \
+         (`LayerPlan::max_cusp`, each sample's osculating circle), which the measurement can \
+         put well off. The measured cusp is not strictly monotone in N, so this is the \
          bisection's answer, not a proven minimum. *Seconds*: building the MLS surface \
          (normals included) and slicing it, wall clock on 2 cores.",
     );
