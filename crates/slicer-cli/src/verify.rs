@@ -35,6 +35,16 @@
 //!    a half would be thinner than `layer_min` (uniform plans are never split). Those that
 //!    remain over it are counted ([`SliceStats::cusp_violations`]) and warned about.
 //!
+//! 3. **Stretch.** What the first two leave — a sliver where a stack met the old layers
+//!    just above its last top, halves of a split measured far under the bound, a sliver
+//!    the planner left below a feature — is taken again, within a budget of one trial layer
+//!    per [`STRETCH_SHARE`] layers (and [`STRETCH_ALLOWANCE`] more) for each of two passes:
+//!    the runs of layers measured under `(1 − STRETCH_SLACK) δ` are restacked as in 1
+//!    (whatever the model put them at, [`slack_layers`]), and those over the bound split as
+//!    in 2; then each sliver ([`is_sliver`]) is spread over up to [`STRETCH_REACH`] layers
+//!    on each side, one layer fewer as the measured cusps and the model predict it
+//!    ([`stretch_slivers`]), kept where every new layer is measured within the bound.
+//!
 //! For excess and deficient, the layers measured are their containment outlines (the
 //! union or intersection of the sections over the layer, [`crate::containment`], built by
 //! [`LayerTracer::build`](crate::pipeline)), so what is restacked and split is what the
@@ -145,7 +155,39 @@ pub(crate) fn measure_and_split(
         });
         restacked += merged;
     }
-    let (layers, splits) = split_over(tracer, planner, layers, cusp, rule, progress);
+    let (mut layers, mut splits) = split_over(tracer, planner, layers, cusp, rule, progress);
+    // The slack the restack and the splits left (a sliver where a stack met the old layers,
+    // split halves under the bound), stacked again within a small budget, and split where
+    // a closing layer is over the bound.
+    if may_restack(Restack::Runs) {
+        let build = |planned, diag| measure(tracer.build(planned, diag));
+        let opts = planner.options();
+        let off = slack_layers(&layers, opts, cusp, rule);
+        let budget = layers.len() / STRETCH_SHARE + STRETCH_ALLOWANCE;
+        let stretched;
+        (layers, stretched) = restack_marked(
+            planner,
+            layers,
+            &off,
+            budget,
+            cusp,
+            &|layers, run| worth_stretching(layers, run, opts, cusp),
+            &build,
+            &|| progress.cancelled(),
+        );
+        if stretched > 0 {
+            restacked += stretched;
+            let more;
+            (layers, more) = split_over(tracer, planner, layers, cusp, rule, progress);
+            splits += more;
+        }
+        let budget = layers.len() / STRETCH_SHARE + STRETCH_ALLOWANCE;
+        let stretched;
+        (layers, stretched) = stretch_slivers(planner, layers, cusp, rule, budget, &build, &|| {
+            progress.cancelled()
+        });
+        restacked += stretched;
+    }
     Verified {
         layers,
         splits,
@@ -266,19 +308,46 @@ pub(crate) fn split_over(
 /// how many runs were restacked. `cancelled` stops it between runs.
 fn restack_runs(
     planner: &Planner,
-    mut layers: Vec<Built>,
+    layers: Vec<Built>,
     cusp: Real,
     rule: SplitRule,
     build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
     cancelled: &dyn Fn() -> bool,
 ) -> (Vec<Built>, usize) {
-    let mut restacked = 0;
     let off = off_layers(&layers, planner.options(), cusp, rule);
-    let runs = runs_of(&off);
     // Every trial layer costs a trace and a measurement: the restack builds at most
     // as many as the plan has layers, and TRIAL_ALLOWANCE more (and the last layer's
     // trials: the budget is checked between layers).
-    let trials = Trials::new(layers.len() + TRIAL_ALLOWANCE);
+    let budget = layers.len() + TRIAL_ALLOWANCE;
+    restack_marked(
+        planner,
+        layers,
+        &off,
+        budget,
+        cusp,
+        &|layers, run| worth_restacking(layers, run, planner.options(), cusp),
+        build,
+        cancelled,
+    )
+}
+
+/// [`restack_runs`] over the runs `off` marks, building at most `budget` trial layers
+/// (and the last stack's: the budget is checked between layers), each run stacked when
+/// `worth` says so.
+#[allow(clippy::too_many_arguments)] // the restack's parts, shared by its two passes
+fn restack_marked(
+    planner: &Planner,
+    mut layers: Vec<Built>,
+    off: &[bool],
+    budget: usize,
+    cusp: Real,
+    worth: &dyn Fn(&[Built], &std::ops::Range<usize>) -> bool,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    cancelled: &dyn Fn() -> bool,
+) -> (Vec<Built>, usize) {
+    let mut restacked = 0;
+    let runs = runs_of(off);
+    let trials = Trials::new(budget);
     // Bottom-up: a run's stack may take in the runs above it. Old indices: `covered`
     // is the first neither taken in nor passed by a stack that gave up; `added` and
     // `removed` map them to the current ones.
@@ -293,7 +362,7 @@ fn restack_runs(
         // Where the run's layers are now (earlier stacks replaced layers below it).
         let start = run.start + added - removed;
         let now = start..start + run.len();
-        if !worth_restacking(&layers, &now, planner.options(), cusp) {
+        if !worth(&layers, &now) {
             continue;
         }
         // The stack takes in the runs that follow within RUN_GAP layers (their slack
@@ -707,6 +776,236 @@ fn off_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule)
         slack || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
     };
     layers.iter().enumerate().map(|(i, b)| off(i, b)).collect()
+}
+
+/// The second pass ([`measure_and_split`]) stacks again the runs of layers measured under
+/// `(1 − STRETCH_SLACK) δ`, whatever the model put them at.
+const STRETCH_SLACK: Real = 0.03;
+
+/// The second pass builds at most one trial layer per this many layers of the stack …
+const STRETCH_SHARE: usize = 10;
+
+/// … and this many more.
+const STRETCH_ALLOWANCE: usize = 4;
+
+/// Which layers the second pass stacks again: those measured (well) under
+/// `(1 − STRETCH_SLACK) δ` and thinner than `layer_max`, but the last, or over the bound and
+/// thicker than `layer_min`; the first layer stays when `rule` keeps it. Unlike
+/// [`off_layers`], whatever the planner's model put them at: the slivers a stack leaves
+/// where it meets the old layers, and the halves of a split, are thin in the model too.
+fn slack_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule) -> Vec<bool> {
+    let slack = |i: usize, b: &Built| {
+        if rule == SplitRule::AllButFirst && i == 0 {
+            return false;
+        }
+        let Some(m) = b.measured.filter(well_measured) else {
+            return false;
+        };
+        let thickness = b.planned.thickness();
+        (m.cusp < (1.0 - STRETCH_SLACK) * cusp
+            && thickness < opts.layer_max * (1.0 - 1e-9)
+            && i + 1 < layers.len())
+            || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
+    };
+    layers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| slack(i, b))
+        .collect()
+}
+
+/// Whether the second pass stacks the run `run` again: where [`worth_restacking`] says so,
+/// or where the run holds a sliver — a layer under half of δ and thinner than half of each
+/// neighbour — whose whole thickness its neighbours' slack may take (the square-root law
+/// gives a sliver at a fifth of δ barely its own thickness: the two tori of docs/plans.md
+/// under excess, a layer of 0.2 δ and 0.19 of its neighbours between layers at 0.96 δ).
+fn worth_stretching(
+    layers: &[Built],
+    run: &std::ops::Range<usize>,
+    opts: &PlanOptions,
+    cusp: Real,
+) -> bool {
+    let thickness = |i: usize| layers.get(i).map(|b| b.planned.thickness());
+    let sliver = run.clone().any(|i| {
+        let Some(b) = layers.get(i) else {
+            return false;
+        };
+        let t = b.planned.thickness();
+        let below = i.checked_sub(1).and_then(thickness);
+        let above = thickness(i + 1);
+        b.measured.is_some_and(|m| m.cusp < 0.5 * cusp)
+            && below.is_some_and(|d| t < 0.5 * d)
+            && above.is_some_and(|d| t < 0.5 * d)
+    });
+    sliver || worth_restacking(layers, run, opts, cusp)
+}
+
+/// Most layers on each side of a sliver that [`stretch_slivers`] spreads it over.
+const STRETCH_REACH: usize = 3;
+
+/// The measured cusp, as a share of δ, that [`stretch_slivers`] aims its layers at.
+const STRETCH_AIM: Real = 0.997;
+
+/// Whether layer `i` is a sliver worth spreading over its neighbours: well measured under
+/// `(1 − 2 SLACK) δ` and thinner than half of a neighbour.
+fn is_sliver(layers: &[Built], i: usize, cusp: Real) -> bool {
+    let Some(b) = layers.get(i) else {
+        return false;
+    };
+    let t = b.planned.thickness();
+    let thicker = |j: Option<usize>| {
+        j.and_then(|j| layers.get(j))
+            .is_some_and(|n| t < 0.5 * n.planned.thickness())
+    };
+    b.measured
+        .is_some_and(|m| well_measured(&m) && m.cusp < (1.0 - 2.0 * SLACK) * cusp)
+        && (thicker(i.checked_sub(1)) || thicker(Some(i + 1)))
+}
+
+/// The heights of `window` without its layer `sliver`: one layer fewer over the same span,
+/// each as thick as the prediction allows — the measured cusp of the old layer it takes
+/// the place of, scaled by the planner's model from that layer to the new one (by the square
+/// of the thickness ratio where the model has no cusp), within `aim` — the last one ending
+/// at the window's top. `None` where the prediction puts the last one over `aim`.
+fn predicted_stack(
+    planner: &Planner,
+    window: &[Built],
+    sliver: usize,
+    aim: Real,
+) -> Option<Vec<(Real, Real)>> {
+    let opts = planner.options();
+    let lo = window.first()?.planned.bottom;
+    let hi = window.last()?.planned.top;
+    let others: Vec<&Built> = window
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != sliver)
+        .map(|(_, b)| b)
+        .collect();
+    let predicted = |old: &Built, bottom: Real, top: Real| {
+        let measured = old.measured.map_or(Real::INFINITY, |m| m.cusp);
+        let model_old = old.diagnostics.cusp();
+        let (_, diag) = planner.layer(bottom, top);
+        let model_new = diag.cusp();
+        let ratio = if model_old > 0.0 && model_new > 0.0 {
+            model_new / model_old
+        } else {
+            ((top - bottom) / old.planned.thickness()).powi(2)
+        };
+        measured * ratio
+    };
+    let mut out = Vec::with_capacity(others.len());
+    let mut bottom = lo;
+    for (i, old) in others.iter().enumerate() {
+        if i + 1 == others.len() {
+            if hi - bottom > opts.layer_max * (1.0 + 1e-9) || predicted(old, bottom, hi) > aim {
+                return None;
+            }
+            out.push((bottom, hi));
+            break;
+        }
+        // The thickest top within the aim, bisected on the prediction.
+        let (mut within, mut over) = (
+            (bottom + opts.layer_min).min(hi),
+            (bottom + opts.layer_max).min(hi),
+        );
+        if predicted(old, bottom, over) <= aim {
+            within = over;
+        } else {
+            if predicted(old, bottom, within) > aim {
+                return None;
+            }
+            for _ in 0..24 {
+                let mid = 0.5 * (within + over);
+                if predicted(old, bottom, mid) <= aim {
+                    within = mid;
+                } else {
+                    over = mid;
+                }
+            }
+        }
+        if !(within > bottom) || within >= hi {
+            return None;
+        }
+        out.push((bottom, within));
+        bottom = within;
+    }
+    Some(out)
+}
+
+/// Slivers spread over their neighbours: a thin layer with room under the bound
+/// ([`is_sliver`]: where a stack met the old layers just above its last top, or the
+/// planner's remainder below a feature) is taken out, and the window of up to
+/// [`STRETCH_REACH`] layers on each side of it built again as one layer fewer
+/// ([`predicted_stack`]), kept where every new layer is measured within the bound (and on
+/// the side asked) with no more open contours; else the next wider window. At most
+/// `budget` layers are built. The first layer stays when `rule` keeps it. Returns the
+/// layers and how many slivers were taken out.
+fn stretch_slivers(
+    planner: &Planner,
+    mut layers: Vec<Built>,
+    cusp: Real,
+    rule: SplitRule,
+    budget: usize,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+    cancelled: &dyn Fn() -> bool,
+) -> (Vec<Built>, usize) {
+    let containment = planner.options().containment;
+    let first = usize::from(rule == SplitRule::AllButFirst);
+    let (mut spent, mut stretched) = (0, 0);
+    let mut s = first;
+    while s < layers.len() && spent < budget && !cancelled() {
+        if !is_sliver(&layers, s, cusp) {
+            s += 1;
+            continue;
+        }
+        let mut replaced = None;
+        for reach in 1..=STRETCH_REACH {
+            let lo = s.saturating_sub(reach).max(first);
+            let hi = (s + reach).min(layers.len() - 1);
+            let Some(window) = layers.get(lo..=hi) else {
+                break;
+            };
+            if window.len() < 2
+                || !window
+                    .iter()
+                    .enumerate()
+                    .all(|(j, b)| j + lo == s || measured_within(b, cusp, containment))
+            {
+                continue;
+            }
+            let Some(heights) = predicted_stack(planner, window, s - lo, STRETCH_AIM * cusp) else {
+                continue;
+            };
+            if spent + heights.len() > budget {
+                break;
+            }
+            spent += heights.len();
+            let built: Vec<Built> = heights
+                .into_par_iter()
+                .with_max_len(1) // one task per layer
+                .map(|(bottom, top)| {
+                    let (planned, diag) = planner.layer(bottom, top);
+                    build(planned, diag)
+                })
+                .collect();
+            if built.iter().all(|b| measured_within(b, cusp, containment))
+                && open_contours(&built) <= open_contours(window)
+            {
+                replaced = Some((lo..=hi, built));
+                break;
+            }
+        }
+        match replaced {
+            Some((range, built)) => {
+                s = range.start() + built.len();
+                layers.splice(range, built);
+                stretched += 1;
+            }
+            None => s += 1,
+        }
+    }
+    (layers, stretched)
 }
 
 /// Open contours over `layers`.

@@ -825,3 +825,142 @@ fn a_restacked_stack_leaves_no_layer_thinner_than_layer_min() {
     }
     assert!(checked > 20, "only {checked} runs restacked");
 }
+
+/// The sphere's plan measured at `factor` × its model, with layer `at` cut into a sliver of
+/// `share` of it and the rest; the stretch of that stack, its trial layers counted.
+fn stretch_with(
+    factor: Real,
+    at: usize,
+    share: Real,
+    budget: usize,
+) -> (Vec<Built>, Vec<Built>, usize, usize) {
+    let planner = sphere_planner();
+    let mut old = plan_with(&planner, &|_, _| factor);
+    let cut = old[at].planned;
+    let split = cut.bottom + share * cut.thickness();
+    let parts = [(cut.bottom, split), (split, cut.top)].map(|(b, t)| {
+        let (p, d) = planner.layer(b, t);
+        fake(p, d, factor)
+    });
+    old.splice(at..=at, parts);
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let build = |p: PlannedLayer, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        fake(p, d, factor)
+    };
+    let (layers, stretched) = stretch_slivers(
+        &planner,
+        old.clone(),
+        CUSP,
+        SplitRule::Any,
+        budget,
+        &build,
+        &|| false,
+    );
+    (old, layers, stretched, built.into_inner())
+}
+
+#[test]
+fn a_sliver_is_spread_over_neighbours_with_room() {
+    // The measurement finds every layer at 0.9 × the model (0.89 δ): a sliver of a fifth
+    // of a layer at mid-height fits into its neighbours' slack.
+    let at = sphere_planner().plan().unwrap().layers.len() / 2;
+    let (old, layers, stretched, built) = stretch_with(0.9, at, 0.2, 100);
+    assert_eq!(stretched, 1);
+    assert_eq!(layers.len() + 1, old.len());
+    assert!(
+        (2..=2 * STRETCH_REACH).contains(&built),
+        "{built} trial layers"
+    );
+    assert!(
+        layers
+            .iter()
+            .all(|b| measured_within(b, CUSP, Containment::Mid))
+    );
+    assert!(!(0..layers.len()).any(|i| is_sliver(&layers, i, CUSP)));
+    assert_eq!(layers[0].planned.bottom, old[0].planned.bottom);
+    assert_eq!(
+        layers.last().map(|b| b.planned.top),
+        old.last().map(|b| b.planned.top)
+    );
+    for pair in layers.windows(2) {
+        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
+    }
+}
+
+#[test]
+fn a_sliver_stays_where_the_measurement_refuses_the_stretch_or_out_of_budget() {
+    let at = sphere_planner().plan().unwrap().layers.len() / 2;
+    // The old layers measured at 0.9 × the model, every new one at 1.2 ×: the prediction
+    // lets the stretch try, the measurement refuses each window.
+    let planner = sphere_planner();
+    let mut old = plan_with(&planner, &|_, _| 0.9);
+    let cut = old[at].planned;
+    let split = cut.bottom + 0.2 * cut.thickness();
+    let parts = [(cut.bottom, split), (split, cut.top)].map(|(b, t)| {
+        let (p, d) = planner.layer(b, t);
+        fake(p, d, 0.9)
+    });
+    old.splice(at..=at, parts);
+    let built = std::sync::atomic::AtomicUsize::new(0);
+    let build = |p: PlannedLayer, d| {
+        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        fake(p, d, 1.2)
+    };
+    let (layers, stretched) = stretch_slivers(
+        &planner,
+        old.clone(),
+        CUSP,
+        SplitRule::Any,
+        100,
+        &build,
+        &|| false,
+    );
+    let built = built.into_inner();
+    assert_eq!((stretched, layers.len()), (0, old.len()));
+    // (Near the poles the thin layers at 0.89 δ count as slivers too: each window is
+    // tried, within the budget.)
+    assert!(built > 0 && built <= 100, "{built} trial layers");
+    // Room, but no budget: nothing built.
+    let (old, layers, stretched, built) = stretch_with(0.9, at, 0.2, 1);
+    assert_eq!((stretched, built, layers.len()), (0, 0, old.len()));
+}
+
+#[test]
+fn the_second_pass_marks_the_halves_of_a_split_that_the_first_does_not() {
+    // Two halves of a layer the model put near the bound, each measured far under it:
+    // thin in the model too, so the first pass's test (the model near the bound) passes
+    // over the one it puts under half of δ; the second one takes both.
+    let planner = sphere_planner();
+    let plan = planner.plan().unwrap();
+    let at = plan.layers.len() / 2;
+    let mut layers = plan_with(&planner, &|_, _| 1.0);
+    let cut = layers[at].planned;
+    let middle = 0.5 * (cut.bottom + cut.top);
+    let halves = [(cut.bottom, middle), (middle, cut.top)].map(|(b, t)| {
+        let (p, d) = planner.layer(b, t);
+        fake(p, d, 1.0)
+    });
+    layers.splice(at..=at, halves);
+    let opts = planner.options();
+    let first = off_layers(&layers, opts, CUSP, SplitRule::Any);
+    let second = slack_layers(&layers, opts, CUSP, SplitRule::Any);
+    let show = |i: usize| {
+        let b: &Built = &layers[i];
+        (
+            b.planned.thickness(),
+            b.measured.map(|m| m.cusp / CUSP),
+            b.diagnostics.cusp() / CUSP,
+        )
+    };
+    // (The lower half's model is at a third of δ; the upper one's, nearer the pole, at half.)
+    assert!(!first[at], "{:?}", show(at));
+    assert!(
+        second[at] && second[at + 1],
+        "{:?} {:?}",
+        show(at),
+        show(at + 1)
+    );
+    // Their neighbours, at the bound, are marked by neither.
+    assert!(!second[at - 1] && !second[at + 2]);
+}

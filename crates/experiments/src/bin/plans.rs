@@ -227,9 +227,22 @@ fn main() -> anyhow::Result<()> {
          the cup need more layers than the nominal profile because the MLS surface \
          rounds their fillets over a band of about h, and the bound the slicer meets is \
          on that surface (its own fewest is 45 / 78 / 78 for the bottle); against it every \
-         row of the four shapes the issue names is within 1.03. The cup under deficient \
-         is 1.061 × the MLS surface's fewest (70 layers against 66; `--restack all` 68), \
-         not analysed further. *Wrong side, dense* finds walls on the wrong side that the \
+         row of the four shapes the issue names is within 1.03. After the restack and the \
+         splits, a stretch takes what they leave (`verify.rs`, step 3): the runs of layers \
+         measured under 0.97 δ are restacked once more, and each sliver is spread over up \
+         to three layers on each side, one layer fewer, kept where every new layer is \
+         measured within the bound; each within a budget of a tenth of the layers. It saved \
+         one layer on the two tori under excess (141 → 140: the halves of a split in the \
+         crease's band) and one on the cup under deficient (70 → 69: a sliver of 0.04 δ \
+         below the base's fillet), and none elsewhere. Still over 1.03 × the MLS surface's \
+         fewest: those two rows, 1.037 and 1.045. `PROBE=tori:excess` and \
+         `PROBE=cup:deficient` of `--bin plan_probe` show where the layers go: slivers of \
+         0.15–0.2 δ between layers at 0.96–0.99 δ, which no window of seven layers has the \
+         slack to take (the planner aims at 0.99 δ, so a layer at the bound has 1 % of its \
+         thickness to give at most), the top's remainder, and on the cup a band over the \
+         inner floor where the slicer's own measurement admits thinner layers than the \
+         fewest stack's (its `--restack all` is 68, 1.030). Aiming the planner at 0.997 δ \
+         gave the tori 138 but the cup 70: not kept. *Wrong side, dense* finds walls on the wrong side that the \
          slicer's measurement does not see, by at most 0.026 δ (the can under excess) \
          and 0.018 δ (the cup under excess): a bulge of the MLS surface between a wall's \
          ends and away from every section height. Measuring every contained wall inside \

@@ -26,7 +26,7 @@ pub struct UniformStack {
     /// Their thickness (input units).
     pub thickness: Real,
     /// Its largest cusp measured on the surface: at most the bound (to
-    /// [`MEASURE_TOLERANCE`](crate::MEASURE_TOLERANCE) of it).
+    /// [`MEASURE_TOLERANCE`] of it).
     pub measured_cusp: Real,
     /// How many uniform stacks were sliced to find it.
     pub trials: usize,
@@ -45,7 +45,7 @@ impl Progress for CancelOnly<'_> {
 /// The thickest uniform stack over the adaptive stack `adaptive`'s range (its first
 /// layer's bottom to its last one's top) whose largest cusp, measured on `surface` as the
 /// slicer measures every layer, is within `opts`'s bound δ (to
-/// [`MEASURE_TOLERANCE`](crate::MEASURE_TOLERANCE) of it): the figure to put beside the
+/// [`MEASURE_TOLERANCE`] of it): the figure to put beside the
 /// adaptive layer count. Each candidate is sliced with `opts` (containment, chord, …) but
 /// uniform layers, and measured.
 ///
