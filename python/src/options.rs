@@ -496,7 +496,12 @@ pub(crate) fn job_on(
                     match text.to_ascii_lowercase().as_str() {
                         "auto" => continue,
                         "data" => SurfaceOptions::DEFAULT_FROM_DATA,
-                        _ => return Err(v.bad("expected a positive length, \"auto\" or \"data\"")),
+                        "local" => SurfaceOptions::DEFAULT_LOCAL,
+                        _ => {
+                            return Err(v.bad(
+                                "expected a positive length, \"auto\", \"data\" or \"local\"",
+                            ));
+                        }
                     }
                 } else {
                     let h = v.real()?;

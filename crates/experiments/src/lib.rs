@@ -81,6 +81,8 @@ mod residual;
 mod section;
 /// Exact test shapes: torus, bottle, thin-walled cup, two overlapping tori.
 mod shapes;
+/// Contour points against a reference mesh, ours and the mesh route's.
+mod vs_mesh;
 
 pub use crate::chord::chord_error_independent;
 pub use crate::data::{
@@ -105,3 +107,6 @@ pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z, slice_z_with};
 pub use crate::shapes::{CUP_WALL, bottle, cup, two_tori};
+pub use crate::vs_mesh::{
+    DataCloud, MeshDistances, PoissonRoute, contour_points, mesh_distances, read_poisson_route,
+};

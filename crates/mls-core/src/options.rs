@@ -62,6 +62,37 @@ pub enum Scale {
         /// Largest h, in spacings.
         max_factor: Real,
     },
+    /// A per-point h read from the data region by region: the local cross-validation
+    /// error over a ladder of scales, proportional to the local spacing.
+    ///
+    /// At input points spread over the cloud (at most 20 000), point j is left out and its
+    /// distance dⱼ(f) from the surface of the others at the scale f × sⱼ is measured for
+    /// each f of a ladder from `min_factor` to `max_factor` (steps of ¼ up to 2, then of ½),
+    /// with sⱼ the local density spacing of [`Scale::Adaptive`] (a point where the others
+    /// do not define the surface counts as f × sⱼ). The local error R(f) is the root mean
+    /// square of dⱼ(f) over the 32 nearest of those points: the local noise plus the
+    /// surface's own error at that scale (Stone 1974). Where the data is noisy R is flat in f
+    /// (the noise dominates) and where it is clean and detailed it grows with f (the
+    /// smoothing of features dominates). The scale kept is the largest f whose R is within
+    /// (1 + `tolerance`) × the smallest R of the ladder (Breiman's "one standard error" rule
+    /// of cross-validation: the smoothest fit as good as the best), so h is wide on noisy
+    /// or flat parts and small on clean detail. Each input point takes the mean scale of the
+    /// 16 nearest of those points: h varies smoothly over the cloud, and, being a multiple
+    /// of the local spacing, sees as many neighbours in sparse parts as in dense ones.
+    ///
+    /// The scale belongs to the point, not to the query x, so g and its gradient and
+    /// Hessian stay exact (no ∂h term; the kernel carries one αᵢ = 1/hᵢ² per neighbour), as
+    /// for [`Scale::Adaptive`]. [`crate::MlsSurface::h`] reports the median hᵢ. See
+    /// [`SurfaceOptions::DEFAULT_LOCAL`] and `docs/accuracy.md` (e) for the measured rule.
+    Local {
+        /// Smallest h, in local spacings.
+        min_factor: Real,
+        /// Largest h, in local spacings.
+        max_factor: Real,
+        /// How much larger than the smallest local error the error of the scale kept may
+        /// be, as a fraction of it.
+        tolerance: Real,
+    },
 }
 
 impl Default for Scale {
@@ -257,6 +288,13 @@ impl SurfaceOptions {
         min_factor: 2.0,
         max_factor: 6.0,
         confidence: 1.0,
+    };
+    /// The local cross-validated scale ([`Scale::Local`], `--h local`): from 1.25 to 4
+    /// local spacings, the largest whose local error is within 10% of the smallest.
+    pub const DEFAULT_LOCAL: Scale = Scale::Local {
+        min_factor: 1.25,
+        max_factor: 4.0,
+        tolerance: 0.1,
     };
     /// Default cutoff, in units of `h`.
     pub const DEFAULT_CUTOFF: Real = 3.0;

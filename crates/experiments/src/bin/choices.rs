@@ -66,6 +66,11 @@ impl Choice {
                 min_factor,
                 max_factor,
             } => format!("from noise (ref {reference}, {min_factor}–{max_factor} × spacing)"),
+            Scale::Local {
+                min_factor,
+                max_factor,
+                tolerance,
+            } => format!("local ({min_factor}–{max_factor} × local spacing, +{tolerance})"),
         };
         format!("{}, {scale}", self.kind.name())
     }

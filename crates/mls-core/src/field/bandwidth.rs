@@ -12,6 +12,7 @@
 use super::MlsSurface;
 use super::kernel::Near;
 use crate::math::{Real, Vec3};
+use crate::error::{MlsError, Result};
 use crate::options::SurfaceOptions;
 
 /// The leave-one-out error of the surface at one trial scale
@@ -299,5 +300,144 @@ impl MlsSurface {
         self.adaptive = false;
         self.h = h;
         self.cutoff_radius = self.options.cutoff * h;
+    }
+}
+
+impl MlsSurface {
+    /// Most input points at which the local error is measured ([`crate::Scale::Local`]).
+    const LOCAL_SAMPLES: usize = 20_000;
+    /// The local error is the root mean square over this many nearest of those points.
+    const LOCAL_ERROR_NEIGHBORS: usize = 32;
+    /// Each input point takes the mean scale of this many nearest of those points.
+    const LOCAL_SCALE_NEIGHBORS: usize = 16;
+
+    /// The ladder of [`crate::Scale::Local`], in local spacings: from `min_factor` to
+    /// `max_factor` in steps of ¼ up to 2, then of ½.
+    fn local_ladder(min_factor: Real, max_factor: Real) -> Vec<Real> {
+        let mut factors = Vec::new();
+        let mut f = min_factor;
+        while f < max_factor - 1e-9 {
+            factors.push(f);
+            f += if f < 2.0 - 1e-9 { 0.25 } else { 0.5 };
+        }
+        factors.push(max_factor);
+        factors
+    }
+
+    /// The left-out distance of input point `j` at each scale of `hs` (ascending), the scale
+    /// itself where the others do not define the surface or the distance exceeds it (as in
+    /// [`MlsSurface::leave_one_out`]).
+    fn left_out_distances(&self, j: usize, hs: &[Real]) -> Vec<Real> {
+        self.offsets_at_scales(j, hs)
+            .iter()
+            .zip(hs)
+            .map(|(o, &h)| o.map_or(h, |o| o.offset.abs().min(h)))
+            .collect()
+    }
+
+    /// Replaces the surface's scale by the local cross-validated one of
+    /// [`crate::Scale::Local`]: per-point hᵢ (αᵢ = 1/hᵢ²), the reported h their median, the
+    /// cutoff at the largest.
+    ///
+    /// # Errors
+    /// [`MlsError::DegenerateCloud`] when the local spacing cannot be measured or the
+    /// scales are not finite.
+    pub(super) fn adopt_local_scale(
+        &mut self,
+        min_factor: Real,
+        max_factor: Real,
+        tolerance: Real,
+    ) -> Result<()> {
+        use rayon::prelude::*;
+        let spacings = super::local_spacings(&self.index, &self.positions);
+        let ladder = Self::local_ladder(min_factor, max_factor);
+        let n = self.positions.len();
+        let stride = n.div_ceil(Self::LOCAL_SAMPLES).max(1);
+        let samples: Vec<usize> = (0..n)
+            .step_by(stride)
+            .filter(|&j| spacings[j] > 0.0 && spacings[j].is_finite())
+            .collect();
+        if samples.is_empty() {
+            return Err(MlsError::DegenerateCloud {
+                reason: "cannot measure the local spacing for a local h".to_string(),
+            });
+        }
+        // dⱼ(f) / sⱼ: the left-out distances in local spacings, so that neighbours of
+        // different density compare.
+        let distances: Vec<Vec<Real>> = samples
+            .par_iter()
+            .map(|&j| {
+                let s = spacings[j];
+                let hs: Vec<Real> = ladder.iter().map(|f| f * s).collect();
+                self.left_out_distances(j, &hs)
+                    .into_iter()
+                    .map(|d| d / s)
+                    .collect()
+            })
+            .collect();
+        let sample_points: Vec<Vec3> = samples.iter().map(|&j| self.positions[j]).collect();
+        let index = crate::spatial::SpatialIndex::new(&sample_points)?;
+        let sample_h: Vec<Real> = samples
+            .par_iter()
+            .zip(sample_points.par_iter())
+            .map_init(Vec::new, |found, (&j, p)| {
+                index.k_nearest(*p, Self::LOCAL_ERROR_NEIGHBORS, found);
+                let errors: Vec<Real> = (0..ladder.len())
+                    .map(|k| {
+                        let sum: Real = found
+                            .iter()
+                            .filter_map(|nb| distances.get(nb.index)?.get(k))
+                            .map(|d| d * d)
+                            .sum();
+                        sum / found.len().max(1) as Real
+                    })
+                    .collect();
+                let best = errors.iter().copied().fold(Real::INFINITY, Real::min);
+                // Errors are mean squares: the rms bound (1 + τ) squared.
+                let bound = best * (1.0 + tolerance) * (1.0 + tolerance);
+                let chosen = ladder
+                    .iter()
+                    .zip(&errors)
+                    .filter(|&(_, e)| *e <= bound)
+                    .map(|(f, _)| *f)
+                    .fold(min_factor, Real::max);
+                chosen * spacings[j]
+            })
+            .collect();
+        let hs: Vec<Real> = self
+            .positions
+            .par_iter()
+            .map_init(Vec::new, |found, p| {
+                index.k_nearest(*p, Self::LOCAL_SCALE_NEIGHBORS, found);
+                let sum: Real = found.iter().filter_map(|nb| sample_h.get(nb.index)).sum();
+                sum / found.len().max(1) as Real
+            })
+            .collect();
+        let mut sorted = hs.clone();
+        let mid = sorted.len() / 2;
+        let (_, median, _) = sorted.select_nth_unstable_by(mid, Real::total_cmp);
+        let median = *median;
+        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        let h_min = hs.iter().copied().fold(Real::INFINITY, Real::min);
+        if !(h_min > 0.0 && h_max.is_finite()) {
+            return Err(MlsError::DegenerateCloud {
+                reason: format!(
+                    "the local h is not a positive length (from {h_min:e} to {h_max:e})"
+                ),
+            });
+        }
+        // Not above the largest h a surface accepts (half the model's size).
+        let cap = 0.5 * self.bbox.diagonal();
+        self.alphas = hs
+            .iter()
+            .map(|h| {
+                let h = h.min(cap);
+                1.0 / (h * h)
+            })
+            .collect();
+        self.adaptive = true;
+        self.h = median.min(cap);
+        self.cutoff_radius = self.options.cutoff * h_max.min(cap);
+        Ok(())
     }
 }

@@ -322,6 +322,16 @@ impl MlsSurface {
             surface.set_uniform_scale(h);
             surface.typical_weight = surface.measure_typical_weight();
         }
+        if let Scale::Local {
+            min_factor,
+            max_factor,
+            tolerance,
+        } = options.scale
+        {
+            // The normals stay those of the usual automatic h, as for the noise rule.
+            surface.adopt_local_scale(min_factor, max_factor, tolerance)?;
+            surface.typical_weight = surface.measure_typical_weight();
+        }
         surface.min_weight = options.min_weight_ratio * surface.typical_weight;
         Ok(surface)
     }
@@ -701,6 +711,19 @@ fn choose_h(scale: Scale, spacing: Real, bbox: &Aabb) -> Result<Real> {
                 "the noise (in spacings) at which h is 2.5 spacings; 0.1 is usual",
             )?;
             data_scale_start(min_factor, max_factor, spacing, "2.5 and 4")?
+        }
+        Scale::Local {
+            min_factor,
+            max_factor,
+            tolerance,
+        } => {
+            positive(
+                "tolerance",
+                tolerance,
+                "the share by which the local error of the scale kept may exceed the \
+                 smallest; 0.1 is usual",
+            )?;
+            data_scale_start(min_factor, max_factor, spacing, "1.25 and 4")?
         }
         Scale::FromData {
             min_factor,

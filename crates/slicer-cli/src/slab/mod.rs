@@ -555,7 +555,7 @@ impl Job {
                 let (cloud, _) = self.read_band(&reference)?.1;
                 let surface = self.surface_of(cloud)?;
                 let fixed = match scale {
-                    Scale::Adaptive { .. } | Scale::FromData { .. } => scale,
+                    Scale::Adaptive { .. } | Scale::FromData { .. } | Scale::Local { .. } => scale,
                     _ => Scale::Fixed(surface.h()),
                 };
                 (

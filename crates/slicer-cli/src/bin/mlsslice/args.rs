@@ -86,12 +86,14 @@ pub struct SurfaceArgs {
     pub surface: SurfaceArg,
     /// The Gaussian scale h in input units; `auto`: read from the data's noise (2.5 ×
     /// point spacing on a clean scan, up to 4 × on a noisy one); `data`: per point, from
-    /// the noise and the local features (slower).
+    /// the noise and the local features (slower); `local`: per point, the largest scale whose
+    /// local cross-validation error is within 10% of the smallest (1.25 to 4 local
+    /// spacings: small on clean detail, wide where noisy).
     #[arg(
         long,
         allow_negative_numbers = true,
         default_value = "auto",
-        value_name = "H|auto|data"
+        value_name = "H|auto|data|local"
     )]
     pub h: String,
     /// With `--h auto`: a fixed multiple of the point spacing instead of the noise rule.

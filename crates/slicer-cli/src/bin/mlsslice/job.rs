@@ -53,7 +53,7 @@ pub fn parse_axis(text: &str) -> Result<Vec3> {
 /// Builds the surface options from the flags.
 ///
 /// # Errors
-/// An `--h` that is neither `auto` nor a positive number.
+/// An `--h` that is neither `auto`, `data`, `local` nor a positive number.
 pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
     let scale = if args.h.eq_ignore_ascii_case("auto") {
         match args.h_factor {
@@ -62,15 +62,17 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
         }
     } else if args.h.eq_ignore_ascii_case("data") {
         SurfaceOptions::DEFAULT_FROM_DATA
+    } else if args.h.eq_ignore_ascii_case("local") {
+        SurfaceOptions::DEFAULT_LOCAL
     } else {
         let h: Real = args.h.parse().with_context(|| {
             format!(
-                "--h {:?}: expected a positive length, `auto` or `data`",
+                "--h {:?}: expected a positive length, `auto`, `data` or `local`",
                 args.h
             )
         })?;
         if !(h.is_finite() && h > 0.0) {
-            bail!("--h {h}: h must be a positive length in input units, or `auto`");
+            bail!("--h {h}: h must be a positive length in input units, or `auto`, `data` or `local`");
         }
         Scale::Fixed(h)
     };
