@@ -88,7 +88,7 @@ pub use crate::chord::chord_error_independent;
 pub use crate::data::{
     BUNNY_DATA, BUNNY_HOLE_BANDS, bunny_conf_path, bunny_path, write_conjugated_conf,
 };
-pub use crate::fig11::{Fig11Case, fig11_cases};
+pub use crate::fig11::{Fig11Case, fig11_cases, fig11_worst};
 pub use crate::like_cli::{CliRun, slice_as_cli};
 pub use crate::mesh::{
     Mesh, closest_point_on_triangle, point_triangle_distance, read_ascii_triangles,

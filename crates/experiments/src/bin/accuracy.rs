@@ -5,7 +5,10 @@
 //! Prints Markdown: (a) the seed's Fig. 11 / Table 2 (the noisy can sliced at z = 1.2),
 //! (b) layer-stack accuracy of adaptive slicing (layer count against the exact optimum,
 //! achieved cusp against the nominal surface, uniform layers for the same cusp), (c) the
-//! real Stanford bunny against its reconstructed mesh, with the projection baseline.
+//! real Stanford bunny against its reconstructed mesh, with the projection baseline, (d)
+//! issue 14's targets, (e) the mesh route (Open3D, screened Poisson) beside ours and the
+//! local h (`--h local`): for (e) run `scripts/accuracy.sh`, which makes the mesh route's
+//! sections first (`MLSSLICE_POISSON_DIR`).
 
 use mls_slicer::SliceSettings;
 use std::time::Instant;
@@ -17,9 +20,10 @@ use mls_slicer::{
     Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
 };
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, CliRun, Fig11Case, Mesh, Nominal, bunny_conf_path, bunny_path, fig11_cases,
-    mls_residual, optimum_for_samples, optimum_layers, quantile, slice_as_cli, slice_z,
-    sphere_shape,
+    BUNNY_HOLE_BANDS, CliRun, DataCloud, Fig11Case, Mesh, MeshDistances, Nominal,
+    bunny_conf_path, bunny_path, contour_points, fig11_cases, fig11_worst, mesh_distances,
+    mls_residual, optimum_for_samples, optimum_layers, quantile, read_poisson_route,
+    slice_as_cli, slice_z, sphere_shape,
 };
 
 fn main() -> anyhow::Result<()> {
@@ -36,6 +40,7 @@ fn main() -> anyhow::Result<()> {
     stack_table()?;
     bunny_table()?;
     targets_table(can)?;
+    mesh_route_table(can)?;
     println!(
         "\n_Total run time: {:.1} s._",
         start.elapsed().as_secs_f64()
@@ -801,6 +806,270 @@ fn targets_table(can: CanFigures) -> anyhow::Result<()> {
          smoothing passes bring them under σ and cost elsewhere (docs/choices.md (f): 32 \
          neighbours where the data reads as noisy also reads the merged scans as noisy, \
          whose largest distance then doubles, 0.73 → 1.51 mm).\n"
+    );
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// (e) The mesh route beside ours, and the local h.
+
+/// One row of (e): a name, the cloud, the distances, h, layers and seconds.
+struct RouteRow {
+    name: String,
+    cloud: &'static str,
+    d: MeshDistances,
+    h: String,
+    layers: usize,
+    seconds: Real,
+}
+
+fn route_row(r: &RouteRow) -> String {
+    format!(
+        "| {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.3} | {} | {:.1} |",
+        r.name,
+        r.cloud,
+        r.h,
+        r.layers,
+        r.d.points,
+        r.d.median * 1e3,
+        r.d.p95 * 1e3,
+        r.d.max * 1e3,
+        r.d.off_data,
+        r.seconds
+    )
+}
+
+#[expect(clippy::too_many_lines, reason = "one report section, read top to bottom")]
+fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
+    println!("## (e) Against the mesh route, and the local h\n");
+    let (Some(bunny), Some(conf)) = (bunny_path(), bunny_conf_path()) else {
+        println!("_Skipped: the bunny data is absent._\n");
+        return Ok(());
+    };
+    let dir = std::env::var_os("MLSSLICE_POISSON_DIR")
+        .map_or_else(|| std::path::PathBuf::from("target/poisson-route"), Into::into);
+    let mesh = Mesh::read_ascii_ply(&bunny)?;
+    let bunny_data = DataCloud::new(mls_core::read_cloud(&bunny)?.positions)?;
+    let scans_data = DataCloud::new(mls_core::read_cloud(&conf)?.positions)?;
+    let with_scale = |scale: Scale| CliRun {
+        surface: Some(SurfaceOptions::default().with_scale(scale)),
+        ..CliRun::default()
+    };
+    let local = SurfaceOptions::DEFAULT_LOCAL;
+    let runs: [(&str, &'static str, &std::path::Path, CliRun, &DataCloud); 5] = [
+        ("mlsslice defaults", "bunny", &bunny, CliRun::default(), &bunny_data),
+        (
+            "mlsslice `--h-factor 1.6`",
+            "bunny",
+            &bunny,
+            with_scale(Scale::Auto { factor: 1.6 }),
+            &bunny_data,
+        ),
+        ("mlsslice `--h local`", "bunny", &bunny, with_scale(local), &bunny_data),
+        ("mlsslice defaults", "merged scans", &conf, CliRun::default(), &scans_data),
+        ("mlsslice `--h local`", "merged scans", &conf, with_scale(local), &scans_data),
+    ];
+    let mut rows = Vec::new();
+    let mut heights: Vec<Vec<Real>> = Vec::new();
+    for (name, cloud, path, run, data) in runs {
+        let r = slice_as_cli(path, Vec3::Y, &run)?;
+        let h = if matches!(run.surface.map(|o| o.scale), Some(Scale::Local { .. })) {
+            format!("{:.3} (median)", r.params.h * 1e3)
+        } else {
+            format!("{:.3}", r.params.h * 1e3)
+        };
+        if run == CliRun::default() {
+            heights.push(r.layers.iter().map(|l| l.slice_height).collect());
+        }
+        rows.push(RouteRow {
+            name: name.to_string(),
+            cloud,
+            d: mesh_distances(&contour_points(&r), &mesh, data),
+            h,
+            layers: r.layers.len(),
+            seconds: r.stats.seconds.total.unwrap_or(Real::NAN),
+        });
+    }
+    let mut poisson = Vec::new();
+    let mut notes = Vec::new();
+    let mut open3d = String::from("?");
+    for (file, cloud, data, ours) in [
+        ("poisson-bunny.json", "bunny", &bunny_data, heights.first()),
+        ("poisson-scans.json", "merged scans", &scans_data, heights.get(1)),
+    ] {
+        let path = dir.join(file);
+        if !path.exists() {
+            notes.push(format!(
+                "`{}` is absent: run `scripts/accuracy.sh` for the mesh route's rows",
+                path.display()
+            ));
+            poisson.push(None);
+            continue;
+        }
+        let route = read_poisson_route(&path)?;
+        open3d.clone_from(&route.open3d);
+        let same = ours.is_some_and(|h| {
+            h.len() == route.heights.len()
+                && h.iter().zip(&route.heights).all(|(a, b)| (a - b).abs() <= 1e-12)
+        });
+        if !same {
+            notes.push(format!(
+                "**the {cloud}'s Poisson sections were cut at other heights than this run's \
+                 defaults** ({} planes): rerun `scripts/accuracy.sh`",
+                route.heights.len()
+            ));
+        }
+        let d = mesh_distances(&route.points, &mesh, data);
+        poisson.push(Some(d));
+        rows.push(RouteRow {
+            name: format!(
+                "Poisson route ({} input points, {} triangles), at the defaults' heights",
+                route.input_points, route.triangles
+            ),
+            cloud,
+            d,
+            h: "–".to_string(),
+            layers: route.heights.len(),
+            seconds: route.seconds,
+        });
+    }
+    // The table in cloud order: the bunny's rows, then the scans'.
+    rows.sort_by_key(|r| r.cloud != "bunny");
+    let (local_worst, local_below) = fig11_worst(SurfaceOptions::default().with_scale(local))?;
+    println!(
+        "One run, `scripts/accuracy.sh` (which runs `mlsslice slice` with the defaults for the \
+         layer heights, then `scripts/poisson-route.py` at those heights, then this program \
+         with `MLSSLICE_POISSON_DIR`). *Ours*: `mlsslice slice INPUT --axis 0,1,0 [flags]` \
+         through the library (`slice_as_cli`) on the bunny's vertices (`bun_zipper.ply`) and \
+         on the ten raw range scans merged by `range_scans/bun.conf`. *The mesh route* \
+         (Open3D {open3d}, scripts/compare-open3d.py's steps): normals by PCA over k = 16 \
+         neighbours, consistent orientation over the tangent-plane graph (k = 16), screened \
+         Poisson at depth 8, the mesh cut by the planes of our defaults' layers (every \
+         vertex of the cut is a contour point). Distances: every contour point to \
+         `bun_zipper.ply`'s triangles (exact point-to-triangle distance), mm. *Off data*: \
+         contour points farther from every input point than the local spacing there \
+         (`sqrt(π r₁₆²/16)` at the nearest input point). h in mm (for `--h local` the \
+         median of the per-point hᵢ). Seconds: the whole run, read to contours, on 2 shared \
+         cores.\n"
+    );
+    for n in &notes {
+        println!("_Note: {n}._\n");
+    }
+    println!(
+        "| route | cloud | h | layers | contour points | median | p95 | max | off data | seconds |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        println!("{}", route_row(r));
+    }
+    let find = |name: &str, cloud: &str| {
+        rows.iter()
+            .find(|r| r.name == name && r.cloud == cloud)
+            .map(|r| r.d)
+    };
+    let (Some(def_b), Some(loc_b), Some(def_s), Some(loc_s)) = (
+        find("mlsslice defaults", "bunny"),
+        find("mlsslice `--h local`", "bunny"),
+        find("mlsslice defaults", "merged scans"),
+        find("mlsslice `--h local`", "merged scans"),
+    ) else {
+        anyhow::bail!("a row of (e) is missing");
+    };
+    println!(
+        "\nFig. 11 (the 24 rows of (a) with the automatic h, exact and PCA normals): `--h local` \
+         worst max/σ = {local_worst:.2}, {local_below} of 24 rows below σ; the defaults: \
+         {:.2}, {} of 24.\n",
+        can.worst_auto, can.holds_auto
+    );
+    let mm4 = |x: Real| format!("{:.4} mm", x * 1e3);
+    let met = |ok: bool| if ok { "met" } else { "**missed**" };
+    let pb = poisson.first().copied().flatten();
+    let ps = poisson.get(1).copied().flatten();
+    println!("Issue 28's item 1 (the local h) against the mesh route, in this run:\n");
+    println!("| target | defaults | `--h local` | bound | local h |");
+    println!("|---|---|---|---|---|");
+    if let Some(pb) = pb {
+        println!(
+            "| bunny: median ≤ the mesh route's | {} | {} | {} | {} |",
+            mm4(def_b.median),
+            mm4(loc_b.median),
+            mm4(pb.median),
+            met(loc_b.median <= pb.median)
+        );
+        println!(
+            "| bunny: p95 ≤ the mesh route's | {} | {} | {} | {} |",
+            mm4(def_b.p95),
+            mm4(loc_b.p95),
+            mm4(pb.p95),
+            met(loc_b.p95 <= pb.p95)
+        );
+    }
+    println!(
+        "| bunny: max ≤ 1.3 mm | {} | {} | 1.3 mm | {} |",
+        mm4(def_b.max),
+        mm4(loc_b.max),
+        met(loc_b.max <= 1.3e-3)
+    );
+    if let Some(ps) = ps {
+        println!(
+            "| merged scans: median ≤ the mesh route's | {} | {} | {} | {} |",
+            mm4(def_s.median),
+            mm4(loc_s.median),
+            mm4(ps.median),
+            met(loc_s.median <= ps.median)
+        );
+    }
+    println!(
+        "| Fig. 11: worst max/σ ≤ 0.8 | {:.2} | {local_worst:.2} | 0.8 | {} |",
+        can.worst_auto,
+        met(local_worst <= 0.8)
+    );
+    println!(
+        "| every contour point within one spacing of the data (bunny, scans) | {}, {} | {}, {} | 0, 0 | {} |",
+        def_b.off_data,
+        def_s.off_data,
+        loc_b.off_data,
+        loc_s.off_data,
+        met(loc_b.off_data == 0 && loc_s.off_data == 0)
+    );
+    let beats = loc_b.median <= def_b.median
+        && loc_b.p95 <= def_b.p95
+        && loc_b.max <= def_b.max.max(1.3e-3)
+        && loc_s.median <= def_s.median
+        && loc_s.p95 <= def_s.p95
+        && local_worst <= can.worst_auto.max(0.8);
+    println!(
+        "\n**Default?** The local h {} the defaults on every row (bunny median, p95 and max; \
+         merged scans median and p95; Fig. 11 within 0.8σ): {}.\n",
+        if beats { "meets or beats" } else { "does not meet or beat" },
+        if beats {
+            "it could be the default"
+        } else {
+            "it stays an option (`--h local`), the noise rule the default"
+        }
+    );
+    println!(
+        "**How measured / what is weak.** The reference is the zippered mesh of the same scan: \
+         its vertices *are* the bunny's input points, so on the bunny the surface that \
+         interpolates them most closely wins, whatever it does between them (the mesh's \
+         triangles are chords; a smooth surface through the vertices lies outside them by \
+         about e²κ/8 on convex parts). The local h reads, at up to 20 000 input points, the \
+         leave-one-out error of the surface over a ladder of 1.25 to 4 local spacings, its \
+         root mean square over the 32 nearest of those points, and keeps the largest scale \
+         within 10 % of the smallest error (`Scale::Local`): on the bunny the error grows \
+         with h from the first step (the clean scan's detail), so it keeps ≈1.25–1.5 local \
+         spacings nearly everywhere; on the merged scans and the noisy cans the error is flat \
+         in h (the noise dominates) and it keeps 3–4. On the merged scans the medians of \
+         every route and h lie within a few µm of each other: they are set by the scans' \
+         offset from the mesh (their points lie a median 0.064 mm from it, 0.014 mm outside; \
+         docs/accuracy.md (d)), which no smoothing removes, so a difference there of the \
+         order of 1 µm is the sampling of the heights, not a better surface. The mesh \
+         route's max is its surface bulging across the base's holes, where no data is (its \
+         off-data count); ours stop at the data's edge. The route's contour points are the \
+         vertices of the cut (about one per mesh edge crossed), ours the marcher's (about one \
+         per chord step), so the two sets weigh the sections differently; both are on the \
+         same planes. The G-code outer bead's edge against the mesh (issue 28's FDM figure) \
+         is not measured here.\n"
     );
     Ok(())
 }

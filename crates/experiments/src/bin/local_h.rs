@@ -7,34 +7,11 @@
 //! The bunny rows run `mlsslice slice bun_zipper.ply --axis 0,1,0` through the library
 //! (`slice_as_cli`); the scans `mlsslice slice range_scans/bun.conf --axis 0,1,0`.
 
-use mls_core::{MlsSurface, Real, Scale, SurfaceOptions, Vec3};
+use mls_core::{Real, Scale, SurfaceOptions, Vec3};
 use mlsslice_experiments::{
-    CliRun, DataCloud, Mesh, Nominal, bunny_conf_path, bunny_path, contour_points, fig11_cases,
-    mesh_distances, slice_as_cli, slice_z,
+    CliRun, DataCloud, Mesh, bunny_conf_path, bunny_path, contour_points, fig11_worst,
+    mesh_distances, slice_as_cli,
 };
-
-fn fig11_worst(opts: SurfaceOptions) -> anyhow::Result<(Real, usize)> {
-    let can = Nominal::new(mls_core::synth::RevolvedShape::can());
-    let mut worst: Real = 0.0;
-    let mut below = 0;
-    for recompute in [false, true] {
-        for case in fig11_cases() {
-            let surface = MlsSurface::new(case.cloud(&can), &opts.with_recompute_normals(recompute))?;
-            let out = slice_z(&surface, 1.2, 1e-3);
-            let closed = out.contours.len() == 1 && out.contours.iter().all(|c| c.closed);
-            let max = out
-                .contours
-                .iter()
-                .flat_map(|c| c.points.iter())
-                .map(|p| can.distance(*p))
-                .fold(0.0, Real::max);
-            let ratio = if closed { max / case.sigma } else { Real::INFINITY };
-            worst = worst.max(ratio);
-            below += usize::from(ratio < 1.0);
-        }
-    }
-    Ok((worst, below))
-}
 
 #[expect(clippy::print_stdout, reason = "a report")]
 fn main() -> anyhow::Result<()> {

@@ -1,5 +1,5 @@
-//! The data-driven scales ([`Scale::FromNoise`], [`Scale::FromData`]) and the
-//! leave-one-out error they read.
+//! The data-driven scales ([`Scale::FromNoise`], [`Scale::FromData`], [`Scale::Local`])
+//! and the leave-one-out error they read.
 
 use super::*;
 use crate::synth::{self, RevolvedShape, Sampling};
@@ -117,6 +117,97 @@ fn the_per_point_h_is_large_on_the_wall_and_small_at_the_rims() {
     assert!(grad <= 1e-6 && hess <= 1e-6, "∇g {grad:e}, H {hess:e}");
 }
 
+/// The can with noise of `sigma` on its upper half (z > 1) only: clean and noisy data in
+/// one cloud, with the exact normals.
+fn half_noisy_can(n: usize, sigma: Real) -> PointCloud {
+    let clean = RevolvedShape::can().sample(n, Sampling::QuasiUniform);
+    let mut cloud = clean.clone();
+    synth::add_normal_noise(&mut cloud, sigma, 7);
+    for (p, q) in cloud.positions.iter_mut().zip(&clean.positions) {
+        if q.z < 1.0 {
+            *p = *q;
+        }
+    }
+    cloud
+}
+
+/// The median hᵢ / spacing over the points where `keep` holds.
+fn median_factor(s: &MlsSurface, keep: &dyn Fn(Vec3) -> bool) -> Real {
+    let mut f: Vec<Real> = (0..s.positions().len())
+        .filter(|&i| keep(s.positions()[i]))
+        .filter_map(|i| s.point_h(i))
+        .map(|h| h / s.spacing())
+        .collect();
+    f.sort_by(Real::total_cmp);
+    f[f.len() / 2]
+}
+
+#[test]
+fn the_local_h_is_small_on_clean_data_and_wide_on_noisy_data() {
+    let s = MlsSurface::new(
+        half_noisy_can(20_000, 0.01),
+        &SurfaceOptions::default().with_scale(SurfaceOptions::DEFAULT_LOCAL),
+    )
+    .unwrap();
+    assert!(s.is_adaptive());
+    let wall = |p: Vec3| p.truncate().length() > 0.98;
+    let clean = median_factor(&s, &|p| wall(p) && p.z > 0.3 && p.z < 0.8);
+    let noisy = median_factor(&s, &|p| wall(p) && p.z > 1.2 && p.z < 1.7);
+    let rim = median_factor(&s, &|p| p.z < 0.1 && p.truncate().length() > 0.75);
+    // Measured: 1.25 spacings at the clean lower rim (the fillet of radius 0.2 and the
+    // cap's edge: the cross-validation error grows with h at once, the ladder's foot), 2.3
+    // on the clean wall (a cylinder: the error grows slowly), 4 on the noisy wall (σ = 0.1
+    // spacing: the error is flat in h, the ladder's top).
+    assert!(rim <= 1.5, "clean rim: {rim} spacings");
+    assert!(clean >= rim + 0.5, "clean wall: {clean}, clean rim: {rim}");
+    assert!(noisy >= 1.5 * clean && noisy >= 3.5, "noisy wall: {noisy}, clean wall: {clean}");
+    // The scale varies gradually: a point's h is within 40% of its nearest neighbour's
+    // (the per-point means over 16 samples of a ladder in steps of ¼ to ½ spacing;
+    // measured: 35% at worst, where the scale changes from the foot to the top of the
+    // ladder). The derivatives need no more: hᵢ belongs to the point, so g is smooth in x
+    // whatever the hᵢ (`derivatives_match_finite_differences_with_a_local_scale`).
+    let mut found = Vec::new();
+    let mut worst: Real = 0.0;
+    for (i, p) in s.positions().iter().enumerate() {
+        s.index().k_nearest(*p, 2, &mut found);
+        let j = found.iter().find(|nb| nb.index != i).unwrap().index;
+        let (hi, hj) = (s.point_h(i).unwrap(), s.point_h(j).unwrap());
+        worst = worst.max((hi - hj).abs() / hi.min(hj));
+    }
+    assert!(worst <= 0.4, "neighbouring h differ by {worst}");
+}
+
+#[test]
+fn derivatives_match_finite_differences_with_a_local_scale() {
+    // A wide cutoff makes the truncation jump (weight e^-36) invisible to the differences.
+    let s = MlsSurface::new(
+        half_noisy_can(8000, 0.01),
+        &SurfaceOptions::default()
+            .with_scale(SurfaceOptions::DEFAULT_LOCAL)
+            .with_cutoff(6.0),
+    )
+    .unwrap();
+    // Points across the change from the clean to the noisy half, where hᵢ varies most.
+    let points: Vec<Vec3> = (0..30)
+        .map(|i| {
+            let a = Real::from(i) * 0.7;
+            Vec3::new(a.cos(), a.sin(), 0.7 + 0.02 * Real::from(i)) * 1.005
+        })
+        .collect();
+    let (lo, hi) = s
+        .positions()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| (p.z - 1.0).abs() < 0.3 && p.truncate().length() > 0.98)
+        .filter_map(|(i, _)| s.point_h(i))
+        .fold((Real::INFINITY, 0.0), |(lo, hi): (Real, Real), h| {
+            (lo.min(h), hi.max(h))
+        });
+    assert!(hi >= 1.5 * lo, "h varies from {lo} to {hi} only");
+    let (grad, hess) = finite_difference_errors(&s, &points);
+    assert!(grad <= 1e-6 && hess <= 1e-6, "∇g {grad:e}, H {hess:e}");
+}
+
 #[test]
 fn bad_scale_rules_are_refused() {
     let cloud = RevolvedShape::can().sample(2000, Sampling::QuasiUniform);
@@ -140,6 +231,21 @@ fn bad_scale_rules_are_refused() {
             min_factor: 2.0,
             max_factor: 6.0,
             confidence: Real::NAN,
+        },
+        Scale::Local {
+            min_factor: 1.25,
+            max_factor: 4.0,
+            tolerance: 0.0,
+        },
+        Scale::Local {
+            min_factor: 4.0,
+            max_factor: 1.25,
+            tolerance: 0.1,
+        },
+        Scale::Local {
+            min_factor: 0.0,
+            max_factor: 4.0,
+            tolerance: 0.1,
         },
     ] {
         let r = MlsSurface::new(cloud.clone(), &SurfaceOptions::default().with_scale(scale));
