@@ -54,6 +54,13 @@ impl DataCloud {
         Ok(Self { positions, index })
     }
 
+    /// The point spacing from local density ([`mls_core::density_spacing`], as the
+    /// surface measures it).
+    #[must_use]
+    pub fn spacing(&self) -> Real {
+        mls_core::density_spacing(&self.index, &self.positions, 16, 4096)
+    }
+
     /// Whether `p` lies farther than the local spacing from every input point.
     #[must_use]
     pub fn is_off(&self, p: Vec3) -> bool {
@@ -139,11 +146,7 @@ pub fn read_poisson_route(path: &Path) -> anyhow::Result<PoissonRoute> {
             Ok(Vec3::new(at(0)?, at(1)?, at(2)?))
         })
         .collect::<anyhow::Result<Vec<Vec3>>>()?;
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "counts written by the script"
-    )]
+    // Counts written by the script: whole, non-negative and far below 2⁵³.
     let count = |key: &str| num(key).map(|x| x as usize);
     Ok(PoissonRoute {
         heights,

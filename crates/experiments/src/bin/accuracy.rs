@@ -20,10 +20,10 @@ use mls_slicer::{
     Containment, Method, PlanOptions, Silent, SliceOptions, plan_layers, slice, surface_samples,
 };
 use mlsslice_experiments::{
-    BUNNY_HOLE_BANDS, CliRun, DataCloud, Fig11Case, Mesh, MeshDistances, Nominal,
-    bunny_conf_path, bunny_path, contour_points, fig11_cases, fig11_worst, mesh_distances,
-    mls_residual, optimum_for_samples, optimum_layers, quantile, read_poisson_route,
-    slice_as_cli, slice_z, sphere_shape,
+    BUNNY_HOLE_BANDS, CliRun, DataCloud, Fig11Case, Mesh, MeshDistances, Nominal, bunny_conf_path,
+    bunny_path, contour_points, fig11_cases, fig11_worst, mesh_distances, mls_residual,
+    optimum_for_samples, optimum_layers, quantile, read_poisson_route, slice_as_cli, slice_z,
+    sphere_shape,
 };
 
 fn main() -> anyhow::Result<()> {
@@ -839,15 +839,16 @@ fn route_row(r: &RouteRow) -> String {
     )
 }
 
-#[expect(clippy::too_many_lines, reason = "one report section, read top to bottom")]
 fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
     println!("## (e) Against the mesh route, and the local h\n");
     let (Some(bunny), Some(conf)) = (bunny_path(), bunny_conf_path()) else {
         println!("_Skipped: the bunny data is absent._\n");
         return Ok(());
     };
-    let dir = std::env::var_os("MLSSLICE_POISSON_DIR")
-        .map_or_else(|| std::path::PathBuf::from("target/poisson-route"), Into::into);
+    let dir = std::env::var_os("MLSSLICE_POISSON_DIR").map_or_else(
+        || std::path::PathBuf::from("target/poisson-route"),
+        Into::into,
+    );
     let mesh = Mesh::read_ascii_ply(&bunny)?;
     let bunny_data = DataCloud::new(mls_core::read_cloud(&bunny)?.positions)?;
     let scans_data = DataCloud::new(mls_core::read_cloud(&conf)?.positions)?;
@@ -856,8 +857,15 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
         ..CliRun::default()
     };
     let local = SurfaceOptions::DEFAULT_LOCAL;
+    let (bunny_spacing, scans_spacing) = (bunny_data.spacing(), scans_data.spacing());
     let runs: [(&str, &'static str, &std::path::Path, CliRun, &DataCloud); 5] = [
-        ("mlsslice defaults", "bunny", &bunny, CliRun::default(), &bunny_data),
+        (
+            "mlsslice defaults",
+            "bunny",
+            &bunny,
+            CliRun::default(),
+            &bunny_data,
+        ),
         (
             "mlsslice `--h-factor 1.6`",
             "bunny",
@@ -865,9 +873,27 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
             with_scale(Scale::Auto { factor: 1.6 }),
             &bunny_data,
         ),
-        ("mlsslice `--h local`", "bunny", &bunny, with_scale(local), &bunny_data),
-        ("mlsslice defaults", "merged scans", &conf, CliRun::default(), &scans_data),
-        ("mlsslice `--h local`", "merged scans", &conf, with_scale(local), &scans_data),
+        (
+            "mlsslice `--h local`",
+            "bunny",
+            &bunny,
+            with_scale(local),
+            &bunny_data,
+        ),
+        (
+            "mlsslice defaults",
+            "merged scans",
+            &conf,
+            CliRun::default(),
+            &scans_data,
+        ),
+        (
+            "mlsslice `--h local`",
+            "merged scans",
+            &conf,
+            with_scale(local),
+            &scans_data,
+        ),
     ];
     let mut rows = Vec::new();
     let mut heights: Vec<Vec<Real>> = Vec::new();
@@ -895,7 +921,12 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
     let mut open3d = String::from("?");
     for (file, cloud, data, ours) in [
         ("poisson-bunny.json", "bunny", &bunny_data, heights.first()),
-        ("poisson-scans.json", "merged scans", &scans_data, heights.get(1)),
+        (
+            "poisson-scans.json",
+            "merged scans",
+            &scans_data,
+            heights.get(1),
+        ),
     ] {
         let path = dir.join(file);
         if !path.exists() {
@@ -910,7 +941,9 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
         open3d.clone_from(&route.open3d);
         let same = ours.is_some_and(|h| {
             h.len() == route.heights.len()
-                && h.iter().zip(&route.heights).all(|(a, b)| (a - b).abs() <= 1e-12)
+                && h.iter()
+                    .zip(&route.heights)
+                    .all(|(a, b)| (a - b).abs() <= 1e-12)
         });
         if !same {
             notes.push(format!(
@@ -1041,35 +1074,59 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
     println!(
         "\n**Default?** The local h {} the defaults on every row (bunny median, p95 and max; \
          merged scans median and p95; Fig. 11 within 0.8σ): {}.\n",
-        if beats { "meets or beats" } else { "does not meet or beat" },
+        if beats {
+            "meets or beats"
+        } else {
+            "does not meet or beat"
+        },
         if beats {
             "it could be the default"
         } else {
             "it stays an option (`--h local`), the noise rule the default"
         }
     );
+    let factor = |name: &str, cloud: &str, spacing: Real| {
+        rows.iter()
+            .find(|r| r.name == name && r.cloud == cloud)
+            .and_then(|r| r.h.split(' ').next()?.parse::<Real>().ok())
+            .map_or(Real::NAN, |h| h * 1e-3 / spacing)
+    };
     println!(
         "**How measured / what is weak.** The reference is the zippered mesh of the same scan: \
          its vertices *are* the bunny's input points, so on the bunny the surface that \
-         interpolates them most closely wins, whatever it does between them (the mesh's \
+         follows them most closely wins, whatever it does between them (the mesh's \
          triangles are chords; a smooth surface through the vertices lies outside them by \
-         about e²κ/8 on convex parts). The local h reads, at up to 20 000 input points, the \
-         leave-one-out error of the surface over a ladder of 1.25 to 4 local spacings, its \
-         root mean square over the 32 nearest of those points, and keeps the largest scale \
-         within 10 % of the smallest error (`Scale::Local`): on the bunny the error grows \
-         with h from the first step (the clean scan's detail), so it keeps ≈1.25–1.5 local \
-         spacings nearly everywhere; on the merged scans and the noisy cans the error is flat \
-         in h (the noise dominates) and it keeps 3–4. On the merged scans the medians of \
-         every route and h lie within a few µm of each other: they are set by the scans' \
-         offset from the mesh (their points lie a median 0.064 mm from it, 0.014 mm outside; \
-         docs/accuracy.md (d)), which no smoothing removes, so a difference there of the \
-         order of 1 µm is the sampling of the heights, not a better surface. The mesh \
+         about e²κ/8 on convex parts). The local h (`Scale::Local`) reads, at up to 20 000 \
+         input points, the leave-one-out error of the surface over a ladder of 1.25 to 4 \
+         local spacings, its root mean square over the 32 nearest of those points, and keeps \
+         the largest scale within 10 % of the smallest error: where the clean scan holds \
+         detail the error grows with h from the first step and the ladder's foot is kept, \
+         where the data is noisy (or a part is flat or spherical) the error is flat in h and \
+         a wide scale is kept. Its median hᵢ is {:.2} spacings on the bunny (the noise rule: \
+         2.5) and {:.2} on the merged scans (the noise rule: {:.2}). On the merged scans the \
+         medians of every route lie within about 1 µm of each other: they are set by the \
+         scans' offset from the mesh (their points lie a median 0.064 mm from it, 0.014 mm \
+         outside; (d)), which no choice of h removes; the local h's median there is {:+.1} µm \
+         from the defaults' and its largest distance {:.3} mm against their {:.3} mm (where is \
+         not yet located), so on such data it does not replace the noise rule. The mesh \
          route's max is its surface bulging across the base's holes, where no data is (its \
-         off-data count); ours stop at the data's edge. The route's contour points are the \
-         vertices of the cut (about one per mesh edge crossed), ours the marcher's (about one \
-         per chord step), so the two sets weigh the sections differently; both are on the \
-         same planes. The G-code outer bead's edge against the mesh (issue 28's FDM figure) \
-         is not measured here.\n"
+         off-data count); ours stop at the data's edge. \
+         *Off data* is measured here against the local density spacing at the nearest input \
+         point, stricter than the marcher's data edge on the merged scans, where a few \
+         tenths of a per cent of the points of either h lie just past it. The route's contour points are the vertices of the cut \
+         (about one per mesh edge crossed), ours the marcher's (about one per chord step), \
+         so the two sets weigh the sections differently; both lie on the same planes. One \
+         run of each: Open3D's Poisson is multi-threaded and its mesh differs from run to \
+         run by a few triangles. The G-code outer bead's edge against the mesh (issue 28's \
+         FDM figure) is not measured here. Other constants of the local h: \
+         `cargo run --release -p mlsslice-experiments --bin local_h -- MIN MAX TOLERANCE …` \
+         prints these rows for each triple.\n",
+        factor("mlsslice `--h local`", "bunny", bunny_spacing),
+        factor("mlsslice `--h local`", "merged scans", scans_spacing),
+        factor("mlsslice defaults", "merged scans", scans_spacing),
+        (loc_s.median - def_s.median) * 1e6,
+        loc_s.max * 1e3,
+        def_s.max * 1e3,
     );
     Ok(())
 }

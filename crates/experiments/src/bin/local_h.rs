@@ -13,7 +13,6 @@ use mlsslice_experiments::{
     mesh_distances, slice_as_cli,
 };
 
-#[expect(clippy::print_stdout, reason = "a report")]
 fn main() -> anyhow::Result<()> {
     let args: Vec<Real> = std::env::args()
         .skip(1)
@@ -43,7 +42,9 @@ fn main() -> anyhow::Result<()> {
     let mesh = Mesh::read_ascii_ply(&bunny)?;
     let bunny_data = DataCloud::new(mls_core::read_cloud(&bunny)?.positions)?;
     let scans_data = DataCloud::new(mls_core::read_cloud(&conf)?.positions)?;
-    println!("| scale | bunny h | median | p95 | max | off | layers | scans h | median | p95 | max | off | Fig. 11 worst max/σ | below σ | seconds |");
+    println!(
+        "| scale | bunny h | median | p95 | max | off | layers | scans h | median | p95 | max | off | Fig. 11 worst max/σ | below σ | seconds |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, scale) in scales {
         let t = std::time::Instant::now();

@@ -11,8 +11,8 @@
 
 use super::MlsSurface;
 use super::kernel::Near;
-use crate::math::{Real, Vec3};
 use crate::error::{MlsError, Result};
+use crate::math::{Real, Vec3};
 use crate::options::SurfaceOptions;
 
 /// The leave-one-out error of the surface at one trial scale

@@ -160,7 +160,10 @@ fn the_local_h_is_small_on_clean_data_and_wide_on_noisy_data() {
     // spacing: the error is flat in h, the ladder's top).
     assert!(rim <= 1.5, "clean rim: {rim} spacings");
     assert!(clean >= rim + 0.5, "clean wall: {clean}, clean rim: {rim}");
-    assert!(noisy >= 1.5 * clean && noisy >= 3.5, "noisy wall: {noisy}, clean wall: {clean}");
+    assert!(
+        noisy >= 1.5 * clean && noisy >= 3.5,
+        "noisy wall: {noisy}, clean wall: {clean}"
+    );
     // The scale varies gradually: a point's h is within 40% of its nearest neighbour's
     // (the per-point means over 16 samples of a ladder in steps of ¼ to ½ spacing;
     // measured: 35% at worst, where the scale changes from the foot to the top of the

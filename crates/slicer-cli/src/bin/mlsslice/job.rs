@@ -72,7 +72,9 @@ pub fn surface_options(args: &SurfaceArgs) -> Result<SurfaceOptions> {
             )
         })?;
         if !(h.is_finite() && h > 0.0) {
-            bail!("--h {h}: h must be a positive length in input units, or `auto`, `data` or `local`");
+            bail!(
+                "--h {h}: h must be a positive length in input units, or `auto`, `data` or `local`"
+            );
         }
         Scale::Fixed(h)
     };
