@@ -212,6 +212,7 @@ fn contradictory_flags_are_refused() {
         (&["--h", "1e-5"], &["h is too small", "try h ≥"]),
         (&["--h", "50"], &["blurs away", "--h auto"]),
         (&["--h", "-1"], &["--h -1", "positive length"]),
+        (&["--h", "wide"], &["--h \"wide\"", "`local`"]),
         (&["--axis", "0,0,0"], &["zero length", "0,0,1"]),
         (
             &["--layer-min", "0.5", "--layer-max", "0.1"],

@@ -51,6 +51,42 @@ fn sphere_slices_into_closed_circles_on_their_planes() {
 }
 
 #[test]
+fn the_local_h_slices_a_sphere_into_closed_circles() {
+    let (dir, run) = setup();
+    let o = run(&[
+        "slice",
+        "synth:sphere:5000",
+        "--h",
+        "local",
+        "--cusp",
+        "0.02",
+        "-o",
+        "s.json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    // The reported h is the median of the per-point scales, between 1.25 and 4 spacings
+    // of the unit sphere's 5 000 points (spacing ≈ 0.05).
+    let h = v["params"]["h"].as_f64().unwrap();
+    assert!(h > 0.04 && h < 0.3, "h {h}");
+    let ls = layers(&v);
+    assert!(ls.len() > 10, "{} layers", ls.len());
+    for l in ls {
+        for c in l["contours"].as_array().unwrap() {
+            assert_eq!(c["closed"], true);
+            for p in c["points"].as_array().unwrap() {
+                let r = (0..3)
+                    .map(|i| p[i].as_f64().unwrap().powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!((r - 1.0).abs() < 0.01, "a contour point at radius {r}");
+            }
+        }
+    }
+}
+
+#[test]
 fn output_is_identical_for_one_and_two_threads() {
     let (dir, run) = setup();
     // The same slice at 1 and 2 threads, written to two files: their bytes.
