@@ -23,6 +23,8 @@ pub struct MeshDistances {
     pub p95: Real,
     /// Largest distance.
     pub max: Real,
+    /// The point at the largest distance (the origin if there are none).
+    pub max_at: Vec3,
     /// Points farther from every input point than the local spacing there (the density
     /// spacing `sqrt(π r₁₆² / 16)` at the nearest input point).
     pub off_data: usize,
@@ -81,6 +83,11 @@ impl DataCloud {
 pub fn mesh_distances(points: &[Vec3], mesh: &Mesh, data: &DataCloud) -> MeshDistances {
     use rayon::prelude::*;
     let mut d: Vec<Real> = points.par_iter().map(|p| mesh.distance(*p)).collect();
+    let max_at = d
+        .iter()
+        .zip(points)
+        .max_by(|a, b| a.0.total_cmp(b.0))
+        .map_or(Vec3::ZERO, |(_, p)| *p);
     d.sort_by(Real::total_cmp);
     let off_data = points.par_iter().filter(|p| data.is_off(**p)).count();
     MeshDistances {
@@ -88,6 +95,7 @@ pub fn mesh_distances(points: &[Vec3], mesh: &Mesh, data: &DataCloud) -> MeshDis
         median: quantile(&d, 0.5),
         p95: quantile(&d, 0.95),
         max: d.last().copied().unwrap_or(Real::NAN),
+        max_at,
         off_data,
     }
 }

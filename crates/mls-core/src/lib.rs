@@ -20,7 +20,8 @@
 //!    the energy e(y, a), a plane fit that rounds every bend by about h²κ/2.
 //! 5. The **Gaussian scale** h is read from the data by default ([`Scale::FromNoise`]: the
 //!    noise measured as the leave-one-out error, [`MlsSurface::leave_one_out`]), or per
-//!    point ([`Scale::FromData`]), or given.
+//!    point ([`Scale::FromData`]; [`Scale::Local`], by local cross-validation: small on a
+//!    clean scan's detail, wide where it is noisy), or given.
 //! 6. The **projection** ψ ([`MlsSurface::project`]) moves a point onto the surface.
 //! 7. **Curvature**, from the closed formulas on g: of the section by any plane, in any
 //!    tangent direction, and principal ([`Curvature`]). Convex is negative. On irregular

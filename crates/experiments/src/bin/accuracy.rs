@@ -1107,8 +1107,8 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
          medians of every route lie within about 1 µm of each other: they are set by the \
          scans' offset from the mesh (their points lie a median 0.064 mm from it, 0.014 mm \
          outside; (d)), which no choice of h removes; the local h's median there is {:+.1} µm \
-         from the defaults' and its largest distance {:.3} mm against their {:.3} mm (where is \
-         not yet located), so on such data it does not replace the noise rule. The mesh \
+         from the defaults' and its largest distance {:.3} mm against their {:.3} mm (at y = {:.4}, \
+         {}), so on such data it does not replace the noise rule. The mesh \
          route's max is its surface bulging across the base's holes, where no data is (its \
          off-data count); ours stop at the data's edge. \
          *Off data* is measured here against the local density spacing at the nearest input \
@@ -1127,6 +1127,16 @@ fn mesh_route_table(can: CanFigures) -> anyhow::Result<()> {
         (loc_s.median - def_s.median) * 1e6,
         loc_s.max * 1e3,
         def_s.max * 1e3,
+        loc_s.max_at.y,
+        if BUNNY_HOLE_BANDS
+            .iter()
+            .any(|&(a, b)| loc_s.max_at.y >= a && loc_s.max_at.y <= b)
+        {
+            "in a band of the mesh's holes: the end of an open contour where the reference \
+             mesh has no triangles, so partly the mesh's absence rather than our error"
+        } else {
+            "away from the mesh's holes"
+        },
     );
     Ok(())
 }
