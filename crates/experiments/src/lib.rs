@@ -81,12 +81,14 @@ mod residual;
 mod section;
 /// Exact test shapes: torus, bottle, thin-walled cup, two overlapping tori.
 mod shapes;
+/// Contour points against a reference mesh, ours and the mesh route's.
+mod vs_mesh;
 
 pub use crate::chord::chord_error_independent;
 pub use crate::data::{
     BUNNY_DATA, BUNNY_HOLE_BANDS, bunny_conf_path, bunny_path, write_conjugated_conf,
 };
-pub use crate::fig11::{Fig11Case, fig11_cases};
+pub use crate::fig11::{Fig11Case, fig11_cases, fig11_worst};
 pub use crate::like_cli::{CliRun, slice_as_cli};
 pub use crate::mesh::{
     Mesh, closest_point_on_triangle, point_triangle_distance, read_ascii_triangles,
@@ -105,3 +107,6 @@ pub use crate::quantile::quantile;
 pub use crate::residual::mls_residual;
 pub use crate::section::{cloud_seeds, slice_z, slice_z_with};
 pub use crate::shapes::{CUP_WALL, bottle, cup, two_tori};
+pub use crate::vs_mesh::{
+    DataCloud, MeshDistances, PoissonRoute, contour_points, mesh_distances, read_poisson_route,
+};
