@@ -551,14 +551,7 @@ fn pairs_of_layers_far_under_the_bound_are_merged() {
             .iter()
             .all(|b| measured_within(b, CUSP, Containment::Mid))
     );
-    assert_eq!(layers[0].planned.bottom, old[0].planned.bottom);
-    assert_eq!(
-        layers.last().map(|b| b.planned.top),
-        old.last().map(|b| b.planned.top)
-    );
-    for pair in layers.windows(2) {
-        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
-    }
+    assert_same_span(&old, &layers);
     // Only layers above z = 0.5 were merged: the ones below are the old ones.
     for (new, old) in layers.iter().zip(&old) {
         if new.planned.top > 0.5 {
@@ -827,15 +820,9 @@ fn a_restacked_stack_leaves_no_layer_thinner_than_layer_min() {
 }
 
 /// The sphere's plan measured at `factor` × its model, with layer `at` cut into a sliver of
-/// `share` of it and the rest; the stretch of that stack, its trial layers counted.
-fn stretch_with(
-    factor: Real,
-    at: usize,
-    share: Real,
-    budget: usize,
-) -> (Vec<Built>, Vec<Built>, usize, usize) {
-    let planner = sphere_planner();
-    let mut old = plan_with(&planner, &|_, _| factor);
+/// `share` of it and the rest.
+fn with_sliver(planner: &Planner, factor: Real, at: usize, share: Real) -> Vec<Built> {
+    let mut old = plan_with(planner, &|_, _| factor);
     let cut = old[at].planned;
     let split = cut.bottom + share * cut.thickness();
     let parts = [(cut.bottom, split), (split, cut.top)].map(|(b, t)| {
@@ -843,10 +830,24 @@ fn stretch_with(
         fake(p, d, factor)
     });
     old.splice(at..=at, parts);
+    old
+}
+
+/// [`with_sliver`]'s stack stretched with each new layer measured at `new_factor` × its
+/// model: the old layers, the new ones, the slivers taken out and the trial layers built.
+fn stretch_with(
+    factor: Real,
+    new_factor: Real,
+    at: usize,
+    share: Real,
+    budget: usize,
+) -> (Vec<Built>, Vec<Built>, usize, usize) {
+    let planner = sphere_planner();
+    let old = with_sliver(&planner, factor, at, share);
     let built = std::sync::atomic::AtomicUsize::new(0);
     let build = |p: PlannedLayer, d| {
         built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        fake(p, d, factor)
+        fake(p, d, new_factor)
     };
     let (layers, stretched) = stretch_slivers(
         &planner,
@@ -860,12 +861,24 @@ fn stretch_with(
     (old, layers, stretched, built.into_inner())
 }
 
+/// The new stack spans the old one's heights, layer on layer.
+fn assert_same_span(old: &[Built], layers: &[Built]) {
+    assert_eq!(layers[0].planned.bottom, old[0].planned.bottom);
+    assert_eq!(
+        layers.last().map(|b| b.planned.top),
+        old.last().map(|b| b.planned.top)
+    );
+    for pair in layers.windows(2) {
+        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
+    }
+}
+
 #[test]
 fn a_sliver_is_spread_over_neighbours_with_room() {
     // The measurement finds every layer at 0.9 × the model (0.89 δ): a sliver of a fifth
     // of a layer at mid-height fits into its neighbours' slack.
     let at = sphere_planner().plan().unwrap().layers.len() / 2;
-    let (old, layers, stretched, built) = stretch_with(0.9, at, 0.2, 100);
+    let (old, layers, stretched, built) = stretch_with(0.9, 0.9, at, 0.2, 100);
     assert_eq!(stretched, 1);
     assert_eq!(layers.len() + 1, old.len());
     assert!(
@@ -878,51 +891,20 @@ fn a_sliver_is_spread_over_neighbours_with_room() {
             .all(|b| measured_within(b, CUSP, Containment::Mid))
     );
     assert!(!(0..layers.len()).any(|i| is_sliver(&layers, i, CUSP)));
-    assert_eq!(layers[0].planned.bottom, old[0].planned.bottom);
-    assert_eq!(
-        layers.last().map(|b| b.planned.top),
-        old.last().map(|b| b.planned.top)
-    );
-    for pair in layers.windows(2) {
-        assert_eq!(pair[0].planned.top, pair[1].planned.bottom);
-    }
+    assert_same_span(&old, &layers);
 }
 
 #[test]
 fn a_sliver_stays_where_the_measurement_refuses_the_stretch_or_out_of_budget() {
     let at = sphere_planner().plan().unwrap().layers.len() / 2;
     // The old layers measured at 0.9 × the model, every new one at 1.2 ×: the prediction
-    // lets the stretch try, the measurement refuses each window.
-    let planner = sphere_planner();
-    let mut old = plan_with(&planner, &|_, _| 0.9);
-    let cut = old[at].planned;
-    let split = cut.bottom + 0.2 * cut.thickness();
-    let parts = [(cut.bottom, split), (split, cut.top)].map(|(b, t)| {
-        let (p, d) = planner.layer(b, t);
-        fake(p, d, 0.9)
-    });
-    old.splice(at..=at, parts);
-    let built = std::sync::atomic::AtomicUsize::new(0);
-    let build = |p: PlannedLayer, d| {
-        built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        fake(p, d, 1.2)
-    };
-    let (layers, stretched) = stretch_slivers(
-        &planner,
-        old.clone(),
-        CUSP,
-        SplitRule::Any,
-        100,
-        &build,
-        &|| false,
-    );
-    let built = built.into_inner();
+    // lets the stretch try, the measurement refuses each window. (Near the poles the thin
+    // layers at 0.89 δ count as slivers too: each window is tried, within the budget.)
+    let (old, layers, stretched, built) = stretch_with(0.9, 1.2, at, 0.2, 100);
     assert_eq!((stretched, layers.len()), (0, old.len()));
-    // (Near the poles the thin layers at 0.89 δ count as slivers too: each window is
-    // tried, within the budget.)
-    assert!(built > 0 && built <= 100, "{built} trial layers");
+    assert!((1..=100).contains(&built), "{built} trial layers");
     // Room, but no budget: nothing built.
-    let (old, layers, stretched, built) = stretch_with(0.9, at, 0.2, 1);
+    let (old, layers, stretched, built) = stretch_with(0.9, 0.9, at, 0.2, 1);
     assert_eq!((stretched, built, layers.len()), (0, 0, old.len()));
 }
 

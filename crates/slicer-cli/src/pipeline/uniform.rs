@@ -50,8 +50,9 @@ impl Progress for CancelOnly<'_> {
 /// uniform layers, and measured.
 ///
 /// The search starts from the adaptive count and follows the measured cusp (a flat face's
-/// cusp grows linearly with the thickness: `n δ'/δ` layers are tried next), then bisects
-/// the bracket. The measured cusp is not strictly monotone in the count (a layer boundary
+/// cusp grows linearly with the thickness: from `n` layers measured at `δ'`, `n δ'/δ` are
+/// tried next), then narrows the bracket by that law and by bisection where the law did not
+/// halve it (a few slices where flat faces set the count, as they do: 3–5 on a sphere). The measured cusp is not strictly monotone in the count (a layer boundary
 /// can fall on a flat face at one count and not at the next), so this is the bisection's
 /// answer over the counts it tried, not a proven minimum.
 ///
@@ -98,37 +99,56 @@ pub fn uniform_for_bound(
             trials,
         })
     };
+    // The count the linear law of a flat face puts at the bound from a stack of `n` layers
+    // measured at `c` (the cusp ∝ thickness ∝ 1/n).
+    let law = |n: usize, c: Real| {
+        #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
+        #[allow(clippy::cast_sign_loss)] // a positive count ≤ 2^19
+        let at = ((n as Real) * (c / bound).min(8.0)).ceil() as usize;
+        at
+    };
     // Upwards from the adaptive count until a stack meets the bound.
     let (mut lo, mut hi) = (0usize, adaptive.len().max(1));
+    let mut lo_cusp = Real::INFINITY;
     let mut best = loop {
         let stack = probe(hi)?;
         if stack.measured_cusp <= bound {
             break stack;
         }
-        lo = hi;
-        let grow = if stack.measured_cusp.is_finite() {
-            stack.measured_cusp / cusp
+        (lo, lo_cusp) = (hi, stack.measured_cusp);
+        hi = if stack.measured_cusp.is_finite() {
+            law(hi, stack.measured_cusp)
         } else {
-            2.0
-        };
-        #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
-        #[allow(clippy::cast_sign_loss)] // a positive count ≤ 2^17
-        let next = ((hi as Real) * grow.min(2.0)).ceil() as usize;
-        hi = next.max(hi + 1);
+            2 * hi
+        }
+        .max(hi + 1);
         if hi > MAX_UNIFORM_LAYERS {
             return Ok(None);
         }
     };
-    // Then the bracket (lo fails, hi meets the bound), bisected.
+    // Then the bracket (lo fails, hi meets the bound): the law's count from the last
+    // failure, and bisection after a step of the law that did not halve the bracket
+    // (where the cusp grows slower than linearly: a curved wall's square law).
+    let mut by_law = lo > 0 && lo_cusp.is_finite();
     while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
+        let width = hi - lo;
+        let mid = if by_law {
+            law(lo, lo_cusp).clamp(lo + 1, hi - 1)
+        } else {
+            lo + width / 2
+        };
         let stack = probe(mid)?;
         if stack.measured_cusp <= bound {
             hi = mid;
             best = stack;
         } else {
-            lo = mid;
+            (lo, lo_cusp) = (mid, stack.measured_cusp);
         }
+        by_law = if by_law {
+            2 * (hi - lo) <= width
+        } else {
+            lo > 0 && lo_cusp.is_finite()
+        };
     }
     best.trials = trials;
     Ok(Some(best))
