@@ -44,24 +44,46 @@ impl SpatialIndex {
     /// [`crate::MlsError::TooFewPoints`] for an empty slice and
     /// [`crate::MlsError::InvalidParameter`] past [`Self::MAX_POINTS`].
     pub fn new(positions: &[Vec3]) -> crate::Result<Self> {
-        if positions.is_empty() {
-            return Err(crate::MlsError::TooFewPoints {
-                found: 0,
-                needed: 1,
-            });
-        }
-        if positions.len() > Self::MAX_POINTS {
-            return Err(crate::MlsError::invalid(
-                "points",
-                positions.len(),
-                "at most 4 294 967 295 points per cloud; subsample the scan",
-            ));
-        }
+        Self::check_len(positions.len())?;
         let raw: Vec<[Real; 3]> = positions.iter().map(Vec3::to_array).collect();
         Ok(Self {
             tree: ImmutableKdTree::new_from_slice(&raw),
             len: positions.len(),
         })
+    }
+
+    /// [`SpatialIndex::new`] over positions the caller gives up and gets back, unchanged:
+    /// without the copy of every position `new` makes for kiddo (24 bytes a point, 240 MB
+    /// at 10 M points, alive while the tree is built). The vector is re-typed in place to
+    /// kiddo's `[f64; 3]` and back (the same layout: the standard library reuses the
+    /// allocation), so the only memory added is the tree's own.
+    ///
+    /// # Errors
+    /// As [`SpatialIndex::new`].
+    pub fn from_positions(positions: Vec<Vec3>) -> crate::Result<(Self, Vec<Vec3>)> {
+        Self::check_len(positions.len())?;
+        let len = positions.len();
+        let raw: Vec<[Real; 3]> = positions.into_iter().map(|p| p.to_array()).collect();
+        let tree = ImmutableKdTree::new_from_slice(&raw);
+        let positions = raw.into_iter().map(Vec3::from_array).collect();
+        Ok((Self { tree, len }, positions))
+    }
+
+    fn check_len(len: usize) -> crate::Result<()> {
+        if len == 0 {
+            return Err(crate::MlsError::TooFewPoints {
+                found: 0,
+                needed: 1,
+            });
+        }
+        if len > Self::MAX_POINTS {
+            return Err(crate::MlsError::invalid(
+                "points",
+                len,
+                "at most 4 294 967 295 points per cloud; subsample the scan",
+            ));
+        }
+        Ok(())
     }
 
     /// Number of indexed points.
@@ -195,10 +217,79 @@ pub fn grid_cell(p: Vec3, cell: Real) -> (i64, i64, i64) {
 /// occupied cell, in increasing order (so the result does not depend on threads).
 #[must_use]
 pub fn thin_on_grid(points: &[Vec3], cell: Real) -> Vec<usize> {
-    let mut seen = std::collections::HashSet::new();
-    (0..points.len())
-        .filter(|&i| seen.insert(grid_cell(points[i], cell)))
-        .collect()
+    thin_on_grid_by(points.len(), &|i| points[i], cell)
+}
+
+/// [`thin_on_grid`] over the `count` points `point(0)`, `point(1)`, …
+pub(crate) fn thin_on_grid_by(
+    count: usize,
+    point: &(dyn Fn(usize) -> Vec3 + Sync),
+    cell: Real,
+) -> Vec<usize> {
+    // The cells packed into one u64 when the grid spans fewer than 2²¹ cells a side (any
+    // cloud of fewer than about 10¹³ occupied cells): a third of the bytes of the three
+    // i64s per entry of the set (10 M points: 75 instead of 210 MB), the same cells.
+    let mut kept: Vec<usize> = match CellKey::for_points(count, point, cell) {
+        Some(key) => {
+            let mut seen = std::collections::HashSet::new();
+            (0..count)
+                .filter(|&i| seen.insert(key.of(point(i))))
+                .collect()
+        }
+        None => {
+            let mut seen = std::collections::HashSet::new();
+            (0..count)
+                .filter(|&i| seen.insert(grid_cell(point(i), cell)))
+                .collect()
+        }
+    };
+    kept.shrink_to_fit();
+    kept
+}
+
+/// Grid cells of one cloud packed into a `u64` (21 bits an axis, from the lowest cell), in
+/// the order of the cells' `(x, y, z)` tuples.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CellKey {
+    cell: Real,
+    lowest: (i64, i64, i64),
+}
+
+impl CellKey {
+    const BITS: u32 = 21;
+
+    /// The packing for `points` on a grid of side `cell`, or `None` when their cells span
+    /// 2²¹ or more along an axis (or no points).
+    pub(crate) fn for_points(
+        count: usize,
+        point: &(dyn Fn(usize) -> Vec3 + Sync),
+        cell: Real,
+    ) -> Option<Self> {
+        if count == 0 {
+            return None;
+        }
+        let first = grid_cell(point(0), cell);
+        let (lo, hi) = (0..count).fold((first, first), |(lo, hi), i| {
+            let c = grid_cell(point(i), cell);
+            (
+                (lo.0.min(c.0), lo.1.min(c.1), lo.2.min(c.2)),
+                (hi.0.max(c.0), hi.1.max(c.1), hi.2.max(c.2)),
+            )
+        });
+        let fits = |a: i64, b: i64| b.checked_sub(a).is_some_and(|d| d < 1 << Self::BITS);
+        (fits(lo.0, hi.0) && fits(lo.1, hi.1) && fits(lo.2, hi.2))
+            .then_some(Self { cell, lowest: lo })
+    }
+
+    /// The key of the cell holding `p` (a point of the cloud the packing was made for).
+    pub(crate) fn of(&self, p: Vec3) -> u64 {
+        let c = grid_cell(p, self.cell);
+        // Within [0, 2²¹) for the cloud's points (checked in `for_points`).
+        let part = |v: i64, lo: i64| v.wrapping_sub(lo) as u64;
+        (part(c.0, self.lowest.0) << (2 * Self::BITS))
+            | (part(c.1, self.lowest.1) << Self::BITS)
+            | part(c.2, self.lowest.2)
+    }
 }
 
 #[cfg(test)]

@@ -85,7 +85,7 @@ mod warnings;
 pub use budget::{BYTES_PER_POINT, MAX_LAYERS, PartSize, WorkEstimate, check_budgets};
 pub use config::{ConfigError, PrusaConfig};
 pub use contour::{
-    ContourOptions, Seed, SliceContours, projection_contours, seeds_near, surface_seeds,
+    ContourOptions, Seed, SeedOrder, SliceContours, projection_contours, seeds_near, surface_seeds,
     trace_slice, trace_slice_with,
 };
 pub use deviation::{LayerWalls, MeasuredDeviation, measure_layer};

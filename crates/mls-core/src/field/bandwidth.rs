@@ -271,7 +271,7 @@ impl MlsSurface {
         if !(median > 0.0 && h_max.is_finite()) {
             return;
         }
-        self.alphas = hs.iter().map(|h| 1.0 / (h * h)).collect();
+        self.alphas = super::Alphas::PerPoint(hs.iter().map(|h| 1.0 / (h * h)).collect());
         self.adaptive = true;
         self.h = median;
         self.cutoff_radius = self.options.cutoff * h_max;
@@ -296,7 +296,7 @@ impl MlsSurface {
 
     /// One scale h for every point.
     pub(super) fn set_uniform_scale(&mut self, h: Real) {
-        self.alphas = vec![1.0 / (h * h); self.positions.len()];
+        self.alphas = super::Alphas::uniform(h, self.positions.len());
         self.adaptive = false;
         self.h = h;
         self.cutoff_radius = self.options.cutoff * h;

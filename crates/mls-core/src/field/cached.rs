@@ -18,13 +18,22 @@ use super::robust::LocalCurvature;
 use super::{FieldSample, MlsSurface};
 use crate::math::{Mat3, Real, Vec3, outer};
 use crate::options::CurvatureEstimator;
-use crate::spatial::{SpatialIndex, thin_on_grid};
+use crate::spatial::{SpatialIndex, thin_on_grid_by};
+
+/// One sampled tensor of a [`CurvatureField`]: the normal and shape of a
+/// [`LocalCurvature`] (its point is in the field's index).
+#[derive(Debug, Clone, Copy)]
+struct Tensor {
+    normal: Vec3,
+    shape: Mat3,
+}
 
 /// A curvature estimate sampled on a grid of surface points; see the module docs.
 #[derive(Debug)]
 pub struct CurvatureField {
     index: Option<SpatialIndex>,
-    tensors: Vec<LocalCurvature>,
+    /// The sampled tensors, in the index's numbering (their points are the index's).
+    tensors: Vec<Tensor>,
     /// max(|k₁|, |k₂|) of each tensor, computed once (every lookup tests it).
     kappas: Vec<Real>,
     cell: Real,
@@ -62,13 +71,32 @@ impl CurvatureField {
     ) -> Option<Self> {
         let estimator = surface.curvature_estimator();
         let cell = Self::default_cell(surface, estimator)?;
+        let at = |i: usize| (surface_points[i], normals.get(i).copied());
         Some(Self::build(
             surface,
-            surface_points,
-            Some(normals),
+            surface_points.len(),
+            &at,
             cell,
             estimator,
         ))
+    }
+
+    /// [`CurvatureField::for_surface_with_normals`] for `count` surface points given one at
+    /// a time by `point_and_normal(i)` (a point and its unit outward normal), so that the
+    /// caller need not copy them into two arrays first (10 M planning samples: 170 MB).
+    #[must_use]
+    pub fn for_surface_points_with_normals(
+        surface: &MlsSurface,
+        count: usize,
+        point_and_normal: &(dyn Fn(usize) -> (Vec3, Vec3) + Sync),
+    ) -> Option<Self> {
+        let estimator = surface.curvature_estimator();
+        let cell = Self::default_cell(surface, estimator)?;
+        let at = |i: usize| {
+            let (p, n) = point_and_normal(i);
+            (p, Some(n))
+        };
+        Some(Self::build(surface, count, &at, cell, estimator))
     }
 
     /// The grid cell of [`CurvatureField::for_surface`]; `None` for the closed form.
@@ -91,40 +119,57 @@ impl CurvatureField {
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        Self::build(surface, surface_points, None, cell, estimator)
+        let at = |i: usize| (surface_points[i], None);
+        Self::build(surface, surface_points.len(), &at, cell, estimator)
     }
 
     /// [`CurvatureField::new`], with the points' normals when known.
     fn build(
         surface: &MlsSurface,
-        surface_points: &[Vec3],
-        normals: Option<&[Vec3]>,
+        count: usize,
+        point_and_normal: &(dyn Fn(usize) -> (Vec3, Option<Vec3>) + Sync),
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        let chosen = thin_on_grid(surface_points, cell);
-        let tensors: Vec<LocalCurvature> = chosen
-            .par_iter()
-            .filter_map(|&i| {
-                let p = surface_points[i];
-                match normals.and_then(|n| n.get(i)) {
-                    Some(&n) => surface.curvature_with_normal(p, n, estimator),
-                    None => surface.curvature_at(p, estimator),
-                }
-                .ok()
-            })
-            .filter(|c| c.shape.is_finite() && c.normal.is_finite())
-            .collect();
-        let points: Vec<Vec3> = tensors.iter().map(|c| c.point).collect();
-        let kappas = tensors
-            .iter()
-            .map(|t| {
-                let c = t.principal();
-                c.k1.abs().max(c.k2.abs())
-            })
-            .collect();
-        // An empty field (no estimate succeeded) answers nothing; callers fall back.
-        let index = SpatialIndex::new(&points).ok();
+        /// Estimates computed at once: their results wait in a list of this length before
+        /// they join the field, which is reserved once (no doubling, no second copy).
+        const BATCH: usize = 1 << 14;
+        let chosen = thin_on_grid_by(count, &|i| point_and_normal(i).0, cell);
+        let mut tensors: Vec<Tensor> = Vec::with_capacity(chosen.len());
+        let mut points: Vec<Vec3> = Vec::with_capacity(chosen.len());
+        let mut kappas: Vec<Real> = Vec::with_capacity(chosen.len());
+        for batch in chosen.chunks(BATCH) {
+            let found: Vec<Option<LocalCurvature>> = batch
+                .par_iter()
+                .map(|&i| {
+                    let (p, normal) = point_and_normal(i);
+                    match normal {
+                        Some(n) => surface.curvature_with_normal(p, n, estimator),
+                        None => surface.curvature_at(p, estimator),
+                    }
+                    .ok()
+                    .filter(|c| c.shape.is_finite() && c.normal.is_finite())
+                })
+                .collect();
+            for c in found.into_iter().flatten() {
+                let k = c.principal();
+                kappas.push(k.k1.abs().max(k.k2.abs()));
+                points.push(c.point);
+                tensors.push(Tensor {
+                    normal: c.normal,
+                    shape: c.shape,
+                });
+            }
+        }
+        drop(chosen);
+        tensors.shrink_to_fit();
+        kappas.shrink_to_fit();
+        points.shrink_to_fit();
+        // An empty field (no estimate succeeded) answers nothing; callers fall back. The
+        // tree keeps its own copy of the points; ours goes.
+        let index = SpatialIndex::from_positions(points)
+            .ok()
+            .map(|(index, _)| index);
         Self {
             index,
             tensors,

@@ -106,7 +106,7 @@ pub struct MlsSurface {
     index: SpatialIndex,
     h: Real,
     /// αᵢ = 1/hᵢ² per point (all equal unless the scale is adaptive).
-    alphas: Vec<Real>,
+    alphas: Alphas,
     /// Whether the αᵢ differ (then each neighbour is cut off at its own `cutoff × hᵢ`).
     adaptive: bool,
     cutoff_radius: Real,
@@ -125,6 +125,45 @@ pub struct MlsSurface {
     /// The local spacing of [`MlsSurface::data_coverage`] at each input point, found the
     /// first time a point is the nearest one (see `boundary.rs`).
     local_spacings: boundary::LocalSpacings,
+}
+
+/// The αᵢ = 1/hᵢ² of the points: one value for all (the usual, fixed scale: no array of
+/// 8 bytes a point) or one per point (an adaptive scale).
+#[derive(Debug, Clone)]
+enum Alphas {
+    /// The same α for the `len` points.
+    Uniform { alpha: Real, len: usize },
+    /// One α per point.
+    PerPoint(Vec<Real>),
+}
+
+impl Alphas {
+    /// 1/h² for `len` points.
+    fn uniform(h: Real, len: usize) -> Self {
+        Self::Uniform {
+            alpha: 1.0 / (h * h),
+            len,
+        }
+    }
+
+    /// αᵢ of point `i`, `None` past the end.
+    #[inline]
+    fn get(&self, i: usize) -> Option<Real> {
+        match self {
+            Self::Uniform { alpha, len } => (i < *len).then_some(*alpha),
+            Self::PerPoint(alphas) => alphas.get(i).copied(),
+        }
+    }
+
+    /// αᵢ of point `i`, an index the spatial index returned (so within the points; the
+    /// uniform α whatever `i`, 0 past the end of a per-point array, never a panic).
+    #[inline]
+    fn at(&self, i: usize) -> Real {
+        match self {
+            Self::Uniform { alpha, .. } => *alpha,
+            Self::PerPoint(alphas) => alphas.get(i).copied().unwrap_or(0.0),
+        }
+    }
 }
 
 thread_local! {
@@ -201,7 +240,10 @@ impl MlsSurface {
             found: 0,
             needed: MIN_POINTS,
         })?;
-        let index = SpatialIndex::new(&cloud.positions)?;
+        // The tree is built over the cloud's own positions (no copy of them for kiddo).
+        let (index, positions) =
+            SpatialIndex::from_positions(std::mem::take(&mut cloud.positions))?;
+        cloud.positions = positions;
         let spacing = density_spacing(&index, &cloud.positions, 16, 4096);
         let nn_spacing = point_spacing(&index, &cloud.positions, 4096);
         let h = choose_h(options.scale, spacing, &bbox)?;
@@ -225,11 +267,11 @@ impl MlsSurface {
                     .map(|hi| hi.clamp(0.5 * median, 2.0 * median))
                     .collect();
                 let h_max = hs.iter().copied().fold(0.0, Real::max);
-                let alphas = hs.iter().map(|hi| 1.0 / (hi * hi)).collect();
+                let alphas = Alphas::PerPoint(hs.iter().map(|hi| 1.0 / (hi * hi)).collect());
                 choose_h(Scale::Fixed(median), spacing, &bbox)?;
                 (alphas, true, median, h_max)
             }
-            _ => (vec![1.0 / (h * h); cloud.positions.len()], false, h, h),
+            _ => (Alphas::uniform(h, cloud.positions.len()), false, h, h),
         };
         let cutoff_radius = options.cutoff * h_max;
 
@@ -375,7 +417,7 @@ impl MlsSurface {
             let c2 = self.options.cutoff * self.options.cutoff;
             let filter = cutoff && self.adaptive;
             near.extend(found.iter().filter_map(|nb| {
-                let alpha = self.alphas[nb.index];
+                let alpha = self.alphas.at(nb.index);
                 (!filter || alpha * nb.dist2 <= c2).then(|| Near {
                     r: x - self.positions[nb.index],
                     theta: exp_weight(-alpha * nb.dist2),
@@ -398,7 +440,7 @@ impl MlsSurface {
                 r: x - self.positions[nb.index],
                 theta: 0.0,
                 v: self.normals[nb.index],
-                alpha: self.alphas[nb.index],
+                alpha: self.alphas.at(nb.index),
             }));
             f(near)
         })

@@ -97,7 +97,7 @@ impl Patch<'_> {
         c.points.extend(found.iter().map(|n| Candidate {
             q: s.positions[n.index],
             v: s.normals[n.index],
-            alpha: s.alphas[n.index],
+            alpha: s.alphas.at(n.index),
         }));
         c.x.extend(c.points.iter().map(|p| p.q.x));
         c.y.extend(c.points.iter().map(|p| p.q.y));

@@ -19,7 +19,7 @@ mod seed;
 
 pub use march::{ContourOptions, SliceContours, trace_slice, trace_slice_with};
 pub use projection::projection_contours;
-pub use seed::{Seed, seeds_near, surface_seeds};
+pub use seed::{Seed, SeedOrder, seeds_near, surface_seeds};
 
 #[cfg(test)]
 mod data_edge_tests;

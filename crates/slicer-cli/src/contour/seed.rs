@@ -38,6 +38,88 @@ pub fn seeds_near(sorted: &[Seed], height: Real, band: Real) -> Vec<Seed> {
     let lo = sorted.partition_point(|s| s.height < height - band);
     let hi = sorted.partition_point(|s| s.height <= height + band);
     let mut near: Vec<Seed> = sorted.get(lo..hi).map(<[Seed]>::to_vec).unwrap_or_default();
+    nearest_first(&mut near, height);
+    near
+}
+
+/// The seeds of a surface as [`surface_seeds`] makes them, held as the indices of its
+/// points in the order of their heights (4 bytes a point instead of a 56-byte copy of each
+/// point and normal: 10 M points, 40 instead of 560 MB); [`SeedOrder::near`] is
+/// [`seeds_near`] over [`surface_seeds`], the same seeds in the same order.
+#[derive(Debug)]
+pub struct SeedOrder<'a> {
+    surface: &'a MlsSurface,
+    axis: Vec3,
+    /// The point indices sorted by height, ties in index order (a stable sort, as
+    /// [`surface_seeds`]'s).
+    order: Vec<u32>,
+}
+
+impl<'a> SeedOrder<'a> {
+    /// The points of `surface` in the order of their heights along the unit `axis`.
+    #[must_use]
+    pub fn new(surface: &'a MlsSurface, axis: Vec3) -> Self {
+        let positions = surface.positions();
+        // A surface holds at most u32::MAX points (its spatial index numbers them so).
+        let count = u32::try_from(positions.len()).unwrap_or(u32::MAX);
+        let mut order: Vec<u32> = (0..count).collect();
+        let height = |i: u32| positions[i as usize].dot(axis);
+        order.sort_by(|&a, &b| height(a).total_cmp(&height(b)));
+        Self {
+            surface,
+            axis,
+            order,
+        }
+    }
+
+    fn height(&self, i: u32) -> Real {
+        self.surface.positions()[i as usize].dot(self.axis)
+    }
+
+    /// The seeds within `band` of `height`, nearest the plane first ([`seeds_near`]).
+    #[must_use]
+    pub fn near(&self, height: Real, band: Real) -> Vec<Seed> {
+        let lo = self
+            .order
+            .partition_point(|&i| self.height(i) < height - band);
+        let hi = self
+            .order
+            .partition_point(|&i| self.height(i) <= height + band);
+        let (positions, normals) = (self.surface.positions(), self.surface.point_normals());
+        let mut near: Vec<Seed> = self
+            .order
+            .get(lo..hi)
+            .unwrap_or_default()
+            .iter()
+            .map(|&i| {
+                let p = positions[i as usize];
+                Seed {
+                    point: p,
+                    normal: normals[i as usize],
+                    height: p.dot(self.axis),
+                }
+            })
+            .collect();
+        nearest_first(&mut near, height);
+        near
+    }
+
+    /// The points in height order (the projection baseline's input).
+    #[must_use]
+    pub fn points(&self) -> Vec<Vec3> {
+        let positions = self.surface.positions();
+        self.order.iter().map(|&i| positions[i as usize]).collect()
+    }
+
+    /// Bytes held (the order: 4 a point).
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        self.order.capacity() * std::mem::size_of::<u32>()
+    }
+}
+
+/// Sorts seeds nearest the plane at `height` first (ties by position).
+fn nearest_first(near: &mut [Seed], height: Real) {
     near.sort_by(|a, b| {
         (a.height - height)
             .abs()
@@ -46,7 +128,6 @@ pub fn seeds_near(sorted: &[Seed], height: Real, band: Real) -> Vec<Seed> {
             .then(a.point.y.total_cmp(&b.point.y))
             .then(a.point.z.total_cmp(&b.point.z))
     });
-    near
 }
 
 #[cfg(test)]

@@ -47,7 +47,7 @@ pub(crate) fn closed_area(frame: LayerFrame, contours: &[Contour]) -> Real {
 pub(crate) struct LayerTracer<'a> {
     pub surface: &'a MlsSurface,
     pub frame: LayerFrame,
-    pub(crate) seeds: &'a [Seed],
+    pub(crate) seeds: &'a SeedOrder<'a>,
     pub(crate) seed_band: Real,
     pub(crate) contour: &'a ContourOptions,
     pub(crate) field: Option<&'a CurvatureField>,
@@ -161,7 +161,7 @@ impl LayerTracer<'_> {
 
     /// The MLS section at `height`: its contours and largest chord error.
     fn trace(&self, height: Real) -> (Vec<Contour>, Real) {
-        let near = seeds_near(self.seeds, height, self.seed_band);
+        let near = self.seeds.near(height, self.seed_band);
         let out = trace_slice_with(
             self.surface,
             self.frame,

@@ -21,9 +21,7 @@ use mls_core::{CurvatureEstimator, CurvatureField, MlsSurface, Real, Vec3};
 use rayon::prelude::*;
 
 use crate::containment::contain;
-use crate::contour::{
-    ContourOptions, Seed, projection_contours, seeds_near, surface_seeds, trace_slice_with,
-};
+use crate::contour::{ContourOptions, SeedOrder, projection_contours, trace_slice_with};
 use crate::deviation::MeasuredDeviation;
 use crate::error::Error;
 use crate::field::Field;
@@ -118,11 +116,11 @@ pub fn slice(
             window.top.unwrap_or(range.1),
         );
     }
-    let plan_samples: Vec<SurfaceSample> = samples.iter().map(|(_, s)| *s).collect();
     // The samples are not needed past here, nor their copy once the planner has prepared
     // its own: free them before the seeds are made (10 M points: about 240 + 150 MB). The
-    // planner's prepared samples stay, to re-plan the layers the measurement splits.
-    drop(samples);
+    // planner's prepared samples stay, to re-plan the layers the measurement splits. (The
+    // standard library re-types the vector in place: no second array while both live.)
+    let plan_samples: Vec<SurfaceSample> = samples.into_iter().map(|(_, s)| s).collect();
     // The plan aims a little below the bound: the measurement against the surface then
     // seldom finds its model (osculating circles) short and splits a layer.
     let aim = opts.plan.with_cusp(opts.plan.cusp * (1.0 - PLAN_MARGIN));
@@ -146,10 +144,10 @@ pub fn slice(
     });
     let t = Instant::now();
     let copts = &opts.contour;
-    let seeds = surface_seeds(surface, axis);
+    let seeds = SeedOrder::new(surface, axis);
     // Only the projection baseline uses the bare points (10 M points: 240 MB).
     let sorted_points: Vec<Vec3> = match opts.method {
-        Method::Projection { .. } => seeds.iter().map(|s| s.point).collect(),
+        Method::Projection { .. } => seeds.points(),
         Method::Mls => Vec::new(),
     };
     let tracer = LayerTracer {

@@ -30,9 +30,6 @@ pub fn surface_samples_and_field(
 /// Edge of the blocks of planning samples that share one neighbour query, in units of h.
 pub(crate) const SAMPLE_BLOCK: Real = 2.0;
 
-/// A cell of a cubic grid ([`mls_core::grid_cell`]).
-pub(crate) type Cell = (i64, i64, i64);
-
 /// [`surface_samples_and_field`], telling `progress` how many samples are done; also the
 /// number of thinned points tried (those that did not become samples were dropped).
 pub(crate) fn surface_samples_reporting(
@@ -68,12 +65,17 @@ pub(crate) fn surface_samples_reporting(
     // patch around the block: every evaluation within reach sees exactly the neighbours a
     // fresh query would), in the order of `indices` whatever the threads.
     let block = SAMPLE_BLOCK * surface.h();
-    let mut by_block: Vec<(Cell, usize)> = indices
-        .iter()
-        .map(|&i| (mls_core::grid_cell(positions[i], block), i))
+    // The samples by block: their slots in `indices` (4 bytes each, the block recomputed
+    // where needed, not stored), sorted by (block, slot): as (block, point index), since
+    // `indices` is increasing.
+    let block_of = |k: u32| mls_core::grid_cell(positions[indices[k as usize]], block);
+    // `indices` holds at most one entry a point, and the points are at most u32::MAX.
+    let slots = u32::try_from(total).unwrap_or(u32::MAX);
+    let mut by_block: Vec<u32> = (0..slots).collect();
+    by_block.sort_unstable_by(|&a, &b| block_of(a).cmp(&block_of(b)).then(a.cmp(&b)));
+    let groups: Vec<&[u32]> = by_block
+        .chunk_by(|&a, &b| block_of(a) == block_of(b))
         .collect();
-    by_block.sort_unstable();
-    let groups: Vec<&[(Cell, usize)]> = by_block.chunk_by(|a, b| a.0 == b.0).collect();
     // The block's centre is within half a diagonal of its points, which move by at most h/2.
     let reach = (0.5 * 3.0f64.sqrt() * block) + 0.5 * surface.h();
     let one_sample = |patch: &mut mls_core::Patch<'_>, i: usize| -> Option<(Vec3, SurfaceSample)> {
@@ -130,33 +132,71 @@ pub(crate) fn surface_samples_reporting(
         ))
     };
     // First the points on the surface, with the closed-form curvature (NaN for now with a
-    // robust estimator).
-    let mut numbered: Vec<(usize, (Vec3, SurfaceSample))> = groups
-        .par_iter()
-        // One task per block (their costs vary with the points they hold).
-        .with_max_len(1)
-        .flat_map_iter(|group| {
-            let (cell, _) = group[0];
-            let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
-            let mut patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
-            group
-                .iter()
-                .filter_map(|&(_, i)| one_sample(&mut patch, i).map(|s| (i, s)))
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    // robust estimator). Each sample goes to its slot in one array of the samples (made
+    // once, at its size): the blocks run in batches of about BATCH samples, whose results
+    // wait in short lists until they are put in place (no list of all the samples with
+    // their indices, which the sort then copied: 10 M points, 530 MB at once).
+    const BATCH: usize = 1 << 16;
+    let unset = (
+        Vec3::ZERO,
+        SurfaceSample {
+            height: 0.0,
+            normal: Vec3::ZERO,
+            vertical_curvature: 0.0,
+        },
+    );
+    let mut samples: Vec<(Vec3, SurfaceSample)> = vec![unset; total];
+    let mut found = vec![false; total];
+    let mut rest: &[&[u32]] = &groups;
+    while !rest.is_empty() {
+        let mut take = 0;
+        let mut held = 0;
+        while take < rest.len() && (take == 0 || held + rest[take].len() <= BATCH) {
+            held += rest[take].len();
+            take += 1;
+        }
+        let (batch, later) = rest.split_at(take);
+        rest = later;
+        let done: Vec<Vec<(u32, (Vec3, SurfaceSample))>> = batch
+            .par_iter()
+            // One task per block (their costs vary with the points they hold).
+            .with_max_len(1)
+            .map(|group| {
+                let Some(&first) = group.first() else {
+                    return Vec::new();
+                };
+                let cell = block_of(first);
+                let corner = Vec3::new(cell.0 as Real, cell.1 as Real, cell.2 as Real) * block;
+                let mut patch = surface.patch(corner + Vec3::splat(0.5 * block), reach);
+                group
+                    .iter()
+                    .filter_map(|&k| one_sample(&mut patch, indices[k as usize]).map(|s| (k, s)))
+                    .collect()
+            })
+            .collect();
+        for (k, sample) in done.into_iter().flatten() {
+            samples[k as usize] = sample;
+            found[k as usize] = true;
+        }
+    }
     drop(groups);
     drop(by_block);
-    numbered.sort_unstable_by_key(|(i, _)| *i);
-    let mut samples: Vec<(Vec3, SurfaceSample)> = numbered.into_iter().map(|(_, s)| s).collect();
+    drop(indices);
+    // The samples kept, in the order of their points.
+    let mut k = 0;
+    samples.retain(|_| {
+        k += 1;
+        found[k - 1]
+    });
+    drop(found);
+    samples.shrink_to_fit();
     // Then, for a robust estimator, its curvature: sampled once on a coarser grid (at the
     // samples, whose normals are known) and transported to each sample (evaluated at the
     // sample itself where the field cannot answer; the closed form where the fit is
     // degenerate).
     let field = if robust {
-        let points: Vec<Vec3> = samples.iter().map(|(x, _)| *x).collect();
-        let normals: Vec<Vec3> = samples.iter().map(|(_, s)| s.normal).collect();
-        CurvatureField::for_surface_with_normals(surface, &points, &normals)
+        let at = |i: usize| (samples[i].0, samples[i].1.normal);
+        CurvatureField::for_surface_points_with_normals(surface, samples.len(), &at)
     } else {
         None
     };
