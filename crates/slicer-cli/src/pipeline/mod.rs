@@ -124,8 +124,7 @@ pub fn slice(
     // The plan aims a little below the bound: the measurement against the surface then
     // seldom finds its model (osculating circles) short and splits a layer.
     let aim = opts.plan.with_cusp(opts.plan.cusp * (1.0 - PLAN_MARGIN));
-    let planner = Planner::new(&plan_samples, axis, range, &aim)?;
-    drop(plan_samples);
+    let planner = Planner::from_samples(plan_samples, axis, range, &aim)?;
     let mut plan = planner.plan()?;
     let (layer_min, layer_max) = (opts.plan.layer_min, opts.plan.layer_max);
     if let Some(h) = opts.first_layer {

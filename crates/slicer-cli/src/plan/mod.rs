@@ -411,6 +411,24 @@ impl Planner {
         })
     }
 
+    /// [`Planner::new`] over samples it takes: each is prepared in its own slot (a sample
+    /// and its prepared form are the same size), so no second array of the samples is
+    /// made (10 M points: 147 MB, and as much again for the parallel collection). The
+    /// same planner as [`Planner::new`] of the same samples.
+    ///
+    /// # Errors
+    /// As [`plan_layers`].
+    pub fn from_samples(
+        samples: Vec<SurfaceSample>,
+        axis: Vec3,
+        range: (Real, Real),
+        opts: &PlanOptions,
+    ) -> Result<Self, PlanError> {
+        Ok(Self {
+            problem: Problem::from_samples(samples, axis, range, opts)?,
+        })
+    }
+
     /// The options planned for.
     #[must_use]
     pub fn options(&self) -> &PlanOptions {
@@ -679,12 +697,55 @@ fn admissible_thickness(normal_z: Real, kappa: Real, opts: &PlanOptions) -> Real
 }
 
 impl Problem {
-    fn new(
-        samples: &[SurfaceSample],
+    /// [`Problem::new`] over samples it takes, prepared in place (see
+    /// [`Planner::from_samples`]).
+    fn from_samples(
+        samples: Vec<SurfaceSample>,
         axis: Vec3,
         range: (Real, Real),
         opts: &PlanOptions,
     ) -> Result<Self, PlanError> {
+        let (axis, outside) = Self::check(&samples, axis, range, opts)?;
+        let inside = |s: &SurfaceSample| s.height >= range.0 && s.height <= range.1;
+        // The standard library re-types the vector in place (the same size and alignment).
+        let mut prepared: Vec<Prepared> = samples
+            .into_iter()
+            .enumerate()
+            .filter(|(_, s)| inside(s))
+            .map(|(index, s)| Prepared {
+                height: s.height,
+                normal_z: (s.normal.dot(axis) / s.normal.length()).clamp(-1.0, 1.0),
+                kappa: clamp_curvature(s.vertical_curvature, opts.rho_min, opts.rho_max),
+                admissible: Real::NAN,
+                index,
+            })
+            .collect();
+        // The allocation kept its former size (the caller's may have been larger, e.g. a
+        // re-typed list of (point, sample)): give back what the prepared samples do not use.
+        prepared.shrink_to_fit();
+        // Each sample's admissible thickness, a pure function of the sample, in parallel.
+        prepared
+            .par_iter_mut()
+            .for_each(|p| p.admissible = admissible_thickness(p.normal_z, p.kappa, opts));
+        // By height, ties in sample order: what `Problem::new`'s stable sort gives (the
+        // indices are distinct and increasing in sample order), in place.
+        prepared.sort_unstable_by(|a, b| a.height.total_cmp(&b.height).then(a.index.cmp(&b.index)));
+        Ok(Self {
+            samples: prepared,
+            range,
+            opts: *opts,
+            outside,
+        })
+    }
+
+    /// The checks of [`Problem::new`]: the unit axis and the number of samples outside
+    /// `range`.
+    fn check(
+        samples: &[SurfaceSample],
+        axis: Vec3,
+        range: (Real, Real),
+        opts: &PlanOptions,
+    ) -> Result<(Vec3, usize), PlanError> {
         validate(axis, range, opts)?;
         if samples.is_empty() {
             return Err(PlanError::NoSamples);
@@ -714,6 +775,17 @@ impl Problem {
         }
         let inside = |s: &SurfaceSample| s.height >= range.0 && s.height <= range.1;
         let outside = samples.iter().filter(|s| !inside(s)).count();
+        Ok((axis, outside))
+    }
+
+    fn new(
+        samples: &[SurfaceSample],
+        axis: Vec3,
+        range: (Real, Real),
+        opts: &PlanOptions,
+    ) -> Result<Self, PlanError> {
+        let (axis, outside) = Self::check(samples, axis, range, opts)?;
+        let inside = |s: &SurfaceSample| s.height >= range.0 && s.height <= range.1;
         // Each sample's admissible thickness is a pure function of the sample (a bisection
         // of up to 32 steps): computed in parallel, collected in sample order, so the plan
         // does not depend on the threads. (The stack itself stays sequential.)
