@@ -20,12 +20,36 @@ use crate::math::{Mat3, Real, Vec3, outer};
 use crate::options::CurvatureEstimator;
 use crate::spatial::{SpatialIndex, thin_on_grid_by};
 
-/// One sampled tensor of a [`CurvatureField`]: the normal and shape of a
-/// [`LocalCurvature`] (its point is in the field's index).
+/// One sampled tensor of a [`CurvatureField`]: the normal and the six entries of the
+/// symmetric shape of a [`LocalCurvature`] (72 bytes; its point is in the field's index).
 #[derive(Debug, Clone, Copy)]
 struct Tensor {
     normal: Vec3,
-    shape: Mat3,
+    /// (xx, yx, zx, yy, zy, zz) of the shape.
+    upper: [Real; 6],
+}
+
+impl Tensor {
+    /// The tensor of `normal` and `shape`, and whether the shape is symmetric bit for bit
+    /// (the quadric's and the smoothed estimate's are by construction); if not, the shape
+    /// must be kept whole beside it (the field's `unsymmetric`).
+    fn pack(normal: Vec3, shape: &Mat3) -> (Self, bool) {
+        let (c0, c1, c2) = (shape.x_axis, shape.y_axis, shape.z_axis);
+        let same = |a: Real, b: Real| a.to_bits() == b.to_bits();
+        let symmetric = same(c0.y, c1.x) && same(c0.z, c2.x) && same(c1.z, c2.y);
+        let upper = [c0.x, c0.y, c0.z, c1.y, c1.z, c2.z];
+        (Self { normal, upper }, symmetric)
+    }
+
+    /// The shape (symmetric), bit for bit the one packed.
+    fn shape(&self) -> Mat3 {
+        let [xx, yx, zx, yy, zy, zz] = self.upper;
+        Mat3::from_cols(
+            Vec3::new(xx, yx, zx),
+            Vec3::new(yx, yy, zy),
+            Vec3::new(zx, zy, zz),
+        )
+    }
 }
 
 /// A curvature estimate sampled on a grid of surface points; see the module docs.
@@ -34,6 +58,9 @@ pub struct CurvatureField {
     index: Option<SpatialIndex>,
     /// The sampled tensors, in the index's numbering (their points are the index's).
     tensors: Vec<Tensor>,
+    /// The shapes that are not symmetric bit for bit, whole, by tensor index (increasing;
+    /// none from the quadric and smoothed estimators).
+    unsymmetric: Vec<(u32, Mat3)>,
     /// max(|k₁|, |k₂|) of each tensor, computed once (every lookup tests it).
     kappas: Vec<Real>,
     cell: Real,
@@ -138,6 +165,7 @@ impl CurvatureField {
         let mut tensors: Vec<Tensor> = Vec::with_capacity(chosen.len());
         let mut points: Vec<Vec3> = Vec::with_capacity(chosen.len());
         let mut kappas: Vec<Real> = Vec::with_capacity(chosen.len());
+        let mut unsymmetric = Vec::new();
         for batch in chosen.chunks(BATCH) {
             let found: Vec<Option<LocalCurvature>> = batch
                 .par_iter()
@@ -155,10 +183,13 @@ impl CurvatureField {
                 let k = c.principal();
                 kappas.push(k.k1.abs().max(k.k2.abs()));
                 points.push(c.point);
-                tensors.push(Tensor {
-                    normal: c.normal,
-                    shape: c.shape,
-                });
+                let (tensor, symmetric) = Tensor::pack(c.normal, &c.shape);
+                if !symmetric {
+                    // Fewer tensors than points, which are at most u32::MAX.
+                    let at = u32::try_from(tensors.len()).unwrap_or(u32::MAX);
+                    unsymmetric.push((at, c.shape));
+                }
+                tensors.push(tensor);
             }
         }
         drop(chosen);
@@ -173,10 +204,32 @@ impl CurvatureField {
         Self {
             index,
             tensors,
+            unsymmetric,
             kappas,
             cell,
             estimator,
         }
+    }
+
+    /// The shape of tensor `i`.
+    fn shape(&self, i: usize, tensor: &Tensor) -> Mat3 {
+        if !self.unsymmetric.is_empty()
+            && let Ok(at) = self
+                .unsymmetric
+                .binary_search_by_key(&i, |&(j, _)| j as usize)
+        {
+            return self.unsymmetric[at].1;
+        }
+        tensor.shape()
+    }
+
+    /// Bytes held: the tensors, their curvatures and their index.
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        self.tensors.capacity() * std::mem::size_of::<Tensor>()
+            + self.unsymmetric.capacity() * std::mem::size_of::<(u32, Mat3)>()
+            + self.kappas.capacity() * std::mem::size_of::<Real>()
+            + self.index.as_ref().map_or(0, SpatialIndex::memory_bytes)
     }
 
     /// The estimator sampled.
@@ -221,7 +274,8 @@ impl CurvatureField {
         }
         let r = Mat3::from_quat(DQuat::from_rotation_arc(sample.normal, normal));
         let p = Mat3::IDENTITY - outer(normal, normal);
-        let moved = p * (r * sample.shape * r.transpose()) * p;
+        let shape = self.shape(nearest.index, sample);
+        let moved = p * (r * shape * r.transpose()) * p;
         Some(LocalCurvature {
             point,
             normal,

@@ -633,6 +633,10 @@ fn curvature_field_transports_the_estimate_to_nearby_points() {
     );
     // Thinned on a grid of 0.75 × 2h = 0.15: far fewer samples than points.
     assert!(field.len() > 200 && field.len() < 2000, "{}", field.len());
+    // Held compactly (issue 27): 72 bytes a tensor, 8 for its curvature, its point and
+    // the index's 4 bytes and stems — no whole shape kept (the fit's are symmetric).
+    let per_tensor = field.memory_bytes() as Real / field.len() as Real;
+    assert!(per_tensor <= 112.0, "{per_tensor} bytes a tensor");
     let mut worst: Real = 0.0;
     let mut answered = 0;
     for _ in 0..300 {
