@@ -38,6 +38,15 @@ impl SpatialIndex {
     /// Largest number of points one index holds (indices are stored as `u32`).
     pub const MAX_POINTS: usize = u32::MAX as usize;
 
+    /// Bytes the tree holds, as kiddo lays it out: each point's coordinates and its `u32`
+    /// index in the leaves, and one split value a bucket of 32 (kiddo does not report its
+    /// allocations; this is its layout's size, not a measurement).
+    #[must_use]
+    pub const fn memory_bytes(&self) -> usize {
+        self.len * (std::mem::size_of::<[Real; 3]>() + std::mem::size_of::<u32>())
+            + (self.len / 32 + 1) * std::mem::size_of::<Real>()
+    }
+
     /// Builds the tree. Positions must be finite (see `PointCloud::validate`).
     ///
     /// # Errors

@@ -428,13 +428,14 @@ impl MlsSurface {
         }
         // Not above the largest h a surface accepts (half the model's size).
         let cap = 0.5 * self.bbox.diagonal();
-        self.alphas = hs
-            .iter()
-            .map(|h| {
-                let h = h.min(cap);
-                1.0 / (h * h)
-            })
-            .collect();
+        self.alphas = super::Alphas::PerPoint(
+            hs.iter()
+                .map(|h| {
+                    let h = h.min(cap);
+                    1.0 / (h * h)
+                })
+                .collect(),
+        );
         self.adaptive = true;
         self.h = median.min(cap);
         self.cutoff_radius = self.options.cutoff * h_max.min(cap);
