@@ -18,13 +18,49 @@ use super::robust::LocalCurvature;
 use super::{FieldSample, MlsSurface};
 use crate::math::{Mat3, Real, Vec3, outer};
 use crate::options::CurvatureEstimator;
-use crate::spatial::{SpatialIndex, thin_on_grid};
+use crate::spatial::{SpatialIndex, thin_on_grid_by};
+
+/// One sampled tensor of a [`CurvatureField`]: the normal and the six entries of the
+/// symmetric shape of a [`LocalCurvature`] (72 bytes; its point is in the field's index).
+#[derive(Debug, Clone, Copy)]
+struct Tensor {
+    normal: Vec3,
+    /// (xx, yx, zx, yy, zy, zz) of the shape.
+    upper: [Real; 6],
+}
+
+impl Tensor {
+    /// The tensor of `normal` and `shape`, and whether the shape is symmetric bit for bit
+    /// (the quadric's and the smoothed estimate's are by construction); if not, the shape
+    /// must be kept whole beside it (the field's `unsymmetric`).
+    fn pack(normal: Vec3, shape: &Mat3) -> (Self, bool) {
+        let (c0, c1, c2) = (shape.x_axis, shape.y_axis, shape.z_axis);
+        let same = |a: Real, b: Real| a.to_bits() == b.to_bits();
+        let symmetric = same(c0.y, c1.x) && same(c0.z, c2.x) && same(c1.z, c2.y);
+        let upper = [c0.x, c0.y, c0.z, c1.y, c1.z, c2.z];
+        (Self { normal, upper }, symmetric)
+    }
+
+    /// The shape (symmetric), bit for bit the one packed.
+    fn shape(&self) -> Mat3 {
+        let [xx, yx, zx, yy, zy, zz] = self.upper;
+        Mat3::from_cols(
+            Vec3::new(xx, yx, zx),
+            Vec3::new(yx, yy, zy),
+            Vec3::new(zx, zy, zz),
+        )
+    }
+}
 
 /// A curvature estimate sampled on a grid of surface points; see the module docs.
 #[derive(Debug)]
 pub struct CurvatureField {
     index: Option<SpatialIndex>,
-    tensors: Vec<LocalCurvature>,
+    /// The sampled tensors, in the index's numbering (their points are the index's).
+    tensors: Vec<Tensor>,
+    /// The shapes that are not symmetric bit for bit, whole, by tensor index (increasing;
+    /// none from the quadric and smoothed estimators).
+    unsymmetric: Vec<(u32, Mat3)>,
     /// max(|k₁|, |k₂|) of each tensor, computed once (every lookup tests it).
     kappas: Vec<Real>,
     cell: Real,
@@ -62,13 +98,32 @@ impl CurvatureField {
     ) -> Option<Self> {
         let estimator = surface.curvature_estimator();
         let cell = Self::default_cell(surface, estimator)?;
+        let at = |i: usize| (surface_points[i], normals.get(i).copied());
         Some(Self::build(
             surface,
-            surface_points,
-            Some(normals),
+            surface_points.len(),
+            &at,
             cell,
             estimator,
         ))
+    }
+
+    /// [`CurvatureField::for_surface_with_normals`] for `count` surface points given one at
+    /// a time by `point_and_normal(i)` (a point and its unit outward normal), so that the
+    /// caller need not copy them into two arrays first (10 M planning samples: 170 MB).
+    #[must_use]
+    pub fn for_surface_points_with_normals(
+        surface: &MlsSurface,
+        count: usize,
+        point_and_normal: &(dyn Fn(usize) -> (Vec3, Vec3) + Sync),
+    ) -> Option<Self> {
+        let estimator = surface.curvature_estimator();
+        let cell = Self::default_cell(surface, estimator)?;
+        let at = |i: usize| {
+            let (p, n) = point_and_normal(i);
+            (p, Some(n))
+        };
+        Some(Self::build(surface, count, &at, cell, estimator))
     }
 
     /// The grid cell of [`CurvatureField::for_surface`]; `None` for the closed form.
@@ -91,47 +146,90 @@ impl CurvatureField {
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        Self::build(surface, surface_points, None, cell, estimator)
+        let at = |i: usize| (surface_points[i], None);
+        Self::build(surface, surface_points.len(), &at, cell, estimator)
     }
 
     /// [`CurvatureField::new`], with the points' normals when known.
     fn build(
         surface: &MlsSurface,
-        surface_points: &[Vec3],
-        normals: Option<&[Vec3]>,
+        count: usize,
+        point_and_normal: &(dyn Fn(usize) -> (Vec3, Option<Vec3>) + Sync),
         cell: Real,
         estimator: CurvatureEstimator,
     ) -> Self {
-        let chosen = thin_on_grid(surface_points, cell);
-        let tensors: Vec<LocalCurvature> = chosen
-            .par_iter()
-            .filter_map(|&i| {
-                let p = surface_points[i];
-                match normals.and_then(|n| n.get(i)) {
-                    Some(&n) => surface.curvature_with_normal(p, n, estimator),
-                    None => surface.curvature_at(p, estimator),
+        /// Estimates computed at once: their results wait in a list of this length before
+        /// they join the field, which is reserved once (no doubling, no second copy).
+        const BATCH: usize = 1 << 14;
+        let chosen = thin_on_grid_by(count, &|i| point_and_normal(i).0, cell);
+        let mut tensors: Vec<Tensor> = Vec::with_capacity(chosen.len());
+        let mut points: Vec<Vec3> = Vec::with_capacity(chosen.len());
+        let mut kappas: Vec<Real> = Vec::with_capacity(chosen.len());
+        let mut unsymmetric = Vec::new();
+        for batch in chosen.chunks(BATCH) {
+            let found: Vec<Option<LocalCurvature>> = batch
+                .par_iter()
+                .map(|&i| {
+                    let (p, normal) = point_and_normal(i);
+                    match normal {
+                        Some(n) => surface.curvature_with_normal(p, n, estimator),
+                        None => surface.curvature_at(p, estimator),
+                    }
+                    .ok()
+                    .filter(|c| c.shape.is_finite() && c.normal.is_finite())
+                })
+                .collect();
+            for c in found.into_iter().flatten() {
+                let k = c.principal();
+                kappas.push(k.k1.abs().max(k.k2.abs()));
+                points.push(c.point);
+                let (tensor, symmetric) = Tensor::pack(c.normal, &c.shape);
+                if !symmetric {
+                    // Fewer tensors than points, which are at most u32::MAX.
+                    let at = u32::try_from(tensors.len()).unwrap_or(u32::MAX);
+                    unsymmetric.push((at, c.shape));
                 }
-                .ok()
-            })
-            .filter(|c| c.shape.is_finite() && c.normal.is_finite())
-            .collect();
-        let points: Vec<Vec3> = tensors.iter().map(|c| c.point).collect();
-        let kappas = tensors
-            .iter()
-            .map(|t| {
-                let c = t.principal();
-                c.k1.abs().max(c.k2.abs())
-            })
-            .collect();
-        // An empty field (no estimate succeeded) answers nothing; callers fall back.
-        let index = SpatialIndex::new(&points).ok();
+                tensors.push(tensor);
+            }
+        }
+        drop(chosen);
+        tensors.shrink_to_fit();
+        kappas.shrink_to_fit();
+        points.shrink_to_fit();
+        // An empty field (no estimate succeeded) answers nothing; callers fall back. The
+        // tree keeps its own copy of the points; ours goes.
+        let index = SpatialIndex::from_positions(points)
+            .ok()
+            .map(|(index, _)| index);
         Self {
             index,
             tensors,
+            unsymmetric,
             kappas,
             cell,
             estimator,
         }
+    }
+
+    /// The shape of tensor `i`.
+    fn shape(&self, i: usize, tensor: &Tensor) -> Mat3 {
+        if !self.unsymmetric.is_empty()
+            && let Ok(at) = self
+                .unsymmetric
+                .binary_search_by_key(&i, |&(j, _)| j as usize)
+        {
+            return self.unsymmetric[at].1;
+        }
+        tensor.shape()
+    }
+
+    /// Bytes held: the tensors, their curvatures and their index.
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        self.tensors.capacity() * std::mem::size_of::<Tensor>()
+            + self.unsymmetric.capacity() * std::mem::size_of::<(u32, Mat3)>()
+            + self.kappas.capacity() * std::mem::size_of::<Real>()
+            + self.index.as_ref().map_or(0, SpatialIndex::memory_bytes)
     }
 
     /// The estimator sampled.
@@ -176,7 +274,8 @@ impl CurvatureField {
         }
         let r = Mat3::from_quat(DQuat::from_rotation_arc(sample.normal, normal));
         let p = Mat3::IDENTITY - outer(normal, normal);
-        let moved = p * (r * sample.shape * r.transpose()) * p;
+        let shape = self.shape(nearest.index, sample);
+        let moved = p * (r * shape * r.transpose()) * p;
         Some(LocalCurvature {
             point,
             normal,
