@@ -939,8 +939,8 @@ fn predicted_stack(
 /// [`STRETCH_REACH`] layers on each side of it built again as one layer fewer
 /// ([`predicted_stack`]), kept where every new layer is measured within the bound (and on
 /// the side asked) with no more open contours; else the next wider window. At most
-/// `budget` layers are built. The first layer stays when `rule` keeps it. Returns the
-/// layers and how many slivers were taken out.
+/// `budget` layers are built. The first layer stays when `rule` keeps it; a uniform plan
+/// is left as it is. Returns the layers and how many slivers were taken out.
 fn stretch_slivers(
     planner: &Planner,
     mut layers: Vec<Built>,
@@ -951,6 +951,10 @@ fn stretch_slivers(
     cancelled: &dyn Fn() -> bool,
 ) -> (Vec<Built>, usize) {
     let containment = planner.options().containment;
+    // Uniform layers stay uniform (their last one is what is left below the top).
+    if planner.options().uniform.is_some() {
+        return (layers, 0);
+    }
     let first = usize::from(rule == SplitRule::AllButFirst);
     let (mut spent, mut stretched) = (0, 0);
     let mut s = first;

@@ -946,3 +946,45 @@ fn the_second_pass_marks_the_halves_of_a_split_that_the_first_does_not() {
     // Their neighbours, at the bound, are marked by neither.
     assert!(!second[at - 1] && !second[at + 2]);
 }
+
+#[test]
+fn uniform_layers_are_not_stretched() {
+    // Uniform layers of 0.38 over the sphere's height 2: five and a remainder of 0.1, a
+    // sliver with room around it — left as it is.
+    let base = sphere_planner();
+    let opts = base
+        .options()
+        .with_uniform(Some(0.38))
+        .with_layer_limits(0.001, 0.6);
+    let samples: Vec<SurfaceSample> = (0..200)
+        .map(|i| {
+            let z = -1.0 + 2.0 * (f64::from(i) + 0.5) / 200.0;
+            SurfaceSample {
+                height: z,
+                normal: Vec3::new((1.0 - z * z).sqrt(), 0.0, z),
+                vertical_curvature: -1.0,
+            }
+        })
+        .collect();
+    let planner = Planner::new(&samples, Vec3::Z, (-1.0, 1.0), &opts).expect("valid samples");
+    let old = plan_with(&planner, &|_, _| 0.05);
+    let last = old.len() - 1;
+    assert!(
+        is_sliver(&old, last, CUSP),
+        "the remainder is a sliver: {:?}",
+        old.iter()
+            .map(|b| (b.planned.thickness(), b.measured.map(|m| m.cusp)))
+            .collect::<Vec<_>>()
+    );
+    let build = |p: PlannedLayer, d| fake(p, d, 0.05);
+    let (layers, stretched) = stretch_slivers(
+        &planner,
+        old.clone(),
+        CUSP,
+        SplitRule::Any,
+        100,
+        &build,
+        &|| false,
+    );
+    assert_eq!((stretched, layers.len()), (0, old.len()));
+}
