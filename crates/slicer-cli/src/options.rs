@@ -175,7 +175,9 @@ pub enum Restack {
     Off,
     /// The runs of layers the planner's model got wrong (well under the bound where it put
     /// them at it, or over it), kept where they cost fewer layers, and adjacent layers far
-    /// under the bound merged where their union is measured within it. The default.
+    /// under the bound merged where their union is measured within it; then the slack left
+    /// (slivers, halves of a split) stacked once more and slivers spread over their
+    /// neighbours, within a budget of a tenth of the layers. The default.
     #[default]
     Runs,
     /// Every layer, bottom-up: from each bottom the thickest layer whose measured cusp is

@@ -408,7 +408,9 @@ pub struct SliceArgs {
     /// planner's model put at it (an arc meeting a line: a rim, a shoulder), or over it (a
     /// crease, a containment outline), the run is stacked again by measuring and kept if it
     /// costs fewer layers than splitting would leave, and adjacent layers far under it are
-    /// merged where their union is measured within it; `off`: faster, the planner's layers
+    /// merged where their union is measured within it; then what is left (slivers, halves
+    /// of a split) is stacked once more and slivers spread over their neighbours, within a
+    /// budget of a tenth of the layers; `off`: faster, the planner's layers
     /// (still split where over the bound); `all`: every layer found by measuring, the
     /// thickest from its bottom whose measured cusp is within the bound (the fewest layers
     /// the bound admits where the measured cusp grows with the thickness; about ten trial
