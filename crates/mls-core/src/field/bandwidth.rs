@@ -254,20 +254,7 @@ impl MlsSurface {
         let Ok(index) = crate::spatial::SpatialIndex::new(&sample_points) else {
             return;
         };
-        let hs: Vec<Real> = self
-            .positions
-            .par_iter()
-            .map_init(Vec::new, |found, p| {
-                index.k_nearest(*p, Self::DATA_SCALE_NEIGHBORS, found);
-                let sum: Real = found.iter().map(|nb| chosen[nb.index]).sum();
-                sum / found.len().max(1) as Real
-            })
-            .collect();
-        let mut sorted = hs.clone();
-        let mid = sorted.len() / 2;
-        let (_, median, _) = sorted.select_nth_unstable_by(mid, Real::total_cmp);
-        let median = *median;
-        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        let (hs, median, h_max) = self.smoothed_scales(&index, Self::DATA_SCALE_NEIGHBORS, &chosen);
         if !(median > 0.0 && h_max.is_finite()) {
             return;
         }
@@ -292,6 +279,36 @@ impl MlsSurface {
         let factor = SurfaceOptions::DEFAULT_AUTO_FACTOR * ratio.max(0.0).cbrt();
         // Not above the largest h a surface accepts (half the model's size).
         (factor.clamp(min_factor, max_factor) * self.spacing).min(0.5 * self.bbox.diagonal())
+    }
+
+    /// Each point's h, the mean of the `k` nearest samples' (`index` is over the samples,
+    /// `sample_h` their h), and the median and the largest of them (NaN and 0 for no
+    /// points): how both adaptive rules spread the h found at samples over the cloud.
+    fn smoothed_scales(
+        &self,
+        index: &crate::spatial::SpatialIndex,
+        k: usize,
+        sample_h: &[Real],
+    ) -> (Vec<Real>, Real, Real) {
+        use rayon::prelude::*;
+        let hs: Vec<Real> = self
+            .positions
+            .par_iter()
+            .map_init(Vec::new, |found, p| {
+                index.k_nearest(*p, k, found);
+                let sum: Real = found.iter().filter_map(|nb| sample_h.get(nb.index)).sum();
+                sum / found.len().max(1) as Real
+            })
+            .collect();
+        let mut sorted = hs.clone();
+        let mid = sorted.len() / 2;
+        let median = if sorted.is_empty() {
+            Real::NAN
+        } else {
+            *sorted.select_nth_unstable_by(mid, Real::total_cmp).1
+        };
+        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        (hs, median, h_max)
     }
 
     /// One scale h for every point.
@@ -404,20 +421,8 @@ impl MlsSurface {
                 chosen * spacings[j]
             })
             .collect();
-        let hs: Vec<Real> = self
-            .positions
-            .par_iter()
-            .map_init(Vec::new, |found, p| {
-                index.k_nearest(*p, Self::LOCAL_SCALE_NEIGHBORS, found);
-                let sum: Real = found.iter().filter_map(|nb| sample_h.get(nb.index)).sum();
-                sum / found.len().max(1) as Real
-            })
-            .collect();
-        let mut sorted = hs.clone();
-        let mid = sorted.len() / 2;
-        let (_, median, _) = sorted.select_nth_unstable_by(mid, Real::total_cmp);
-        let median = *median;
-        let h_max = hs.iter().copied().fold(0.0, Real::max);
+        let (hs, median, h_max) =
+            self.smoothed_scales(&index, Self::LOCAL_SCALE_NEIGHBORS, &sample_h);
         let h_min = hs.iter().copied().fold(Real::INFINITY, Real::min);
         if !(h_min > 0.0 && h_max.is_finite()) {
             return Err(MlsError::DegenerateCloud {
