@@ -115,7 +115,7 @@ fn open_a_shape_slice_it_and_move_through_the_layers() {
     assert!(harness.query_by_label("no layers yet").is_none());
     assert!(
         harness
-            .query_by_label_contains("uniform layers need")
+            .query_by_label_contains("uniform layers meet the same measured cusp bound from")
             .is_some(),
         "the plots show the uniform comparison"
     );
