@@ -760,22 +760,7 @@ fn top_at_cost(old: &[Built], n: usize, cusp: Real) -> Option<Real> {
 /// measurement finds it over δ (and thicker than `layer_min`); the last layer only when
 /// over. The first layer stays when `rule` keeps it.
 fn off_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule) -> Vec<bool> {
-    let off = |i: usize, b: &Built| {
-        if rule == SplitRule::AllButFirst && i == 0 {
-            return false;
-        }
-        let Some(m) = b.measured.filter(well_measured) else {
-            return false;
-        };
-        let thickness = b.planned.thickness();
-        // (The last layer is what is left below the top: its slack is no one's to take.)
-        let slack = m.cusp < (1.0 - SLACK) * cusp
-            && b.diagnostics.cusp() >= 0.5 * cusp
-            && thickness < opts.layer_max * (1.0 - 1e-9)
-            && i + 1 < layers.len();
-        slack || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
-    };
-    layers.iter().enumerate().map(|(i, b)| off(i, b)).collect()
+    marked_layers(layers, opts, cusp, rule, SLACK, 0.5)
 }
 
 /// The second pass ([`measure_and_split`]) stacks again the runs of layers measured under
@@ -794,7 +779,24 @@ const STRETCH_ALLOWANCE: usize = 4;
 /// [`off_layers`], whatever the planner's model put them at: the slivers a stack leaves
 /// where it meets the old layers, and the halves of a split, are thin in the model too.
 fn slack_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRule) -> Vec<bool> {
-    let slack = |i: usize, b: &Built| {
+    marked_layers(layers, opts, cusp, rule, STRETCH_SLACK, 0.0)
+}
+
+/// The layers [`off_layers`] and [`slack_layers`] mark: well measured under
+/// `(1 − slack) δ` where the planner's model put them at `model_share × δ` at least (any, for
+/// a share of 0; and
+/// thinner than `layer_max`, but the last one: what is left below the top, its slack no
+/// one's to take), or over the bound and thicker than `layer_min`; never the first when
+/// `rule` keeps it.
+fn marked_layers(
+    layers: &[Built],
+    opts: &PlanOptions,
+    cusp: Real,
+    rule: SplitRule,
+    slack: Real,
+    model_share: Real,
+) -> Vec<bool> {
+    let marked = |i: usize, b: &Built| {
         if rule == SplitRule::AllButFirst && i == 0 {
             return false;
         }
@@ -802,15 +804,16 @@ fn slack_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRul
             return false;
         };
         let thickness = b.planned.thickness();
-        (m.cusp < (1.0 - STRETCH_SLACK) * cusp
+        let under = m.cusp < (1.0 - slack) * cusp
+            && (model_share <= 0.0 || b.diagnostics.cusp() >= model_share * cusp)
             && thickness < opts.layer_max * (1.0 - 1e-9)
-            && i + 1 < layers.len())
-            || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
+            && i + 1 < layers.len();
+        under || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
     };
     layers
         .iter()
         .enumerate()
-        .map(|(i, b)| slack(i, b))
+        .map(|(i, b)| marked(i, b))
         .collect()
 }
 

@@ -85,17 +85,10 @@ fn the_per_point_h_is_large_on_the_wall_and_small_at_the_rims() {
     )
     .unwrap();
     assert!(s.is_adaptive());
-    let median_factor = |keep: &dyn Fn(Vec3) -> bool| {
-        let mut f: Vec<Real> = (0..s.positions().len())
-            .filter(|&i| keep(s.positions()[i]))
-            .filter_map(|i| s.point_h(i))
-            .map(|h| h / s.spacing())
-            .collect();
-        f.sort_by(Real::total_cmp);
-        f[f.len() / 2]
-    };
-    let wall = median_factor(&|p| p.truncate().length() > 0.98 && (p.z - 1.0).abs() < 0.3);
-    let rims = median_factor(&|p| p.z < 0.15 || p.z > 1.85);
+    let wall = median_factor(&s, &|p| {
+        p.truncate().length() > 0.98 && (p.z - 1.0).abs() < 0.3
+    });
+    let rims = median_factor(&s, &|p| p.z < 0.15 || p.z > 1.85);
     // Measured: 6 on the wall's middle (the ladder's top), 4.4 at the rims (fillets and
     // caps' edges).
     assert!(wall >= rims + 1.0, "wall {wall}, rims {rims}");
