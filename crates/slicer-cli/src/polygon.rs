@@ -129,6 +129,13 @@ impl Polygon {
     }
 }
 
+/// Mean width, as a share of an offset's distance, below which [`Region::offset`] takes a
+/// polygon or a hole for the booleans' debris and leaves it out. Grown, a spike (a ring
+/// out and back along one line, no area) would become a band twice the distance wide where
+/// the region has none, and the engine's outline of a few hundred of them takes seconds (a
+/// bunny layer's sparse infill: 164 spikes beside its one polygon, 15 s for one offset).
+pub const DEBRIS_WIDTH: Real = 1e-3;
+
 /// Why a polygon operation refused its input.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -240,6 +247,22 @@ impl Region {
 
     fn shapes(&self) -> Shapes {
         self.polygons.iter().map(polygon_to_shape).collect()
+    }
+
+    /// [`Self::shapes`] less the booleans' debris: polygons and holes whose mean width
+    /// (2 × area / length) is under `width` — a spike out and back along one line, a
+    /// sliver below the engine's resolution.
+    fn shapes_without_debris(&self, width: Real) -> Shapes {
+        let solid = |ring: &[Point2]| 2.0 * signed_area(ring).abs() >= width * ring_length(ring);
+        self.polygons
+            .iter()
+            .filter(|p| solid(&p.outer))
+            .map(|p| {
+                std::iter::once(p.outer.clone())
+                    .chain(p.holes.iter().filter(|h| solid(h)).cloned())
+                    .collect()
+            })
+            .collect()
     }
 
     /// The polygons.
@@ -392,7 +415,11 @@ impl Region {
             return Ok(self.clone());
         }
         let style = OutlineStyle::new(delta).line_join(line_join);
-        Ok(Self::from_shapes(self.shapes().outline(&style)))
+        let shapes = self.shapes_without_debris(DEBRIS_WIDTH * delta.abs());
+        if shapes.is_empty() {
+            return Ok(Region::empty());
+        }
+        Ok(Self::from_shapes(shapes.outline(&style)))
     }
 
     /// The parts of `polylines` inside the region, each a polyline (two or more points).
@@ -511,6 +538,68 @@ fn check_paths(paths: &[Vec<Point2>]) -> Result<(), PolygonError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_offset_leaves_out_the_booleans_spikes_and_slivers() {
+        let mut part = Polygon {
+            outer: square(0.0, 0.0, 10.0),
+            holes: Vec::new(),
+        };
+        let clean = Region {
+            polygons: vec![part.clone()],
+        };
+        // A hole that is a spike (no area), and beside the square spikes out and back along
+        // a line and a sliver a micrometre wide, as the booleans leave them.
+        part.holes.push(vec![
+            [2.0, 2.0],
+            [2.0, 6.0],
+            [2.0 + 1e-9, 6.0],
+            [2.0 + 1e-9, 2.0],
+        ]);
+        let mut polygons = vec![part];
+        for k in 0..40 {
+            let y = 0.2 * Real::from(k);
+            polygons.push(Polygon {
+                outer: vec![[12.0, y], [15.0, y], [15.0, y + 1e-10], [12.0, y + 1e-10]],
+                holes: Vec::new(),
+            });
+        }
+        polygons.push(Polygon {
+            outer: vec![
+                [-5.0, -3.0],
+                [5.0, -3.0],
+                [5.0, -3.0 + 1e-6],
+                [-5.0, -3.0 + 1e-6],
+            ],
+            holes: Vec::new(),
+        });
+        let debris = Region { polygons };
+        for delta in [0.5, -0.5] {
+            let want = clean.offset(delta, Join::Miter { limit: 3.0 }).unwrap();
+            let got = debris.offset(delta, Join::Miter { limit: 3.0 }).unwrap();
+            assert_eq!(got.polygons().len(), want.polygons().len(), "delta {delta}");
+            assert!(
+                (got.area() - want.area()).abs() < 1e-9,
+                "delta {delta}: {} against {}",
+                got.area(),
+                want.area()
+            );
+        }
+        // A thin strip that is a feature (a tenth of the distance wide) is kept.
+        let strip = Region {
+            polygons: vec![Polygon {
+                outer: vec![[0.0, 0.0], [5.0, 0.0], [5.0, 0.05], [0.0, 0.05]],
+                holes: Vec::new(),
+            }],
+        };
+        assert!(
+            strip
+                .offset(0.5, Join::Miter { limit: 3.0 })
+                .unwrap()
+                .area()
+                > 5.0
+        );
+    }
 
     fn square(x0: Real, y0: Real, side: Real) -> Vec<Point2> {
         vec![
