@@ -44,7 +44,8 @@ pub struct SliceOptions {
     /// Contour method.
     pub method: Method,
     /// Planning samples are the input points thinned to one per cube of this edge (in units
-    /// of h). Default: [`SliceOptions::DEFAULT_SAMPLE_CELL`].
+    /// of h; at most `plan.layer_max`, [`SliceOptions::sample_grid`]). Default:
+    /// [`SliceOptions::DEFAULT_SAMPLE_CELL`].
     pub sample_cell: Real,
     /// The process stage after the contours ([`toolpaths`](crate::toolpaths)). Default:
     /// [`ProcessOptions::Contours`] (none).
@@ -77,6 +78,16 @@ pub struct SliceOptions {
 }
 
 impl SliceOptions {
+    /// The planning samples' grid for a surface of Gaussian scale `h`: `sample_cell` × h,
+    /// or the thickest layer where that is thinner. A layer thinner than the grid holds few
+    /// samples of its own (the bunny to G-code, 0.1–0.3 mm layers on a grid of 2.4 mm: about
+    /// ten where the measurement walls a hundred contour points), and the model, missing
+    /// the flattest point of its band, under-predicts its cusp.
+    #[must_use]
+    pub fn sample_grid(&self, h: Real) -> Real {
+        (self.sample_cell * h).min(self.plan.layer_max)
+    }
+
     /// Default planning-sample grid, in units of h.
     pub const DEFAULT_SAMPLE_CELL: Real = 0.75;
 

@@ -60,7 +60,7 @@ use crate::options::Method;
 use crate::options::PLAN_MARGIN;
 pub use crate::options::Restack;
 use crate::pipeline::layers::{Built, LayerTracer};
-use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
+use crate::plan::{Correction, LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
 use crate::progress::Progress;
 
 /// Relative allowance on the measured cusp and on the containment: a layer is over the
@@ -129,6 +129,14 @@ pub(crate) fn measure_and_split(
             && !progress.cancelled()
     };
     let mut restacked = 0;
+    // The whole stack planned again where the model is off for many layers.
+    if may_restack(Restack::Runs) {
+        let build = |planned, diag| measure(tracer.build(planned, diag));
+        if let Some(replanned) = replan_measured(planner, &layers, cusp, &build) {
+            layers = replanned;
+            restacked += 1;
+        }
+    }
     // Every layer found by measuring.
     if may_restack(Restack::All) {
         let build = |planned, diag| measure(tracer.build(planned, diag));
@@ -246,6 +254,68 @@ pub(crate) fn measure_built(
         b = refined;
     }
     b
+}
+
+/// A plan is made again from the measurement when at least one layer in this many is over
+/// the bound: splitting them would build two layers for each (half as many layers as the
+/// new plan builds, at this share) and add one layer for each, where the corrected model
+/// thins each a little (the bunny to G-code: 324 of 631 planned layers over, 871 layers
+/// with splits and restacks, 743 re-planned and split).
+const REPLAN_SHARE: usize = 4;
+
+/// The range of the measured-to-model ratios a re-plan corrects the model by: a layer
+/// measured under half its model's cusp (a flat face, where the cusp hardly grows with the
+/// thickness) is taken at half, one over four times at four.
+const REPLAN_RATIOS: (Real, Real) = (0.5, 4.0);
+
+/// The plan made again, once, with the planner's model corrected by the measurement
+/// ([`Planner::correct`]: each layer's band of heights by its measured cusp over its
+/// model's), each new layer built and measured by `build` (in parallel): when at least one
+/// layer in [`REPLAN_SHARE`] is over the bound `cusp`. The model's correction stays for
+/// every layer planned later (the restack's, the splits'). `None` (nothing changed) when
+/// too few layers are over, the model was corrected already, or the new plan fails.
+pub(crate) fn replan_measured(
+    planner: &Planner,
+    layers: &[Built],
+    cusp: Real,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+) -> Option<Vec<Built>> {
+    let over = layers.iter().filter(|b| is_over(b, cusp)).count();
+    if planner.options().uniform.is_some() || over == 0 || over * REPLAN_SHARE < layers.len() {
+        return None;
+    }
+    let bands = layers
+        .iter()
+        .map(|b| {
+            let model = b.diagnostics.cusp();
+            let measured = b
+                .measured
+                .filter(well_measured)
+                .map_or(Real::NAN, |m| m.cusp);
+            let ratio = if model > 0.0 && measured.is_finite() {
+                (measured / model).clamp(REPLAN_RATIOS.0, REPLAN_RATIOS.1)
+            } else {
+                1.0
+            };
+            Correction {
+                bottom: b.planned.bottom,
+                top: b.planned.top,
+                ratio,
+            }
+        })
+        .collect();
+    if !planner.correct(bands) {
+        return None;
+    }
+    let plan = planner.plan().ok()?;
+    Some(
+        plan.layers
+            .into_par_iter()
+            .zip(plan.diagnostics)
+            .with_max_len(1) // one task per layer, as the traces
+            .map(|(planned, diag)| build(planned, diag))
+            .collect(),
+    )
 }
 
 /// Splits the layers over the cusp bound that `rule` allows at their middle, builds and

@@ -988,3 +988,109 @@ fn uniform_layers_are_not_stretched() {
     );
     assert_eq!((stretched, layers.len()), (0, old.len()));
 }
+
+/// The sphere's layers measured at `factor(bottom, top)` × their cusp by the uncorrected
+/// model (`truth`), whatever the planner that planned them believes.
+fn measured_by<'a>(
+    truth: &'a Planner,
+    factor: &'a (dyn Fn(Real, Real) -> Real + Sync),
+) -> impl Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync + 'a {
+    move |p, d| {
+        let model = truth.layer(p.bottom, p.top).1.cusp();
+        measured_at(p, d, model * factor(p.bottom, p.top))
+    }
+}
+
+#[test]
+fn a_model_off_for_many_layers_is_planned_again_from_the_measurement() {
+    // The model understates the cusp by a quarter over the middle band.
+    let band = |b: Real, t: Real| if t > -0.9 && b < 0.9 { 1.25 } else { 1.0 };
+    let planner = sphere_planner();
+    let truth = sphere_planner();
+    let build = measured_by(&truth, &band);
+    let old: Vec<Built> = {
+        let plan = planner.plan().expect("the sphere plans");
+        plan.layers
+            .into_iter()
+            .zip(plan.diagnostics)
+            .map(|(p, d)| build(p, d))
+            .collect()
+    };
+    let over = old.iter().filter(|b| is_over(b, CUSP)).count();
+    assert!(over * REPLAN_SHARE >= old.len(), "{over} of {}", old.len());
+    let new = replan_measured(&planner, &old, CUSP, &build).expect("planned again");
+    // Within the bound everywhere, in fewer layers than splitting would leave.
+    for b in &new {
+        let m = b.measured.expect("measured").cusp;
+        assert!(
+            !is_over(b, CUSP),
+            "{:.4}–{:.4}: {m}",
+            b.planned.bottom,
+            b.planned.top
+        );
+    }
+    assert!(
+        new.len() < old.len() + over,
+        "{} against {} + {over}",
+        new.len(),
+        old.len()
+    );
+    // Thinner in the band only: below it the layers are as the model put them.
+    let below: Vec<PlannedLayer> = old
+        .iter()
+        .map(|b| b.planned)
+        .take_while(|p| p.top <= -0.9)
+        .collect();
+    assert!(!below.is_empty());
+    assert!(new.iter().zip(&below).all(|(b, p)| b.planned == *p));
+    for w in new.windows(2) {
+        assert_eq!(w[0].planned.top, w[1].planned.bottom);
+    }
+    assert_eq!(new.first().map(|b| b.planned.bottom), Some(-1.0));
+    assert_eq!(new.last().map(|b| b.planned.top), Some(1.0));
+    // The correction stays, once: the splits and restacks plan with it.
+    assert!(!planner.correct(Vec::new()));
+    assert!(replan_measured(&planner, &old, CUSP, &build).is_none());
+}
+
+#[test]
+fn a_model_off_for_few_layers_is_not_planned_again() {
+    let planner = sphere_planner_up_to(0.05);
+    let truth = sphere_planner_up_to(0.05);
+    for factor in [1.0, 0.5] {
+        let f = move |_: Real, _: Real| factor;
+        let build = measured_by(&truth, &f);
+        let plan = planner.plan().expect("the sphere plans");
+        let old: Vec<Built> = plan
+            .layers
+            .into_iter()
+            .zip(plan.diagnostics)
+            .map(|(p, d)| build(p, d))
+            .collect();
+        assert!(
+            replan_measured(&planner, &old, CUSP, &build).is_none(),
+            "factor {factor}"
+        );
+    }
+    // Over the bound in a narrow band only (fewer than one layer in REPLAN_SHARE).
+    let narrow = |b: Real, t: Real| if t > 0.9 && b < 0.95 { 1.5 } else { 1.0 };
+    let build = measured_by(&truth, &narrow);
+    let plan = planner.plan().expect("the sphere plans");
+    let old: Vec<Built> = plan
+        .layers
+        .into_iter()
+        .zip(plan.diagnostics)
+        .map(|(p, d)| build(p, d))
+        .collect();
+    let over = old.iter().filter(|b| is_over(b, CUSP)).count();
+    assert!(
+        over > 0 && over * REPLAN_SHARE < old.len(),
+        "{over} of {}",
+        old.len()
+    );
+    assert!(replan_measured(&planner, &old, CUSP, &build).is_none());
+    assert!(
+        planner.correct(Vec::new()),
+        "the model was left uncorrected"
+    );
+}

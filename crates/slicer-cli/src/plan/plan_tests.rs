@@ -576,3 +576,51 @@ fn a_million_samples_plan_quickly() {
     );
     assert_eq!(plan.cusp_violations, 0);
 }
+
+#[test]
+fn a_measured_correction_scales_the_model_in_its_bands_once() {
+    let o = opts(0.002, Containment::Mid, 0.001, 0.1);
+    let planner = Planner::new(&sphere_samples(2000), Vec3::Z, (-1.0, 1.0), &o).unwrap();
+    let plain = Planner::new(&sphere_samples(2000), Vec3::Z, (-1.0, 1.0), &o).unwrap();
+    let band = |bottom: Real, top: Real, ratio: Real| Correction { bottom, top, ratio };
+    // Invalid bands are refused, and leave the model as it was.
+    assert!(!planner.correct(vec![band(0.0, 0.5, 0.0)]));
+    assert!(!planner.correct(vec![band(0.0, 0.5, 2.0), band(0.4, 0.6, 2.0)]));
+    assert!(!planner.correct(vec![band(0.0, 0.5, Real::NAN)]));
+    assert!(planner.correct(vec![band(-0.5, 0.0, 2.0), band(0.0, 0.5, 1.5)]));
+    assert!(
+        !planner.correct(vec![band(-0.5, 0.0, 3.0)]),
+        "corrected once"
+    );
+    let cusp = |p: &Planner, b: Real, t: Real| p.layer(b, t).1.cusp();
+    let (inside, across, outside) = ((-0.3, -0.28), (-0.01, 0.01), (0.6, 0.62));
+    assert_eq!(
+        cusp(&planner, inside.0, inside.1),
+        2.0 * cusp(&plain, inside.0, inside.1)
+    );
+    // Across two bands, the larger ratio.
+    assert_eq!(
+        cusp(&planner, across.0, across.1),
+        2.0 * cusp(&plain, across.0, across.1)
+    );
+    assert_eq!(
+        cusp(&planner, outside.0, outside.1),
+        cusp(&plain, outside.0, outside.1)
+    );
+    // The plan follows: thinner layers in the bands, the same outside them.
+    let (a, b) = (planner.plan().unwrap(), plain.plan().unwrap());
+    let count_in = |plan: &LayerPlan, lo: Real, hi: Real| {
+        #[expect(clippy::cast_precision_loss, reason = "small counts")]
+        let n = plan
+            .layers
+            .iter()
+            .filter(|l| l.bottom >= lo && l.top <= hi)
+            .count() as Real;
+        n
+    };
+    // Twice the cusp on the sphere's circle: √2 thinner layers.
+    let more = count_in(&a, -0.5, 0.0) / count_in(&b, -0.5, 0.0);
+    assert!(more > 1.3, "{more}");
+    assert!(a.layers.len() > b.layers.len());
+    assert_eq!(a.layers.first(), b.layers.first());
+}
