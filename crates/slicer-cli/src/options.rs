@@ -65,7 +65,8 @@ pub struct SliceOptions {
     /// Which layers are stacked again by measuring on the surface ([`Restack`]): by
     /// default the runs the planner's model got wrong (fewer layers where an arc meets a
     /// line, or than splitting would leave, at the cost of the layers built to find
-    /// them). Default: [`Restack::Runs`].
+    /// them), after the whole stack planned again by the measured model where it is off
+    /// for one layer in four or more. Default: [`Restack::Runs`].
     pub restack: Restack,
     /// Build the surface as a shell this thick (input units): each layer's section is the
     /// band within ±shell/2 of the surface ([`crate::shell_contours`]). Default: `None`.
