@@ -132,7 +132,7 @@ pub(crate) fn measure_and_split(
     // The whole stack planned again where the model is off for many layers.
     if may_restack(Restack::Runs) {
         let build = |planned, diag| measure(tracer.build(planned, diag));
-        if let Some(replanned) = replan_measured(planner, &layers, cusp, &build) {
+        if let Some(replanned) = replan_measured(planner, &layers, cusp, rule, &build) {
             layers = replanned;
             restacked += 1;
         }
@@ -278,6 +278,7 @@ pub(crate) fn replan_measured(
     planner: &Planner,
     layers: &[Built],
     cusp: Real,
+    rule: SplitRule,
     build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
 ) -> Option<Vec<Built>> {
     let over = layers.iter().filter(|b| is_over(b, cusp)).count();
@@ -307,15 +308,30 @@ pub(crate) fn replan_measured(
     if !planner.correct(bands) {
         return None;
     }
-    let plan = planner.plan().ok()?;
-    Some(
-        plan.layers
-            .into_par_iter()
-            .zip(plan.diagnostics)
-            .with_max_len(1) // one task per layer, as the traces
-            .map(|(planned, diag)| build(planned, diag))
-            .collect(),
-    )
+    // The planner's stack from the first layer's bottom, or from its top where its height
+    // was asked for (it stays as it is).
+    let kept = match rule {
+        SplitRule::AllButFirst => Some(layers.first()?.clone()),
+        SplitRule::Any | SplitRule::None => None,
+    };
+    let (lo, hi) = (layers.first()?.planned.bottom, layers.last()?.planned.top);
+    let mut bottom = kept.as_ref().map_or(lo, |b| b.planned.top);
+    let mut planned = Vec::with_capacity(layers.len());
+    // (The planner's own rounding allowance at the top: `plan::adaptive`.)
+    while bottom < hi - 1e-12 * (hi - lo) {
+        let (layer, diag) = planner.next_layer(bottom, hi)?;
+        bottom = layer.top;
+        planned.push((layer, diag));
+        if planned.len() > planner.options().max_layers {
+            return None;
+        }
+    }
+    let new: Vec<Built> = planned
+        .into_par_iter()
+        .with_max_len(1) // one task per layer, as the traces
+        .map(|(layer, diag)| build(layer, diag))
+        .collect();
+    Some(kept.into_iter().chain(new).collect())
 }
 
 /// Splits the layers over the cusp bound that `rule` allows at their middle, builds and

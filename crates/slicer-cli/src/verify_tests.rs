@@ -1018,7 +1018,7 @@ fn a_model_off_for_many_layers_is_planned_again_from_the_measurement() {
     };
     let over = old.iter().filter(|b| is_over(b, CUSP)).count();
     assert!(over * REPLAN_SHARE >= old.len(), "{over} of {}", old.len());
-    let new = replan_measured(&planner, &old, CUSP, &build).expect("planned again");
+    let new = replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).expect("planned again");
     // Within the bound everywhere, in fewer layers than splitting would leave.
     for b in &new {
         let m = b.measured.expect("measured").cusp;
@@ -1050,7 +1050,7 @@ fn a_model_off_for_many_layers_is_planned_again_from_the_measurement() {
     assert_eq!(new.last().map(|b| b.planned.top), Some(1.0));
     // The correction stays, once: the splits and restacks plan with it.
     assert!(!planner.correct(Vec::new()));
-    assert!(replan_measured(&planner, &old, CUSP, &build).is_none());
+    assert!(replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).is_none());
 }
 
 #[test]
@@ -1068,7 +1068,7 @@ fn a_model_off_for_few_layers_is_not_planned_again() {
             .map(|(p, d)| build(p, d))
             .collect();
         assert!(
-            replan_measured(&planner, &old, CUSP, &build).is_none(),
+            replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).is_none(),
             "factor {factor}"
         );
     }
@@ -1088,9 +1088,35 @@ fn a_model_off_for_few_layers_is_not_planned_again() {
         "{over} of {}",
         old.len()
     );
-    assert!(replan_measured(&planner, &old, CUSP, &build).is_none());
+    assert!(replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).is_none());
     assert!(
         planner.correct(Vec::new()),
         "the model was left uncorrected"
     );
+}
+
+#[test]
+fn a_plan_made_again_keeps_a_first_layer_asked_for() {
+    let band = |_: Real, _: Real| 1.25;
+    let planner = sphere_planner();
+    let truth = sphere_planner();
+    let build = measured_by(&truth, &band);
+    let plan = planner.plan().expect("the sphere plans");
+    let mut old: Vec<Built> = plan
+        .layers
+        .into_iter()
+        .zip(plan.diagnostics)
+        .map(|(p, d)| build(p, d))
+        .collect();
+    // A first layer of its own height, as `--first-layer-height` asks.
+    let first_top = old[0].planned.top + 0.3 * old[1].planned.thickness();
+    old[0].planned.top = first_top;
+    old[0].planned.slice_height = 0.5 * (old[0].planned.bottom + first_top);
+    old[1].planned.bottom = first_top;
+    let new = replan_measured(&planner, &old, CUSP, SplitRule::AllButFirst, &build)
+        .expect("planned again");
+    assert_eq!(new[0].planned, old[0].planned);
+    assert_eq!(new[1].planned.bottom, first_top);
+    assert_eq!(new.last().map(|b| b.planned.top), Some(1.0));
+    assert!(new.iter().skip(1).all(|b| !is_over(b, CUSP)));
 }
