@@ -5,6 +5,14 @@
 //! Every layer's walls are measured ([`crate::measure_layer`], independent of the
 //! planner's curvature). Then:
 //!
+//! 0. **Re-plan.** Where the model is off across the part — at least one layer in
+//!    [`REPLAN_SHARE`] measured over the bound (layers thinner than a scan's point
+//!    spacing, whose bands hold few planning samples) — the planner's model is corrected
+//!    band by band by each layer's measured cusp over its model's
+//!    ([`crate::plan::Planner::correct`]) and the whole stack planned again, built and
+//!    measured in parallel ([`replan_measured`]); the correction stays for everything
+//!    planned after it. Not with `--restack off` or `all`; the first layer stays with
+//!    `--first-layer-height`.
 //! 1. **Restack.** Where the model put a layer at the bound and the measurement finds it
 //!    well under (`SLACK`: an arc meeting a line, where a sample's osculating circle
 //!    overstates the wall's deviation — a can's rim, a bottle's shoulder), or finds it over
