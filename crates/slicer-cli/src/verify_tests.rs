@@ -1001,6 +1001,19 @@ fn measured_by<'a>(
     }
 }
 
+/// The planner's plan, each layer built by `build`.
+fn planned_by(
+    planner: &Planner,
+    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
+) -> Vec<Built> {
+    let plan = planner.plan().expect("the sphere plans");
+    plan.layers
+        .into_iter()
+        .zip(plan.diagnostics)
+        .map(|(p, d)| build(p, d))
+        .collect()
+}
+
 #[test]
 fn a_model_off_for_many_layers_is_planned_again_from_the_measurement() {
     // The model understates the cusp by a quarter over the middle band.
@@ -1008,14 +1021,7 @@ fn a_model_off_for_many_layers_is_planned_again_from_the_measurement() {
     let planner = sphere_planner();
     let truth = sphere_planner();
     let build = measured_by(&truth, &band);
-    let old: Vec<Built> = {
-        let plan = planner.plan().expect("the sphere plans");
-        plan.layers
-            .into_iter()
-            .zip(plan.diagnostics)
-            .map(|(p, d)| build(p, d))
-            .collect()
-    };
+    let old = planned_by(&planner, &build);
     let over = old.iter().filter(|b| is_over(b, CUSP)).count();
     assert!(over * REPLAN_SHARE >= old.len(), "{over} of {}", old.len());
     let new = replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).expect("planned again");
@@ -1060,13 +1066,7 @@ fn a_model_off_for_few_layers_is_not_planned_again() {
     for factor in [1.0, 0.5] {
         let f = move |_: Real, _: Real| factor;
         let build = measured_by(&truth, &f);
-        let plan = planner.plan().expect("the sphere plans");
-        let old: Vec<Built> = plan
-            .layers
-            .into_iter()
-            .zip(plan.diagnostics)
-            .map(|(p, d)| build(p, d))
-            .collect();
+        let old = planned_by(&planner, &build);
         assert!(
             replan_measured(&planner, &old, CUSP, SplitRule::Any, &build).is_none(),
             "factor {factor}"
@@ -1075,13 +1075,7 @@ fn a_model_off_for_few_layers_is_not_planned_again() {
     // Over the bound in a narrow band only (fewer than one layer in REPLAN_SHARE).
     let narrow = |b: Real, t: Real| if t > 0.9 && b < 0.95 { 1.5 } else { 1.0 };
     let build = measured_by(&truth, &narrow);
-    let plan = planner.plan().expect("the sphere plans");
-    let old: Vec<Built> = plan
-        .layers
-        .into_iter()
-        .zip(plan.diagnostics)
-        .map(|(p, d)| build(p, d))
-        .collect();
+    let old = planned_by(&planner, &build);
     let over = old.iter().filter(|b| is_over(b, CUSP)).count();
     assert!(
         over > 0 && over * REPLAN_SHARE < old.len(),
@@ -1101,13 +1095,7 @@ fn a_plan_made_again_keeps_a_first_layer_asked_for() {
     let planner = sphere_planner();
     let truth = sphere_planner();
     let build = measured_by(&truth, &band);
-    let plan = planner.plan().expect("the sphere plans");
-    let mut old: Vec<Built> = plan
-        .layers
-        .into_iter()
-        .zip(plan.diagnostics)
-        .map(|(p, d)| build(p, d))
-        .collect();
+    let mut old = planned_by(&planner, &build);
     // A first layer of its own height, as `--first-layer-height` asks.
     let first_top = old[0].planned.top + 0.3 * old[1].planned.thickness();
     old[0].planned.top = first_top;
