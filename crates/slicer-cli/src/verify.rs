@@ -267,8 +267,9 @@ pub(crate) fn measure_built(
 /// A plan is made again from the measurement when at least one layer in this many is over
 /// the bound: splitting them would build two layers for each (half as many layers as the
 /// new plan builds, at this share) and add one layer for each, where the corrected model
-/// thins each a little (the bunny to G-code: 324 of 631 planned layers over, 871 layers
-/// with splits and restacks, 743 re-planned and split).
+/// thins each a little (the bunny to G-code: 324 of 631 planned layers over; 871 layers
+/// with the restack and the splits alone, 710 re-planned first, 743 re-planned and split
+/// without the restack).
 const REPLAN_SHARE: usize = 4;
 
 /// The range of the measured-to-model ratios a re-plan corrects the model by: a layer
@@ -280,8 +281,10 @@ const REPLAN_RATIOS: (Real, Real) = (0.5, 4.0);
 /// ([`Planner::correct`]: each layer's band of heights by its measured cusp over its
 /// model's), each new layer built and measured by `build` (in parallel): when at least one
 /// layer in [`REPLAN_SHARE`] is over the bound `cusp`. The model's correction stays for
-/// every layer planned later (the restack's, the splits'). `None` (nothing changed) when
-/// too few layers are over, the model was corrected already, or the new plan fails.
+/// every layer planned later (the restack's, the splits'). `None` (the layers as they
+/// were) when too few layers are over or the model was corrected already, and when the new
+/// plan fails (more than `max_layers`, a layer that cannot advance), the correction then
+/// kept for what is planned later.
 pub(crate) fn replan_measured(
     planner: &Planner,
     layers: &[Built],
