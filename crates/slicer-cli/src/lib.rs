@@ -113,7 +113,7 @@ pub use pipeline::{
 #[doc(hidden)]
 pub use pipeline::{PLAN_MARGIN, surface_samples, surface_samples_and_field};
 pub use plan::{
-    Correction, CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
+    CutAt, LayerDiagnostics, LayerPlan, PlanError, PlanOptions, PlannedLayer, Planner,
     SurfaceSample, WallDeviation, cusp_height, fewest_layers, layer_deviation, max_thickness,
     plan_layers, wall_deviation,
 };

@@ -277,8 +277,7 @@ pub struct SliceStats {
     /// Runs of layers stacked again with the planner's model corrected by the measurement,
     /// where it found the layers well under the bound or over it (and the new stack cost
     /// fewer layers, each over the bound counted twice), and pairs of adjacent layers far
-    /// under the bound merged into one measured within it; the whole stack counts as one
-    /// when it was planned again with the model corrected by the measurement.
+    /// under the bound merged into one measured within it.
     pub restacked: usize,
     /// Planning samples: input points thinned on a grid and moved onto the surface.
     pub samples: usize,

@@ -44,8 +44,7 @@ pub struct SliceOptions {
     /// Contour method.
     pub method: Method,
     /// Planning samples are the input points thinned to one per cube of this edge (in units
-    /// of h; at most `plan.layer_max`, [`SliceOptions::sample_grid`]). Default:
-    /// [`SliceOptions::DEFAULT_SAMPLE_CELL`].
+    /// of h). Default: [`SliceOptions::DEFAULT_SAMPLE_CELL`].
     pub sample_cell: Real,
     /// The process stage after the contours ([`toolpaths`](crate::toolpaths)). Default:
     /// [`ProcessOptions::Contours`] (none).
@@ -65,8 +64,7 @@ pub struct SliceOptions {
     /// Which layers are stacked again by measuring on the surface ([`Restack`]): by
     /// default the runs the planner's model got wrong (fewer layers where an arc meets a
     /// line, or than splitting would leave, at the cost of the layers built to find
-    /// them), after the whole stack planned again by the measured model where it is off
-    /// for one layer in four or more. Default: [`Restack::Runs`].
+    /// them). Default: [`Restack::Runs`].
     pub restack: Restack,
     /// Build the surface as a shell this thick (input units): each layer's section is the
     /// band within ±shell/2 of the surface ([`crate::shell_contours`]). Default: `None`.
@@ -79,16 +77,6 @@ pub struct SliceOptions {
 }
 
 impl SliceOptions {
-    /// The planning samples' grid for a surface of Gaussian scale `h`: `sample_cell` × h,
-    /// or the thickest layer where that is thinner. A layer thinner than the grid holds few
-    /// samples of its own (the bunny to G-code, 0.1–0.3 mm layers on a grid of 2.4 mm: about
-    /// ten where the measurement walls a hundred contour points), and the model, missing
-    /// the flattest point of its band, under-predicts its cusp.
-    #[must_use]
-    pub fn sample_grid(&self, h: Real) -> Real {
-        (self.sample_cell * h).min(self.plan.layer_max)
-    }
-
     /// Default planning-sample grid, in units of h.
     pub const DEFAULT_SAMPLE_CELL: Real = 0.75;
 

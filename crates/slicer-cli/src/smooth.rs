@@ -288,51 +288,7 @@ fn stack(
         b.push(z);
         prev = Some(d);
     }
-    spread_tail(&mut b, step, layer_min, tol);
     b
-}
-
-/// Where the last layer (what was left below the end) is thinner than the step allows
-/// after the one below it, the last few layers spread again over their height as a
-/// descent within the step from the layer below them (the fewest of the old tail's
-/// layers, one more at most, that can): each no thicker than that layer, none thinner
-/// than `layer_min`. The boundaries `b` are bottom-up, the first layer's top first.
-fn spread_tail(b: &mut Vec<Real>, step: Real, layer_min: Real, tol: Real) {
-    let n = b.len();
-    let thickness = |b: &[Real], i: usize| b[i + 1] - b[i];
-    if n < 4 || thickness(b, n - 3) - thickness(b, n - 2) <= step + tol {
-        return;
-    }
-    let end = b[n - 1];
-    // The tail: the layers from boundary `from` to the end, after the layer below it.
-    for from in (1..n - 2).rev().take(RESYNC_LAYERS) {
-        let p0 = thickness(b, from - 1);
-        let height = end - b[from];
-        let layers = n - 1 - from;
-        for m in (1..=layers + 1).rev() {
-            #[expect(clippy::cast_precision_loss, reason = "a small count")]
-            let lo: Vec<Real> = (1..=m)
-                .map(|k| (p0 - k as Real * step).max(layer_min))
-                .collect();
-            let (sum_lo, sum_hi) = (lo.iter().sum::<Real>(), p0 * m as Real);
-            if !(sum_lo <= height + tol && height <= sum_hi + tol) {
-                continue;
-            }
-            let lambda = if sum_hi - sum_lo > tol {
-                ((height - sum_lo) / (sum_hi - sum_lo)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            b.truncate(from + 1);
-            let mut z = b[from];
-            for l in &lo[..m - 1] {
-                z += l + lambda * (p0 - l);
-                b.push(z);
-            }
-            b.push(end);
-            return;
-        }
-    }
 }
 
 /// `layers` (measured, bottom-up) with adjacent thicknesses within `step` of each other
@@ -512,35 +468,6 @@ mod tests {
         }
         // The grading costs layers, but not many: 0.3 → 0.1 is four steps each side.
         assert!(t.len() > 40 && t.len() < 40 + 6, "{} {t:?}", t.len());
-    }
-
-    #[test]
-    fn a_thin_last_layer_is_reached_by_a_descent_within_the_step() {
-        // A descent by the step that ends on a remainder well under the last layer (the
-        // can at --units 20, --layer-step 0.01: 0.080 mm after 0.058 mm).
-        let thick = [0.0059, 0.00546, 0.00498, 0.0045, 0.0040, 0.0029];
-        let mut b = vec![0.0];
-        for t in thick {
-            b.push(b[b.len() - 1] + t);
-        }
-        let end = b[b.len() - 1];
-        let (step, layer_min) = (0.0005, 0.0025);
-        spread_tail(&mut b, step, layer_min, 1e-12);
-        let t: Vec<Real> = b.windows(2).map(|w| w[1] - w[0]).collect();
-        assert_eq!(b[b.len() - 1], end);
-        assert_eq!(t[0], 0.0059, "the layers below the tail stay: {t:?}");
-        for w in t.windows(2) {
-            assert!((w[1] - w[0]).abs() <= step + 1e-12, "{t:?}");
-        }
-        assert!(
-            t.iter()
-                .all(|&x| x >= layer_min - 1e-12 && x <= 0.006 + 1e-12),
-            "{t:?}"
-        );
-        // A stack that ends within the step is left as it is.
-        let mut same = vec![0.0, 0.005, 0.0095, 0.0135];
-        spread_tail(&mut same, step, layer_min, 1e-12);
-        assert_eq!(same, vec![0.0, 0.005, 0.0095, 0.0135]);
     }
 
     #[test]

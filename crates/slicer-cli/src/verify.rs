@@ -5,14 +5,6 @@
 //! Every layer's walls are measured ([`crate::measure_layer`], independent of the
 //! planner's curvature). Then:
 //!
-//! 0. **Re-plan.** Where the model is off across the part — at least one layer in
-//!    [`REPLAN_SHARE`] measured over the bound (layers thinner than a scan's point
-//!    spacing, whose bands hold few planning samples) — the planner's model is corrected
-//!    band by band by each layer's measured cusp over its model's
-//!    ([`crate::plan::Planner::correct`]) and the whole stack planned again, built and
-//!    measured in parallel ([`replan_measured`]); the correction stays for everything
-//!    planned after it. Not with `--restack off` or `all`; the first layer stays with
-//!    `--first-layer-height`.
 //! 1. **Restack.** Where the model put a layer at the bound and the measurement finds it
 //!    well under (`SLACK`: an arc meeting a line, where a sample's osculating circle
 //!    overstates the wall's deviation — a can's rim, a bottle's shoulder), or finds it over
@@ -68,7 +60,7 @@ use crate::options::Method;
 use crate::options::PLAN_MARGIN;
 pub use crate::options::Restack;
 use crate::pipeline::layers::{Built, LayerTracer};
-use crate::plan::{Correction, LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
+use crate::plan::{LayerDiagnostics, PlanOptions, PlannedLayer, Planner};
 use crate::progress::Progress;
 
 /// Relative allowance on the measured cusp and on the containment: a layer is over the
@@ -137,14 +129,6 @@ pub(crate) fn measure_and_split(
             && !progress.cancelled()
     };
     let mut restacked = 0;
-    // The whole stack planned again where the model is off for many layers.
-    if may_restack(Restack::Runs) {
-        let build = |planned, diag| measure(tracer.build(planned, diag));
-        if let Some(replanned) = replan_measured(planner, &layers, cusp, rule, &build) {
-            layers = replanned;
-            restacked += 1;
-        }
-    }
     // Every layer found by measuring.
     if may_restack(Restack::All) {
         let build = |planned, diag| measure(tracer.build(planned, diag));
@@ -262,87 +246,6 @@ pub(crate) fn measure_built(
         b = refined;
     }
     b
-}
-
-/// A plan is made again from the measurement when at least one layer in this many is over
-/// the bound: splitting them would build two layers for each (half as many layers as the
-/// new plan builds, at this share) and add one layer for each, where the corrected model
-/// thins each a little (the bunny to G-code: 324 of 631 planned layers over; 871 layers
-/// with the restack and the splits alone, 710 re-planned first, 743 re-planned and split
-/// without the restack).
-const REPLAN_SHARE: usize = 4;
-
-/// The range of the measured-to-model ratios a re-plan corrects the model by: a layer
-/// measured under half its model's cusp (a flat face, where the cusp hardly grows with the
-/// thickness) is taken at half, one over four times at four.
-const REPLAN_RATIOS: (Real, Real) = (0.5, 4.0);
-
-/// The plan made again, once, with the planner's model corrected by the measurement
-/// ([`Planner::correct`]: each layer's band of heights by its measured cusp over its
-/// model's), each new layer built and measured by `build` (in parallel): when at least one
-/// layer in [`REPLAN_SHARE`] is over the bound `cusp`. The model's correction stays for
-/// every layer planned later (the restack's, the splits'). `None` (the layers as they
-/// were) when too few layers are over or the model was corrected already, and when the new
-/// plan fails (more than `max_layers`, a layer that cannot advance), the correction then
-/// kept for what is planned later.
-pub(crate) fn replan_measured(
-    planner: &Planner,
-    layers: &[Built],
-    cusp: Real,
-    rule: SplitRule,
-    build: &(dyn Fn(PlannedLayer, LayerDiagnostics) -> Built + Sync),
-) -> Option<Vec<Built>> {
-    let over = layers.iter().filter(|b| is_over(b, cusp)).count();
-    if planner.options().uniform.is_some() || over == 0 || over * REPLAN_SHARE < layers.len() {
-        return None;
-    }
-    let bands = layers
-        .iter()
-        .map(|b| {
-            let model = b.diagnostics.cusp();
-            let measured = b
-                .measured
-                .filter(well_measured)
-                .map_or(Real::NAN, |m| m.cusp);
-            let ratio = if model > 0.0 && measured.is_finite() {
-                (measured / model).clamp(REPLAN_RATIOS.0, REPLAN_RATIOS.1)
-            } else {
-                1.0
-            };
-            Correction {
-                bottom: b.planned.bottom,
-                top: b.planned.top,
-                ratio,
-            }
-        })
-        .collect();
-    if !planner.correct(bands) {
-        return None;
-    }
-    // The planner's stack from the first layer's bottom, or from its top where its height
-    // was asked for (it stays as it is).
-    let kept = match rule {
-        SplitRule::AllButFirst => Some(layers.first()?.clone()),
-        SplitRule::Any | SplitRule::None => None,
-    };
-    let (lo, hi) = (layers.first()?.planned.bottom, layers.last()?.planned.top);
-    let mut bottom = kept.as_ref().map_or(lo, |b| b.planned.top);
-    let mut planned = Vec::with_capacity(layers.len());
-    // (The planner's own rounding allowance at the top: `plan::adaptive`.)
-    while bottom < hi - 1e-12 * (hi - lo) {
-        let (layer, diag) = planner.next_layer(bottom, hi)?;
-        bottom = layer.top;
-        planned.push((layer, diag));
-        if planned.len() > planner.options().max_layers {
-            return None;
-        }
-    }
-    let new: Vec<Built> = planned
-        .into_par_iter()
-        .with_max_len(1) // one task per layer, as the traces
-        .map(|(layer, diag)| build(layer, diag))
-        .collect();
-    Some(kept.into_iter().chain(new).collect())
 }
 
 /// Splits the layers over the cusp bound that `rule` allows at their middle, builds and

@@ -341,7 +341,7 @@ fn slice_job(
         .run()?;
     progress.set_phase(Phase::Analysis);
     let opts = *sliced.options();
-    let samples = mls_slicer::surface_samples(&surface, opts.axis, opts.sample_grid(surface.h()));
+    let samples = mls_slicer::surface_samples(&surface, opts.axis, opts.sample_cell * surface.h());
     if progress.is_cancelled() {
         return Err(Error::Cancelled);
     }

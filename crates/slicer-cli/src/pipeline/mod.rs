@@ -68,7 +68,7 @@ pub fn slice(
     progress.stage(Stage::Samples);
     let t = Instant::now();
     let (mut samples, field, thinned) =
-        surface_samples_reporting(surface, axis, opts.sample_grid(surface.h()), progress);
+        surface_samples_reporting(surface, axis, opts.sample_cell * surface.h(), progress);
     let mut dropped = thinned - samples.len();
     if let Some(window) = &opts.window {
         // A slab: only its own samples plan its layers (its halo's belong to its

@@ -366,21 +366,6 @@ pub(crate) struct Problem {
     pub range: (Real, Real),
     pub opts: PlanOptions,
     pub outside: usize,
-    /// The model's measured correction, once set ([`Planner::correct`]).
-    pub correction: std::sync::OnceLock<Vec<Correction>>,
-}
-
-/// A ratio of the measured cusp to the model's over a band of heights: the model's cusp of
-/// a layer reaching into the band is multiplied by it (by the largest of the bands it
-/// reaches into).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Correction {
-    /// Bottom of the band along the axis.
-    pub bottom: Real,
-    /// Top of the band.
-    pub top: Real,
-    /// Measured cusp over the model's (positive).
-    pub ratio: Real,
 }
 
 /// Plan layers over `range` (the model's min and max height along `axis`) so that the cusp
@@ -442,19 +427,6 @@ impl Planner {
         Ok(Self {
             problem: Problem::from_samples(samples, axis, range, opts)?,
         })
-    }
-
-    /// Corrects the model by measurement, once: from now on the cusp of a layer reaching
-    /// into a band of `bands` (bottom-up, disjoint, each ratio positive and finite) is the
-    /// model's times the band's ratio (the largest, for a layer reaching into several), in
-    /// every plan, layer and split. `false` (and nothing changed) when the model was
-    /// corrected already or a band is not valid.
-    pub fn correct(&self, bands: Vec<Correction>) -> bool {
-        let valid = bands
-            .iter()
-            .all(|c| c.ratio.is_finite() && c.ratio > 0.0 && c.bottom <= c.top)
-            && bands.windows(2).all(|w| w[0].top <= w[1].bottom);
-        valid && self.problem.correction.set(bands).is_ok()
     }
 
     /// The options planned for.
@@ -763,7 +735,6 @@ impl Problem {
             range,
             opts: *opts,
             outside,
-            correction: std::sync::OnceLock::new(),
         })
     }
 
@@ -840,7 +811,6 @@ impl Problem {
             range,
             opts: *opts,
             outside,
-            correction: std::sync::OnceLock::new(),
         })
     }
 
@@ -849,19 +819,6 @@ impl Problem {
         let lo = self.samples.partition_point(|s| s.height < bottom);
         let hi = self.samples.partition_point(|s| s.height <= top);
         self.samples.get(lo..hi.max(lo)).unwrap_or(&[])
-    }
-
-    /// The largest measured correction of the bands `[bottom, top]` reaches into; `None`
-    /// without a correction or outside every band.
-    fn correction_over(&self, bottom: Real, top: Real) -> Option<Real> {
-        let bands = self.correction.get()?;
-        let first = bands.partition_point(|c| c.top <= bottom);
-        bands
-            .get(first..)?
-            .iter()
-            .take_while(|c| c.bottom < top)
-            .map(|c| c.ratio)
-            .reduce(Real::max)
     }
 
     /// Measure the layer `[bottom, top]` cut `cut` against its samples.
@@ -899,10 +856,6 @@ impl Problem {
             diag.deviation = diag.deviation.max(dev);
         }
         diag.mixed_facing = up && down;
-        if let Some(ratio) = self.correction_over(bottom, top) {
-            diag.deviation.excess *= ratio;
-            diag.deviation.deficit *= ratio;
-        }
         diag.wrong_side = diag.deviation.wrong_side(self.opts.containment);
         diag
     }

@@ -87,7 +87,7 @@ fn run_case(case: &Case) -> anyhow::Result<CaseRun> {
     let (result, lp) = slice(&surface, &sopts, &Silent)?;
     let seconds = t.elapsed().as_secs_f64();
     // The planner's samples, as the pipeline makes them, for the diagnostics.
-    let samples = surface_samples(&surface, axis, sopts.sample_grid(surface.h()));
+    let samples = surface_samples(&surface, axis, sopts.sample_cell * surface.h());
     // The thickest uniform stack whose cusp, measured on the surface as the adaptive
     // layers' is, meets the same bound.
     let stack = uniform_for_bound(&surface, &sopts, &result.layers, &Silent)?

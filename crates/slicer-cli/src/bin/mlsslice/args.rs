@@ -404,11 +404,7 @@ pub struct SliceArgs {
     /// fill an open outline; the surface's extrapolation closes small holes).
     #[arg(long, value_enum)]
     pub data_edge: Option<Switch>,
-    /// `on`: when one planned layer in four or more is measured over the cusp bound (the
-    /// planner's model off across the part: layers thinner than a scan's point spacing),
-    /// first the whole stack is planned again with the model scaled, band by band, by each
-    /// layer's measured cusp over its model's; then where the measurement finds a run of
-    /// layers well under the cusp bound that the
+    /// `on`: where the measurement finds a run of layers well under the cusp bound that the
     /// planner's model put at it (an arc meeting a line: a rim, a shoulder), or over it (a
     /// crease, a containment outline), the run is stacked again by measuring and kept if it
     /// costs fewer layers than splitting would leave, and adjacent layers far under it are
