@@ -783,8 +783,7 @@ fn slack_layers(layers: &[Built], opts: &PlanOptions, cusp: Real, rule: SplitRul
 }
 
 /// The layers [`off_layers`] and [`slack_layers`] mark: well measured under
-/// `(1 − slack) δ` where the planner's model put them at `model_share × δ` at least (any, for
-/// a share of 0; and
+/// `(1 − slack) δ` where the planner's model put them at `model_share × δ` at least (and
 /// thinner than `layer_max`, but the last one: what is left below the top, its slack no
 /// one's to take), or over the bound and thicker than `layer_min`; never the first when
 /// `rule` keeps it.
@@ -805,7 +804,7 @@ fn marked_layers(
         };
         let thickness = b.planned.thickness();
         let under = m.cusp < (1.0 - slack) * cusp
-            && (model_share <= 0.0 || b.diagnostics.cusp() >= model_share * cusp)
+            && b.diagnostics.cusp() >= model_share * cusp
             && thickness < opts.layer_max * (1.0 - 1e-9)
             && i + 1 < layers.len();
         under || (is_over(b, cusp) && thickness > opts.layer_min * (1.0 + 1e-9))
